@@ -1,0 +1,167 @@
+"""A knowledge base on disk: where its files are, and loading them into facts.
+
+A knowledge base is a folder (``kb/`` of this repository by default) holding
+``parameters.yaml``, YAML descriptors under ``descriptors/`` and ``observations/``, and
+logic programs (``rules.lp`` and every other ``*.lp`` file below it). Users add more with
+``extra_descriptors`` and ``extra_rules`` (the CLI's ``--descriptors`` and ``--rules``).
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from . import facts as F
+from .descriptors import Descriptors, load_descriptors, read_yaml
+from .errors import KBError
+from .schema import SCHEMAS, Validator
+
+#: The knowledge base shipped with the project.
+DEFAULT_KB = Path(__file__).resolve().parents[1] / "kb"
+
+#: ``%@ label: text`` annotates the rule below it with its source label.
+LABEL_LINE = re.compile(r"^\s*%@\s*(?P<label>[a-z][A-Za-z0-9_(),\s]*?)\s*:\s*(?P<text>.*)$")
+
+
+@dataclass(frozen=True)
+class Label:
+    """Where a labelled rule lives and what it says."""
+
+    label: str
+    path: Path
+    line: int
+    text: str
+
+    def location(self) -> str:
+        """``file:line`` of the rule, relative to the working directory when possible."""
+        return f"{_display(self.path)}:{self.line}"
+
+
+@dataclass
+class KnowledgeBase:
+    """The loaded descriptors, parameters, rule files and computed geometry of a KB."""
+
+    root: Path
+    parameters: dict
+    descriptors: Descriptors
+    rule_files: list[Path]
+    metrics: dict[str, dict] = field(default_factory=dict)
+    support_tops: dict[str, dict] = field(default_factory=dict)
+    labels: dict[str, Label] = field(default_factory=dict)
+
+    def facts(self) -> list[F.Fact]:
+        """Every input fact: descriptors, observations, parameters and geometry."""
+        result = list(F.descriptor_facts(self.descriptors))
+        result.extend(F.parameter_facts(self.parameters["reasoning"]))
+        for metrics in self.metrics.values():
+            result.extend(F.geometry_facts(metrics))
+        for name, top in self.support_tops.items():
+            result.extend(F.support_geometry_facts(name, top))
+        return result
+
+    def label(self, term: str) -> Label | None:
+        """The annotation of a rule label such as ``constraint(4)``, if one exists."""
+        return self.labels.get(term.replace(" ", ""))
+
+
+def load_kb(
+    root: Path | None = None,
+    extra_descriptors: list[Path] = (),
+    extra_rules: list[Path] = (),
+    cache_dir: Path | None = None,
+    progress=None,
+) -> KnowledgeBase:
+    """Load a knowledge base: validate its YAML, list its rule files, compute its geometry.
+
+    ``progress`` (a callable taking a message) is told when geometry is being computed
+    rather than read from the cache.
+    """
+    root = Path(root or os.environ.get("MANIP_KB") or DEFAULT_KB)
+    if not root.is_dir():
+        raise KBError(f"{root}: no such knowledge-base folder")
+    parameters = load_parameters(root / "parameters.yaml")
+    yaml_files = sorted((root / "descriptors").rglob("*.yaml")) + sorted((root / "observations").rglob("*.yaml"))
+    descriptors = load_descriptors(yaml_files + [Path(p) for p in extra_descriptors])
+    rule_files = _rule_files(root) + [Path(p) for p in extra_rules]
+    kb = KnowledgeBase(root, parameters, descriptors, rule_files)
+    kb.labels = read_labels(rule_files)
+    _compute_geometry(kb, cache_dir, progress)
+    return kb
+
+
+def load_parameters(path: Path) -> dict:
+    """Read and validate ``parameters.yaml``."""
+    data = read_yaml(path)
+    Validator(path, "parameters").check_mapping(data, SCHEMAS["parameters"])
+    return data
+
+
+def _rule_files(root: Path) -> list[Path]:
+    main = root / "rules.lp"
+    others = sorted(p for p in root.rglob("*.lp") if p != main)
+    return ([main] if main.is_file() else []) + others
+
+
+def read_labels(files: list[Path]) -> dict[str, Label]:
+    """Index the ``%@ label: text`` annotations of some rule files by label."""
+    labels: dict[str, Label] = {}
+    for path in files:
+        try:
+            lines = path.read_text(encoding="utf-8").splitlines()
+        except (OSError, UnicodeDecodeError):
+            continue  # the solver reports unreadable files with their location
+        for number, line in enumerate(lines, start=1):
+            match = LABEL_LINE.match(line)
+            if match:
+                label = match["label"].replace(" ", "")
+                labels.setdefault(label, Label(label, path, _next_rule_line(lines, number), match["text"].strip()))
+    return labels
+
+
+def _next_rule_line(lines: list[str], number: int) -> int:
+    for index in range(number, len(lines)):
+        stripped = lines[index].strip()
+        if stripped and not stripped.startswith("%"):
+            return index + 1
+    return number
+
+
+def _compute_geometry(kb: KnowledgeBase, cache_dir: Path | None, progress) -> None:
+    from .geometry_cache import cached_object_metrics, cached_support_top
+
+    geometry = kb.parameters["geometry"]
+    reasoning = kb.parameters["reasoning"]
+    surfaces = [_resolved(entry) for entry in kb.descriptors.supports if entry.get("type") == "surface"]
+    for support in surfaces:
+        kb.support_tops[support["name"]] = cached_support_top(support, geometry, cache_dir=cache_dir)
+    on_compute = (lambda name: progress(f"computing the geometry of {name}")) if progress else None
+    for entry in kb.descriptors.objects:
+        kb.metrics[entry.name] = cached_object_metrics(
+            _resolved(entry), surfaces, geometry, reasoning, cache_dir=cache_dir, on_compute=on_compute
+        )
+
+
+def _resolved(entry) -> dict:
+    """The descriptor with mesh paths made absolute (relative to its YAML file)."""
+    data = dict(entry.data)
+    if any(part.get("shape") == "mesh" for part in data.get("parts") or []):
+        data["parts"] = [
+            {**part, "path": str((entry.path.parent / part["path"]).resolve())} if part.get("shape") == "mesh" else part
+            for part in data["parts"]
+        ]
+    return data
+
+
+def _display(path: Path) -> str:
+    try:
+        return str(path.resolve().relative_to(Path.cwd()))
+    except ValueError:
+        return str(path)
+
+
+def stderr_progress(message: str) -> None:
+    """Progress messages go to standard error, so standard output stays parseable."""
+    print(f"manip: {message} ...", file=sys.stderr, flush=True)

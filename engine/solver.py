@@ -1,0 +1,113 @@
+"""Driving clingo: every knowledge file is parsed from its file, checked, grounded and solved.
+
+One factory builds every :class:`clingo.Control` with a logger that collects clingo's
+messages; a parse or grounding error becomes a :class:`~engine.errors.KBError` listing
+them as ``file:line:col: message``. A ``#script`` block is refused unless scripts are
+explicitly allowed.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Iterable
+
+import clingo
+import clingo.ast
+
+from .errors import KBError
+
+
+#: clingo writes ``file:line:col-endcol:`` (or ``-endline:endcol``); we report ``file:line:col:``.
+_LOCATION_RANGE = re.compile(r"^(.+?):(\d+):(\d+)(?:-\d+(?::\d+)?)?:")
+
+
+@dataclass
+class Messages:
+    """clingo's messages for one control, in arrival order."""
+
+    errors: list[str] = field(default_factory=list)
+    warnings: list[str] = field(default_factory=list)
+    undefined: list[str] = field(default_factory=list)
+
+    def __call__(self, code: clingo.MessageCode, message: str) -> None:
+        text = " ".join(_LOCATION_RANGE.sub(r"\1:\2:\3:", line.strip()) for line in message.strip().splitlines())
+        if code == clingo.MessageCode.AtomUndefined:
+            self.undefined.append(text)
+        elif code in (clingo.MessageCode.RuntimeError, clingo.MessageCode.OperationUndefined):
+            (self.errors if code == clingo.MessageCode.RuntimeError else self.warnings).append(text)
+        else:
+            self.warnings.append(text)
+
+
+def make_control(arguments: Iterable[str] = ()) -> tuple[clingo.Control, Messages]:
+    """A Control whose messages are collected rather than printed."""
+    messages = Messages()
+    control = clingo.Control(list(arguments), logger=messages, message_limit=100)
+    return control, messages
+
+
+def _location(stm) -> str:
+    begin = stm.location.begin
+    return f"{begin.filename}:{begin.line}:{begin.column}"
+
+
+def parse_programs(files: list[Path], allow_scripts: bool = False) -> list:
+    """Parse knowledge files into AST statements, refusing ``#script`` unless allowed.
+
+    Parsing happens once; the statements can be added to any number of controls.
+    """
+    statements: list = []
+    messages = Messages()
+
+    def add(statement) -> None:
+        if statement.ast_type == clingo.ast.ASTType.Script and not allow_scripts:
+            raise KBError(f"{_location(statement)}: a #script block runs code; it is refused unless --allow-scripts is given")
+        statements.append(statement)
+
+    for path in files:
+        if not path.is_file():
+            raise KBError(f"{path}: no such rule file")
+        try:
+            clingo.ast.parse_files([str(path)], add, logger=messages, message_limit=100)
+        except RuntimeError:
+            raise KBError(_format_errors(messages, f"{path}: parsing failed")) from None
+    return statements
+
+
+def add_statements(control: clingo.Control, statements: list) -> None:
+    """Add parsed statements to a control."""
+    with clingo.ast.ProgramBuilder(control) as builder:
+        for statement in statements:
+            builder.add(statement)
+
+
+def ground_and_solve(control: clingo.Control, messages: Messages, facts: list[clingo.Symbol]) -> list[clingo.Symbol]:
+    """Add the facts, ground the base program and return the atoms of its (first) answer set.
+
+    The knowledge base's programs are stratified, so there is one answer set; an
+    unsatisfiable program is reported as an error.
+    """
+    with control.backend() as backend:
+        for symbol in facts:
+            backend.add_rule([backend.add_atom(symbol)])
+    try:
+        control.ground([("base", [])])
+    except RuntimeError:
+        raise KBError(_format_errors(messages, "grounding stopped because of errors")) from None
+    if messages.errors:
+        raise KBError(_format_errors(messages, "grounding stopped because of errors"))
+    atoms: list[clingo.Symbol] | None = None
+    with control.solve(yield_=True) as handle:
+        for model in handle:
+            atoms = model.symbols(atoms=True)
+            break
+    if atoms is None:
+        raise KBError("the knowledge base is unsatisfiable: its rules and constraints contradict each other")
+    return atoms
+
+
+def _format_errors(messages: Messages, fallback: str) -> str:
+    lines = messages.errors or messages.warnings or [fallback]
+    return "\n".join(lines)

@@ -1,0 +1,33 @@
+# Numeric parameters of the knowledge base. Lengths in inches, areas in in^2, angles in degrees.
+# `geometry` drives the mesh computations in engine/geometry.py; `reasoning` reaches clingo
+# as param(Name, Value) facts, every value scaled to an integer in thousandths
+# (a length of 23 in becomes 23000, an angle of 5 degrees becomes 5000).
+kind: parameters
+
+geometry:
+  cylinder_sections: 64        # facets around cylinders and half cylinders
+  sphere_subdivisions: 5       # icosphere subdivisions
+  torus_sections: [64, 32]     # around the ring, around the tube
+  tilt_degrees: 5              # perturbation a resting object must survive (rule 28)
+  tilt_directions: 8           # horizontal directions tried
+  roll_tilt_degrees: 20        # tilt used to tell rolling (neutral) from rocking
+  contact_band: 0.02           # points this close to the lowest point are in contact
+  min_flat_face_area: 1.0      # smaller planar facets are not "flat faces"
+  default_orientations:        # extrinsic x-y-z rotations (degrees) from the model frame,
+    flat: [0, 0, 0]            # which is the flat orientation, z up
+    upright: [0, 90, 0]
+    upside_down: [180, 0, 0]
+
+reasoning:
+  stability_tolerance: 0.01    # a restoring lever arm above -this is stable (rule 28)
+  roll_tolerance: 0.02         # a centre-of-mass rise below this under roll_tilt is rolling
+  topple_degrees: 15           # a tap tips over objects whose tipping angle is below this
+  large_object_dimension: 24   # objects this long or longer use the large hanging support
+  thin_ratio: 0.05             # thickness / length at or below this makes a 2D polygon
+  narrow_top_area: 20          # a surface support with a smaller top is a pedestal
+  xylo_lay_margin: 1           # L must exceed Xylo's arm gap by this (section 4.9.3)
+  reach_fraction: 0.31         # share of D that must lie inside H (section 4.9.1)
+  grasp_ratio: 0.84            # palm area / grasped area above this: one hand (section 4.10.2)
+  min_slide_area: 1            # in^2 of flat contact for rule 6 (sliding) to apply
+  hot_limit: 60                # degrees Celsius, rule 17
+  cold_limit: -10              # degrees Celsius, rule 18

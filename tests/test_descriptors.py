@@ -1,0 +1,115 @@
+"""Descriptors: the shipped ones load; every kind of bad input gets one clear message, exit 2."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from engine.descriptors import load_descriptors
+from engine.errors import KBError
+
+from conftest import KB
+
+
+def test_shipped_descriptors_cover_the_thesis_world(kb):
+    d = kb.descriptors
+    assert {e.name for e in d.agents} == {"nexi", "maddox", "xylo", "human", "bin"}
+    assert {e.name for e in d.objects} == {
+        "box", "flat_plate", "cylinder", "foam_ball", "ring_on_rope",
+        "balls_on_rope", "box_with_handles", "half_cylinder", "inflatable_ball",
+    }
+    assert {e.name for e in d.supports} == {"floor", "table", "post", "hang_large", "hang_small"}
+    assert {e.name for e in d.objects if e.get("set") == "training"} == {"box", "flat_plate", "cylinder", "foam_ball", "ring_on_rope"}
+    nexi = kb.descriptors.by_name("nexi").data
+    assert nexi["end_effectors"]["palm_area"] == 16.92 and nexi["reach"]["safe_vertical_range"] == 40.8
+    assert kb.descriptors.by_name("maddox").data["end_effectors"]["palm_opens_flat"] is True
+
+
+def _edit(kb_copy: Path, relative: str, old: str, new: str) -> Path:
+    path = kb_copy / relative
+    text = path.read_text()
+    assert old in text, f"{old!r} not in {relative}"
+    path.write_text(text.replace(old, new, 1))
+    return path
+
+
+BAD_EDITS = [
+    # (file, old text, new text, words the message must contain)
+    ("descriptors/objects/box.yaml", "size: [24, 18, 18]", "size: [24, 18, -1]",
+     ["box.yaml", "object 'box'", "parts[0].size[2]", "greater than zero"]),
+    ("descriptors/objects/box.yaml", "size: [24, 18, 18]", "size: [24, 0, 18]",
+     ["object 'box'", "parts[0].size[1]", "greater than zero"]),
+    ("descriptors/objects/cylinder.yaml", "radius: 3", "radius: three",
+     ["cylinder.yaml", "object 'cylinder'", "parts[0].radius", "must be a number"]),
+    ("descriptors/agents/nexi.yaml", "arms: 2", "arms: 2\nwings: 2",
+     ["nexi.yaml", "agent 'nexi'", "field 'wings'", "unknown field"]),
+    ("descriptors/agents/nexi.yaml", "height: 47\n", "",
+     ["agent 'nexi'", "field 'height'", "missing required field"]),
+    ("descriptors/supports/table.yaml", "type: surface", "type: floating",
+     ["table.yaml", "support 'table'", "field 'type'", "must be one of"]),
+    ("descriptors/objects/half_cylinder.yaml", "hybrid_of: [flat_plate, cylinder]", "hybrid_of: [flat_plate, cylindre]",
+     ["half_cylinder.yaml", "hybrid_of[1]", "unknown object 'cylindre'"]),
+    ("descriptors/objects/box.yaml", "name: box\n", "name: cylinder\n",
+     ["object 'cylinder'", "field 'name'", "duplicate name"]),
+    ("descriptors/objects/box.yaml", "approach: {side: front}", "approach: {side: behind}",
+     ["object 'box'", "conventions.approach.side", "unknown approach 'behind'"]),
+    ("observations/pilot_study.yaml", "alternative: bimanual_power_grab", "alternative: bimanual_power_grip",
+     ["pilot_study.yaml", "alternative", "unknown maneuver 'bimanual_power_grip'"]),
+    ("parameters.yaml", "tilt_degrees: 5 ", "tilt_degrees: -5 ",
+     ["parameters.yaml", "geometry.tilt_degrees", "greater than zero"]),
+]
+
+
+@pytest.mark.parametrize("relative, old, new, expected", BAD_EDITS, ids=[e[2][:30] for e in BAD_EDITS])
+def test_bad_descriptor_gives_one_message_and_exit_2(run, kb_copy, relative, old, new, expected):
+    path = _edit(kb_copy, relative, old, new)
+    before = path.read_text()
+    code, out, err = run("scenes", "--kb", kb_copy)
+    assert code == 2
+    assert out == ""
+    assert "Traceback" not in err
+    assert len(err.strip().splitlines()) == 1, err
+    for words in expected:
+        assert words in err, (words, err)
+    assert path.read_text() == before  # nothing stored is altered
+
+
+def test_malformed_yaml_names_the_line(run, kb_copy):
+    path = kb_copy / "descriptors/objects/foam_ball.yaml"
+    lines = path.read_text().splitlines()
+    line_number = next(i for i, line in enumerate(lines, start=1) if line.startswith("parts:"))
+    lines[line_number - 1] = "parts: [unclosed"
+    path.write_text("\n".join(lines) + "\n")
+    code, _, err = run("scenes", "--kb", kb_copy)
+    assert code == 2
+    assert f"foam_ball.yaml:{line_number}:" in err or f"foam_ball.yaml:{line_number + 1}:" in err
+    assert "malformed YAML" in err and "Traceback" not in err
+
+
+def test_bad_extra_descriptor_file_is_named(run, tmp_path):
+    extra = tmp_path / "mug.yaml"
+    extra.write_text("kind: object\nname: mug\nset: experiment\nparts: []\n")
+    code, _, err = run("scenes", "--descriptors", extra)
+    assert code == 2
+    assert "mug.yaml" in err and "object 'mug'" in err and "field 'parts'" in err and "must not be empty" in err
+
+
+def test_a_list_of_entries_in_one_file(tmp_path):
+    path = tmp_path / "two.yaml"
+    path.write_text(
+        "- {kind: support, name: shelf, type: surface, parts: [{name: top, shape: box, size: [10, 10, 1]}]}\n"
+        "- {kind: support, name: hook, type: hanging, size_class: small}\n"
+    )
+    descriptors = load_descriptors([path])
+    assert [e.name for e in descriptors.supports] == ["shelf", "hook"]
+    path.write_text("- {kind: support, name: hook, type: hanging}\n")
+    with pytest.raises(KBError, match=r"support 'hook', field 'size_class': missing required field"):
+        load_descriptors([path])
+
+
+def test_missing_mesh_file_is_reported(tmp_path):
+    path = tmp_path / "thing.yaml"
+    path.write_text("kind: object\nname: thing\nset: user\nparts: [{name: body, shape: mesh, path: thing.stl}]\n")
+    with pytest.raises(KBError, match=r"object 'thing', field 'parts\[0\].path': no such mesh file"):
+        load_descriptors([path])
