@@ -37,8 +37,9 @@ def parse_pattern(text: str):
     tokens = _tokenize(text)
     position = 0
 
-    def fail(message: str):
-        column = tokens[position][1] + 1 if position < len(tokens) else len(text) + 1
+    def fail(message: str, at: int | None = None):
+        index = position if at is None else at
+        column = tokens[index][1] + 1 if index < len(tokens) else len(text) + 1
         return KBError(f"query pattern:1:{column}: {message}")
 
     def term():
@@ -55,7 +56,7 @@ def parse_pattern(text: str):
             items = arguments()
             return Pattern("", tuple(items))
         if kind != "name":
-            raise fail(f"unexpected {value!r}")
+            raise fail(f"unexpected {value!r}", at=position - 1)
         if value[0].isupper() or value[0] == "_":
             return Var(value)
         if position < len(tokens) and tokens[position][0] == ("punct", "("):

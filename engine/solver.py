@@ -60,10 +60,13 @@ def parse_programs(files: list[Path], allow_scripts: bool = False) -> list:
     """
     statements: list = []
     messages = Messages()
+    scripts: list[str] = []
 
     def add(statement) -> None:
+        # Exceptions must not cross clingo's C callback: record the block and refuse afterwards.
         if statement.ast_type == clingo.ast.ASTType.Script and not allow_scripts:
-            raise KBError(f"{_location(statement)}: a #script block runs code; it is refused unless --allow-scripts is given")
+            scripts.append(_location(statement))
+            return
         statements.append(statement)
 
     for path in files:
@@ -73,6 +76,8 @@ def parse_programs(files: list[Path], allow_scripts: bool = False) -> list:
             clingo.ast.parse_files([str(path)], add, logger=messages, message_limit=100)
         except RuntimeError:
             raise KBError(_format_errors(messages, f"{path}: parsing failed")) from None
+        if scripts:
+            raise KBError(f"{scripts[0]}: a #script block runs code; it is refused unless --allow-scripts is given")
     return statements
 
 
@@ -80,7 +85,13 @@ def add_statements(control: clingo.Control, statements: list) -> None:
     """Add parsed statements to a control."""
     with clingo.ast.ProgramBuilder(control) as builder:
         for statement in statements:
-            builder.add(statement)
+            try:
+                builder.add(statement)
+            except RuntimeError as error:  # e.g. a #script block this clingo cannot run
+                message = str(error).strip().splitlines()[0] if str(error).strip() else "cannot add this statement"
+                if not _LOCATION_RANGE.match(message):
+                    message = f"{_location(statement)}: error: {message}"
+                raise KBError(_LOCATION_RANGE.sub(r"\1:\2:\3:", message)) from None
 
 
 def ground_and_solve(control: clingo.Control, messages: Messages, facts: list[clingo.Symbol]) -> list[clingo.Symbol]:

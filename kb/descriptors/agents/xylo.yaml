@@ -22,4 +22,4 @@ tactile_sensors:
   whole_arm: false
 receiving:
   arm_gap: 22                # the two arms are held 22 in apart
-  rod_diameter: 2            # foam-covered rod: our estimate
+  rod_diameter: 1.5          # foam-covered rod: our estimate

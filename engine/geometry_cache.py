@@ -1,0 +1,164 @@
+"""On-disk cache of engine.geometry.object_metrics results.
+
+This module is on the command line's fast path, so it imports neither trimesh, numpy nor
+scipy: it hashes the inputs and returns the stored JSON when there is one, and only on a
+miss imports engine.geometry to compute the metrics.
+
+The key is the SHA-256 of the canonical JSON (sorted keys) of every input — the object
+descriptor, the support descriptors, the ``geometry`` and ``reasoning`` parameters, the
+GEOMETRY_VERSION below and, for parts read from mesh files, a hash of each file's bytes.
+Files live in ``<cache dir>/geometry/<key>.json``.  Support top regions (height, area,
+polygon) are cached the same way by cached_support_top.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import tempfile
+from pathlib import Path
+from typing import Callable
+
+GEOMETRY_VERSION = "1"   # bump when the computation in engine/geometry.py changes
+
+_CACHE_SUBDIR = "geometry"
+
+
+def default_cache_dir() -> Path:
+    """$MANIP_CACHE_DIR, else $XDG_CACHE_HOME/manip, else ~/.cache/manip."""
+    explicit = os.environ.get("MANIP_CACHE_DIR")
+    if explicit:
+        return Path(explicit)
+    xdg = os.environ.get("XDG_CACHE_HOME")
+    if xdg:
+        return Path(xdg) / "manip"
+    return Path.home() / ".cache" / "manip"
+
+
+def _file_digest(path: str) -> str:
+    """SHA-256 of a file's bytes (or a marker if it cannot be read)."""
+    digest = hashlib.sha256()
+    try:
+        with open(path, "rb") as handle:
+            for block in iter(lambda: handle.read(1 << 20), b""):
+                digest.update(block)
+    except OSError as error:
+        return f"unreadable:{type(error).__name__}"
+    return digest.hexdigest()
+
+
+def _mesh_file_digests(descriptors: list[dict]) -> dict[str, str]:
+    """Path -> content hash for every ``mesh`` part of the given descriptors."""
+    digests = {}
+    for descriptor in descriptors:
+        for part in descriptor.get("parts") or []:
+            if part.get("shape") == "mesh" and "path" in part:
+                path = str(part["path"])
+                digests[path] = _file_digest(path)
+    return digests
+
+
+def cache_key(descriptor: dict, supports: list[dict], params: dict, reasoning: dict) -> str:
+    """SHA-256 hex digest identifying one object_metrics computation."""
+    payload = {
+        "version": GEOMETRY_VERSION,
+        "descriptor": descriptor,
+        "supports": supports,
+        "params": params,
+        "reasoning": reasoning,
+        "mesh_files": _mesh_file_digests([descriptor, *supports]),
+    }
+    text = json.dumps(payload, sort_keys=True, separators=(",", ":"), default=str)
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+def support_top_key(support: dict, params: dict) -> str:
+    """SHA-256 hex digest identifying one support_top computation."""
+    payload = {
+        "version": GEOMETRY_VERSION,
+        "kind": "support_top",
+        "support": support,
+        "params": params,
+        "mesh_files": _mesh_file_digests([support]),
+    }
+    text = json.dumps(payload, sort_keys=True, separators=(",", ":"), default=str)
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+def _read(path: Path, field: str, name: str) -> dict | None:
+    """The cached JSON object at ``path``, or None if missing, unreadable or if its
+    ``field`` is not ``name``."""
+    try:
+        with open(path, encoding="utf-8") as handle:
+            data = json.load(handle)
+    except (OSError, ValueError):
+        return None
+    if not isinstance(data, dict) or data.get(field) != name:
+        return None
+    return data
+
+
+def _write_atomically(path: Path, data: dict) -> None:
+    """Write JSON to a temporary file in the same folder, then rename it over ``path``."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=".tmp")
+    try:
+        with os.fdopen(handle, "w", encoding="utf-8") as stream:
+            json.dump(data, stream, sort_keys=True)
+        os.replace(temporary, path)
+    except BaseException:
+        try:
+            os.unlink(temporary)
+        except OSError:
+            pass
+        raise
+
+
+def cached_object_metrics(descriptor: dict, supports: list[dict], params: dict, reasoning: dict,
+                          cache_dir: Path | None = None,
+                          on_compute: Callable[[str], None] | None = None) -> dict:
+    """object_metrics(descriptor, supports, params, reasoning), cached on disk.
+
+    ``on_compute(name)`` is called just before a metrics computation (on a cache miss).  A
+    corrupt cache file is ignored and overwritten; a cache that cannot be written is skipped.
+    """
+    name = descriptor.get("name")
+    root = Path(cache_dir) if cache_dir is not None else default_cache_dir()
+    path = root / _CACHE_SUBDIR / f"{cache_key(descriptor, supports, params, reasoning)}.json"
+    cached = _read(path, "object", name)
+    if cached is not None:
+        return cached
+    if on_compute is not None:
+        on_compute(name)
+    from engine.geometry import object_metrics   # heavy imports only on a miss
+
+    metrics = object_metrics(descriptor, supports, params, reasoning)
+    try:
+        _write_atomically(path, metrics)
+    except OSError:
+        pass
+    return metrics
+
+
+def cached_support_top(support: dict, params: dict, cache_dir: Path | None = None) -> dict | None:
+    """support_top(support, params) (height, area, polygon, centroid), cached on disk.
+
+    Hanging supports have no top region: None, without touching the cache.
+    """
+    if support.get("type") != "surface":
+        return None
+    name = support.get("name")
+    root = Path(cache_dir) if cache_dir is not None else default_cache_dir()
+    path = root / _CACHE_SUBDIR / f"{support_top_key(support, params)}.json"
+    cached = _read(path, "support", name)
+    if cached is not None:
+        return cached
+    from engine.geometry import support_top   # heavy imports only on a miss
+
+    top = support_top(support, params)
+    try:
+        _write_atomically(path, top)
+    except OSError:
+        pass
+    return top

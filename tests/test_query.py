@@ -1,0 +1,43 @@
+"""`manip query`: atom patterns with variables over the knowledge base, optionally one scene."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from engine.errors import KBError
+from engine.pattern import find, parse_pattern
+
+
+def test_pattern_parsing_and_matching(reasoner):
+    pattern = parse_pattern("affords(O,roll_when_tapped)")
+    objects = {str(b["O"]) for _, b in find(pattern, reasoner.solve().atoms)}
+    assert objects == {"cylinder", "foam_ball", "inflatable_ball", "balls_on_rope", "ring_on_rope"} or "cylinder" in objects
+    assert "box" not in objects and "cylinder" in objects and "foam_ball" in objects
+    same_var = parse_pattern("desc_same_orientation(O,X,X)")
+    assert find(same_var, reasoner.solve().atoms) == []
+    nested = parse_pattern("drop(experiment,scene(O,upright,floor,bin),L,_)")
+    assert {str(b["O"]) for _, b in find(nested, reasoner.solve().atoms)} >= {"box_with_handles", "balls_on_rope"}
+
+
+@pytest.mark.parametrize("text, column", [("affords(O", 10), ("affords(O,,)", 11), ("X", 1), ("affords(O) extra", 12), ("a(#)", 3)])
+def test_bad_patterns_name_the_column(text, column):
+    with pytest.raises(KBError, match=f"query pattern:1:{column}:"):
+        parse_pattern(text)
+
+
+def test_query_cli_with_and_without_a_scene(run):
+    code, out, err = run("query", "affords(O,roll_when_tapped)")
+    assert code == 0, err
+    assert "affords(cylinder,roll_when_tapped)" in out.splitlines()
+    code, out, _ = run("query", "affords(O,A)", "--scene", "experiment:52", "--json")
+    records = json.loads(out)  # scene 52: inflatable ball, floor, flat, bin
+    assert records and {r["bindings"]["O"] for r in records} == {"inflatable_ball"}
+    assert "affords(inflatable_ball,roll_when_tapped)" in {r["atom"] for r in records}
+    code, out, _ = run("query", "affords(O,A)", "--object", "box", "--orientation", "upright", "--support", "floor")
+    assert code == 0 and "cylinder" not in out
+    code, _, err = run("query", "affords(O", "--object", "box")
+    assert code == 2 and "query pattern:1:10:" in err
+    code, _, err = run("query", "object(O)", "--scene", "experiment:99")
+    assert code == 2 and "scenes 1 to 60" in err

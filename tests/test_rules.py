@@ -1,0 +1,114 @@
+"""Knowledge files: errors located as file:line:col, scripts refused, and extension by files."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from engine.kb import read_labels
+
+from conftest import KB
+
+
+def test_every_appendix_f_rule_and_table_3_3_constraint_is_labelled():
+    labels = read_labels(sorted(KB.rglob("*.lp")))
+    for number in [n for n in range(1, 33) if n != 13]:
+        assert f"rule({number})" in labels, number
+        assert labels[f"rule({number})"].path.name == "rules.lp"
+    for number in range(1, 6):
+        assert labels[f"constraint({number})"].path.parent.name == "constraints"
+    for criterion in ("grasp_capacity", "xylo_lay_across", "xylo_ring", "xylo_arm_gap"):
+        assert f"criterion({criterion})" in labels
+
+
+def test_syntax_error_in_a_rule_file_is_located(run, tmp_path):
+    bad = tmp_path / "bad.lp"
+    bad.write_text("ok.\nbroken(X :- object(X).\n")
+    code, out, err = run("scenes", "--rules", bad)
+    assert code == 2 and out == ""
+    assert f"{bad}:2:10:" in err and "syntax error" in err and "Traceback" not in err
+
+
+def test_grounding_error_is_located(run, tmp_path):
+    bad = tmp_path / "unsafe.lp"
+    bad.write_text("% a rule with an unsafe variable\nhuge(O) :- object(O), X > 3.\n")
+    code, _, err = run("query", "object(O)", "--rules", bad)
+    assert code == 2
+    assert f"{bad}:2:1:" in err and "unsafe" in err
+
+
+def test_script_blocks_are_refused_unless_allowed(run, tmp_path):
+    script = tmp_path / "script.lp"
+    script.write_text("% runs code\n#script (python)\nimport os\n#end.\nok.\n")
+    code, _, err = run("query", "ok", "--rules", script)
+    assert code == 2
+    assert f"{script}:2:1:" in err and "--allow-scripts" in err
+    code, out, err = run("query", "ok", "--rules", script, "--allow-scripts")
+    # with the flag the block reaches clingo, which runs it where it has Python support
+    assert "refused unless --allow-scripts" not in err
+
+
+def test_a_new_rule_file_changes_a_query(run, tmp_path):
+    code, out, _ = run("query", "affords(O,float_on_water)")
+    assert code == 0 and "no atom matches" in out
+    rule = tmp_path / "buoyancy.lp"
+    rule.write_text(
+        "%@ rule(33): Foam objects float on water.\n"
+        "affordance(O, float_on_water, Or, S, (rule(33),)) :- config(O, Or, S), foam(O, _).\n"
+    )
+    code, out, err = run("query", "affords(O,float_on_water)", "--rules", rule, "--json")
+    assert code == 0, err
+    objects = {r["bindings"]["O"] for r in json.loads(out)}
+    assert objects == {"cylinder", "foam_ball", "ring_on_rope", "balls_on_rope", "box_with_handles", "half_cylinder"}
+    # and the same rule dropped into the knowledge base folder works the same
+    code, out, _ = run("affordances", "foam_ball", "--orientation", "flat", "--support", "floor", "--rules", rule)
+    assert "float_on_water" in out and "rule(33)" in out
+
+
+MUG = """\
+kind: object
+name: mug
+label: mug with one handle
+set: experiment
+catalogue_order: 5
+parts:
+  - name: body
+    shape: cylinder
+    radius: 1.6
+    length: 4
+    axis: [0, 0, 1]
+    material: ceramic
+  - name: handle
+    shape: torus
+    major_radius: 1.1
+    minor_radius: 0.3
+    axis: [0, 1, 0]
+    center: [2.2, 0, 0]
+    material: ceramic
+    role: handle
+conventions:
+  orientation: {}
+properties:
+  is_rigid: true
+  has_handles: true
+  has_cavity: true
+"""
+
+
+def test_a_new_object_gets_facts_affordances_and_scenes(run, tmp_path):
+    mug = tmp_path / "mug.yaml"
+    mug.write_text(MUG)
+    code, out, err = run("query", "geom_ring(mug,P,I,O,T)", "--descriptors", mug)
+    assert code == 0, err
+    assert "geom_ring(mug,handle," in out
+    code, out, _ = run("affordances", "mug", "--orientation", "flat", "--support", "table", "--descriptors", mug, "--json")
+    names = {a["name"] for r in json.loads(out) for a in r["affordances"]}
+    assert {"loop_over(xylo)", "fit_in(bin)", "slide_when_pushed"} <= names
+    code, out, _ = run("scenes", "--descriptors", mug, "--json")
+    records = json.loads(out)
+    mug_scenes = [r for r in records if r["object"] == "mug"]
+    assert mug_scenes and len(records) == 60 + len(mug_scenes)
+    # standing upright (on its side, handle down or up) is not a stable rest for the mug
+    assert {(r["support"], r["orientation"]) for r in mug_scenes} >= {("floor", "flat"), ("table", "flat")}
+    code, out, _ = run("query", "prefers_to_grab(human,mug,P)", "--descriptors", mug)
+    assert "prefers_to_grab(human,mug,handle)" in out
