@@ -44,11 +44,17 @@ class Term:
         return f"{self.name}({','.join(map(str, self.args))})"
 
 
+#: Functors of rule labels: shown as written (``constraint(2)``), their numbers not scaled.
+LABEL_FUNCTORS = {"rule", "constraint", "criterion", "convention", "observation", "figure_4_5", "appendix_b", "social"}
+
+
 def words(value: Any) -> str:
     """A detail term in words: ``stability_margin(-420)`` -> ``stability margin -0.42``.
 
     Numbers inside detail terms are in thousandths (see engine.facts) and are shown in units.
     """
+    if isinstance(value, Term) and value.name in LABEL_FUNCTORS:
+        return str(value)
     if isinstance(value, Term):
         inner = ", ".join(words(arg) for arg in value.args)
         return f"{value.name.replace('_', ' ')} {inner}"

@@ -224,6 +224,8 @@ def geometry_facts(metrics: dict) -> Iterator[Fact]:
             yield fact("geom_footprint_symmetric", name, orientation)
         if values["flexible_member_vertical"]:
             yield fact("geom_flexible_member_vertical", name, orientation)
+        if values["rests_on_flat_face"]:
+            yield fact("geom_rests_on_flat_face", name, orientation)
         for support, rest in values["supports"].items():
             yield fact("geom_stability_margin", name, orientation, support, milli(rest["stability_margin"]))
             yield fact("geom_tipping_angle", name, orientation, support, milli(rest["tipping_angle"]))

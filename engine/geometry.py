@@ -896,6 +896,7 @@ class _ObjectGeometry:
     com: np.ndarray
     body_points: np.ndarray          # vertices of the parts that are not handles
     flexible_axes: list[np.ndarray]
+    flat_face_normals: np.ndarray    # outward normals of the parts' flat faces (model frame)
 
 
 def _same_shape(a: _Hull, a_com: np.ndarray, b: _Hull, b_com: np.ndarray,
@@ -932,8 +933,18 @@ def orientation_metrics(geo: _ObjectGeometry, rotation: np.ndarray, regions: lis
         "body_largest_horizontal_dimension": _r(_horizontal_extent(body)),
         "footprint_symmetric_90": _footprint_symmetric_90(hull.vertices, com),
         "flexible_member_vertical": _flexible_member_vertical(geo.flexible_axes, rotation),
+        "rests_on_flat_face": _rests_on_flat_face(geo.flat_face_normals, rotation),
         "supports": supports,
     }
+
+
+def _rests_on_flat_face(normals: np.ndarray, rotation: np.ndarray, degrees: float = 2.0) -> bool:
+    """True if some flat face of a part faces straight down in this orientation (rule 6's
+    flat-on-flat contact); a round side resting on the support is not a flat face."""
+    if not len(normals):
+        return False
+    down = (normals @ rotation.T)[:, 2]
+    return bool(np.any(down <= -np.cos(np.radians(degrees))))
 
 
 # --------------------------------------------------------------------------- objects
@@ -959,11 +970,15 @@ def object_metrics(descriptor: dict, supports: list[dict], params: dict, reasoni
     all_points = np.vstack([np.array(m.vertices) for m in meshes])
     extent = all_points.max(axis=0) - all_points.min(axis=0)
     body = [np.array(m.vertices) for p, m in zip(parts, meshes) if p.get("role") != HANDLE_ROLE]
+    part_results = {p["name"]: part_metrics(p, m, params) for p, m in zip(parts, meshes)}
     geo = _ObjectGeometry(
         hull=_Hull.of(all_points),
         com=com,
         body_points=np.vstack(body) if body else np.zeros((0, 3)),
         flexible_axes=[_flexible_axis(p, m) for p, m in zip(parts, meshes) if p.get("flexible")],
+        flat_face_normals=np.array(
+            [face["normal"] for part in part_results.values() for face in part["flat_faces"]], dtype=float
+        ).reshape(-1, 3),
     )
     regions = [r for r in (support_top_region(s, params) for s in supports) if r is not None]
     known: list = []
@@ -980,6 +995,6 @@ def object_metrics(descriptor: dict, supports: list[dict], params: dict, reasoni
         "center_of_mass": _r(com),
         "single_shape": parts[0]["shape"] if len(parts) == 1 else None,
         "thickness_ratio": _r(extent.min() / extent.max()),
-        "parts": {p["name"]: part_metrics(p, m, params) for p, m in zip(parts, meshes)},
+        "parts": part_results,
         "orientations": orientations,
     }

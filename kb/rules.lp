@@ -24,7 +24,8 @@ moves_within_member(O) :- flexible(O).
 
 %@ rule(6): A translational force may cause a flat surface to slide on top of another flat surface if the force overcomes the static friction between the surfaces.
 affordance(O, slide_when_pushed, Or, S, (rule(6),)) :-
-    config(O, Or, S), surface(S), at_rest(O, Or, S), geom_contact_area(O, Or, S, A), param(min_slide_area, T), A >= T.
+    config(O, Or, S), surface(S), at_rest(O, Or, S), geom_rests_on_flat_face(O, Or),
+    geom_contact_area(O, Or, S, A), param(min_slide_area, T), A >= T.
 
 %@ rule(7): An object has 6 degrees of freedom (translations and rotations about the x, y, and z axes) unless it is constrained by a support.
 degrees_of_freedom(O, Or, S, 6) :- config(O, Or, S), falls(O, Or, S).

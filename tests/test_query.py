@@ -13,8 +13,8 @@ from engine.pattern import find, parse_pattern
 def test_pattern_parsing_and_matching(reasoner):
     pattern = parse_pattern("affords(O,roll_when_tapped)")
     objects = {str(b["O"]) for _, b in find(pattern, reasoner.solve().atoms)}
-    assert objects == {"cylinder", "foam_ball", "inflatable_ball", "balls_on_rope", "ring_on_rope"} or "cylinder" in objects
-    assert "box" not in objects and "cylinder" in objects and "foam_ball" in objects
+    # rule 9 over the meshes: objects that rest on a round side somewhere; rule 29 keeps the rest out
+    assert objects == {"cylinder", "foam_ball", "inflatable_ball", "balls_on_rope"}
     same_var = parse_pattern("desc_same_orientation(O,X,X)")
     assert find(same_var, reasoner.solve().atoms) == []
     nested = parse_pattern("drop(experiment,scene(O,upright,floor,bin),L,_)")

@@ -108,7 +108,10 @@ def test_a_new_object_gets_facts_affordances_and_scenes(run, tmp_path):
     records = json.loads(out)
     mug_scenes = [r for r in records if r["object"] == "mug"]
     assert mug_scenes and len(records) == 60 + len(mug_scenes)
-    # standing upright (on its side, handle down or up) is not a stable rest for the mug
-    assert {(r["support"], r["orientation"]) for r in mug_scenes} >= {("floor", "flat"), ("table", "flat")}
+    placed = {(r["support"], r["orientation"]) for r in mug_scenes}
+    assert {("floor", "flat"), ("table", "flat"), ("hang", "upright")} <= placed
+    # "upright" lays the mug on its side with the handle underneath: not a stable rest (rule 28)
+    assert ("floor", "upright") not in placed and ("table", "upright") not in placed
+    assert not any(support == "post" for support, _ in placed)  # not a ball or a plate
     code, out, _ = run("query", "prefers_to_grab(human,mug,P)", "--descriptors", mug)
     assert "prefers_to_grab(human,mug,handle)" in out
