@@ -58,7 +58,7 @@ def main() -> None:
         reasoner = Reasoner(load_kb())
         reasoner.solve({"object": "box_with_handles", "orientation": "flat", "support": "table"})
         times.append(time.perf_counter() - start)
-    report("in process: load the KB (cached geometry), parse, ground and solve one scene", times, 0.020 * 5)
+    report("in process: load the KB (cached geometry), parse, ground and solve one scene", times, 0.100)
 
     reasoner = Reasoner(load_kb())
     times = []
