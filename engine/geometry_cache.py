@@ -115,6 +115,19 @@ def _write_atomically(path: Path, data: dict) -> None:
         raise
 
 
+def _cached(path: Path, kind: str, name: str, compute: Callable[[], dict]) -> dict:
+    """The JSON at ``path`` if it is a valid cache entry, else ``compute()`` stored there."""
+    cached = _read(path, kind, name)
+    if cached is not None:
+        return cached
+    result = compute()
+    try:
+        _write_atomically(path, result)
+    except OSError:
+        pass  # a cache that cannot be written is skipped
+    return result
+
+
 def cached_object_metrics(descriptor: dict, supports: list[dict], params: dict, reasoning: dict,
                           cache_dir: Path | None = None,
                           on_compute: Callable[[str], None] | None = None) -> dict:
@@ -126,19 +139,15 @@ def cached_object_metrics(descriptor: dict, supports: list[dict], params: dict, 
     name = descriptor.get("name")
     root = Path(cache_dir) if cache_dir is not None else default_cache_dir()
     path = root / _CACHE_SUBDIR / f"{cache_key(descriptor, supports, params, reasoning)}.json"
-    cached = _read(path, "object", name)
-    if cached is not None:
-        return cached
-    if on_compute is not None:
-        on_compute(name)
-    from engine.geometry import object_metrics   # heavy imports only on a miss
 
-    metrics = object_metrics(descriptor, supports, params, reasoning)
-    try:
-        _write_atomically(path, metrics)
-    except OSError:
-        pass
-    return metrics
+    def compute() -> dict:
+        if on_compute is not None:
+            on_compute(name)
+        from engine.geometry import object_metrics   # heavy imports only on a miss
+
+        return object_metrics(descriptor, supports, params, reasoning)
+
+    return _cached(path, "object", name, compute)
 
 
 def cached_support_top(support: dict, params: dict, cache_dir: Path | None = None) -> dict | None:
@@ -148,17 +157,12 @@ def cached_support_top(support: dict, params: dict, cache_dir: Path | None = Non
     """
     if support.get("type") != "surface":
         return None
-    name = support.get("name")
     root = Path(cache_dir) if cache_dir is not None else default_cache_dir()
     path = root / _CACHE_SUBDIR / f"{support_top_key(support, params)}.json"
-    cached = _read(path, "support", name)
-    if cached is not None:
-        return cached
-    from engine.geometry import support_top   # heavy imports only on a miss
 
-    top = support_top(support, params)
-    try:
-        _write_atomically(path, top)
-    except OSError:
-        pass
-    return top
+    def compute() -> dict:
+        from engine.geometry import support_top   # heavy imports only on a miss
+
+        return support_top(support, params)
+
+    return _cached(path, "support", support.get("name"), compute)
