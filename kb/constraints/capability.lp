@@ -3,6 +3,8 @@
 
 %@ criterion(grasp_capacity): One hand suffices when the palm area P is more than 0.84 of the grasped surface's area; otherwise two hands are needed (section 4.9.2; cut-off from the calibration balls of section 4.10.2).
 % Palm and areas are in thousandths of in^2, the ratio in thousandths: P * 1000 / area > ratio.
+% Here the grasped surface is a whole part; a thin member held locally (a ring's tube, a rope)
+% offers only the section under the palm, which the strategy layer measures per grasp target.
 hands_needed(A, O, P, 1) :- manipulator(A), desc_palm_area(A, Palm), geom_part_area(O, P, Area), Area > 0,
     param(grasp_ratio, R), Palm * 1000 / Area > R.
 hands_needed(A, O, P, 2) :- manipulator(A), desc_palm_area(A, _), geom_part_area(O, P, _),
@@ -14,3 +16,35 @@ falls_between_arms(O, Or, R) :- object(O), orientation(Or), desc_receiving(R, ar
 
 %@ criterion(human_unbounded_range): Humans have an unbounded range of motion for receiving objects (section 4.9.3).
 receives_anywhere(R) :- desc_receiving(R, unbounded_range, true).
+
+% --- reach (section 4.9.1, Figure 4-16) ------------------------------------------------------
+% Where an object is: resting on a surface support its bottom is the support's top; hung, its
+% centre is at the support's hold height. Heights in thousandths of an inch.
+object_span(O, Or, S, Z, Z + D) :- config(O, Or, S), surface(S), geom_support_top(S, Z, _),
+    geom_vertical_dimension(O, Or, D).
+object_span(O, Or, S, C - D / 2, C + D / 2) :- config(O, Or, S), hanging(S), desc_hold_height(S, C),
+    geom_vertical_dimension(O, Or, D).
+safe_range(A, Start, Start + Range) :- manipulator(A), desc_reach(A, Range, Start).
+inside_range(A, O, Or, S, In, D) :- safe_range(A, Low, High), object_span(O, Or, S, B, T), D = T - B,
+    Lo = #max { B; Low }, Hi = #min { T; High }, In = #max { Hi - Lo; 0 }.
+
+%@ criterion(reach): The robot grasps only objects within its safe vertical range H, with at least 31 % of the object's vertical dimension D inside H (section 4.9.1).
+reach_share_ok(A, O, Or, S) :- inside_range(A, O, Or, S, In, D), param(reach_fraction, F), In * 1000 >= F * D.
+
+%@ criterion(grasp_height): Nexi's hands close around an object at its mid-height (Figure 4-16b), which must lie inside H by at least grasp_margin; so the 6 in cylinder lying on the floor, centred at H's lower limit, is out of reach however close the robot drives (Figure 4-16a; docs/decisions.md).
+grasp_height_ok(A, O, Or, S) :- safe_range(A, Low, High), object_span(O, Or, S, B, T), param(grasp_margin, M),
+    (B + T) / 2 >= Low + M, (B + T) / 2 <= High - M.
+
+reachable(A, O, Or, S) :- reach_share_ok(A, O, Or, S), grasp_height_ok(A, O, Or, S).
+out_of_reach(A, O, Or, S, criterion(reach), (inside_h(In), vertical_dimension(D))) :-
+    inside_range(A, O, Or, S, In, D), not reach_share_ok(A, O, Or, S).
+out_of_reach(A, O, Or, S, criterion(grasp_height), (grasp_height((B + T) / 2), range_low(Low), range_high(High))) :-
+    safe_range(A, Low, High), object_span(O, Or, S, B, T), not grasp_height_ok(A, O, Or, S).
+
+% --- the receptacle (section 4.9.3, Figure 4-19) ----------------------------------------------
+%@ criterion(receptacle_clearance): The grasp and retraction must carry the object over the receptacle's height while the hands stay inside H (section 4.9.3, Figure 4-19: grasping the upright floor cylinder at its top would lift the hands out of H).
+% GraspAt is where the hands hold the object: at its middle or at its top.
+grasp_offset(O, Or, middle, D / 2) :- geom_vertical_dimension(O, Or, D).
+grasp_offset(O, Or, top, D) :- geom_vertical_dimension(O, Or, D).
+clears_receptacle(A, O, Or, R, At) :- safe_range(A, _, High), receptacle(R), desc_height(R, Rim),
+    grasp_offset(O, Or, At, G), Rim + G <= High.
