@@ -206,6 +206,7 @@ def geometry_facts(metrics: dict) -> Iterator[Fact]:
         yield fact("geom_part_volume", name, part_name, milli(part["volume"]))
         yield fact("geom_part_area", name, part_name, milli(part["surface_area"]))
         yield fact("geom_part_genus", name, part_name, part["genus"])
+        yield fact("geom_part_thickness", name, part_name, milli(min(part["extent"])))
         if part.get("ring"):
             ring = part["ring"]
             yield fact("geom_ring", name, part_name, milli(ring["inner_diameter"]), milli(ring["outer_diameter"]), milli(ring["tube_diameter"]))
@@ -226,6 +227,12 @@ def geometry_facts(metrics: dict) -> Iterator[Fact]:
             yield fact("geom_flexible_member_vertical", name, orientation)
         if values["rests_on_flat_face"]:
             yield fact("geom_rests_on_flat_face", name, orientation)
+        for part_name, position in values["part_positions"].items():
+            yield fact("geom_part_side", name, orientation, part_name, position["side"].replace("+", "pos_").replace("-", "neg_"))
+            if position["at_top"]:
+                yield fact("geom_part_at_top", name, orientation, part_name)
+            if position["above_center_of_mass"]:
+                yield fact("geom_part_above_center_of_mass", name, orientation, part_name)
         for support, rest in values["supports"].items():
             yield fact("geom_stability_margin", name, orientation, support, milli(rest["stability_margin"]))
             yield fact("geom_tipping_angle", name, orientation, support, milli(rest["tipping_angle"]))

@@ -897,6 +897,7 @@ class _ObjectGeometry:
     body_points: np.ndarray          # vertices of the parts that are not handles
     flexible_axes: list[np.ndarray]
     flat_face_normals: np.ndarray    # outward normals of the parts' flat faces (model frame)
+    part_points: dict[str, np.ndarray]  # each part's vertices (model frame)
 
 
 def _same_shape(a: _Hull, a_com: np.ndarray, b: _Hull, b_com: np.ndarray,
@@ -934,8 +935,34 @@ def orientation_metrics(geo: _ObjectGeometry, rotation: np.ndarray, regions: lis
         "footprint_symmetric_90": _footprint_symmetric_90(hull.vertices, com),
         "flexible_member_vertical": _flexible_member_vertical(geo.flexible_axes, rotation),
         "rests_on_flat_face": _rests_on_flat_face(geo.flat_face_normals, rotation),
+        "part_positions": _part_positions(geo.part_points, rotation, com, hull.vertices),
         "supports": supports,
     }
+
+
+def _part_positions(part_points: dict, rotation: np.ndarray, com: np.ndarray, hull_points: np.ndarray,
+                    tolerance: float = 0.05) -> dict:
+    """Where each part sits in an orientation, relative to the object's centre of mass.
+
+    ``side``: the axis (``x``, ``y`` or ``z``) and sign along which the part's centre lies
+    farthest from the centre of mass, or ``centre`` when it is within 1 in of it;
+    ``at_top``: the part reaches the object's top; ``above_center_of_mass``: hung from this
+    part, the object would stay as it is (the part's centre is over the centre of mass).
+    """
+    top = hull_points[:, 2].max()
+    result = {}
+    for name, points in part_points.items():
+        posed = points @ rotation.T
+        centre = (posed.max(axis=0) + posed.min(axis=0)) / 2
+        offset = centre - com
+        axis = int(np.argmax(np.abs(offset)))
+        side = "centre" if np.abs(offset).max() < 1.0 else f"{'+' if offset[axis] > 0 else '-'}{'xyz'[axis]}"
+        result[name] = {
+            "side": side,
+            "at_top": bool(posed[:, 2].max() >= top - tolerance),
+            "above_center_of_mass": bool(np.hypot(*offset[:2]) <= 0.5 and offset[2] >= 1.0),
+        }
+    return result
 
 
 def _rests_on_flat_face(normals: np.ndarray, rotation: np.ndarray, degrees: float = 2.0) -> bool:
@@ -976,6 +1003,7 @@ def object_metrics(descriptor: dict, supports: list[dict], params: dict, reasoni
         com=com,
         body_points=np.vstack(body) if body else np.zeros((0, 3)),
         flexible_axes=[_flexible_axis(p, m) for p, m in zip(parts, meshes) if p.get("flexible")],
+        part_points={p["name"]: np.array(m.vertices) for p, m in zip(parts, meshes)},
         flat_face_normals=np.array(
             [face["normal"] for part in part_results.values() for face in part["flat_faces"]], dtype=float
         ).reshape(-1, 3),
