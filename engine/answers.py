@@ -196,3 +196,55 @@ def read_configurations(answer: Answer) -> tuple[list[tuple[str, str, str]], dic
     for obj, orientation, support, label, detail in answer.rows("excluded_config", 5):
         excluded[(obj, orientation, support)].append(Reason(label_text(label), detail if isinstance(detail, tuple) else (detail,)))
     return configs, excluded
+
+
+@dataclass(frozen=True)
+class StepValue:
+    """One step of a strategy: its number, its value as a term and the thesis's wording."""
+
+    step: int
+    value: Any
+    text: str
+
+
+@dataclass(frozen=True)
+class Strategy:
+    """A feasible 8-step strategy."""
+
+    steps: tuple[StepValue, ...]
+
+    def value(self, step: int) -> StepValue:
+        """The value of step ``step`` (1-8)."""
+        return self.steps[step - 1]
+
+
+def read_strategy(answer: Answer) -> Strategy:
+    """The strategy of one answer set of the generator."""
+    steps = sorted((StepValue(n, value, text) for n, value, text in answer.rows("plan_step", 3)), key=lambda s: s.step)
+    if [s.step for s in steps] != list(range(1, 9)):
+        raise ValueError(f"a strategy needs one worded value per step 1-8, got steps {[s.step for s in steps]}")
+    return Strategy(tuple(steps))
+
+
+@dataclass(frozen=True)
+class Rejection:
+    """A step value that a criterion rejects for a scene."""
+
+    step: int
+    value: Any
+    text: str | None
+    reason: Reason
+
+
+def read_step_analysis(answer: Answer) -> tuple[dict[int, list], list[Rejection], list[int]]:
+    """The surviving options per step, every rejection, and the steps with no option left."""
+    wording = {(n, str(v)): text for n, v, text in answer.rows("wording", 3)}
+    options: dict[int, list] = defaultdict(list)
+    for n, value in answer.rows("option", 2):
+        options[n].append(value)
+    rejections = [
+        Rejection(n, value, wording.get((n, str(value))), Reason(label_text(label), detail if isinstance(detail, tuple) else (detail,)))
+        for n, value, label, detail in answer.rows("rejected", 4)
+    ]
+    impossible = sorted(n for (n,) in answer.rows("impossible_at", 1))
+    return options, sorted(rejections, key=lambda r: (r.step, str(r.value), r.reason.label)), impossible

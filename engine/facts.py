@@ -16,6 +16,7 @@ from typing import Iterable, Iterator
 import clingo
 
 from .descriptors import Descriptors, Entry
+from .schema import NAME_PATTERN
 
 #: Facts are integers in thousandths of the knowledge base's units.
 SCALE = 1000
@@ -101,7 +102,8 @@ def _property_facts(predicate: str, name: str, key: str, value) -> Iterator[Fact
     elif isinstance(value, (int, float)):
         yield fact(predicate, name, key, milli(value))
     elif isinstance(value, str):
-        yield fact(predicate, name, key, Text(value))
+        # a name-like value (``front``) is a constant; other wording stays a string
+        yield fact(predicate, name, key, value if NAME_PATTERN.match(value) else Text(value))
     # lists (locations) and vectors are descriptive only and do not reach the solver
 
 
@@ -127,6 +129,8 @@ def agent_facts(entry: Entry) -> Iterator[Fact]:
         yield fact("desc_end_effector", name, hands["type"], hands["count"])
         if hands.get("palm_area") is not None:
             yield fact("desc_palm_area", name, milli(hands["palm_area"]))
+        if hands.get("palm_width") is not None:
+            yield fact("desc_palm_width", name, milli(hands["palm_width"]))
         if hands.get("palm_opens_flat"):
             yield fact("desc_palm_opens_flat", name)
     for where, present in (data.get("tactile_sensors") or {}).items():
@@ -171,6 +175,10 @@ def maneuver_facts(descriptors: Descriptors) -> Iterator[Fact]:
             yield fact("obs_robot_maneuver", name, Text(data["robot_maneuver"]))
         if data.get("alternative"):
             yield fact("obs_alternative", name, data["alternative"])
+        if data.get("direction"):
+            yield fact("obs_direction", name, data["direction"])
+        if data.get("grasp_style"):
+            yield fact("obs_grasp_style", name, data["grasp_style"])
 
 
 def parameter_facts(reasoning: dict) -> Iterator[Fact]:

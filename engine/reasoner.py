@@ -15,7 +15,9 @@ from . import facts as F
 from .answers import Answer
 from .errors import KBError
 from .kb import KnowledgeBase
-from .solver import Messages, add_statements, ground_and_solve, make_control, parse_programs
+import clingo
+
+from .solver import Messages, add_statements, ground_and_enumerate, ground_and_solve, make_control, parse_programs
 
 
 class Reasoner:
@@ -37,6 +39,17 @@ class Reasoner:
         facts = self._facts + F.symbols(F.scope_facts(scope or {})) + F.symbols(extra_facts)
         return Answer(ground_and_solve(control, messages, facts))
 
+    def enumerate(self, scope: dict[str, str], switch_on: list[str], shown: set[str]) -> list[Answer]:
+        """Every answer set with the named external atoms true (e.g. the strategy generator),
+        each restricted to the predicates in ``shown``."""
+        self._check_scope(scope)
+        control, messages = make_control()
+        self.last_messages = messages
+        add_statements(control, self._statements)
+        facts = self._facts + F.symbols(F.scope_facts(scope))
+        externals = [clingo.Function(name) for name in switch_on]
+        return [Answer(atoms) for atoms in ground_and_enumerate(control, messages, facts, externals, shown)]
+
     def _check_scope(self, scope: dict[str, str]) -> None:
         known = {
             "object": [e.name for e in self.kb.descriptors.objects],
@@ -44,6 +57,7 @@ class Reasoner:
             "orientation": sorted({o for m in self.kb.metrics.values() for o in m["orientations"]}),
             "receiver": [e.name for e in self.kb.descriptors.agents if "receiver" in e.data["roles"]],
             "manipulator": [e.name for e in self.kb.descriptors.agents if "manipulator" in e.data["roles"]],
+            "human_attentive": ["yes", "no"],
         }
         for key, value in scope.items():
             if key not in known:

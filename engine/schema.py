@@ -260,6 +260,7 @@ AGENT = {
         "type": Field("name", required=True),
         "count": Field("int", required=True),
         "palm_area": Field("positive"),
+        "palm_width": Field("positive"),
         "palm_opens_flat": BOOL,
     }),
     "tactile_sensors": Field("mapping", schema={key: BOOL for key in ("end_effectors", "head", "whole_body", "whole_arm")}),
@@ -273,6 +274,7 @@ AGENT = {
         "unbounded_range": BOOL,
         "cavity_opening": Field("size", length=2),
         "cavity_depth": Field("positive"),
+        "approach": Field("enum", choices=("front", "any")),
     }),
     "notes": LABEL,
 }
@@ -298,6 +300,8 @@ MANEUVER = {
     "requires": Field("list", item=Field("enum", choices=(
         "whole_body_manipulation", "whole_arm_manipulation", "flat_open_palm", "approach_behind_human",
         "regrasp", "reach_above_head"))),
+    "direction": Field("enum", choices=("upward", "downward", "outward")),
+    "grasp_style": Field("enum", choices=("press", "wrap", "push", "closure", "scoop")),
     "robot_maneuver": Field("text"),
     "alternative": Field("ref", ref="maneuver"),
     "source": Field("text"),

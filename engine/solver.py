@@ -94,12 +94,8 @@ def add_statements(control: clingo.Control, statements: list) -> None:
                 raise KBError(_LOCATION_RANGE.sub(r"\1:\2:\3:", message)) from None
 
 
-def ground_and_solve(control: clingo.Control, messages: Messages, facts: list[clingo.Symbol]) -> list[clingo.Symbol]:
-    """Add the facts, ground the base program and return the atoms of its (first) answer set.
-
-    The knowledge base's programs are stratified, so there is one answer set; an
-    unsatisfiable program is reported as an error.
-    """
+def ground(control: clingo.Control, messages: Messages, facts: list[clingo.Symbol]) -> None:
+    """Add the facts and ground the base program; grounding errors become a KBError."""
     with control.backend() as backend:
         for symbol in facts:
             backend.add_rule([backend.add_atom(symbol)])
@@ -109,6 +105,15 @@ def ground_and_solve(control: clingo.Control, messages: Messages, facts: list[cl
         raise KBError(_format_errors(messages, "grounding stopped because of errors")) from None
     if messages.errors:
         raise KBError(_format_errors(messages, "grounding stopped because of errors"))
+
+
+def ground_and_solve(control: clingo.Control, messages: Messages, facts: list[clingo.Symbol]) -> list[clingo.Symbol]:
+    """Ground and return the atoms of the (first) answer set.
+
+    Without the strategy generator switched on the knowledge base's programs are
+    stratified, so there is one answer set; an unsatisfiable program is reported as an error.
+    """
+    ground(control, messages, facts)
     atoms: list[clingo.Symbol] | None = None
     with control.solve(yield_=True) as handle:
         for model in handle:
@@ -117,6 +122,21 @@ def ground_and_solve(control: clingo.Control, messages: Messages, facts: list[cl
     if atoms is None:
         raise KBError("the knowledge base is unsatisfiable: its rules and constraints contradict each other")
     return atoms
+
+
+def ground_and_enumerate(control: clingo.Control, messages: Messages, facts: list[clingo.Symbol],
+                         externals: list[clingo.Symbol], shown: set[str]) -> list[list[clingo.Symbol]]:
+    """Ground, switch the given external atoms on and return every answer set's atoms whose
+    predicate name is in ``shown``."""
+    ground(control, messages, facts)
+    for atom in externals:
+        control.assign_external(atom, True)
+    control.configuration.solve.models = 0
+    models: list[list[clingo.Symbol]] = []
+    with control.solve(yield_=True) as handle:
+        for model in handle:
+            models.append([a for a in model.symbols(atoms=True) if a.name in shown])
+    return models
 
 
 def _format_errors(messages: Messages, fallback: str) -> str:

@@ -2,13 +2,18 @@
 % what the receivers can take. Each criterion is labelled; the strategy layer applies them.
 
 %@ criterion(grasp_capacity): One hand suffices when the palm area P is more than 0.84 of the grasped surface's area; otherwise two hands are needed (section 4.9.2; cut-off from the calibration balls of section 4.10.2).
-% Palm and areas are in thousandths of in^2, the ratio in thousandths: P * 1000 / area > ratio.
-% Here the grasped surface is a whole part; a thin member held locally (a ring's tube, a rope)
-% offers only the section under the palm, which the strategy layer measures per grasp target.
-hands_needed(A, O, P, 1) :- manipulator(A), desc_palm_area(A, Palm), geom_part_area(O, P, Area), Area > 0,
+% The grasped surface of a compact part is its whole surface (the calibration balls); of a thin
+% member held locally (a ring's tube, a rope) it is the half of its girth under the palm over
+% the palm's width. Areas in thousandths of in^2; P * 1000 / area > ratio (in thousandths).
+thin_member(O, P) :- geom_ring(O, P, _, _, _).
+thin_member(O, P) :- desc_part_flexible(O, P).
+member_thickness(O, P, T) :- geom_ring(O, P, _, _, T).
+member_thickness(O, P, T) :- desc_part_flexible(O, P), geom_part_thickness(O, P, T), not geom_ring(O, P, _, _, _).
+grasp_area(A, O, P, Area) :- manipulator(A), geom_part_area(O, P, Area), not thin_member(O, P).
+grasp_area(A, O, P, 3142 * T / 2000 * W / 1000) :- manipulator(A), member_thickness(O, P, T), desc_palm_width(A, W).
+hands_needed(A, O, P, 1) :- desc_palm_area(A, Palm), grasp_area(A, O, P, Area), Area > 0,
     param(grasp_ratio, R), Palm * 1000 / Area > R.
-hands_needed(A, O, P, 2) :- manipulator(A), desc_palm_area(A, _), geom_part_area(O, P, _),
-    not hands_needed(A, O, P, 1).
+hands_needed(A, O, P, 2) :- desc_palm_area(A, _), grasp_area(A, O, P, _), not hands_needed(A, O, P, 1).
 
 %@ criterion(xylo_arm_gap): Xylo's arms are held a fixed distance apart; an object laid across them must be longer than the gap plus a margin, else it falls between them (section 4.9.3, Figure 4-18a).
 falls_between_arms(O, Or, R) :- object(O), orientation(Or), desc_receiving(R, arm_gap, G), param(xylo_lay_margin, M),

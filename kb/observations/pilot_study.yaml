@@ -12,6 +12,7 @@ maneuvers:
   - name: push_and_collect
     label: push and collect
     kind: grasp
+    grasp_style: push
     hands: 2
     robot_maneuver: Push and Collect
     source: Figure 4-4f
@@ -19,6 +20,7 @@ maneuvers:
   - name: bimanual_power_grab
     label: bimanual power grab
     kind: grasp
+    grasp_style: press
     hands: 2
     robot_maneuver: Bimanual Smash
     source: Figure 4-4d
@@ -26,30 +28,35 @@ maneuvers:
   - name: unimanual_power_grab
     label: unimanual power grab
     kind: grasp
+    grasp_style: wrap
     hands: 1
     robot_maneuver: Unimanual Power Grab
     source: Figure 4-4g
   - name: bimanual_retract_upward
     label: bimanual retract upward
     kind: retract
+    direction: upward
     hands: 2
     robot_maneuver: Upward Bimanual Retract
     source: Table 4.2 (4)
   - name: bimanual_retract_downward
     label: bimanual retract downward
     kind: retract
+    direction: downward
     hands: 2
     robot_maneuver: Downward Bimanual Retract
     source: Figure 4-4e
   - name: unimanual_retract_upward
     label: unimanual retract upward
     kind: retract
+    direction: upward
     hands: 1
     robot_maneuver: Upward Unimanual Retract
     source: Table 4.2 (6)
   - name: unimanual_retract_downward
     label: unimanual retract downward
     kind: retract
+    direction: downward
     hands: 1
     robot_maneuver: Downward Unimanual Retract
     source: Table 4.2 (7)
@@ -62,6 +69,7 @@ maneuvers:
   - name: close_fingers
     label: close fingers
     kind: grasp
+    grasp_style: closure
     hands: 1
     robot_maneuver: Close Fingers
     source: Table 4.2 (9)
@@ -75,6 +83,7 @@ maneuvers:
   - name: bimanual_outward_retract
     label: bimanual outward retract
     kind: retract
+    direction: outward
     hands: 2
     robot_maneuver: Bimanual Outward Retract
     source: Table 4.2 (11)
@@ -90,6 +99,7 @@ maneuvers:
   - name: scoop
     label: scoop
     kind: grasp
+    grasp_style: scoop
     hands: 2
     requires: [flat_open_palm]
     robot_maneuver: Scoop
@@ -97,6 +107,7 @@ maneuvers:
   - name: overhead_lift
     label: overhead lift
     kind: retract
+    direction: upward
     hands: 2
     requires: [reach_above_head]
     robot_maneuver: Overhead Lift
@@ -117,6 +128,7 @@ maneuvers:
   - name: reorient_to_present_handle
     label: regrasp to present a handle
     kind: grasp
+    grasp_style: press
     hands: 2
     requires: [regrasp]
     alternative: bimanual_power_grab
@@ -125,6 +137,7 @@ maneuvers:
   - name: hand_to_hand_regrasp
     label: pass the object from hand to hand
     kind: grasp
+    grasp_style: wrap
     hands: 2
     requires: [regrasp]
     source: section 4.3 text

@@ -15,3 +15,4 @@ has_eyes: false
 receiving:
   cavity_opening: [24, 18]
   cavity_depth: 17
+  approach: any              # a static box: any side will do (Table 4.1)

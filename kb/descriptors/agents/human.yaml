@@ -17,6 +17,7 @@ end_effectors:
   type: human_hand
   count: 2
   palm_opens_flat: true
+  palm_width: 4
 tactile_sensors:
   end_effectors: true
   head: true
@@ -24,3 +25,4 @@ tactile_sensors:
   whole_arm: true
 receiving:
   unbounded_range: true      # section 4.9.3
+  approach: front            # social: humans are approached from the front (section 4.6.2)

@@ -17,6 +17,7 @@ end_effectors:
   type: five_finger_hand
   count: 2
   palm_area: 16.92
+  palm_width: 4.1             # the side of a square of area P (our estimate)
   palm_opens_flat: true
 tactile_sensors:
   end_effectors: false

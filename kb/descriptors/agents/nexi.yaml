@@ -17,6 +17,7 @@ end_effectors:
   type: four_finger_hand
   count: 2
   palm_area: 16.92           # in^2, palm polygon of Figure 4-17
+  palm_width: 4.1             # the side of a square of area P (our estimate)
   palm_opens_flat: false     # fingers fixed in a U shape
 tactile_sensors:             # finger motor current only: no true tactile sensing
   end_effectors: false

@@ -23,3 +23,4 @@ tactile_sensors:
 receiving:
   arm_gap: 22                # the two arms are held 22 in apart
   rod_diameter: 1.5          # foam-covered rod: our estimate
+  approach: front            # its end effectors reach forward (section 6.2.2)

@@ -1,0 +1,108 @@
+"""Planning a scene: every feasible 8-step strategy (section 4.2), and the analysis of each
+step's options that explains the rejected ones and the impossible scenes."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from .answers import Rejection, Strategy, Term, read_step_analysis, read_strategy
+from .errors import KBError
+from .reasoner import Reasoner
+
+#: Predicates a generator's answer set is read back through.
+_PLAN_ATOMS = {"plan_step"}
+
+
+@dataclass(frozen=True)
+class PlanScene:
+    """What to plan: manipulator, object, orientation, support and receiver."""
+
+    object: str
+    orientation: str
+    support: str
+    receiver: str
+    manipulator: str = "nexi"
+    human_attentive: bool = True
+
+    def scope(self) -> dict[str, str]:
+        """The scene as the reasoner's scope."""
+        return {"object": self.object, "orientation": self.orientation, "support": self.support,
+                "receiver": self.receiver, "manipulator": self.manipulator,
+                "human_attentive": "yes" if self.human_attentive else "no"}
+
+
+@dataclass
+class Plan:
+    """The feasible strategies of a scene, and why the other step values were rejected."""
+
+    scene: PlanScene
+    strategies: list[Strategy]
+    options: dict[int, list]
+    rejections: list[Rejection]
+    impossible_steps: list[int] = field(default_factory=list)
+    handoff: list[str] = field(default_factory=list)
+
+    @property
+    def impossible(self) -> bool:
+        """No strategy can be executed (Scenario D)."""
+        return not self.strategies
+
+
+def resolve_scene(reasoner: Reasoner, obj: str, orientation: str, support: str, receiver: str,
+                  manipulator: str = "nexi", human_attentive: bool = True) -> PlanScene:
+    """A scene from command-line words: ``hang`` is the hanging support that suits the object."""
+    if support == "hang":
+        answer = reasoner.solve({"object": obj})
+        suited = sorted(s for s, o in answer.rows("suits", 2) if o == obj)
+        if not suited:
+            raise KBError(f"no hanging support suits {obj!r}")
+        support = suited[0]
+    return PlanScene(obj, orientation, support, receiver, manipulator, human_attentive)
+
+
+def analyse(reasoner: Reasoner, scene: PlanScene):
+    """Options, rejections, impossible steps and the social hand-off of a scene (one
+    deterministic solve)."""
+    answer = reasoner.solve(scene.scope())
+    if not answer.rows("planning_scene", 5):
+        raise KBError(
+            f"not a scene to plan: {scene.object} {scene.orientation} on {scene.support} to {scene.receiver} "
+            f"by {scene.manipulator} (is the manipulator a manipulator and the receiver a receiver?)"
+        )
+    handoff = [text for _, text in sorted(answer.rows("handoff", 2))]
+    return (*read_step_analysis(answer), handoff)
+
+
+def plan(reasoner: Reasoner, scene: PlanScene) -> Plan:
+    """Every feasible strategy of the scene, with the analysis of its step options."""
+    options, rejections, impossible, handoff = analyse(reasoner, scene)
+    strategies: list[Strategy] = []
+    if not impossible:
+        models = reasoner.enumerate(scene.scope(), switch_on=["generating"], shown=_PLAN_ATOMS)
+        strategies = sorted((read_strategy(m) for m in models), key=_strategy_key)
+    return Plan(scene, strategies, options, rejections, impossible, handoff)
+
+
+def _strategy_key(strategy: Strategy) -> tuple:
+    return tuple(step.text + str(step.value) for step in strategy.steps)
+
+
+def step_record(step) -> dict:
+    """A step of a strategy as JSON: ``step``, ``value`` (the thesis's wording) and details."""
+    record = {"step": step.step, "value": step.text, "term": str(step.value)}
+    value = step.value
+    if isinstance(value, Term) and value.name == "grasp":
+        maneuver, target, hands = value.args
+        record.update({"maneuver": maneuver, "grasp_target": str(target), "hands": hands})
+    elif isinstance(value, Term) and value.name == "extend":
+        record.update({"direction": value.args[0], "hands": value.args[1]})
+    elif isinstance(value, Term) and value.name == "release":
+        record.update({"maneuver": value.args[0], "release_mode": value.args[1]})
+    elif isinstance(value, Term) and value.name == "approach":
+        record.update({"direction": value.args[0]})
+    return record
+
+
+def strategy_record(strategy: Strategy) -> dict:
+    """A strategy as JSON."""
+    return {"steps": [step_record(step) for step in strategy.steps]}
