@@ -14,6 +14,8 @@ from .kb import load_kb, stderr_progress
 from .parser import get_parser
 from .pattern import find, parse_pattern
 from .reasoner import Reasoner
+from .render import plan_table, rejection_dot, scene_words
+from .strategies import PlanScene, plan as plan_scene, resolve_scene, strategy_record
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -26,7 +28,7 @@ def main(argv: list[str] | None = None) -> int:
     except KBError as error:
         print(f"manip: error: {error}", file=sys.stderr)
         return error.exit_code
-    if args.json:
+    if args.json or getattr(args, "format", None) == "json":
         json.dump(output["json"], sys.stdout, indent=2)
         sys.stdout.write("\n")
     else:
@@ -195,4 +197,108 @@ def scene_scope(reasoner: Reasoner, spec: str) -> dict:
     return scope
 
 
-COMMANDS = {"scenes": cmd_scenes, "repertoire": cmd_repertoire, "affordances": cmd_affordances, "query": cmd_query}
+# --- plan and explain -------------------------------------------------------------------------
+
+def _scene_from_args(reasoner: Reasoner, args) -> PlanScene:
+    missing = [f"--{key}" for key in ("object", "orientation", "support", "receiver") if not getattr(args, key)]
+    if missing:
+        raise KBError(f"a scene needs {', '.join(missing)} (or use --all)")
+    return resolve_scene(reasoner, args.object, args.orientation, args.support, args.receiver,
+                         args.manipulator, args.human_attentive == "yes")
+
+
+def _step_names(reasoner: Reasoner) -> dict[int, str]:
+    return dict(reasoner.solve({}).rows("step_name", 2))
+
+
+def _impossible_summary(plan) -> tuple[int | None, list[str]]:
+    step = plan.impossible_steps[0] if plan.impossible_steps else None
+    labels = sorted({r.reason.label for r in plan.rejections if r.step == step}) if step else []
+    return step, labels
+
+
+def cmd_plan(reasoner: Reasoner, args) -> dict:
+    if args.all:
+        return _plan_all(reasoner, args)
+    plan = plan_scene(reasoner, _scene_from_args(reasoner, args))
+    names = _step_names(reasoner)
+    lines = [f"{scene_words(plan)}: " + (f"{len(plan.strategies)} feasible strategies" if plan.strategies else "impossible")]
+    if plan.impossible:
+        step, _ = _impossible_summary(plan)
+        lines.append(f"impossible at step {step} ({names.get(step, '')}); every value is rejected:" if step
+                     else "no combination of the steps' options satisfies the cross-step criteria")
+        lines.extend(f"  - {r.text or r.value}: {reason_text(reasoner, r.reason)}" for r in plan.rejections if r.step == step)
+        lines.append("(manip explain gives every rejection)")
+    for index, strategy in enumerate(plan.strategies, start=1):
+        lines.append(f"\nstrategy {index}")
+        lines.extend(plan_table(strategy, names))
+    if plan.handoff and plan.strategies:
+        lines.append("\nhanding over to the human (section 4.6.2):")
+        lines.extend(f"  {i}. {text}" for i, text in enumerate(plan.handoff, start=1))
+    records = [{**strategy_record(s), "handoff": plan.handoff} for s in plan.strategies]
+    return {"text": "\n".join(lines), "json": records}
+
+
+def _plan_all(reasoner: Reasoner, args) -> dict:
+    catalogue = derive_catalogue(reasoner, args.set)
+    if catalogue.factor != "receiver":
+        raise KBError(f"--all plans scenes with receivers; the {args.set} set has approach directions instead")
+    records = []
+    for entry in catalogue.scenes:
+        s = entry.scene
+        plan = plan_scene(reasoner, PlanScene(s.object, s.orientation, s.support, s.factor, args.manipulator,
+                                              args.human_attentive == "yes"))
+        step, labels = _impossible_summary(plan)
+        records.append({**scene_record(reasoner, catalogue, entry), "feasible": len(plan.strategies),
+                        "impossible_step": step, "reasons": labels})
+    rows = [{**r, "result": str(r["feasible"]) if r["feasible"] else f"impossible at step {r['impossible_step']}: {', '.join(r['reasons'])}"}
+            for r in records]
+    impossible = sum(1 for r in records if not r["feasible"])
+    header = f"{args.set}: {len(records)} scenes planned, {len(records) - impossible} feasible, {impossible} impossible"
+    return {"text": header + "\n" + _table(rows, ["id", "object", "support", "orientation", "receiver", "result"]), "json": records}
+
+
+def cmd_explain(reasoner: Reasoner, args) -> dict:
+    plan = plan_scene(reasoner, _scene_from_args(reasoner, args))
+    names = _step_names(reasoner)
+    rejections = [r for r in plan.rejections
+                  if (args.step is None or r.step == args.step)
+                  and (args.value is None or args.value.lower() in (r.text or str(r.value)).lower())]
+    records = [{"step": r.step, "value": r.text, "term": str(r.value), **reason_record(reasoner, r.reason)} for r in rejections]
+    payload = {"scene": plan.scene.scope(), "feasible": len(plan.strategies), "impossible": plan.impossible,
+               "impossible_steps": plan.impossible_steps, "rejected": records}
+    if args.format == "dot":
+        def location(label: str) -> str:
+            found = reasoner.kb.label(label)
+            return found.location() if found else "no annotation"
+        dot = rejection_dot(plan, rejections, location)
+        if args.png:
+            _render_png(dot, args.png)
+        return {"text": dot, "json": payload}
+    lines = [f"{scene_words(plan)}: " + (f"{len(plan.strategies)} feasible strategies" if plan.strategies
+                                         else f"impossible at step {', '.join(map(str, plan.impossible_steps)) or '?'}")]
+    if not rejections:
+        lines.append("no explanation: nothing was rejected" + (" for that step or value" if args.step or args.value else ""))
+    for step in sorted({r.step for r in rejections}):
+        lines.append(f"\nstep {step} ({names.get(step, '')}):")
+        for r in (r for r in rejections if r.step == step):
+            label = reasoner.kb.label(r.reason.label)
+            lines.append(f"  {r.text or r.value} [{r.value}] is rejected by {r.reason.label}"
+                         + (f" ({label.location()})" if label else ""))
+            if label:
+                lines.append(f"      {label.text}")
+            lines.append(f"      because: {words(r.reason.detail)}")
+    return {"text": "\n".join(lines), "json": payload}
+
+
+def _render_png(dot: str, path) -> None:
+    import shutil
+    import subprocess
+
+    if shutil.which("dot") is None:
+        raise KBError("--png needs Graphviz's `dot` program, which is not installed (the DOT source is printed instead)")
+    subprocess.run(["dot", "-Tpng", "-o", str(path)], input=dot, text=True, check=True)
+
+
+COMMANDS = {"scenes": cmd_scenes, "repertoire": cmd_repertoire, "affordances": cmd_affordances, "query": cmd_query,
+            "plan": cmd_plan, "explain": cmd_explain}

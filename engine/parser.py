@@ -18,6 +18,17 @@ def _common(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="machine-readable output")
 
 
+def _scene_options(parser: argparse.ArgumentParser) -> None:
+    group = parser.add_argument_group("scene")
+    group.add_argument("--object", help="object, e.g. box_with_handles")
+    group.add_argument("--orientation", help="flat, upright or upside_down")
+    group.add_argument("--support", help="floor, table, post or hang (the hanging support that suits the object)")
+    group.add_argument("--receiver", help="xylo, human or bin")
+    group.add_argument("--manipulator", default="nexi", help="manipulator agent (default: nexi)")
+    group.add_argument("--human-attentive", choices=("yes", "no"), default="yes",
+                       help="whether the human receiver's face is seen (default: yes)")
+
+
 def get_parser() -> argparse.ArgumentParser:
     """The argument parser of ``manip``."""
     parser = argparse.ArgumentParser(
@@ -43,6 +54,20 @@ def get_parser() -> argparse.ArgumentParser:
     affordances.add_argument("object", help="object name, e.g. cylinder")
     affordances.add_argument("--orientation", help="only this orientation")
     affordances.add_argument("--support", help="only this support (hang: either hanging support)")
+
+    plan = commands.add_parser("plan", help="every feasible 8-step strategy for a scene (section 4.2)")
+    _common(plan)
+    _scene_options(plan)
+    plan.add_argument("--all", action="store_true", help="plan every scene of a catalogue: one row per scene")
+    plan.add_argument("--set", default="experiment", help="catalogue for --all (default: experiment)")
+
+    explain = commands.add_parser("explain", help="why step values are rejected and scenes impossible")
+    _common(explain)
+    _scene_options(explain)
+    explain.add_argument("--step", type=int, choices=range(1, 9), metavar="N", help="only step N (1-8)")
+    explain.add_argument("--value", help="only rejected values whose wording contains this text")
+    explain.add_argument("--format", choices=("text", "json", "dot"), default="text", help="output format (default: text)")
+    explain.add_argument("--png", type=Path, metavar="FILE", help="with --format dot: render to FILE with Graphviz")
 
     query = commands.add_parser("query", help="atoms of the knowledge base matching a pattern")
     _common(query)

@@ -27,6 +27,7 @@ reasoning:
   narrow_top_area: 20          # a surface support with a smaller top is a pedestal
   xylo_lay_margin: 1           # L must exceed Xylo's arm gap by this (section 4.9.3)
   reach_fraction: 0.31         # share of D that must lie inside H (section 4.9.1)
+  finger_thickness: 1         # a finger in a ring's hole leaves the hole this much narrower
   min_press_height: 1         # faces thinner than this cannot be pressed off a surface
   grasp_margin: 0.5            # the object's mid-height must be this far inside H (Figure 4-16)
   grasp_ratio: 0.84            # palm area / grasped area above this: one hand (section 4.10.2)

@@ -1,0 +1,60 @@
+"""Rendering plans and explanations for people: the thesis's 8-row tables, traces, Graphviz."""
+
+from __future__ import annotations
+
+from .answers import words
+from .strategies import Plan
+
+
+def plan_table(strategy, step_names: dict[int, str]) -> list[str]:
+    """A strategy as the thesis prints it (Table 4.1): sequence step and strategy implemented."""
+    width = max(len(f"{n}) {name}") for n, name in step_names.items())
+    lines = [f"  {'MANIPULATION SEQUENCE'.ljust(width)}  STRATEGY IMPLEMENTED"]
+    for step in strategy.steps:
+        label = f"{step.step}) {step_names.get(step.step, '')}"
+        detail = ""
+        if step.step == 3 and hasattr(step.value, "args"):
+            detail = f"  (at {target_words(step.value.args[1])})"
+        lines.append(f"  {label.ljust(width)}  {step.text}{detail}")
+    return lines
+
+
+def target_words(target) -> str:
+    """A grasp target in words."""
+    text = str(target)
+    if text.startswith("lateral("):
+        return {"lateral(front)": "the faces met from the front", "lateral(side)": "the faces met from the side",
+                "lateral(any)": "two opposite faces"}.get(text, text)
+    if text.startswith("part("):
+        return "the " + text[5:-1].replace("_", " ")
+    return {"top": "the top", "ends": "one end, then the other"}.get(text, text)
+
+
+def scene_words(plan: Plan) -> str:
+    """The scene in one line."""
+    s = plan.scene
+    return f"{s.object.replace('_', ' ')}, {s.orientation.replace('_', '-')}, on the {s.support.replace('_', ' ')}, to {s.receiver} ({s.manipulator})"
+
+
+def dot_escape(text: str) -> str:
+    """Text safe inside a Graphviz double-quoted string."""
+    return text.replace("\\", "\\\\").replace('"', '\\"')
+
+
+def rejection_dot(plan: Plan, rejections, location) -> str:
+    """A Graphviz digraph: scene -> step -> rejected value -> rule (with its file:line) -> facts."""
+    lines = ["digraph explanation {", "  rankdir=LR;", '  node [shape=box, fontname="Helvetica"];',
+             f'  scene [label="{dot_escape(scene_words(plan))}", shape=ellipse];']
+    for index, rejection in enumerate(rejections):
+        step_id, value_id, rule_id, fact_id = (f"step{rejection.step}", f"value{index}", f"rule{index}", f"facts{index}")
+        lines.append(f'  {step_id} [label="step {rejection.step}"];')
+        lines.append(f"  scene -> {step_id};")
+        lines.append(f'  {value_id} [label="{dot_escape(rejection.text or str(rejection.value))}\\n{dot_escape(str(rejection.value))}", color=red];')
+        lines.append(f"  {step_id} -> {value_id};")
+        where = location(rejection.reason.label)
+        lines.append(f'  {rule_id} [label="{dot_escape(rejection.reason.label)}\\n{dot_escape(where)}", shape=note];')
+        lines.append(f'  {value_id} -> {rule_id} [label="rejected by"];')
+        lines.append(f'  {fact_id} [label="{dot_escape(words(rejection.reason.detail))}", shape=plaintext];')
+        lines.append(f'  {rule_id} -> {fact_id} [label="because"];')
+    lines.append("}")
+    return "\n".join(lines)

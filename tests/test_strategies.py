@@ -1,0 +1,159 @@
+"""Strategy generation reproduces the thesis's Table 4.1, Scenarios A-D, Figures 4-16 and 4-18."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+import yaml
+
+from engine.strategies import plan, resolve_scene
+
+DATA = Path(__file__).resolve().parent / "data"
+EXPECTED = yaml.safe_load((DATA / "expected_strategies.yaml").read_text())
+
+
+def thesis_wording(step: int, value: str) -> str:
+    """The thesis's short cell (expected_strategies.yaml) in the full wording of its tables."""
+    if step in (1, 5):
+        where = "any direction" if value == "any direction" else f"the {value}"
+        return f"Approach {'object' if step == 1 else 'receiver'} from {where}"
+    if step in (2, 6):
+        direction, hands = [part.strip() for part in value.split(",")]
+        return f"Extend {direction} with {hands}"
+    return value
+
+
+def _plan(reasoner, key):
+    scene = EXPECTED[key]["scene"]
+    return plan(reasoner, resolve_scene(reasoner, scene["object"], scene["orientation"], scene["support"], scene["receiver"]))
+
+
+def _texts(strategy):
+    return [step.text for step in strategy.steps]
+
+
+@pytest.mark.parametrize("key", ["table_4_1", "scenario_a", "scenario_b", "scenario_c"])
+def test_the_thesis_rank_1_strategy_is_feasible(reasoner, key):
+    result = _plan(reasoner, key)
+    expected = [thesis_wording(int(k.split("_")[0]), v) for k, v in sorted(EXPECTED[key]["steps"].items())]
+    assert expected in [_texts(s) for s in result.strategies]
+
+
+def test_scenario_a_grasps_the_handles_and_c_the_sides_without_them(reasoner):
+    a = _plan(reasoner, "scenario_a")
+    c = _plan(reasoner, "scenario_c")
+    smash_a = {str(s.value(3).value.args[1]) for s in a.strategies if s.value(1).text.endswith("front") and s.value(3).text == "Bimanual Smash"}
+    assert "lateral(front)" in smash_a
+    # Constraint 5: for the human, no strategy presses both handles (the front faces)
+    for strategy in c.strategies:
+        assert str(strategy.value(3).value) != "grasp(bimanual_power_grab,lateral(front),2)"
+    assert any(r.reason.label == "constraint(5)" and str(r.value) == "grasp(bimanual_power_grab,lateral(front),2)" for r in c.rejections)
+
+
+def test_criteria_forbid_what_the_thesis_forbids(reasoner):
+    for key in ("table_4_1", "scenario_a", "scenario_b", "scenario_c"):
+        result = _plan(reasoner, key)
+        receiver = EXPECTED[key]["scene"]["receiver"]
+        for strategy in result.strategies:
+            texts = _texts(strategy)
+            if receiver == "human":
+                assert texts[4] == "Approach receiver from the front"  # humans only from the front
+            if receiver == "bin":
+                assert texts[6] == "Open Fingers"
+            hands = {step.value.args[-1] for step in strategy.steps if step.step in (2, 3, 6)}
+            assert len(hands) == 1  # the same hands throughout
+    # Figure 4-19: grasping the upright floor cylinder at its top does not clear the bin
+    table_4_1 = _plan(reasoner, "table_4_1")
+    assert all("top" not in str(s.value(3).value) for s in table_4_1.strategies)
+    assert any(r.reason.label == "criterion(receptacle_clearance)" for r in table_4_1.rejections)
+
+
+def test_scenario_d_is_impossible_at_step_7_for_both_reasons(reasoner):
+    result = _plan(reasoner, "scenario_d")
+    assert EXPECTED["scenario_d"]["result"] == "impossible"
+    assert result.impossible and result.impossible_steps == [7]
+    reasons = {r.reason.label: r for r in result.rejections if r.step == 7}
+    assert set(reasons) == {"criterion(xylo_lay_across)", "constraint(2)"}
+    lay = reasons["criterion(xylo_lay_across)"].reason.detail
+    assert [str(d) for d in lay] == ["largest_horizontal_dimension(14000)", "needs(23000)"]  # 14 in < 23 in
+
+
+def test_figure_4_18_xylo(reasoner):
+    upright = plan(reasoner, resolve_scene(reasoner, "cylinder", "upright", "table", "xylo"))
+    flat = plan(reasoner, resolve_scene(reasoner, "cylinder", "flat", "table", "xylo"))
+    ring = plan(reasoner, resolve_scene(reasoner, "ring_on_rope", "upright", "hang", "xylo"))
+    # (a) the upright cylinder falls between Xylo's arms
+    assert any(r.reason.label == "criterion(xylo_lay_across)" for r in upright.rejections if r.step == 7)
+    # (b) lying flat it can be laid across them
+    assert flat.strategies and all(str(s.value(7).value) == "release(open_fingers,onto_arms)" for s in flat.strategies)
+    # (c) the ring on rope is hung on an end effector
+    assert ring.strategies and {s.value(7).text for s in ring.strategies} == {"Hang"}
+
+
+def test_figure_4_16_reach(reasoner):
+    lying = plan(reasoner, resolve_scene(reasoner, "cylinder", "flat", "floor", "bin"))
+    standing = plan(reasoner, resolve_scene(reasoner, "cylinder", "upright", "floor", "bin"))
+    assert lying.impossible and 3 in lying.impossible_steps  # (48 in long, it would not fit in the bin either)
+    assert {r.reason.label for r in lying.rejections if r.step == 3} >= {"criterion(grasp_height)"}
+    assert standing.strategies
+
+
+def test_table_4_3_strategies_are_feasible_or_invalid_as_printed(reasoner):
+    # (a) one hand at the rope, (b) two at the rope, (c) one at the ring, (d) two at the ring
+    grasps = {"a": "grasp(unimanual_power_grab,part(rope),1)", "b": "grasp(bimanual_power_grab,part(rope),2)",
+              "c": "grasp(unimanual_power_grab,part(ring),1)", "d": "grasp(bimanual_power_grab,part(ring),2)"}
+    for receiver, invalid in (("xylo", set()), ("bin", set()), ("human", {"d"})):
+        result = plan(reasoner, resolve_scene(reasoner, "ring_on_rope", "upright", "hang", receiver))
+        offered = {str(s.value(3).value) for s in result.strategies}
+        for letter, grasp in grasps.items():
+            assert (grasp in offered) == (letter not in invalid), (receiver, letter)
+    human = plan(reasoner, resolve_scene(reasoner, "ring_on_rope", "upright", "hang", "human"))
+    assert any(r.reason.label == "constraint(5)" and str(r.value) == grasps["d"] for r in human.rejections)
+
+
+def test_plan_cli_text_and_json(run):
+    code, out, err = run("plan", "--object", "box_with_handles", "--support", "table", "--orientation", "flat",
+                         "--receiver", "human", "--json")
+    assert code == 0, err
+    strategies = json.loads(out)
+    assert strategies and all(len(s["steps"]) == 8 for s in strategies)
+    assert [step["step"] for step in strategies[0]["steps"]] == list(range(1, 9))
+    assert all(set(step) >= {"step", "value"} for s in strategies for step in s["steps"])
+    assert strategies[0]["handoff"][0].startswith("Look toward the human's face")
+    code, out, _ = run("plan", "--object", "box_with_handles", "--support", "table", "--orientation", "flat",
+                       "--receiver", "human", "--human-attentive", "no")
+    assert 'Say "Here you go!"' in out and "MANIPULATION SEQUENCE" in out
+    code, out, _ = run("plan", "--object", "box_with_handles", "--support", "hang", "--orientation", "flat", "--receiver", "xylo")
+    assert code == 0 and "impossible at step 7" in out
+    code, _, err = run("plan", "--object", "box_with_handles")
+    assert code == 2 and "--orientation" in err
+
+
+def test_plan_all_experiment_scenes(run):
+    code, out, err = run("plan", "--all", "--set", "experiment", "--json")
+    assert code == 0, err
+    rows = json.loads(out)
+    assert len(rows) == 60
+    for row in rows:
+        assert row["feasible"] > 0 or (row["impossible_step"] and row["reasons"])
+    scenario_d = next(r for r in rows if (r["object"], r["support"], r["orientation"], r["receiver"]) == ("box_with_handles", "hang", "flat", "xylo"))
+    assert scenario_d["feasible"] == 0 and scenario_d["impossible_step"] == 7
+
+
+def test_explain_cli(run):
+    args = ["explain", "--object", "box_with_handles", "--support", "hang", "--orientation", "flat", "--receiver", "xylo"]
+    code, out, err = run(*args, "--step", "7")
+    assert code == 0, err
+    assert "constraint(2) (kb/constraints/table_3_3.lp:" in out and "criterion(xylo_lay_across)" in out
+    assert "largest horizontal dimension 14; needs 23" in out
+    code, out, _ = run(*args, "--format", "json")
+    payload = json.loads(out)
+    assert payload["impossible"] and payload["impossible_steps"] == [7]
+    assert all(r["location"] for r in payload["rejected"])
+    code, out, _ = run(*args, "--format", "dot")
+    assert out.startswith("digraph explanation {") and "constraint(2)" in out
+    code, out, _ = run("explain", "--object", "cylinder", "--support", "floor", "--orientation", "upright",
+                       "--receiver", "bin", "--step", "7")
+    assert "no explanation: nothing was rejected" in out
