@@ -212,9 +212,16 @@ def _step_names(reasoner: Reasoner) -> dict[int, str]:
 
 
 def _impossible_summary(plan) -> tuple[int | None, list[str]]:
+    """The first impossible step and its decisive labels: those that reject every value of the
+    step (reach rejects every grasp), or else every label that rejects one."""
     step = plan.impossible_steps[0] if plan.impossible_steps else None
-    labels = sorted({r.reason.label for r in plan.rejections if r.step == step}) if step else []
-    return step, labels
+    if step is None:
+        return None, []
+    here = [r for r in plan.rejections if r.step == step]
+    values = {str(r.value) for r in here}
+    decisive = sorted(label for label in {r.reason.label for r in here}
+                      if {str(r.value) for r in here if r.reason.label == label} == values)
+    return step, decisive or sorted({r.reason.label for r in here})
 
 
 def cmd_plan(reasoner: Reasoner, args) -> dict:

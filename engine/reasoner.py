@@ -5,19 +5,25 @@
     answer = reasoner.solve()                        # the whole world
     answer = reasoner.solve({"object": "cylinder"})  # restricted to a scene's parts
 
-The rule files are parsed once per :class:`Reasoner`; each :meth:`Reasoner.solve` builds a
-fresh control from the parsed statements, adds the facts and grounds.
+The knowledge base is grounded once per :class:`Reasoner`, on first use, with the scene
+(``scope``) and the strategy generator (``generating``) as external atoms; every solve
+switches them and solves again (multi-shot solving), so a query costs a solve, not a
+grounding.
 """
 
 from __future__ import annotations
+
+import clingo
 
 from . import facts as F
 from .answers import Answer
 from .errors import KBError
 from .kb import KnowledgeBase
-import clingo
+from .solver import Messages, add_statements, ground, make_control, parse_programs, show_signatures
 
-from .solver import Messages, add_statements, ground_and_enumerate, ground_and_solve, make_control, parse_programs
+#: Predicates read back from every model when enumerating strategies (see engine.strategies).
+ENUMERATED = {("plan_step", 3), ("planning_scene", 5), ("option", 2), ("rejected", 4), ("impossible_at", 1),
+              ("wording", 3), ("handoff", 2)}
 
 
 class Reasoner:
@@ -27,28 +33,48 @@ class Reasoner:
         self.kb = kb
         self.allow_scripts = allow_scripts
         self._statements = parse_programs(kb.rule_files, allow_scripts)
-        self._facts = F.symbols(kb.facts())
-        self.last_messages: Messages | None = None
+        self._control: clingo.Control | None = None
+        self.messages: Messages | None = None
+        self._switched: list[clingo.Symbol] = []
 
-    def solve(self, scope: dict[str, str] | None = None, extra_facts: list[F.Fact] = ()) -> Answer:
-        """Ground and solve the knowledge base with an optional scope; the answer's atoms."""
-        self._check_scope(scope or {})
-        control, messages = make_control()
-        self.last_messages = messages
-        add_statements(control, self._statements)
-        facts = self._facts + F.symbols(F.scope_facts(scope or {})) + F.symbols(extra_facts)
-        return Answer(ground_and_solve(control, messages, facts))
+    def _grounded(self) -> clingo.Control:
+        if self._control is None:
+            control, messages = make_control()
+            add_statements(control, self._statements)
+            show_signatures(control, ENUMERATED)
+            ground(control, messages, F.symbols(self.kb.facts()))
+            self._control, self.messages = control, messages
+        return self._control
 
-    def enumerate(self, scope: dict[str, str], switch_on: list[str], shown: set[str]) -> list[Answer]:
-        """Every answer set with the named external atoms true (e.g. the strategy generator),
-        each restricted to the predicates in ``shown``."""
+    def _switch(self, scope: dict[str, str], generating: bool) -> clingo.Control:
         self._check_scope(scope)
-        control, messages = make_control()
-        self.last_messages = messages
-        add_statements(control, self._statements)
-        facts = self._facts + F.symbols(F.scope_facts(scope))
-        externals = [clingo.Function(name) for name in switch_on]
-        return [Answer(atoms) for atoms in ground_and_enumerate(control, messages, facts, externals, shown)]
+        control = self._grounded()
+        for atom in self._switched:
+            control.assign_external(atom, False)
+        self._switched = [fact.symbol() for fact in F.scope_facts(scope)]
+        if generating:
+            self._switched.append(clingo.Function("generating"))
+        for atom in self._switched:
+            control.assign_external(atom, True)
+        return control
+
+    def solve(self, scope: dict[str, str] | None = None, shown_only: bool = False) -> Answer:
+        """The answer set of the knowledge base for a scope (stratified: exactly one); with
+        ``shown_only``, only its atoms of the predicates in :data:`ENUMERATED`."""
+        control = self._switch(scope or {}, generating=False)
+        control.configuration.solve.models = 1
+        with control.solve(yield_=True) as handle:
+            for model in handle:
+                return Answer(model.symbols(shown=True) if shown_only else model.symbols(atoms=True))
+        raise KBError("the knowledge base is unsatisfiable: its rules and constraints contradict each other")
+
+    def enumerate(self, scope: dict[str, str]) -> list[Answer]:
+        """Every answer set with the strategy generator on: one per feasible strategy, each
+        holding only the predicates in :data:`ENUMERATED`."""
+        control = self._switch(scope, generating=True)
+        control.configuration.solve.models = 0
+        with control.solve(yield_=True) as handle:
+            return [Answer(model.symbols(shown=True)) for model in handle]
 
     def _check_scope(self, scope: dict[str, str]) -> None:
         known = {

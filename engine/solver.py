@@ -48,6 +48,10 @@ def make_control(arguments: Iterable[str] = ()) -> tuple[clingo.Control, Message
     return control, messages
 
 
+_POSITION = clingo.ast.Position("<engine>", 1, 1)
+_LOCATION = clingo.ast.Location(_POSITION, _POSITION)
+
+
 def _location(stm) -> str:
     begin = stm.location.begin
     return f"{begin.filename}:{begin.line}:{begin.column}"
@@ -107,36 +111,12 @@ def ground(control: clingo.Control, messages: Messages, facts: list[clingo.Symbo
         raise KBError(_format_errors(messages, "grounding stopped because of errors"))
 
 
-def ground_and_solve(control: clingo.Control, messages: Messages, facts: list[clingo.Symbol]) -> list[clingo.Symbol]:
-    """Ground and return the atoms of the (first) answer set.
-
-    Without the strategy generator switched on the knowledge base's programs are
-    stratified, so there is one answer set; an unsatisfiable program is reported as an error.
-    """
-    ground(control, messages, facts)
-    atoms: list[clingo.Symbol] | None = None
-    with control.solve(yield_=True) as handle:
-        for model in handle:
-            atoms = model.symbols(atoms=True)
-            break
-    if atoms is None:
-        raise KBError("the knowledge base is unsatisfiable: its rules and constraints contradict each other")
-    return atoms
-
-
-def ground_and_enumerate(control: clingo.Control, messages: Messages, facts: list[clingo.Symbol],
-                         externals: list[clingo.Symbol], shown: set[str]) -> list[list[clingo.Symbol]]:
-    """Ground, switch the given external atoms on and return every answer set's atoms whose
-    predicate name is in ``shown``."""
-    ground(control, messages, facts)
-    for atom in externals:
-        control.assign_external(atom, True)
-    control.configuration.solve.models = 0
-    models: list[list[clingo.Symbol]] = []
-    with control.solve(yield_=True) as handle:
-        for model in handle:
-            models.append([a for a in model.symbols(atoms=True) if a.name in shown])
-    return models
+def show_signatures(control: clingo.Control, shown: set[tuple[str, int]]) -> None:
+    """Show the predicates (name, arity): ``model.symbols(shown=True)`` then returns only
+    those, which keeps enumerating large answer sets cheap."""
+    with clingo.ast.ProgramBuilder(control) as builder:
+        for name, arity in sorted(shown):
+            builder.add(clingo.ast.ShowSignature(_LOCATION, name, arity, True))
 
 
 def _format_errors(messages: Messages, fallback: str) -> str:

@@ -9,8 +9,6 @@ from .answers import Rejection, Strategy, Term, read_step_analysis, read_strateg
 from .errors import KBError
 from .reasoner import Reasoner
 
-#: Predicates a generator's answer set is read back through.
-_PLAN_ATOMS = {"plan_step"}
 
 
 @dataclass(frozen=True)
@@ -60,10 +58,10 @@ def resolve_scene(reasoner: Reasoner, obj: str, orientation: str, support: str, 
     return PlanScene(obj, orientation, support, receiver, manipulator, human_attentive)
 
 
-def analyse(reasoner: Reasoner, scene: PlanScene):
+def analyse(reasoner: Reasoner, scene: PlanScene, answer=None):
     """Options, rejections, impossible steps and the social hand-off of a scene (one
-    deterministic solve)."""
-    answer = reasoner.solve(scene.scope())
+    deterministic solve, unless an answer set of the generator is given)."""
+    answer = answer or reasoner.solve(scene.scope(), shown_only=True)
     if not answer.rows("planning_scene", 5):
         raise KBError(
             f"not a scene to plan: {scene.object} {scene.orientation} on {scene.support} to {scene.receiver} "
@@ -75,11 +73,10 @@ def analyse(reasoner: Reasoner, scene: PlanScene):
 
 def plan(reasoner: Reasoner, scene: PlanScene) -> Plan:
     """Every feasible strategy of the scene, with the analysis of its step options."""
-    options, rejections, impossible, handoff = analyse(reasoner, scene)
-    strategies: list[Strategy] = []
-    if not impossible:
-        models = reasoner.enumerate(scene.scope(), switch_on=["generating"], shown=_PLAN_ATOMS)
-        strategies = sorted((read_strategy(m) for m in models), key=_strategy_key)
+    # the analysis atoms are the same in every answer set: the first one serves as the analysis
+    models = reasoner.enumerate(scene.scope())
+    options, rejections, impossible, handoff = analyse(reasoner, scene, models[0] if models else None)
+    strategies = sorted((read_strategy(m) for m in models), key=_strategy_key)
     return Plan(scene, strategies, options, rejections, impossible, handoff)
 
 

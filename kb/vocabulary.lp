@@ -16,7 +16,7 @@
 #defined geom_rests_on_flat_face/2. #defined desc_palm_width/2. #defined obs_direction/2. #defined obs_grasp_style/2.
 #defined geom_part_at_top/3. #defined geom_part_above_center_of_mass/3. #defined geom_part_side/4.
 #defined obs_hands/2.          #defined obs_requires/2.         #defined obs_robot_maneuver/2.
-#defined obs_alternative/2.    #defined scope/2.
+#defined obs_alternative/2.
 
 % --- the world ---------------------------------------------------------------------------
 object(O)      :- desc_object(O).
@@ -59,6 +59,14 @@ pedestal(S) :- surface(S), geom_support_top(S, _, Area), param(narrow_top_area, 
 
 % --- the configurations a query considers -------------------------------------------------
 % Every object in every orientation on every support, unless `scope` narrows it to a scene.
+% The scope is a set of external atoms, so one grounding serves every scene: the engine
+% switches them on and off between solves.
+#external scope(object, O) : desc_object(O).
+#external scope(orientation, Or) : geom_orientation(_, Or).
+#external scope(support, S) : desc_support(S).
+#external scope(receiver, R) : desc_role(R, receiver).
+#external scope(manipulator, A) : desc_role(A, manipulator).
+#external scope(human_attentive, (yes; no)).
 scoped(K) :- scope(K, _).
 in_scope(object, O)      :- object(O), not scoped(object).
 in_scope(object, O)      :- scope(object, O).

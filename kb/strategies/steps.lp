@@ -4,8 +4,6 @@
 % capability criteria (section 4.9), social rules (section 4.6.2) and the few conventions of
 % strategy generation, each annotated below or in kb/constraints/.
 
-#defined scope/2.
-
 % Shorthands for the scene.
 sc_object(O) :- planning_scene(O, _, _, _, _).
 sc(O, Or, S, R, A) :- planning_scene(O, Or, S, R, A).
