@@ -10,7 +10,7 @@ from typing import Any
 from .answers import Reason, read_affordances, read_configurations, read_repertoire, words
 from .catalogue import derive_catalogue, display_support, draw, scene_record
 from .errors import KBError
-from .kb import load_kb, stderr_progress
+from .kb import load_kb, pack_file, stderr_progress
 from .parser import get_parser
 from .pattern import find, parse_pattern
 from .reasoner import Reasoner
@@ -22,7 +22,8 @@ def main(argv: list[str] | None = None) -> int:
     """Run ``manip``; returns the exit status."""
     args = get_parser().parse_args(argv)
     try:
-        kb = load_kb(args.kb, args.descriptors, args.rules, cache_dir=args.cache_dir, progress=stderr_progress)
+        rules = list(args.rules) + [pack_file(args.kb, name) for name in args.pack]
+        kb = load_kb(args.kb, args.descriptors, rules, cache_dir=args.cache_dir, progress=stderr_progress)
         reasoner = Reasoner(kb, allow_scripts=args.allow_scripts)
         output = COMMANDS[args.command](reasoner, args)
     except KBError as error:

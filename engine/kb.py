@@ -99,10 +99,24 @@ def load_parameters(path: Path) -> dict:
     return data
 
 
+#: Rule packs live here and are loaded only when asked for (``--pack NAME``).
+PACKS = "packs"
+
+
 def _rule_files(root: Path) -> list[Path]:
     main = root / "rules.lp"
-    others = sorted(p for p in root.rglob("*.lp") if p != main)
+    others = sorted(p for p in root.rglob("*.lp") if p != main and PACKS not in p.relative_to(root).parts)
     return ([main] if main.is_file() else []) + others
+
+
+def pack_file(root: Path | None, name: str) -> Path:
+    """The rule file of a pack under ``kb/packs/``."""
+    root = Path(root or os.environ.get("MANIP_KB") or DEFAULT_KB)
+    path = root / PACKS / f"{name}.lp"
+    if not path.is_file():
+        known = sorted(p.stem for p in (root / PACKS).glob("*.lp"))
+        raise KBError(f"unknown rule pack {name!r} (known: {', '.join(known) or 'none'})")
+    return path
 
 
 def read_labels(files: list[Path]) -> dict[str, Label]:

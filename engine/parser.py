@@ -13,6 +13,8 @@ def _common(parser: argparse.ArgumentParser) -> None:
                        help="an extra .lp rule file (repeatable)")
     group.add_argument("--descriptors", type=Path, action="append", default=[], metavar="FILE",
                        help="an extra YAML descriptor file (repeatable)")
+    group.add_argument("--pack", action="append", default=[], metavar="NAME",
+                       help="load a rule pack of kb/packs/ (repeatable), e.g. japan_gifts")
     group.add_argument("--allow-scripts", action="store_true", help="let #script blocks in rule files run")
     group.add_argument("--cache-dir", type=Path, metavar="DIR", help="geometry cache (default: ~/.cache/manip)")
     parser.add_argument("--json", action="store_true", help="machine-readable output")

@@ -157,3 +157,23 @@ def test_explain_cli(run):
     code, out, _ = run("explain", "--object", "cylinder", "--support", "floor", "--orientation", "upright",
                        "--receiver", "bin", "--step", "7")
     assert "no explanation: nothing was rejected" in out
+
+
+def test_the_japan_gift_pack_makes_hand_overs_two_handed(run):
+    scene = ["--object", "box_with_handles", "--support", "table", "--orientation", "flat", "--receiver", "human"]
+    code, out, err = run("plan", *scene, "--json")
+    assert code == 0, err
+    without = json.loads(out)
+    assert any(step["value"] == "Unimanual Power Grab" for s in without for step in s["steps"])
+    code, out, err = run("plan", *scene, "--json", "--pack", "japan_gifts")
+    assert code == 0, err
+    with_pack = json.loads(out)
+    assert with_pack and len(with_pack) < len(without)
+    assert all(step.get("hands", 2) == 2 for s in with_pack for step in s["steps"])
+    code, out, _ = run("explain", *scene, "--pack", "japan_gifts", "--step", "3")
+    assert "social(japan_gift_two_hands) (kb/packs/japan_gifts.lp:" in out
+    # to the bin, nothing changes: the norm is about people
+    bin_scene = scene[:-1] + ["bin"]
+    assert json.loads(run("plan", *bin_scene, "--json", "--pack", "japan_gifts")[1]) == json.loads(run("plan", *bin_scene, "--json")[1])
+    code, _, err = run("plan", *scene, "--pack", "klingon")
+    assert code == 2 and "unknown rule pack 'klingon'" in err
