@@ -66,7 +66,11 @@ class Reasoner:
         with control.solve(yield_=True) as handle:
             for model in handle:
                 return Answer(model.symbols(shown=True) if shown_only else model.symbols(atoms=True))
-        raise KBError("the knowledge base is unsatisfiable: its rules and constraints contradict each other")
+        from .diagnosis import minimal_conflict, unsatisfiable_error
+
+        user_files = [p for p in self.kb.rule_files if self.kb.root.resolve() not in p.resolve().parents]
+        raise unsatisfiable_error(minimal_conflict(self._statements, F.symbols(self.kb.facts()), self.kb.labels,
+                                                   self._switched, user_files))
 
     def enumerate(self, scope: dict[str, str]) -> list[Answer]:
         """Every answer set with the strategy generator on: one per feasible strategy, each

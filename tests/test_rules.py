@@ -115,3 +115,18 @@ def test_a_new_object_gets_facts_affordances_and_scenes(run, tmp_path):
     assert not any(support == "post" for support, _ in placed)  # not a ball or a plate
     code, out, _ = run("query", "prefers_to_grab(human,mug,P)", "--descriptors", mug)
     assert "prefers_to_grab(human,mug,handle)" in out
+
+
+def test_an_inconsistent_edit_names_a_minimal_set_of_conflicting_rules(run, tmp_path):
+    edit = tmp_path / "all_stable.lp"
+    edit.write_text("%@ user(all_stable): Every configuration is stable.\n:- unstable(O, Or, S).\n")
+    code, out, err = run("scenes", "--rules", edit)
+    assert code == 2 and out == "" and "Traceback" not in err
+    assert "unsatisfiable" in err
+    assert "rule(28) (kb/rules.lp:" in err and f"user(all_stable) ({edit}:2)" in err
+    # a minimal set: nothing else is blamed (constraint 4, which uses rule 28, is not needed)
+    assert err.count("(") == 2
+    lone = tmp_path / "no_boxes.lp"
+    lone.write_text("% no boxes\n:- desc_object(box).\n")
+    code, _, err = run("query", "object(O)", "--rules", lone)
+    assert code == 2 and f"an unlabelled rule ({lone}:2)" in err and "rule(" not in err

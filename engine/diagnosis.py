@@ -1,0 +1,126 @@
+"""Why a knowledge base is unsatisfiable: a minimal set of conflicting rules.
+
+Every rule of the knowledge files is guarded by an assumption ``__rule_enabled(I)``; the set of
+all rules is unsatisfiable, and it is shrunk by deletion (whole chunks first, then single
+rules) to a minimal unsatisfiable set, reported by label (``constraint(4)``, ``rule(28)``) and
+``file:line``. A rule whose removal makes the rest satisfiable is part of the conflict.
+Facts from descriptors and geometry are not guarded: they are the world, not the theory.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import clingo
+import clingo.ast
+
+from .errors import KBError
+from .kb import Label
+
+_GUARD = "__rule_enabled"
+
+
+@dataclass(frozen=True)
+class RuleSite:
+    """A rule of a knowledge file: where it is and the label annotating it, if any."""
+
+    path: str
+    line: int
+    label: str | None
+
+    def describe(self) -> str:
+        """``label (file:line)`` or ``an unlabelled rule (file:line)``."""
+        return f"{self.label or 'an unlabelled rule'} ({self.path}:{self.line})"
+
+
+def _guarded(statements: list, guard) -> tuple[list, list]:
+    """The statements with the rules ``guard(statement)`` selects guarded, the guard
+    externals, and each guarded rule's site."""
+    result, sites = [], []
+    for statement in statements:
+        if statement.ast_type != clingo.ast.ASTType.Rule or not guard(statement):
+            result.append(statement)
+            continue
+        location = statement.location
+        index = len(sites)
+        sites.append((location.begin.filename, location.begin.line))
+        guard_atom = clingo.ast.SymbolicAtom(
+            clingo.ast.Function(location, _GUARD, [clingo.ast.SymbolicTerm(location, clingo.Number(index))], False))
+        literal = clingo.ast.Literal(location, clingo.ast.Sign.NoSign, guard_atom)
+        result.append(statement.update(body=[*statement.body, literal]))
+        # free, not false: a false external is fixed, and assuming it true would clash
+        result.append(clingo.ast.External(location, guard_atom, [], clingo.ast.SymbolicTerm(location, clingo.Function("free"))))
+    return result, sites
+
+
+def minimal_conflict(statements: list, facts: list[clingo.Symbol], labels: dict[str, Label],
+                     externals_on: list[clingo.Symbol], user_files: list[Path]) -> list[RuleSite]:
+    """A minimal set of rules whose conjunction, with the facts, has no answer set.
+
+    The candidates are the labelled rules and every rule of the user's own files
+    (``user_files``); the unlabelled plumbing of the shipped knowledge base always holds.
+    """
+    labelled = {(str(l.path), l.line) for l in labels.values()}
+    users = {str(Path(p).resolve()) for p in user_files}
+
+    def guard(statement) -> bool:
+        begin = statement.location.begin
+        return (begin.filename, begin.line) in labelled or str(Path(begin.filename).resolve()) in users
+
+    guarded, sites = _guarded(statements, guard)
+    control = clingo.Control(["--warn=none"])
+    with clingo.ast.ProgramBuilder(control) as builder:
+        for statement in guarded:
+            builder.add(statement)
+    with control.backend() as backend:
+        for symbol in facts:
+            backend.add_rule([backend.add_atom(symbol)])
+    control.ground([("base", [])])
+    for atom in externals_on:
+        control.assign_external(atom, True)
+    # assumptions are passed as program literals, so the core comes back in the same terms
+    literal = {}
+    for i in range(len(sites)):
+        atom = control.symbolic_atoms[clingo.Function(_GUARD, [clingo.Number(i)])]
+        if atom is not None:
+            literal[i] = atom.literal
+    literal_of = {lit: i for i, lit in literal.items()}
+
+    def unsat(indices: list[int]) -> bool:
+        enabled = set(indices)
+        assumptions = [lit if i in enabled else -lit for i, lit in literal.items()]
+        return control.solve(assumptions=assumptions).unsatisfiable
+
+    core = [i for i in range(len(sites)) if i in literal]
+    if not unsat(core):
+        return []
+    # Deletion-based shrinking: drop each rule whose absence leaves the conflict in place;
+    # halves first, so a core of a few rules among hundreds takes few solves.
+    chunk = max(1, len(core) // 2)
+    while chunk >= 1:
+        index = 0
+        while index < len(core):
+            trial = core[:index] + core[index + chunk:]
+            if trial and unsat(trial):
+                core = trial
+            else:
+                index += chunk
+        chunk //= 2
+    by_site = {(str(l.path), l.line): l.label for l in labels.values()}
+    return [RuleSite(_display(sites[i][0]), sites[i][1], by_site.get((str(Path(sites[i][0])), sites[i][1]))) for i in core]
+
+
+def _display(path: str) -> str:
+    try:
+        return str(Path(path).resolve().relative_to(Path.cwd()))
+    except ValueError:
+        return path
+
+
+def unsatisfiable_error(sites: list[RuleSite]) -> KBError:
+    """The error for an unsatisfiable knowledge base, naming the conflicting rules."""
+    if not sites:
+        return KBError("the knowledge base is unsatisfiable, and no set of its rules alone explains it")
+    listed = "; ".join(site.describe() for site in sites)
+    return KBError(f"the knowledge base is unsatisfiable: these rules cannot hold together: {listed}")
