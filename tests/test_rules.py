@@ -125,7 +125,8 @@ def test_an_inconsistent_edit_names_a_minimal_set_of_conflicting_rules(run, tmp_
     assert "unsatisfiable" in err
     assert "rule(28) (kb/rules.lp:" in err and f"user(all_stable) ({edit}:2)" in err
     # a minimal set: nothing else is blamed (constraint 4, which uses rule 28, is not needed)
-    assert err.count("(") == 2
+    message = next(line for line in err.splitlines() if "unsatisfiable" in line)
+    assert len(message.split("cannot hold together: ")[1].split("; ")) == 2
     lone = tmp_path / "no_boxes.lp"
     lone.write_text("% no boxes\n:- desc_object(box).\n")
     code, _, err = run("query", "object(O)", "--rules", lone)
