@@ -74,14 +74,16 @@ class Answer:
     """The atoms of one answer set, indexed by predicate name and arity."""
 
     def __init__(self, atoms: list[clingo.Symbol]):
-        self._index: dict[tuple[str, int], list[clingo.Symbol]] = defaultdict(list)
-        for atom in atoms:
-            self._index[(atom.name, len(atom.arguments))].append(atom)
         self.atoms = atoms
+        self._rows: dict[tuple[str, int], list[tuple]] = {}
 
     def rows(self, name: str, arity: int) -> list[tuple]:
-        """The arguments of every ``name/arity`` atom, as Python values."""
-        return [tuple(to_python(arg) for arg in atom.arguments) for atom in self._index.get((name, arity), [])]
+        """The arguments of every ``name/arity`` atom, as Python values (converted on demand)."""
+        key = (name, arity)
+        if key not in self._rows:
+            self._rows[key] = [tuple(to_python(arg) for arg in atom.arguments)
+                               for atom in self.atoms if atom.match(name, arity)]
+        return self._rows[key]
 
 
 @dataclass(frozen=True)

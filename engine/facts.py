@@ -187,10 +187,8 @@ def parameter_facts(reasoning: dict) -> Iterator[Fact]:
         yield fact("param", key, milli(value))
 
 
-def descriptor_facts(descriptors: Descriptors) -> Iterator[Fact]:
-    """Every ``desc_`` and ``obs_`` fact of the knowledge base."""
-    for entry in descriptors.objects:
-        yield from object_facts(entry)
+def world_facts(descriptors: Descriptors) -> Iterator[Fact]:
+    """The ``desc_`` and ``obs_`` facts of the agents, supports and observations."""
     for entry in descriptors.agents:
         yield from agent_facts(entry)
     for entry in descriptors.supports:

@@ -54,13 +54,23 @@ class KnowledgeBase:
 
     def facts(self) -> list[F.Fact]:
         """Every input fact: descriptors, observations, parameters and geometry."""
-        result = list(F.descriptor_facts(self.descriptors))
+        result = self.world_facts()
+        for entry in self.descriptors.objects:
+            result.extend(self.object_facts(entry.name))
+        return result
+
+    def world_facts(self) -> list[F.Fact]:
+        """The facts about everything but the objects: agents, supports, observations, parameters."""
+        result = list(F.world_facts(self.descriptors))
         result.extend(F.parameter_facts(self.parameters["reasoning"]))
-        for metrics in self.metrics.values():
-            result.extend(F.geometry_facts(metrics))
         for name, top in self.support_tops.items():
             result.extend(F.support_geometry_facts(name, top))
         return result
+
+    def object_facts(self, name: str) -> list[F.Fact]:
+        """What one object's descriptor says and its geometry."""
+        entry = self.descriptors.by_name(name)
+        return [*F.object_facts(entry), *F.geometry_facts(self.metrics[name])]
 
     def label(self, term: str) -> Label | None:
         """The annotation of a rule label such as ``constraint(4)``, if one exists."""

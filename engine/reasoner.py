@@ -5,10 +5,12 @@
     answer = reasoner.solve()                        # the whole world
     answer = reasoner.solve({"object": "cylinder"})  # restricted to a scene's parts
 
-The knowledge base is grounded once per :class:`Reasoner`, on first use, with the scene
-(``scope``) and the strategy generator (``generating``) as external atoms; every solve
-switches them and solves again (multi-shot solving), so a query costs a solve, not a
-grounding.
+A query about one object (a scene, an object's affordances) is solved on a control grounded
+for that object alone: its facts and the rest of the world's (agents, supports, parameters),
+so its cost does not grow with the number of objects. The rest of the scope (orientation,
+support, receiver, ...) and the strategy generator (``generating``) are external atoms
+switched between solves, so every scene of an object shares one grounding. A query without
+an object uses a control grounded for the whole world.
 """
 
 from __future__ import annotations
@@ -29,34 +31,57 @@ ENUMERATED = {("plan_step", 3), ("planning_scene", 5), ("option", 2), ("rejected
 class Reasoner:
     """Solves a loaded knowledge base, optionally restricted to a scene."""
 
+    #: Grounded controls kept (the world's and the most recent objects').
+    CACHED_CONTROLS = 8
+
     def __init__(self, kb: KnowledgeBase, allow_scripts: bool = False):
         self.kb = kb
         self.allow_scripts = allow_scripts
         self._statements = parse_programs(kb.rule_files, allow_scripts)
-        self._control: clingo.Control | None = None
+        self._controls: dict[str | None, clingo.Control] = {}  # by object; None: the world
+        self._on: dict[str | None, list[clingo.Symbol]] = {}
+        self._world_facts = F.symbols(kb.world_facts())
+        self._known_scope = self._scope_values()
         self.messages: Messages | None = None
-        self._switched: list[clingo.Symbol] = []
+        self._facts: list[clingo.Symbol] | None = None  # the facts of the last scoped control
 
-    def _grounded(self) -> clingo.Control:
-        if self._control is None:
-            control, messages = make_control()
-            add_statements(control, self._statements)
-            show_signatures(control, ENUMERATED)
-            ground(control, messages, F.symbols(self.kb.facts()))
-            self._control, self.messages = control, messages
-        return self._control
+    def _control(self, facts: list[clingo.Symbol]) -> clingo.Control:
+        control, messages = make_control()
+        add_statements(control, self._statements)
+        show_signatures(control, ENUMERATED)
+        ground(control, messages, facts)
+        self.messages = messages
+        return control
 
     def _switch(self, scope: dict[str, str], generating: bool) -> clingo.Control:
+        """The grounded control of the scope's object (or of the whole world), with the rest of
+        the scope and the generator switched on as external atoms."""
         self._check_scope(scope)
-        control = self._grounded()
-        for atom in self._switched:
+        obj = scope.get("object")
+        control = self._controls.get(obj)
+        if control is None:
+            if obj is None:
+                facts = F.symbols(self.kb.facts())
+            else:
+                facts = self._world_facts + F.symbols([*self.kb.object_facts(obj), *F.scope_facts({"object": obj})])
+            control = self._control(facts)
+            if len(self._controls) >= self.CACHED_CONTROLS:
+                self._controls.pop(next(iter(self._controls)))
+            self._controls[obj] = control
+            self._on[obj] = []
+        self._facts = self._facts_of(obj)
+        for atom in self._on[obj]:
             control.assign_external(atom, False)
-        self._switched = [fact.symbol() for fact in F.scope_facts(scope)]
-        if generating:
-            self._switched.append(clingo.Function("generating"))
-        for atom in self._switched:
+        self._on[obj] = [f.symbol() for f in F.scope_facts({k: v for k, v in scope.items() if k != "object"})]
+        for atom in self._on[obj]:
             control.assign_external(atom, True)
+        control.assign_external(clingo.Function("generating"), generating)
         return control
+
+    def _facts_of(self, obj: str | None) -> list[clingo.Symbol]:
+        if obj is None:
+            return F.symbols(self.kb.facts())
+        return self._world_facts + F.symbols([*self.kb.object_facts(obj), *F.scope_facts({"object": obj})])
 
     def solve(self, scope: dict[str, str] | None = None, shown_only: bool = False) -> Answer:
         """The answer set of the knowledge base for a scope (stratified: exactly one); with
@@ -69,8 +94,9 @@ class Reasoner:
         from .diagnosis import minimal_conflict, unsatisfiable_error
 
         user_files = [p for p in self.kb.rule_files if self.kb.root.resolve() not in p.resolve().parents]
-        raise unsatisfiable_error(minimal_conflict(self._statements, F.symbols(self.kb.facts()), self.kb.labels,
-                                                   self._switched, user_files))
+        obj = (scope or {}).get("object")
+        raise unsatisfiable_error(minimal_conflict(self._statements, self._facts, self.kb.labels,
+                                                   self._on.get(obj, []), user_files))
 
     def enumerate(self, scope: dict[str, str]) -> list[Answer]:
         """Every answer set with the strategy generator on: one per feasible strategy, each
@@ -81,7 +107,15 @@ class Reasoner:
             return [Answer(model.symbols(shown=True)) for model in handle]
 
     def _check_scope(self, scope: dict[str, str]) -> None:
-        known = {
+        known = self._known_scope
+        for key, value in scope.items():
+            if key not in known:
+                raise KBError(f"unknown scene field {key!r} (known: {', '.join(known)})")
+            if value not in known[key]:
+                raise KBError(f"unknown {key} {value!r} (known: {', '.join(known[key])})")
+
+    def _scope_values(self) -> dict[str, list[str]]:
+        return {
             "object": [e.name for e in self.kb.descriptors.objects],
             "support": [e.name for e in self.kb.descriptors.supports],
             "orientation": sorted({o for m in self.kb.metrics.values() for o in m["orientations"]}),
@@ -89,8 +123,3 @@ class Reasoner:
             "manipulator": [e.name for e in self.kb.descriptors.agents if "manipulator" in e.data["roles"]],
             "human_attentive": ["yes", "no"],
         }
-        for key, value in scope.items():
-            if key not in known:
-                raise KBError(f"unknown scene field {key!r} (known: {', '.join(known)})")
-            if value not in known[key]:
-                raise KBError(f"unknown {key} {value!r} (known: {', '.join(known[key])})")

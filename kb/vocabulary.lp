@@ -59,9 +59,9 @@ pedestal(S) :- surface(S), geom_support_top(S, _, Area), param(narrow_top_area, 
 
 % --- the configurations a query considers -------------------------------------------------
 % Every object in every orientation on every support, unless `scope` narrows it to a scene.
-% The scope is a set of external atoms, so one grounding serves every scene: the engine
-% switches them on and off between solves.
-#external scope(object, O) : desc_object(O).
+% The engine gives scope(object, O) as a fact (a control per object); the rest of a scene is
+% external atoms, switched between solves, so one grounding serves every scene of an object.
+#defined scope/2.
 #external scope(orientation, Or) : geom_orientation(_, Or).
 #external scope(support, S) : desc_support(S).
 #external scope(receiver, R) : desc_role(R, receiver).
