@@ -60,13 +60,30 @@ def main() -> None:
         times.append(time.perf_counter() - start)
     report("in process: load the KB (cached geometry), parse, ground and solve one scene", times, 0.100)
 
-    reasoner = Reasoner(load_kb())
+    kb = load_kb()
+    times = []
+    for _ in range(args.runs * 2):
+        start = time.perf_counter()
+        Reasoner(kb).solve({"object": "box_with_handles", "orientation": "flat", "support": "table"})
+        times.append(time.perf_counter() - start)
+    report("in process: parse the rules, ground and solve one scene (KB loaded)", times, 0.020)
+
+    reasoner = Reasoner(kb)
+    times = []
+    for _ in range(args.runs * 2):
+        reasoner._controls.clear()  # force a fresh grounding for the object
+        start = time.perf_counter()
+        reasoner.solve({"object": "box_with_handles", "orientation": "flat", "support": "table"})
+        times.append(time.perf_counter() - start)
+    report("in process: ground and solve one scene (KB loaded, rules parsed)", times, 0.020)
+
+    reasoner.solve({"object": "box_with_handles"})
     times = []
     for _ in range(args.runs * 4):
         start = time.perf_counter()
         reasoner.solve({"object": "box_with_handles", "orientation": "flat", "support": "table"})
         times.append(time.perf_counter() - start)
-    report("in process: ground and solve one scene (KB loaded, rules parsed)", times, 0.020)
+    report("in process: solve one more scene of an object already grounded", times, 0.020)
 
     times = []
     for _ in range(args.runs):

@@ -40,7 +40,7 @@ def derive_catalogue(reasoner: Reasoner, set_name: str) -> Catalogue:
     known = scene_sets(reasoner)
     if set_name not in known:
         raise KBError(f"unknown scene set {set_name!r} (known: {', '.join(known)})")
-    answer = reasoner.solve()
+    answer = reasoner.solve(shown_only=True)
     raw, kept, reasons = read_catalogue(answer)
     factor = "approach" if any(row == (set_name, "approach") for row in answer.rows("set_factor", 2)) else "receiver"
     order = _ordering(reasoner)

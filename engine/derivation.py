@@ -991,12 +991,21 @@ class _Model:
 class _Explainer:
     """Explains atoms of one model with one program; remembers the subtrees it built."""
 
+    #: How many rule instances one explanation may try in all while looking for a tree
+    #: without cycle nodes (only recursive programs need more than one per atom).
+    BUDGET = 2000
+
     def __init__(self, program: _Program, model: _Model, labels: dict, max_depth: int):
         self.program, self.model, self.labels, self.max_depth = program, model, labels, max_depth
         self._memo: dict[tuple[clingo.Symbol, int], Derivation] = {}
+        self._budget = self.BUDGET
 
     def explain(self, atom: clingo.Symbol, depth: int, path: frozenset) -> tuple[Derivation, bool]:
-        """The derivation of ``atom`` and whether it contains a cycle node."""
+        """The derivation of ``atom`` and whether it contains a cycle node.
+
+        Instances whose body avoids the atoms on ``path`` are tried first; if the tree of an
+        instance still has a cycle node, the next instance is tried (within the budget), and
+        failing all, the first tree found is kept."""
         if atom in path:
             return Derivation(atom, "cycle", None, None, (), ()), True
         key = _key(atom)
@@ -1007,25 +1016,31 @@ class _Explainer:
         if (atom, depth) in self._memo:
             return self._memo[(atom, depth)], False
         path = path | {atom}
-        found = self._first_instance(atom, key, avoid=path) or self._first_instance(atom, key, avoid=None)
-        if found is None:
+        first = None
+        for rule, children, conditions in itertools.chain(self._instances(atom, key, path),
+                                                          self._instances(atom, key, None)):
+            self._budget -= 1
+            explained = [self.explain(child, depth + 1, path) for child in children]
+            node = Derivation(atom, "rule", rule.location, self.labels.get((_resolved(rule.filename), rule.line)),
+                              tuple(child for child, _ in explained), tuple(conditions))
+            if not any(cycle for _, cycle in explained):
+                self._memo[(atom, depth)] = node
+                return node, False
+            first = first or node
+            if self._budget <= 0:
+                break
+        if first is None:
             return self._fact(atom), False  # no rule instance: an input fact (or a rule we cannot read)
-        rule, children, conditions = found
-        explained = [self.explain(child, depth + 1, path) for child in children]
-        node = Derivation(atom, "rule", rule.location, self.labels.get((_resolved(rule.filename), rule.line)),
-                          tuple(child for child, _ in explained), tuple(conditions))
-        has_cycle = any(cycle for _, cycle in explained)
-        if not has_cycle:
-            self._memo[(atom, depth)] = node
-        return node, has_cycle
+        return first, True
 
     def _fact(self, atom: clingo.Symbol) -> Derivation:
         if atom not in self.model.atoms:
             raise ValueError(f"{atom} does not hold in this answer set")
         return Derivation(atom, "fact", None, None, (), ())
 
-    def _first_instance(self, atom, key, avoid):
-        """The first rule instance deriving ``atom``: (rule, body atoms, condition texts)."""
+    def _instances(self, atom, key, avoid) -> Iterator[tuple[_Rule, list, list]]:
+        """The rule instances deriving ``atom``, rules in file order: (rule, body atoms,
+        condition texts)."""
         for rule in self.program.rules_for(key):
             for head in rule.heads:
                 for bindings, postponed in _unify(head, atom, {}):
@@ -1034,8 +1049,7 @@ class _Explainer:
                         children = [notes[i] for i, lit in enumerate(rule.body) if isinstance(lit, _Positive)]
                         conditions = [notes[i] for i, lit in enumerate(rule.body)
                                       if not isinstance(lit, _Positive) and notes.get(i)]
-                        return rule, children, conditions
-        return None
+                        yield rule, children, conditions
 
     def solve(self, literals: list, bindings: dict, avoid) -> Iterator[tuple[dict, dict]]:
         """Every instantiation of a conjunction of literals in the model, as (bindings, notes

@@ -6,11 +6,11 @@
     answer = reasoner.solve({"object": "cylinder"})  # restricted to a scene's parts
 
 A query about one object (a scene, an object's affordances) is solved on a control grounded
-for that object alone: its facts and the rest of the world's (agents, supports, parameters),
-so its cost does not grow with the number of objects. The rest of the scope (orientation,
-support, receiver, ...) and the strategy generator (``generating``) are external atoms
-switched between solves, so every scene of an object shares one grounding. A query without
-an object uses a control grounded for the whole world.
+for that object (and manipulator) alone: its facts and the rest of the world's (agents,
+supports, parameters), so its cost does not grow with the number of objects. The rest of the
+scope (orientation, support, receiver, ...) and the strategy generator (``generating``) are
+external atoms switched between solves, so every scene of an object shares one grounding. A
+query without an object uses a control grounded for the whole world.
 """
 
 from __future__ import annotations
@@ -23,9 +23,12 @@ from .errors import KBError
 from .kb import KnowledgeBase
 from .solver import Messages, add_statements, ground, make_control, parse_programs, show_signatures
 
-#: Predicates read back from every model when enumerating strategies (see engine.strategies).
+#: The shown predicates: what enumerating strategies reads from every model (see
+#: engine.strategies) and what the scene catalogue reads (see engine.catalogue); reading only
+#: these keeps large answer sets cheap.
 ENUMERATED = {("plan_step", 3), ("planning_scene", 5), ("option", 2), ("rejected", 4), ("impossible_at", 1),
-              ("wording", 3), ("handoff", 2)}
+              ("wording", 3), ("handoff", 2),
+              ("raw_scene", 2), ("catalogue", 2), ("drop", 4), ("set_factor", 2)}
 
 
 class Reasoner:
@@ -38,8 +41,8 @@ class Reasoner:
         self.kb = kb
         self.allow_scripts = allow_scripts
         self._statements = parse_programs(kb.rule_files, allow_scripts)
-        self._controls: dict[str | None, clingo.Control] = {}  # by object; None: the world
-        self._on: dict[str | None, list[clingo.Symbol]] = {}
+        self._controls: dict[tuple, clingo.Control] = {}  # by (object, manipulator); None: all
+        self._on: dict[tuple, list[clingo.Symbol]] = {}
         self._world_facts = F.symbols(kb.world_facts())
         self._known_scope = self._scope_values()
         self.messages: Messages | None = None
@@ -53,35 +56,36 @@ class Reasoner:
         self.messages = messages
         return control
 
+    #: Scope keys given as facts: each value gets a grounding of its own.
+    GROUNDED_KEYS = ("object", "manipulator")
+
     def _switch(self, scope: dict[str, str], generating: bool) -> clingo.Control:
-        """The grounded control of the scope's object (or of the whole world), with the rest of
-        the scope and the generator switched on as external atoms."""
+        """The grounded control of the scope's object and manipulator (or of the whole world),
+        with the rest of the scope and the generator switched on as external atoms."""
         self._check_scope(scope)
-        obj = scope.get("object")
-        control = self._controls.get(obj)
+        key = tuple(scope.get(k) for k in self.GROUNDED_KEYS)
+        self._facts = self._facts_of(key)
+        control = self._controls.get(key)
         if control is None:
-            if obj is None:
-                facts = F.symbols(self.kb.facts())
-            else:
-                facts = self._world_facts + F.symbols([*self.kb.object_facts(obj), *F.scope_facts({"object": obj})])
-            control = self._control(facts)
+            control = self._control(self._facts)
             if len(self._controls) >= self.CACHED_CONTROLS:
                 self._controls.pop(next(iter(self._controls)))
-            self._controls[obj] = control
-            self._on[obj] = []
-        self._facts = self._facts_of(obj)
-        for atom in self._on[obj]:
+            self._controls[key] = control
+            self._on[key] = []
+        for atom in self._on[key]:
             control.assign_external(atom, False)
-        self._on[obj] = [f.symbol() for f in F.scope_facts({k: v for k, v in scope.items() if k != "object"})]
-        for atom in self._on[obj]:
+        self._on[key] = [f.symbol() for f in F.scope_facts({k: v for k, v in scope.items() if k not in self.GROUNDED_KEYS})]
+        for atom in self._on[key]:
             control.assign_external(atom, True)
         control.assign_external(clingo.Function("generating"), generating)
         return control
 
-    def _facts_of(self, obj: str | None) -> list[clingo.Symbol]:
-        if obj is None:
-            return F.symbols(self.kb.facts())
-        return self._world_facts + F.symbols([*self.kb.object_facts(obj), *F.scope_facts({"object": obj})])
+    def _facts_of(self, key: tuple) -> list[clingo.Symbol]:
+        obj, manipulator = key
+        fixed = F.symbols(F.scope_facts({k: v for k, v in zip(self.GROUNDED_KEYS, key) if v is not None}))
+        objects = F.symbols(self.kb.object_facts(obj)) if obj is not None else [
+            f.symbol() for entry in self.kb.descriptors.objects for f in self.kb.object_facts(entry.name)]
+        return self._world_facts + objects + fixed
 
     def solve(self, scope: dict[str, str] | None = None, shown_only: bool = False) -> Answer:
         """The answer set of the knowledge base for a scope (stratified: exactly one); with
@@ -94,9 +98,9 @@ class Reasoner:
         from .diagnosis import minimal_conflict, unsatisfiable_error
 
         user_files = [p for p in self.kb.rule_files if self.kb.root.resolve() not in p.resolve().parents]
-        obj = (scope or {}).get("object")
+        key = tuple((scope or {}).get(k) for k in self.GROUNDED_KEYS)
         raise unsatisfiable_error(minimal_conflict(self._statements, self._facts, self.kb.labels,
-                                                   self._on.get(obj, []), user_files))
+                                                   self._on.get(key, []), user_files))
 
     def enumerate(self, scope: dict[str, str]) -> list[Answer]:
         """Every answer set with the strategy generator on: one per feasible strategy, each

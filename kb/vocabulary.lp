@@ -59,13 +59,13 @@ pedestal(S) :- surface(S), geom_support_top(S, _, Area), param(narrow_top_area, 
 
 % --- the configurations a query considers -------------------------------------------------
 % Every object in every orientation on every support, unless `scope` narrows it to a scene.
-% The engine gives scope(object, O) as a fact (a control per object); the rest of a scene is
-% external atoms, switched between solves, so one grounding serves every scene of an object.
+% The engine gives scope(object, O) and scope(manipulator, A) as facts (a control per object
+% and manipulator); the rest of a scene is external atoms, switched between solves, so one
+% grounding serves every scene of an object.
 #defined scope/2.
 #external scope(orientation, Or) : geom_orientation(_, Or).
 #external scope(support, S) : desc_support(S).
 #external scope(receiver, R) : desc_role(R, receiver).
-#external scope(manipulator, A) : desc_role(A, manipulator).
 #external scope(human_attentive, (yes; no)).
 scoped(K) :- scope(K, _).
 in_scope(object, O)      :- object(O), not scoped(object).
