@@ -16,7 +16,7 @@ import clingo
 import clingo.ast
 
 from .errors import KBError
-from .kb import Label
+from .kb import Label, display_path
 
 _GUARD = "__rule_enabled"
 
@@ -79,13 +79,12 @@ def minimal_conflict(statements: list, facts: list[clingo.Symbol], labels: dict[
     control.ground([("base", [])])
     for atom in externals_on:
         control.assign_external(atom, True)
-    # assumptions are passed as program literals, so the core comes back in the same terms
+    # each guard is assumed true (rule in) or false (rule out): program literals
     literal = {}
     for i in range(len(sites)):
         atom = control.symbolic_atoms[clingo.Function(_GUARD, [clingo.Number(i)])]
         if atom is not None:
             literal[i] = atom.literal
-    literal_of = {lit: i for i, lit in literal.items()}
 
     def unsat(indices: list[int]) -> bool:
         enabled = set(indices)
@@ -108,14 +107,7 @@ def minimal_conflict(statements: list, facts: list[clingo.Symbol], labels: dict[
                 index += chunk
         chunk //= 2
     by_site = {(str(l.path), l.line): l.label for l in labels.values()}
-    return [RuleSite(_display(sites[i][0]), sites[i][1], by_site.get((str(Path(sites[i][0])), sites[i][1]))) for i in core]
-
-
-def _display(path: str) -> str:
-    try:
-        return str(Path(path).resolve().relative_to(Path.cwd()))
-    except ValueError:
-        return path
+    return [RuleSite(display_path(sites[i][0]), sites[i][1], by_site.get((str(Path(sites[i][0])), sites[i][1]))) for i in core]
 
 
 def unsatisfiable_error(sites: list[RuleSite]) -> KBError:

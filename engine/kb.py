@@ -37,7 +37,7 @@ class Label:
 
     def location(self) -> str:
         """``file:line`` of the rule, relative to the working directory when possible."""
-        return f"{_display(self.path)}:{self.line}"
+        return f"{display_path(self.path)}:{self.line}"
 
 
 @dataclass
@@ -179,9 +179,10 @@ def _resolved(entry) -> dict:
     return data
 
 
-def _display(path: Path) -> str:
+def display_path(path) -> str:
+    """A path relative to the working directory when it lies below it."""
     try:
-        return str(path.resolve().relative_to(Path.cwd()))
+        return str(Path(path).resolve().relative_to(Path.cwd()))
     except ValueError:
         return str(path)
 

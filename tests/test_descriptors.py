@@ -9,7 +9,6 @@ import pytest
 from engine.descriptors import load_descriptors
 from engine.errors import KBError
 
-from conftest import KB
 
 
 def test_shipped_descriptors_cover_the_thesis_world(kb):
