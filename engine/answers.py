@@ -77,6 +77,10 @@ class Answer:
         self.atoms = atoms
         self._rows: dict[tuple[str, int], list[tuple]] = {}
 
+    def symbols(self, name: str, arity: int) -> list[clingo.Symbol]:
+        """The ``name/arity`` atoms themselves."""
+        return [atom for atom in self.atoms if atom.match(name, arity)]
+
     def rows(self, name: str, arity: int) -> list[tuple]:
         """The arguments of every ``name/arity`` atom, as Python values (converted on demand)."""
         key = (name, arity)

@@ -9,12 +9,13 @@ from typing import Any
 
 from .answers import Reason, read_affordances, read_configurations, read_repertoire, words
 from .catalogue import derive_catalogue, display_support, draw, scene_record
+from .derivation import explain_atom, label_index, to_dict, to_dot
 from .errors import KBError
 from .kb import load_kb, pack_file, stderr_progress
 from .parser import get_parser
 from .pattern import find, parse_pattern
 from .reasoner import Reasoner
-from .render import plan_table, rejection_dot, scene_words
+from .render import derivation_text, plan_table, rejection_dot, scene_words
 from .strategies import PlanScene, plan as plan_scene, resolve_scene, strategy_record
 
 
@@ -272,9 +273,16 @@ def cmd_explain(reasoner: Reasoner, args) -> dict:
     rejections = [r for r in plan.rejections
                   if (args.step is None or r.step == args.step)
                   and (args.value is None or args.value.lower() in (r.text or str(r.value)).lower())]
-    records = [{"step": r.step, "value": r.text, "term": str(r.value), **reason_record(reasoner, r.reason)} for r in rejections]
+    trees = derivations(reasoner, plan.scene, rejections)
+    records = [{"step": r.step, "value": r.text, "term": str(r.value), **reason_record(reasoner, r.reason),
+                "derivation": to_dict(tree)} for r, tree in zip(rejections, trees)]
     payload = {"scene": plan.scene.scope(), "feasible": len(plan.strategies), "impossible": plan.impossible,
                "impossible_steps": plan.impossible_steps, "rejected": records}
+    if args.format == "dot" and len(trees) == 1:
+        dot = to_dot(trees[0], "explanation")
+        if args.png:
+            _render_png(dot, args.png)
+        return {"text": dot, "json": payload}
     if args.format == "dot":
         def location(label: str) -> str:
             found = reasoner.kb.label(label)
@@ -287,6 +295,7 @@ def cmd_explain(reasoner: Reasoner, args) -> dict:
                                          else f"impossible at step {', '.join(map(str, plan.impossible_steps)) or '?'}")]
     if not rejections:
         lines.append("no explanation: nothing was rejected" + (" for that step or value" if args.step or args.value else ""))
+    shown: set = set()  # atoms already explained: later trees point back to them
     for step in sorted({r.step for r in rejections}):
         lines.append(f"\nstep {step} ({names.get(step, '')}):")
         for r in (r for r in rejections if r.step == step):
@@ -296,7 +305,19 @@ def cmd_explain(reasoner: Reasoner, args) -> dict:
             if label:
                 lines.append(f"      {label.text}")
             lines.append(f"      because: {words(r.reason.detail)}")
+            lines.append("      derivation (down to descriptor and geometry facts):")
+            lines.extend("        " + line for line in derivation_text(trees[rejections.index(r)], seen=shown))
     return {"text": "\n".join(lines), "json": payload}
+
+
+def derivations(reasoner: Reasoner, scene: PlanScene, rejections) -> list:
+    """The derivation tree of each rejection: the rules and facts that made it hold."""
+    answer = reasoner.solve(scene.scope())
+    atoms = frozenset(answer.atoms)
+    by_key = {(s.arguments[0].number, str(s.arguments[1]), str(s.arguments[2])): s for s in answer.symbols("rejected", 4)}
+    labels = label_index(reasoner.kb.labels)
+    return [explain_atom(by_key[(r.step, str(r.value), r.reason.label)], reasoner.statements, atoms, labels, max_depth=8)
+            for r in rejections]
 
 
 def _render_png(dot: str, path) -> None:

@@ -620,7 +620,10 @@ class _Comparison(_Literal):
                         return
             return
         for operands in self.alternatives:
-            ground, pattern = self._binding_sides(operands, bindings)
+            sides = self._binding_sides(operands, bindings)
+            if sides is None:  # this alternative of a pool binds nothing: it cannot be evaluated
+                continue
+            ground, pattern = sides
             for value in _values(ground, bindings):
                 for next_bindings, postponed in _unify(pattern, value, bindings):
                     yield next_bindings, _comparison_text(operands, self.ops, (value, value), next_bindings), postponed
@@ -652,12 +655,12 @@ class _Aggregate(_Literal):
         self.negated, self.text = negated, text
         self.local_vars = frozenset().union(*(term.vars for terms, condition in elements for term in terms),
                                             *(lit.variables() for terms, condition in elements for lit in condition))
-        self.global_vars = frozenset()  # set by _compile_rule once the whole rule is known
+        self.global_vars = frozenset()  # set by _set_global_vars once the whole rule is known
         self.unsupported = next((lit.unsupported for terms, condition in elements for lit in condition
                                  if lit.unsupported), None)
 
     def variables(self):
-        guards = [term.vars for guard in (self.left, self.right) if guard for term in (guard[1],)]
+        guards = [guard[1].vars for guard in (self.left, self.right) if guard]
         return (self.global_vars | frozenset().union(*guards)) - {"_"}
 
     def _binding_guard(self, bindings):
@@ -676,7 +679,7 @@ class _Aggregate(_Literal):
         if all(_is_ground(term, bindings) for _, term in guards):
             return (_TEST, 0)
         binding = self._binding_guard(bindings)
-        if binding and all(_is_ground(term, bindings) for guard in guards if guard is not binding for term in (guard[1],)):
+        if binding and all(_is_ground(guard[1], bindings) for guard in guards if guard is not binding):
             return (_BIND, 0)
         return None
 

@@ -21,15 +21,7 @@ from . import facts as F
 from .answers import Answer
 from .errors import KBError
 from .kb import KnowledgeBase
-from .solver import Messages, add_statements, ground, make_control, parse_programs, show_signatures
-
-#: The shown predicates: what enumerating strategies reads from every model (see
-#: engine.strategies) and what the scene catalogue reads (see engine.catalogue); reading only
-#: these keeps large answer sets cheap.
-ENUMERATED = {("plan_step", 3), ("planning_scene", 5), ("option", 2), ("rejected", 4), ("impossible_at", 1),
-              ("wording", 3), ("handoff", 2),
-              ("raw_scene", 2), ("catalogue", 2), ("drop", 4), ("set_factor", 2)}
-
+from .solver import Messages, add_statements, ground, make_control, parse_programs
 
 class Reasoner:
     """Solves a loaded knowledge base, optionally restricted to a scene."""
@@ -41,6 +33,7 @@ class Reasoner:
         self.kb = kb
         self.allow_scripts = allow_scripts
         self._statements = parse_programs(kb.rule_files, allow_scripts)
+        self.statements = self._statements  # the parsed rules, for explanations
         self._controls: dict[tuple, clingo.Control] = {}  # by (object, manipulator); None: all
         self._on: dict[tuple, list[clingo.Symbol]] = {}
         self._world_facts = F.symbols(kb.world_facts())
@@ -51,7 +44,6 @@ class Reasoner:
     def _control(self, facts: list[clingo.Symbol]) -> clingo.Control:
         control, messages = make_control()
         add_statements(control, self._statements)
-        show_signatures(control, ENUMERATED)
         ground(control, messages, facts)
         self.messages = messages
         return control
@@ -89,7 +81,7 @@ class Reasoner:
 
     def solve(self, scope: dict[str, str] | None = None, shown_only: bool = False) -> Answer:
         """The answer set of the knowledge base for a scope (stratified: exactly one); with
-        ``shown_only``, only its atoms of the predicates in :data:`ENUMERATED`."""
+        ``shown_only``, only the atoms that kb/show.lp shows."""
         control = self._switch(scope or {}, generating=False)
         control.configuration.solve.models = 1
         with control.solve(yield_=True) as handle:
@@ -104,7 +96,7 @@ class Reasoner:
 
     def enumerate(self, scope: dict[str, str]) -> list[Answer]:
         """Every answer set with the strategy generator on: one per feasible strategy, each
-        holding only the predicates in :data:`ENUMERATED`."""
+        holding only the atoms that kb/show.lp shows (its steps)."""
         control = self._switch(scope, generating=True)
         control.configuration.solve.models = 0
         with control.solve(yield_=True) as handle:

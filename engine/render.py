@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from .answers import words
+from .kb import display_path
 from .strategies import Plan
 
 
@@ -58,3 +59,29 @@ def rejection_dot(plan: Plan, rejections, location) -> str:
         lines.append(f'  {rule_id} -> {fact_id} [label="because"];')
     lines.append("}")
     return "\n".join(lines)
+
+
+def derivation_text(tree, indent: str = "", seen: set | None = None) -> list[str]:
+    """A derivation tree as indented lines; an atom explained once is not explained again
+    (``(see above)``), which keeps the scene's own derivation from repeating."""
+    seen = set() if seen is None else seen
+    if tree.kind == "rule":
+        where = " ".join(part for part in (tree.label, _relative(tree.location)) if part)
+        head = f"{indent}{tree.atom}   [{where}]"
+    else:
+        head = f"{indent}{tree.atom}   ({'fact' if tree.kind == 'fact' else tree.kind})"
+    if tree.atom in seen and tree.children:
+        return [f"{indent}{tree.atom}   (see above)"]
+    seen.add(tree.atom)
+    lines = [head] + [f"{indent}  if {condition}" for condition in tree.conditions]
+    for child in tree.children:
+        lines.extend(derivation_text(child, indent + "  ", seen))
+    return lines
+
+
+def _relative(location: str | None) -> str | None:
+    """``file:line`` with the file relative to the working directory when it lies below it."""
+    if not location:
+        return location
+    path, _, line = location.rpartition(":")
+    return f"{display_path(path)}:{line}"

@@ -48,10 +48,6 @@ def make_control(arguments: Iterable[str] = ()) -> tuple[clingo.Control, Message
     return control, messages
 
 
-_POSITION = clingo.ast.Position("<engine>", 1, 1)
-_LOCATION = clingo.ast.Location(_POSITION, _POSITION)
-
-
 def _location(stm) -> str:
     begin = stm.location.begin
     return f"{begin.filename}:{begin.line}:{begin.column}"
@@ -109,14 +105,6 @@ def ground(control: clingo.Control, messages: Messages, facts: list[clingo.Symbo
         raise KBError(_format_errors(messages, "grounding stopped because of errors")) from None
     if messages.errors:
         raise KBError(_format_errors(messages, "grounding stopped because of errors"))
-
-
-def show_signatures(control: clingo.Control, shown: set[tuple[str, int]]) -> None:
-    """Show the predicates (name, arity): ``model.symbols(shown=True)`` then returns only
-    those, which keeps enumerating large answer sets cheap."""
-    with clingo.ast.ProgramBuilder(control) as builder:
-        for name, arity in sorted(shown):
-            builder.add(clingo.ast.ShowSignature(_LOCATION, name, arity, True))
 
 
 def _format_errors(messages: Messages, fallback: str) -> str:

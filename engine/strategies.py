@@ -58,10 +58,10 @@ def resolve_scene(reasoner: Reasoner, obj: str, orientation: str, support: str, 
     return PlanScene(obj, orientation, support, receiver, manipulator, human_attentive)
 
 
-def analyse(reasoner: Reasoner, scene: PlanScene, answer=None):
+def analyse(reasoner: Reasoner, scene: PlanScene):
     """Options, rejections, impossible steps and the social hand-off of a scene (one
-    deterministic solve, unless an answer set of the generator is given)."""
-    answer = answer or reasoner.solve(scene.scope(), shown_only=True)
+    deterministic solve, the generator off)."""
+    answer = reasoner.solve(scene.scope(), shown_only=True)
     if not answer.rows("planning_scene", 5):
         raise KBError(
             f"not a scene to plan: {scene.object} {scene.orientation} on {scene.support} to {scene.receiver} "
@@ -73,9 +73,8 @@ def analyse(reasoner: Reasoner, scene: PlanScene, answer=None):
 
 def plan(reasoner: Reasoner, scene: PlanScene) -> Plan:
     """Every feasible strategy of the scene, with the analysis of its step options."""
-    # the analysis atoms are the same in every answer set: the first one serves as the analysis
-    models = reasoner.enumerate(scene.scope())
-    options, rejections, impossible, handoff = analyse(reasoner, scene, models[0] if models else None)
+    options, rejections, impossible, handoff = analyse(reasoner, scene)
+    models = reasoner.enumerate(scene.scope()) if not impossible else []
     strategies = sorted((read_strategy(m) for m in models), key=_strategy_key)
     return Plan(scene, strategies, options, rejections, impossible, handoff)
 

@@ -147,6 +147,20 @@ def test_min_and_max_aggregates():
     assert explain(rules, facts, "first(2)").conditions == ("N = #min { K,M: order(M,K) } [= 2]",)
 
 
+def test_a_sum_aggregate_and_a_guard_bound_by_the_head():
+    rules = "total(S) :- S = #sum { W, P : weight(P, W) }. heavy :- 10 < #sum { W, P : weight(P, W) }."
+    facts = ("weight(a,4)", "weight(b,4)", "weight(c,5)")
+    assert explain(rules, facts, "total(13)").conditions == ("S = #sum { W,P: weight(P,W) } [= 13]",)
+    assert explain(rules, facts, "heavy").conditions == ("10 < #sum { W,P: weight(P,W) } [= 13]",)
+
+
+def test_a_choice_head():
+    rules = "{ chosen(N, V) : option(N, V) } = 1 :- step(N). :- chosen(1, b)."
+    d = explain(rules, ("step(1)", "option(1,a)", "option(1,b)"), "chosen(1,a)")
+    assert d.conditions == ("choice 1 = { chosen(N,V): option(N,V) }",)
+    assert [str(c.atom) for c in d.children] == ["step(1)", "option(1,a)"]
+
+
 def test_arithmetic_in_the_head_is_checked_after_the_body():
     rules = """cavity_volume(B, (W * D / 1000) / 10 * (H / 10) / 10) :- opening(B, W, D), depth(B, H).
                object_span(O, C - D / 2, C + D / 2) :- hold_height(O, C), height(O, D)."""

@@ -177,3 +177,24 @@ def test_the_japan_gift_pack_makes_hand_overs_two_handed(run):
     assert json.loads(run("plan", *bin_scene, "--json", "--pack", "japan_gifts")[1]) == json.loads(run("plan", *bin_scene, "--json")[1])
     code, _, err = run("plan", *scene, "--pack", "klingon")
     assert code == 2 and "unknown rule pack 'klingon'" in err
+
+
+def test_explain_shows_the_derivation_down_to_geometry_and_descriptors(run):
+    args = ["explain", "--object", "box_with_handles", "--support", "hang", "--orientation", "flat", "--receiver", "xylo",
+            "--step", "7"]
+    code, out, err = run(*args)
+    assert code == 0, err
+    assert "derivation (down to descriptor and geometry facts):" in out
+    assert "falls_between_arms(box_with_handles,flat,xylo)   [criterion(xylo_arm_gap) kb/constraints/capability.lp:" in out
+    assert "geom_body_largest_horizontal_dimension(box_with_handles,flat,14000)   (fact)" in out
+    assert "desc_receiving(xylo,arm_gap,22000)   (fact)" in out
+    assert "if 14000 < 22000+1000 [14000 < 23000]" in out
+    code, out, _ = run(*args, "--format", "json")
+    tree = next(r for r in json.loads(out)["rejected"] if r["label"] == "criterion(xylo_lay_across)")["derivation"]
+
+    def leaves(node):
+        return [node["atom"]] if not node["children"] else [a for c in node["children"] for a in leaves(c)]
+
+    assert "geom_body_largest_horizontal_dimension(box_with_handles,flat,14000)" in leaves(tree)
+    code, out, _ = run(*args, "--value", "Open Fingers", "--format", "dot")
+    assert out.startswith("digraph explanation {") and "geom_body_largest_horizontal_dimension" in out
