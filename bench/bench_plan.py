@@ -21,6 +21,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from engine import Reasoner, derive_catalogue, load_kb  # noqa: E402
 from engine.descriptors import Entry  # noqa: E402
+from engine.cli import derivations  # noqa: E402
 from engine.strategies import PlanScene, plan  # noqa: E402
 
 
@@ -66,15 +67,16 @@ def main() -> None:
         times.append(time.perf_counter() - start)
     print(f"plan all 60 experiment scenes in process ({strategies} strategies): {median_ms(times)}; target 1000 ms")
 
-    reasoner = Reasoner(kb)
-    reasoner.solve()
     scene = PlanScene("box_with_handles", "flat", "hang_small", "xylo")
     times = []
     for _ in range(args.runs * 4):
+        reasoner = Reasoner(kb)  # a fresh process's work, the KB already loaded
         start = time.perf_counter()
-        plan(reasoner, scene)
+        result = plan(reasoner, scene)
+        derivations(reasoner, scene, result.rejections)
         times.append(time.perf_counter() - start)
-    print(f"explain one scene (Scenario D: analysis and enumeration): {median_ms(times)}; target 200 ms")
+    print(f"explain one scene (Scenario D: ground, analyse, enumerate, derive {len(result.rejections)} "
+          f"rejections' trees): {median_ms(times)}; target 200 ms")
 
     print("scaling with the number of objects (experiment variants added):")
     print("  objects  ground KB (ms)  catalogue scenes  derive catalogue (ms)  plan one scene per object (ms)  per object (ms)")

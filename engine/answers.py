@@ -16,9 +16,23 @@ import clingo
 from .facts import SCALE
 
 
+_CONVERTED: dict[clingo.Symbol, Any] = {}
+
+
 def to_python(symbol: clingo.Symbol) -> Any:
     """A clingo symbol as plain Python: names and strings as str, numbers as int,
-    tuples as tuple, compound terms as :class:`Term`."""
+    tuples as tuple, compound terms as :class:`Term`. Conversions are remembered: the same
+    step values recur across a scene's strategies."""
+    known = _CONVERTED.get(symbol)
+    if known is not None:
+        return known
+    value = _convert(symbol)
+    if len(_CONVERTED) < 100_000:
+        _CONVERTED[symbol] = value
+    return value
+
+
+def _convert(symbol: clingo.Symbol) -> Any:
     if symbol.type == clingo.SymbolType.Number:
         return symbol.number
     if symbol.type == clingo.SymbolType.String:
