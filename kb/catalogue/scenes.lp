@@ -20,7 +20,9 @@ same_approach(O, Or, A, Same, appendix_b(approach)) :- config(O, Or, _), desc_sa
 
 % Why a raw scene is dropped: its configuration is excluded, or (training) its approach is
 % the same as another one.
-drop(Set, Scene, Label, Detail) :- raw_scene(Set, Scene), Scene = scene(O, Or, S, _),
+% (The scene is written out as scene(O, Or, S, F), not matched with `=`, so that the grounder
+% can join raw scenes and exclusions on O, Or and S instead of pairing every two of them.)
+drop(Set, scene(O, Or, S, F), Label, Detail) :- raw_scene(Set, scene(O, Or, S, F)),
     excluded_config(O, Or, S, Label, Detail).
 drop(Set, scene(O, Or, S, A), Label, (same_as(Same),)) :- raw_scene(Set, scene(O, Or, S, A)),
     set_factor(Set, approach), same_approach(O, Or, A, Same, Label).
