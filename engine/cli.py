@@ -7,7 +7,7 @@ import json
 import sys
 from typing import Any
 
-from .answers import Reason, read_affordances, read_configurations, read_repertoire, words
+from .answers import Reason, label_text, read_affordances, read_configurations, read_repertoire, words
 from .catalogue import derive_catalogue, display_support, draw, scene_record
 from .derivation import explain_atom, label_index, to_dict, to_dot
 from .errors import KBError
@@ -16,7 +16,7 @@ from .parser import get_parser
 from .pattern import find, parse_pattern
 from .reasoner import Reasoner
 from .render import derivation_text, plan_table, rejection_dot, scene_words
-from .strategies import PlanScene, plan as plan_scene, resolve_scene, strategy_record
+from .strategies import PlanScene, check_strategy, plan as plan_scene, resolve_scene, strategy_record
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -268,6 +268,8 @@ def _plan_all(reasoner: Reasoner, args) -> dict:
 
 
 def cmd_explain(reasoner: Reasoner, args) -> dict:
+    if args.strategy:
+        return _explain_strategy(reasoner, args)
     plan = plan_scene(reasoner, _scene_from_args(reasoner, args))
     names = _step_names(reasoner)
     rejections = [r for r in plan.rejections
@@ -307,6 +309,34 @@ def cmd_explain(reasoner: Reasoner, args) -> dict:
             lines.append(f"      because: {words(r.reason.detail)}")
             lines.append("      derivation (down to descriptor and geometry facts):")
             lines.extend("        " + line for line in derivation_text(trees[rejections.index(r)], seen=shown))
+    return {"text": "\n".join(lines), "json": payload}
+
+
+def _explain_strategy(reasoner: Reasoner, args) -> dict:
+    scene = _scene_from_args(reasoner, args)
+    check = check_strategy(reasoner, scene, args.strategy.split("|"))
+    verdict = "feasible" if check.feasible else "not feasible"
+    lines = [f"the strategy is {verdict} for the {scene.object.replace('_', ' ')}, {scene.orientation}, on the "
+             f"{scene.support.replace('_', ' ')}, to {scene.receiver}"]
+    records = []
+    for number, words in check.unknown:
+        lines.append(f"  step {number}: {words!r} is not a value this scene offers for step {number}")
+        records.append({"step": number, "value": words, "known": False, "rejected": []})
+    for number, words, values, rejections in check.steps:
+        all_rejected = len({str(r.value) for r in rejections}) == len(values)
+        if rejections:
+            lines.append(f"  step {number}: {words}" + (" is rejected:" if all_rejected else " is rejected in some forms:"))
+            lines.extend(f"    {r.value}: {reason_text(reasoner, r.reason)}" for r in rejections)
+        records.append({"step": number, "value": words, "known": True, "terms": values,
+                        "rejected": [{"term": str(r.value), **reason_record(reasoner, r.reason)} for r in rejections]})
+    for label, detail in check.clashes:
+        lines.append(f"  across steps: {reason_text(reasoner, Reason(label_text(label), detail))}")
+    if check.feasible:
+        lines.append("  every step is allowed and the steps fit together")
+    elif not check.unknown and not check.clashes and not any(rs for *_, rs in check.steps):
+        lines.append("  no explanation: no criterion rejects it, yet no strategy has these values")
+    payload = {"scene": scene.scope(), "feasible": check.feasible, "steps": records,
+               "clashes": [reason_record(reasoner, Reason(label_text(l), d)) for l, d in check.clashes]}
     return {"text": "\n".join(lines), "json": payload}
 
 

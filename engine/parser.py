@@ -68,6 +68,8 @@ def get_parser() -> argparse.ArgumentParser:
     _scene_options(explain)
     explain.add_argument("--step", type=int, choices=range(1, 9), metavar="N", help="only step N (1-8)")
     explain.add_argument("--value", help="only rejected values whose wording contains this text")
+    explain.add_argument("--strategy", metavar="'STEP1 | ... | STEP8'",
+                         help="check one strategy: its 8 step values (wording or term) separated by '|'")
     explain.add_argument("--format", choices=("text", "json", "dot"), default="text", help="output format (default: text)")
     explain.add_argument("--png", type=Path, metavar="FILE", help="with --format dot: render to FILE with Graphviz")
 

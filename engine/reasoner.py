@@ -51,7 +51,7 @@ class Reasoner:
     #: Scope keys given as facts: each value gets a grounding of its own.
     GROUNDED_KEYS = ("object", "manipulator")
 
-    def _switch(self, scope: dict[str, str], generating: bool) -> clingo.Control:
+    def _switch(self, scope: dict[str, str], generating: bool, allow_clashes: bool = False) -> clingo.Control:
         """The grounded control of the scope's object and manipulator (or of the whole world),
         with the rest of the scope and the generator switched on as external atoms."""
         self._check_scope(scope)
@@ -70,6 +70,7 @@ class Reasoner:
         for atom in self._on[key]:
             control.assign_external(atom, True)
         control.assign_external(clingo.Function("generating"), generating)
+        control.assign_external(clingo.Function("allow_clashes"), allow_clashes)
         return control
 
     def _facts_of(self, key: tuple) -> list[clingo.Symbol]:
@@ -100,6 +101,20 @@ class Reasoner:
         control = self._switch(scope, generating=True)
         control.configuration.solve.models = 0
         with control.solve(yield_=True) as handle:
+            return [Answer(model.symbols(shown=True)) for model in handle]
+
+    def check(self, scope: dict[str, str], chosen: dict[int, list[clingo.Symbol]], limit: int = 20) -> list[Answer]:
+        """Answer sets of the generator with each step's value among ``chosen[step]`` and the
+        cross-step clashes derived instead of forbidden (``allow_clashes``): how a given
+        strategy fares. At most ``limit`` of them."""
+        control = self._switch(scope, generating=True, allow_clashes=True)
+        control.configuration.solve.models = limit
+        assumptions = []
+        for atom in control.symbolic_atoms.by_signature("chosen", 2):
+            step, value = atom.symbol.arguments
+            if step.number in chosen and value not in chosen[step.number]:
+                assumptions.append((atom.symbol, False))
+        with control.solve(yield_=True, assumptions=assumptions) as handle:
             return [Answer(model.symbols(shown=True)) for model in handle]
 
     def _check_scope(self, scope: dict[str, str]) -> None:

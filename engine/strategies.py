@@ -102,3 +102,52 @@ def step_record(step) -> dict:
 def strategy_record(strategy: Strategy) -> dict:
     """A strategy as JSON."""
     return {"steps": [step_record(step) for step in strategy.steps]}
+
+
+@dataclass
+class StrategyCheck:
+    """How a strategy given by its steps fares in a scene (``manip explain --strategy``)."""
+
+    steps: list[tuple[int, str, list, list[Rejection]]]  # step, words given, values meant, their rejections
+    unknown: list[tuple[int, str]]                        # steps whose words name no candidate value
+    feasible: bool
+    clashes: list                                         # (label, detail) of the cross-step criteria broken
+
+
+def check_strategy(reasoner: Reasoner, scene: PlanScene, given: list[str]) -> StrategyCheck:
+    """Check a strategy given as 8 step values (each the thesis's wording, e.g. ``Bimanual
+    Smash``, or a term such as ``grasp(bimanual_power_grab,lateral(side),2)``)."""
+    if len(given) != 8:
+        raise KBError(f"--strategy needs the 8 step values separated by '|', got {len(given)}")
+    answer = reasoner.solve(scene.scope(), shown_only=True)
+    options, rejections, _ = read_step_analysis(answer)
+    candidates: dict[int, dict[str, list]] = {}
+    symbols = {}
+    for atom in answer.symbols("wording", 3):
+        step, value, text = atom.arguments
+        candidates.setdefault(step.number, {}).setdefault(text.string, []).append(value)
+        symbols[(step.number, str(value))] = value
+    steps, unknown, chosen = [], [], {}
+    for number, words in enumerate(given, start=1):
+        words = words.strip()
+        meant = candidates.get(number, {}).get(words) or [v for (n, t), v in symbols.items() if n == number and t == words.replace(" ", "")]
+        if not meant:
+            unknown.append((number, words))
+            continue
+        chosen[number] = meant
+        meant_text = {str(v) for v in meant}
+        steps.append((number, words, [str(v) for v in meant],
+                      [r for r in rejections if r.step == number and str(r.value) in meant_text]))
+    feasible, clashes = False, []
+    all_rejected = any(len({str(r.value) for r in rs}) == len(vs) for _, _, vs, rs in steps)
+    if not unknown and not all_rejected:
+        live = {n: [v for v in vs if str(v) in {str(o) for o in options.get(n, [])}] for n, vs in chosen.items()}
+        models = reasoner.check(scene.scope(), live)
+        for model in models:
+            found = model.rows("clash", 2)
+            if not found:
+                feasible, clashes = True, []
+                break
+            if not clashes or len(found) < len(clashes):
+                clashes = sorted(set(found), key=str)
+    return StrategyCheck(steps, unknown, feasible, clashes)

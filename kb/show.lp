@@ -4,6 +4,7 @@
 
 #show raw_scene/2.  #show catalogue/2.  #show drop/4.  #show set_factor/2.
 #show plan_step/3.
+#show clash/2.
 #show planning_scene(O, Or, S, R, A) : planning_scene(O, Or, S, R, A), not generating.
 #show option(N, V) : option(N, V), not generating.
 #show rejected(N, V, L, D) : rejected(N, V, L, D), not generating.

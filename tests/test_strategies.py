@@ -198,3 +198,24 @@ def test_explain_shows_the_derivation_down_to_geometry_and_descriptors(run):
     assert "geom_body_largest_horizontal_dimension(box_with_handles,flat,14000)" in leaves(tree)
     code, out, _ = run(*args, "--value", "Open Fingers", "--format", "dot")
     assert out.startswith("digraph explanation {") and "geom_body_largest_horizontal_dimension" in out
+
+
+def test_explain_one_strategy(run):
+    scene = ["--object", "box_with_handles", "--support", "table", "--orientation", "flat"]
+    thesis_c = ("Approach object from the side | Extend forward with both hands | Bimanual Smash | Upward Bimanual Retract"
+                " | Approach receiver from the front | Extend upwards with both hands | Open Fingers | Bimanual Outward Retract")
+    code, out, err = run("explain", *scene, "--receiver", "human", "--strategy", thesis_c, "--json")
+    assert code == 0, err
+    assert json.loads(out)["feasible"] is True
+    # pressing the two handled faces for a human: Constraint 5
+    front = thesis_c.replace("Approach object from the side", "Approach object from the front").replace(
+        "| Bimanual Smash |", "| grasp(bimanual_power_grab,lateral(front),2) |")
+    code, out, _ = run("explain", *scene, "--receiver", "human", "--strategy", front)
+    assert "not feasible" in out and "constraint(5)" in out
+    # one hand out, both hands grasping: the steps do not fit together
+    mixed = thesis_c.replace("Extend forward with both hands", "Extend forward with one hand")
+    code, out, _ = run("explain", *scene, "--receiver", "human", "--strategy", mixed, "--json")
+    payload = json.loads(out)
+    assert payload["feasible"] is False and {c["label"] for c in payload["clashes"]} == {"criterion(same_hands)"}
+    code, _, err = run("explain", *scene, "--receiver", "human", "--strategy", "Approach object from the side | Hang")
+    assert code == 2 and "8 step values" in err

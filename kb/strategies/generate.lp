@@ -3,6 +3,9 @@
 % explanation mode), the rules below only derive which pairs of options clash.
 
 #external generating.
+% With `allow_clashes` true the clashes are derived rather than forbidden: `manip explain
+% --strategy` uses it to say which cross-step criteria a given strategy breaks.
+#external allow_clashes.
 
 { chosen(N, V) : option(N, V) } = 1 :- step(N), generating, sc(_, _, _, _, _).
 
@@ -26,7 +29,7 @@ ring_free_for_hanging(V) :- chosen(3, V), sc(O, Or, _, R, _), hang_ring(O, Or, P
 clash(criterion(hang_needs_a_free_ring), (no_ring_left_free,)) :-
     chosen(7, release(hang, _)), chosen(3, V), not ring_free_for_hanging(V).
 
-:- clash(_, _).
+:- clash(_, _), not allow_clashes.
 
 % Output of a plan: the chosen value and its wording for every step.
 plan_step(N, V, Text) :- chosen(N, V), wording(N, V, Text).
