@@ -319,15 +319,15 @@ def _explain_strategy(reasoner: Reasoner, args) -> dict:
     lines = [f"the strategy is {verdict} for the {scene.object.replace('_', ' ')}, {scene.orientation}, on the "
              f"{scene.support.replace('_', ' ')}, to {scene.receiver}"]
     records = []
-    for number, words in check.unknown:
-        lines.append(f"  step {number}: {words!r} is not a value this scene offers for step {number}")
-        records.append({"step": number, "value": words, "known": False, "rejected": []})
-    for number, words, values, rejections in check.steps:
+    for number, given in check.unknown:
+        lines.append(f"  step {number}: {given!r} is not a value this scene offers for step {number}")
+        records.append({"step": number, "value": given, "known": False, "rejected": []})
+    for number, given, values, rejections in check.steps:
         all_rejected = len({str(r.value) for r in rejections}) == len(values)
         if rejections:
-            lines.append(f"  step {number}: {words}" + (" is rejected:" if all_rejected else " is rejected in some forms:"))
+            lines.append(f"  step {number}: {given}" + (" is rejected:" if all_rejected else " is rejected in some forms:"))
             lines.extend(f"    {r.value}: {reason_text(reasoner, r.reason)}" for r in rejections)
-        records.append({"step": number, "value": words, "known": True, "terms": values,
+        records.append({"step": number, "value": given, "known": True, "terms": values,
                         "rejected": [{"term": str(r.value), **reason_record(reasoner, r.reason)} for r in rejections]})
     for label, detail in check.clashes:
         lines.append(f"  across steps: {reason_text(reasoner, Reason(label_text(label), detail))}")
