@@ -17,12 +17,15 @@ $(STAMP): $(BIN)/python pyproject.toml
 demo: $(STAMP)
 	$(BIN)/manip scenes --set experiment
 	$(BIN)/manip repertoire --agent nexi --explain
+	$(BIN)/manip plan --all --set experiment
+	$(BIN)/manip explain --object box_with_handles --orientation flat --support hang --receiver xylo --step 7
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q
 
 bench: $(STAMP)
 	$(BIN)/python bench/bench_cli.py
+	$(BIN)/python bench/bench_plan.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info

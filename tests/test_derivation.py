@@ -279,7 +279,7 @@ def test_a_rejected_release_reaches_the_geometry_and_the_descriptor(reasoner, st
     d = explain_atom(clingo.parse_term(REJECTED), statements, atoms, labels)
     assert d.kind == "rule"
     path, line = d.location.rsplit(":", 1)
-    assert path.replace("\\", "/").endswith("kb/strategies/steps.lp") and int(line) > 0
+    assert path.replace("\\", "/").endswith("kb/constraints/strategy.lp") and int(line) > 0
     facts = {str(leaf.atom) for leaf in leaves(d) if leaf.kind == "fact"}
     assert "geom_body_largest_horizontal_dimension(box_with_handles,flat,14000)" in facts
     assert "desc_receiving(xylo,arm_gap,22000)" in facts
@@ -288,7 +288,7 @@ def test_a_rejected_release_reaches_the_geometry_and_the_descriptor(reasoner, st
     assert between.label == "criterion(xylo_arm_gap)"
     assert between.conditions == ("14000 < 22000+1000 [14000 < 23000]",)
     text = "\n".join(to_text(d))
-    assert "kb/strategies/steps.lp:" in text and "(fact)" in text
+    assert "kb/constraints/strategy.lp:" in text and "(fact)" in text
 
 
 def test_unstable_is_rule_28(reasoner, statements, labels):

@@ -1,0 +1,97 @@
+% The criteria a strategy must meet (sections 4.2, 4.6-4.9, Table 3.3), applied to the step
+% candidates of kb/strategies/steps.lp. A criterion does not forbid: it derives
+%   rejected(Step, Value, Label, Detail)   a step value that cannot be used in this scene
+%   clash(Label, Detail)                    a chosen combination of values that does not fit
+% with its label and the facts that triggered it, so `manip explain` can show why and
+% kb/strategies/generate.lp turns clashes into integrity constraints. The capability criteria
+% behind several of them (reach, grasp capacity, Xylo's arm gap, receptacle clearance) are
+% defined in capability.lp; Table 3.3's constraints in table_3_3.lp.
+
+% --- step values -------------------------------------------------------------------------
+same_plan_from_all_sides(O, Or) :- sc(O, Or, _, _, _), desc_same_approach(O, side, front).
+same_plan_from_all_sides(O, Or) :- sc(O, Or, _, _, _), geom_footprint_symmetric(O, Or).
+direction_does_not_matter(O, Or, S) :- sc(O, Or, S, _, _), same_plan_from_all_sides(O, Or).
+direction_does_not_matter(O, Or, S) :- sc(O, Or, S, _, _), hanging(S).
+
+%@ criterion(approach_equivalence): The robot approaches from "any direction" when the approach does not matter: the object looks the same from every side (Appendix B, Table 4.1) or it hangs (section 6.2.4); otherwise it chooses the front or the side (Appendix B).
+rejected(1, approach(any), criterion(approach_equivalence), (approach_matters,)) :-
+    sc(O, Or, S, _, _), not direction_does_not_matter(O, Or, S).
+rejected(1, approach(X), criterion(approach_equivalence), (same_from_every_side,)) :-
+    sc(O, Or, S, _, _), same_plan_from_all_sides(O, Or), object_approach(X), X != any.
+
+%@ criterion(extension_direction): The hands extend forward to an object on a surface; to a hung object they may also reach upward (Tables 6.2 and 6.4).
+rejected(2, extend(upward, H), criterion(extension_direction), (resting_on(S),)) :-
+    candidate(2, extend(upward, H)), sc(_, _, S, _, _), surface(S).
+
+% Reach (kb/constraints/capability.lp): every grasp needs the object within H.
+rejected(3, V, Label, Detail) :- candidate(3, V), sc(O, Or, S, _, A), out_of_reach(A, O, Or, S, Label, Detail).
+
+% Grasp capacity: a one-handed grasp needs a part small enough for one palm.
+rejected(3, grasp(M, part(P), 1), criterion(grasp_capacity), (palm_area(Palm), grasped_area(Area))) :-
+    candidate(3, grasp(M, part(P), 1)), sc(O, _, _, _, A), hands_needed(A, O, P, 2),
+    desc_palm_area(A, Palm), grasp_area(A, O, P, Area).
+
+%@ criterion(press_height): Pressing an object between the hands needs faces at least min_press_height tall; a thinner object resting on a surface can only be pressed by touching the surface (Constraint 3).
+press_target(lateral(X)) :- object_approach(X).
+press_target(top).
+rejected(3, grasp(M, T, 2), constraint(3), (criterion(press_height), vertical_dimension(D))) :-
+    candidate(3, grasp(M, T, 2)), press_target(T), sc(O, Or, S, _, _), surface(S),
+    geom_vertical_dimension(O, Or, D), param(min_press_height, Min), D < Min.
+
+%@ criterion(push_needs_a_surface): Push and collect slides the object across its support (rule 6): it needs a flat face resting on a surface support.
+rejected(3, grasp(M, ends, 2), criterion(push_needs_a_surface), (rule(6), support(S))) :-
+    candidate(3, grasp(M, ends, 2)), sc(O, Or, S, _, _), not affords(O, slide_when_pushed, Or, S).
+
+% The receptacle: the grasp must let the hands carry the object over its rim inside H.
+rejected(3, V, criterion(receptacle_clearance), (grasp_at(At), rim_height(Rim), range_high(High))) :-
+    candidate(3, V), grasp_height(V, At), sc(O, Or, _, R, A), receptacle(R), desc_height(R, Rim),
+    safe_range(A, _, High), not clears_receptacle(A, O, Or, R, At).
+
+% Constraint 5: a human receiver must find a handle free.
+rejected(3, V, constraint(5), (no_handle_left_free,)) :-
+    candidate(3, V), sc(O, _, _, R, _), handle_must_stay_free(O, R), not handle_left_free(V).
+handle_must_stay_free(O, R) :- sc(O, _, _, R, _), human(R), grasp_handle(O, _).
+
+%@ criterion(retract_direction): The hands retract upward to lift an object off a surface and downward to take it off a hanging support (Tables 4.1 and 6.1-6.4).
+rejected(4, retract(M), criterion(retract_direction), (resting_on(S),)) :-
+    candidate(4, retract(M)), obs_direction(M, downward), sc(_, _, S, _, _), surface(S).
+rejected(4, retract(M), criterion(retract_direction), (hanging_from(S),)) :-
+    candidate(4, retract(M)), obs_direction(M, upward), sc(_, _, S, _, _), hanging(S).
+
+%@ criterion(receiver_approach): A receiver is approached as its descriptor says: humans and Xylo from the front (social(front_approach); section 6.2.2), a receptacle from any direction (Table 4.1).
+rejected(5, approach(any), criterion(receiver_approach), (social(front_approach),)) :- sc(_, _, _, R, _), human(R).
+rejected(5, approach(any), criterion(receiver_approach), (approach(front),)) :-
+    sc(_, _, _, R, _), not human(R), desc_receiving(R, approach, front).
+rejected(5, approach(front), criterion(receiver_approach), (approach(any),)) :-
+    sc(_, _, _, R, _), desc_receiving(R, approach, any).
+
+% The receptacle: the object must fit in (rules 2 and 11).
+rejected(7, release(open_fingers, into_receptacle), rule(11), (volume(V), opening(W, D))) :-
+    candidate(7, release(open_fingers, into_receptacle)), sc(O, Or, S, R, _),
+    not affords(O, fit_in(R), Or, S), geom_volume(O, V), opening(R, W, D).
+
+% Xylo's arms: laid across them, the object must span the gap (Figure 4-18a-b).
+rejected(7, release(open_fingers, onto_arms), criterion(xylo_lay_across),
+         (largest_horizontal_dimension(L), needs(G + M))) :-
+    candidate(7, release(open_fingers, onto_arms)), sc(O, Or, _, R, _), falls_between_arms(O, Or, R),
+    geom_body_largest_horizontal_dimension(O, Or, L), desc_receiving(R, arm_gap, G), param(xylo_lay_margin, M).
+
+rejected(7, release(hang, onto_end_effector), criterion(xylo_ring), (no_ring_feature,)) :-
+    candidate(7, release(hang, onto_end_effector)), sc(O, _, _, _, _), not ring_feature(O, _).
+rejected(7, release(hang, onto_end_effector), constraint(2), (needs_regrasp, ring_not_over_center_of_mass)) :-
+    candidate(7, release(hang, onto_end_effector)), sc(O, Or, _, _, _), ring_feature(O, _), not hang_ring(O, Or, _).
+
+% --- combinations of step values ---------------------------------------------------------
+%@ criterion(same_hands): The hands that extend, grasp, retract, deliver and withdraw are the same hands: one or both throughout (section 4.2).
+clash(criterion(same_hands), (step(N1), step(N2))) :- step_hands(N1, H1), step_hands(N2, H2), N1 < N2, H1 != H2.
+
+%@ criterion(grasp_follows_approach): Pressing between the hands meets the faces that the approach direction presents (Scenarios A and C).
+clash(criterion(grasp_follows_approach), (approach(X), grasp_faces(Y))) :-
+    chosen(1, approach(X)), chosen(3, grasp(_, lateral(Y), _)), X != Y.
+
+%@ criterion(hang_needs_a_free_ring): To be hung on an end effector the object keeps a ring whose hole the rod can pass: one the hands do not hold (Scenario B), or one wide enough for the rod beside the fingers (Table 4.3: the ring on rope held at its ring).
+ring_free_for_hanging(V) :- chosen(3, V), sc(O, Or, _, _, _), hang_ring(O, Or, P), not covers(V, P).
+ring_free_for_hanging(V) :- chosen(3, V), sc(O, Or, _, R, _), hang_ring(O, Or, P), covers(V, P),
+    geom_ring(O, P, Inner, _, _), desc_receiving(R, rod_diameter, D), param(finger_thickness, F), Inner >= D + 2 * F.
+clash(criterion(hang_needs_a_free_ring), (no_ring_left_free,)) :-
+    chosen(7, release(hang, _)), chosen(3, V), not ring_free_for_hanging(V).
