@@ -355,7 +355,7 @@ def _render_png(dot: str, path) -> None:
     import subprocess
 
     if shutil.which("dot") is None:
-        raise KBError("--png needs Graphviz's `dot` program, which is not installed (the DOT source is printed instead)")
+        raise KBError("--png needs Graphviz's `dot` program, which is not installed here; drop --png to get the DOT source")
     subprocess.run(["dot", "-Tpng", "-o", str(path)], input=dot, text=True, check=True)
 
 
