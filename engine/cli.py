@@ -3,6 +3,7 @@ answer as text (default) or JSON (``--json``). Bad input exits with status 2 and
 
 from __future__ import annotations
 
+import io
 import json
 import sys
 from typing import Any
@@ -16,6 +17,7 @@ from .parser import get_parser
 from .pattern import find, parse_pattern
 from .reasoner import Reasoner
 from .render import derivation_text, plan_table, rejection_dot, scene_words
+from .trials import TrialStore, read_csv as read_trials_csv, write_csv as write_trials_csv
 from .strategies import PlanScene, check_strategy, plan as plan_scene, resolve_scene, strategy_record
 
 
@@ -23,6 +25,9 @@ def main(argv: list[str] | None = None) -> int:
     """Run ``manip``; returns the exit status."""
     args = get_parser().parse_args(argv)
     try:
+        if args.command == "trials":  # the catalogue needs no knowledge base
+            output = cmd_trials(args)
+            return _print(output, args)
         rules = list(args.rules) + [pack_file(args.kb, name) for name in args.pack]
         kb = load_kb(args.kb, args.descriptors, rules, cache_dir=args.cache_dir, progress=stderr_progress)
         reasoner = Reasoner(kb, allow_scripts=args.allow_scripts)
@@ -30,6 +35,10 @@ def main(argv: list[str] | None = None) -> int:
     except KBError as error:
         print(f"manip: error: {error}", file=sys.stderr)
         return error.exit_code
+    return _print(output, args)
+
+
+def _print(output: dict, args) -> int:
     if args.json or getattr(args, "format", None) == "json":
         json.dump(output["json"], sys.stdout, indent=2)
         sys.stdout.write("\n")
@@ -357,6 +366,32 @@ def _render_png(dot: str, path) -> None:
     if shutil.which("dot") is None:
         raise KBError("--png needs Graphviz's `dot` program, which is not installed here; drop --png to get the DOT source")
     subprocess.run(["dot", "-Tpng", "-o", str(path)], input=dot, text=True, check=True)
+
+
+# --- trials -----------------------------------------------------------------------------------
+
+def cmd_trials(args) -> dict:
+    store = TrialStore(args.db)
+    try:
+        if args.action == "import":
+            if not args.file:
+                raise KBError("manip trials import needs a CSV file")
+            added = store.record_all(read_trials_csv(args.file))
+            return {"text": f"imported {added} trials into {store.path} ({store.count()} in all)",
+                    "json": {"imported": added, "total": store.count(), "db": str(store.path)}}
+        if args.action == "export":
+            trials = store.trials()
+            if args.file:
+                with open(args.file, "w", newline="", encoding="utf-8") as handle:
+                    write_trials_csv(trials, handle)
+                return {"text": f"exported {len(trials)} trials to {args.file}",
+                        "json": {"exported": len(trials), "file": str(args.file)}}
+            buffer = io.StringIO()
+            write_trials_csv(trials, buffer)
+            return {"text": buffer.getvalue(), "json": [t.__dict__ | {"steps": list(t.steps)} for t in trials]}
+        return {"text": f"{store.count()} trials in {store.path}", "json": {"total": store.count(), "db": str(store.path)}}
+    finally:
+        store.close()
 
 
 COMMANDS = {"scenes": cmd_scenes, "repertoire": cmd_repertoire, "affordances": cmd_affordances, "query": cmd_query,

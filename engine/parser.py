@@ -73,6 +73,12 @@ def get_parser() -> argparse.ArgumentParser:
     explain.add_argument("--format", choices=("text", "json", "dot"), default="text", help="output format (default: text)")
     explain.add_argument("--png", type=Path, metavar="FILE", help="with --format dot: render to FILE with Graphviz")
 
+    trials = commands.add_parser("trials", help="the trial catalogue: import, export, count (SQLite)")
+    trials.add_argument("action", choices=("import", "export", "count"), help="what to do")
+    trials.add_argument("file", nargs="?", type=Path, help="CSV file to import, or to export to (default: standard output)")
+    trials.add_argument("--db", type=Path, metavar="PATH", help="catalogue file (default: ~/.local/share/manip/trials.sqlite3)")
+    trials.add_argument("--json", action="store_true", help="machine-readable output")
+
     query = commands.add_parser("query", help="atoms of the knowledge base matching a pattern")
     _common(query)
     query.add_argument("pattern", help="an atom pattern, e.g. 'affords(O,roll_when_tapped)'")

@@ -1,0 +1,208 @@
+"""The trial catalogue (section 4.10, issue 4): scenes, strategies and trials in SQLite.
+
+An embedded SQLite file (by default under the user's data directory) keeps every catalogued
+trial: training trials scored S = 0, 1 or 2 (section 4.10.1) and executions that succeeded or
+failed by a sensor error or a poor strategy (section 4.10.4), each with its source (training,
+experiment, simulation, user) and time.
+
+Every write is one transaction (``BEGIN IMMEDIATE`` ... ``COMMIT``): a process killed in the
+middle leaves no partial trial, and writers from several processes wait for each other
+(write-ahead log, busy timeout) instead of failing. A database whose schema is newer or not
+this catalogue's is refused and left untouched.
+"""
+
+from __future__ import annotations
+
+import csv
+import os
+import sqlite3
+from contextlib import contextmanager
+from dataclasses import dataclass
+from datetime import datetime, timezone
+from pathlib import Path
+from typing import Iterable, Iterator
+
+from .errors import KBError
+
+#: Version of the schema below, kept in SQLite's ``user_version``.
+SCHEMA_VERSION = 1
+
+_SCHEMA = """
+CREATE TABLE scenes (
+    id INTEGER PRIMARY KEY,
+    object TEXT NOT NULL, orientation TEXT NOT NULL, support TEXT NOT NULL,
+    factor TEXT NOT NULL,               -- the receiver (experiment) or the approach (training)
+    UNIQUE (object, orientation, support, factor)
+);
+CREATE TABLE strategies (
+    id INTEGER PRIMARY KEY,
+    scene_id INTEGER NOT NULL REFERENCES scenes(id),
+    step1 TEXT NOT NULL, step2 TEXT NOT NULL, step3 TEXT NOT NULL, step4 TEXT NOT NULL,
+    step5 TEXT NOT NULL, step6 TEXT NOT NULL, step7 TEXT NOT NULL, step8 TEXT NOT NULL,
+    UNIQUE (scene_id, step1, step2, step3, step4, step5, step6, step7, step8)
+);
+CREATE TABLE trials (
+    id INTEGER PRIMARY KEY,
+    strategy_id INTEGER NOT NULL REFERENCES strategies(id),
+    outcome TEXT NOT NULL CHECK (outcome IN ('score', 'success', 'failure')),
+    score INTEGER CHECK (score IN (0, 1, 2)),                                  -- training: S
+    failure_mode TEXT CHECK (failure_mode IN ('sensor_error', 'poor_strategy')),  -- executions
+    source TEXT NOT NULL CHECK (source IN ('training', 'experiment', 'simulation', 'user')),
+    time TEXT NOT NULL,
+    note TEXT,
+    CHECK ((outcome = 'score') = (score IS NOT NULL)),
+    CHECK ((outcome = 'failure') = (failure_mode IS NOT NULL))
+);
+"""
+_TABLES = {"scenes", "strategies", "trials"}
+
+#: Columns of the CSV form (``manip trials import`` / ``export``).
+CSV_COLUMNS = ["object", "orientation", "support", "factor", *(f"step{n}" for n in range(1, 9)),
+               "outcome", "score", "failure_mode", "source", "time", "note"]
+
+
+@dataclass(frozen=True)
+class Trial:
+    """One catalogued trial: the scene, the strategy's 8 step values and what happened."""
+
+    object: str
+    orientation: str
+    support: str
+    factor: str
+    steps: tuple[str, ...]
+    outcome: str                   # "score" (training, with score), "success" or "failure"
+    source: str
+    score: int | None = None
+    failure_mode: str | None = None
+    time: str | None = None
+    note: str | None = None
+
+
+def default_path() -> Path:
+    """``$MANIP_DATA_DIR``, else ``$XDG_DATA_HOME/manip``, else ``~/.local/share/manip``."""
+    base = os.environ.get("MANIP_DATA_DIR") or (
+        Path(os.environ["XDG_DATA_HOME"]) / "manip" if os.environ.get("XDG_DATA_HOME") else Path.home() / ".local/share/manip")
+    return Path(base) / "trials.sqlite3"
+
+
+class TrialStore:
+    """The catalogue in one SQLite file."""
+
+    def __init__(self, path: Path | None = None):
+        self.path = Path(path or default_path())
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self._db = sqlite3.connect(self.path, isolation_level=None, timeout=30)
+        self._db.execute("PRAGMA busy_timeout = 30000")
+        self._open()
+
+    def _open(self) -> None:
+        version = self._db.execute("PRAGMA user_version").fetchone()[0]
+        tables = {row[0] for row in self._db.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
+        if version == 0 and not tables:
+            with self.transaction() as db:
+                for statement in _SCHEMA.split(";"):
+                    if statement.strip():
+                        db.execute(statement)
+                db.execute(f"PRAGMA user_version = {SCHEMA_VERSION}")
+        elif version != SCHEMA_VERSION or not _TABLES <= tables:
+            self._db.close()
+            kind = "a newer" if version > SCHEMA_VERSION else "an unknown"
+            raise KBError(f"{self.path}: {kind} database schema (version {version}, tables {', '.join(sorted(tables)) or 'none'}); "
+                          f"this manip reads version {SCHEMA_VERSION}: refused, the file is left as it is")
+        self._db.execute("PRAGMA journal_mode = WAL")
+        self._db.execute("PRAGMA foreign_keys = ON")
+
+    def close(self) -> None:
+        """Close the database."""
+        self._db.close()
+
+    @contextmanager
+    def transaction(self) -> Iterator[sqlite3.Connection]:
+        """One write transaction: all of it lands, or none of it."""
+        self._db.execute("BEGIN IMMEDIATE")
+        try:
+            yield self._db
+        except BaseException:
+            self._db.execute("ROLLBACK")
+            raise
+        self._db.execute("COMMIT")
+
+    def _strategy_id(self, db: sqlite3.Connection, trial: Trial) -> int:
+        scene = (trial.object, trial.orientation, trial.support, trial.factor)
+        db.execute("INSERT OR IGNORE INTO scenes (object, orientation, support, factor) VALUES (?, ?, ?, ?)", scene)
+        scene_id = db.execute("SELECT id FROM scenes WHERE object = ? AND orientation = ? AND support = ? AND factor = ?",
+                              scene).fetchone()[0]
+        steps = tuple(trial.steps)
+        if len(steps) != 8:
+            raise KBError(f"a strategy has 8 steps, got {len(steps)}")
+        db.execute("INSERT OR IGNORE INTO strategies (scene_id, step1, step2, step3, step4, step5, step6, step7, step8) "
+                   "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)", (scene_id, *steps))
+        return db.execute("SELECT id FROM strategies WHERE scene_id = ? AND step1 = ? AND step2 = ? AND step3 = ? AND "
+                          "step4 = ? AND step5 = ? AND step6 = ? AND step7 = ? AND step8 = ?", (scene_id, *steps)).fetchone()[0]
+
+    def _insert(self, db: sqlite3.Connection, trial: Trial) -> int:
+        strategy_id = self._strategy_id(db, trial)
+        when = trial.time or datetime.now(timezone.utc).isoformat(timespec="seconds")
+        try:
+            cursor = db.execute(
+                "INSERT INTO trials (strategy_id, outcome, score, failure_mode, source, time, note) VALUES (?, ?, ?, ?, ?, ?, ?)",
+                (strategy_id, trial.outcome, trial.score, trial.failure_mode, trial.source, when, trial.note))
+        except sqlite3.IntegrityError as error:
+            raise KBError(f"not a valid trial ({error}): outcome {trial.outcome!r}, score {trial.score!r}, "
+                          f"failure mode {trial.failure_mode!r}, source {trial.source!r}") from None
+        return cursor.lastrowid
+
+    def record(self, trial: Trial) -> int:
+        """Store one trial (and its scene and strategy if new) in one transaction; its id."""
+        with self.transaction() as db:
+            return self._insert(db, trial)
+
+    def record_all(self, trials: Iterable[Trial]) -> int:
+        """Store many trials in one transaction: all or none. How many."""
+        with self.transaction() as db:
+            return sum(1 for trial in trials if self._insert(db, trial))
+
+    def trials(self) -> list[Trial]:
+        """Every trial, oldest first."""
+        rows = self._db.execute(
+            "SELECT s.object, s.orientation, s.support, s.factor, g.step1, g.step2, g.step3, g.step4, g.step5, g.step6,"
+            " g.step7, g.step8, t.outcome, t.score, t.failure_mode, t.source, t.time, t.note"
+            " FROM trials t JOIN strategies g ON t.strategy_id = g.id JOIN scenes s ON g.scene_id = s.id ORDER BY t.id")
+        return [Trial(r[0], r[1], r[2], r[3], tuple(r[4:12]), r[12], r[15], r[13], r[14], r[16], r[17]) for r in rows]
+
+    def count(self) -> int:
+        """How many trials are stored."""
+        return self._db.execute("SELECT count(*) FROM trials").fetchone()[0]
+
+
+def read_csv(path: Path) -> list[Trial]:
+    """Trials from a CSV file with :data:`CSV_COLUMNS`; a bad row names its line and field."""
+    try:
+        handle = open(path, newline="", encoding="utf-8")
+    except OSError as error:
+        raise KBError(f"{path}: cannot read: {error.strerror}") from None
+    with handle:
+        reader = csv.DictReader(handle)
+        missing = [c for c in CSV_COLUMNS if c not in (reader.fieldnames or []) and c not in ("note", "time", "score", "failure_mode")]
+        if missing:
+            raise KBError(f"{path}:1: missing columns: {', '.join(missing)}")
+        trials = []
+        for line, row in enumerate(reader, start=2):
+            score = row.get("score") or None
+            if score is not None:
+                if score not in ("0", "1", "2"):
+                    raise KBError(f"{path}:{line}: field 'score': must be 0, 1 or 2, got {score!r}")
+                score = int(score)
+            trials.append(Trial(row["object"], row["orientation"], row["support"], row["factor"],
+                                tuple(row[f"step{n}"] for n in range(1, 9)), row["outcome"], row["source"], score,
+                                row.get("failure_mode") or None, row.get("time") or None, row.get("note") or None))
+    return trials
+
+
+def write_csv(trials: list[Trial], handle) -> None:
+    """Trials as CSV with :data:`CSV_COLUMNS`."""
+    writer = csv.writer(handle)
+    writer.writerow(CSV_COLUMNS)
+    for t in trials:
+        writer.writerow([t.object, t.orientation, t.support, t.factor, *t.steps, t.outcome,
+                         "" if t.score is None else t.score, t.failure_mode or "", t.source, t.time or "", t.note or ""])

@@ -1,0 +1,133 @@
+"""The SQLite trial catalogue: one transaction per write, concurrent writers, schema checks."""
+
+from __future__ import annotations
+
+import hashlib
+import io
+import sqlite3
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import pytest
+
+from engine.errors import KBError
+from engine.trials import Trial, TrialStore, read_csv, write_csv
+
+ROOT = Path(__file__).resolve().parents[1]
+STEPS = ("Approach object from the front", "Extend forward with both hands", "Bimanual Smash", "Upward Bimanual Retract",
+         "Approach receiver from any direction", "Extend upwards with both hands", "Open Fingers", "Bimanual Outward Retract")
+
+
+def _trial(score: int | None = 2, **changes) -> Trial:
+    fields = dict(object="box", orientation="flat", support="floor", factor="front", steps=STEPS, outcome="score",
+                  source="training", score=score, time="2011-06-01T10:00:00")
+    fields.update(changes)
+    return Trial(**fields)
+
+
+def test_record_and_read_back(tmp_path):
+    store = TrialStore(tmp_path / "t.sqlite3")
+    store.record(_trial(0))
+    store.record(_trial(2))
+    store.record(_trial(None, outcome="failure", failure_mode="sensor_error", source="experiment", factor="bin"))
+    trials = store.trials()
+    assert [t.score for t in trials] == [0, 2, None] and trials[2].failure_mode == "sensor_error"
+    # one scene row per scene, one strategy row per strategy of a scene
+    db = sqlite3.connect(store.path)
+    assert db.execute("SELECT count(*) FROM scenes").fetchone()[0] == 2
+    assert db.execute("SELECT count(*) FROM strategies").fetchone()[0] == 2
+
+
+def test_invalid_trials_are_refused_and_imports_are_all_or_nothing(tmp_path):
+    store = TrialStore(tmp_path / "t.sqlite3")
+    with pytest.raises(KBError, match="not a valid trial"):
+        store.record(_trial(None))  # a training score without S
+    with pytest.raises(KBError, match="not a valid trial"):
+        store.record(_trial(None, outcome="failure", failure_mode="bad_luck"))
+    with pytest.raises(KBError):
+        store.record_all([_trial(1), _trial(2), _trial(None, source="rumour")])
+    assert store.count() == 0
+
+
+def test_csv_round_trip_and_bad_rows(tmp_path, run):
+    trials = [_trial(0), _trial(None, outcome="success", source="simulation", factor="human", note="simulated")]
+    buffer = io.StringIO()
+    write_csv(trials, buffer)
+    path = tmp_path / "trials.csv"
+    path.write_text(buffer.getvalue())
+    assert read_csv(path) == trials
+    db = tmp_path / "t.sqlite3"
+    code, out, err = run("trials", "import", path, "--db", db)
+    assert code == 0 and "imported 2 trials" in out, err
+    code, out, _ = run("trials", "export", "--db", db)
+    assert out == buffer.getvalue()
+    bad = tmp_path / "bad.csv"
+    bad.write_text(buffer.getvalue().replace(",0,,training,", ",7,,training,"))
+    code, _, err = run("trials", "import", bad, "--db", db)
+    assert code == 2 and f"{bad}:2: field 'score'" in err
+    assert TrialStore(db).count() == 2
+
+
+def _python(code: str) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, "-c", textwrap.dedent(code)], cwd=ROOT)
+
+
+def test_a_process_killed_mid_write_leaves_no_partial_trial(tmp_path):
+    db = tmp_path / "t.sqlite3"
+    TrialStore(db).record(_trial(1))
+    process = _python(f"""
+        import os, signal
+        from engine.trials import Trial, TrialStore
+        store = TrialStore({str(db)!r})
+        with store.transaction() as db:
+            scene = ("cylinder", "upright", "floor", "front")
+            db.execute("INSERT INTO scenes (object, orientation, support, factor) VALUES (?, ?, ?, ?)", scene)
+            db.execute("INSERT INTO strategies (scene_id, step1, step2, step3, step4, step5, step6, step7, step8) "
+                       "VALUES (last_insert_rowid(), 'a', 'b', 'c', 'd', 'e', 'f', 'g', 'h')")
+            os.kill(os.getpid(), signal.SIGKILL)   # killed before the trial row and the commit
+    """)
+    assert process.wait(timeout=60) != 0
+    store = TrialStore(db)
+    assert store.count() == 1
+    check = sqlite3.connect(db)
+    assert check.execute("SELECT count(*) FROM scenes").fetchone()[0] == 1  # the killed write left nothing
+    assert check.execute("SELECT count(*) FROM strategies").fetchone()[0] == 1
+    store.record(_trial(2))  # and the catalogue is still writable
+    assert store.count() == 2
+
+
+def test_two_processes_recording_at_once_both_land(tmp_path):
+    db = tmp_path / "t.sqlite3"
+    TrialStore(db).close()
+    writer = """
+        from engine.trials import Trial, TrialStore
+        store = TrialStore({db!r})
+        steps = tuple("step %d" % n for n in range(1, 9))
+        for index in range(40):
+            store.record(Trial("box", "flat", "floor", "{who}", steps, "score", "training", score=index % 3))
+    """
+    processes = [_python(writer.format(db=str(db), who=who)) for who in ("front", "side")]
+    assert [p.wait(timeout=120) for p in processes] == [0, 0]
+    assert TrialStore(db).count() == 80
+
+
+def test_a_newer_or_unknown_schema_is_refused_and_not_altered(tmp_path, run):
+    newer = tmp_path / "newer.sqlite3"
+    TrialStore(newer).close()
+    connection = sqlite3.connect(newer)
+    connection.execute("PRAGMA user_version = 99")
+    connection.close()
+    before = hashlib.sha256(newer.read_bytes()).hexdigest()
+    with pytest.raises(KBError, match="a newer database schema .* refused"):
+        TrialStore(newer)
+    code, _, err = run("trials", "count", "--db", newer)
+    assert code == 2 and "refused" in err
+    assert hashlib.sha256(newer.read_bytes()).hexdigest() == before
+    unknown = tmp_path / "other.sqlite3"
+    connection = sqlite3.connect(unknown)
+    connection.execute("CREATE TABLE recipes (name TEXT)")
+    connection.close()
+    with pytest.raises(KBError, match="an unknown database schema"):
+        TrialStore(unknown)
