@@ -4,7 +4,6 @@
 % option/2 is what survives them.
 
 % Shorthands for the scene.
-sc_object(O) :- planning_scene(O, _, _, _, _).
 sc(O, Or, S, R, A) :- planning_scene(O, Or, S, R, A).
 
 % --- step 1: approach the object -----------------------------------------------------------

@@ -21,7 +21,6 @@ step_name(7, "IK release maneuver").
 step_name(8, "Animation playback for hand retraction").
 
 hands(1; 2).
-hands_words(1, "one hand"). hands_words(2, "both hands").
 
 % Steps 1 and 5: approach directions.
 object_approach(front; side; any).
@@ -49,11 +48,3 @@ wording(3, grasp(M, T, H), Name) :- candidate(3, grasp(M, T, H)), maneuver_name(
 wording(4, retract(M), Name) :- candidate(4, retract(M)), maneuver_name(M, Name).
 wording(7, release(M, Mode), Name) :- candidate(7, release(M, Mode)), maneuver_name(M, Name).
 wording(8, retract(M), Name) :- candidate(8, retract(M)), maneuver_name(M, Name).
-
-% What a grasp target is, in words (for plans and explanations).
-target_words(lateral(front), "the two faces the hands meet when approached from the front").
-target_words(lateral(side), "the two faces the hands meet when approached from the side").
-target_words(lateral(any), "two opposite faces").
-target_words(top, "the top").
-target_words(ends, "one end, then the other").
-target_words(part(P), P) :- candidate(3, grasp(_, part(P), _)).
