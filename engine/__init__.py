@@ -9,10 +9,14 @@ The small Python API that the CLI itself uses::
 
     from engine import load_kb, Reasoner, derive_catalogue
     kb = load_kb()                          # the shipped kb/, validated, geometry cached
+    facts = kb.facts()                      # the desc_/geom_/obs_/param facts, as typed Fact objects
     reasoner = Reasoner(kb)
     answer = reasoner.solve({"object": "cylinder"})
     answer.rows("affords", 2)               # [("cylinder", "roll_when_tapped"), ...]
+    find(parse_pattern("affords(O,A)"), answer.atoms)   # what `manip query` does
     derive_catalogue(reasoner, "experiment").scenes
+    from engine.strategies import plan, resolve_scene
+    plan(reasoner, resolve_scene(reasoner, "cylinder", "upright", "floor", "bin")).strategies
 """
 
 from .catalogue import derive_catalogue, draw

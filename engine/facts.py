@@ -213,6 +213,7 @@ def geometry_facts(metrics: dict) -> Iterator[Fact]:
         yield fact("geom_part_area", name, part_name, milli(part["surface_area"]))
         yield fact("geom_part_genus", name, part_name, part["genus"])
         yield fact("geom_part_thickness", name, part_name, milli(min(part["extent"])))
+        yield fact("geom_part_extent", name, part_name, *(milli(v) for v in part["extent"]))
         if part.get("ring"):
             ring = part["ring"]
             yield fact("geom_ring", name, part_name, milli(ring["inner_diameter"]), milli(ring["outer_diameter"]), milli(ring["tube_diameter"]))
