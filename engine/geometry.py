@@ -268,6 +268,10 @@ def _torus_part(part: dict, params: dict) -> trimesh.Trimesh:
 
 def _mesh_file_part(part: dict, params: dict) -> trimesh.Trimesh:
     mesh = trimesh.load(part["path"], force="mesh")
+    if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
+        raise ValueError(f"{part['path']}: no triangles could be read from the mesh file")
+    if not mesh.is_volume:
+        raise ValueError(f"{part['path']}: the mesh is not a closed solid (volumes and stability need one)")
     if "scale" in part:
         mesh.apply_scale(float(part["scale"]))
     mesh.apply_translation(part.get("center", [0, 0, 0]))

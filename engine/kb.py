@@ -163,9 +163,15 @@ def _compute_geometry(kb: KnowledgeBase, cache_dir: Path | None, progress) -> No
         kb.support_tops[support["name"]] = cached_support_top(support, geometry, cache_dir=cache_dir)
     on_compute = (lambda name: progress(f"computing the geometry of {name}")) if progress else None
     for entry in kb.descriptors.objects:
-        kb.metrics[entry.name] = cached_object_metrics(
-            _resolved(entry), surfaces, geometry, reasoning, cache_dir=cache_dir, on_compute=on_compute
-        )
+        try:
+            kb.metrics[entry.name] = cached_object_metrics(
+                _resolved(entry), surfaces, geometry, reasoning, cache_dir=cache_dir, on_compute=on_compute
+            )
+        except KBError:
+            raise
+        except Exception as error:  # a mesh trimesh cannot read, a shape with no volume, ...
+            raise KBError(f"{entry.path}: object '{entry.name}', field 'parts': cannot compute its geometry: "
+                          f"{type(error).__name__}: {error}") from None
 
 
 def _resolved(entry) -> dict:

@@ -112,3 +112,12 @@ def test_missing_mesh_file_is_reported(tmp_path):
     path.write_text("kind: object\nname: thing\nset: user\nparts: [{name: body, shape: mesh, path: thing.stl}]\n")
     with pytest.raises(KBError, match=r"object 'thing', field 'parts\[0\].path': no such mesh file"):
         load_descriptors([path])
+
+
+def test_a_mesh_file_that_is_not_a_mesh_is_one_message(run, tmp_path):
+    (tmp_path / "junk.stl").write_text("not a mesh\n")
+    thing = tmp_path / "thing.yaml"
+    thing.write_text("kind: object\nname: thing\nset: experiment\nparts:\n  - {name: body, shape: mesh, path: junk.stl}\n")
+    code, out, err = run("scenes", "--descriptors", thing)
+    assert code == 2 and out == "" and "Traceback" not in err
+    assert "thing.yaml: object 'thing', field 'parts': cannot compute its geometry" in err

@@ -130,3 +130,17 @@ def test_an_inconsistent_edit_names_a_minimal_set_of_conflicting_rules(run, tmp_
     lone.write_text("% no boxes\n:- desc_object(box).\n")
     code, _, err = run("query", "object(O)", "--rules", lone)
     assert code == 2 and f"an unlabelled rule ({lone}:2)" in err and "rule(" not in err
+
+
+def test_an_object_from_a_mesh_file(run, tmp_path):
+    import trimesh
+
+    trimesh.creation.box(extents=[10, 8, 6]).export(tmp_path / "crate.stl")
+    crate = tmp_path / "crate.yaml"
+    crate.write_text("kind: object\nname: crate\nset: experiment\nparts:\n  - {name: body, shape: mesh, path: crate.stl}\n")
+    code, out, err = run("query", "geom_dimensions(crate,flat,X,Y,Z)", "--descriptors", crate)
+    assert code == 0, err
+    assert out.strip() == "geom_dimensions(crate,flat,10000,8000,6000)"
+    code, out, _ = run("plan", "--object", "crate", "--orientation", "flat", "--support", "table", "--receiver", "bin",
+                       "--descriptors", crate, "--json")
+    assert code == 0 and json.loads(out)
