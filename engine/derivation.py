@@ -85,7 +85,11 @@ def label_index(labels) -> dict[tuple[str, int], str]:
     :func:`engine.kb.read_labels` (a dict of :class:`~engine.kb.Label`) or any iterable of
     labels."""
     values = labels.values() if isinstance(labels, dict) else labels
-    return {(str(label.path), label.line): label.label for label in values}
+    index = {}
+    for label in values:
+        for line in getattr(label, "rule_lines", ()) or (label.line,):
+            index.setdefault((str(label.path), line), label.label)
+    return index
 
 
 def unsupported_rules(statements: list) -> list[str]:

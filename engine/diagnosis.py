@@ -61,7 +61,7 @@ def minimal_conflict(statements: list, facts: list[clingo.Symbol], labels: dict[
     The candidates are the labelled rules and every rule of the user's own files
     (``user_files``); the unlabelled plumbing of the shipped knowledge base always holds.
     """
-    labelled = {(str(l.path), l.line) for l in labels.values()}
+    labelled = {(str(l.path), line) for l in labels.values() for line in (l.rule_lines or (l.line,))}
     users = {str(Path(p).resolve()) for p in user_files}
 
     def guard(statement) -> bool:
@@ -106,7 +106,10 @@ def minimal_conflict(statements: list, facts: list[clingo.Symbol], labels: dict[
             else:
                 index += chunk
         chunk //= 2
-    by_site = {(str(l.path), l.line): l.label for l in labels.values()}
+    by_site = {}
+    for l in labels.values():
+        for line in l.rule_lines or (l.line,):
+            by_site.setdefault((str(l.path), line), l.label)
     return [RuleSite(display_path(sites[i][0]), sites[i][1], by_site.get((str(Path(sites[i][0])), sites[i][1]))) for i in core]
 
 

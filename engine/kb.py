@@ -34,6 +34,7 @@ class Label:
     path: Path
     line: int
     text: str
+    rule_lines: tuple[int, ...] = ()  # first lines of every rule the annotation covers
 
     def location(self) -> str:
         """``file:line`` of the rule, relative to the working directory when possible."""
@@ -141,16 +142,29 @@ def read_labels(files: list[Path]) -> dict[str, Label]:
             match = LABEL_LINE.match(line)
             if match:
                 label = match["label"].replace(" ", "")
-                labels.setdefault(label, Label(label, path, _next_rule_line(lines, number), match["text"].strip()))
+                covered = _covered_rules(lines, number)
+                first = covered[0] if covered else number
+                labels.setdefault(label, Label(label, path, first, match["text"].strip(), covered))
     return labels
 
 
-def _next_rule_line(lines: list[str], number: int) -> int:
+def _covered_rules(lines: list[str], number: int) -> tuple[int, ...]:
+    """The first lines of the rules an annotation on line ``number`` covers: every rule after it
+    up to a blank line or the next annotation (comment lines in between are skipped)."""
+    starts, in_rule = [], False
     for index in range(number, len(lines)):
         stripped = lines[index].strip()
-        if stripped and not stripped.startswith("%"):
-            return index + 1
-    return number
+        if not stripped or LABEL_LINE.match(lines[index]):
+            if starts or not stripped and index > number:
+                break
+            continue
+        if stripped.startswith("%"):
+            continue
+        if not in_rule:
+            starts.append(index + 1)
+        code = stripped.split("%", 1)[0].rstrip()
+        in_rule = not code.endswith(".")
+    return tuple(starts)
 
 
 def _compute_geometry(kb: KnowledgeBase, cache_dir: Path | None, progress) -> None:

@@ -220,13 +220,17 @@ def test_labels_are_looked_up_by_file_and_line(tmp_path):
     from engine.kb import read_labels
 
     rules = tmp_path / "rules.lp"
-    rules.write_text("%@ rule(1): P holds when Q does.\np(X) :-\n    q(X).\nr(X) :- p(X).\n")
+    # an annotation covers the rules after it up to a blank line: p's two rules, not r's
+    rules.write_text("%@ rule(1): P holds when Q does.\np(X) :-\n    q(X).\np(X) :- s(X).\n\nr(X) :- p(X).\n")
     statements: list = []
     clingo.ast.parse_files([str(rules)], statements.append)
-    atoms = {clingo.parse_term(a) for a in ("q(1)", "p(1)", "r(1)")}
-    d = explain_atom(clingo.parse_term("r(1)"), statements, atoms, label_index(read_labels([rules])))
-    assert (d.label, d.location) == (None, f"{rules}:4")
+    atoms = {clingo.parse_term(a) for a in ("q(1)", "p(1)", "r(1)", "s(2)", "p(2)")}
+    index = label_index(read_labels([rules]))
+    d = explain_atom(clingo.parse_term("r(1)"), statements, atoms, index)
+    assert (d.label, d.location) == (None, f"{rules}:6")
     assert (d.children[0].label, d.children[0].location) == ("rule(1)", f"{rules}:2")
+    second = explain_atom(clingo.parse_term("p(2)"), statements, atoms, index)
+    assert (second.label, second.location) == ("rule(1)", f"{rules}:4")
 
 
 def test_renderings():
