@@ -218,8 +218,9 @@ def _scene_from_args(reasoner: Reasoner, args) -> PlanScene:
                          args.manipulator, args.human_attentive == "yes")
 
 
-def _step_names(reasoner: Reasoner) -> dict[int, str]:
-    return dict(reasoner.solve({}).rows("step_name", 2))
+def _step_names(reasoner: Reasoner, obj: str) -> dict[int, str]:
+    """The thesis's names of the 8 steps, from the object's grounding (already there)."""
+    return dict(reasoner.solve({"object": obj}).rows("step_name", 2))
 
 
 def _impossible_summary(plan) -> tuple[int | None, list[str]]:
@@ -239,7 +240,7 @@ def cmd_plan(reasoner: Reasoner, args) -> dict:
     if args.all:
         return _plan_all(reasoner, args)
     plan = plan_scene(reasoner, _scene_from_args(reasoner, args))
-    names = _step_names(reasoner)
+    names = _step_names(reasoner, plan.scene.object)
     lines = [f"{scene_words(plan)}: " + (f"{len(plan.strategies)} feasible strategies" if plan.strategies else "impossible")]
     if plan.impossible:
         step, _ = _impossible_summary(plan)
@@ -280,7 +281,7 @@ def cmd_explain(reasoner: Reasoner, args) -> dict:
     if args.strategy:
         return _explain_strategy(reasoner, args)
     plan = plan_scene(reasoner, _scene_from_args(reasoner, args))
-    names = _step_names(reasoner)
+    names = _step_names(reasoner, plan.scene.object)
     rejections = [r for r in plan.rejections
                   if (args.step is None or r.step == args.step)
                   and (args.value is None or args.value.lower() in (r.text or str(r.value)).lower())]
