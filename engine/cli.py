@@ -249,6 +249,9 @@ def cmd_plan(reasoner: Reasoner, args) -> dict:
         lines.extend(f"  - {r.text or r.value}: {reason_text(reasoner, r.reason)}" for r in plan.rejections if r.step == step)
         lines.append("(manip explain gives every rejection)")
     for index, strategy in enumerate(plan.strategies, start=1):
+        if args.compact:
+            lines.append(f"{index:>3}. " + " | ".join(step.text for step in strategy.steps))
+            continue
         lines.append(f"\nstrategy {index}")
         lines.extend(plan_table(strategy, names))
     if plan.handoff and plan.strategies:

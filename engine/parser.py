@@ -61,6 +61,7 @@ def get_parser() -> argparse.ArgumentParser:
     _common(plan)
     _scene_options(plan)
     plan.add_argument("--all", action="store_true", help="plan every scene of a catalogue: one row per scene")
+    plan.add_argument("--compact", action="store_true", help="one line per strategy instead of the 8-row tables")
     plan.add_argument("--set", default="experiment", help="catalogue for --all (default: experiment)")
 
     explain = commands.add_parser("explain", help="why step values are rejected and scenes impossible")

@@ -219,3 +219,11 @@ def test_explain_one_strategy(run):
     assert payload["feasible"] is False and {c["label"] for c in payload["clashes"]} == {"criterion(same_hands)"}
     code, _, err = run("explain", *scene, "--receiver", "human", "--strategy", "Approach object from the side | Hang")
     assert code == 2 and "8 step values" in err
+
+
+def test_plan_compact_lists_one_line_per_strategy(run):
+    scene = ["--object", "cylinder", "--support", "floor", "--orientation", "upright", "--receiver", "bin"]
+    code, out, _ = run("plan", *scene, "--compact")
+    rows = [line for line in out.splitlines() if line.strip()[:3].rstrip(".").strip().isdigit()]
+    assert code == 0 and len(rows) == len(json.loads(run("plan", *scene, "--json")[1]))
+    assert all(row.count(" | ") == 7 for row in rows)
