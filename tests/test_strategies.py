@@ -224,6 +224,8 @@ def test_explain_one_strategy(run):
 def test_plan_compact_lists_one_line_per_strategy(run):
     scene = ["--object", "cylinder", "--support", "floor", "--orientation", "upright", "--receiver", "bin"]
     code, out, _ = run("plan", *scene, "--compact")
-    rows = [line for line in out.splitlines() if line.strip()[:3].rstrip(".").strip().isdigit()]
+    import re
+
+    rows = [line for line in out.splitlines() if re.match(r"^\s*\d+\. ", line)]
     assert code == 0 and len(rows) == len(json.loads(run("plan", *scene, "--json")[1]))
     assert all(row.count(" | ") == 7 for row in rows)
