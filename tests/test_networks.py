@@ -1,0 +1,93 @@
+"""The eight networks: structure from kb/, factors from ASP, BDeu parameters from trials."""
+
+from __future__ import annotations
+
+import itertools
+
+import pytest
+
+from engine.errors import KBError
+from engine.networks import factor_domains, learn, load_structure, read_network, scene_factors, training_rows, write_network
+from engine.trials import Trial
+
+from conftest import KB
+
+GRASP = ("Approach object from the front", "Extend forward with both hands", "Bimanual Smash", "Upward Bimanual Retract",
+         "Approach receiver from any direction", "Extend upwards with both hands", "Open Fingers", "Bimanual Outward Retract")
+ONE_HAND = tuple(v.replace("both hands", "one hand") for v in GRASP[:2]) + ("Unimanual Power Grab",) + GRASP[3:]
+
+
+def test_the_structure_is_eight_checked_networks():
+    specs = load_structure(KB)
+    assert [s.step for s in specs] == list(range(1, 9))
+    assert all({"value", "success"} <= set(s.nodes) for s in specs)
+    grasp = specs[2]
+    assert ("value", "success") in grasp.edges and ("handles", "success") in grasp.edges
+
+
+def test_a_bad_structure_is_refused(kb_copy):
+    path = kb_copy / "bn" / "structure.yaml"
+    path.write_text(path.read_text().replace("[[value, success], [receiver, success]]}", "[[value]]}", 1))
+    with pytest.raises(KBError, match=r"networks\[4\]\.edges.*\[parent, child\]"):
+        load_structure(kb_copy)
+
+
+def test_scene_factors_come_from_the_asp_layer(reasoner):
+    box = scene_factors(reasoner, "box_with_handles", "flat", "table", "human")
+    assert box == {"shape": "other", "round": "yes", "handles": "yes", "flexible": "no", "orientation": "flat",
+                   "support": "surface", "receiver": "human"}
+    ball = scene_factors(reasoner, "foam_ball", "flat", "post", "front")  # a training scene: no receiver
+    assert ball["shape"] == "sphere" and ball["support"] == "pedestal" and ball["receiver"] == "none"
+
+
+def _trial(steps, score, obj="box", support="floor"):
+    return Trial(obj, "flat", support, "front", steps, "score", "training", score=score)
+
+
+def test_learned_success_table_matches_hand_counted_bdeu_frequencies(reasoner, tmp_path):
+    spec = load_structure(KB)[2]  # the grasp network
+    trials = [_trial(GRASP, 2), _trial(GRASP, 2), _trial(GRASP, 1), _trial(ONE_HAND, 0), _trial(ONE_HAND, 0),
+              _trial(ONE_HAND, 0), _trial(GRASP, 2, obj="cylinder")]
+    rows = training_rows(reasoner, trials, spec)
+    assert rows[0]["value"] == "Bimanual Smash" and rows[0]["success"] == "2" and rows[0]["shape"] == "box"
+    domains = factor_domains(reasoner)
+    values = ["Bimanual Smash", "Push and Collect", "Unimanual Power Grab"]
+    model = learn(spec, rows, domains, values, equivalent_sample_size=6)
+    cpd = model.get_cpds("success")
+    parents = cpd.variables[1:]
+    # BDeu by hand: alpha = ESS / (parent configurations x success states) in every cell
+    configurations = 1
+    for parent in parents:
+        configurations *= len(cpd.state_names[parent])
+    alpha = 6 / (configurations * 3)
+    box_on_floor = {"shape": "box", "handles": "no", "flexible": "no", "support": "surface"}
+
+    def probability(value, success):
+        evidence = {**box_on_floor, "value": value}
+        counts = [sum(1 for r in rows if all(r[k] == v for k, v in evidence.items()) and r["success"] == s) for s in "012"]
+        return (counts[int(success)] + alpha) / (sum(counts) + 3 * alpha)
+
+    def learned(value, success):
+        index = [cpd.state_names["success"].index(success)] + [
+            cpd.state_names[p].index({**box_on_floor, "value": value}[p]) for p in parents]
+        return float(cpd.values[tuple(index)])
+
+    for value, success in itertools.product(["Bimanual Smash", "Unimanual Power Grab", "Push and Collect"], "012"):
+        assert learned(value, success) == pytest.approx(probability(value, success))
+    assert learned("Bimanual Smash", "2") > learned("Unimanual Power Grab", "2")
+    assert learned("Push and Collect", "2") > 0  # never tried: not zero
+    # XMLBIF round trip
+    path = tmp_path / "grasp.xml"
+    write_network(model, path)
+    again = read_network(path).get_cpds("success")
+    assert again.values.flatten().tolist() == pytest.approx(cpd.values.flatten().tolist())
+
+
+def test_commands_that_do_not_rank_do_not_import_pgmpy():
+    import subprocess
+    import sys
+
+    code = ("import sys; from engine.cli import main; "
+            "main(['scenes', '--set', 'experiment']); assert 'pgmpy' not in sys.modules, 'pgmpy imported'")
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
