@@ -372,6 +372,48 @@ def _render_png(dot: str, path) -> None:
     subprocess.run(["dot", "-Tpng", "-o", str(path)], input=dot, text=True, check=True)
 
 
+# --- networks ---------------------------------------------------------------------------------
+
+def cmd_bn(reasoner: Reasoner, args) -> dict:
+    from .networks import factor_domains, learn, load_structure, training_rows
+
+    spec = load_structure(reasoner.kb.root)[args.step - 1]
+    store = TrialStore(args.db)
+    try:
+        trials = store.trials()
+    finally:
+        store.close()
+    payload = {"step": spec.step, "name": spec.name, "nodes": spec.nodes, "edges": [list(e) for e in spec.edges],
+               "trials": len(trials), "success": None}
+    lines = [f"network of step {spec.step} ({spec.name}): nodes {', '.join(spec.nodes)}",
+             "edges: " + ", ".join(f"{a} -> {b}" for a, b in spec.edges)]
+    if args.format == "dot":
+        dot = ["digraph network {", "  rankdir=LR;", *(f'  "{a}" -> "{b}";' for a, b in spec.edges), "}"]
+        return {"text": "\n".join(dot), "json": payload}
+    if not trials:
+        lines.append(f"no trial is catalogued in {store.path} yet: nothing to learn the success table from")
+        return {"text": "\n".join(lines), "json": payload}
+    model = learn(spec, training_rows(reasoner, trials, spec), factor_domains(reasoner), [])
+    cpd = model.get_cpds("success")
+    table = cpd.values.reshape(len(cpd.state_names["success"]), -1)
+    parents = cpd.variables[1:]
+    import itertools
+
+    rows = []
+    for column, combination in enumerate(itertools.product(*(cpd.state_names[p] for p in parents))):
+        rows.append({"given": dict(zip(parents, combination)),
+                     "p": {s: round(float(table[i, column]), 4) for i, s in enumerate(cpd.state_names["success"])}})
+    payload["success"] = rows
+    lines.append(f"success table, learned from {len(trials)} trials (BDeu prior), P(S = 0 / 1 / 2 | parents):")
+    observed = {tuple(r[p] for p in parents) for r in training_rows(reasoner, trials, spec)}
+    for row in rows:
+        if tuple(row["given"].values()) in observed:  # the combinations trials have seen, for brevity
+            given = ", ".join(f"{k}={v}" for k, v in row["given"].items())
+            lines.append(f"  {given}: " + " / ".join(f"{row['p'][s]:.2f}" for s in cpd.state_names["success"]))
+    lines.append(f"({len(rows)} parent combinations in all; --format json lists every one)")
+    return {"text": "\n".join(lines), "json": payload}
+
+
 # --- trials -----------------------------------------------------------------------------------
 
 def cmd_trials(args) -> dict:
@@ -399,4 +441,4 @@ def cmd_trials(args) -> dict:
 
 
 COMMANDS = {"scenes": cmd_scenes, "repertoire": cmd_repertoire, "affordances": cmd_affordances, "query": cmd_query,
-            "plan": cmd_plan, "explain": cmd_explain}
+            "plan": cmd_plan, "explain": cmd_explain, "bn": cmd_bn}

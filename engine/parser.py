@@ -80,6 +80,13 @@ def get_parser() -> argparse.ArgumentParser:
     trials.add_argument("--db", type=Path, metavar="PATH", help="catalogue file (default: ~/.local/share/manip/trials.sqlite3)")
     trials.add_argument("--json", action="store_true", help="machine-readable output")
 
+    bn = commands.add_parser("bn", help="the Bayesian networks of the ranking (section 4.5)")
+    _common(bn)
+    bn.add_argument("action", choices=("show",), help="what to do")
+    bn.add_argument("step", type=int, choices=range(1, 9), metavar="STEP", help="the strategy step (1-8)")
+    bn.add_argument("--db", type=Path, metavar="PATH", help="trial catalogue to learn from (default: the user's)")
+    bn.add_argument("--format", choices=("text", "json", "dot"), default="text", help="output format (default: text)")
+
     query = commands.add_parser("query", help="atoms of the knowledge base matching a pattern")
     _common(query)
     query.add_argument("pattern", help="an atom pattern, e.g. 'affords(O,roll_when_tapped)'")

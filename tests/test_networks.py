@@ -91,3 +91,25 @@ def test_commands_that_do_not_rank_do_not_import_pgmpy():
             "main(['scenes', '--set', 'experiment']); assert 'pgmpy' not in sys.modules, 'pgmpy imported'")
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
+
+
+def test_bn_show_cli(run, tmp_path):
+    db = tmp_path / "t.sqlite3"
+    code, out, err = run("bn", "show", "3", "--db", db)
+    assert code == 0, err
+    assert "value -> success" in out and "no trial is catalogued" in out
+    from engine.trials import TrialStore
+
+    store = TrialStore(db)
+    store.record_all([_trial(GRASP, 2), _trial(ONE_HAND, 0)])
+    store.close()
+    code, out, _ = run("bn", "show", "3", "--db", db, "--json")
+    import json
+
+    payload = json.loads(out)
+    assert payload["trials"] == 2 and payload["name"] == "grasp"
+    seen = [r for r in payload["success"] if r["given"]["value"] == "Bimanual Smash" and r["given"]["shape"] == "box"
+            and r["given"]["support"] == "surface" and r["given"]["handles"] == "no" and r["given"]["flexible"] == "no"]
+    assert seen and seen[0]["p"]["2"] > 0.9 and abs(sum(seen[0]["p"].values()) - 1) < 1e-3
+    code, out, _ = run("bn", "show", "3", "--db", db, "--format", "dot")
+    assert out.startswith("digraph network {") and '"value" -> "success";' in out
