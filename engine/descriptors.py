@@ -127,10 +127,10 @@ def _validate_entry(path: Path, index: int, data: Any) -> tuple[Entry, list]:
     kind = data.get("kind")
     name = data.get("name")
     if isinstance(name, str):
-        where = f"{kind or 'entry'} '{name}'"
+        where = f"{kind if isinstance(kind, str) else 'entry'} '{name}'"
     if kind is None:
         raise KBError(f"{path}: {where}, field 'kind': missing required field")
-    if kind not in SCHEMAS or kind == "parameters":
+    if not isinstance(kind, str) or kind not in SCHEMAS or kind == "parameters":
         kinds = ", ".join(k for k in SCHEMAS if k != "parameters")
         raise KBError(f"{path}: {where}, field 'kind': must be one of {kinds}, got {kind!r}")
     validator = Validator(path, where)

@@ -15,6 +15,10 @@ from .errors import KBError
 
 NAME_PATTERN = re.compile(r"^[a-z][a-z0-9_]*$")
 
+#: The largest magnitude a number may have: facts are integers in thousandths and clingo's
+#: integers have 32 bits.
+MAX_MAGNITUDE = 2_000_000
+
 
 @dataclass(frozen=True)
 class Field:
@@ -138,6 +142,8 @@ class Validator:
     def _check_number(self, value: Any, kind: str, field_path: str) -> None:
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise self.fail(field_path, f"must be a number, got {_describe(value)}")
+        if not abs(value) <= MAX_MAGNITUDE:  # also refuses NaN
+            raise self.fail(field_path, f"must be between -{MAX_MAGNITUDE:,} and {MAX_MAGNITUDE:,}, got {value}")
         if kind == "positive" and not value > 0:
             raise self.fail(field_path, f"must be greater than zero, got {value}")
         if kind == "nonnegative" and value < 0:
