@@ -21,8 +21,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from engine import Reasoner, derive_catalogue, load_kb  # noqa: E402
 from engine.descriptors import Entry  # noqa: E402
-from engine.cli import derivations  # noqa: E402
-from engine.strategies import PlanScene, plan  # noqa: E402
+from engine.strategies import PlanScene, derivations, plan  # noqa: E402
 
 
 def median_ms(times: list[float]) -> str:

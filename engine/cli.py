@@ -4,21 +4,22 @@ answer as text (default) or JSON (``--json``). Bad input exits with status 2 and
 from __future__ import annotations
 
 import io
+import itertools
 import json
 import sys
 from typing import Any
 
 from .answers import Reason, label_text, read_affordances, read_configurations, read_repertoire, words
 from .catalogue import derive_catalogue, display_support, draw, scene_record
-from .derivation import explain_atom, label_index, to_dict, to_dot
+from .derivation import to_dict, to_dot
 from .errors import KBError
 from .kb import load_kb, pack_file, stderr_progress
 from .parser import get_parser
 from .pattern import find, parse_pattern
 from .reasoner import Reasoner
 from .render import derivation_text, plan_table, rejection_dot, scene_words
+from .strategies import PlanScene, check_strategy, derivations, plan as plan_scene, resolve_scene, strategy_record
 from .trials import TrialStore, read_csv as read_trials_csv, write_csv as write_trials_csv
-from .strategies import PlanScene, check_strategy, plan as plan_scene, resolve_scene, strategy_record
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -353,16 +354,6 @@ def _explain_strategy(reasoner: Reasoner, args) -> dict:
     return {"text": "\n".join(lines), "json": payload}
 
 
-def derivations(reasoner: Reasoner, scene: PlanScene, rejections) -> list:
-    """The derivation tree of each rejection: the rules and facts that made it hold."""
-    answer = reasoner.solve(scene.scope())
-    atoms = frozenset(answer.atoms)
-    by_key = {(s.arguments[0].number, str(s.arguments[1]), str(s.arguments[2])): s for s in answer.symbols("rejected", 4)}
-    labels = label_index(reasoner.kb.labels)
-    return [explain_atom(by_key[(r.step, str(r.value), r.reason.label)], reasoner.statements, atoms, labels, max_depth=8)
-            for r in rejections]
-
-
 def _render_png(dot: str, path) -> None:
     import shutil
     import subprocess
@@ -393,19 +384,18 @@ def cmd_bn(reasoner: Reasoner, args) -> dict:
     if not trials:
         lines.append(f"no trial is catalogued in {store.path} yet: nothing to learn the success table from")
         return {"text": "\n".join(lines), "json": payload}
-    model = learn(spec, training_rows(reasoner, trials, spec), factor_domains(reasoner), [])
+    rows_of_trials = training_rows(reasoner, trials, spec)
+    model = learn(spec, rows_of_trials, factor_domains(reasoner), [])
     cpd = model.get_cpds("success")
     table = cpd.values.reshape(len(cpd.state_names["success"]), -1)
     parents = cpd.variables[1:]
-    import itertools
-
     rows = []
     for column, combination in enumerate(itertools.product(*(cpd.state_names[p] for p in parents))):
         rows.append({"given": dict(zip(parents, combination)),
                      "p": {s: round(float(table[i, column]), 4) for i, s in enumerate(cpd.state_names["success"])}})
     payload["success"] = rows
     lines.append(f"success table, learned from {len(trials)} trials (BDeu prior), P(S = 0 / 1 / 2 | parents):")
-    observed = {tuple(r[p] for p in parents) for r in training_rows(reasoner, trials, spec)}
+    observed = {tuple(r[p] for p in parents) for r in rows_of_trials}
     for row in rows:
         if tuple(row["given"].values()) in observed:  # the combinations trials have seen, for brevity
             given = ", ".join(f"{k}={v}" for k, v in row["given"].items())

@@ -23,6 +23,7 @@ from .errors import KBError
 from .kb import KnowledgeBase
 from .solver import Messages, add_statements, ground, make_control, parse_programs
 
+
 class Reasoner:
     """Solves a loaded knowledge base, optionally restricted to a scene."""
 
@@ -32,18 +33,17 @@ class Reasoner:
     def __init__(self, kb: KnowledgeBase, allow_scripts: bool = False):
         self.kb = kb
         self.allow_scripts = allow_scripts
-        self._statements = parse_programs(kb.rule_files, allow_scripts)
-        self.statements = self._statements  # the parsed rules, for explanations
+        self.statements = parse_programs(kb.rule_files, allow_scripts)  # parsed once; explanations read them
         self._controls: dict[tuple, clingo.Control] = {}  # by (object, manipulator); None: all
+        self._facts: dict[tuple, list[clingo.Symbol]] = {}  # each control's facts, for diagnosis
         self._on: dict[tuple, list[clingo.Symbol]] = {}
         self._world_facts = F.symbols(kb.world_facts())
         self._known_scope = self._scope_values()
         self.messages: Messages | None = None
-        self._facts: list[clingo.Symbol] | None = None  # the facts of the last scoped control
 
     def _control(self, facts: list[clingo.Symbol]) -> clingo.Control:
         control, messages = make_control()
-        add_statements(control, self._statements)
+        add_statements(control, self.statements)
         ground(control, messages, facts)
         self.messages = messages
         return control
@@ -56,13 +56,14 @@ class Reasoner:
         with the rest of the scope and the generator switched on as external atoms."""
         self._check_scope(scope)
         key = tuple(scope.get(k) for k in self.GROUNDED_KEYS)
-        self._facts = self._facts_of(key)
         control = self._controls.get(key)
         if control is None:
-            control = self._control(self._facts)
             if len(self._controls) >= self.CACHED_CONTROLS:
-                self._controls.pop(next(iter(self._controls)))
-            self._controls[key] = control
+                evicted = next(iter(self._controls))
+                for cache in (self._controls, self._facts, self._on):
+                    cache.pop(evicted, None)
+            self._facts[key] = self._facts_of(key)
+            control = self._controls[key] = self._control(self._facts[key])
             self._on[key] = []
         for atom in self._on[key]:
             control.assign_external(atom, False)
@@ -92,7 +93,7 @@ class Reasoner:
 
         user_files = [p for p in self.kb.rule_files if self.kb.root.resolve() not in p.resolve().parents]
         key = tuple((scope or {}).get(k) for k in self.GROUNDED_KEYS)
-        raise unsatisfiable_error(minimal_conflict(self._statements, self._facts, self.kb.labels,
+        raise unsatisfiable_error(minimal_conflict(self.statements, self._facts[key], self.kb.labels,
                                                    self._on.get(key, []), user_files))
 
     def enumerate(self, scope: dict[str, str]) -> list[Answer]:

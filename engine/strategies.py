@@ -6,9 +6,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from .answers import Rejection, Strategy, Term, read_step_analysis, read_strategy
+from .derivation import explain_atom, label_index
 from .errors import KBError
 from .reasoner import Reasoner
-
 
 
 @dataclass(frozen=True)
@@ -77,6 +77,16 @@ def plan(reasoner: Reasoner, scene: PlanScene) -> Plan:
     models = reasoner.enumerate(scene.scope()) if not impossible else []
     strategies = sorted((read_strategy(m) for m in models), key=_strategy_key)
     return Plan(scene, strategies, options, rejections, impossible, handoff)
+
+
+def derivations(reasoner: Reasoner, scene: PlanScene, rejections: list[Rejection]) -> list:
+    """The derivation tree of each rejection: the rules and facts that made it hold."""
+    answer = reasoner.solve(scene.scope())
+    atoms = frozenset(answer.atoms)
+    by_key = {(s.arguments[0].number, str(s.arguments[1]), str(s.arguments[2])): s for s in answer.symbols("rejected", 4)}
+    labels = label_index(reasoner.kb.labels)
+    return [explain_atom(by_key[(r.step, str(r.value), r.reason.label)], reasoner.statements, atoms, labels, max_depth=8)
+            for r in rejections]
 
 
 def _strategy_key(strategy: Strategy) -> tuple:

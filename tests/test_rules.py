@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 
+import pytest
+
 from engine.kb import read_labels
 
 from conftest import KB
@@ -20,20 +22,16 @@ def test_every_appendix_f_rule_and_table_3_3_constraint_is_labelled():
         assert f"criterion({criterion})" in labels
 
 
-def test_syntax_error_in_a_rule_file_is_located(run, tmp_path):
+@pytest.mark.parametrize("text, location, words", [
+    ("ok.\nbroken(X :- object(X).\n", "2:10", "syntax error"),                           # parsing
+    ("% a rule with an unsafe variable\nhuge(O) :- object(O), X > 3.\n", "2:1", "unsafe"),  # grounding
+])
+def test_errors_in_a_rule_file_are_located(run, tmp_path, text, location, words):
     bad = tmp_path / "bad.lp"
-    bad.write_text("ok.\nbroken(X :- object(X).\n")
-    code, out, err = run("scenes", "--rules", bad)
-    assert code == 2 and out == ""
-    assert f"{bad}:2:10:" in err and "syntax error" in err and "Traceback" not in err
-
-
-def test_grounding_error_is_located(run, tmp_path):
-    bad = tmp_path / "unsafe.lp"
-    bad.write_text("% a rule with an unsafe variable\nhuge(O) :- object(O), X > 3.\n")
-    code, _, err = run("query", "object(O)", "--rules", bad)
-    assert code == 2
-    assert f"{bad}:2:1:" in err and "unsafe" in err
+    bad.write_text(text)
+    code, out, err = run("query", "object(O)", "--rules", bad)
+    assert code == 2 and out == "" and "Traceback" not in err
+    assert f"{bad}:{location}:" in err and words in err
 
 
 def test_script_blocks_are_refused_unless_allowed(run, tmp_path):
