@@ -218,6 +218,15 @@ def read_configurations(answer: Answer) -> tuple[list[tuple[str, str, str]], dic
     return configs, excluded
 
 
+@dataclass(frozen=True, order=True)
+class RankKey:
+    """A preference of kb/ranking/keys.lp: keys compare by priority; a lower value ranks first."""
+
+    priority: int
+    value: int
+    label: str
+
+
 @dataclass(frozen=True)
 class StepValue:
     """One step of a strategy: its number, its value as a term and the thesis's wording."""
@@ -232,6 +241,7 @@ class Strategy:
     """A feasible 8-step strategy."""
 
     steps: tuple[StepValue, ...]
+    rank_keys: tuple[RankKey, ...] = ()
 
     def value(self, step: int) -> StepValue:
         """The value of step ``step`` (1-8)."""
@@ -243,7 +253,8 @@ def read_strategy(answer: Answer) -> Strategy:
     steps = sorted((StepValue(n, value, text) for n, value, text in answer.rows("plan_step", 3)), key=lambda s: s.step)
     if [s.step for s in steps] != list(range(1, 9)):
         raise ValueError(f"a strategy needs one worded value per step 1-8, got steps {[s.step for s in steps]}")
-    return Strategy(tuple(steps))
+    keys = sorted(RankKey(priority, value, str(label)) for priority, value, label in answer.rows("rank_key", 3))
+    return Strategy(tuple(steps), tuple(keys))
 
 
 @dataclass(frozen=True)

@@ -7,18 +7,21 @@ import io
 import itertools
 import json
 import sys
+from dataclasses import dataclass
 from typing import Any
 
 from .answers import Reason, label_text, read_affordances, read_configurations, read_repertoire, words
 from .catalogue import derive_catalogue, display_support, draw, scene_record
 from .derivation import to_dict, to_dot
 from .errors import KBError
-from .kb import load_kb, pack_file, stderr_progress
+from .kb import kb_root, load_kb, pack_file, stderr_progress
 from .parser import get_parser
 from .pattern import find, parse_pattern
 from .reasoner import Reasoner
+from .ranking import RankedStrategy, network_tables, rank_plan, strategy_terms
 from .render import derivation_text, plan_table, rejection_dot, scene_words
 from .strategies import PlanScene, check_strategy, derivations, plan as plan_scene, resolve_scene, strategy_record
+from .training import author_trials, dataset_path, open_catalogue
 from .trials import TrialStore, read_csv as read_trials_csv, write_csv as write_trials_csv
 
 
@@ -26,7 +29,7 @@ def main(argv: list[str] | None = None) -> int:
     """Run ``manip``; returns the exit status."""
     args = get_parser().parse_args(argv)
     try:
-        if args.command == "trials":  # the catalogue needs no knowledge base
+        if args.command == "trials" and args.action != "author":  # the catalogue needs no knowledge base
             output = cmd_trials(args)
             return _print(output, args)
         rules = list(args.rules) + [pack_file(args.kb, name) for name in args.pack]
@@ -242,6 +245,7 @@ def cmd_plan(reasoner: Reasoner, args) -> dict:
         return _plan_all(reasoner, args)
     plan = plan_scene(reasoner, _scene_from_args(reasoner, args))
     names = _step_names(reasoner, plan.scene.object)
+    ranked = _ranked(reasoner, plan, args)
     lines = [f"{scene_words(plan)}: " + (f"{len(plan.strategies)} feasible strategies" if plan.strategies else "impossible")]
     if plan.impossible:
         step, _ = _impossible_summary(plan)
@@ -249,17 +253,72 @@ def cmd_plan(reasoner: Reasoner, args) -> dict:
                      else "no combination of the steps' options satisfies the cross-step criteria")
         lines.extend(f"  - {r.text or r.value}: {reason_text(reasoner, r.reason)}" for r in plan.rejections if r.step == step)
         lines.append("(manip explain gives every rejection)")
-    for index, strategy in enumerate(plan.strategies, start=1):
+    elif ranked is not None:
+        lines.append(f"ranked by Constraint 5, the receiver's capabilities, one hand before two and the networks "
+                     f"learned from {ranked.trials} catalogued trials (section 4.10.3)")
+    shown = ranked.strategies if ranked is not None else plan.strategies
+    for index, item in enumerate(shown[:args.top] if args.top else shown, start=1):
+        strategy = item.strategy if ranked is not None else item
+        head = f"rank {item.rank}" if ranked is not None else f"strategy {index}"
+        if ranked is not None:
+            informed = [n for n in range(1, 9) if n not in item.untrained_steps]
+            head += f", probability of success {item.probability:.3f}"
+            if item.untrained_steps and informed:
+                head += f" ({item.informed_probability:.3f} over the steps trials inform: {', '.join(map(str, informed))})"
+            head += f": {item.reason}"
         if args.compact:
-            lines.append(f"{index:>3}. " + " | ".join(step.text for step in strategy.steps))
+            lines.append(f"{index:>3}. " + (f"[{head}] " if ranked is not None else "") + " | ".join(step.text for step in strategy.steps))
             continue
-        lines.append(f"\nstrategy {index}")
+        lines.append(f"\n{head}")
         lines.extend(plan_table(strategy, names))
+        if ranked is not None and item.untrained_steps:
+            lines.append(f"  (no trial informs steps {', '.join(map(str, item.untrained_steps))} for these values yet: "
+                         "an even chance is assumed there)")
+    if args.top and len(shown) > args.top:
+        lines.append(f"\n... {len(shown) - args.top} more (drop --top to see them all)")
     if plan.handoff and plan.strategies:
         lines.append("\nhanding over to the human (section 4.6.2):")
         lines.extend(f"  {i}. {text}" for i, text in enumerate(plan.handoff, start=1))
-    records = [{**strategy_record(s), "handoff": plan.handoff} for s in plan.strategies]
+    if ranked is not None:
+        records = [ranked_record(reasoner, r, plan.handoff) for r in ranked.strategies]
+    else:
+        records = [{**strategy_record(s), "handoff": plan.handoff, "rank": None} for s in plan.strategies]
     return {"text": "\n".join(lines), "json": records}
+
+
+def ranked_record(reasoner: Reasoner, ranked: RankedStrategy, handoff: list[str]) -> dict:
+    """A ranked strategy as JSON: its steps, rank, probability and the keys that placed it."""
+    texts = ranked.key_texts
+    return {**strategy_record(ranked.strategy), "handoff": handoff, "rank": ranked.rank,
+            "probability": round(ranked.probability, 6), "step_probabilities": [round(p, 6) for p in ranked.step_probabilities],
+            "untrained_steps": ranked.untrained_steps, "informed_probability": round(ranked.informed_probability, 6), "reason": ranked.reason, "tied": ranked.tied,
+            "keys": [{"label": k.label, "priority": k.priority, "value": k.value, "text": texts.get((k.label, k.value)),
+                      "location": (reasoner.kb.label(k.label).location() if reasoner.kb.label(k.label) else None)}
+                     for k in ranked.keys],
+            "executions": ranked.history, "unfit": ranked.unfit}
+
+
+@dataclass
+class _Ranking:
+    strategies: list
+    tables: dict
+    trials: int
+
+
+def _catalogue(args, reasoner: Reasoner | None = None) -> TrialStore:
+    """The trial catalogue of ``--db`` (seeded with the shipped training data on first use)."""
+    return open_catalogue(reasoner.kb.root if reasoner else kb_root(args.kb), args.db)
+
+
+def _ranked(reasoner: Reasoner, plan, args) -> _Ranking | None:
+    if args.no_rank or plan.impossible:
+        return None
+    store = _catalogue(args, reasoner)
+    try:
+        tables = network_tables(reasoner, store, stderr_progress)
+        return _Ranking(rank_plan(reasoner, plan, store, tables), tables, store.count())
+    finally:
+        store.close()
 
 
 def _plan_all(reasoner: Reasoner, args) -> dict:
@@ -369,7 +428,7 @@ def cmd_bn(reasoner: Reasoner, args) -> dict:
     from .networks import factor_domains, learn, load_structure, training_rows
 
     spec = load_structure(reasoner.kb.root)[args.step - 1]
-    store = TrialStore(args.db)
+    store = _catalogue(args, reasoner)
     try:
         trials = store.trials()
     finally:
@@ -406,8 +465,10 @@ def cmd_bn(reasoner: Reasoner, args) -> dict:
 
 # --- trials -----------------------------------------------------------------------------------
 
-def cmd_trials(args) -> dict:
-    store = TrialStore(args.db)
+def cmd_trials(args, reasoner: Reasoner | None = None) -> dict:
+    if args.action == "author":
+        return _author(reasoner, args)
+    store = _catalogue(args)
     try:
         if args.action == "import":
             if not args.file:
@@ -430,5 +491,70 @@ def cmd_trials(args) -> dict:
         store.close()
 
 
+def _author(reasoner: Reasoner, args) -> dict:
+    """Write the training dataset the label rules give (``manip trials author``)."""
+    trials = author_trials(reasoner)
+    path = args.file or dataset_path(reasoner.kb.root)
+    with open(path, "w", newline="", encoding="utf-8") as handle:
+        write_trials_csv(trials, handle)
+    by_score = {score: sum(1 for t in trials if t.score == score) for score in (0, 1, 2)}
+    scenes = len({(t.object, t.orientation, t.support, t.factor) for t in trials})
+    return {"text": f"wrote {len(trials)} training trials ({scenes} scenes; S = 0: {by_score[0]}, 1: {by_score[1]}, "
+                    f"2: {by_score[2]}) to {path}",
+            "json": {"trials": len(trials), "scenes": scenes, "by_score": by_score, "file": str(path)}}
+
+
+# --- feedback and the console (section 4.10.4) -----------------------------------------------
+
+def cmd_feedback(reasoner: Reasoner, args) -> dict:
+    from .protocol import after, attempt_trial, retry_pending
+
+    scene = _scene_from_args(reasoner, args)
+    plan = plan_scene(reasoner, scene)
+    if plan.impossible:
+        raise KBError(f"{scene_words(plan)} is impossible: there is no strategy to give feedback on")
+    store = _catalogue(args, reasoner)
+    try:
+        ranked = rank_plan(reasoner, plan, store, network_tables(reasoner, store, stderr_progress))
+        if not 1 <= args.rank <= len(ranked):
+            raise KBError(f"--rank: the scene has strategies ranked 1 to {len(ranked)}, not {args.rank}")
+        tried = ranked[args.rank - 1]
+        terms = strategy_terms(tried.strategy)
+        retried = retry_pending(store.scene_executions(scene.object, scene.orientation, scene.support, scene.receiver), terms)
+        trial_id = store.record(attempt_trial(scene, tried, args.outcome, "user", note="manip feedback"
+                                              + ("; retry after a sensor error" if retried else "")))
+        unfit = {t for t, h in store.executions(scene.object, scene.orientation, scene.support, scene.receiver).items()
+                 if h["poor_strategy"] > h["success"]}
+        move = after(args.outcome, tried, ranked, retried, unfit)
+        total = store.count()
+    finally:
+        store.close()
+    lines = [f"{scene_words(plan)}: recorded {args.outcome} of the rank-{tried.rank} strategy (trial {trial_id}; {total} in the catalogue)",
+             f"next: {move.message}"]
+    if move.strategy is not None:
+        lines.extend(f"  {step.step}) {step.text}" for step in move.strategy.strategy.steps)
+    payload = {"scene": scene.scope(), "recorded": {"trial": trial_id, "rank": tried.rank, "outcome": args.outcome,
+                                                     "steps": list(terms), "retry": retried},
+               "next": {"action": move.action, "message": move.message,
+                        "rank": move.strategy.rank if move.strategy else None,
+                        "steps": list(strategy_terms(move.strategy.strategy)) if move.strategy else None}}
+    return {"text": "\n".join(lines), "json": payload}
+
+
+def cmd_console(reasoner: Reasoner, args) -> dict:
+    from .console import run_console
+
+    store = _catalogue(args, reasoner)
+    try:
+        records = run_console(reasoner, store, args.set, args.scenes, args.seed, sys.stdin,
+                              sys.stderr if args.json else sys.stdout)
+    finally:
+        store.close()
+    rows = [{"id": r.catalogue_id, **r.scene.scope(), "attempts": r.attempts, "result": r.result} for r in records]
+    summary = ", ".join(f"{sum(1 for r in rows if r['result'] == k)} {k}" for k in sorted({r["result"] for r in rows}))
+    return {"text": f"\nsession over: {len(rows)} scenes ({summary}); every attempt is in the catalogue", "json": rows}
+
+
 COMMANDS = {"scenes": cmd_scenes, "repertoire": cmd_repertoire, "affordances": cmd_affordances, "query": cmd_query,
-            "plan": cmd_plan, "explain": cmd_explain, "bn": cmd_bn}
+            "plan": cmd_plan, "explain": cmd_explain, "bn": cmd_bn, "feedback": cmd_feedback, "console": cmd_console,
+            "trials": lambda reasoner, args: cmd_trials(args, reasoner)}

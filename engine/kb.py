@@ -90,7 +90,7 @@ def load_kb(
     ``progress`` (a callable taking a message) is told when geometry is being computed
     rather than read from the cache.
     """
-    root = Path(root or os.environ.get("MANIP_KB") or DEFAULT_KB)
+    root = kb_root(root)
     if not root.is_dir():
         raise KBError(f"{root}: no such knowledge-base folder")
     parameters = load_parameters(root / "parameters.yaml")
@@ -101,6 +101,11 @@ def load_kb(
     kb.labels = read_labels(rule_files)
     _compute_geometry(kb, cache_dir, progress)
     return kb
+
+
+def kb_root(root: Path | None = None) -> Path:
+    """The knowledge-base folder: ``root``, else ``$MANIP_KB``, else the shipped kb/."""
+    return Path(root or os.environ.get("MANIP_KB") or DEFAULT_KB)
 
 
 def load_parameters(path: Path) -> dict:
@@ -122,7 +127,7 @@ def _rule_files(root: Path) -> list[Path]:
 
 def pack_file(root: Path | None, name: str) -> Path:
     """The rule file of a pack under ``kb/packs/``."""
-    root = Path(root or os.environ.get("MANIP_KB") or DEFAULT_KB)
+    root = kb_root(root)
     path = root / PACKS / f"{name}.lp"
     if not path.is_file():
         known = sorted(p.stem for p in (root / PACKS).glob("*.lp"))

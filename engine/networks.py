@@ -11,14 +11,15 @@ when a network is built: commands that do not rank never import it.
 from __future__ import annotations
 
 import warnings
+
+import clingo
 from dataclasses import dataclass
 from pathlib import Path
 
 from .descriptors import read_yaml
-from .errors import KBError
 from .reasoner import Reasoner
 from .schema import Field, Validator
-from .trials import Trial
+from .trials import UNTRIED, Trial
 
 #: Success of a step: S of section 4.10.1 (executions: success counts as 2, failure as 0).
 SUCCESS_STATES = ["0", "1", "2"]
@@ -86,33 +87,55 @@ def factor_domains(reasoner: Reasoner) -> dict[str, list[str]]:
     return domains
 
 
-def success_of(trial: Trial) -> str:
-    """A trial's outcome as a success state."""
+def success_of(trial: Trial) -> str | None:
+    """A trial's outcome as a success state; None when it says nothing about the strategy
+    (a sensor error, section 4.10.4, is the perception's failure)."""
     if trial.outcome == "score":
         return str(trial.score)
+    if trial.failure_mode == "sensor_error":
+        return None
     return "2" if trial.outcome == "success" else "0"
 
 
+def grasp_targets(reasoner: Reasoner, obj: str) -> dict[str, str]:
+    """The kind of each grasp target of an object (kb/bn/factors.lp): ``part(rope)`` → ``flexible_member``."""
+    return {str(target): str(kind) for target, kind in reasoner.solve({"object": obj}).rows("bn_target", 2)}
+
+
+def step_nodes(step: int, term: str, targets: dict[str, str]) -> dict[str, str]:
+    """The network nodes a step value sets: a grasp gives its maneuver as `value` and the kind
+    of what it holds as `target`; any other value is its own `value`."""
+    symbol = clingo.parse_term(term)
+    if step == 3 and symbol.name == "grasp" and len(symbol.arguments) == 3:
+        maneuver, target, _ = symbol.arguments
+        return {"value": str(maneuver), "target": targets.get(str(target), "compact_part")}
+    return {"value": term}
+
+
 def training_rows(reasoner: Reasoner, trials: list[Trial], spec: NetworkSpec) -> list[dict[str, str]]:
-    """One row per trial for a step's network: its scene's factors, the step's value, success."""
+    """One row per trial that tried the step: its scene's factors, the step's value, success."""
     factors: dict[tuple, dict[str, str]] = {}
+    targets: dict[str, dict[str, str]] = {}
     rows = []
     for trial in trials:
+        term, success = trial.steps[spec.step - 1], success_of(trial)
+        if term == UNTRIED or success is None:
+            continue
         key = (trial.object, trial.orientation, trial.support, trial.factor)
         if key not in factors:
             factors[key] = scene_factors(reasoner, *key)
-        row = {node: factors[key].get(node, "none") for node in spec.nodes if node not in ("value", "success")}
-        row["value"] = trial.steps[spec.step - 1]
-        row["success"] = success_of(trial)
-        rows.append(row)
+        if trial.object not in targets:
+            targets[trial.object] = grasp_targets(reasoner, trial.object)
+        row = {node: factors[key].get(node, "none") for node in spec.nodes}
+        row.update(step_nodes(spec.step, term, targets[trial.object]))
+        row["success"] = success
+        rows.append({node: row[node] for node in spec.nodes})
     return rows
 
 
 def learn(spec: NetworkSpec, rows: list[dict[str, str]], domains: dict[str, list[str]], values: list[str],
           equivalent_sample_size: float = 5.0):
     """A step's network with parameters learned from ``rows`` (BDeu prior), checked."""
-    if not rows:
-        raise KBError(f"no catalogued trial to learn the {spec.name} network (step {spec.step}) from")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # pgmpy announces deprecations on import
         import pandas as pd
@@ -121,7 +144,7 @@ def learn(spec: NetworkSpec, rows: list[dict[str, str]], domains: dict[str, list
 
     model = DiscreteBayesianNetwork(list(spec.edges))
     states = {node: list(domains[node]) for node in spec.nodes if node in domains}
-    states["value"] = sorted(set(values) | {row["value"] for row in rows})
+    states["value"] = sorted(set(values) | {row["value"] for row in rows}) or [UNTRIED]
     states["success"] = SUCCESS_STATES
     frame = pd.DataFrame(rows, columns=spec.nodes)
     with warnings.catch_warnings():

@@ -31,6 +31,12 @@ def _scene_options(parser: argparse.ArgumentParser) -> None:
                        help="whether the human receiver's face is seen (default: yes)")
 
 
+def _db(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--db", type=Path, metavar="PATH",
+                        help="trial catalogue (default: ~/.local/share/manip/trials.sqlite3, or $MANIP_DATA_DIR); "
+                             "a new one starts with the shipped training data")
+
+
 def get_parser() -> argparse.ArgumentParser:
     """The argument parser of ``manip``."""
     parser = argparse.ArgumentParser(
@@ -63,6 +69,9 @@ def get_parser() -> argparse.ArgumentParser:
     plan.add_argument("--all", action="store_true", help="plan every scene of a catalogue: one row per scene")
     plan.add_argument("--compact", action="store_true", help="one line per strategy instead of the 8-row tables")
     plan.add_argument("--set", default="experiment", help="catalogue for --all (default: experiment)")
+    plan.add_argument("--top", type=int, metavar="N", help="show only the N best-ranked strategies")
+    plan.add_argument("--no-rank", action="store_true", help="list the strategies unranked (no trial catalogue needed)")
+    _db(plan)
 
     explain = commands.add_parser("explain", help="why step values are rejected and scenes impossible")
     _common(explain)
@@ -74,17 +83,34 @@ def get_parser() -> argparse.ArgumentParser:
     explain.add_argument("--format", choices=("text", "json", "dot"), default="text", help="output format (default: text)")
     explain.add_argument("--png", type=Path, metavar="FILE", help="with --format dot: render to FILE with Graphviz")
 
-    trials = commands.add_parser("trials", help="the trial catalogue: import, export, count (SQLite)")
-    trials.add_argument("action", choices=("import", "export", "count"), help="what to do")
-    trials.add_argument("file", nargs="?", type=Path, help="CSV file to import, or to export to (default: standard output)")
-    trials.add_argument("--db", type=Path, metavar="PATH", help="catalogue file (default: ~/.local/share/manip/trials.sqlite3)")
-    trials.add_argument("--json", action="store_true", help="machine-readable output")
+    trials = commands.add_parser("trials", help="the trial catalogue: import, export, count (SQLite); author the training data")
+    _common(trials)
+    trials.add_argument("action", choices=("import", "export", "count", "author"),
+                        help="what to do (author: write the training dataset from kb/training/labels.lp)")
+    trials.add_argument("file", nargs="?", type=Path,
+                        help="CSV file to import, or to export or author to (default: standard output; author: the kb's dataset)")
+    _db(trials)
+
+    feedback = commands.add_parser("feedback", help="record how an executed strategy fared (section 4.10.4)")
+    _common(feedback)
+    _scene_options(feedback)
+    feedback.add_argument("--rank", type=int, default=1, metavar="R", help="the strategy's rank in `manip plan` (default: 1)")
+    feedback.add_argument("--outcome", required=True, choices=("success", "sensor-error", "poor-strategy"),
+                          help="what the observer saw")
+    _db(feedback)
+
+    console = commands.add_parser("console", help="the experimenter's console: random scenes, verdicts from standard input")
+    _common(console)
+    console.add_argument("--set", default="experiment", help="scene set (default: experiment)")
+    console.add_argument("--scenes", type=int, default=12, metavar="N", help="scenes to draw (default: 12, as per experiment)")
+    console.add_argument("--seed", type=int, default=0, help="seed of the draw (default: 0)")
+    _db(console)
 
     bn = commands.add_parser("bn", help="the Bayesian networks of the ranking (section 4.5)")
     _common(bn)
     bn.add_argument("action", choices=("show",), help="what to do")
     bn.add_argument("step", type=int, choices=range(1, 9), metavar="STEP", help="the strategy step (1-8)")
-    bn.add_argument("--db", type=Path, metavar="PATH", help="trial catalogue to learn from (default: the user's)")
+    _db(bn)
     bn.add_argument("--format", choices=("text", "json", "dot"), default="text", help="output format (default: text)")
 
     query = commands.add_parser("query", help="atoms of the knowledge base matching a pattern")

@@ -134,4 +134,5 @@ class Reasoner:
             "receiver": [e.name for e in self.kb.descriptors.agents if "receiver" in e.data["roles"]],
             "manipulator": [e.name for e in self.kb.descriptors.agents if "manipulator" in e.data["roles"]],
             "human_attentive": ["yes", "no"],
+            "approach": ["front", "side"],  # a training scene's (Appendix A): kb/training/scene.lp
         }

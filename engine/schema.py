@@ -336,6 +336,11 @@ PARAMETERS = {
         "default_orientations": Field("dict", required=True, item=Field("vector")),
     }),
     "reasoning": Field("dict", required=True, item=Field("number")),
+    "ranking": Field("mapping", required=True, schema={
+        "unfit_after_failures": Field("int", required=True),
+        "equivalent_sample_size": Field("positive", required=True),
+        "tie_seed": Field("int", required=True),
+    }),
 }
 
 SCHEMAS = {"object": OBJECT, "agent": AGENT, "support": SUPPORT, "observations": OBSERVATIONS, "parameters": PARAMETERS}

@@ -20,7 +20,9 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 from datetime import datetime, timezone
 from pathlib import Path
-from typing import Iterable, Iterator
+from typing import Callable, Iterable, Iterator
+
+import clingo
 
 from .errors import KBError
 
@@ -56,6 +58,9 @@ CREATE TABLE trials (
 """
 _TABLES = {"scenes", "strategies", "trials"}
 
+#: A step value a trial did not try (a training trial tries one step).
+UNTRIED = "-"
+
 #: Columns of the CSV form (``manip trials import`` / ``export``).
 CSV_COLUMNS = ["object", "orientation", "support", "factor", *(f"step{n}" for n in range(1, 9)),
                "outcome", "score", "failure_mode", "source", "time", "note"]
@@ -88,29 +93,40 @@ def default_path() -> Path:
 class TrialStore:
     """The catalogue in one SQLite file."""
 
-    def __init__(self, path: Path | None = None):
+    def __init__(self, path: Path | None = None, seed: Callable[[], Iterable[Trial]] | None = None):
+        """Open (or create) the catalogue; a new one gets ``seed()``'s trials in the transaction
+        that creates it, so it is never seen half made."""
         self.path = Path(path or default_path())
+        self.created = False
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._db = sqlite3.connect(self.path, isolation_level=None, timeout=30)
         self._db.execute("PRAGMA busy_timeout = 30000")
-        self._open()
+        self._open(seed)
 
-    def _open(self) -> None:
-        version = self._db.execute("PRAGMA user_version").fetchone()[0]
-        tables = {row[0] for row in self._db.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
+    def _open(self, seed) -> None:
+        version, tables = self._schema()
         if version == 0 and not tables:
             with self.transaction() as db:
-                for statement in _SCHEMA.split(";"):
-                    if statement.strip():
-                        db.execute(statement)
-                db.execute(f"PRAGMA user_version = {SCHEMA_VERSION}")
-        elif version != SCHEMA_VERSION or not _TABLES <= tables:
+                if not self._schema()[1]:  # another process may have created it meanwhile
+                    for statement in _SCHEMA.split(";"):
+                        if statement.strip():
+                            db.execute(statement)
+                    db.execute(f"PRAGMA user_version = {SCHEMA_VERSION}")
+                    for trial in (seed() if seed else ()):
+                        self._insert(db, trial)
+                    self.created = True
+            version, tables = self._schema()
+        if version != SCHEMA_VERSION or not _TABLES <= tables:
             self._db.close()
             kind = "a newer" if version > SCHEMA_VERSION else "an unknown"
             raise KBError(f"{self.path}: {kind} database schema (version {version}, tables {', '.join(sorted(tables)) or 'none'}); "
                           f"this manip reads version {SCHEMA_VERSION}: refused, the file is left as it is")
         self._db.execute("PRAGMA journal_mode = WAL")
         self._db.execute("PRAGMA foreign_keys = ON")
+
+    def _schema(self) -> tuple[int, set[str]]:
+        version = self._db.execute("PRAGMA user_version").fetchone()[0]
+        return version, {row[0] for row in self._db.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
 
     def close(self) -> None:
         """Close the database."""
@@ -170,6 +186,30 @@ class TrialStore:
             " FROM trials t JOIN strategies g ON t.strategy_id = g.id JOIN scenes s ON g.scene_id = s.id ORDER BY t.id")
         return [Trial(r[0], r[1], r[2], r[3], tuple(r[4:12]), r[12], r[15], r[13], r[14], r[16], r[17]) for r in rows]
 
+    def fingerprint(self) -> str:
+        """Changes whenever a trial the networks learn from is added (not a sensor error, which
+        says nothing about the strategy): what learned networks are cached by."""
+        count, last = self._db.execute("SELECT count(*), coalesce(max(id), 0) FROM trials"
+                                       " WHERE failure_mode IS NULL OR failure_mode != 'sensor_error'").fetchone()
+        return f"{count}:{last}"
+
+    def scene_executions(self, obj: str, orientation: str, support: str, factor: str) -> list[tuple[tuple[str, ...], str]]:
+        """The executions recorded in a scene, oldest first: the strategy's steps and what
+        happened (``success``, ``sensor_error`` or ``poor_strategy``)."""
+        rows = self._db.execute(
+            "SELECT g.step1, g.step2, g.step3, g.step4, g.step5, g.step6, g.step7, g.step8, t.failure_mode"
+            " FROM trials t JOIN strategies g ON t.strategy_id = g.id JOIN scenes s ON g.scene_id = s.id"
+            " WHERE s.object = ? AND s.orientation = ? AND s.support = ? AND s.factor = ? AND t.outcome != 'score'"
+            " ORDER BY t.id", (obj, orientation, support, factor))
+        return [(tuple(row[:8]), row[8] or "success") for row in rows]
+
+    def executions(self, obj: str, orientation: str, support: str, factor: str) -> dict[tuple[str, ...], dict[str, int]]:
+        """How often each strategy succeeded or failed (by mode) when executed in a scene."""
+        result: dict[tuple[str, ...], dict[str, int]] = {}
+        for steps, what in self.scene_executions(obj, orientation, support, factor):
+            result.setdefault(steps, {"success": 0, "poor_strategy": 0, "sensor_error": 0})[what] += 1
+        return result
+
     def count(self) -> int:
         """How many trials are stored."""
         return self._db.execute("SELECT count(*) FROM trials").fetchone()[0]
@@ -193,10 +233,23 @@ def read_csv(path: Path) -> list[Trial]:
                 if score not in ("0", "1", "2"):
                     raise KBError(f"{path}:{line}: field 'score': must be 0, 1 or 2, got {score!r}")
                 score = int(score)
+            for n in range(1, 9):
+                if not _is_term(row[f"step{n}"]):
+                    raise KBError(f"{path}:{line}: field 'step{n}': a step value is a term such as "
+                                  f"grasp(unimanual_power_grab,part(rope),1) or {UNTRIED} (not tried), got {row[f'step{n}']!r}")
             trials.append(Trial(row["object"], row["orientation"], row["support"], row["factor"],
                                 tuple(row[f"step{n}"] for n in range(1, 9)), row["outcome"], row["source"], score,
                                 row.get("failure_mode") or None, row.get("time") or None, row.get("note") or None))
     return trials
+
+
+def _is_term(text: str) -> bool:
+    if text == UNTRIED:
+        return True
+    try:
+        return clingo.parse_term(text).type == clingo.SymbolType.Function
+    except RuntimeError:
+        return False
 
 
 def write_csv(trials: list[Trial], handle) -> None:

@@ -30,7 +30,14 @@ reasoning:
   finger_thickness: 1         # a finger in a ring's hole leaves the hole this much narrower
   min_press_height: 1         # faces thinner than this cannot be pressed off a surface
   grasp_margin: 0.5            # the object's mid-height must be this far inside H (Figure 4-16)
+  min_press_thickness: 1      # two palms pressing a thinner member touch it at few points (training labels)
+  max_hand_lever: 3           # a rigid ring held at its rim by one hand twists beyond this mean radius (training labels)
   grasp_ratio: 0.84            # palm area / grasped area above this: one hand (section 4.10.2)
   min_slide_area: 1            # in^2 of flat contact for rule 6 (sliding) to apply
   hot_limit: 60                # degrees Celsius, rule 17
   cold_limit: -10              # degrees Celsius, rule 18
+
+ranking:                       # engine/ranking.py (sections 4.10.3-4.10.4)
+  unfit_after_failures: 1      # poor-strategy failures recorded in a scene that make a strategy unfit there
+  equivalent_sample_size: 5    # BDeu prior strength of the eight networks
+  tie_seed: 0                  # seed of the random choice between strategies still tied

@@ -11,3 +11,4 @@
 #show impossible_at(N) : impossible_at(N), not generating.
 #show wording(N, V, T) : wording(N, V, T), not generating.
 #show handoff(N, T) : handoff(N, T), not generating.
+#show rank_key/3.

@@ -25,6 +25,37 @@ def cache_dir(tmp_path_factory) -> Path:
 
 
 @pytest.fixture(scope="session")
+def data_dir(tmp_path_factory) -> Path:
+    """One user data directory for the session: `manip` commands share its trial catalogue,
+    seeded with the training data and its networks learned once."""
+    path = tmp_path_factory.mktemp("data")
+    os.environ["MANIP_DATA_DIR"] = str(path)
+    return path
+
+
+@pytest.fixture(scope="session")
+def catalogue_template(data_dir, reasoner) -> Path:
+    """A seeded catalogue with its learned networks, to copy for tests that record trials."""
+    from engine.ranking import network_tables
+    from engine.training import open_catalogue
+
+    path = data_dir / "template" / "trials.sqlite3"
+    store = open_catalogue(KB, path)
+    network_tables(reasoner, store)
+    store.close()
+    return path
+
+
+@pytest.fixture
+def catalogue(catalogue_template, tmp_path) -> Path:
+    """A fresh copy of the seeded catalogue (networks already learned) for one test."""
+    target = tmp_path / "trials.sqlite3"
+    shutil.copy(catalogue_template, target)
+    shutil.copytree(catalogue_template.parent / f"{catalogue_template.name}.networks", tmp_path / f"{target.name}.networks")
+    return target
+
+
+@pytest.fixture(scope="session")
 def kb(cache_dir):
     from engine import load_kb
 
@@ -47,7 +78,7 @@ def kb_copy(tmp_path) -> Path:
 
 
 @pytest.fixture
-def run(cache_dir):
+def run(cache_dir, data_dir):
     """Run ``manip`` in process: returns (exit status, stdout, stderr)."""
     from engine.cli import main
 

@@ -12,9 +12,11 @@ from engine.trials import Trial
 
 from conftest import KB
 
-GRASP = ("Approach object from the front", "Extend forward with both hands", "Bimanual Smash", "Upward Bimanual Retract",
-         "Approach receiver from any direction", "Extend upwards with both hands", "Open Fingers", "Bimanual Outward Retract")
-ONE_HAND = tuple(v.replace("both hands", "one hand") for v in GRASP[:2]) + ("Unimanual Power Grab",) + GRASP[3:]
+GRASP = ("approach(front)", "extend(forward,2)", "grasp(bimanual_power_grab,lateral(front),2)",
+         "retract(bimanual_retract_upward)", "approach(any)", "extend(upward,2)", "release(open_fingers,into_receptacle)",
+         "retract(bimanual_outward_retract)")
+ONE_HAND = GRASP[:1] + ("extend(forward,1)", "grasp(unimanual_power_grab,part(body),1)") + GRASP[3:]
+PUSH = "push_and_collect"
 
 
 def test_the_structure_is_eight_checked_networks():
@@ -49,9 +51,11 @@ def test_learned_success_table_matches_hand_counted_bdeu_frequencies(reasoner, t
     trials = [_trial(GRASP, 2), _trial(GRASP, 2), _trial(GRASP, 1), _trial(ONE_HAND, 0), _trial(ONE_HAND, 0),
               _trial(ONE_HAND, 0), _trial(GRASP, 2, obj="cylinder")]
     rows = training_rows(reasoner, trials, spec)
-    assert rows[0]["value"] == "Bimanual Smash" and rows[0]["success"] == "2" and rows[0]["shape"] == "box"
+    assert rows[0]["value"] == "bimanual_power_grab" and rows[0]["target"] == "lateral"
+    assert rows[0]["success"] == "2" and rows[0]["shape"] == "box"
+    assert rows[3]["value"] == "unimanual_power_grab" and rows[3]["target"] == "compact_part"
     domains = factor_domains(reasoner)
-    values = ["Bimanual Smash", "Push and Collect", "Unimanual Power Grab"]
+    values = ["bimanual_power_grab", PUSH, "unimanual_power_grab"]
     model = learn(spec, rows, domains, values, equivalent_sample_size=6)
     cpd = model.get_cpds("success")
     parents = cpd.variables[1:]
@@ -61,21 +65,22 @@ def test_learned_success_table_matches_hand_counted_bdeu_frequencies(reasoner, t
         configurations *= len(cpd.state_names[parent])
     alpha = 6 / (configurations * 3)
     box_on_floor = {"shape": "box", "handles": "no", "flexible": "no", "support": "surface"}
+    target = {"bimanual_power_grab": "lateral", "unimanual_power_grab": "compact_part", PUSH: "ends"}
 
     def probability(value, success):
-        evidence = {**box_on_floor, "value": value}
+        evidence = {**box_on_floor, "value": value, "target": target[value]}
         counts = [sum(1 for r in rows if all(r[k] == v for k, v in evidence.items()) and r["success"] == s) for s in "012"]
         return (counts[int(success)] + alpha) / (sum(counts) + 3 * alpha)
 
     def learned(value, success):
         index = [cpd.state_names["success"].index(success)] + [
-            cpd.state_names[p].index({**box_on_floor, "value": value}[p]) for p in parents]
+            cpd.state_names[p].index({**box_on_floor, "value": value, "target": target[value]}[p]) for p in parents]
         return float(cpd.values[tuple(index)])
 
-    for value, success in itertools.product(["Bimanual Smash", "Unimanual Power Grab", "Push and Collect"], "012"):
+    for value, success in itertools.product(values, "012"):
         assert learned(value, success) == pytest.approx(probability(value, success))
-    assert learned("Bimanual Smash", "2") > learned("Unimanual Power Grab", "2")
-    assert learned("Push and Collect", "2") > 0  # never tried: not zero
+    assert learned("bimanual_power_grab", "2") > learned("unimanual_power_grab", "2")
+    assert learned(PUSH, "2") > 0  # never tried: not zero
     # XMLBIF round trip
     path = tmp_path / "grasp.xml"
     write_network(model, path)
@@ -94,12 +99,13 @@ def test_commands_that_do_not_rank_do_not_import_pgmpy():
 
 
 def test_bn_show_cli(run, tmp_path):
+    from engine.trials import TrialStore
+
     db = tmp_path / "t.sqlite3"
+    TrialStore(db).close()  # empty: a catalogue made by `manip` would start with the training data
     code, out, err = run("bn", "show", "3", "--db", db)
     assert code == 0, err
     assert "value -> success" in out and "no trial is catalogued" in out
-    from engine.trials import TrialStore
-
     store = TrialStore(db)
     store.record_all([_trial(GRASP, 2), _trial(ONE_HAND, 0)])
     store.close()
@@ -108,7 +114,7 @@ def test_bn_show_cli(run, tmp_path):
 
     payload = json.loads(out)
     assert payload["trials"] == 2 and payload["name"] == "grasp"
-    seen = [r for r in payload["success"] if r["given"]["value"] == "Bimanual Smash" and r["given"]["shape"] == "box"
+    seen = [r for r in payload["success"] if r["given"]["value"] == "bimanual_power_grab" and r["given"]["target"] == "lateral" and r["given"]["shape"] == "box"
             and r["given"]["support"] == "surface" and r["given"]["handles"] == "no" and r["given"]["flexible"] == "no"]
     assert seen and seen[0]["p"]["2"] > 0.9 and abs(sum(seen[0]["p"].values()) - 1) < 1e-3
     code, out, _ = run("bn", "show", "3", "--db", db, "--format", "dot")

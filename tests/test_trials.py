@@ -16,8 +16,9 @@ from engine.errors import KBError
 from engine.trials import Trial, TrialStore, read_csv, write_csv
 
 ROOT = Path(__file__).resolve().parents[1]
-STEPS = ("Approach object from the front", "Extend forward with both hands", "Bimanual Smash", "Upward Bimanual Retract",
-         "Approach receiver from any direction", "Extend upwards with both hands", "Open Fingers", "Bimanual Outward Retract")
+STEPS = ("approach(front)", "extend(forward,2)", "grasp(bimanual_power_grab,lateral(front),2)",
+         "retract(bimanual_retract_upward)", "approach(any)", "extend(upward,2)", "release(open_fingers,into_receptacle)",
+         "retract(bimanual_outward_retract)")
 
 
 def _trial(score: int | None = 2, **changes) -> Trial:
@@ -59,6 +60,7 @@ def test_csv_round_trip_and_bad_rows(tmp_path, run):
     path.write_text(buffer.getvalue())
     assert read_csv(path) == trials
     db = tmp_path / "t.sqlite3"
+    TrialStore(db).close()  # an empty catalogue (a new one from the CLI starts with the training data)
     code, out, err = run("trials", "import", path, "--db", db)
     assert code == 0 and "imported 2 trials" in out, err
     code, out, _ = run("trials", "export", "--db", db)
@@ -67,6 +69,10 @@ def test_csv_round_trip_and_bad_rows(tmp_path, run):
     bad.write_text(buffer.getvalue().replace(",0,,training,", ",7,,training,"))
     code, _, err = run("trials", "import", bad, "--db", db)
     assert code == 2 and f"{bad}:2: field 'score'" in err
+    worded = tmp_path / "worded.csv"
+    worded.write_text(buffer.getvalue().replace("grasp(bimanual_power_grab,lateral(front),2)", "Bimanual Smash", 2))
+    code, _, err = run("trials", "import", worded, "--db", db)
+    assert code == 2 and f"{worded}:2: field 'step3': a step value is a term" in err
     assert TrialStore(db).count() == 2
 
 

@@ -28,3 +28,14 @@ bn_domain((round; handles; flexible), (yes; no)).
 bn_domain(orientation, Or) :- orientation(Or).
 bn_domain(support, (hanging; pedestal; surface)).
 bn_domain(receiver, (robot; human; receptacle; none)).
+
+% What a grasp holds, by kind, so trials on one object inform grasps of another (section 2.3:
+% the experiment objects are hybrids of the training ones): bn_target(Target, Kind) for the
+% grasp targets of kb/strategies/steps.lp.
+bn_target(lateral(X), lateral) :- bn_object(_), object_approach(X).
+bn_target(top, top) :- bn_object(_).
+bn_target(ends, ends) :- bn_object(_).
+bn_target(part(P), flexible_member) :- bn_object(O), desc_part_flexible(O, P).
+bn_target(part(P), ring) :- bn_object(O), geom_ring(O, P, _, _, _), not desc_part_flexible(O, P).
+bn_target(part(P), compact_part) :- bn_object(O), desc_part(O, P), not thin_member(O, P).
+bn_domain(target, (lateral; top; ends; flexible_member; ring; compact_part)).

@@ -1,12 +1,14 @@
 # The structure of the eight Bayesian networks (section 4.5, Figure 4-8): one per step of a
 # strategy. Each network has the step's `value` (a maneuver or direction, worded as in the
 # thesis), its `success` (S = 0, 1 or 2 of section 4.10.1) and scene factors derived in
-# kb/bn/factors.lp. Edges are knowledge: what influences what.
+# kb/bn/factors.lp. Edges are knowledge: what influences what. The grasp's `value` is its
+# maneuver and `target` the kind of feature the hands hold (kb/bn/factors.lp), so what is
+# learned on one object carries over to others with the same features (section 4.1).
 kind: networks
 networks:
   - {step: 1, name: approach_object, edges: [[value, success], [shape, success], [orientation, success]]}
   - {step: 2, name: extend_to_object, edges: [[value, success], [support, success], [orientation, success]]}
-  - {step: 3, name: grasp, edges: [[value, success], [shape, success], [handles, success], [flexible, success], [support, success]]}
+  - {step: 3, name: grasp, edges: [[value, success], [target, success], [shape, success], [handles, success], [flexible, success], [support, success]]}
   - {step: 4, name: retract_with_object, edges: [[value, success], [support, success], [flexible, success]]}
   - {step: 5, name: approach_receiver, edges: [[value, success], [receiver, success]]}
   - {step: 6, name: extend_to_receiver, edges: [[value, success], [receiver, success]]}

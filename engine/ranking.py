@@ -1,0 +1,253 @@
+"""Ranking a scene's feasible strategies (section 4.10.3) and learning from what happened.
+
+The order is lexicographic, most important first:
+
+1. failures recorded for the strategy in this scene (section 4.10.4: a strategy that failed
+   by being a poor strategy is unfit for the scene; ``ranking.unfit_after_failures``);
+2. the preferences of ``kb/ranking/keys.lp`` (the receiver's capabilities, one hand before
+   two), each a labelled rule, by their priority;
+3. the probability of success from the eight networks (the success rate S);
+4. a seeded random draw between strategies still tied (the thesis picks at random).
+
+The networks are learned from the trial catalogue with pgmpy only when the catalogue or the
+knowledge base changed; their success tables are kept as JSON beside the catalogue (with
+the networks as XMLBIF), so ranking reads tables and does not import pgmpy. Every parent of a
+network's `success` node is observed when a strategy is ranked, so inference is the lookup
+of P(success | parents) in the learned table.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import random
+import shutil
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .answers import RankKey, Strategy
+from .networks import SUCCESS_STATES, NetworkSpec, grasp_targets, load_structure, scene_factors, step_nodes
+from .reasoner import Reasoner
+from .strategies import Plan
+from .trials import TrialStore
+
+#: Version of the cached tables' format; a change makes old caches stale.
+TABLES_VERSION = "1"
+
+
+@dataclass(frozen=True)
+class SuccessTable:
+    """P(S = 0, 1, 2 | parents) of one step's network; parent combinations no trial has seen
+    keep the prior, which for BDeu is uniform."""
+
+    step: int
+    name: str
+    parents: tuple[str, ...]
+    columns: dict[tuple[str, ...], tuple[float, float, float]]
+    trials: int
+
+    def distribution(self, nodes: dict[str, str]) -> tuple[float, float, float]:
+        """P(S = 0, 1, 2) given the step's nodes."""
+        uniform = (1 / 3, 1 / 3, 1 / 3)
+        return self.columns.get(tuple(nodes.get(p, "none") for p in self.parents), uniform)
+
+    def seen(self, nodes: dict[str, str]) -> bool:
+        """Whether some trial has informed the column of these nodes."""
+        return tuple(nodes.get(p, "none") for p in self.parents) in self.columns
+
+    def success(self, nodes: dict[str, str]) -> float:
+        """The step's probability of success: E[S] / 2 (S = 1 is an even chance)."""
+        p0, p1, p2 = self.distribution(nodes)
+        return p1 / 2 + p2
+
+
+def _kb_digest(reasoner: Reasoner) -> str:
+    """A digest of everything the networks depend on in the knowledge base."""
+    files = sorted(Path(reasoner.kb.root).rglob("*.yaml"), key=str) + list(reasoner.kb.rule_files)
+    digest = hashlib.sha256(TABLES_VERSION.encode())
+    for path in files:
+        digest.update(str(path).encode())
+        digest.update(path.read_bytes())
+    return digest.hexdigest()
+
+
+def network_tables(reasoner: Reasoner, store: TrialStore, progress=None) -> dict[int, SuccessTable]:
+    """The success tables of the eight networks learned from ``store``: read from the cache
+    beside the catalogue, or learned (with pgmpy) and cached when the catalogue or the
+    knowledge base changed."""
+    key = hashlib.sha256(f"{_kb_digest(reasoner)}|{store.fingerprint()}".encode()).hexdigest()[:20]
+    cache = store.path.parent / f"{store.path.name}.networks"
+    tables_file = cache / key / "tables.json"
+    if tables_file.exists():
+        return _read_tables(tables_file)
+    tables = _learn_tables(reasoner, store, cache / key, progress)
+    for stale in cache.iterdir():  # keep only the networks of the catalogue as it is now
+        if stale.name != key:
+            shutil.rmtree(stale, ignore_errors=True)
+    return tables
+
+
+def _learn_tables(reasoner: Reasoner, store: TrialStore, folder: Path, progress) -> dict[int, SuccessTable]:
+    from .networks import factor_domains, learn, training_rows, write_network
+
+    specs = load_structure(reasoner.kb.root)
+    trials = store.trials()
+    domains = factor_domains(reasoner)
+    ess = reasoner.kb.parameters["ranking"]["equivalent_sample_size"]
+    partial = folder.with_name(folder.name + f".partial-{os.getpid()}")
+    partial.mkdir(parents=True, exist_ok=True)
+    tables = {}
+    if progress:
+        progress(f"learning the eight networks from the {len(trials)} catalogued trials (once per change of the catalogue)")
+    for spec in specs:
+        rows = training_rows(reasoner, trials, spec)
+        model = learn(spec, rows, domains, [], equivalent_sample_size=ess)
+        write_network(model, partial / f"step{spec.step}_{spec.name}.xml")
+        tables[spec.step] = _table_of(spec, model, rows)
+    (partial / "tables.json").write_text(json.dumps(
+        {str(step): {"name": t.name, "parents": list(t.parents), "trials": t.trials,
+                     "columns": [[list(k), list(v)] for k, v in t.columns.items()]} for step, t in tables.items()}))
+    try:
+        partial.rename(folder)  # atomic: a reader sees all of the tables or none
+    except OSError:  # another process got there first with the same tables
+        shutil.rmtree(partial, ignore_errors=True)
+    return tables
+
+
+def _table_of(spec: NetworkSpec, model, rows: list[dict[str, str]]) -> SuccessTable:
+    """The learned columns of `success` that some trial has seen (the others are uniform)."""
+    cpd = model.get_cpds("success")
+    parents = tuple(cpd.variables[1:])
+    index = {p: {s: i for i, s in enumerate(cpd.state_names[p])} for p in parents}
+    order = [cpd.state_names["success"].index(s) for s in SUCCESS_STATES]
+    columns = {}
+    for row in rows:
+        combination = tuple(row[p] for p in parents)
+        if combination not in columns:
+            cell = tuple(index[p][row[p]] for p in parents)
+            columns[combination] = tuple(float(cpd.values[(i, *cell)]) for i in order)
+    return SuccessTable(spec.step, spec.name, parents, columns, len(rows))
+
+
+def _read_tables(path: Path) -> dict[int, SuccessTable]:
+    data = json.loads(path.read_text())
+    return {int(step): SuccessTable(int(step), t["name"], tuple(t["parents"]),
+                                    {tuple(k): tuple(v) for k, v in t["columns"]}, t["trials"])
+            for step, t in data.items()}
+
+
+@dataclass
+class RankedStrategy:
+    """A strategy with its rank, probability of success and the keys that placed it."""
+
+    rank: int
+    strategy: Strategy
+    probability: float
+    step_probabilities: list[float]
+    untrained_steps: list[int]         # steps whose network no trial has informed for this value
+    keys: tuple[RankKey, ...]
+    failures: int                      # poor-strategy failures recorded in this scene
+    successes: int
+    unfit: bool
+    reason: str = ""
+    tied: bool = False                 # the random draw placed it against an equal strategy
+    history: dict = field(default_factory=dict)
+    key_texts: dict = field(default_factory=dict)  # (label, value) -> what it means
+
+    @property
+    def informed_probability(self) -> float:
+        """The probability of success over the steps some trial has informed."""
+        product = 1.0
+        for step, p in enumerate(self.step_probabilities, start=1):
+            if step not in self.untrained_steps:
+                product *= p
+        return product
+
+
+def strategy_terms(strategy: Strategy) -> tuple[str, ...]:
+    """A strategy's 8 step values as the catalogue stores them (terms)."""
+    return tuple(str(step.value) for step in strategy.steps)
+
+
+def rank(reasoner: Reasoner, plan: Plan, tables: dict[int, SuccessTable],
+         executions: dict[tuple[str, ...], dict[str, int]], texts: dict[tuple[str, int], str]) -> list[RankedStrategy]:
+    """The plan's strategies in rank order (R = 1 first), each with the reason for its place."""
+    scene = plan.scene
+    settings = reasoner.kb.parameters["ranking"]
+    factors = scene_factors(reasoner, scene.object, scene.orientation, scene.support, scene.receiver)
+    targets = grasp_targets(reasoner, scene.object)
+    priorities = sorted({k.priority for s in plan.strategies for k in s.rank_keys})
+    ranked = []
+    for strategy in plan.strategies:
+        terms = strategy_terms(strategy)
+        nodes = {n: {**factors, **step_nodes(n, terms[n - 1], targets)} for n in range(1, 9)}
+        steps = [tables[n].success(nodes[n]) if n in tables else 0.5 for n in range(1, 9)]
+        untrained = [n for n in range(1, 9) if n not in tables or not tables[n].seen(nodes[n])]
+        probability = 1.0
+        for p in steps:
+            probability *= p
+        history = executions.get(terms, {"success": 0, "poor_strategy": 0, "sensor_error": 0})
+        unfit = history["poor_strategy"] >= settings["unfit_after_failures"] > 0 and history["poor_strategy"] > history["success"]
+        ranked.append(RankedStrategy(0, strategy, probability, steps, untrained, strategy.rank_keys,
+                                     history["poor_strategy"], history["success"], unfit, history=history,
+                                     key_texts={(k.label, k.value): texts.get((k.label, k.value)) for k in strategy.rank_keys}))
+    draw = random.Random(f"{settings['tie_seed']}:{scene.object}:{scene.orientation}:{scene.support}:{scene.receiver}")
+    tiebreak = {id(r): draw.random() for r in ranked}
+
+    def key(r: RankedStrategy) -> tuple:
+        values = {k.priority: k.value for k in r.keys}
+        return (r.unfit, r.failures - r.successes if r.unfit else 0,
+                *(values.get(p, 0) for p in priorities), -round(r.probability, 12))
+
+    ranked.sort(key=lambda r: (key(r), tiebreak[id(r)]))
+    groups: list[list[RankedStrategy]] = []
+    for index, r in enumerate(ranked):
+        r.rank = index + 1
+        if not groups or key(groups[-1][0]) != key(r):
+            groups.append([])
+        groups[-1].append(r)
+    for number, group in enumerate(groups):
+        for r in group:
+            r.tied = len(group) > 1
+            if len(groups) == 1:
+                r.reason = "the only feasible strategy" if len(ranked) == 1 else "every feasible strategy is equal on every key"
+            elif number == 0:
+                r.reason = _reason(r, groups[1][0], True, texts)
+            else:
+                r.reason = _reason(r, groups[number - 1][-1], False, texts)
+            if r.tied:
+                r.reason += f"; tied on every key with {len(group) - 1} other(s) (ranks {group[0].rank}-{group[-1].rank}), " \
+                            "ordered by a seeded random draw (section 4.10.3)"
+    return ranked
+
+
+def _reason(r: RankedStrategy, other: RankedStrategy, ahead: bool, texts: dict[tuple[str, int], str]) -> str:
+    """Why ``r`` is ahead of (or behind) ``other``: the first key that tells them apart."""
+    where = f"ahead of rank {other.rank}" if ahead else f"behind rank {other.rank}"
+    if r.unfit != other.unfit:
+        return (f"{where}: recorded unfit for this scene ({r.failures} poor-strategy failures; section 4.10.4)" if r.unfit
+                else f"{where}, which is recorded unfit for this scene ({other.failures} poor-strategy failures; section 4.10.4)")
+    if r.unfit and r.failures - r.successes != other.failures - other.successes:
+        return f"{where}: {r.failures} poor-strategy failures recorded here against {other.failures}"
+    theirs = {k.priority: k for k in other.keys}
+    for mine in r.keys:
+        their = theirs.get(mine.priority)
+        if their is not None and their.value != mine.value:
+            return f"{where} by {mine.label}: {texts.get((mine.label, mine.value), mine.value)}"
+    return f"{where} by the networks: probability of success {r.probability:.3f} against {other.probability:.3f}"
+
+
+def value_texts(reasoner: Reasoner, obj: str) -> dict[tuple[str, int], str]:
+    """What each rank key's value means (rank_value_text of kb/ranking/keys.lp)."""
+    return {(str(label), value): text for label, value, text in reasoner.solve({"object": obj}).rows("rank_value_text", 3)}
+
+
+def rank_plan(reasoner: Reasoner, plan: Plan, store: TrialStore, tables: dict[int, SuccessTable] | None = None,
+              progress=None) -> list[RankedStrategy]:
+    """Rank a plan against the catalogue: its learned networks and the scene's executions."""
+    if tables is None:
+        tables = network_tables(reasoner, store, progress)
+    scene = plan.scene
+    executions = store.executions(scene.object, scene.orientation, scene.support, scene.receiver)
+    return rank(reasoner, plan, tables, executions, value_texts(reasoner, scene.object))
