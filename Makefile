@@ -18,6 +18,7 @@ demo: $(STAMP)
 	$(BIN)/manip scenes --set experiment
 	$(BIN)/manip repertoire --agent nexi --explain
 	$(BIN)/manip plan --all --set experiment
+	$(BIN)/manip plan --object ring_on_rope --orientation upright --support hang --receiver xylo --top 2
 	$(BIN)/manip explain --object box_with_handles --orientation flat --support hang --receiver xylo --step 7
 
 test: $(STAMP)
@@ -26,6 +27,7 @@ test: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python bench/bench_cli.py
 	$(BIN)/python bench/bench_plan.py
+	$(BIN)/python bench/bench_rank.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info

@@ -16,6 +16,7 @@ from .catalogue import derive_catalogue, draw
 from .protocol import after, attempt_trial
 from .ranking import network_tables, rank_plan, strategy_terms
 from .reasoner import Reasoner
+from .render import plan_table
 from .strategies import PlanScene, plan
 from .trials import TrialStore
 
@@ -55,11 +56,12 @@ def run_console(reasoner: Reasoner, store: TrialStore, set_name: str, count: int
             say("  impossible: no strategy to try (manip explain says why)")
             continue
         ranked = rank_plan(reasoner, result, store, network_tables(reasoner, store))
+        names = dict(reasoner.solve({"object": s.object}).rows("step_name", 2))
         current, retried, failed = ranked[0], False, set()
         while True:
             say(f"  try rank {current.rank}" + (" again after recalibration" if retried else "") + ":")
-            for step in current.strategy.steps:
-                say(f"    {step.step}) {step.text}")
+            for line in plan_table(current.strategy, names):
+                say("  " + line)
             verdict = _ask(input, output)
             if verdict == "quit":
                 record.result = record.result if record.attempts else "not tried"
@@ -83,8 +85,9 @@ def _ask(input: TextIO, output: TextIO) -> str:
     while True:
         print("  outcome? [s]uccess, [e] sensor error, [p] poor strategy, [q]uit: ", end="", file=output, flush=True)
         line = input.readline()
+        if not input.isatty():  # a script's verdicts: echo them so the transcript reads right
+            print(line.strip(), file=output)
         if not line:
-            print("", file=output)
             return "quit"
         choice = CHOICES.get(line.strip().lower())
         if choice:

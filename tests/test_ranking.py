@@ -1,0 +1,216 @@
+"""Training data, ranking (Table 4.3), feedback, the console and learning from failures."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import subprocess
+import sys
+from collections import Counter
+
+import pytest
+
+from engine.protocol import retry_pending
+from engine.ranking import network_tables, rank_plan, strategy_terms
+from engine.strategies import plan, resolve_scene
+from engine.training import TRIALS_PER_SET, author_trials, dataset_path, open_catalogue
+from engine.trials import UNTRIED, TrialStore, read_csv, write_csv
+
+from conftest import KB, ROOT, read_csv as read_reference
+
+# Table 4.3: (a) one hand at the rope, (b) two at the rope, (c) one at the ring, (d) two at the ring
+TABLE_4_3 = {"a": "grasp(unimanual_power_grab,part(rope),1)", "b": "grasp(bimanual_power_grab,part(rope),2)",
+             "c": "grasp(unimanual_power_grab,part(ring),1)", "d": "grasp(bimanual_power_grab,part(ring),2)"}
+BOX_WITH_HANDLES = ("box_with_handles", "flat", "table", "human")
+
+
+@pytest.fixture(scope="module")
+def authored(reasoner):
+    return author_trials(reasoner)
+
+
+def test_the_shipped_training_dataset_is_what_the_label_rules_give(authored):
+    buffer = io.StringIO()
+    write_csv(authored, buffer)
+    with open(dataset_path(KB), newline="", encoding="utf-8") as shipped:
+        assert shipped.read() == buffer.getvalue(), "the label rules changed: run `manip trials author`"
+
+
+def test_training_covers_every_appendix_a_scene_and_tried_value_three_times(authored, reasoner):
+    scenes = read_reference("appendix_a_training_scenes.csv")
+    tried = {(t.object, t.orientation, t.factor) for t in authored}
+    assert tried == {(s["object"], s["orientation"], s["approach"]) for s in scenes} and len(scenes) == 34
+    sets = Counter((t.object, t.orientation, t.support, t.factor, t.steps) for t in authored)
+    assert set(sets.values()) == {TRIALS_PER_SET}
+    for trial in authored:
+        tried_steps = [n for n, v in enumerate(trial.steps, start=1) if v != UNTRIED]
+        assert len(tried_steps) == 1 and tried_steps[0] in (2, 3, 4)
+        label = trial.note.split(";")[0]
+        assert reasoner.kb.label(label) is not None, label  # provenance: a labelled rule with its text
+        assert trial.source == "training" and trial.outcome == "score"
+    # every repertoire grasp and retraction is tried on each scene (close fingers ends a power grab)
+    repertoire = {"push_and_collect", "bimanual_power_grab", "unimanual_power_grab"}
+    for scene in {(t.object, t.orientation, t.support, t.factor) for t in authored}:
+        grasps = {t.steps[2].split("(")[1].split(",")[0] for t in authored
+                  if (t.object, t.orientation, t.support, t.factor) == scene and t.steps[2] != UNTRIED}
+        assert grasps == repertoire, scene
+
+
+def test_figure_4_20_box_labels(authored):
+    box = {t.steps[2]: t.score for t in authored if t.object == "box" and t.support == "table" and t.steps[2] != UNTRIED}
+    assert box["grasp(unimanual_power_grab,part(body),1)"] == 0   # (a) one hand cannot pick it up
+    assert box["grasp(bimanual_power_grab,top,2)"] == 1           # (b) two hands, few contact points
+    assert box["grasp(bimanual_power_grab,lateral(any),2)"] == 2  # (c) two hands, more contact
+
+
+def test_a_new_catalogue_starts_with_the_training_data_once(tmp_path):
+    path = tmp_path / "trials.sqlite3"
+    store = open_catalogue(KB, path)
+    assert store.created and store.count() == len(read_csv(dataset_path(KB)))
+    store.record_all([])
+    store.close()
+    again = open_catalogue(KB, path)
+    assert not again.created and again.count() == len(read_csv(dataset_path(KB)))
+    again.close()
+    assert TrialStore(tmp_path / "plain.sqlite3").count() == 0  # the library's store is not seeded
+
+
+def _best_rank_by_grasp(ranked) -> dict[str, int]:
+    best: dict[str, int] = {}
+    for r in ranked:
+        best.setdefault(str(r.strategy.value(3).value), r.rank)
+    return best
+
+
+@pytest.mark.parametrize("receiver", ["xylo", "bin", "human"])
+def test_table_4_3_rankings(reasoner, catalogue, receiver):
+    expected = {row["strategy"]: row[receiver] for row in read_reference("table_4_3_rankings.csv")}
+    store = TrialStore(catalogue)
+    ranked = rank_plan(reasoner, plan(reasoner, resolve_scene(reasoner, "ring_on_rope", "upright", "hang", receiver)), store)
+    best = _best_rank_by_grasp(ranked)
+    offered = {letter: best[grasp] for letter, grasp in TABLE_4_3.items() if grasp in best}
+    assert {letter for letter, rank in expected.items() if rank == "invalid"} == set(TABLE_4_3) - set(offered)
+    order = sorted(offered, key=offered.get)
+    assert order == sorted((l for l in expected if expected[l] != "invalid"), key=lambda l: int(expected[l]))
+
+
+def test_rank_reasons_name_their_rules(reasoner, catalogue):
+    store = TrialStore(catalogue)
+    ranked = rank_plan(reasoner, plan(reasoner, resolve_scene(reasoner, "ring_on_rope", "upright", "hang", "xylo")), store)
+    assert "ranking(xylo_hookable)" in ranked[0].reason and reasoner.kb.label("ranking(xylo_hookable)").location().startswith("kb/ranking/keys.lp:")
+    bin_ranked = rank_plan(reasoner, plan(reasoner, resolve_scene(reasoner, "ring_on_rope", "upright", "hang", "bin")), store)
+    one_at_ring = next(r for r in bin_ranked if str(r.strategy.value(3).value) == TABLE_4_3["c"])
+    assert "by the networks" in one_at_ring.reason  # (c) after (a) for the bin: only the success rate differs
+
+
+def test_success_table_lookup_is_pgmpy_inference(reasoner, catalogue):
+    from pgmpy.inference import VariableElimination
+
+    from engine.networks import factor_domains, learn, load_structure, training_rows
+
+    store = TrialStore(catalogue)
+    tables = network_tables(reasoner, store)
+    spec = load_structure(KB)[2]
+    model = learn(spec, training_rows(reasoner, store.trials(), spec), factor_domains(reasoner), [],
+                  equivalent_sample_size=reasoner.kb.parameters["ranking"]["equivalent_sample_size"])
+    inference = VariableElimination(model)
+    for nodes in list(tables[3].columns)[:5]:
+        evidence = dict(zip(tables[3].parents, nodes))
+        query = inference.query(["success"], evidence=evidence, show_progress=False)
+        expected = [float(query.values[query.state_names["success"].index(s)]) for s in "012"]
+        assert tables[3].distribution(evidence) == pytest.approx(expected)
+
+
+def test_ties_are_broken_by_a_seeded_draw(reasoner, catalogue, kb_copy, cache_dir):
+    from engine import Reasoner, load_kb
+
+    scene = ("ring_on_rope", "upright", "hang", "bin")
+    store = TrialStore(catalogue)
+    first = [strategy_terms(r.strategy) for r in rank_plan(reasoner, plan(reasoner, resolve_scene(reasoner, *scene)), store)]
+    again = [strategy_terms(r.strategy) for r in rank_plan(reasoner, plan(reasoner, resolve_scene(reasoner, *scene)), store)]
+    assert first == again
+    parameters = kb_copy / "parameters.yaml"
+    parameters.write_text(parameters.read_text().replace("tie_seed: 0", "tie_seed: 7"))
+    other = Reasoner(load_kb(kb_copy, cache_dir=cache_dir))
+    reseeded = rank_plan(other, plan(other, resolve_scene(other, *scene)), store)
+    assert [strategy_terms(r.strategy) for r in reseeded] != first
+    assert {strategy_terms(r.strategy) for r in reseeded[:12]} == set(first[:12])  # only the tied order changes
+    assert reseeded[0].tied and "seeded random draw" in reseeded[0].reason
+
+
+def test_a_strategy_that_keeps_failing_drops_in_rank(reasoner, catalogue, run):
+    scene = ["--object", "box_with_handles", "--orientation", "flat", "--support", "table", "--receiver", "human"]
+    before = json.loads(run("plan", *scene, "--db", catalogue, "--json")[1])
+    top = before[0]
+    code, out, err = run("feedback", *scene, "--rank", "1", "--outcome", "poor-strategy", "--db", catalogue, "--json")
+    assert code == 0, err
+    assert json.loads(out)["next"]["action"] == "next_rank"
+    after = json.loads(run("plan", *scene, "--db", catalogue, "--json")[1])
+    moved = next(r for r in after if [s["term"] for s in r["steps"]] == [s["term"] for s in top["steps"]])
+    assert moved["rank"] == len(after) and moved["unfit"] and "recorded unfit" in moved["reason"]
+    assert after[0]["steps"] == before[1]["steps"]  # the former rank 2 is tried first now
+
+
+def test_feedback_follows_the_error_correction_protocol(catalogue, run):
+    scene = ["--object", "ring_on_rope", "--orientation", "upright", "--support", "hang", "--receiver", "bin", "--db", catalogue]
+    start = TrialStore(catalogue).count()
+    actions = []
+    for outcome in ("sensor-error", "sensor-error", "sensor-error", "success"):
+        code, out, err = run("feedback", *scene, "--outcome", outcome, "--json")
+        assert code == 0, err
+        actions.append(json.loads(out)["next"]["action"])
+    assert actions == ["retry", "sensor_failure", "retry", "done"]
+    assert TrialStore(catalogue).count() == start + 4  # every attempt is recorded
+    code, _, err = run("feedback", *scene, "--rank", "999", "--outcome", "success")
+    assert code == 2 and "--rank" in err
+
+
+def test_retry_pending_counts_runs_of_sensor_errors():
+    s, t = ("a",) * 8, ("b",) * 8
+    assert retry_pending([(s, "sensor_error")], s) and not retry_pending([(s, "sensor_error")] * 2, s)
+    assert not retry_pending([(s, "sensor_error"), (t, "success")], s)
+
+
+def test_console_driven_through_standard_input(catalogue):
+    verdicts = "e\ne\nmaybe\np\ns\n"  # retry, sensor failure; next scene: a bad word, poor strategy, success
+    result = subprocess.run([sys.executable, "-m", "engine", "console", "--scenes", "2", "--seed", "3", "--db", str(catalogue),
+                             "--json"], input=verdicts, capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert result.returncode == 0, result.stderr
+    rows = json.loads(result.stdout)
+    assert [r["result"] for r in rows] in (["sensor_failure", "done"], ["impossible", "sensor_failure"],
+                                           ["sensor_failure", "impossible"])
+    attempts = [a["outcome"] for r in rows for a in r["attempts"]]
+    assert attempts[:2] == ["sensor-error", "sensor-error"]
+    assert "not a choice: 'maybe'" in result.stderr and "retry the same strategy" in result.stderr
+    store = TrialStore(catalogue)
+    recorded = [t for t in store.trials() if t.source == "experiment"]
+    assert len(recorded) == len(attempts) and all("console" in t.note for t in recorded)
+
+
+def test_plan_shows_rank_probability_and_reason(run, catalogue):
+    scene = ["--object", "ring_on_rope", "--orientation", "upright", "--support", "hang", "--receiver", "xylo"]
+    code, out, err = run("plan", *scene, "--db", catalogue, "--top", "2")
+    assert code == 0, err
+    assert "rank 1, probability of success" in out and "ranking(xylo_hookable)" in out and "more (drop --top" in out
+    records = json.loads(run("plan", *scene, "--db", catalogue, "--json")[1])
+    assert [r["rank"] for r in records] == list(range(1, len(records) + 1))
+    assert all(0 < r["probability"] <= 1 and len(r["step_probabilities"]) == 8 for r in records)
+    assert records[0]["keys"][0]["label"] == "ranking(xylo_hookable)" and records[0]["keys"][0]["location"]
+    unranked = json.loads(run("plan", *scene, "--no-rank", "--json")[1])
+    assert all(r["rank"] is None for r in unranked) and len(unranked) == len(records)
+
+
+def test_ranking_from_cached_tables_does_not_import_pgmpy(catalogue):
+    code = ("import sys; from engine.cli import main; "
+            f"main(['plan', '--object', 'cylinder', '--orientation', 'flat', '--support', 'table', '--receiver', 'bin', "
+            f"'--db', {str(catalogue)!r}, '--top', '1']); assert 'pgmpy' not in sys.modules, 'pgmpy imported'")
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert result.returncode == 0, result.stderr
+
+
+def test_trials_author_writes_the_dataset(run, tmp_path, authored):
+    target = tmp_path / "authored.csv"
+    code, out, err = run("trials", "author", target, "--json")
+    assert code == 0, err
+    assert json.loads(out)["trials"] == len(authored) and len(list(csv.DictReader(target.open()))) == len(authored)
