@@ -90,17 +90,22 @@ class Answer:
     def __init__(self, atoms: list[clingo.Symbol]):
         self.atoms = atoms
         self._rows: dict[tuple[str, int], list[tuple]] = {}
+        self._by_signature: dict[tuple[str, int], list[clingo.Symbol]] | None = None
 
     def symbols(self, name: str, arity: int) -> list[clingo.Symbol]:
         """The ``name/arity`` atoms themselves."""
-        return [atom for atom in self.atoms if atom.match(name, arity)]
+        if self._by_signature is None:  # one pass over the atoms, however many predicates are read
+            self._by_signature = {}
+            for atom in self.atoms:
+                if atom.type == clingo.SymbolType.Function:
+                    self._by_signature.setdefault((atom.name, len(atom.arguments)), []).append(atom)
+        return self._by_signature.get((name, arity), [])
 
     def rows(self, name: str, arity: int) -> list[tuple]:
         """The arguments of every ``name/arity`` atom, as Python values (converted on demand)."""
         key = (name, arity)
         if key not in self._rows:
-            self._rows[key] = [tuple(to_python(arg) for arg in atom.arguments)
-                               for atom in self.atoms if atom.match(name, arity)]
+            self._rows[key] = [tuple(to_python(arg) for arg in atom.arguments) for atom in self.symbols(name, arity)]
         return self._rows[key]
 
 

@@ -19,8 +19,8 @@ from .parser import get_parser
 from .pattern import find, parse_pattern
 from .reasoner import Reasoner
 from .ranking import RankedStrategy, network_tables, rank_plan, strategy_terms
-from .render import derivation_text, plan_table, rejection_dot, scene_words
-from .strategies import PlanScene, check_strategy, derivations, plan as plan_scene, resolve_scene, strategy_record
+from .render import derivation_text, plan_table, rejection_dot, scene_words, target_words
+from .strategies import PlanScene, check_strategy, derivations, plan as plan_scene, resolve_scene, step_record, strategy_record
 from .training import author_trials, dataset_path, open_catalogue
 from .trials import TrialStore, read_csv as read_trials_csv, write_csv as write_trials_csv
 
@@ -325,16 +325,33 @@ def _plan_all(reasoner: Reasoner, args) -> dict:
     catalogue = derive_catalogue(reasoner, args.set)
     if catalogue.factor != "receiver":
         raise KBError(f"--all plans scenes with receivers; the {args.set} set has approach directions instead")
-    records = []
-    for entry in catalogue.scenes:
-        s = entry.scene
-        plan = plan_scene(reasoner, PlanScene(s.object, s.orientation, s.support, s.factor, args.manipulator,
-                                              args.human_attentive == "yes"))
-        step, labels = _impossible_summary(plan)
-        records.append({**scene_record(reasoner, catalogue, entry), "feasible": len(plan.strategies),
-                        "impossible_step": step, "reasons": labels})
-    rows = [{**r, "result": str(r["feasible"]) if r["feasible"] else f"impossible at step {r['impossible_step']}: {', '.join(r['reasons'])}"}
-            for r in records]
+    store = None if args.no_rank else _catalogue(args, reasoner)
+    try:
+        tables = network_tables(reasoner, store, stderr_progress) if store else None
+        records = []
+        for entry in catalogue.scenes:
+            s = entry.scene
+            plan = plan_scene(reasoner, PlanScene(s.object, s.orientation, s.support, s.factor, args.manipulator,
+                                                  args.human_attentive == "yes"))
+            step, labels = _impossible_summary(plan)
+            best = rank_plan(reasoner, plan, store, tables)[0] if store and plan.strategies else None
+            records.append({**scene_record(reasoner, catalogue, entry), "feasible": len(plan.strategies),
+                            "impossible_step": step, "reasons": labels,
+                            "rank1": {"steps": [step_record(st) for st in best.strategy.steps],
+                                      "probability": round(best.probability, 6), "reason": best.reason} if best else None})
+    finally:
+        if store:
+            store.close()
+
+    def result(r: dict) -> str:
+        if not r["feasible"]:
+            return f"impossible at step {r['impossible_step']}: {', '.join(r['reasons'])}"
+        if not r["rank1"]:
+            return str(r["feasible"])
+        grasp = r["rank1"]["steps"][2]
+        return f"{r['feasible']}; rank 1 grasps with {grasp['value']} at {target_words(grasp['grasp_target'])} (P {r['rank1']['probability']:.3f})"
+
+    rows = [{**r, "result": result(r)} for r in records]
     impossible = sum(1 for r in records if not r["feasible"])
     header = f"{args.set}: {len(records)} scenes planned, {len(records) - impossible} feasible, {impossible} impossible"
     return {"text": header + "\n" + _table(rows, ["id", "object", "support", "orientation", "receiver", "result"]), "json": records}

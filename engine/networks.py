@@ -17,6 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from .descriptors import read_yaml
+from .answers import Answer
 from .reasoner import Reasoner
 from .schema import Field, Validator
 from .trials import UNTRIED, Trial
@@ -70,13 +71,21 @@ def load_structure(root: Path) -> list[NetworkSpec]:
     return sorted(specs, key=lambda s: s.step)
 
 
-def scene_factors(reasoner: Reasoner, obj: str, orientation: str, support: str, receiver: str | None = None) -> dict[str, str]:
-    """The factors kb/bn/factors.lp derives for a scene (a training scene has no receiver)."""
+def scene_answer(reasoner: Reasoner, obj: str, orientation: str, support: str, factor: str | None = None) -> Answer:
+    """The answer set of a scene (a training scene's factor is its approach direction, an
+    experiment scene's its receiver), from which its network evidence is read."""
     scope = {"object": obj, "orientation": orientation, "support": support}
     receivers = {e.name for e in reasoner.kb.descriptors.agents if "receiver" in e.data["roles"]}
-    if receiver in receivers:  # a training scene's factor is an approach direction instead
-        scope["receiver"] = receiver
-    return {name: str(value) for name, value in reasoner.solve(scope).rows("bn_factor", 2)}
+    if factor in receivers:
+        scope["receiver"] = factor
+    return reasoner.solve(scope)
+
+
+def scene_factors(reasoner: Reasoner, obj: str, orientation: str, support: str, receiver: str | None = None,
+                  answer: Answer | None = None) -> dict[str, str]:
+    """The factors kb/bn/factors.lp derives for a scene (a training scene has no receiver)."""
+    answer = answer or scene_answer(reasoner, obj, orientation, support, receiver)
+    return {name: str(value) for name, value in answer.rows("bn_factor", 2)}
 
 
 def factor_domains(reasoner: Reasoner) -> dict[str, list[str]]:
@@ -97,9 +106,10 @@ def success_of(trial: Trial) -> str | None:
     return "2" if trial.outcome == "success" else "0"
 
 
-def grasp_targets(reasoner: Reasoner, obj: str) -> dict[str, str]:
-    """The kind of each grasp target of an object (kb/bn/factors.lp): ``part(rope)`` → ``flexible_member``."""
-    return {str(target): str(kind) for target, kind in reasoner.solve({"object": obj}).rows("bn_target", 2)}
+def grasp_targets(answer: Answer) -> dict[str, str]:
+    """The kind of each grasp target of the scene's object (kb/bn/factors.lp): ``part(rope)``
+    → ``flexible_member``."""
+    return {str(target): str(kind) for target, kind in answer.rows("bn_target", 2)}
 
 
 def step_nodes(step: int, term: str, targets: dict[str, str]) -> dict[str, str]:
@@ -114,20 +124,19 @@ def step_nodes(step: int, term: str, targets: dict[str, str]) -> dict[str, str]:
 
 def training_rows(reasoner: Reasoner, trials: list[Trial], spec: NetworkSpec) -> list[dict[str, str]]:
     """One row per trial that tried the step: its scene's factors, the step's value, success."""
-    factors: dict[tuple, dict[str, str]] = {}
-    targets: dict[str, dict[str, str]] = {}
+    evidence: dict[tuple, tuple[dict[str, str], dict[str, str]]] = {}
     rows = []
     for trial in trials:
         term, success = trial.steps[spec.step - 1], success_of(trial)
         if term == UNTRIED or success is None:
             continue
         key = (trial.object, trial.orientation, trial.support, trial.factor)
-        if key not in factors:
-            factors[key] = scene_factors(reasoner, *key)
-        if trial.object not in targets:
-            targets[trial.object] = grasp_targets(reasoner, trial.object)
-        row = {node: factors[key].get(node, "none") for node in spec.nodes}
-        row.update(step_nodes(spec.step, term, targets[trial.object]))
+        if key not in evidence:
+            answer = scene_answer(reasoner, *key)
+            evidence[key] = (scene_factors(reasoner, *key, answer=answer), grasp_targets(answer))
+        factors, targets = evidence[key]
+        row = {node: factors.get(node, "none") for node in spec.nodes}
+        row.update(step_nodes(spec.step, term, targets))
         row["success"] = success
         rows.append({node: row[node] for node in spec.nodes})
     return rows

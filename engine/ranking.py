@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .answers import RankKey, Strategy
-from .networks import SUCCESS_STATES, NetworkSpec, grasp_targets, load_structure, scene_factors, step_nodes
+from .networks import SUCCESS_STATES, NetworkSpec, grasp_targets, load_structure, scene_answer, scene_factors, step_nodes
 from .reasoner import Reasoner
 from .strategies import Plan
 from .trials import TrialStore
@@ -170,13 +170,18 @@ def strategy_terms(strategy: Strategy) -> tuple[str, ...]:
     return tuple(str(step.value) for step in strategy.steps)
 
 
+def _where(scene) -> tuple[str, str, str, str]:
+    return scene.object, scene.orientation, scene.support, scene.receiver
+
+
 def rank(reasoner: Reasoner, plan: Plan, tables: dict[int, SuccessTable],
-         executions: dict[tuple[str, ...], dict[str, int]], texts: dict[tuple[str, int], str]) -> list[RankedStrategy]:
+         executions: dict[tuple[str, ...], dict[str, int]]) -> list[RankedStrategy]:
     """The plan's strategies in rank order (R = 1 first), each with the reason for its place."""
     scene = plan.scene
     settings = reasoner.kb.parameters["ranking"]
-    factors = scene_factors(reasoner, scene.object, scene.orientation, scene.support, scene.receiver)
-    targets = grasp_targets(reasoner, scene.object)
+    answer = scene_answer(reasoner, scene.object, scene.orientation, scene.support, scene.receiver)
+    factors, targets = scene_factors(reasoner, *_where(scene), answer=answer), grasp_targets(answer)
+    texts = {(str(label), value): text for label, value, text in answer.rows("rank_value_text", 3)}
     priorities = sorted({k.priority for s in plan.strategies for k in s.rank_keys})
     ranked = []
     for strategy in plan.strategies:
@@ -238,16 +243,9 @@ def _reason(r: RankedStrategy, other: RankedStrategy, ahead: bool, texts: dict[t
     return f"{where} by the networks: probability of success {r.probability:.3f} against {other.probability:.3f}"
 
 
-def value_texts(reasoner: Reasoner, obj: str) -> dict[tuple[str, int], str]:
-    """What each rank key's value means (rank_value_text of kb/ranking/keys.lp)."""
-    return {(str(label), value): text for label, value, text in reasoner.solve({"object": obj}).rows("rank_value_text", 3)}
-
-
 def rank_plan(reasoner: Reasoner, plan: Plan, store: TrialStore, tables: dict[int, SuccessTable] | None = None,
               progress=None) -> list[RankedStrategy]:
     """Rank a plan against the catalogue: its learned networks and the scene's executions."""
     if tables is None:
         tables = network_tables(reasoner, store, progress)
-    scene = plan.scene
-    executions = store.executions(scene.object, scene.orientation, scene.support, scene.receiver)
-    return rank(reasoner, plan, tables, executions, value_texts(reasoner, scene.object))
+    return rank(reasoner, plan, tables, store.executions(*_where(plan.scene)))

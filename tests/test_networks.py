@@ -24,7 +24,7 @@ def test_the_structure_is_eight_checked_networks():
     assert [s.step for s in specs] == list(range(1, 9))
     assert all({"value", "success"} <= set(s.nodes) for s in specs)
     grasp = specs[2]
-    assert ("value", "success") in grasp.edges and ("handles", "success") in grasp.edges
+    assert ("value", "success") in grasp.edges and ("target", "success") in grasp.edges
 
 
 def test_a_bad_structure_is_refused(kb_copy):
@@ -52,7 +52,7 @@ def test_learned_success_table_matches_hand_counted_bdeu_frequencies(reasoner, t
               _trial(ONE_HAND, 0), _trial(GRASP, 2, obj="cylinder")]
     rows = training_rows(reasoner, trials, spec)
     assert rows[0]["value"] == "bimanual_power_grab" and rows[0]["target"] == "lateral"
-    assert rows[0]["success"] == "2" and rows[0]["shape"] == "box"
+    assert rows[0]["success"] == "2" and rows[0]["round"] == "no" and "shape" not in rows[0]
     assert rows[3]["value"] == "unimanual_power_grab" and rows[3]["target"] == "compact_part"
     domains = factor_domains(reasoner)
     values = ["bimanual_power_grab", PUSH, "unimanual_power_grab"]
@@ -64,7 +64,7 @@ def test_learned_success_table_matches_hand_counted_bdeu_frequencies(reasoner, t
     for parent in parents:
         configurations *= len(cpd.state_names[parent])
     alpha = 6 / (configurations * 3)
-    box_on_floor = {"shape": "box", "handles": "no", "flexible": "no", "support": "surface"}
+    box_on_floor = {"round": "no", "support": "surface"}
     target = {"bimanual_power_grab": "lateral", "unimanual_power_grab": "compact_part", PUSH: "ends"}
 
     def probability(value, success):
@@ -114,8 +114,8 @@ def test_bn_show_cli(run, tmp_path):
 
     payload = json.loads(out)
     assert payload["trials"] == 2 and payload["name"] == "grasp"
-    seen = [r for r in payload["success"] if r["given"]["value"] == "bimanual_power_grab" and r["given"]["target"] == "lateral" and r["given"]["shape"] == "box"
-            and r["given"]["support"] == "surface" and r["given"]["handles"] == "no" and r["given"]["flexible"] == "no"]
+    seen = [r for r in payload["success"] if r["given"]["value"] == "bimanual_power_grab" and r["given"]["target"] == "lateral" and r["given"]["round"] == "no"
+            and r["given"]["support"] == "surface"]
     assert seen and seen[0]["p"]["2"] > 0.9 and abs(sum(seen[0]["p"].values()) - 1) < 1e-3
     code, out, _ = run("bn", "show", "3", "--db", db, "--format", "dot")
     assert out.startswith("digraph network {") and '"value" -> "success";' in out

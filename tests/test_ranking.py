@@ -150,6 +150,13 @@ def test_a_strategy_that_keeps_failing_drops_in_rank(reasoner, catalogue, run):
     moved = next(r for r in after if [s["term"] for s in r["steps"]] == [s["term"] for s in top["steps"]])
     assert moved["rank"] == len(after) and moved["unfit"] and "recorded unfit" in moved["reason"]
     assert after[0]["steps"] == before[1]["steps"]  # the former rank 2 is tried first now
+    # the networks learned from it too: the same step values are less likely to succeed
+    assert moved["probability"] < top["probability"]
+    code, out, err = run("feedback", *scene, "--rank", str(len(after)), "--outcome", "success", "--db", catalogue, "--json")
+    code, out, err = run("feedback", *scene, "--rank", str(len(after)), "--outcome", "success", "--db", catalogue, "--json")
+    again = json.loads(run("plan", *scene, "--db", catalogue, "--json")[1])
+    back = next(r for r in again if [s["term"] for s in r["steps"]] == [s["term"] for s in top["steps"]])
+    assert not back["unfit"] and back["rank"] < len(again)  # successes since: fit again
 
 
 def test_feedback_follows_the_error_correction_protocol(catalogue, run):
