@@ -1,0 +1,55 @@
+# Physical properties for the PyBullet check (sim_check/, issue 5). The thesis gives no masses
+# or friction: these are our estimates for its foam, cardboard, rope and vinyl objects
+# (docs/decisions.md). Lengths in inches, masses in pounds, forces in pounds-force, times in
+# seconds; sim_check/units.py converts them to SI once.
+kind: physics
+
+simulation:
+  timestep: 0.004166667        # 240 Hz, PyBullet's default
+  solver_iterations: 50
+  settle_time: 1.0             # the scene settles this long before and after the strategy
+  unstable_speed: 400          # in/s: anything faster has flown off (an unstable simulation)
+
+meshes:                        # coarser facets than the geometry layer's: collision cost grows with hull vertices
+  cylinder_sections: 20
+  sphere_subdivisions: 2
+  torus_sections: [24, 8]
+
+materials:                     # effective densities (lb/in^3) of the bodies as built (hollow or inflated ones included)
+  foam:      {density: 0.0011, friction: 0.9, rolling_friction: 0.002, restitution: 0.05}   # about 1.9 lb/ft^3
+  cardboard: {density: 0.0006, friction: 0.6, rolling_friction: 0.002, restitution: 0.05}  # the hollow 14x9x10 in box: 0.76 lb
+  rope:      {density: 0.02,   friction: 0.9, rolling_friction: 0.002, restitution: 0.0}
+  vinyl:     {density: 0.00004, friction: 0.8, rolling_friction: 0.01, restitution: 0.3}   # the inflated 36 in ball: 1 lb
+  support:   {density: 0,      friction: 0.7, rolling_friction: 0.002, restitution: 0.05}   # static
+  hand:      {density: 0.01,   friction: 1.0, rolling_friction: 0.002, restitution: 0.0}
+
+hands:                         # Nexi's U-shaped hands (section 2.2.1, Figure 4-17)
+  palm: [4.1, 4.1, 0.6]        # width, height, thickness of the palm plate
+  finger_length: 2.5           # the U's fingers, along the palm's normal
+  finger_thickness: 0.5
+  drive_force: 40              # lbf: the force limit of the constraint that drives each hand
+  press_force: 6               # lbf each palm adds when two press an object between them
+  grip_force: 25               # lbf a closed power grab can hold before it slips
+  speed: 12                    # in/s
+  reach: 30                    # in from the shoulder the hands can reach horizontally
+
+rope:
+  link_length: 2               # ropes are chains of capsules this long, joined at their ends
+
+noise:                         # perception noise (section 4.6.1: motion capture, hand markers)
+  object_position: 0.12        # in, standard deviation of the object's reported position
+  hand_position: 0.6           # in, standard deviation of where a hand lands
+
+receivers:                     # the receivers' bodies (sizes the thesis does not give: our choice)
+  xylo:  {stand: [16, 16, 20], torso: [8, 6, 12], arm_height: 32, arm_length: 12, tip_diameter: 2}
+  human: {torso_radius: 8, torso_height: 60, palm: [4, 6, 1], palm_height: 20, palm_gap: 8, reach: 14}
+  bin:   {wall: 0.5}
+
+robot:                         # a simplified Nexi: a mobile base and two hands
+  base_radius: 10
+  base_height: 36
+  shoulder_height: 40
+  shoulder_width: 14
+  approach_distance: 22        # from the object's centre to the base's centre when grasping
+  delivery_distance: 24        # from the receiver's target to the base's centre when delivering
+  lift: 5                      # how far a retraction lifts (or lowers) the object

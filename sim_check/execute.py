@@ -1,0 +1,507 @@
+"""Executing a strategy's 8 steps in a simulated scene, and what physics says happened.
+
+The verdict comes from the simulated bodies — contacts, positions, velocities — never from the
+answer set: a strategy the reasoner rejects can be executed too, to see whether physics agrees.
+Driving is kinematic (the base, the hands and what they hold are moved together along the
+path); everything the hands do is simulated.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import clingo
+import numpy as np
+import pybullet as pb
+
+from .units import metres
+from .world import World, palm_facing
+
+#: What each release mode counts as delivered.
+EXPECTED = {"into_receptacle": "inside the bin", "onto_arms": "resting across Xylo's arms",
+            "onto_end_effector": "looped over Xylo's end effector", "into_hands": "held at the human's hands"}
+
+
+@dataclass
+class StepResult:
+    """One executed step: its value, whether physics let it happen, and what was seen."""
+
+    step: int
+    value: str
+    ok: bool
+    detail: str
+
+
+@dataclass
+class Outcome:
+    """How an executed strategy ended."""
+
+    steps: list[StepResult]
+    final: str                      # delivered, dropped, held, not picked up, misdelivered, unstable
+    detail: str                     # e.g. "inside the bin", "on the floor at (52, 71)"
+    expected: str                   # what the release mode counts as delivered
+    position: list[float]           # the object's centre at the end (inches)
+    simulated_seconds: float
+    wall_seconds: float
+    failed_step: int | None = None
+    snapshots: list = field(default_factory=list)
+
+    @property
+    def success(self) -> bool:
+        return self.final == "delivered"
+
+
+class _Perception:
+    """Perception noise: where the object is believed to be, and each hand's placement bias."""
+
+    def __init__(self, physics: dict, seed: int, noisy: bool):
+        rng = np.random.default_rng(seed)
+        noise = physics["noise"]
+        scale = 1.0 if noisy else 0.0
+        self.object_offset = rng.normal(0, noise["object_position"] * scale, 3)
+        self.hand_bias = {side: rng.normal(0, noise["hand_position"] * scale, 3) for side in ("left", "right")}
+
+
+def execute(world: World, terms: list[str], seed: int = 0, noisy: bool = False, on_step=None) -> Outcome:
+    """Execute the 8 step values (terms, as the catalogue stores them) in ``world``."""
+    started = time.perf_counter()
+    values = [clingo.parse_term(t) for t in terms]
+    perception = _Perception(world.physics, seed, noisy)
+    runner = _Runner(world, values, perception)
+    results: list[StepResult] = []
+    for number, value in enumerate(values, start=1):
+        ok, detail = runner.run(number, value)
+        results.append(StepResult(number, str(value), ok and world.unstable is None, world.unstable or detail))
+        if on_step:
+            on_step(world, results[-1])
+        if not ok or world.unstable:
+            break
+    world.step(world.physics["simulation"]["settle_time"])
+    final, detail = _verdict(world, runner.release_mode, results)
+    failed = next((r.step for r in results if not r.ok), None)
+    if final != "delivered" and failed is None:
+        failed = 7 if len(results) == 8 else len(results)
+    return Outcome(results, final, detail, EXPECTED.get(runner.release_mode or "", "delivered"),
+                   [round(v, 2) for v in world.object_position()], round(world.time, 3),
+                   round(time.perf_counter() - started, 3), failed)
+
+
+class _Runner:
+    """The motions of each step, and the physical checks after them."""
+
+    def __init__(self, world: World, values: list, perception: _Perception):
+        self.world = world
+        self.values = values
+        self.perception = perception
+        self.hands_used: list[str] = []
+        self.release_mode: str | None = None
+        self.grasp = values[2] if len(values) > 2 else None
+        self.plan: dict[str, tuple[np.ndarray, list[float]]] = {}   # the grasp's final hand poses
+        self.support_top = None
+
+    # -- perception -------------------------------------------------------------------------
+    def perceived_points(self, part: str | None = None) -> np.ndarray:
+        points = self.world.part_points(part) if part else self.world.object_points()
+        return points + self.perception.object_offset
+
+    def _with_bias(self, goals: dict) -> dict:
+        return {side: (position + self.perception.hand_bias[side], orientation) for side, (position, orientation) in goals.items()}
+
+    # -- the steps --------------------------------------------------------------------------
+    def run(self, number: int, value) -> tuple[bool, str]:
+        name = value.name
+        if number in (1, 5):
+            return self.approach(number, value)
+        if number == 2:
+            return self.extend_to_object(value)
+        if number == 3:
+            return self.close_grasp(value)
+        if number == 4:
+            return self.retract_with_object(value)
+        if number == 6:
+            return self.extend_to_receiver(value)
+        if number == 7:
+            return self.release(value)
+        if number == 8:
+            return self.withdraw()
+        return False, f"unknown step value {name}"
+
+    def approach(self, number: int, value) -> tuple[bool, str]:
+        if number == 1:
+            return True, f"at the object, facing it ({value.arguments[0]})"
+        receiver = self.world.receiver
+        if receiver is None:
+            return False, "no receiver in the scene"
+        world = self.world
+        direction = receiver.target[:2] - np.array([world.base_place.x, world.base_place.y])
+        front = _facing_of(receiver)
+        offset = front[:2] if receiver.kind in ("human", "xylo") or str(value.arguments[0]) == "front" else -direction / np.linalg.norm(direction)
+        # stop where the held object comes 6 in short of the target (the extension brings it
+        # the rest of the way), and no nearer than the safe delivery distance
+        base_heading = math.radians(world.base_place.facing)
+        forward = np.array([math.cos(base_heading), math.sin(base_heading)])
+        left = np.array([-forward[1], forward[0]])
+        held = world.object_position()[:2] - np.array([world.base_place.x, world.base_place.y])
+        ahead, aside = float(held @ forward), float(held @ left)
+        distance = max(world.physics["robot"]["delivery_distance"], ahead + 6.0)
+        heading = math.degrees(math.atan2(-offset[1], -offset[0]))
+        new_left = np.array([offset[1], -offset[0]])  # the robot's left when it faces -offset
+        goal = receiver.target[:2] + offset * distance - new_left * aside
+        _carry(world, goal, heading)
+        world.step(0.5)
+        if self.hands_used and not self._holding():
+            return False, "the object fell while the robot drove to the receiver"
+        return True, f"in front of the {receiver.name}, {distance:.0f} in from its target"
+
+    def _grasp_axis(self) -> np.ndarray:
+        heading = math.radians(self.world.base_place.facing)
+        return np.array([-math.sin(heading), math.cos(heading), 0.0])  # the robot's left
+
+    def _grasp_poses(self, value, clearance: float) -> dict[str, tuple[np.ndarray, list[float]]]:
+        """Hand poses for a grasp, ``clearance`` inches off the surfaces they close on."""
+        maneuver, target, hands = value.arguments
+        palm_half = self.world.physics["hands"]["palm"][2] / 2
+        left = self._grasp_axis()
+        if target.name == "part":
+            points = self.perceived_points(str(target.arguments[0]))
+        else:
+            points = self.perceived_points()
+        low, high = points.min(axis=0), points.max(axis=0)
+        centre = (low + high) / 2
+        if hands.number == 1:
+            return {"right": self._grab_pose(str(target.arguments[0]) if target.name == "part" else None, clearance)}
+        spread = float(np.max((points - centre) @ left))
+        spread_other = float(np.max((points - centre) @ -left))
+        height = centre[2]
+        if target.name == "top":
+            height = high[2] - min(1.0, (high[2] - low[2]) / 4)
+        elif target.name == "ends":
+            height = low[2] + min(1.5, (high[2] - low[2]) / 2)
+        base = np.array([centre[0], centre[1], height])
+        return {"left": (base + left * (spread + palm_half + clearance), palm_facing(-left)),
+                "right": (base - left * (spread_other + palm_half + clearance), palm_facing(left))}
+
+    def _grab_pose(self, part: str | None, clearance: float) -> tuple[np.ndarray, list[float]]:
+        """A power grab's hand pose: the U's fingers straddle the member, the palm against it.
+        A member that runs vertically (a hung rope, the rim of an upright ring) is approached
+        sideways — from outside the object when the part sticks out of it, else from the robot;
+        one that lies horizontally, from above."""
+        world = self.world
+        heading = math.radians(world.base_place.facing)
+        forward = np.array([math.cos(heading), math.sin(heading), 0.0])
+        whole = self.perceived_points()
+        points = self.perceived_points(part) if part else whole
+        centre, part_centre = whole.mean(axis=0), points.mean(axis=0)
+        outward = part_centre - centre
+        outward[2] = 0
+        side = outward / np.linalg.norm(outward) if np.linalg.norm(outward) > 1.0 else -forward
+        if part in world.obj.rope_links:
+            chain = [np.array(p) for p in world.part_points(part)]
+            middle = len(chain) // 2
+            point = chain[middle] + self.perception.object_offset
+            axis = chain[min(middle + 1, len(chain) - 1)] - chain[max(middle - 1, 0)]
+            radius = next(r.radius for r in world.obj.model.ropes if r.part == part)
+        else:
+            point = points[np.argmax(points @ side)]
+            ring_axis = _ring_axis(points)
+            radial = point - part_centre
+            axis = np.cross(ring_axis, radial) if np.linalg.norm(radial) > 1e-6 else np.array([0.0, 0.0, 1.0])
+            radius = 0.5
+        axis = axis / (np.linalg.norm(axis) or 1.0)
+        approach = -side if abs(axis[2]) > 0.7 else np.array([0.0, 0.0, -1.0])
+        palm_half = world.physics["hands"]["palm"][2] / 2
+        position = point - approach * (palm_half + radius + clearance)
+        return position, _orientation(approach, axis)
+
+    def extend_to_object(self, value) -> tuple[bool, str]:
+        if self.grasp is None or self.grasp.name != "grasp":
+            return False, "no grasp follows"
+        goals = self._grasp_poses(self.grasp, clearance=3.0)
+        self.hands_used = sorted(goals)
+        reachable = self.world.move_hands(self._with_bias(goals))
+        if not reachable:
+            return False, "the grasp's target lies outside the safe range H or the arms' reach"
+        return True, f"hands extended ({value})"
+
+    def close_grasp(self, value) -> tuple[bool, str]:
+        world = self.world
+        maneuver, target, hands = value.arguments
+        if hands.number == 1:
+            goals = self._grasp_poses(value, clearance=-0.4)
+            if not world.move_hands(self._with_bias(goals)):
+                return False, "the part lies outside the safe range H or the arms' reach"
+            part = str(target.arguments[0]) if target.name == "part" else None
+            if part is None or not world.grip("right", part):
+                return False, f"the hand closed on nothing: the {part or target} is not within its fingers"
+            world.step(0.3)
+            return True, f"power grab closed on the {part}"
+        goals = self._grasp_poses(value, clearance=-0.6)  # press into the surfaces
+        reachable = world.move_hands(self._with_bias(goals), speed=world.physics["hands"]["speed"] / 2)
+        world.step(0.3)
+        touched = [side for side in ("left", "right") if world.touching([world.hands[side].body])]
+        if not reachable:
+            return False, "a palm cannot reach its face inside the safe range H"
+        if len(touched) < 2:
+            return False, f"only {', '.join(touched) or 'no'} palm touches the object"
+        return True, "both palms press the object"
+
+    def _holding(self) -> bool:
+        """The hands hold the object: a closed grab, or palms in contact with it."""
+        world = self.world
+        return (any(world.hands[s].grip is not None for s in self.hands_used)
+                or world.touching([world.hands[s].body for s in self.hands_used]))
+
+    def retract_with_object(self, value) -> tuple[bool, str]:
+        world = self.world
+        maneuver = str(value.arguments[0])
+        lift = world.physics["robot"]["lift"]
+        before = world.object_position()
+        if world.hanging:
+            world.unhook()
+        direction = -1 if "downward" in maneuver else 1
+        # lift (or lower) by `lift`, then on until the object clears its support, within H
+        clear = False
+        for _ in range(8):
+            goals = {side: (world.hands[side].position + [0, 0, direction * lift], world.hands[side].orientation)
+                     for side in self.hands_used}
+            within = world.move_hands(goals, speed=world.physics["hands"]["speed"] / 2)
+            world.step(0.3)
+            clear = not world.touching(world.support_bodies + [world.floor])
+            if clear or not within or not self._holding():
+                break
+        moved = world.object_position() - before
+        if not self._holding() or not clear:
+            return False, "the object stayed behind or slipped out of the hands" + ("" if clear else " (it still rests on its support)")
+        return True, f"the object came away with the hands ({moved[2]:+.1f} in)"
+
+    def extend_to_receiver(self, value) -> tuple[bool, str]:
+        world = self.world
+        receiver = world.receiver
+        release = self.values[6] if len(self.values) > 6 else None
+        self.release_mode = str(release.arguments[1]) if release is not None and release.name == "release" else None
+        points = world.object_points()
+        centre = (points.min(axis=0) + points.max(axis=0)) / 2
+        half_height = (points[:, 2].max() - points[:, 2].min()) / 2
+        if self.release_mode == "onto_end_effector":
+            return self._thread_ring(value)
+        if receiver.kind == "bin":
+            goal = receiver.target + [0, 0, half_height + 2.0]
+        elif receiver.kind == "human":  # the human reaches to where it is held (criterion(human_unbounded_range))
+            goal = np.array([receiver.target[0], receiver.target[1], centre[2]])
+        else:
+            goal = receiver.target + [0, 0, half_height + 1.0]
+        delta = goal - centre
+        goals = {side: (world.hands[side].position + delta, world.hands[side].orientation) for side in self.hands_used}
+        reachable = world.move_hands(goals)
+        world.step(0.3)
+        if receiver.kind == "human":
+            _palms_under(world, receiver)
+        if not self._holding():
+            return False, "the object slipped out of the hands on the way"
+        return (True, "the object is over the receiver") if reachable else (False, "the delivery point lies outside the safe range H or the arms' reach")
+
+    def _thread_ring(self, value) -> tuple[bool, str]:
+        """Loop a ring the hands leave free over the nearer of Xylo's end effectors: turn the
+        wrist so the ring faces the rod, bring the hole in front of the tip, slide it on."""
+        world, receiver = self.world, self.world.receiver
+        ring = _free_ring(world, self.grasp)
+        if ring is None:
+            return False, "no free ring to hang the object by"
+        front = _facing_of(receiver)
+        arms = [name for name in ("arm_left", "arm_right")]
+        tips = {name: np.array(pb.getBasePositionAndOrientation(receiver.bodies[name + "_tip"], physicsClientId=world.client)[0]) / 0.0254
+                for name in arms}
+        ring_points = world.part_points(ring)
+        ring_centre = ring_points.mean(axis=0)
+        arm = min(arms, key=lambda a: float(np.linalg.norm(tips[a][:2] - ring_centre[:2])))
+        _turn_held(world, self.hands_used, _ring_axis(ring_points), -front)
+        ring_centre = world.part_points(ring).mean(axis=0)
+        before_tip = tips[arm] + front * 4.0
+        for goal in (before_tip, tips[arm] - front * 4.0):
+            delta = goal - ring_centre
+            goals = {side: (world.hands[side].position + delta, world.hands[side].orientation) for side in self.hands_used}
+            if not world.move_hands(goals, speed=world.physics["hands"]["speed"] / 2):
+                return False, "the end effector lies outside the safe range H or the arms' reach"
+            ring_centre = world.part_points(ring).mean(axis=0)
+        return True, f"the {ring.replace('_', ' ')} is around Xylo's {arm.replace('_', ' ')}"
+
+    def release(self, value) -> tuple[bool, str]:
+        world = self.world
+        for side in self.hands_used:
+            world.open_hand(side)
+        goals = {}
+        for side in self.hands_used:
+            hand = world.hands[side]
+            rotation = np.array(pb.getMatrixFromQuaternion(hand.orientation)).reshape(3, 3)
+            goals[side] = (hand.position - rotation[:, 0] * 2.5, hand.orientation)
+        world.move_hands(goals)
+        world.step(0.3)
+        return True, "the hands let go"
+
+    def withdraw(self) -> tuple[bool, str]:
+        world = self.world
+        goals = {side: world.rest_pose(side) for side in self.hands_used}
+        world.move_hands(goals)
+        return True, "the hands are back at rest"
+
+
+def _palms_under(world: World, receiver) -> None:
+    """The human's open palms rise to just under the object where it is above them (humans
+    receive anywhere, criterion(human_unbounded_range)); a palm with nothing above stays low."""
+    palm = world.physics["receivers"]["human"]["palm"]
+    bodies = set(world.obj.all_bodies())
+    for name in ("palm_left", "palm_right"):
+        body = receiver.bodies[name]
+        position, orientation = pb.getBasePositionAndOrientation(body, physicsClientId=world.client)
+        centre = np.array(position[:2]) / 0.0254
+        offsets = [(dx, dy) for dx in (-1.5, 0, 1.5) for dy in (-2, 0, 2)]
+        starts = [metres([centre[0] + dx, centre[1] + dy, 0.5]) for dx, dy in offsets]
+        ends = [metres([centre[0] + dx, centre[1] + dy, 90.0]) for dx, dy in offsets]
+        pb.resetBasePositionAndOrientation(body, [position[0], position[1], -1.0], orientation, physicsClientId=world.client)
+        hits = [hit[3][2] / 0.0254 for hit in pb.rayTestBatch(starts, ends, physicsClientId=world.client) if hit[0] in bodies]
+        height = (min(hits) - palm[2] / 2 - 0.3) if hits else position[2] / 0.0254
+        pb.resetBasePositionAndOrientation(body, [position[0], position[1], metres(height)], orientation,
+                                           physicsClientId=world.client)
+
+
+def _facing_of(receiver) -> np.ndarray:
+    body = receiver.bodies.get("torso") or receiver.bodies.get("bottom")
+    position = np.array(receiver.target[:2])
+    if receiver.kind == "xylo":
+        tip = np.array(pb.getBasePositionAndOrientation(receiver.bodies["arm_left_tip"], physicsClientId=receiver.client)[0][:2]) / 0.0254
+        root = np.array(pb.getBasePositionAndOrientation(receiver.bodies["arm_left"], physicsClientId=receiver.client)[0][:2]) / 0.0254
+        front = tip - root
+    elif receiver.kind == "human":
+        torso = np.array(pb.getBasePositionAndOrientation(body, physicsClientId=receiver.client)[0][:2]) / 0.0254
+        front = position - torso
+    else:
+        _, orientation = pb.getBasePositionAndOrientation(body, physicsClientId=receiver.client)
+        front = np.array(pb.getMatrixFromQuaternion(orientation)).reshape(3, 3)[:2, 0]
+    front = front / np.linalg.norm(front)
+    return np.array([front[0], front[1], 0.0])
+
+
+def _carry(world: World, goal_xy: np.ndarray, heading: float) -> None:
+    """Move the base to a pose, and the hands and what they hold with it, as one rigid body."""
+    from .world import Place
+
+    old = world.base_place
+    turn = math.radians(heading - old.facing)
+    rotation = np.array([[math.cos(turn), -math.sin(turn), 0], [math.sin(turn), math.cos(turn), 0], [0, 0, 1]])
+    pivot = np.array([old.x, old.y, 0.0])
+    target = np.array([goal_xy[0], goal_xy[1], 0.0])
+    quaternion = pb.getQuaternionFromEuler([0, 0, turn])
+
+    def moved(position_in):
+        return rotation @ (np.array(position_in) - pivot) + target
+
+    for body in world.obj.all_bodies() + [h.body for h in world.hands.values()]:
+        position, orientation = pb.getBasePositionAndOrientation(body, physicsClientId=world.client)
+        new_position = moved(np.array(position) / 0.0254)
+        _, new_orientation = pb.multiplyTransforms([0, 0, 0], quaternion, [0, 0, 0], orientation)
+        pb.resetBasePositionAndOrientation(body, metres(list(new_position)), new_orientation, physicsClientId=world.client)
+        pb.resetBaseVelocity(body, [0, 0, 0], [0, 0, 0], physicsClientId=world.client)
+    for hand in world.hands.values():
+        _, orientation = pb.multiplyTransforms([0, 0, 0], quaternion, [0, 0, 0], hand.orientation)
+        world._drive(hand.side, moved(hand.position), orientation)
+    world.base_place = Place(float(goal_xy[0]), float(goal_xy[1]), heading)
+    pb.resetBasePositionAndOrientation(world.base, metres([goal_xy[0], goal_xy[1], world.physics["robot"]["base_height"] / 2]),
+                                       [0, 0, 0, 1], physicsClientId=world.client)
+
+
+def _turn_held(world: World, sides: list[str], axis: np.ndarray, wanted: np.ndarray) -> None:
+    """Turn the hands and what they hold about the vertical through the hands' centre so the
+    horizontal ``axis`` lines up with ``wanted`` (either way along it)."""
+    current = math.atan2(axis[1], axis[0])
+    goal = math.atan2(wanted[1], wanted[0])
+    turn = (goal - current + math.pi / 2) % math.pi - math.pi / 2
+    if abs(turn) < 1e-3:
+        return
+    pivot = np.mean([world.hands[s].position for s in sides], axis=0)
+    rotation = np.array([[math.cos(turn), -math.sin(turn), 0], [math.sin(turn), math.cos(turn), 0], [0, 0, 1]])
+    quaternion = pb.getQuaternionFromEuler([0, 0, turn])
+    for body in world.obj.all_bodies() + [world.hands[s].body for s in sides]:
+        position, orientation = pb.getBasePositionAndOrientation(body, physicsClientId=world.client)
+        new_position = rotation @ (np.array(position) / 0.0254 - pivot) + pivot
+        _, new_orientation = pb.multiplyTransforms([0, 0, 0], quaternion, [0, 0, 0], orientation)
+        pb.resetBasePositionAndOrientation(body, metres(list(new_position)), new_orientation, physicsClientId=world.client)
+    for side in sides:
+        hand = world.hands[side]
+        _, orientation = pb.multiplyTransforms([0, 0, 0], quaternion, [0, 0, 0], hand.orientation)
+        world._drive(side, rotation @ (hand.position - pivot) + pivot, orientation)
+    world.step(0.2)
+
+
+def _orientation(normal: np.ndarray, up: np.ndarray) -> list[float]:
+    """The hand orientation whose palm normal (local +x) is ``normal`` and whose local z is
+    ``up`` made perpendicular to it."""
+    from scipy.spatial.transform import Rotation
+
+    x = normal / np.linalg.norm(normal)
+    z = up - x * float(up @ x)
+    if np.linalg.norm(z) < 1e-6:
+        z = np.cross(x, [1.0, 0.0, 0.0] if abs(x[0]) < 0.9 else [0.0, 1.0, 0.0])
+    z /= np.linalg.norm(z)
+    y = np.cross(z, x)
+    return list(Rotation.from_matrix(np.column_stack([x, y, z])).as_quat())
+
+
+def _ring_axis(points: np.ndarray) -> np.ndarray:
+    """The axis of a ring from its points: the direction of least spread."""
+    centred = points - points.mean(axis=0)
+    _, _, vt = np.linalg.svd(centred, full_matrices=False)
+    return vt[-1]
+
+
+def _free_ring(world: World, grasp) -> str | None:
+    """The ring (or handle) the hands do not hold: the hook goes through it."""
+    held = str(grasp.arguments[1].arguments[0]) if grasp is not None and grasp.arguments[1].name == "part" else None
+    rings = [p.part for p in world.obj.model.pieces if p.role in ("ring", "handle")]
+    free = [r for r in dict.fromkeys(rings) if r != held]
+    return free[0] if free else (held if held in rings else None)
+
+
+def _verdict(world: World, release_mode: str | None, results: list[StepResult]) -> tuple[str, str]:
+    """What the bodies say happened."""
+    if world.unstable:
+        return "unstable", world.unstable
+    position = world.object_position()
+    if world.touching(world.robot_bodies()):
+        picked = len(results) >= 4 and results[3].ok
+        return ("held", "still in the robot's hands") if picked else ("not picked up", "at the support, in the hands' way")
+    receiver = world.receiver
+    floor = world.touching([world.floor])
+    if receiver is not None and receiver.kind == "bin" and _inside_bin(receiver, position):
+        return "delivered", "inside the bin"
+    if receiver is not None and receiver.kind == "xylo":
+        arms = [receiver.bodies[n] for n in ("arm_left", "arm_right")]
+        tips = [receiver.bodies[n] for n in ("arm_left_tip", "arm_right_tip")]
+        on = [world.touching([a, t]) for a, t in zip(arms, tips)]
+        if not floor and not world.touching([receiver.bodies["stand"], receiver.bodies["torso"]]) and world.object_speed() < 2:
+            if all(on):
+                return ("delivered" if release_mode == "onto_arms" else "misdelivered"), "resting across Xylo's arms"
+            if any(on):
+                return ("delivered" if release_mode == "onto_end_effector" else "misdelivered"), "looped over Xylo's end effector"
+    if receiver is not None and receiver.kind == "human":
+        palms = [receiver.bodies["palm_left"], receiver.bodies["palm_right"]]
+        if world.touching(palms) and not floor:
+            handles = {p.part for p in world.obj.model.pieces if p.role == "handle"}
+            covered = world.touching_parts(palms) & handles
+            if handles and covered == handles:
+                return "misdelivered", "held at the human's hands with no handle free"
+            return "delivered", "held at the human's hands" + (" with a handle free" if handles else "")
+    if floor:
+        return "dropped", f"on the floor at ({position[0]:.0f}, {position[1]:.0f}) in"
+    if world.touching(world.support_bodies):
+        return "not picked up", "on its support"
+    return "dropped", f"resting at ({position[0]:.0f}, {position[1]:.0f}, {position[2]:.0f}) in"
+
+
+def _inside_bin(receiver, position: np.ndarray) -> bool:
+    place, half_depth, half_width, floor_z, rim = receiver.cavity
+    front = place.front()
+    side = np.array([-front[1], front[0], 0.0])
+    offset = position - np.array([place.x, place.y, 0.0])
+    return abs(offset @ front) <= half_depth and abs(offset @ side) <= half_width and floor_z - 1 <= position[2] <= rim

@@ -1,0 +1,60 @@
+"""The physical parameters of the simulation: ``kb/sim/physics.yaml``, validated."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from engine.descriptors import read_yaml
+from engine.schema import Field, Validator
+
+_MATERIAL = Field("mapping", schema={
+    "density": Field("number", required=True), "friction": Field("number", required=True),
+    "rolling_friction": Field("number", required=True), "restitution": Field("number", required=True)})
+
+PHYSICS = {
+    "kind": Field("enum", required=True, choices=("physics",)),
+    "simulation": Field("mapping", required=True, schema={
+        "timestep": Field("positive", required=True), "solver_iterations": Field("int", required=True),
+        "settle_time": Field("positive", required=True), "unstable_speed": Field("positive", required=True)}),
+    "meshes": Field("mapping", required=True, schema={
+        "cylinder_sections": Field("int", required=True), "sphere_subdivisions": Field("int", required=True),
+        "torus_sections": Field("list", required=True, item=Field("int"))}),
+    "materials": Field("dict", required=True, item=_MATERIAL),
+    "hands": Field("mapping", required=True, schema={
+        "palm": Field("vector", required=True), "finger_length": Field("positive", required=True),
+        "finger_thickness": Field("positive", required=True), "drive_force": Field("positive", required=True),
+        "press_force": Field("positive", required=True), "grip_force": Field("positive", required=True),
+        "speed": Field("positive", required=True), "reach": Field("positive", required=True)}),
+    "rope": Field("mapping", required=True, schema={"link_length": Field("positive", required=True)}),
+    "receivers": Field("mapping", required=True, schema={
+        "xylo": Field("mapping", required=True, schema={
+            "stand": Field("size", required=True), "torso": Field("size", required=True),
+            "arm_height": Field("positive", required=True), "arm_length": Field("positive", required=True),
+            "tip_diameter": Field("positive", required=True)}),
+        "human": Field("mapping", required=True, schema={
+            "torso_radius": Field("positive", required=True), "torso_height": Field("positive", required=True),
+            "palm": Field("size", required=True), "palm_height": Field("positive", required=True),
+            "palm_gap": Field("positive", required=True), "reach": Field("positive", required=True)}),
+        "bin": Field("mapping", required=True, schema={"wall": Field("positive", required=True)})}),
+    "robot": Field("mapping", required=True, schema={
+        "base_radius": Field("positive", required=True), "base_height": Field("positive", required=True),
+        "shoulder_height": Field("positive", required=True), "shoulder_width": Field("positive", required=True),
+        "approach_distance": Field("positive", required=True), "delivery_distance": Field("positive", required=True),
+        "lift": Field("positive", required=True)}),
+    "noise": Field("mapping", required=True, schema={
+        "object_position": Field("number", required=True), "hand_position": Field("number", required=True)}),
+}
+
+REQUIRED_MATERIALS = ("support", "hand")
+
+
+def load_physics(kb_root: Path) -> dict:
+    """``kb/sim/physics.yaml`` checked: one message naming the file, entry and field if not."""
+    path = Path(kb_root) / "sim" / "physics.yaml"
+    data = read_yaml(path)
+    validator = Validator(path, "physics")
+    validator.check_mapping(data, PHYSICS)
+    for name in REQUIRED_MATERIALS:
+        if name not in data["materials"]:
+            raise validator.fail("materials", f"needs a material {name!r}")
+    return data

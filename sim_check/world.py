@@ -1,0 +1,441 @@
+"""A simulated scene (PyBullet DIRECT mode): floor, the scene's support, its receiver, the
+object on or hanging from the support, and a simplified Nexi — a mobile base and two U-shaped
+hands driven by force-limited constraints, confined to the safe range H.
+
+Positions are inches and degrees in this module's interface; PyBullet gets metres through
+:mod:`sim_check.units`. The world frame: x and y on the floor, z up.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import pybullet as pb
+
+from .bodies import BuiltObject, Piece, build_object, object_model, set_material, _multibody
+from .units import inches, metres, newtons
+
+
+@dataclass(frozen=True)
+class Place:
+    """Where something stands: its centre on the floor (inches) and the direction its front faces."""
+
+    x: float
+    y: float
+    facing: float  # degrees, 0 = +x, counter-clockwise
+
+    def front(self) -> np.ndarray:
+        angle = math.radians(self.facing)
+        return np.array([math.cos(angle), math.sin(angle), 0.0])
+
+
+@dataclass
+class Receiver:
+    """The receiver's bodies and the points a delivery aims at."""
+
+    name: str
+    kind: str                          # "xylo", "human" or "bin"
+    bodies: dict[str, int]             # named static bodies (arm_left, palm_left, walls, ...)
+    target: np.ndarray                 # where a delivered object's centre goes (inches)
+    cavity: tuple | None = None        # bin: (place, half depth along its front, half width, floor z, rim z)
+    client: int = 0
+
+
+@dataclass
+class Hand:
+    """One of Nexi's hands and the constraint that drives it."""
+
+    side: str
+    body: int
+    drive: int
+    position: np.ndarray
+    orientation: list[float]
+    grip: int | None = None            # the constraint of a closed power grab
+
+
+@dataclass
+class World:
+    """A simulated scene and its bodies."""
+
+    client: int
+    physics: dict
+    reach: tuple[float, float]         # the safe vertical range H (inches, low and high)
+    floor: int
+    support: str
+    support_bodies: list[int]
+    obj: BuiltObject
+    receiver: Receiver
+    base: int
+    base_place: Place
+    hands: dict[str, Hand]
+    hanging: list[int] = field(default_factory=list)   # the strings an object hangs by
+    time: float = 0.0                                  # simulated seconds stepped
+    unstable: str | None = None
+
+    # --- stepping ---------------------------------------------------------------------------
+    def step(self, seconds: float) -> None:
+        """Advance the physics; watch for an unstable simulation (bodies flying off, NaN)."""
+        dt = self.physics["simulation"]["timestep"]
+        for _ in range(max(1, round(seconds / dt))):
+            pb.stepSimulation(physicsClientId=self.client)
+        self.time += seconds
+        self._check_stable()
+
+    def _check_stable(self) -> None:
+        limit = metres(self.physics["simulation"]["unstable_speed"])
+        for body in self.obj.all_bodies():
+            position, _ = pb.getBasePositionAndOrientation(body, physicsClientId=self.client)
+            velocity, _ = pb.getBaseVelocity(body, physicsClientId=self.client)
+            if not all(math.isfinite(v) for v in (*position, *velocity)):
+                self.unstable = "a pose or velocity became NaN"
+            elif float(np.linalg.norm(velocity)) > limit or abs(position[2]) > 50:
+                self.unstable = f"a body moved at {inches(float(np.linalg.norm(velocity))):.0f} in/s (flew off)"
+
+    # --- the object ---------------------------------------------------------------------------
+    def object_position(self) -> np.ndarray:
+        """The object's centre of mass (inches)."""
+        total, weighted = 0.0, np.zeros(3)
+        for body in self.obj.all_bodies():
+            mass = pb.getDynamicsInfo(body, -1, physicsClientId=self.client)[0] or 1e-6
+            position, _ = pb.getBasePositionAndOrientation(body, physicsClientId=self.client)
+            total += mass
+            weighted += mass * np.array(inches(list(position)))
+        return weighted / total
+
+    def object_speed(self) -> float:
+        """The fastest of the object's bodies (in/s)."""
+        return max(inches(float(np.linalg.norm(pb.getBaseVelocity(b, physicsClientId=self.client)[0])))
+                   for b in self.obj.all_bodies())
+
+    def object_points(self) -> np.ndarray:
+        """The object's vertices where they are now (inches)."""
+        points = []
+        for body, pieces in self.obj.pieces.items():
+            for link, piece in pieces:
+                position, orientation = self._link_pose(body, link)
+                rotation = np.array(pb.getMatrixFromQuaternion(orientation)).reshape(3, 3)
+                points.append((piece.vertices - piece.centroid) @ rotation.T + position)
+        for chain in self.obj.rope_links.values():
+            for body in chain:
+                points.append(np.array([inches(list(pb.getBasePositionAndOrientation(body, physicsClientId=self.client)[0]))]))
+        return np.vstack(points)
+
+    def _link_pose(self, body: int, link: int) -> tuple[np.ndarray, list[float]]:
+        if link < 0:
+            position, orientation = pb.getBasePositionAndOrientation(body, physicsClientId=self.client)
+        else:
+            state = pb.getLinkState(body, link, physicsClientId=self.client)
+            position, orientation = state[0], state[1]
+        return np.array(inches(list(position))), orientation
+
+    def part_points(self, part: str) -> np.ndarray:
+        """Where a part's vertices (a rope's capsule centres) are now (inches)."""
+        points = []
+        for body, pieces in self.obj.pieces.items():
+            for link, piece in pieces:
+                if piece.part == part:
+                    position, orientation = self._link_pose(body, link)
+                    rotation = np.array(pb.getMatrixFromQuaternion(orientation)).reshape(3, 3)
+                    points.append((piece.vertices - piece.centroid) @ rotation.T + position)
+        for body in self.obj.rope_links.get(part, []):
+            points.append(np.array([inches(list(pb.getBasePositionAndOrientation(body, physicsClientId=self.client)[0]))]))
+        return np.vstack(points) if points else np.zeros((0, 3))
+
+    def touching(self, bodies: list[int]) -> bool:
+        """Whether any of the object's bodies touches any of ``bodies``."""
+        return any(pb.getContactPoints(a, b, physicsClientId=self.client)
+                   for a in self.obj.all_bodies() for b in bodies)
+
+    def touching_parts(self, bodies: list[int]) -> set[str]:
+        """The object's parts that touch any of ``bodies``."""
+        parts = set()
+        for body, pieces in self.obj.pieces.items():
+            links = {link: piece.part for link, piece in pieces}
+            for other in bodies:
+                for contact in pb.getContactPoints(body, other, physicsClientId=self.client):
+                    parts.add(links.get(contact[3], links[-1]))
+        for part, chain in self.obj.rope_links.items():
+            if any(pb.getContactPoints(b, other, physicsClientId=self.client) for b in chain for other in bodies):
+                parts.add(part)
+        return parts
+
+    # --- the hands ----------------------------------------------------------------------------
+    def move_hands(self, goals: dict[str, tuple[np.ndarray, list[float]]], speed: float | None = None) -> bool:
+        """Drive hands to goal poses at the hands' speed; False if a goal lies outside the
+        safe range H or the arms' reach (the hand stops at the limit)."""
+        speed = speed or self.physics["hands"]["speed"]
+        reachable = True
+        clipped = {}
+        for side, (position, orientation) in goals.items():
+            limited = self._within_reach(np.array(position, float), side)
+            reachable &= bool(np.allclose(limited, position, atol=1e-6))
+            clipped[side] = (limited, orientation)
+        distance = max(float(np.linalg.norm(p - self.hands[s].position)) for s, (p, _) in clipped.items())
+        steps = max(1, int(distance / speed / self.physics["simulation"]["timestep"]))
+        starts = {side: self.hands[side].position.copy() for side in clipped}
+        for index in range(1, steps + 1):
+            share = index / steps
+            for side, (position, orientation) in clipped.items():
+                self._drive(side, starts[side] + (position - starts[side]) * share, orientation)
+            pb.stepSimulation(physicsClientId=self.client)
+        self.time += steps * self.physics["simulation"]["timestep"]
+        self._check_stable()
+        return reachable
+
+    def _drive(self, side: str, position: np.ndarray, orientation: list[float], force: float | None = None) -> None:
+        hand = self.hands[side]
+        hand.position, hand.orientation = np.array(position, float), list(orientation)
+        pb.changeConstraint(hand.drive, metres(list(hand.position)), jointChildFrameOrientation=hand.orientation,
+                            maxForce=newtons(force or self.physics["hands"]["drive_force"]), physicsClientId=self.client)
+
+    def _within_reach(self, position: np.ndarray, side: str) -> np.ndarray:
+        low, high = self.reach
+        limited = position.copy()
+        limited[2] = min(max(limited[2], low), high)
+        shoulder = self.shoulder(side)
+        horizontal = limited[:2] - shoulder[:2]
+        reach = self.physics["hands"]["reach"]
+        if np.linalg.norm(horizontal) > reach:
+            limited[:2] = shoulder[:2] + horizontal / np.linalg.norm(horizontal) * reach
+        return limited
+
+    def shoulder(self, side: str) -> np.ndarray:
+        """A shoulder's position (inches): at the base, half the shoulder width to its side."""
+        robot = self.physics["robot"]
+        heading = math.radians(self.base_place.facing)
+        left = np.array([-math.sin(heading), math.cos(heading)])
+        offset = left * robot["shoulder_width"] / 2 * (1 if side == "left" else -1)
+        return np.array([self.base_place.x + offset[0], self.base_place.y + offset[1], robot["shoulder_height"]])
+
+    def rest_pose(self, side: str) -> tuple[np.ndarray, list[float]]:
+        """A hand at rest: in front of its shoulder, palm facing the other hand."""
+        heading = math.radians(self.base_place.facing)
+        forward = np.array([math.cos(heading), math.sin(heading), 0.0])
+        position = self.shoulder(side) + forward * 8 - np.array([0, 0, 6])
+        inward = (self.shoulder("right" if side == "left" else "left") - self.shoulder(side))
+        return position, palm_facing(inward)
+
+    def grip(self, side: str, part: str) -> bool:
+        """Close a power grab on a part within the hand's fingers: a constraint that holds up to
+        the grip force. False when no piece of the part is within the hand."""
+        hand = self.hands[side]
+        reach = self.physics["hands"]["finger_length"] + self.physics["hands"]["palm"][2]
+        best = None
+        for body, link in self.obj.part_bodies(part):
+            for contact in pb.getClosestPoints(hand.body, body, metres(reach), -1, link, physicsClientId=self.client):
+                if best is None or contact[8] < best[0]:
+                    best = (contact[8], body, link)
+        if best is None:
+            return False
+        _, body, link = best
+        hand_pos, hand_orn = pb.getBasePositionAndOrientation(hand.body, physicsClientId=self.client)
+        if link < 0:
+            obj_pos, obj_orn = pb.getBasePositionAndOrientation(body, physicsClientId=self.client)
+        else:
+            state = pb.getLinkState(body, link, physicsClientId=self.client)
+            obj_pos, obj_orn = state[0], state[1]
+        inverse_pos, inverse_orn = pb.invertTransform(hand_pos, hand_orn)
+        local_pos, local_orn = pb.multiplyTransforms(inverse_pos, inverse_orn, obj_pos, obj_orn)
+        hand.grip = pb.createConstraint(hand.body, -1, body, link, pb.JOINT_FIXED, [0, 0, 0], local_pos, [0, 0, 0],
+                                        parentFrameOrientation=local_orn, physicsClientId=self.client)
+        pb.changeConstraint(hand.grip, maxForce=newtons(self.physics["hands"]["grip_force"]), physicsClientId=self.client)
+        return True
+
+    def open_hand(self, side: str) -> None:
+        """Open a closed grab."""
+        hand = self.hands[side]
+        if hand.grip is not None:
+            pb.removeConstraint(hand.grip, physicsClientId=self.client)
+            hand.grip = None
+
+    def robot_bodies(self) -> list[int]:
+        return [self.base] + [h.body for h in self.hands.values()]
+
+    def unhook(self) -> None:
+        """Take the object off its hanging support's strings."""
+        for constraint in self.hanging:
+            pb.removeConstraint(constraint, physicsClientId=self.client)
+        self.hanging = []
+
+    def close(self) -> None:
+        pb.disconnect(self.client)
+
+
+def palm_facing(direction) -> list[float]:
+    """The hand orientation whose palm normal (local +x) points along ``direction`` (horizontal)."""
+    direction = np.array(direction, float)
+    yaw = math.atan2(direction[1], direction[0])
+    return list(pb.getQuaternionFromEuler([0, 0, yaw]))
+
+
+# --- building -------------------------------------------------------------------------------
+
+def _static_box(client: int, size_in, centre_in, material: dict, yaw: float = 0.0) -> int:
+    shape = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=metres([s / 2 for s in size_in]), physicsClientId=client)
+    body = pb.createMultiBody(0, shape, -1, metres(list(centre_in)), pb.getQuaternionFromEuler([0, 0, yaw]), physicsClientId=client)
+    set_material(client, body, -1, material)
+    return body
+
+
+def _static_cylinder(client: int, radius: float, length: float, centre_in, axis, material: dict) -> int:
+    shape = pb.createCollisionShape(pb.GEOM_CYLINDER, radius=metres(radius), height=metres(length), physicsClientId=client)
+    body = pb.createMultiBody(0, shape, -1, metres(list(centre_in)), _quaternion_z_to(np.array(axis, float)), physicsClientId=client)
+    set_material(client, body, -1, material)
+    return body
+
+
+def _quaternion_z_to(axis):
+    from .bodies import _quaternion_z_to as turn
+
+    return turn(axis / np.linalg.norm(axis))
+
+
+def _support_bodies(client: int, entry, place: Place, geometry_params: dict, materials: dict) -> tuple[list[int], float]:
+    """The support's parts as static bodies at its place, and the height of its top (inches)."""
+    from engine.geometry import build_part_mesh
+
+    parts = entry.data.get("parts") or []
+    bodies, top = [], 0.0
+    yaw = math.radians(place.facing)
+    rotation = np.array([[math.cos(yaw), -math.sin(yaw), 0], [math.sin(yaw), math.cos(yaw), 0], [0, 0, 1]])
+    for part in parts:
+        vertices = build_part_mesh(part, geometry_params).vertices @ rotation.T + [place.x, place.y, 0]
+        bodies.append(_multibody(client, [Piece(part["name"], "support", vertices)], np.zeros(3), {**materials, "support": {**materials["support"], "density": 0}}))
+        top = max(top, float(vertices[:, 2].max()))
+    return bodies, top
+
+
+def build_world(kb, physics: dict, scene, object_place: Place, receiver_place: Place, base_place: Place) -> World:
+    """Build a scene: ``scene`` has object, orientation, support and receiver (names)."""
+    client = pb.connect(pb.DIRECT)
+    sim = physics["simulation"]
+    pb.setGravity(0, 0, -9.81, physicsClientId=client)
+    pb.setPhysicsEngineParameter(fixedTimeStep=sim["timestep"], numSolverIterations=sim["solver_iterations"],
+                                 deterministicOverlappingPairs=1, physicsClientId=client)
+    materials = physics["materials"]
+    floor = pb.createMultiBody(0, pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=client), physicsClientId=client)
+    set_material(client, floor, -1, materials["support"])
+    geometry = {**kb.parameters["geometry"], **physics["meshes"]}
+    entries = {e.name: e for e in (*kb.descriptors.objects, *kb.descriptors.supports, *kb.descriptors.agents)}
+    support = entries[scene.support]
+    hanging = support.data.get("type") == "hanging"
+    support_bodies, top = ([], 0.0) if hanging else _support_bodies(client, support, object_place, geometry, materials)
+
+    model = object_model(entries[scene.object], scene.orientation, geometry)
+    points = model.points()
+    low, high = points[:, 2].min(), points[:, 2].max()
+    centre_xy = (points[:, :2].min(axis=0) + points[:, :2].max(axis=0)) / 2
+    if hanging:
+        bottom = support.data["hold_height"] - (high - low) / 2
+    else:
+        bottom = top + 0.02
+    origin = np.array([object_place.x - centre_xy[0], object_place.y - centre_xy[1], bottom - low])
+    obj = build_object(client, model, origin, materials, physics["rope"]["link_length"])
+    strings = _hang(client, obj, origin) if hanging else []
+
+    receiver = _receiver(client, kb, physics, entries[scene.receiver], receiver_place, materials) if scene.receiver else None
+    if receiver is not None:
+        receiver.client = client
+    reach = entries[scene.manipulator].data["reach"]
+    low_h = reach["range_start_height"]
+    world = World(client, physics, (low_h, low_h + reach["safe_vertical_range"]), floor, scene.support, support_bodies, obj, receiver,
+                  -1, base_place, {}, strings)
+    world.base = _static_cylinder(client, physics["robot"]["base_radius"], physics["robot"]["base_height"],
+                                  [base_place.x, base_place.y, physics["robot"]["base_height"] / 2], [0, 0, 1], materials["support"])
+    for side in ("left", "right"):
+        position, orientation = world.rest_pose(side)
+        body = _hand_body(client, physics, position, orientation)
+        drive = pb.createConstraint(body, -1, -1, -1, pb.JOINT_FIXED, [0, 0, 0], [0, 0, 0], metres(list(position)),
+                                    childFrameOrientation=orientation, physicsClientId=client)
+        world.hands[side] = Hand(side, body, drive, position, orientation)
+        world._drive(side, position, orientation)
+    pb.setCollisionFilterPair(world.hands["left"].body, world.base, -1, -1, 0, physicsClientId=client)
+    pb.setCollisionFilterPair(world.hands["right"].body, world.base, -1, -1, 0, physicsClientId=client)
+    world.step(sim["settle_time"])
+    return world
+
+
+def _hang(client: int, obj: BuiltObject, origin: np.ndarray) -> list[int]:
+    """Strings from a fixed point to the object's highest point above its centre of mass (a
+    rope's upper end when it has one)."""
+    points = obj.model.points() + origin
+    top = points[:, 2].max()
+    if obj.rope_links:
+        chain = next(iter(obj.rope_links.values()))
+        body = max((chain[0], chain[-1]), key=lambda b: pb.getBasePositionAndOrientation(b, physicsClientId=client)[0][2])
+        position = np.array(inches(list(pb.getBasePositionAndOrientation(body, physicsClientId=client)[0])))
+        return [pb.createConstraint(body, -1, -1, -1, pb.JOINT_POINT2POINT, [0, 0, 0], [0, 0, 0],
+                                    metres(list(position + [0, 0, 1])), physicsClientId=client)]
+    body = obj.bodies[0]
+    com = np.array(inches(list(pb.getBasePositionAndOrientation(body, physicsClientId=client)[0])))
+    anchor = np.array([com[0], com[1], top])
+    return [pb.createConstraint(body, -1, -1, -1, pb.JOINT_POINT2POINT, [0, 0, 0], metres(list(anchor - com)),
+                                metres(list(anchor + [0, 0, 0.5])), physicsClientId=client)]
+
+
+def _hand_body(client: int, physics: dict, position, orientation) -> int:
+    """A U-shaped hand: a palm plate and two fingers along the palm's normal (local +x)."""
+    hands = physics["hands"]
+    width, height, thickness = hands["palm"]
+    finger, finger_t = hands["finger_length"], hands["finger_thickness"]
+    shape = pb.createCollisionShapeArray(
+        [pb.GEOM_BOX] * 3,
+        halfExtents=[metres([thickness / 2, width / 2, height / 2]),
+                     metres([finger / 2, finger_t / 2, height / 2]), metres([finger / 2, finger_t / 2, height / 2])],
+        collisionFramePositions=[[0, 0, 0], metres([finger / 2, width / 2 - finger_t / 2, 0]),
+                                 metres([finger / 2, -(width / 2 - finger_t / 2), 0])],
+        physicsClientId=client)
+    mass = width * height * thickness * physics["materials"]["hand"]["density"] * 0.4536
+    body = pb.createMultiBody(max(mass, 0.05), shape, -1, metres(list(position)), orientation, physicsClientId=client)
+    set_material(client, body, -1, physics["materials"]["hand"])
+    return body
+
+
+def _receiver(client: int, kb, physics: dict, entry, place: Place, materials: dict) -> Receiver:
+    """Xylo (stand, torso and two arms 22 in apart), a human (torso and two palms) or the bin."""
+    front = place.front()
+    side = np.array([-front[1], front[0], 0.0])
+    centre = np.array([place.x, place.y, 0.0])
+    material = materials["support"]
+    kind = entry.data.get("agent_type")
+    receiving = entry.data.get("receiving", {})
+    yaw = math.radians(place.facing)
+    if kind == "robot":  # Xylo
+        spec = physics["receivers"]["xylo"]
+        stand = _static_box(client, spec["stand"], centre + [0, 0, spec["stand"][2] / 2], material, yaw)
+        torso = _static_box(client, spec["torso"], centre + [0, 0, spec["stand"][2] + spec["torso"][2] / 2], material, yaw)
+        gap, radius, length = receiving["arm_gap"], receiving["rod_diameter"] / 2, spec["arm_length"]
+        bodies = {"stand": stand, "torso": torso}
+        for name, sign in (("arm_left", 1), ("arm_right", -1)):
+            root = centre + side * sign * gap / 2 + [0, 0, spec["arm_height"]]
+            bodies[name] = _static_cylinder(client, radius, length, root + front * length / 2, front, material)
+            tip = pb.createCollisionShape(pb.GEOM_SPHERE, radius=metres(spec["tip_diameter"] / 2), physicsClientId=client)
+            bodies[name + "_tip"] = pb.createMultiBody(0, tip, -1, metres(list(root + front * length)), physicsClientId=client)
+        target = centre + front * (length * 0.6) + [0, 0, spec["arm_height"]]
+        return Receiver(entry.name, "xylo", bodies, target)
+    if kind == "human":
+        spec = physics["receivers"]["human"]
+        torso = _static_cylinder(client, spec["torso_radius"], spec["torso_height"], centre + [0, 0, spec["torso_height"] / 2],
+                                 [0, 0, 1], material)
+        bodies = {"torso": torso}
+        for name, sign in (("palm_left", 1), ("palm_right", -1)):
+            palm_centre = centre + front * spec["reach"] + side * sign * spec["palm_gap"] / 2 + [0, 0, spec["palm_height"]]
+            bodies[name] = _static_box(client, spec["palm"], palm_centre, {**material, "friction": 1.0}, yaw)
+        target = centre + front * spec["reach"] + [0, 0, spec["palm_height"] + spec["palm"][2] / 2]
+        return Receiver(entry.name, "human", bodies, target)
+    # the receptacle
+    wall = physics["receivers"]["bin"]["wall"]
+    width, depth_y = receiving["cavity_opening"]
+    height = entry.data["height"]
+    floor_z = height - receiving["cavity_depth"]
+    # local x along the front: the cavity is depth_y deep along the front and width across it
+    bodies = {"bottom": _static_box(client, [depth_y + 2 * wall, width + 2 * wall, floor_z], centre + [0, 0, floor_z / 2], material, yaw)}
+    for name, offset, size in (("wall_front", front * (depth_y / 2 + wall / 2), [wall, width + 2 * wall, height]),
+                               ("wall_back", -front * (depth_y / 2 + wall / 2), [wall, width + 2 * wall, height]),
+                               ("wall_left", side * (width / 2 + wall / 2), [depth_y + 2 * wall, wall, height]),
+                               ("wall_right", -side * (width / 2 + wall / 2), [depth_y + 2 * wall, wall, height])):
+        bodies[name] = _static_box(client, size, centre + offset + [0, 0, height / 2], material, yaw)
+    cavity = (place, depth_y / 2, width / 2, floor_z, height)
+    return Receiver(entry.name, "bin", bodies, centre + [0, 0, height], cavity)
