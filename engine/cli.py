@@ -14,7 +14,7 @@ from .answers import Reason, label_text, read_affordances, read_configurations, 
 from .catalogue import derive_catalogue, display_support, draw, scene_record
 from .derivation import to_dict, to_dot
 from .errors import KBError
-from .kb import kb_root, load_kb, pack_file, stderr_progress
+from .kb import display_path, kb_root, load_kb, pack_file, stderr_progress
 from .parser import get_parser
 from .pattern import find, parse_pattern
 from .reasoner import Reasoner
@@ -439,6 +439,67 @@ def _render_png(dot: str, path) -> None:
     subprocess.run(["dot", "-Tpng", "-o", str(path)], input=dot, text=True, check=True)
 
 
+# --- navigation (section 4.7) ----------------------------------------------------------------
+
+def cmd_navigate(reasoner: Reasoner, args) -> dict:
+    from sim_check.navigation import draw_route, load_room, plan_route
+
+    scene, object_approach, receiver_approach, defaults = _navigation_approaches(reasoner, args)
+    route = plan_route(load_room(reasoner.kb, args.room), scene.support, scene.receiver, object_approach, receiver_approach)
+    what = (f"{scene.object.replace('_', ' ')}, {scene.orientation.replace('_', '-')}, " if scene.object and scene.orientation
+            else "the object ")
+    words = f"{what}on the {scene.support.replace('_', ' ')}, to {scene.receiver}"
+    if args.png:
+        try:
+            draw_route(route, args.png, title=f"{words} (room '{route.room.name}')")
+        except OSError as error:
+            raise KBError(f"--png: cannot write {args.png}: {error.strerror or error}") from None
+    payload = route.record()
+    payload["scene"].update(object=scene.object, orientation=scene.orientation, object_approach=object_approach,
+                            receiver_approach=receiver_approach, approach_defaults=defaults)
+    lines = [f"{words}: Nexi's route in room '{route.room.name}' ({display_path(route.room.path)})",
+             f"approach directions: object {object_approach}, receiver {receiver_approach}"
+             + (f" (from {defaults})" if defaults else ""),
+             f"obstacles, inflated by Nexi's {route.room.robot_radius:g} in radius: "
+             + ", ".join(obstacle.name for obstacle in route.obstacles)]
+    for number, leg in enumerate(route.legs, start=1):
+        target = f"the object on the {leg.target}" if leg.kind == "object" else f"the receiver ({leg.target})"
+        approach = f"from the {leg.approach}" if leg.approach != "any" else "from any direction"
+        if leg.forced_front:
+            approach += " (a human always is" + (f"; {leg.asked!r} was asked)" if leg.asked != "front" else ")")
+        waypoints = " -> ".join(f"({x:.0f}, {y:.0f})" for x, y in leg.waypoints)
+        lines.append(f"leg {number} to {target}, {approach}: {leg.length:.1f} in ({leg.length / 12:.1f} ft); "
+                     f"waypoints {waypoints}; final heading {leg.final_heading:.0f} deg")
+    lines.append(f"total {route.length:.1f} in ({route.length / 12:.1f} ft)" + (f"; drawn to {args.png}" if args.png else ""))
+    return {"text": "\n".join(lines), "json": payload}
+
+
+def _navigation_approaches(reasoner: Reasoner, args) -> tuple[PlanScene, str, str, str | None]:
+    """The scene and its approach directions: as given, else steps 1 and 5 of the scene's first
+    strategy as `manip plan --no-rank` lists it (no trial catalogue needed); the last item says
+    where defaults came from (None when both were given)."""
+    given = bool(args.approach_object and args.approach_receiver)
+    needed = ("support", "receiver") if given else ("object", "orientation", "support", "receiver")
+    missing = [f"--{key}" for key in needed if not getattr(args, key)]
+    if given and args.support == "hang" and not args.object:
+        missing.append("--object (to choose the hanging support)")
+    if missing:
+        raise KBError(f"navigate needs {', '.join(missing)}"
+                      + ("" if given else " (or both --approach-object and --approach-receiver)"))
+    scene = resolve_scene(reasoner, args.object, args.orientation, args.support, args.receiver,
+                          args.manipulator, args.human_attentive == "yes")
+    if given:
+        return scene, args.approach_object, args.approach_receiver, None
+    plan = plan_scene(reasoner, scene)
+    if plan.impossible:
+        raise KBError(f"{scene_words(plan)} is impossible, so no strategy gives the approach directions: "
+                      "give --approach-object and --approach-receiver")
+    first = plan.strategies[0]
+    return (scene, args.approach_object or step_record(first.value(1))["direction"],
+            args.approach_receiver or step_record(first.value(5))["direction"],
+            f"strategy 1 of {len(plan.strategies)}, unranked")
+
+
 # --- networks ---------------------------------------------------------------------------------
 
 def cmd_bn(reasoner: Reasoner, args) -> dict:
@@ -574,4 +635,5 @@ def cmd_console(reasoner: Reasoner, args) -> dict:
 
 COMMANDS = {"scenes": cmd_scenes, "repertoire": cmd_repertoire, "affordances": cmd_affordances, "query": cmd_query,
             "plan": cmd_plan, "explain": cmd_explain, "bn": cmd_bn, "feedback": cmd_feedback, "console": cmd_console,
+            "navigate": cmd_navigate,
             "trials": lambda reasoner, args: cmd_trials(args, reasoner)}

@@ -58,6 +58,7 @@ class Descriptors:
     supports: list[Entry] = field(default_factory=list)
     observations: list[Entry] = field(default_factory=list)
     maneuvers: list[Maneuver] = field(default_factory=list)
+    rooms: list[Entry] = field(default_factory=list)
 
     def by_name(self, name: str) -> Entry | None:
         """The object, agent or support called ``name``, if any."""
@@ -117,6 +118,7 @@ def load_descriptors(paths: list[Path]) -> Descriptors:
                 getattr(result, entry.kind + "s").append(entry)
     _check_references(result, references)
     _check_conventions(result)
+    _check_rooms(result)
     return result
 
 
@@ -178,3 +180,42 @@ def _check_conventions(descriptors: Descriptors) -> None:
                             f"{entry.path}: object '{entry.name}', field '{field_name}': unknown {kind} '{name}' "
                             f"(known: {', '.join(sorted(names))})"
                         )
+
+
+#: A room's navigation grid may have at most this many points (a finer grid_step is refused
+#: rather than left to exhaust memory).
+MAX_GRID_POINTS = 50_000
+
+
+def _check_rooms(descriptors: Descriptors) -> None:
+    """A room's places must name supports and receivers, its footprints agents; every place and
+    the robot's start must lie inside the room, every placed receiver must have a footprint
+    (``footprints`` or its descriptor's ``receiving.cavity_opening``), and the grid must not be
+    too fine."""
+    supports = {entry.name for entry in descriptors.supports}
+    agents = {entry.name: entry for entry in descriptors.agents}
+    receivers = {name for name, entry in agents.items() if "receiver" in entry.data["roles"]}
+    for entry in descriptors.rooms:
+        validator = Validator(entry.path, f"room '{entry.name}'")
+        width, depth = entry.data["size"]
+        footprints = entry.get("footprints", {})
+        for name in footprints:
+            if name not in agents:
+                raise validator.fail(f"footprints.{name}", f"unknown agent '{name}' (known: {', '.join(sorted(agents))})")
+        placed = [("robot_start.position", entry.data["robot_start"]["position"])]
+        for name, place in entry.data["places"].items():
+            if name not in supports | receivers:
+                known = ", ".join(sorted(supports | receivers))
+                raise validator.fail(f"places.{name}", f"unknown support or receiver '{name}' (known: {known})")
+            if name in receivers and name not in footprints and not agents[name].get("receiving", {}).get("cavity_opening"):
+                raise validator.fail(f"footprints.{name}", f"missing: receiver '{name}' has a place but no footprint "
+                                                           "(give its radius here, or a receiving.cavity_opening in its descriptor)")
+            placed.append((f"places.{name}.position", place["position"]))
+        for field_path, (x, y) in placed:
+            if not (0 <= x <= width and 0 <= y <= depth):
+                raise validator.fail(field_path, f"({x}, {y}) lies outside the {width} x {depth} in room")
+        step = entry.data["navigation"]["grid_step"]
+        points = (width / step + 1) * (depth / step + 1)
+        if points > MAX_GRID_POINTS:
+            raise validator.fail("navigation.grid_step", f"{step} in is too fine for a {width} x {depth} in room: "
+                                                         f"{points:,.0f} grid points (at most {MAX_GRID_POINTS:,})")

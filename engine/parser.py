@@ -83,6 +83,17 @@ def get_parser() -> argparse.ArgumentParser:
     explain.add_argument("--format", choices=("text", "json", "dot"), default="text", help="output format (default: text)")
     explain.add_argument("--png", type=Path, metavar="FILE", help="with --format dot: render to FILE with Graphviz")
 
+    navigate = commands.add_parser("navigate", help="Nexi's A* route to the object, then to the receiver (section 4.7)")
+    _common(navigate)
+    _scene_options(navigate)
+    navigate.add_argument("--approach-object", choices=("front", "side", "any"),
+                          help="approach direction to the object (default: step 1 of the scene's first strategy)")
+    navigate.add_argument("--approach-receiver", choices=("front", "any"),
+                          help="approach direction to the receiver (default: step 5 of the scene's first strategy); "
+                               "a human is always approached from the front")
+    navigate.add_argument("--room", metavar="NAME", help="the room descriptor (default: the knowledge base's only room)")
+    navigate.add_argument("--png", type=Path, metavar="FILE", help="also draw a top view of the route to FILE (PNG)")
+
     trials = commands.add_parser("trials", help="the trial catalogue: import, export, count (SQLite); author the training data")
     _common(trials)
     trials.add_argument("action", choices=("import", "export", "count", "author"),

@@ -343,7 +343,38 @@ PARAMETERS = {
     }),
 }
 
-SCHEMAS = {"object": OBJECT, "agent": AGENT, "support": SUPPORT, "observations": OBSERVATIONS, "parameters": PARAMETERS}
+#: Section 2.5, 4.7: the room the robot navigates (positions in inches, directions in degrees
+#: counter-clockwise from +x). Which names ``places`` and ``footprints`` may use is checked
+#: once every file is loaded (engine/descriptors.py).
+PLACE = {
+    "position": Field("vector", required=True, length=2),
+    "facing": Field("number", required=True),
+}
+
+ROOM = {
+    "kind": Field("enum", required=True, choices=("room",)),
+    "name": NAME,
+    "label": LABEL,
+    "size": Field("size", required=True, length=2),
+    "robot_start": Field("mapping", required=True, schema={
+        "position": Field("vector", required=True, length=2),
+        "heading": Field("number", required=True),
+    }),
+    "places": Field("dict", required=True, item=Field("mapping", schema=PLACE)),
+    "footprints": Field("dict", item=Field("positive")),
+    "navigation": Field("mapping", required=True, schema={
+        "grid_step": Field("positive", required=True),
+        "robot_radius": Field("positive", required=True),
+        "approach_distance": Field("mapping", required=True, schema={
+            "object": Field("positive", required=True),
+            "receiver": Field("positive", required=True),
+        }),
+    }),
+    "notes": LABEL,
+}
+
+SCHEMAS = {"object": OBJECT, "agent": AGENT, "support": SUPPORT, "observations": OBSERVATIONS, "parameters": PARAMETERS,
+           "room": ROOM}
 
 
 def check_part(validator: Validator, part: Any, field_path: str) -> None:
