@@ -97,6 +97,14 @@ def object_model(entry, orientation: str, geometry_params: dict) -> ObjectModel:
     return ObjectModel(entry.name, pieces, ropes)
 
 
+def turned(model: ObjectModel, degrees: float) -> ObjectModel:
+    """The model turned about the vertical by ``degrees`` (counter-clockwise)."""
+    angle = math.radians(degrees)
+    rotation = np.array([[math.cos(angle), -math.sin(angle), 0], [math.sin(angle), math.cos(angle), 0], [0, 0, 1]])
+    return ObjectModel(model.name, [Piece(p.part, p.material, p.vertices @ rotation.T, p.role) for p in model.pieces],
+                       [Rope(r.part, rotation @ r.start, rotation @ r.end, r.radius, r.material) for r in model.ropes])
+
+
 def _unit(vector) -> np.ndarray:
     vector = np.array(vector, float)
     return vector / np.linalg.norm(vector)

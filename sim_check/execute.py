@@ -138,14 +138,14 @@ class _Runner:
         direction = receiver.target[:2] - np.array([world.base_place.x, world.base_place.y])
         front = _facing_of(receiver)
         offset = front[:2] if receiver.kind in ("human", "xylo") or str(value.arguments[0]) == "front" else -direction / np.linalg.norm(direction)
-        # stop where the held object comes 6 in short of the target (the extension brings it
+        # stop where the held object comes 3 in short of the target (the extension brings it
         # the rest of the way), and no nearer than the safe delivery distance
         base_heading = math.radians(world.base_place.facing)
         forward = np.array([math.cos(base_heading), math.sin(base_heading)])
         left = np.array([-forward[1], forward[0]])
         held = world.object_position()[:2] - np.array([world.base_place.x, world.base_place.y])
         ahead, aside = float(held @ forward), float(held @ left)
-        distance = max(world.physics["robot"]["delivery_distance"], ahead + 6.0)
+        distance = max(world.physics["robot"]["delivery_distance"], ahead + 3.0)
         heading = math.degrees(math.atan2(-offset[1], -offset[0]))
         new_left = np.array([offset[1], -offset[0]])  # the robot's left when it faces -offset
         goal = receiver.target[:2] + offset * distance - new_left * aside
@@ -218,9 +218,16 @@ class _Runner:
     def extend_to_object(self, value) -> tuple[bool, str]:
         if self.grasp is None or self.grasp.name != "grasp":
             return False, "no grasp follows"
-        goals = self._grasp_poses(self.grasp, clearance=3.0)
+        goals = self._with_bias(self._grasp_poses(self.grasp, clearance=3.0))
         self.hands_used = sorted(goals)
-        reachable = self.world.move_hands(self._with_bias(goals))
+        # first in front of the object, level with the goal; then in to the goal
+        heading = math.radians(self.world.base_place.facing)
+        forward = np.array([math.cos(heading), math.sin(heading), 0.0])
+        nearest = float(np.min(self.perceived_points() @ forward)) - self.world.physics["hands"]["palm"][2] - 3.0
+        staging = {side: (position - forward * max(0.0, float(position @ forward) - nearest), orientation)
+                   for side, (position, orientation) in goals.items()}
+        self.world.move_hands(staging)
+        reachable = self.world.move_hands(goals)
         if not reachable:
             return False, "the grasp's target lies outside the safe range H or the arms' reach"
         return True, f"hands extended ({value})"
@@ -341,9 +348,18 @@ class _Runner:
         return True, "the hands let go"
 
     def withdraw(self) -> tuple[bool, str]:
+        """Away from the delivered object: further apart, then up, then back to rest."""
         world = self.world
-        goals = {side: world.rest_pose(side) for side in self.hands_used}
-        world.move_hands(goals)
+        world.step(0.5)  # the released object settles first
+        apart = {}
+        for side in self.hands_used:
+            hand = world.hands[side]
+            normal = np.array(pb.getMatrixFromQuaternion(hand.orientation)).reshape(3, 3)[:, 0]
+            apart[side] = (hand.position - normal * 3.0, hand.orientation)
+        world.move_hands(apart)
+        world.move_hands({side: (world.hands[side].position + [0, 0, 8.0], world.hands[side].orientation)
+                          for side in self.hands_used})
+        world.move_hands({side: world.rest_pose(side) for side in self.hands_used})
         return True, "the hands are back at rest"
 
 
@@ -468,7 +484,7 @@ def _verdict(world: World, release_mode: str | None, results: list[StepResult]) 
     if world.unstable:
         return "unstable", world.unstable
     position = world.object_position()
-    if world.touching(world.robot_bodies()):
+    if world.touching([h.body for h in world.hands.values()]):
         picked = len(results) >= 4 and results[3].ok
         return ("held", "still in the robot's hands") if picked else ("not picked up", "at the support, in the hands' way")
     receiver = world.receiver

@@ -14,7 +14,11 @@ from dataclasses import dataclass, field
 import numpy as np
 import pybullet as pb
 
-from .bodies import BuiltObject, Piece, build_object, object_model, set_material, _multibody
+from .bodies import BuiltObject, Piece, build_object, object_model, set_material, turned, _multibody
+
+#: A descriptor's front is its -y side: turned by a place's facing plus this, it faces that way
+#: (the room's convention, kb/descriptors/room/lab.yaml).
+FRONT_TURN = 90.0
 from .units import inches, metres, newtons
 
 
@@ -298,7 +302,7 @@ def _support_bodies(client: int, entry, place: Place, geometry_params: dict, mat
 
     parts = entry.data.get("parts") or []
     bodies, top = [], 0.0
-    yaw = math.radians(place.facing)
+    yaw = math.radians(place.facing + FRONT_TURN)
     rotation = np.array([[math.cos(yaw), -math.sin(yaw), 0], [math.sin(yaw), math.cos(yaw), 0], [0, 0, 1]])
     for part in parts:
         vertices = build_part_mesh(part, geometry_params).vertices @ rotation.T + [place.x, place.y, 0]
@@ -323,7 +327,7 @@ def build_world(kb, physics: dict, scene, object_place: Place, receiver_place: P
     hanging = support.data.get("type") == "hanging"
     support_bodies, top = ([], 0.0) if hanging else _support_bodies(client, support, object_place, geometry, materials)
 
-    model = object_model(entries[scene.object], scene.orientation, geometry)
+    model = turned(object_model(entries[scene.object], scene.orientation, geometry), object_place.facing + FRONT_TURN)
     points = model.points()
     low, high = points[:, 2].min(), points[:, 2].max()
     centre_xy = (points[:, :2].min(axis=0) + points[:, :2].max(axis=0)) / 2

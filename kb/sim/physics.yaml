@@ -31,7 +31,7 @@ hands:                         # Nexi's U-shaped hands (section 2.2.1, Figure 4-
   press_force: 6               # lbf each palm adds when two press an object between them
   grip_force: 25               # lbf a closed power grab can hold before it slips
   speed: 12                    # in/s
-  reach: 30                    # in from the shoulder the hands can reach horizontally
+  reach: 32                    # in from the shoulder the hands can reach horizontally
 
 rope:
   link_length: 2               # ropes are chains of capsules this long, joined at their ends
@@ -41,7 +41,7 @@ noise:                         # perception noise (section 4.6.1: motion capture
   hand_position: 0.6           # in, standard deviation of where a hand lands
 
 receivers:                     # the receivers' bodies (sizes the thesis does not give: our choice)
-  xylo:  {stand: [16, 16, 20], torso: [8, 6, 12], arm_height: 32, arm_length: 12, tip_diameter: 2}
+  xylo:  {stand: [16, 16, 8], torso: [8, 6, 12], arm_height: 16, arm_length: 12, tip_diameter: 2}
   human: {torso_radius: 8, torso_height: 60, palm: [4, 6, 1], palm_height: 20, palm_gap: 8, reach: 14}
   bin:   {wall: 0.5}
 
@@ -51,5 +51,5 @@ robot:                         # a simplified Nexi: a mobile base and two hands
   shoulder_height: 40
   shoulder_width: 14
   approach_distance: 22        # from the object's centre to the base's centre when grasping
-  delivery_distance: 24        # from the receiver's target to the base's centre when delivering
+  delivery_distance: 18        # the least distance from the receiver's target to the base's centre
   lift: 5                      # how far a retraction lifts (or lowers) the object
