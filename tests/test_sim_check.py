@@ -7,22 +7,18 @@ import sys
 
 import pytest
 
-pytest.importorskip("pybullet")
+from engine.strategies import plan, resolve_scene
+from sim_check.simulate import simulate
 
-from engine.strategies import plan, resolve_scene  # noqa: E402
-from sim_check.simulate import simulate  # noqa: E402
-
-from conftest import ROOT  # noqa: E402
+from conftest import ROOT
 
 ONTO_ARMS = ["approach(front)", "extend(forward,2)", "grasp(bimanual_power_grab,lateral(front),2)",
              "retract(bimanual_retract_upward)", "approach(front)", "extend(outward,2)",
              "release(open_fingers,onto_arms)", "retract(bimanual_outward_retract)"]
 
-
 def _first_strategy(reasoner, *scene):
     result = plan(reasoner, resolve_scene(reasoner, *scene))
     return result.scene, [str(step.value) for step in result.strategies[0].steps], result
-
 
 @pytest.mark.parametrize("scene, grasp, delivered", [
     (("balls_on_rope", "flat", "table", "bin"), "grasp(unimanual_power_grab,part(rope),1)", "inside the bin"),
@@ -37,20 +33,17 @@ def test_feasible_strategies_deliver_in_simulation(kb, reasoner, scene, grasp, d
     assert [s.ok for s in outcome.steps] == [True] * 8
     assert outcome.simulated_seconds > 5 and outcome.wall_seconds < outcome.simulated_seconds
 
-
 def test_figure_4_18a_the_upright_cylinder_is_not_laid_across_xylos_arms(kb, reasoner):
     scene = resolve_scene(reasoner, "cylinder", "upright", "floor", "xylo")
     outcome = simulate(kb, scene, ONTO_ARMS)
     assert outcome.final != "delivered" and "across" not in outcome.detail, (outcome.final, outcome.detail)
     assert outcome.steps[3].ok  # it was picked up: the failure is the delivery's
 
-
 def test_the_same_seed_gives_the_same_outcome(kb, reasoner):
     scene, terms, _ = _first_strategy(reasoner, "balls_on_rope", "flat", "table", "bin")
     first = simulate(kb, scene, terms, seed=5, noisy=True)
     again = simulate(kb, scene, terms, seed=5, noisy=True)
     assert (first.final, first.position) == (again.final, again.position)
-
 
 def test_an_unstable_simulation_is_reported_as_such(kb, reasoner, kb_copy, cache_dir):
     from engine import load_kb
@@ -60,7 +53,6 @@ def test_an_unstable_simulation_is_reported_as_such(kb, reasoner, kb_copy, cache
     scene, terms, _ = _first_strategy(reasoner, "balls_on_rope", "flat", "table", "bin")
     outcome = simulate(load_kb(kb_copy, cache_dir=cache_dir), scene, terms)
     assert outcome.final == "unstable" and "flew off" in outcome.detail
-
 
 def test_the_engine_never_imports_pybullet():
     code = ("import sys; from engine.cli import main; "
