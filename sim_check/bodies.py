@@ -234,7 +234,7 @@ def _rope_chain(client: int, rope: Rope, origin_in: np.ndarray, materials: dict,
     count = max(1, round(length / link_length))
     half = length / count / 2
     axis = direction / length
-    orientation = _quaternion_z_to(axis)
+    orientation = quaternion_z_to(axis)
     material = _material(materials, rope.material)
     shape = pb.createCollisionShape(pb.GEOM_CAPSULE, radius=metres(rope.radius), height=metres(max(2 * half - 2 * rope.radius, 0.01)),
                                     physicsClientId=client)
@@ -252,7 +252,7 @@ def _rope_chain(client: int, rope: Rope, origin_in: np.ndarray, materials: dict,
     return chain
 
 
-def _quaternion_z_to(axis: np.ndarray) -> list[float]:
+def quaternion_z_to(axis: np.ndarray) -> list[float]:
     """The rotation taking +z to ``axis`` as a quaternion (x, y, z, w)."""
     z = np.array([0.0, 0.0, 1.0])
     cross = np.cross(z, axis)

@@ -16,8 +16,8 @@ import clingo
 import numpy as np
 import pybullet as pb
 
-from .units import metres
-from .world import World, palm_facing
+from .units import inches, metres
+from .world import World, body_position, palm_facing
 
 #: What each release mode counts as delivered.
 EXPECTED = {"into_receptacle": "inside the bin", "onto_arms": "resting across Xylo's arms",
@@ -318,8 +318,7 @@ class _Runner:
             return False, "no free ring to hang the object by"
         front = _facing_of(receiver)
         arms = [name for name in ("arm_left", "arm_right")]
-        tips = {name: np.array(pb.getBasePositionAndOrientation(receiver.bodies[name + "_tip"], physicsClientId=world.client)[0]) / 0.0254
-                for name in arms}
+        tips = {name: body_position(world.client, receiver.bodies[name + "_tip"]) for name in arms}
         ring_points = world.part_points(ring)
         ring_centre = ring_points.mean(axis=0)
         arm = min(arms, key=lambda a: float(np.linalg.norm(tips[a][:2] - ring_centre[:2])))
@@ -371,13 +370,13 @@ def _palms_under(world: World, receiver) -> None:
     for name in ("palm_left", "palm_right"):
         body = receiver.bodies[name]
         position, orientation = pb.getBasePositionAndOrientation(body, physicsClientId=world.client)
-        centre = np.array(position[:2]) / 0.0254
+        centre = np.array(inches(list(position[:2])))
         offsets = [(dx, dy) for dx in (-1.5, 0, 1.5) for dy in (-2, 0, 2)]
         starts = [metres([centre[0] + dx, centre[1] + dy, 0.5]) for dx, dy in offsets]
         ends = [metres([centre[0] + dx, centre[1] + dy, 90.0]) for dx, dy in offsets]
         pb.resetBasePositionAndOrientation(body, [position[0], position[1], -1.0], orientation, physicsClientId=world.client)
-        hits = [hit[3][2] / 0.0254 for hit in pb.rayTestBatch(starts, ends, physicsClientId=world.client) if hit[0] in bodies]
-        height = (min(hits) - palm[2] / 2 - 0.3) if hits else position[2] / 0.0254
+        hits = [inches(hit[3][2]) for hit in pb.rayTestBatch(starts, ends, physicsClientId=world.client) if hit[0] in bodies]
+        height = (min(hits) - palm[2] / 2 - 0.3) if hits else inches(position[2])
         pb.resetBasePositionAndOrientation(body, [position[0], position[1], metres(height)], orientation,
                                            physicsClientId=world.client)
 
@@ -386,11 +385,11 @@ def _facing_of(receiver) -> np.ndarray:
     body = receiver.bodies.get("torso") or receiver.bodies.get("bottom")
     position = np.array(receiver.target[:2])
     if receiver.kind == "xylo":
-        tip = np.array(pb.getBasePositionAndOrientation(receiver.bodies["arm_left_tip"], physicsClientId=receiver.client)[0][:2]) / 0.0254
-        root = np.array(pb.getBasePositionAndOrientation(receiver.bodies["arm_left"], physicsClientId=receiver.client)[0][:2]) / 0.0254
+        tip = body_position(receiver.client, receiver.bodies["arm_left_tip"])[:2]
+        root = body_position(receiver.client, receiver.bodies["arm_left"])[:2]
         front = tip - root
     elif receiver.kind == "human":
-        torso = np.array(pb.getBasePositionAndOrientation(body, physicsClientId=receiver.client)[0][:2]) / 0.0254
+        torso = body_position(receiver.client, body)[:2]
         front = position - torso
     else:
         _, orientation = pb.getBasePositionAndOrientation(body, physicsClientId=receiver.client)
@@ -415,7 +414,7 @@ def _carry(world: World, goal_xy: np.ndarray, heading: float) -> None:
 
     for body in world.obj.all_bodies() + [h.body for h in world.hands.values()]:
         position, orientation = pb.getBasePositionAndOrientation(body, physicsClientId=world.client)
-        new_position = moved(np.array(position) / 0.0254)
+        new_position = moved(np.array(inches(list(position))))
         _, new_orientation = pb.multiplyTransforms([0, 0, 0], quaternion, [0, 0, 0], orientation)
         pb.resetBasePositionAndOrientation(body, metres(list(new_position)), new_orientation, physicsClientId=world.client)
         pb.resetBaseVelocity(body, [0, 0, 0], [0, 0, 0], physicsClientId=world.client)
@@ -440,7 +439,7 @@ def _turn_held(world: World, sides: list[str], axis: np.ndarray, wanted: np.ndar
     quaternion = pb.getQuaternionFromEuler([0, 0, turn])
     for body in world.obj.all_bodies() + [world.hands[s].body for s in sides]:
         position, orientation = pb.getBasePositionAndOrientation(body, physicsClientId=world.client)
-        new_position = rotation @ (np.array(position) / 0.0254 - pivot) + pivot
+        new_position = rotation @ (np.array(inches(list(position))) - pivot) + pivot
         _, new_orientation = pb.multiplyTransforms([0, 0, 0], quaternion, [0, 0, 0], orientation)
         pb.resetBasePositionAndOrientation(body, metres(list(new_position)), new_orientation, physicsClientId=world.client)
     for side in sides:

@@ -19,7 +19,7 @@ from .world import Place, build_world
 
 
 def _place(room_place) -> Place:
-    # a descriptor's front is its -y side, so its local +x points `facing + 90` (the room's rule)
+    """The simulation's place of a room's place (world.py turns descriptors by FRONT_TURN)."""
     x, y = room_place.position
     return Place(float(x), float(y), float(room_place.facing))
 
@@ -47,7 +47,6 @@ def simulate(kb, scene, terms: list[str], seed: int = 0, noisy: bool = False, on
     physics = load_physics(kb.root)
     room = load_room(kb)
     object_place = _place(room.places[scene.support])
-    object_place = Place(object_place.x, object_place.y, object_place.facing)
     receiver_place = _place(room.places[scene.receiver])
     approach = terms[0][len("approach("):-1] if terms[0].startswith("approach(") else "front"
     base = grasping_pose(physics, kb, scene, object_place, approach)

@@ -14,12 +14,12 @@ from dataclasses import dataclass, field
 import numpy as np
 import pybullet as pb
 
-from .bodies import BuiltObject, Piece, build_object, object_model, set_material, turned, _multibody
+from .bodies import BuiltObject, Piece, _multibody, _unit, build_object, object_model, quaternion_z_to, set_material, turned
 
 #: A descriptor's front is its -y side: turned by a place's facing plus this, it faces that way
 #: (the room's convention, kb/descriptors/room/lab.yaml).
 FRONT_TURN = 90.0
-from .units import inches, metres, newtons
+from .units import KG_PER_POUND, inches, metres, newtons
 
 
 @dataclass(frozen=True)
@@ -267,6 +267,11 @@ class World:
         pb.disconnect(self.client)
 
 
+def body_position(client: int, body: int) -> np.ndarray:
+    """Where a body's centre of mass is (inches)."""
+    return np.array(inches(list(pb.getBasePositionAndOrientation(body, physicsClientId=client)[0])))
+
+
 def palm_facing(direction) -> list[float]:
     """The hand orientation whose palm normal (local +x) points along ``direction`` (horizontal)."""
     direction = np.array(direction, float)
@@ -285,15 +290,9 @@ def _static_box(client: int, size_in, centre_in, material: dict, yaw: float = 0.
 
 def _static_cylinder(client: int, radius: float, length: float, centre_in, axis, material: dict) -> int:
     shape = pb.createCollisionShape(pb.GEOM_CYLINDER, radius=metres(radius), height=metres(length), physicsClientId=client)
-    body = pb.createMultiBody(0, shape, -1, metres(list(centre_in)), _quaternion_z_to(np.array(axis, float)), physicsClientId=client)
+    body = pb.createMultiBody(0, shape, -1, metres(list(centre_in)), quaternion_z_to(_unit(axis)), physicsClientId=client)
     set_material(client, body, -1, material)
     return body
-
-
-def _quaternion_z_to(axis):
-    from .bodies import _quaternion_z_to as turn
-
-    return turn(axis / np.linalg.norm(axis))
 
 
 def _support_bodies(client: int, entry, place: Place, geometry_params: dict, materials: dict) -> tuple[list[int], float]:
@@ -391,7 +390,7 @@ def _hand_body(client: int, physics: dict, position, orientation) -> int:
         collisionFramePositions=[[0, 0, 0], metres([finger / 2, width / 2 - finger_t / 2, 0]),
                                  metres([finger / 2, -(width / 2 - finger_t / 2), 0])],
         physicsClientId=client)
-    mass = width * height * thickness * physics["materials"]["hand"]["density"] * 0.4536
+    mass = width * height * thickness * physics["materials"]["hand"]["density"] * KG_PER_POUND
     body = pb.createMultiBody(max(mass, 0.05), shape, -1, metres(list(position)), orientation, physicsClientId=client)
     set_material(client, body, -1, physics["materials"]["hand"])
     return body
