@@ -601,8 +601,7 @@ def cmd_feedback(reasoner: Reasoner, args) -> dict:
         retried = retry_pending(store.scene_executions(scene.object, scene.orientation, scene.support, scene.receiver), terms)
         trial_id = store.record(attempt_trial(scene, tried, args.outcome, "user", note="manip feedback"
                                               + ("; retry after a sensor error" if retried else "")))
-        unfit = {t for t, h in store.executions(scene.object, scene.orientation, scene.support, scene.receiver).items()
-                 if h["poor_strategy"] > h["success"]}
+        unfit = {strategy_terms(r.strategy) for r in ranked if r.unfit}  # never suggested again
         move = after(args.outcome, tried, ranked, retried, unfit)
         total = store.count()
     finally:

@@ -179,7 +179,7 @@ def rank(reasoner: Reasoner, plan: Plan, tables: dict[int, SuccessTable],
     """The plan's strategies in rank order (R = 1 first), each with the reason for its place."""
     scene = plan.scene
     settings = reasoner.kb.parameters["ranking"]
-    answer = scene_answer(reasoner, scene.object, scene.orientation, scene.support, scene.receiver)
+    answer = scene_answer(reasoner, *_where(scene))
     factors, targets = scene_factors(reasoner, *_where(scene), answer=answer), grasp_targets(answer)
     texts = {(str(label), value): text for label, value, text in answer.rows("rank_value_text", 3)}
     priorities = sorted({k.priority for s in plan.strategies for k in s.rank_keys})

@@ -28,7 +28,7 @@ def dataset_path(kb_root: Path) -> Path:
     return Path(kb_root) / DATASET
 
 
-def author_trials(reasoner: Reasoner, progress=None) -> list[Trial]:
+def author_trials(reasoner: Reasoner) -> list[Trial]:
     """The training trials the label rules give for every Appendix A scene, in catalogue order."""
     catalogue = derive_catalogue(reasoner, "training")
     trials = []
@@ -44,8 +44,6 @@ def author_trials(reasoner: Reasoner, progress=None) -> list[Trial]:
                 trials.append(Trial(scene.object, scene.orientation, scene.support, scene.factor, tuple(steps),
                                     "score", "training", score=score, time=AUTHORED,
                                     note=f"{label}; Appendix A scene {entry.id}; trial {number} of {TRIALS_PER_SET}"))
-        if progress:
-            progress(entry.id, len(catalogue.scenes))
     return trials
 
 

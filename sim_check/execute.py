@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import clingo
 import numpy as np
@@ -46,7 +46,6 @@ class Outcome:
     simulated_seconds: float
     wall_seconds: float
     failed_step: int | None = None
-    snapshots: list = field(default_factory=list)
 
     @property
     def success(self) -> bool:
@@ -98,8 +97,6 @@ class _Runner:
         self.hands_used: list[str] = []
         self.release_mode: str | None = None
         self.grasp = values[2] if len(values) > 2 else None
-        self.plan: dict[str, tuple[np.ndarray, list[float]]] = {}   # the grasp's final hand poses
-        self.support_top = None
 
     # -- perception -------------------------------------------------------------------------
     def perceived_points(self, part: str | None = None) -> np.ndarray:
@@ -317,7 +314,7 @@ class _Runner:
         if ring is None:
             return False, "no free ring to hang the object by"
         front = _facing_of(receiver)
-        arms = [name for name in ("arm_left", "arm_right")]
+        arms = ("arm_left", "arm_right")
         tips = {name: body_position(world.client, receiver.bodies[name + "_tip"]) for name in arms}
         ring_points = world.part_points(ring)
         ring_centre = ring_points.mean(axis=0)

@@ -300,12 +300,13 @@ def _support_bodies(client: int, entry, place: Place, geometry_params: dict, mat
     from engine.geometry import build_part_mesh
 
     parts = entry.data.get("parts") or []
+    static = {**materials, "support": {**materials["support"], "density": 0}}  # supports never move
     bodies, top = [], 0.0
     yaw = math.radians(place.facing + FRONT_TURN)
     rotation = np.array([[math.cos(yaw), -math.sin(yaw), 0], [math.sin(yaw), math.cos(yaw), 0], [0, 0, 1]])
     for part in parts:
         vertices = build_part_mesh(part, geometry_params).vertices @ rotation.T + [place.x, place.y, 0]
-        bodies.append(_multibody(client, [Piece(part["name"], "support", vertices)], np.zeros(3), {**materials, "support": {**materials["support"], "density": 0}}))
+        bodies.append(_multibody(client, [Piece(part["name"], "support", vertices)], np.zeros(3), static))
         top = max(top, float(vertices[:, 2].max()))
     return bodies, top
 
