@@ -47,6 +47,16 @@ class Piece:
             self._hull = trimesh.convex.convex_hull(self.vertices)
         return self._hull
 
+    def surface(self) -> np.ndarray:
+        """Points all over the hull's surface, at most 1 in apart (a box's eight corners say
+        nothing about where its faces are)."""
+        import trimesh
+
+        if not hasattr(self, "_surface"):
+            hull = self.hull()
+            self._surface, _ = trimesh.remesh.subdivide_to_size(hull.vertices, hull.faces, max_edge=1.0)
+        return self._surface
+
 
 @dataclass
 class Rope:
@@ -71,6 +81,11 @@ class ObjectModel:
         """Every vertex, rope ends included (inches, object frame)."""
         extra = [p for r in self.ropes for p in (r.start, r.end)]
         return np.vstack([p.vertices for p in self.pieces] + ([np.array(extra)] if extra else []))
+
+    def part_points(self, part: str) -> np.ndarray:
+        """One part's vertices (a rope's end points; inches, object frame)."""
+        rope = [p for r in self.ropes if r.part == part for p in (r.start, r.end)]
+        return np.vstack([p.vertices for p in self.pieces if p.part == part] + ([np.array(rope)] if rope else []))
 
 
 def object_model(entry, orientation: str, geometry_params: dict) -> ObjectModel:
@@ -138,6 +153,10 @@ class BuiltObject:
     rope_links: dict[str, list[int]] = field(default_factory=dict)  # rope part -> capsule bodies
     constraints: list[int] = field(default_factory=list)
 
+    def part_names(self) -> list[str]:
+        """The object's parts (rigid and ropes), in descriptor order."""
+        return list(dict.fromkeys([p.part for p in self.model.pieces] + [r.part for r in self.model.ropes]))
+
     def all_bodies(self) -> list[int]:
         return self.bodies + [b for chain in self.rope_links.values() for b in chain]
 
@@ -193,17 +212,22 @@ def _material(materials: dict, name: str) -> dict:
 
 def _multibody(client: int, pieces: list[Piece], origin_in: np.ndarray, materials: dict) -> int:
     """One multibody whose base is the first piece and whose other pieces are fixed links."""
-    shapes, masses, centroids = [], [], []
+    shapes, visuals, masses, centroids = [], [], [], []
     for piece in pieces:
         centroid = piece.centroid
         shapes.append(pb.createCollisionShape(pb.GEOM_MESH, vertices=[metres(list(v - centroid)) for v in piece.vertices],
                                               physicsClientId=client))
+        # a convex mesh given by vertices only is not drawn: its hull's triangles are (render.py)
+        hull = piece.hull()
+        visuals.append(pb.createVisualShape(pb.GEOM_MESH, vertices=[metres(list(v - centroid)) for v in hull.vertices],
+                                            indices=[int(i) for i in hull.faces.flatten()], physicsClientId=client))
         masses.append(piece.volume * _material(materials, piece.material)["density"] * KG_PER_POUND)
         centroids.append(centroid)
     base = centroids[0]
     body = pb.createMultiBody(
-        baseMass=masses[0], baseCollisionShapeIndex=shapes[0], basePosition=metres(list(origin_in + base)),
-        linkMasses=masses[1:], linkCollisionShapeIndices=shapes[1:], linkVisualShapeIndices=[-1] * (len(pieces) - 1),
+        baseMass=masses[0], baseCollisionShapeIndex=shapes[0], baseVisualShapeIndex=visuals[0],
+        basePosition=metres(list(origin_in + base)),
+        linkMasses=masses[1:], linkCollisionShapeIndices=shapes[1:], linkVisualShapeIndices=visuals[1:],
         linkPositions=[metres(list(c - base)) for c in centroids[1:]], linkOrientations=[[0, 0, 0, 1]] * (len(pieces) - 1),
         linkInertialFramePositions=[[0, 0, 0]] * (len(pieces) - 1),
         linkInertialFrameOrientations=[[0, 0, 0, 1]] * (len(pieces) - 1),

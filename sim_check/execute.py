@@ -146,11 +146,31 @@ class _Runner:
         heading = math.degrees(math.atan2(-offset[1], -offset[0]))
         new_left = np.array([offset[1], -offset[0]])  # the robot's left when it faces -offset
         goal = receiver.target[:2] + offset * distance - new_left * aside
+        self._carry_above(receiver)
         _carry(world, goal, heading)
+        # a large object would end up inside the receiver's body: stop short, clear of it
+        for _ in range(40):
+            if world.clearance([body for name, body in receiver.bodies.items() if not name.startswith("palm")]) > 1.0:
+                break
+            distance += 1.0
+            _carry(world, receiver.target[:2] + offset * distance - new_left * aside, heading)
         world.step(0.5)
         if self.hands_used and not self._holding():
             return False, "the object fell while the robot drove to the receiver"
         return True, f"in front of the {receiver.name}, {distance:.0f} in from its target"
+
+    def _carry_above(self, receiver) -> None:
+        """Raise what the hands hold (within H) until its bottom clears the top of what
+        receives it by 2 in, so it is carried over the receiver's edges, not into them."""
+        world = self.world
+        receiving = [body for name, body in receiver.bodies.items() if name != "torso"]
+        top = max(inches(pb.getAABB(body, physicsClientId=world.client)[1][2]) for body in receiving)
+        rise = top + 2.0 - float(world.object_points()[:, 2].min())
+        if rise > 0:
+            room = min(world.reach[1] - world.hands[side].position[2] for side in self.hands_used)
+            lift = np.array([0.0, 0.0, min(rise, max(room, 0.0))])
+            world.move_hands({side: (world.hands[side].position + lift, world.hands[side].orientation) for side in self.hands_used},
+                             speed=world.physics["hands"]["speed"] / 2)
 
     def _grasp_axis(self) -> np.ndarray:
         heading = math.radians(self.world.base_place.facing)
@@ -168,7 +188,9 @@ class _Runner:
         low, high = points.min(axis=0), points.max(axis=0)
         centre = (low + high) / 2
         if hands.number == 1:
-            return {"right": self._grab_pose(str(target.arguments[0]) if target.name == "part" else None, clearance)}
+            part = str(target.arguments[0]) if target.name == "part" else None
+            hand = self.hands_used[0] if self.hands_used else self._one_hand(part)  # chosen once, at the extension
+            return {hand: self._grab_pose(part, clearance)}
         spread = float(np.max((points - centre) @ left))
         spread_other = float(np.max((points - centre) @ -left))
         height = centre[2]
@@ -180,11 +202,16 @@ class _Runner:
         return {"left": (base + left * (spread + palm_half + clearance), palm_facing(-left)),
                 "right": (base - left * (spread_other + palm_half + clearance), palm_facing(left))}
 
+    def _one_hand(self, part: str | None) -> str:
+        """The hand a one-handed grasp uses: the one whose shoulder is nearer the part."""
+        centre = (self.perceived_points(part) if part else self.perceived_points()).mean(axis=0)
+        return min(("right", "left"), key=lambda side: float(np.linalg.norm(self.world.shoulder(side)[:2] - centre[:2])))
+
     def _grab_pose(self, part: str | None, clearance: float) -> tuple[np.ndarray, list[float]]:
         """A power grab's hand pose: the U's fingers straddle the member, the palm against it.
-        A member that runs vertically (a hung rope, the rim of an upright ring) is approached
-        sideways — from outside the object when the part sticks out of it, else from the robot;
-        one that lies horizontally, from above."""
+        A hung rope is taken sideways at its middle; a ring (or handle) from outside it, at the
+        first of these sides where the hand is clear of the rest of the object: the robot's,
+        above, the side it sticks out to, below."""
         world = self.world
         heading = math.radians(world.base_place.facing)
         forward = np.array([math.cos(heading), math.sin(heading), 0.0])
@@ -200,14 +227,15 @@ class _Runner:
             point = chain[middle] + self.perception.object_offset
             axis = chain[min(middle + 1, len(chain) - 1)] - chain[max(middle - 1, 0)]
             radius = next(r.radius for r in world.obj.model.ropes if r.part == part)
+            axis = axis / (np.linalg.norm(axis) or 1.0)
+            approach = -side if abs(axis[2]) > 0.7 else np.array([0.0, 0.0, -1.0])
         else:
-            point = points[np.argmax(points @ side)]
-            ring_axis = _ring_axis(points)
-            radial = point - part_centre
-            axis = np.cross(ring_axis, radial) if np.linalg.norm(radial) > 1e-6 else np.array([0.0, 0.0, 1.0])
+            others = [world.part_points(name, surface=True) + self.perception.object_offset
+                      for name in world.obj.part_names() if name != part]
+            point, approach, axis = _ring_grab(points, np.vstack(others) if others else np.zeros((0, 3)),
+                                               [-forward, np.array([0.0, 0.0, 1.0]), side, np.array([0.0, 0.0, -1.0])],
+                                               world.physics["hands"]["palm"][0] / 2 + 0.5)
             radius = 0.5
-        axis = axis / (np.linalg.norm(axis) or 1.0)
-        approach = -side if abs(axis[2]) > 0.7 else np.array([0.0, 0.0, -1.0])
         palm_half = world.physics["hands"]["palm"][2] / 2
         position = point - approach * (palm_half + radius + clearance)
         return position, _orientation(approach, axis)
@@ -215,18 +243,20 @@ class _Runner:
     def extend_to_object(self, value) -> tuple[bool, str]:
         if self.grasp is None or self.grasp.name != "grasp":
             return False, "no grasp follows"
+        contact = self._with_bias(self._grasp_poses(self.grasp, clearance=0.0))
+        if not all(self.world.reachable(side, position) for side, (position, _) in contact.items()):
+            return False, "the grasp's target lies outside the safe range H or the arms' reach"
+        # clear of the fingers (they stick out of the palm), first in front of the object, level
+        # with the goal, then in to the goal (as near as the arms allow)
         goals = self._with_bias(self._grasp_poses(self.grasp, clearance=3.0))
         self.hands_used = sorted(goals)
-        # first in front of the object, level with the goal; then in to the goal
         heading = math.radians(self.world.base_place.facing)
         forward = np.array([math.cos(heading), math.sin(heading), 0.0])
         nearest = float(np.min(self.perceived_points() @ forward)) - self.world.physics["hands"]["palm"][2] - 3.0
         staging = {side: (position - forward * max(0.0, float(position @ forward) - nearest), orientation)
                    for side, (position, orientation) in goals.items()}
         self.world.move_hands(staging)
-        reachable = self.world.move_hands(goals)
-        if not reachable:
-            return False, "the grasp's target lies outside the safe range H or the arms' reach"
+        self.world.move_hands(goals)
         return True, f"hands extended ({value})"
 
     def close_grasp(self, value) -> tuple[bool, str]:
@@ -237,11 +267,12 @@ class _Runner:
             if not world.move_hands(self._with_bias(goals)):
                 return False, "the part lies outside the safe range H or the arms' reach"
             part = str(target.arguments[0]) if target.name == "part" else None
-            if part is None or not world.grip("right", part):
+            if part is None or not world.grip(self.hands_used[0], part):
                 return False, f"the hand closed on nothing: the {part or target} is not within its fingers"
             world.step(0.3)
             return True, f"power grab closed on the {part}"
         goals = self._grasp_poses(value, clearance=-0.6)  # press into the surfaces
+        world.press(["left", "right"])
         reachable = world.move_hands(self._with_bias(goals), speed=world.physics["hands"]["speed"] / 2)
         world.step(0.3)
         touched = [side for side in ("left", "right") if world.touching([world.hands[side].body])]
@@ -296,15 +327,20 @@ class _Runner:
             goal = np.array([receiver.target[0], receiver.target[1], centre[2]])
         else:
             goal = receiver.target + [0, 0, half_height + 1.0]
-        delta = goal - centre
-        goals = {side: (world.hands[side].position + delta, world.hands[side].orientation) for side in self.hands_used}
-        reachable = world.move_hands(goals)
+        delta = _clear_of_receiver(world, world.object_points(surface=True), goal - centre)
+        # up first, then across, then down: over the receiver's edges, not through them
+        up, down = np.array([0, 0, max(delta[2], 0.0)]), np.array([0, 0, min(delta[2], 0.0)])
+        reachable = True
+        for move in (up, delta - up - down, down):
+            goals = {side: (world.hands[side].position + move, world.hands[side].orientation) for side in self.hands_used}
+            reachable &= world.move_hands(goals)
         world.step(0.3)
         if receiver.kind == "human":
             _palms_under(world, receiver)
         if not self._holding():
             return False, "the object slipped out of the hands on the way"
-        return (True, "the object is over the receiver") if reachable else (False, "the delivery point lies outside the safe range H or the arms' reach")
+        # whether the object is where it can be received is physics' to say at the release
+        return True, "the object is over the receiver" if reachable else "as far toward the receiver as the arms reach"
 
     def _thread_ring(self, value) -> tuple[bool, str]:
         """Loop a ring the hands leave free over the nearer of Xylo's end effectors: turn the
@@ -332,6 +368,7 @@ class _Runner:
 
     def release(self, value) -> tuple[bool, str]:
         world = self.world
+        taken = _human_takes(world) if world.receiver is not None and world.receiver.kind == "human" else []
         for side in self.hands_used:
             world.open_hand(side)
         goals = {}
@@ -341,7 +378,7 @@ class _Runner:
             goals[side] = (hand.position - rotation[:, 0] * 2.5, hand.orientation)
         world.move_hands(goals)
         world.step(0.3)
-        return True, "the hands let go"
+        return True, "the hands let go" + (f"; the human closed {len(taken)} hand{'s' if len(taken) > 1 else ''} on it" if taken else "")
 
     def withdraw(self) -> tuple[bool, str]:
         """Away from the delivered object: further apart, then up, then back to rest."""
@@ -359,23 +396,71 @@ class _Runner:
         return True, "the hands are back at rest"
 
 
+def _clear_of_receiver(world: World, points: np.ndarray, delta: np.ndarray) -> np.ndarray:
+    """The move ``delta`` of the held object, pushed out along the receiver's front until the
+    object would not run into the receiver's body (what receives it — Xylo's arms, the human's
+    palms, the bin's cavity — does not count)."""
+    receiver = world.receiver
+    receiving = ("arm_left", "arm_right", "arm_left_tip", "arm_right_tip", "palm_left", "palm_right")
+    boxes = [pb.getAABB(body, physicsClientId=world.client) for name, body in receiver.bodies.items()
+             if name not in receiving and receiver.kind != "bin"]
+    boxes = [(np.array(inches(list(low))) - 1.0, np.array(inches(list(high))) + 1.0) for low, high in boxes]
+    front = _facing_of(receiver)
+    for outward in range(0, 40):
+        moved = points + delta + front * outward
+        if not any(np.any(np.all((moved >= low) & (moved <= high), axis=1)) for low, high in boxes):
+            return delta + front * outward
+    return delta
+
+
 def _palms_under(world: World, receiver) -> None:
-    """The human's open palms rise to just under the object where it is above them (humans
-    receive anywhere, criterion(human_unbounded_range)); a palm with nothing above stays low."""
-    palm = world.physics["receivers"]["human"]["palm"]
+    """The human's open palms come to just under the object where it is held (humans receive
+    anywhere within their reach, criterion(human_unbounded_range)): under its centre of mass,
+    side by side, each as high as the object's underside above it; a palm with nothing above
+    stays where it was."""
+    spec = world.physics["receivers"]["human"]
+    front = _facing_of(receiver)
+    side = np.array([-front[1], front[0], 0.0])
+    torso = body_position(world.client, receiver.bodies["torso"])
+    along = float((world.object_position() - torso) @ front)
+    along = min(max(along, spec["torso_radius"] + spec["palm"][0] / 2 + 1.0), spec["max_reach"])
     bodies = set(world.obj.all_bodies())
-    for name in ("palm_left", "palm_right"):
+    for name, sign in (("palm_left", 1), ("palm_right", -1)):
         body = receiver.bodies[name]
         position, orientation = pb.getBasePositionAndOrientation(body, physicsClientId=world.client)
-        centre = np.array(inches(list(position[:2])))
-        offsets = [(dx, dy) for dx in (-1.5, 0, 1.5) for dy in (-2, 0, 2)]
-        starts = [metres([centre[0] + dx, centre[1] + dy, 0.5]) for dx, dy in offsets]
-        ends = [metres([centre[0] + dx, centre[1] + dy, 90.0]) for dx, dy in offsets]
+        centre = torso + front * along + side * sign * spec["palm_gap"] / 2
+        offsets = [front * dx + side * dy for dx in np.linspace(-spec["palm"][0] / 2, spec["palm"][0] / 2, 5)
+                   for dy in np.linspace(-spec["palm"][1] / 2, spec["palm"][1] / 2, 5)]
+        starts = [metres(list((centre + offset)[:2]) + [0.5]) for offset in offsets]
+        ends = [metres(list((centre + offset)[:2]) + [90.0]) for offset in offsets]
         pb.resetBasePositionAndOrientation(body, [position[0], position[1], -1.0], orientation, physicsClientId=world.client)
         hits = [inches(hit[3][2]) for hit in pb.rayTestBatch(starts, ends, physicsClientId=world.client) if hit[0] in bodies]
-        height = (min(hits) - palm[2] / 2 - 0.3) if hits else inches(position[2])
-        pb.resetBasePositionAndOrientation(body, [position[0], position[1], metres(height)], orientation,
-                                           physicsClientId=world.client)
+        if not hits:
+            pb.resetBasePositionAndOrientation(body, position, orientation, physicsClientId=world.client)
+            continue
+        height = min(hits) - spec["palm"][2] / 2 - 0.3
+        pb.resetBasePositionAndOrientation(body, metres([centre[0], centre[1], height]), orientation, physicsClientId=world.client)
+
+
+def _human_takes(world: World) -> list[str]:
+    """A human closes each palm the object rests on around it (a hand-over: the human grips
+    what is put in their hands, up to ``grip_force``); the palms it touches."""
+    receiver = world.receiver
+    force = world.physics["receivers"]["human"]["grip_force"]
+    taken = []
+    for name in ("palm_left", "palm_right"):
+        palm = receiver.bodies[name]
+        contacts = [c for b in world.obj.all_bodies()
+                    for c in pb.getClosestPoints(palm, b, metres(0.5), physicsClientId=world.client)]
+        if contacts:
+            receiver.grips.append(world.fasten(palm, contacts[0][2], contacts[0][4], force))
+            taken.append(name)
+    return taken
+
+
+def _human_holds(world: World) -> bool:
+    """Whether the human closed a hand on the object at the hand-over."""
+    return bool(world.receiver.grips)
 
 
 def _facing_of(receiver) -> np.ndarray:
@@ -460,6 +545,36 @@ def _orientation(normal: np.ndarray, up: np.ndarray) -> list[float]:
     return list(Rotation.from_matrix(np.column_stack([x, y, z])).as_quat())
 
 
+def _ring_grab(points: np.ndarray, others: np.ndarray, sides: list[np.ndarray], room: float):
+    """Where a hand takes a ring: (the point, the hand's approach direction, the ring's tangent
+    there). The first of ``sides`` (directions from the ring's centre) whose 6 in in front of the
+    ring's rim there are at least ``room`` inches clear of ``others``, else the clearest."""
+    ring_axis = _ring_axis(points)
+    centre = points.mean(axis=0)
+    best = None
+    for wanted in sides:
+        outward = wanted - ring_axis * float(wanted @ ring_axis)  # in the ring's plane
+        if np.linalg.norm(outward) < 0.3:
+            continue
+        outward /= np.linalg.norm(outward)
+        point = points[np.argmax(points @ outward)]
+        tangent = np.cross(ring_axis, point - centre)
+        tangent /= np.linalg.norm(tangent) or 1.0
+        gap = _distance_to_segment(others, point, point + outward * 6.0) if len(others) else math.inf
+        if gap >= room:
+            return point, -outward, tangent
+        if best is None or gap > best[0]:
+            best = (gap, point, -outward, tangent)
+    return best[1:]
+
+
+def _distance_to_segment(points: np.ndarray, start: np.ndarray, end: np.ndarray) -> float:
+    """The least distance from ``points`` to the segment from ``start`` to ``end``."""
+    along = end - start
+    share = np.clip((points - start) @ along / float(along @ along), 0.0, 1.0)
+    return float(np.min(np.linalg.norm(points - (start + share[:, None] * along), axis=1)))
+
+
 def _ring_axis(points: np.ndarray) -> np.ndarray:
     """The axis of a ring from its points: the direction of least spread."""
     centred = points - points.mean(axis=0)
@@ -480,12 +595,12 @@ def _verdict(world: World, release_mode: str | None, results: list[StepResult]) 
     if world.unstable:
         return "unstable", world.unstable
     position = world.object_position()
-    if world.touching([h.body for h in world.hands.values()]):
+    if world.touching([h.body for h in world.hands.values()]) or any(h.grip is not None for h in world.hands.values()):
         picked = len(results) >= 4 and results[3].ok
         return ("held", "still in the robot's hands") if picked else ("not picked up", "at the support, in the hands' way")
     receiver = world.receiver
     floor = world.touching([world.floor])
-    if receiver is not None and receiver.kind == "bin" and _inside_bin(receiver, position):
+    if receiver is not None and receiver.kind == "bin" and _inside_bin(receiver, position, float(world.object_points()[:, 2].min())):
         return "delivered", "inside the bin"
     if receiver is not None and receiver.kind == "xylo":
         arms = [receiver.bodies[n] for n in ("arm_left", "arm_right")]
@@ -498,7 +613,7 @@ def _verdict(world: World, release_mode: str | None, results: list[StepResult]) 
                 return ("delivered" if release_mode == "onto_end_effector" else "misdelivered"), "looped over Xylo's end effector"
     if receiver is not None and receiver.kind == "human":
         palms = [receiver.bodies["palm_left"], receiver.bodies["palm_right"]]
-        if world.touching(palms) and not floor:
+        if (world.touching(palms) or _human_holds(world)) and not floor:
             handles = {p.part for p in world.obj.model.pieces if p.role == "handle"}
             covered = world.touching_parts(palms) & handles
             if handles and covered == handles:
@@ -511,9 +626,11 @@ def _verdict(world: World, release_mode: str | None, results: list[StepResult]) 
     return "dropped", f"resting at ({position[0]:.0f}, {position[1]:.0f}, {position[2]:.0f}) in"
 
 
-def _inside_bin(receiver, position: np.ndarray) -> bool:
+def _inside_bin(receiver, position: np.ndarray, lowest: float) -> bool:
+    """The object's centre of mass is over the cavity and its lowest point inside it (a tall
+    object may stand out of the bin)."""
     place, half_depth, half_width, floor_z, rim = receiver.cavity
     front = place.front()
     side = np.array([-front[1], front[0], 0.0])
     offset = position - np.array([place.x, place.y, 0.0])
-    return abs(offset @ front) <= half_depth and abs(offset @ side) <= half_width and floor_z - 1 <= position[2] <= rim
+    return abs(offset @ front) <= half_depth and abs(offset @ side) <= half_width and floor_z - 1 <= lowest <= rim

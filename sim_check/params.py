@@ -34,8 +34,10 @@ PHYSICS = {
         "human": Field("mapping", required=True, schema={
             "torso_radius": Field("positive", required=True), "torso_height": Field("positive", required=True),
             "palm": Field("size", required=True), "palm_height": Field("positive", required=True),
-            "palm_gap": Field("positive", required=True), "reach": Field("positive", required=True)}),
+            "palm_gap": Field("positive", required=True), "reach": Field("positive", required=True),
+            "max_reach": Field("positive", required=True), "grip_force": Field("positive", required=True)}),
         "bin": Field("mapping", required=True, schema={"wall": Field("positive", required=True)})}),
+    "scene": Field("mapping", required=True, schema={"edge_inset": Field("number", required=True)}),
     "robot": Field("mapping", required=True, schema={
         "base_radius": Field("positive", required=True), "base_height": Field("positive", required=True),
         "shoulder_height": Field("positive", required=True), "shoulder_width": Field("positive", required=True),
@@ -43,6 +45,14 @@ PHYSICS = {
         "lift": Field("positive", required=True)}),
     "noise": Field("mapping", required=True, schema={
         "object_position": Field("number", required=True), "hand_position": Field("number", required=True)}),
+    "tap": Field("mapping", required=True, schema={    # Figure 4-7's tap (sim_check/tap.py)
+        "height_fraction": Field("positive", required=True), "speed": Field("positive", required=True),
+        "stroke": Field("positive", required=True), "approach": Field("positive", required=True),
+        "finger_radius": Field("positive", required=True), "finger_mass": Field("positive", required=True),
+        "finger_force": Field("positive", required=True), "observe_time": Field("positive", required=True),
+        "rest_speed": Field("positive", required=True), "topple_tilt": Field("positive", required=True),
+        "roll_distance": Field("positive", required=True), "roll_turn": Field("positive", required=True),
+        "fall_drop": Field("positive", required=True)}),
 }
 
 REQUIRED_MATERIALS = ("support", "hand")
@@ -57,4 +67,6 @@ def load_physics(kb_root: Path) -> dict:
     for name in REQUIRED_MATERIALS:
         if name not in data["materials"]:
             raise validator.fail("materials", f"needs a material {name!r}")
+    if data["tap"]["height_fraction"] > 1:
+        raise validator.fail("tap.height_fraction", "must be a fraction of the object's height (at most 1)")
     return data

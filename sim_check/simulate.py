@@ -10,12 +10,17 @@ from __future__ import annotations
 
 import math
 
+import clingo
+
 import numpy as np
 
+from engine.geometry import build_part_mesh
+
+from .bodies import object_model, turned
 from .execute import Outcome, execute
 from .navigation import load_room
 from .params import load_physics
-from .world import Place, build_world
+from .world import FRONT_TURN, Place, build_world
 
 
 def _place(room_place) -> Place:
@@ -24,34 +29,76 @@ def _place(room_place) -> Place:
     return Place(float(x), float(y), float(room_place.facing))
 
 
-def grasping_pose(physics: dict, kb, scene, object_place: Place, approach: str) -> Place:
-    """Where the base stands to grasp: in front of (or beside) the object, clear of the
-    support's footprint and of the object."""
-    front = object_place.front()
-    direction = np.array([-front[1], front[0], 0.0]) if approach == "side" else front
-    entries = {e.name: e for e in kb.descriptors.supports}
-    support = entries[scene.support].data
-    half = 0.0
-    for part in support.get("parts") or []:
-        size = part.get("size") or [2 * part.get("radius", 0)] * 3
-        top = part.get("center", [0, 0, 0])[2] + size[2] / 2
-        if top > 1.0:  # a part standing above the floor is in the base's way (the floor itself is not)
-            half = max(half, (size[1] if approach != "side" else size[0]) / 2)
-    distance = max(physics["robot"]["approach_distance"], half + physics["robot"]["base_radius"] + 1.0)
+def _extent(points: np.ndarray, centre: np.ndarray, direction: np.ndarray) -> float:
+    """How far ``points`` reach from ``centre`` along ``direction`` (inches)."""
+    return float(np.max((points[:, :2] - centre[:2]) @ direction[:2])) if len(points) else 0.0
+
+
+def setting(physics: dict, kb, scene, support_place: Place, approach: str, part: str | None = None) -> tuple[Place, Place]:
+    """Where the experimenter sets the object and where the base stands to grasp it.
+
+    The base faces the object from the strategy's approach direction (its front, or 90 degrees
+    off it for ``side``, on the side of the grasped ``part`` where it has one). Horizontal reach is not part of the reasoning (the thesis: Nexi
+    "drives up to stand in front"), so on a support wider than the object the object is set
+    ``scene.edge_inset`` in from the edge Nexi approaches, as an experimenter would; the base
+    stops ``approach_distance`` from the object's centre, or farther where the support's edge
+    or the object itself is in the way."""
+    front = support_place.front()
+    entries = {e.name: e for e in (*kb.descriptors.supports, *kb.descriptors.objects)}
+    geometry = {**kb.parameters["geometry"], **physics["meshes"]}
+    turn = math.radians(support_place.facing + FRONT_TURN)
+    rotation = np.array([[math.cos(turn), -math.sin(turn)], [math.sin(turn), math.cos(turn)]])
+    centre = np.array([support_place.x, support_place.y])
+    standing = [build_part_mesh(part, geometry).vertices for part in entries[scene.support].data.get("parts") or []]
+    # a part standing above the floor is in the base's way (the floor itself is not)
+    in_the_way = [v for v in standing if v[:, 2].max() > 1.0]
+    support_points = np.vstack([np.column_stack([v[:, :2] @ rotation.T + centre, v[:, 2]]) for v in in_the_way]) \
+        if in_the_way else np.zeros((0, 3))
+    model = turned(object_model(entries[scene.object], scene.orientation, geometry), support_place.facing + FRONT_TURN)
+    points = model.points()
+    object_centre = (points.min(axis=0) + points.max(axis=0)) / 2
+    direction = front
+    if approach == "side":
+        side = np.array([-front[1], front[0], 0.0])
+        toward = model.part_points(part).mean(axis=0) - object_centre if part else side
+        direction = side if float(toward @ side) >= 0 else -side
+    object_reach = _extent(points, object_centre, direction)
+    edge = _extent(support_points, np.append(centre, 0), direction)
+    shift = max(0.0, edge - object_reach - physics["scene"]["edge_inset"])
+    placed = centre + direction[:2] * shift
+    robot = physics["robot"]
+    distance = max(robot["approach_distance"], object_reach + robot["base_radius"] + 1.0,
+                   edge - shift + robot["base_radius"] + 1.0)
     heading = math.degrees(math.atan2(-direction[1], -direction[0]))
-    return Place(object_place.x + direction[0] * distance, object_place.y + direction[1] * distance, heading)
+    base = Place(float(placed[0] + direction[0] * distance), float(placed[1] + direction[1] * distance), heading)
+    return Place(float(placed[0]), float(placed[1]), support_place.facing), base
 
 
-def simulate(kb, scene, terms: list[str], seed: int = 0, noisy: bool = False, on_step=None) -> Outcome:
-    """Build the scene, execute the 8 step values (terms) and report what physics did."""
+def simulate(kb, scene, terms: list[str], seed: int = 0, noisy: bool = False, on_step=None, snapshots=None) -> Outcome:
+    """Build the scene, execute the 8 step values (terms) and report what physics did.
+    ``on_step(world, step_result)`` is called after each step; ``snapshots`` (a
+    :class:`sim_check.render.Snapshots`) pictures the scene before, after each step and at the end."""
     physics = load_physics(kb.root)
     room = load_room(kb)
-    object_place = _place(room.places[scene.support])
     receiver_place = _place(room.places[scene.receiver])
-    approach = terms[0][len("approach("):-1] if terms[0].startswith("approach(") else "front"
-    base = grasping_pose(physics, kb, scene, object_place, approach)
+    steps = [clingo.parse_term(term) for term in terms]
+    approach = str(steps[0].arguments[0]) if steps[0].name == "approach" else "front"
+    target = steps[2].arguments[1] if steps[2].name == "grasp" else None
+    part = str(target.arguments[0]) if target is not None and target.name == "part" else None
+    object_place, base = setting(physics, kb, scene, _place(room.places[scene.support]), approach, part)
     world = build_world(kb, physics, scene, object_place, receiver_place, base)
+    def after_step(world, result):
+        if snapshots is not None:
+            snapshots(world, result)
+        if on_step is not None:
+            on_step(world, result)
+
     try:
-        return execute(world, terms, seed=seed, noisy=noisy, on_step=on_step)
+        if snapshots is not None:
+            snapshots.start(world)
+        outcome = execute(world, terms, seed=seed, noisy=noisy, on_step=after_step)
+        if snapshots is not None:
+            snapshots.final(outcome, world)
+        return outcome
     finally:
         world.close()

@@ -44,6 +44,7 @@ class Receiver:
     bodies: dict[str, int]             # named static bodies (arm_left, palm_left, walls, ...)
     target: np.ndarray                 # where a delivered object's centre goes (inches)
     cavity: tuple | None = None        # bin: (place, half depth along its front, half width, floor z, rim z)
+    grips: list[int] = field(default_factory=list)  # a human's hand-over grips (constraints)
     client: int = 0
 
 
@@ -57,6 +58,7 @@ class Hand:
     position: np.ndarray
     orientation: list[float]
     grip: int | None = None            # the constraint of a closed power grab
+    force: float | None = None         # lbf the drive may exert; None: the full drive force
 
 
 @dataclass
@@ -113,18 +115,10 @@ class World:
         return max(inches(float(np.linalg.norm(pb.getBaseVelocity(b, physicsClientId=self.client)[0])))
                    for b in self.obj.all_bodies())
 
-    def object_points(self) -> np.ndarray:
-        """The object's vertices where they are now (inches)."""
-        points = []
-        for body, pieces in self.obj.pieces.items():
-            for link, piece in pieces:
-                position, orientation = self._link_pose(body, link)
-                rotation = np.array(pb.getMatrixFromQuaternion(orientation)).reshape(3, 3)
-                points.append((piece.vertices - piece.centroid) @ rotation.T + position)
-        for chain in self.obj.rope_links.values():
-            for body in chain:
-                points.append(np.array([inches(list(pb.getBasePositionAndOrientation(body, physicsClientId=self.client)[0]))]))
-        return np.vstack(points)
+    def object_points(self, surface: bool = False) -> np.ndarray:
+        """The object's vertices (rope capsule centres included) where they are now (inches);
+        with ``surface``, points all over its rigid pieces' surfaces."""
+        return np.vstack([self.part_points(part, surface) for part in self.obj.part_names()])
 
     def _link_pose(self, body: int, link: int) -> tuple[np.ndarray, list[float]]:
         if link < 0:
@@ -134,15 +128,16 @@ class World:
             position, orientation = state[0], state[1]
         return np.array(inches(list(position))), orientation
 
-    def part_points(self, part: str) -> np.ndarray:
-        """Where a part's vertices (a rope's capsule centres) are now (inches)."""
+    def part_points(self, part: str, surface: bool = False) -> np.ndarray:
+        """Where a part's vertices (a rope's capsule centres) are now (inches); with
+        ``surface``, points all over its rigid pieces' surfaces."""
         points = []
         for body, pieces in self.obj.pieces.items():
             for link, piece in pieces:
                 if piece.part == part:
                     position, orientation = self._link_pose(body, link)
                     rotation = np.array(pb.getMatrixFromQuaternion(orientation)).reshape(3, 3)
-                    points.append((piece.vertices - piece.centroid) @ rotation.T + position)
+                    points.append(((piece.surface() if surface else piece.vertices) - piece.centroid) @ rotation.T + position)
         for body in self.obj.rope_links.get(part, []):
             points.append(np.array([inches(list(pb.getBasePositionAndOrientation(body, physicsClientId=self.client)[0]))]))
         return np.vstack(points) if points else np.zeros((0, 3))
@@ -151,6 +146,12 @@ class World:
         """Whether any of the object's bodies touches any of ``bodies``."""
         return any(pb.getContactPoints(a, b, physicsClientId=self.client)
                    for a in self.obj.all_bodies() for b in bodies)
+
+    def clearance(self, bodies: list[int], within: float = 6.0) -> float:
+        """The least distance (inches) between the object and ``bodies``, up to ``within``."""
+        gaps = [point[8] for a in self.obj.all_bodies() for b in bodies
+                for point in pb.getClosestPoints(a, b, metres(within), physicsClientId=self.client)]
+        return inches(min(gaps)) if gaps else within
 
     def touching_parts(self, bodies: list[int]) -> set[str]:
         """The object's parts that touch any of ``bodies``."""
@@ -188,11 +189,21 @@ class World:
         self._check_stable()
         return reachable
 
-    def _drive(self, side: str, position: np.ndarray, orientation: list[float], force: float | None = None) -> None:
+    def _drive(self, side: str, position: np.ndarray, orientation: list[float]) -> None:
         hand = self.hands[side]
         hand.position, hand.orientation = np.array(position, float), list(orientation)
         pb.changeConstraint(hand.drive, metres(list(hand.position)), jointChildFrameOrientation=hand.orientation,
-                            maxForce=newtons(force or self.physics["hands"]["drive_force"]), physicsClientId=self.client)
+                            maxForce=newtons(hand.force or self.physics["hands"]["drive_force"]), physicsClientId=self.client)
+
+    def press(self, sides: list[str]) -> None:
+        """From now on the hands push no harder than the press force: palms squeezing an object
+        between them hold it by friction, not by crushing it."""
+        for side in sides:
+            self.hands[side].force = self.physics["hands"]["press_force"]
+
+    def reachable(self, side: str, position) -> bool:
+        """Whether a hand can reach ``position`` (inches): inside H and the arm's reach."""
+        return bool(np.allclose(self._within_reach(np.array(position, float), side), position, atol=1e-6))
 
     def _within_reach(self, position: np.ndarray, side: str) -> np.ndarray:
         low, high = self.reach
@@ -234,22 +245,29 @@ class World:
         if best is None:
             return False
         _, body, link = best
-        hand_pos, hand_orn = pb.getBasePositionAndOrientation(hand.body, physicsClientId=self.client)
+        hand.grip = self.fasten(hand.body, body, link, self.physics["hands"]["grip_force"])
+        return True
+
+    def fasten(self, holder: int, body: int, link: int, force: float) -> int:
+        """Hold ``body`` (``link``) where it is relative to ``holder``: a fixed constraint that
+        gives way beyond ``force`` (lbf). Returns the constraint."""
+        holder_pos, holder_orn = pb.getBasePositionAndOrientation(holder, physicsClientId=self.client)
         if link < 0:
             obj_pos, obj_orn = pb.getBasePositionAndOrientation(body, physicsClientId=self.client)
         else:
             state = pb.getLinkState(body, link, physicsClientId=self.client)
             obj_pos, obj_orn = state[0], state[1]
-        inverse_pos, inverse_orn = pb.invertTransform(hand_pos, hand_orn)
+        inverse_pos, inverse_orn = pb.invertTransform(holder_pos, holder_orn)
         local_pos, local_orn = pb.multiplyTransforms(inverse_pos, inverse_orn, obj_pos, obj_orn)
-        hand.grip = pb.createConstraint(hand.body, -1, body, link, pb.JOINT_FIXED, [0, 0, 0], local_pos, [0, 0, 0],
-                                        parentFrameOrientation=local_orn, physicsClientId=self.client)
-        pb.changeConstraint(hand.grip, maxForce=newtons(self.physics["hands"]["grip_force"]), physicsClientId=self.client)
-        return True
+        constraint = pb.createConstraint(holder, -1, body, link, pb.JOINT_FIXED, [0, 0, 0], local_pos, [0, 0, 0],
+                                         parentFrameOrientation=local_orn, physicsClientId=self.client)
+        pb.changeConstraint(constraint, maxForce=newtons(force), physicsClientId=self.client)
+        return constraint
 
     def open_hand(self, side: str) -> None:
-        """Open a closed grab."""
+        """Open a closed grab, or stop pressing."""
         hand = self.hands[side]
+        hand.force = None
         if hand.grip is not None:
             pb.removeConstraint(hand.grip, physicsClientId=self.client)
             hand.grip = None
@@ -413,11 +431,12 @@ def _receiver(client: int, kb, physics: dict, entry, place: Place, materials: di
         gap, radius, length = receiving["arm_gap"], receiving["rod_diameter"] / 2, spec["arm_length"]
         bodies = {"stand": stand, "torso": torso}
         for name, sign in (("arm_left", 1), ("arm_right", -1)):
-            root = centre + side * sign * gap / 2 + [0, 0, spec["arm_height"]]
+            # the ball-and-stick arms reach forward from the torso's front face
+            root = centre + front * spec["torso"][0] / 2 + side * sign * gap / 2 + [0, 0, spec["arm_height"]]
             bodies[name] = _static_cylinder(client, radius, length, root + front * length / 2, front, material)
             tip = pb.createCollisionShape(pb.GEOM_SPHERE, radius=metres(spec["tip_diameter"] / 2), physicsClientId=client)
             bodies[name + "_tip"] = pb.createMultiBody(0, tip, -1, metres(list(root + front * length)), physicsClientId=client)
-        target = centre + front * (length * 0.6) + [0, 0, spec["arm_height"]]
+        target = centre + front * (spec["torso"][0] / 2 + length * 0.6) + [0, 0, spec["arm_height"]]
         return Receiver(entry.name, "xylo", bodies, target)
     if kind == "human":
         spec = physics["receivers"]["human"]

@@ -28,7 +28,7 @@ hands:                         # Nexi's U-shaped hands (section 2.2.1, Figure 4-
   finger_length: 2.5           # the U's fingers, along the palm's normal
   finger_thickness: 0.5
   drive_force: 40              # lbf: the force limit of the constraint that drives each hand
-  press_force: 6               # lbf each palm adds when two press an object between them
+  press_force: 6               # lbf a palm pushes with while two press an object between them (they hold by friction)
   grip_force: 25               # lbf a closed power grab can hold before it slips
   speed: 12                    # in/s
   reach: 32                    # in from the shoulder the hands can reach horizontally
@@ -41,9 +41,12 @@ noise:                         # perception noise (section 4.6.1: motion capture
   hand_position: 0.6           # in, standard deviation of where a hand lands
 
 receivers:                     # the receivers' bodies (sizes the thesis does not give: our choice)
-  xylo:  {stand: [16, 16, 8], torso: [8, 6, 12], arm_height: 16, arm_length: 12, tip_diameter: 2}
-  human: {torso_radius: 8, torso_height: 60, palm: [4, 6, 1], palm_height: 20, palm_gap: 8, reach: 14}
+  xylo:  {stand: [16, 16, 18], torso: [8, 6, 12], arm_height: 26, arm_length: 18, tip_diameter: 2}   # Xylo (22 in) on its 18 in support; torso depth first; arms from its front face
+  human: {torso_radius: 8, torso_height: 60, palm: [4, 6, 1], palm_height: 20, palm_gap: 8, reach: 14, max_reach: 26, grip_force: 15}   # reach: where the palms wait; max_reach: how far they come to an object; grip_force: lbf a human's hands hold
   bin:   {wall: 0.5}
+
+scene:                         # how the experimenter sets a scene up
+  edge_inset: 2                # in: on a support wider than the object, its nearest point is this far in from the edge Nexi approaches
 
 robot:                         # a simplified Nexi: a mobile base and two hands
   base_radius: 10
@@ -53,3 +56,19 @@ robot:                         # a simplified Nexi: a mobile base and two hands
   approach_distance: 22        # from the object's centre to the base's centre when grasping
   delivery_distance: 18        # the least distance from the receiver's target to the base's centre
   lift: 5                      # how far a retraction lifts (or lowers) the object
+
+tap:                           # Figure 4-7's tap (sim_check/tap.py). The thesis describes the tap only by what it does
+                               # (an upright cylinder knocked over, a flat one rolled): these are our estimates.
+  height_fraction: 0.75        # of the object's height, above its lowest point: 1.5 r on a lying cylinder, its centre of percussion
+  speed: 24                    # in/s the fingertip moves at: topples an upright body whose tipping angle is under about 20 degrees
+  stroke: 1                    # in the fingertip travels past the surface before it withdraws
+  approach: 2                  # in from the surface the fingertip starts
+  finger_radius: 0.5           # in: the fingertip, a sphere
+  finger_mass: 1               # lb: the fingertip and the arm behind it
+  finger_force: 20             # lbf: the force limit of the fingertip's drive
+  observe_time: 3              # s the object is watched after the tap (less if it comes to rest or falls off)
+  rest_speed: 0.5              # in/s: slower than this for a quarter second is at rest
+  topple_tilt: 45              # degrees: tipped further than this (not counting turning about a round axis) is toppled
+  roll_distance: 1             # in: a roll travels at least this far ...
+  roll_turn: 60                # degrees: ... turning at least this much about the object's own axis
+  fall_drop: 2                 # in: a lowest point this far below where it rested has fallen off the support
