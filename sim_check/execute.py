@@ -77,7 +77,7 @@ def execute(world: World, terms: list[str], seed: int = 0, noisy: bool = False, 
             on_step(world, results[-1])
         if not ok or world.unstable:
             break
-    world.step(world.physics["simulation"]["settle_time"])
+    world.settle()
     final, detail = _verdict(world, runner.release_mode, results)
     failed = next((r.step for r in results if not r.ok), None)
     if final != "delivered" and failed is None:
@@ -327,7 +327,9 @@ class _Runner:
             goal = np.array([receiver.target[0], receiver.target[1], centre[2]])
         else:
             goal = receiver.target + [0, 0, half_height + 1.0]
-        delta = _clear_of_receiver(world, world.object_points(surface=True), goal - centre)
+        delta = goal - centre
+        delta[2] = min(delta[2], min(world.reach[1] - world.hands[side].position[2] for side in self.hands_used))  # within H
+        delta = _clear_of_receiver(world, world.object_points(surface=True), delta)
         # up first, then across, then down: over the receiver's edges, not through them
         up, down = np.array([0, 0, max(delta[2], 0.0)]), np.array([0, 0, min(delta[2], 0.0)])
         reachable = True
@@ -356,14 +358,21 @@ class _Runner:
         ring_centre = ring_points.mean(axis=0)
         arm = min(arms, key=lambda a: float(np.linalg.norm(tips[a][:2] - ring_centre[:2])))
         _turn_held(world, self.hands_used, _ring_axis(ring_points), -front)
-        ring_centre = world.part_points(ring).mean(axis=0)
-        before_tip = tips[arm] + front * 4.0
-        for goal in (before_tip, tips[arm] - front * 4.0):
-            delta = goal - ring_centre
-            goals = {side: (world.hands[side].position + delta, world.hands[side].orientation) for side in self.hands_used}
-            if not world.move_hands(goals, speed=world.physics["hands"]["speed"] / 2):
-                return False, "the end effector lies outside the safe range H or the arms' reach"
-            ring_centre = world.part_points(ring).mean(axis=0)
+        # in front of the tip, then onto the rod in 1 in moves, each corrected by where the ring
+        # is seen to be (the motion capture's closed loop): the hole clears the tip by little
+        path = [tips[arm] + front * 4.0] + [tips[arm] + front * (3.0 - inch) for inch in range(8)]
+        for goal in path:
+            for _ in range(3):
+                delta = goal - world.part_points(ring).mean(axis=0)
+                if np.linalg.norm(delta) < 0.1:
+                    break
+                goals = {side: (world.hands[side].position + delta, world.hands[side].orientation) for side in self.hands_used}
+                if not world.move_hands(goals, speed=world.physics["hands"]["speed"] / 2):
+                    return False, "the end effector lies outside the safe range H or the arms' reach"
+        centre = world.part_points(ring).mean(axis=0)
+        hole = _distance_to_segment(centre[None, :], tips[arm], tips[arm] - front * world.physics["receivers"]["xylo"]["arm_length"])
+        if hole > 1.0:
+            return False, f"the {ring.replace('_', ' ')} did not go over Xylo's {arm.replace('_', ' ')} ({hole:.1f} in off its rod)"
         return True, f"the {ring.replace('_', ' ')} is around Xylo's {arm.replace('_', ' ')}"
 
     def release(self, value) -> tuple[bool, str]:
@@ -606,8 +615,8 @@ def _verdict(world: World, release_mode: str | None, results: list[StepResult]) 
         arms = [receiver.bodies[n] for n in ("arm_left", "arm_right")]
         tips = [receiver.bodies[n] for n in ("arm_left_tip", "arm_right_tip")]
         on = [world.touching([a, t]) for a, t in zip(arms, tips)]
-        if not floor and not world.touching([receiver.bodies["stand"], receiver.bodies["torso"]]) and world.object_speed() < 2:
-            if all(on):
+        if not floor and world.object_speed() < 2:
+            if all(on):  # leaning on the torso as well is still resting across the arms
                 return ("delivered" if release_mode == "onto_arms" else "misdelivered"), "resting across Xylo's arms"
             if any(on):
                 return ("delivered" if release_mode == "onto_end_effector" else "misdelivered"), "looped over Xylo's end effector"

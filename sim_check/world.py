@@ -89,6 +89,16 @@ class World:
         self.time += seconds
         self._check_stable()
 
+    def settle(self) -> None:
+        """Step until the object has come to rest (``rest_speed``), at least ``settle_time``
+        and at most ``max_settle_time`` simulated seconds."""
+        sim = self.physics["simulation"]
+        self.step(sim["settle_time"])
+        waited = sim["settle_time"]
+        while waited < sim["max_settle_time"] and self.unstable is None and self.object_speed() > sim["rest_speed"]:
+            self.step(0.25)
+            waited += 0.25
+
     def _check_stable(self) -> None:
         limit = metres(self.physics["simulation"]["unstable_speed"])
         for body in self.obj.all_bodies():

@@ -8,6 +8,8 @@ simulation:
   timestep: 0.004166667        # 240 Hz, PyBullet's default
   solver_iterations: 50
   settle_time: 1.0             # the scene settles this long before and after the strategy
+  rest_speed: 0.5              # in/s: after the strategy the object is watched until it is this slow (at rest) ...
+  max_settle_time: 6           # ... or this many seconds have passed
   unstable_speed: 400          # in/s: anything faster has flown off (an unstable simulation)
 
 meshes:                        # coarser facets than the geometry layer's: collision cost grows with hull vertices
@@ -60,7 +62,7 @@ robot:                         # a simplified Nexi: a mobile base and two hands
 tap:                           # Figure 4-7's tap (sim_check/tap.py). The thesis describes the tap only by what it does
                                # (an upright cylinder knocked over, a flat one rolled): these are our estimates.
   height_fraction: 0.75        # of the object's height, above its lowest point: 1.5 r on a lying cylinder, its centre of percussion
-  speed: 24                    # in/s the fingertip moves at: topples an upright body whose tipping angle is under about 20 degrees
+  speed: 36                    # in/s the fingertip moves at
   stroke: 1                    # in the fingertip travels past the surface before it withdraws
   approach: 2                  # in from the surface the fingertip starts
   finger_radius: 0.5           # in: the fingertip, a sphere
