@@ -500,6 +500,114 @@ def _navigation_approaches(reasoner: Reasoner, args) -> tuple[PlanScene, str, st
             f"strategy 1 of {len(plan.strategies)}, unranked")
 
 
+# --- the simulation check (sim_check/) ------------------------------------------------------
+
+def cmd_simcheck(reasoner: Reasoner, args) -> dict:
+    from sim_check.agreement import check_given, check_ranked
+
+    if args.all:
+        return _simcheck_all(reasoner, args)
+    plan = plan_scene(reasoner, _scene_from_args(reasoner, args))
+    snapshots = _snapshots(args.render)
+    if args.steps:
+        verdict = check_strategy(reasoner, plan.scene, [t.strip() for t in args.steps.split("|")])
+        if verdict.unknown:
+            raise KBError("--steps: " + "; ".join(f"step {n}: {words!r} names no value of the step" for n, words in verdict.unknown))
+        terms = [values[0] for _, _, values, _ in verdict.steps]
+        reasons = sorted({r.reason.label for *_, rejected in verdict.steps for r in rejected} | {str(c[0]) for c in verdict.clashes})
+        check = check_given(reasoner.kb, reasoner, plan.scene, terms, verdict.feasible, reasons, args.seed, args.noisy, snapshots)
+    else:
+        if plan.impossible:
+            raise KBError(f"{scene_words(plan)} is impossible: there is no strategy to execute (give --steps to execute one anyway)")
+        if not 1 <= args.strategy <= len(plan.strategies):
+            raise KBError(f"--strategy: the scene has strategies ranked 1 to {len(plan.strategies)}, not {args.strategy}")
+        store = _catalogue(args, reasoner)
+        try:
+            check = check_ranked(reasoner.kb, reasoner, plan.scene, store, network_tables(reasoner, store, stderr_progress),
+                                 args.strategy, args.seed, args.noisy, snapshots, plan=plan)
+        finally:
+            store.close()
+    outcome = check.outcome
+    what = f"rank-{check.rank} strategy" if check.rank else "the given strategy"
+    lines = [f"{scene_words(plan)}: {what} ({check.symbolic}"
+             + (f": {', '.join(check.reasons)}" if check.reasons else "") + f"), seed {args.seed}, "
+             + f"perception noise {'on' if args.noisy else 'off'}"]
+    lines.extend(f"  {s.step}) {s.value:<52} {'ok' if s.ok else 'FAILED':<6} {s.detail}" for s in outcome.steps)
+    lines.extend(_simcheck_summary(check))
+    if snapshots is not None:
+        lines.append(f"pictures: {len(snapshots.paths)} PNG in {args.render}")
+    payload = check.record()
+    payload["pictures"] = [str(path) for path in snapshots.paths] if snapshots is not None else []
+    return {"text": "\n".join(lines), "json": payload}
+
+
+def _simcheck_summary(check) -> list[str]:
+    outcome = check.outcome
+    where = ", ".join(f"{v:.0f}" for v in outcome.position)
+    physics = f"{outcome.final} - {outcome.detail}" + (f" (step {outcome.failed_step} failed)" if outcome.failed_step else "")
+    agreement = ("agrees with the reasoner" if check.agrees else "DISAGREES with the reasoner") + \
+        f" ({check.symbolic}; physics {'delivered' if outcome.success else 'did not deliver'})"
+    speed = outcome.simulated_seconds / outcome.wall_seconds if outcome.wall_seconds else float("inf")
+    return [f"physics: {physics}; expected {outcome.expected}; the object ends at ({where}) in", agreement,
+            f"simulated {outcome.simulated_seconds:.1f} s in {outcome.wall_seconds:.2f} s of wall time ({speed:.0f}x real time)"]
+
+
+def _snapshots(directory, name: str | None = None):
+    """PNG snapshots for --render (None without it); a bad directory is a clear error."""
+    if directory is None:
+        return None
+    from sim_check.render import Snapshots
+
+    try:
+        return Snapshots(directory / name if name else directory)
+    except OSError as error:
+        raise KBError(f"--render: cannot write to {directory}: {error.strerror or error}") from None
+
+
+def _simcheck_all(reasoner: Reasoner, args) -> dict:
+    from engine.progress import ProgressBar
+    from sim_check.agreement import run_agreement
+
+    ids = None
+    if args.scenes:
+        try:
+            ids = {int(part) for part in args.scenes.split(",")}
+        except ValueError:
+            raise KBError(f"--scenes must be catalogue ids separated by commas, e.g. 4,10,31, got {args.scenes!r}") from None
+    store = _catalogue(args, reasoner)
+    try:
+        tables = network_tables(reasoner, store, stderr_progress)
+        report = run_agreement(reasoner.kb, reasoner, args.set, store, tables, args.rejected, args.seed, args.noisy, ids,
+                               progress=ProgressBar("rank-1 strategies"), rejected_progress=ProgressBar("rejected candidates"),
+                               snapshots_for=(lambda name: _snapshots(args.render, name)) if args.render else None)
+    finally:
+        store.close()
+
+    def share(checks) -> str:
+        agree = sum(c.agrees for c in checks)
+        return f"{agree} of {len(checks)} agree" + (f" ({100 * agree / len(checks):.1f} %)" if checks else "")
+
+    lines = [f"{args.set}: rank-1 strategies of {len(report.feasible)} feasible scenes: {share(report.feasible)}; "
+             f"{len(report.rejected)} rejected candidates: {share(report.rejected)}; "
+             f"{len(report.impossible_scenes)} impossible scenes (nothing to execute); "
+             f"seed {args.seed}, perception noise {'on' if args.noisy else 'off'}"]
+    disagreements = report.disagreements()
+    if disagreements:
+        lines.append("disagreements:")
+    for check in disagreements:
+        which = f"rank {check.rank}" if check.rank else f"step {check.changed_step} swapped to {check.terms[check.changed_step - 1]} ({', '.join(check.reasons)})"
+        failed = f" at step {check.outcome.failed_step}: {check.outcome.steps[check.outcome.failed_step - 1].detail}" \
+            if check.outcome.failed_step and check.outcome.failed_step <= len(check.outcome.steps) else ""
+        lines.append(f"  scene {check.catalogue_id} ({check.scene.object}, {check.scene.orientation}, {check.scene.support}, "
+                     f"{check.scene.receiver}), {which}: reasoner {check.symbolic}, physics {check.outcome.final} - "
+                     f"{check.outcome.detail}{failed}")
+    rows = [{"id": c.catalogue_id, "object": c.scene.object, "orientation": c.scene.orientation, "support": c.scene.support,
+             "receiver": c.scene.receiver, "strategy": f"rank {c.rank}" if c.rank else f"step {c.changed_step} rejected",
+             "physics": c.outcome.final, "agrees": "yes" if c.agrees else "NO"} for c in report.feasible + report.rejected]
+    lines.append(_table(rows, ["id", "object", "orientation", "support", "receiver", "strategy", "physics", "agrees"]))
+    return {"text": "\n".join(lines), "json": report.record()}
+
+
 # --- networks ---------------------------------------------------------------------------------
 
 def cmd_bn(reasoner: Reasoner, args) -> dict:
@@ -634,5 +742,5 @@ def cmd_console(reasoner: Reasoner, args) -> dict:
 
 COMMANDS = {"scenes": cmd_scenes, "repertoire": cmd_repertoire, "affordances": cmd_affordances, "query": cmd_query,
             "plan": cmd_plan, "explain": cmd_explain, "bn": cmd_bn, "feedback": cmd_feedback, "console": cmd_console,
-            "navigate": cmd_navigate,
+            "navigate": cmd_navigate, "simcheck": cmd_simcheck,
             "trials": lambda reasoner, args: cmd_trials(args, reasoner)}

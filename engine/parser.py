@@ -94,6 +94,23 @@ def get_parser() -> argparse.ArgumentParser:
     navigate.add_argument("--room", metavar="NAME", help="the room descriptor (default: the knowledge base's only room)")
     navigate.add_argument("--png", type=Path, metavar="FILE", help="also draw a top view of the route to FILE (PNG)")
 
+    simcheck = commands.add_parser("simcheck", help="execute strategies in PyBullet and compare physics with the reasoner")
+    _common(simcheck)
+    _scene_options(simcheck)
+    simcheck.add_argument("--strategy", type=int, default=1, metavar="R", help="the rank-R strategy of `manip plan` (default: 1)")
+    simcheck.add_argument("--steps", metavar="'STEP1 | ... | STEP8'",
+                          help="execute these 8 step values (terms) instead; the reasoner's verdict on them is shown")
+    simcheck.add_argument("--all", action="store_true",
+                          help="every scene of --set: its rank-1 strategy and a sample of rejected candidates")
+    simcheck.add_argument("--set", default="experiment", help="catalogue for --all (default: experiment)")
+    simcheck.add_argument("--scenes", metavar="IDS", help="with --all: only these catalogue ids, e.g. 4,10,31")
+    simcheck.add_argument("--rejected", type=int, default=12, metavar="N",
+                          help="with --all: how many rejected candidates to sample (default: 12)")
+    simcheck.add_argument("--seed", type=int, default=0, help="seed of the perception noise and the sample (default: 0)")
+    simcheck.add_argument("--noisy", action="store_true", help="perception noise on (kb/sim/physics.yaml noise)")
+    simcheck.add_argument("--render", type=Path, metavar="DIR", help="save PNG snapshots of the run's key moments to DIR")
+    _db(simcheck)
+
     trials = commands.add_parser("trials", help="the trial catalogue: import, export, count (SQLite); author the training data")
     _common(trials)
     trials.add_argument("action", choices=("import", "export", "count", "author"),

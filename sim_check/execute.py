@@ -49,7 +49,9 @@ class Outcome:
 
     @property
     def success(self) -> bool:
-        return self.final == "delivered"
+        """Delivered, by the strategy as planned (every step done): not by an accident after
+        a failed step."""
+        return self.final == "delivered" and len(self.steps) == 8 and all(step.ok for step in self.steps)
 
 
 class _Perception:
@@ -78,7 +80,7 @@ def execute(world: World, terms: list[str], seed: int = 0, noisy: bool = False, 
         if not ok or world.unstable:
             break
     world.settle()
-    final, detail = _verdict(world, runner.release_mode, results)
+    final, detail = _verdict(world, runner, results)
     failed = next((r.step for r in results if not r.ok), None)
     if final != "delivered" and failed is None:
         failed = 7 if len(results) == 8 else len(results)
@@ -96,6 +98,7 @@ class _Runner:
         self.perception = perception
         self.hands_used: list[str] = []
         self.release_mode: str | None = None
+        self.handles_held: set[str] = set()   # the handles Nexi's hands hold at the hand-over
         self.grasp = values[2] if len(values) > 2 else None
 
     # -- perception -------------------------------------------------------------------------
@@ -377,6 +380,8 @@ class _Runner:
 
     def release(self, value) -> tuple[bool, str]:
         world = self.world
+        handles = {p.part for p in world.obj.model.pieces if p.role == "handle"}
+        self.handles_held = world.touching_parts([world.hands[side].body for side in self.hands_used], margin=0.3) & handles
         taken = _human_takes(world) if world.receiver is not None and world.receiver.kind == "human" else []
         for side in self.hands_used:
             world.open_hand(side)
@@ -599,8 +604,9 @@ def _free_ring(world: World, grasp) -> str | None:
     return free[0] if free else (held if held in rings else None)
 
 
-def _verdict(world: World, release_mode: str | None, results: list[StepResult]) -> tuple[str, str]:
+def _verdict(world: World, runner: _Runner, results: list[StepResult]) -> tuple[str, str]:
     """What the bodies say happened."""
+    release_mode = runner.release_mode
     if world.unstable:
         return "unstable", world.unstable
     position = world.object_position()
@@ -624,8 +630,9 @@ def _verdict(world: World, release_mode: str | None, results: list[StepResult]) 
         palms = [receiver.bodies["palm_left"], receiver.bodies["palm_right"]]
         if (world.touching(palms) or _human_holds(world)) and not floor:
             handles = {p.part for p in world.obj.model.pieces if p.role == "handle"}
-            covered = world.touching_parts(palms) & handles
-            if handles and covered == handles:
+            if handles and runner.handles_held == handles:  # constraint(5): a handle for the human to take
+                return "misdelivered", "held at the human's hands, but Nexi's hands held every handle at the hand-over"
+            if handles and world.touching_parts(palms) & handles == handles:
                 return "misdelivered", "held at the human's hands with no handle free"
             return "delivered", "held at the human's hands" + (" with a handle free" if handles else "")
     if floor:

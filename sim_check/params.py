@@ -44,6 +44,9 @@ PHYSICS = {
         "shoulder_height": Field("positive", required=True), "shoulder_width": Field("positive", required=True),
         "approach_distance": Field("positive", required=True), "delivery_distance": Field("positive", required=True),
         "lift": Field("positive", required=True)}),
+    "agreement": Field("mapping", required=True, schema={"unjudged": Field("list", required=True, item=Field("mapping", schema={
+        "label": Field("text", required=True), "why": Field("text", required=True),
+        "support_type": Field("enum", choices=("surface", "hanging"))}))}),
     "noise": Field("mapping", required=True, schema={
         "object_position": Field("number", required=True), "hand_position": Field("number", required=True)}),
     "tap": Field("mapping", required=True, schema={    # Figure 4-7's tap (sim_check/tap.py)

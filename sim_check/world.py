@@ -163,16 +163,21 @@ class World:
                 for point in pb.getClosestPoints(a, b, metres(within), physicsClientId=self.client)]
         return inches(min(gaps)) if gaps else within
 
-    def touching_parts(self, bodies: list[int]) -> set[str]:
-        """The object's parts that touch any of ``bodies``."""
+    def touching_parts(self, bodies: list[int], margin: float = 0.0) -> set[str]:
+        """The object's parts that touch any of ``bodies`` (or come within ``margin`` inches)."""
+        def near(a: int, b: int):
+            if margin:
+                return pb.getClosestPoints(a, b, metres(margin), physicsClientId=self.client)
+            return pb.getContactPoints(a, b, physicsClientId=self.client)
+
         parts = set()
         for body, pieces in self.obj.pieces.items():
             links = {link: piece.part for link, piece in pieces}
             for other in bodies:
-                for contact in pb.getContactPoints(body, other, physicsClientId=self.client):
+                for contact in near(body, other):
                     parts.add(links.get(contact[3], links[-1]))
         for part, chain in self.obj.rope_links.items():
-            if any(pb.getContactPoints(b, other, physicsClientId=self.client) for b in chain for other in bodies):
+            if any(near(b, other) for b in chain for other in bodies):
                 parts.add(part)
         return parts
 
@@ -252,11 +257,26 @@ class World:
             for contact in pb.getClosestPoints(hand.body, body, metres(reach), -1, link, physicsClientId=self.client):
                 if best is None or contact[8] < best[0]:
                     best = (contact[8], body, link)
-        if best is None:
+        if best is None or not self.fits_between_fingers(side, part):
             return False
         _, body, link = best
         hand.grip = self.fasten(hand.body, body, link, self.physics["hands"]["grip_force"])
         return True
+
+    def fits_between_fingers(self, side: str, part: str) -> bool:
+        """Whether the part, where it lies in the U's channel, is no wider than the gap between
+        the fingers (a ball or a box face is not gripped just because the palm touches it)."""
+        if part in self.obj.rope_links:
+            return True  # a rope near the fingers is drawn in as they close: it always fits
+        hands = self.physics["hands"]
+        hand = self.hands[side]
+        rotation = np.array(pb.getMatrixFromQuaternion(hand.orientation)).reshape(3, 3)
+        local = (self.part_points(part, surface=True) - hand.position) @ rotation  # x: palm normal, y: across the fingers
+        palm_face = hands["palm"][2] / 2
+        in_channel = local[(local[:, 0] > palm_face - 0.5) & (local[:, 0] < palm_face + hands["finger_length"])
+                           & (np.abs(local[:, 2]) < hands["palm"][1] / 2)]
+        gap = hands["palm"][0] - 2 * hands["finger_thickness"]
+        return len(in_channel) > 0 and float(np.ptp(in_channel[:, 1])) <= gap + 0.2
 
     def fasten(self, holder: int, body: int, link: int, force: float) -> int:
         """Hold ``body`` (``link``) where it is relative to ``holder``: a fixed constraint that

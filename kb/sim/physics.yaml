@@ -62,7 +62,7 @@ robot:                         # a simplified Nexi: a mobile base and two hands
 tap:                           # Figure 4-7's tap (sim_check/tap.py). The thesis describes the tap only by what it does
                                # (an upright cylinder knocked over, a flat one rolled): these are our estimates.
   height_fraction: 0.75        # of the object's height, above its lowest point: 1.5 r on a lying cylinder, its centre of percussion
-  speed: 36                    # in/s the fingertip moves at
+  speed: 24                    # in/s: topples an upright foam body 4 ft tall whose tipping angle is under 15-17.5 deg, 2 ft tall under 17.5-20 (rule 30: 15)
   stroke: 1                    # in the fingertip travels past the surface before it withdraws
   approach: 2                  # in from the surface the fingertip starts
   finger_radius: 0.5           # in: the fingertip, a sphere
@@ -74,3 +74,13 @@ tap:                           # Figure 4-7's tap (sim_check/tap.py). The thesis
   roll_distance: 1             # in: a roll travels at least this far ...
   roll_turn: 60                # degrees: ... turning at least this much about the object's own axis
   fall_drop: 2                 # in: a lowest point this far below where it rested has fallen off the support
+
+agreement:                     # manip simcheck --all: which rejections physics can judge
+  unjudged:                    # rejections not sampled, and why
+    - label: criterion(extension_direction)
+      why: a convention of Tables 4.1 and 6.1-6.4 (forward to a surface, upward to a hanging object); the hands reach the grasp pose either way
+    - label: criterion(push_needs_a_surface)
+      why: the executor has no model of Push and Collect's sweep along a surface
+    - label: criterion(retract_direction)
+      support_type: hanging
+      why: the thesis retracts downward off a hanging support (Tables 6.2, 6.4); the simulated support lets go of the object when it is taken, whichever way the hands then move
