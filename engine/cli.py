@@ -507,10 +507,12 @@ def cmd_simcheck(reasoner: Reasoner, args) -> dict:
 
     if args.all:
         return _simcheck_all(reasoner, args)
+    if args.tap:
+        return _simcheck_tap(reasoner, args)
     plan = plan_scene(reasoner, _scene_from_args(reasoner, args))
     snapshots = _snapshots(args.render)
     if args.steps:
-        verdict = check_strategy(reasoner, plan.scene, [t.strip() for t in args.steps.split("|")])
+        verdict = check_strategy(reasoner, plan.scene, [t.strip() for t in args.steps.split("|")], "--steps")
         if verdict.unknown:
             raise KBError("--steps: " + "; ".join(f"step {n}: {words!r} names no value of the step" for n, words in verdict.unknown))
         terms = [values[0] for _, _, values, _ in verdict.steps]
@@ -539,6 +541,22 @@ def cmd_simcheck(reasoner: Reasoner, args) -> dict:
     payload = check.record()
     payload["pictures"] = [str(path) for path in snapshots.paths] if snapshots is not None else []
     return {"text": "\n".join(lines), "json": payload}
+
+
+def _simcheck_tap(reasoner: Reasoner, args) -> dict:
+    """Figure 4-7: tap each surface configuration; physics against rules 9 and 30."""
+    from sim_check.tap import agreement_table, tap_agreement
+
+    if args.object and args.object not in {e.name for e in reasoner.kb.descriptors.objects}:
+        raise KBError(f"--object: unknown object {args.object!r}")
+    checks = tap_agreement(reasoner.kb, reasoner, [args.object] if args.object else None, seed=args.seed)
+    records = [{"object": c.object, "orientation": c.orientation, "support": c.support, "rules": list(c.expected),
+                "physics": {"verdict": c.outcome.verdict, "detail": c.outcome.detail, "toppled": c.outcome.toppled,
+                            "rolled": c.outcome.rolled, "fell_off": c.outcome.fell_off, "tilt": round(c.outcome.tilt, 1),
+                            "displacement": round(c.outcome.displacement, 2), "turn": round(c.outcome.turn, 1)},
+                "agrees": c.agrees} for c in checks]
+    return {"text": "a tap on each configuration resting on a surface (Figure 4-7), against roll_when_tapped (rule 9) "
+                    "and topple_when_tapped (rule 30):\n" + agreement_table(checks), "json": records}
 
 
 def _simcheck_summary(check) -> list[str]:

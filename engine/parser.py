@@ -102,6 +102,8 @@ def get_parser() -> argparse.ArgumentParser:
                           help="execute these 8 step values (terms) instead; the reasoner's verdict on them is shown")
     simcheck.add_argument("--all", action="store_true",
                           help="every scene of --set: its rank-1 strategy and a sample of rejected candidates")
+    simcheck.add_argument("--tap", action="store_true",
+                          help="tap every surface configuration (of --object) and compare with rules 9 and 30 (Figure 4-7)")
     simcheck.add_argument("--set", default="experiment", help="catalogue for --all (default: experiment)")
     simcheck.add_argument("--scenes", metavar="IDS", help="with --all: only these catalogue ids, e.g. 4,10,31")
     simcheck.add_argument("--rejected", type=int, default=12, metavar="N",

@@ -124,11 +124,12 @@ class StrategyCheck:
     clashes: list                                         # (label, detail) of the cross-step criteria broken
 
 
-def check_strategy(reasoner: Reasoner, scene: PlanScene, given: list[str]) -> StrategyCheck:
+def check_strategy(reasoner: Reasoner, scene: PlanScene, given: list[str], option: str = "--strategy") -> StrategyCheck:
     """Check a strategy given as 8 step values (each the thesis's wording, e.g. ``Bimanual
-    Smash``, or a term such as ``grasp(bimanual_power_grab,lateral(side),2)``)."""
+    Smash``, or a term such as ``grasp(bimanual_power_grab,lateral(side),2)``); ``option`` names
+    the command-line option they came from, for the message when they are not 8."""
     if len(given) != 8:
-        raise KBError(f"--strategy needs the 8 step values separated by '|', got {len(given)}")
+        raise KBError(f"{option} needs the 8 step values separated by '|', got {len(given)}")
     answer = reasoner.solve(scene.scope(), shown_only=True)
     options, rejections, _ = read_step_analysis(answer)
     candidates: dict[int, dict[str, list]] = {}

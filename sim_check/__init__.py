@@ -14,7 +14,9 @@ def _import_pybullet_quietly() -> None:
     saved = os.dup(1)
     try:
         os.dup2(2, 1)
-        import pybullet  # noqa: F401  (cached for every module of the package)
+        import importlib
+
+        importlib.import_module("pybullet")  # cached for every module of the package
     finally:
         sys.stdout.flush()
         os.dup2(saved, 1)

@@ -1,0 +1,107 @@
+"""`manip simcheck` and Figure 4-18 in physics: verdicts from the simulation, compared with the
+reasoner's (issue 5, items 3 and 4)."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from engine.strategies import plan, resolve_scene
+from sim_check.simulate import simulate
+
+ONTO_ARMS = ("approach(front)|extend(forward,2)|grasp(bimanual_power_grab,lateral(front),2)|retract(bimanual_retract_upward)|"
+             "approach(front)|extend(outward,2)|release(open_fingers,onto_arms)|retract(bimanual_outward_retract)")
+BOX_TO_HUMAN = ("--object", "box_with_handles", "--orientation", "flat", "--support", "table", "--receiver", "human")
+
+
+def test_figure_4_18b_the_flat_cylinder_rests_across_xylos_arms(kb, reasoner):
+    scene = resolve_scene(reasoner, "cylinder", "flat", "table", "xylo")
+    outcome = simulate(kb, scene, ONTO_ARMS.split("|"))
+    assert outcome.success and outcome.detail == "resting across Xylo's arms", (outcome.final, outcome.detail, outcome.steps)
+
+
+def test_figure_4_18c_the_ring_on_rope_hangs_on_an_end_effector(kb, reasoner):
+    result = plan(reasoner, resolve_scene(reasoner, "ring_on_rope", "upright", "hang", "xylo"))
+    strategy = next(s for s in result.strategies if str(s.value(3).value) == "grasp(unimanual_power_grab,part(ring),1)")
+    outcome = simulate(kb, result.scene, [str(step.value) for step in strategy.steps])
+    assert outcome.success and outcome.detail == "looped over Xylo's end effector", (outcome.final, outcome.detail, outcome.steps)
+
+
+def test_simcheck_reports_each_step_and_the_physical_verdict(run, catalogue):
+    code, out, err = run("simcheck", *BOX_TO_HUMAN, "--db", catalogue, "--json")
+    assert code == 0, err
+    record = json.loads(out)
+    assert set(record) >= {"scene", "steps", "symbolic", "rank", "physics", "agrees", "pictures"}
+    assert record["rank"] == 1 and record["symbolic"] == "feasible"
+    physics = record["physics"]
+    assert [s["step"] for s in physics["steps"]] == list(range(1, 9)) and all(s["ok"] for s in physics["steps"])
+    assert physics["verdict"] == "delivered" and physics["detail"] == "held at the human's hands with a handle free"
+    assert record["agrees"] is True and physics["simulated_seconds"] > physics["wall_seconds"]
+    code, text, _ = run("simcheck", *BOX_TO_HUMAN, "--db", catalogue)
+    assert code == 0 and "agrees with the reasoner" in text and "8) retract(unimanual_retract_upward)" in text
+
+
+def test_a_rejected_strategy_fails_in_physics_too(run):
+    """Figure 4-18a: the reasoner rejects laying the upright cylinder across Xylo's arms (the L
+    criterion); executed anyway, it is not delivered, so physics agrees."""
+    code, out, err = run("simcheck", "--object", "cylinder", "--orientation", "upright", "--support", "floor",
+                         "--receiver", "xylo", "--steps", ONTO_ARMS, "--json")
+    assert code == 0, err
+    record = json.loads(out)
+    assert record["symbolic"] == "rejected" and "criterion(xylo_lay_across)" in record["reasons"]
+    assert record["physics"]["delivered"] is False and record["agrees"] is True
+
+
+def test_simcheck_all_reports_agreement_and_disagreements(run, catalogue):
+    args = ("simcheck", "--all", "--scenes", "31,41,44", "--rejected", "3", "--db", catalogue, "--json")
+    code, out, err = run(*args)
+    assert code == 0, err
+    report = json.loads(out)
+    assert report["feasible"]["checked"] == 3 and report["feasible"]["agree"] == 3 and report["feasible"]["share"] == 1.0
+    rejected = [c for c in report["checks"] if c["symbolic"] == "rejected"]
+    assert len(rejected) == report["rejected"]["checked"] == 3
+    assert all(c["changed_step"] and c["reasons"] and c["steps"][c["changed_step"] - 1] for c in rejected)
+    assert "rank-1 strategies" in err  # the progress bar
+    again = json.loads(run(*args)[1])
+    assert [c["steps"] for c in again["checks"]] == [c["steps"] for c in report["checks"]]  # the seeded sample
+    code, text, _ = run("simcheck", "--all", "--scenes", "31,41,44", "--rejected", "3", "--db", catalogue)
+    assert code == 0 and "3 of 3 agree (100.0 %)" in text
+
+
+def test_simcheck_renders_the_run(run, catalogue, tmp_path):
+    code, out, err = run("simcheck", *BOX_TO_HUMAN, "--db", catalogue, "--render", tmp_path / "pictures", "--json")
+    assert code == 0, err
+    pictures = json.loads(out)["pictures"]
+    assert len(pictures) == 10 and all((tmp_path / "pictures" / name).exists() for name in
+                                       ("start-scene.png", "step-3-grasp.png", "final.png"))
+
+
+@pytest.mark.parametrize("extra, message", [
+    (("--strategy", "99"), "--strategy: the scene has strategies ranked 1 to"),
+    (("--steps", "approach(front)|nonsense"), "--steps needs the 8 step values"),
+    (("--steps", ONTO_ARMS.replace("extend(forward,2)", "extend(sideways,9)")), "step 2: 'extend(sideways,9)' names no value"),
+])
+def test_bad_simcheck_input_is_one_clear_message(run, catalogue, extra, message):
+    code, out, err = run("simcheck", *BOX_TO_HUMAN, "--db", catalogue, *extra)
+    assert code == 2 and message in err and "Traceback" not in err, err
+
+
+def test_bad_scene_ids_and_render_directory(run, catalogue, tmp_path):
+    code, _, err = run("simcheck", "--all", "--scenes", "4,x", "--db", catalogue)
+    assert code == 2 and "--scenes must be catalogue ids" in err
+    blocker = tmp_path / "file"
+    blocker.write_text("not a directory")
+    code, _, err = run("simcheck", *BOX_TO_HUMAN, "--db", catalogue, "--render", blocker)
+    assert code == 2 and "--render: cannot write" in err
+
+
+def test_simcheck_tap_compares_figure_4_7_with_the_rules(run):
+    code, out, err = run("simcheck", "--tap", "--object", "cylinder", "--json")
+    assert code == 0, err
+    checks = {(c["orientation"], c["support"]): c for c in json.loads(out)}
+    assert checks[("upright", "floor")]["physics"]["toppled"] and checks[("upright", "floor")]["rules"] == ["topple_when_tapped"]
+    assert checks[("flat", "floor")]["physics"]["rolled"] and checks[("flat", "floor")]["rules"] == ["roll_when_tapped"]
+    assert all(c["agrees"] for c in checks.values())
+    code, _, err = run("simcheck", "--tap", "--object", "teapot")
+    assert code == 2 and "unknown object 'teapot'" in err
