@@ -20,6 +20,7 @@ demo: $(STAMP)
 	$(BIN)/manip plan --all --set experiment
 	$(BIN)/manip plan --object ring_on_rope --orientation upright --support hang --receiver xylo --top 2
 	$(BIN)/manip explain --object box_with_handles --orientation flat --support hang --receiver xylo --step 7
+	$(BIN)/manip simcheck --object box_with_handles --orientation flat --support table --receiver human
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q
@@ -28,6 +29,7 @@ bench: $(STAMP)
 	$(BIN)/python bench/bench_cli.py
 	$(BIN)/python bench/bench_plan.py
 	$(BIN)/python bench/bench_rank.py
+	$(BIN)/python bench/bench_sim.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info
