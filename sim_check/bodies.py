@@ -13,10 +13,10 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-import pybullet as pb
 
 from engine.geometry import build_part_mesh, orientation_matrix, orientations_of
 
+from ._pybullet import pb
 from .units import KG_PER_POUND, metres
 
 #: Convex segments a torus is split into.

@@ -14,8 +14,8 @@ from dataclasses import dataclass
 
 import clingo
 import numpy as np
-import pybullet as pb
 
+from ._pybullet import pb
 from .units import inches, metres
 from .world import World, body_position, palm_facing
 

@@ -22,8 +22,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import pybullet as pb
 
+from ._pybullet import pb
 from .units import inches, metres
 
 #: The colours (RGBA, 0-1) of the scene's bodies in the pictures.

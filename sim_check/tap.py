@@ -37,10 +37,10 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
-import pybullet as pb
 
 from engine.answers import read_affordances, read_configurations
 
+from ._pybullet import pb
 from .params import load_physics
 from .units import KG_PER_POUND, metres, newtons
 from .world import Place, World, body_position, build_world, set_material

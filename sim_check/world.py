@@ -12,8 +12,8 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-import pybullet as pb
 
+from ._pybullet import pb
 from .bodies import BuiltObject, Piece, _multibody, _unit, build_object, object_model, quaternion_z_to, set_material, turned
 
 #: A descriptor's front is its -y side: turned by a place's facing plus this, it faces that way

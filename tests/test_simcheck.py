@@ -105,3 +105,17 @@ def test_simcheck_tap_compares_figure_4_7_with_the_rules(run):
     assert all(c["agrees"] for c in checks.values())
     code, _, err = run("simcheck", "--tap", "--object", "teapot")
     assert code == 2 and "unknown object 'teapot'" in err
+
+
+def test_json_output_stays_parseable_despite_pybullets_banner(cache_dir, data_dir):
+    """pybullet prints its build time on standard output when imported (at the C level, which
+    an in-process redirect does not catch): a real process's --json must still parse."""
+    import subprocess
+    import sys
+
+    from conftest import ROOT
+
+    done = subprocess.run([sys.executable, "-m", "engine", "simcheck", "--tap", "--object", "half_cylinder", "--json",
+                           "--cache-dir", str(cache_dir)], cwd=ROOT, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert {c["object"] for c in json.loads(done.stdout)} == {"half_cylinder"}
