@@ -472,11 +472,6 @@ def _human_takes(world: World) -> list[str]:
     return taken
 
 
-def _human_holds(world: World) -> bool:
-    """Whether the human closed a hand on the object at the hand-over."""
-    return bool(world.receiver.grips)
-
-
 def _facing_of(receiver) -> np.ndarray:
     body = receiver.bodies.get("torso") or receiver.bodies.get("bottom")
     position = np.array(receiver.target[:2])
@@ -628,7 +623,7 @@ def _verdict(world: World, runner: _Runner, results: list[StepResult]) -> tuple[
                 return ("delivered" if release_mode == "onto_end_effector" else "misdelivered"), "looped over Xylo's end effector"
     if receiver is not None and receiver.kind == "human":
         palms = [receiver.bodies["palm_left"], receiver.bodies["palm_right"]]
-        if (world.touching(palms) or _human_holds(world)) and not floor:
+        if (world.touching(palms) or receiver.grips) and not floor:  # on the palms, or in the hands closed on it
             handles = {p.part for p in world.obj.model.pieces if p.role == "handle"}
             if handles and runner.handles_held == handles:  # constraint(5): a handle for the human to take
                 return "misdelivered", "held at the human's hands, but Nexi's hands held every handle at the hand-over"
