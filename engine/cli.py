@@ -517,7 +517,7 @@ def cmd_simcheck(reasoner: Reasoner, args) -> dict:
             raise KBError("--steps: " + "; ".join(f"step {n}: {words!r} names no value of the step" for n, words in verdict.unknown))
         terms = [values[0] for _, _, values, _ in verdict.steps]
         reasons = sorted({r.reason.label for *_, rejected in verdict.steps for r in rejected} | {str(c[0]) for c in verdict.clashes})
-        check = check_given(reasoner.kb, reasoner, plan.scene, terms, verdict.feasible, reasons, args.seed, args.noisy, snapshots)
+        check = check_given(reasoner.kb, plan.scene, terms, verdict.feasible, reasons, args.seed, args.noisy, snapshots)
     else:
         if plan.impossible:
             raise KBError(f"{scene_words(plan)} is impossible: there is no strategy to execute (give --steps to execute one anyway)")
@@ -602,8 +602,8 @@ def _simcheck_all(reasoner: Reasoner, args) -> dict:
         store.close()
 
     def share(checks) -> str:
-        agree = sum(c.agrees for c in checks)
-        return f"{agree} of {len(checks)} agree" + (f" ({100 * agree / len(checks):.1f} %)" if checks else "")
+        fraction = report.share(checks)
+        return f"{sum(c.agrees for c in checks)} of {len(checks)} agree" + (f" ({100 * fraction:.1f} %)" if checks else "")
 
     lines = [f"{args.set}: rank-1 strategies of {len(report.feasible)} feasible scenes: {share(report.feasible)}; "
              f"{len(report.rejected)} rejected candidates: {share(report.rejected)}; "

@@ -88,7 +88,7 @@ def check_ranked(kb, reasoner, scene: PlanScene, store, tables, rank: int = 1, s
     return SimCheck(plan.scene, terms, "feasible", chosen.rank, [], outcome)
 
 
-def check_given(kb, reasoner, scene: PlanScene, terms: list[str], feasible: bool, reasons: list[str],
+def check_given(kb, scene: PlanScene, terms: list[str], feasible: bool, reasons: list[str],
                 seed: int = 0, noisy: bool = False, snapshots=None) -> SimCheck:
     """Execute any 8 step values (terms) whose symbolic verdict is already known."""
     outcome = simulate(kb, scene, terms, seed=seed, noisy=noisy, snapshots=snapshots)
@@ -146,11 +146,12 @@ def run_agreement(kb, reasoner, set_name: str, store, tables, rejected_sample: i
         report.feasible.append(check)
         if progress:
             progress(index, len(entries), f"scene {entry.id}: {check.outcome.final}")
-        pool.extend((entry.id, plan.scene, check.terms, candidate) for candidate in rejected_candidates(plan, check.terms, unjudged_labels(kb, physics, plan.scene.support)))
+        unjudged = unjudged_labels(kb, physics, plan.scene.support)
+        pool.extend((entry.id, plan.scene, check.terms, candidate) for candidate in rejected_candidates(plan, check.terms, unjudged))
     sample = random.Random(seed).sample(pool, min(rejected_sample, len(pool)))
     for index, (catalogue_id, scene, best, (step, value, label)) in enumerate(sample, start=1):
         terms = best[:step - 1] + [value] + best[step:]
-        check = check_given(kb, reasoner, scene, terms, False, [label], seed=seed, noisy=noisy,
+        check = check_given(kb, scene, terms, False, [label], seed=seed, noisy=noisy,
                             snapshots=pictures(f"scene-{catalogue_id:02d}-step-{step}-rejected"))
         check.catalogue_id, check.changed_step = catalogue_id, step
         report.rejected.append(check)

@@ -153,7 +153,7 @@ class _Runner:
         _carry(world, goal, heading)
         # a large object would end up inside the receiver's body: stop short, clear of it
         for _ in range(40):
-            if world.clearance([body for name, body in receiver.bodies.items() if not name.startswith("palm")]) > 1.0:
+            if world.clearance(receiver.rigid()) > 1.0:
                 break
             distance += 1.0
             _carry(world, receiver.target[:2] + offset * distance - new_left * aside, heading)
@@ -166,8 +166,7 @@ class _Runner:
         """Raise what the hands hold (within H) until its bottom clears the top of what
         receives it by 2 in, so it is carried over the receiver's edges, not into them."""
         world = self.world
-        receiving = [body for name, body in receiver.bodies.items() if name != "torso"]
-        top = max(inches(pb.getAABB(body, physicsClientId=world.client)[1][2]) for body in receiving)
+        top = max(inches(pb.getAABB(body, physicsClientId=world.client)[1][2]) for body in receiver.receiving())
         rise = top + 2.0 - float(world.object_points()[:, 2].min())
         if rise > 0:
             room = min(world.reach[1] - world.hands[side].position[2] for side in self.hands_used)
@@ -415,9 +414,7 @@ def _clear_of_receiver(world: World, points: np.ndarray, delta: np.ndarray) -> n
     object would not run into the receiver's body (what receives it — Xylo's arms, the human's
     palms, the bin's cavity — does not count)."""
     receiver = world.receiver
-    receiving = ("arm_left", "arm_right", "arm_left_tip", "arm_right_tip", "palm_left", "palm_right")
-    boxes = [pb.getAABB(body, physicsClientId=world.client) for name, body in receiver.bodies.items()
-             if name not in receiving and receiver.kind != "bin"]
+    boxes = [pb.getAABB(body, physicsClientId=world.client) for body in receiver.body()]
     boxes = [(np.array(inches(list(low))) - 1.0, np.array(inches(list(high))) + 1.0) for low, high in boxes]
     front = _facing_of(receiver)
     for outward in range(0, 40):

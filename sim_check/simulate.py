@@ -14,13 +14,11 @@ import clingo
 
 import numpy as np
 
-from engine.geometry import build_part_mesh
-
 from .bodies import object_model, turned
 from .execute import Outcome, execute
 from .navigation import load_room
 from .params import load_physics
-from .world import FRONT_TURN, Place, build_world
+from .world import FRONT_TURN, Place, build_world, support_parts
 
 
 def _place(room_place) -> Place:
@@ -46,14 +44,10 @@ def setting(physics: dict, kb, scene, support_place: Place, approach: str, part:
     front = support_place.front()
     entries = {e.name: e for e in (*kb.descriptors.supports, *kb.descriptors.objects)}
     geometry = {**kb.parameters["geometry"], **physics["meshes"]}
-    turn = math.radians(support_place.facing + FRONT_TURN)
-    rotation = np.array([[math.cos(turn), -math.sin(turn)], [math.sin(turn), math.cos(turn)]])
     centre = np.array([support_place.x, support_place.y])
-    standing = [build_part_mesh(part, geometry).vertices for part in entries[scene.support].data.get("parts") or []]
     # a part standing above the floor is in the base's way (the floor itself is not)
-    in_the_way = [v for v in standing if v[:, 2].max() > 1.0]
-    support_points = np.vstack([np.column_stack([v[:, :2] @ rotation.T + centre, v[:, 2]]) for v in in_the_way]) \
-        if in_the_way else np.zeros((0, 3))
+    in_the_way = [v for _, v in support_parts(entries[scene.support], support_place, geometry) if v[:, 2].max() > 1.0]
+    support_points = np.vstack(in_the_way) if in_the_way else np.zeros((0, 3))
     model = turned(object_model(entries[scene.object], scene.orientation, geometry), support_place.facing + FRONT_TURN)
     points = model.points()
     object_centre = (points.min(axis=0) + points.max(axis=0)) / 2

@@ -45,6 +45,22 @@ class Receiver:
     target: np.ndarray                 # where a delivered object's centre goes (inches)
     cavity: tuple | None = None        # bin: (place, half depth along its front, half width, floor z, rim z)
     grips: list[int] = field(default_factory=list)  # a human's hand-over grips (constraints)
+
+    #: The bodies that take the object: Xylo's arms and tips, a human's palms (the bin: all of it).
+    RECEIVING = ("arm_left", "arm_right", "arm_left_tip", "arm_right_tip", "palm_left", "palm_right")
+
+    def receiving(self) -> list[int]:
+        """What takes the object (Xylo's arms, the human's palms; the whole bin)."""
+        return [body for name, body in self.bodies.items() if self.kind == "bin" or name in self.RECEIVING]
+
+    def body(self) -> list[int]:
+        """The rest of the receiver, which a delivered object must not run into."""
+        receiving = set(self.receiving())
+        return [body for body in self.bodies.values() if body not in receiving]
+
+    def rigid(self) -> list[int]:
+        """Everything but a human's palms, which move to meet the object."""
+        return [body for name, body in self.bodies.items() if not name.startswith("palm")]
     client: int = 0
 
 
@@ -345,18 +361,22 @@ def _static_cylinder(client: int, radius: float, length: float, centre_in, axis,
 
 def _support_bodies(client: int, entry, place: Place, geometry_params: dict, materials: dict) -> tuple[list[int], float]:
     """The support's parts as static bodies at its place, and the height of its top (inches)."""
-    from engine.geometry import build_part_mesh
-
-    parts = entry.data.get("parts") or []
     static = {**materials, "support": {**materials["support"], "density": 0}}  # supports never move
     bodies, top = [], 0.0
-    yaw = math.radians(place.facing + FRONT_TURN)
-    rotation = np.array([[math.cos(yaw), -math.sin(yaw), 0], [math.sin(yaw), math.cos(yaw), 0], [0, 0, 1]])
-    for part in parts:
-        vertices = build_part_mesh(part, geometry_params).vertices @ rotation.T + [place.x, place.y, 0]
-        bodies.append(_multibody(client, [Piece(part["name"], "support", vertices)], np.zeros(3), static))
+    for name, vertices in support_parts(entry, place, geometry_params):
+        bodies.append(_multibody(client, [Piece(name, "support", vertices)], np.zeros(3), static))
         top = max(top, float(vertices[:, 2].max()))
     return bodies, top
+
+
+def support_parts(entry, place: Place, geometry_params: dict) -> list[tuple[str, np.ndarray]]:
+    """Each part of a support descriptor and its vertices where the support stands (inches)."""
+    from engine.geometry import build_part_mesh
+
+    yaw = math.radians(place.facing + FRONT_TURN)
+    rotation = np.array([[math.cos(yaw), -math.sin(yaw), 0], [math.sin(yaw), math.cos(yaw), 0], [0, 0, 1]])
+    return [(part["name"], build_part_mesh(part, geometry_params).vertices @ rotation.T + [place.x, place.y, 0])
+            for part in entry.data.get("parts") or []]
 
 
 def build_world(kb, physics: dict, scene, object_place: Place, receiver_place: Place, base_place: Place) -> World:
