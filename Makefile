@@ -30,6 +30,7 @@ bench: $(STAMP)
 	$(BIN)/python bench/bench_plan.py
 	$(BIN)/python bench/bench_rank.py
 	$(BIN)/python bench/bench_sim.py
+	$(BIN)/python bench/bench_train.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info

@@ -586,12 +586,7 @@ def _simcheck_all(reasoner: Reasoner, args) -> dict:
     from engine.progress import ProgressBar
     from sim_check.agreement import run_agreement
 
-    ids = None
-    if args.scenes:
-        try:
-            ids = {int(part) for part in args.scenes.split(",")}
-        except ValueError:
-            raise KBError(f"--scenes must be catalogue ids separated by commas, e.g. 4,10,31, got {args.scenes!r}") from None
+    ids = _scene_ids(args.scenes)
     store = _catalogue(args, reasoner)
     try:
         tables = network_tables(reasoner, store, stderr_progress)
@@ -665,6 +660,121 @@ def cmd_bn(reasoner: Reasoner, args) -> dict:
             lines.append(f"  {given}: " + " / ".join(f"{row['p'][s]:.2f}" for s in cpd.state_names["success"]))
     lines.append(f"({len(rows)} parent combinations in all; --format json lists every one)")
     return {"text": "\n".join(lines), "json": payload}
+
+
+# --- training -----------------------------------------------------------------------------------
+
+def cmd_train(reasoner: Reasoner, args) -> dict:
+    """Learn the networks from the catalogue; with --sim, first catalogue simulated trials."""
+    store = _training_catalogue(reasoner, args)
+    payload: dict[str, Any] = {"db": str(store.path), "simulation": None, "comparison": None}
+    lines = []
+    try:
+        if args.sim:
+            payload["simulation"], sim_lines = _explore(reasoner, args, store)
+            lines.extend(sim_lines)
+        trials = store.trials()
+        tables = network_tables(reasoner, store, stderr_progress)
+        by_source = {source: sum(1 for t in trials if t.source == source) for source in sorted({t.source for t in trials})}
+        payload |= {"trials": len(trials), "by_source": by_source, "networks": len(tables)}
+        lines.append(f"the {len(tables)} networks learned from {len(trials)} catalogued trials in {store.path} ("
+                     + ", ".join(f"{source} {count}" for source, count in by_source.items()) + ")")
+        if args.compare:
+            payload["comparison"], compare_lines = _compare(reasoner, tables)
+            lines.extend(compare_lines)
+    finally:
+        store.close()
+    return {"text": "\n".join(lines), "json": payload}
+
+
+def _training_catalogue(reasoner: Reasoner, args) -> TrialStore:
+    if not args.simulation_only:
+        return _catalogue(args, reasoner)
+    if args.db is None or args.db.exists():
+        raise KBError("--simulation-only makes a new catalogue: give --db with a path that does not exist yet"
+                      + (f" ({args.db} exists)" if args.db else ""))
+    return TrialStore(args.db)  # not seeded with the shipped training data
+
+
+def _explore(reasoner: Reasoner, args, store: TrialStore) -> tuple[dict, list[str]]:
+    """``--sim``: plan, run and catalogue the self-exploration trials."""
+    from engine.progress import ProgressBar
+    from sim_check.exploration import catalogue_trials, explore, plan_trials
+    from sim_check.params import load_physics
+
+    ids = _scene_ids(args.scenes)
+    workers = args.workers if args.workers is not None else load_physics(reasoner.kb.root)["training"]["workers"]
+    if workers < 1:
+        raise KBError(f"--workers must be at least 1, got {workers}")
+    planned = plan_trials(reasoner, args.seed, ids)
+    if not planned:
+        raise KBError(f"--scenes {args.scenes}: no training scene has these ids")
+    rules = list(args.rules) + [pack_file(args.kb, name) for name in args.pack]
+    loader = (reasoner.kb.root, list(args.descriptors), rules, args.cache_dir)
+    results = explore(reasoner.kb, planned, workers, loader, progress=ProgressBar("self-exploration"))
+    added = store.record_all(catalogue_trials(results))
+    labelled = [r for r in results if r.label.score is not None]
+    by_score = {score: sum(1 for r in labelled if r.label.score == score) for score in (0, 1, 2)}
+    agree = sum(1 for r in labelled if r.label.score == r.plan.authored)
+    wall = sum(r.wall_seconds for r in results)
+    simulated = sum(r.simulated_seconds for r in results)
+    by_step = {}
+    for step in sorted({r.plan.step for r in labelled}):
+        mine = [r for r in labelled if r.plan.step == step]
+        by_step[step] = {"trials": len(mine), "agree": sum(1 for r in mine if r.label.score == r.plan.authored)}
+    record = {"trials": len(results), "catalogued": added, "unstable": len(results) - len(labelled),
+              "scenes": len({r.plan.scene.id for r in results}), "by_score": by_score, "agree_with_label_rules": agree,
+              "by_step": by_step, "workers": workers, "seed": args.seed,
+              "simulated_seconds": round(simulated, 1), "simulation_wall_seconds": round(wall, 1),
+              "results": [{"scene": r.plan.scene.id, "step": r.plan.step, "value": r.plan.value, "trial": r.plan.number,
+                           "steps": list(r.plan.terms), "score": r.label.score, "label_rules": r.plan.authored,
+                           "why": r.label.why, "seed": r.plan.seed} for r in results]}
+    lines = [f"self-exploration: {len(results)} trials on {record['scenes']} training scenes ({workers} workers, seed "
+             f"{args.seed}, perception noise on); S = 0: {by_score[0]}, 1: {by_score[1]}, 2: {by_score[2]}"
+             + (f"; {record['unstable']} unstable simulations left out" if record["unstable"] else ""),
+             f"catalogued {added} trials (source simulation); physics gives the label rules' S in {agree} of "
+             f"{len(labelled)} trials (" + ", ".join(f"step {n}: {v['agree']}/{v['trials']}" for n, v in by_step.items()) + ")",
+             f"simulated {simulated:.0f} s of physics in {wall:.0f} s of the workers' time"]
+    return record, lines
+
+
+def _compare(reasoner: Reasoner, tables) -> tuple[dict, list[str]]:
+    """``--compare``: this catalogue's networks against those of the shipped training data alone."""
+    import tempfile
+    from pathlib import Path
+
+    from .comparison import compare_rankings
+
+    with tempfile.TemporaryDirectory() as folder:
+        authored = open_catalogue(reasoner.kb.root, Path(folder) / "authored.sqlite3")
+        try:
+            reference = network_tables(reasoner, authored)
+        finally:
+            authored.close()
+    compared = compare_rankings(reasoner, reference, tables)
+    same = sum(1 for c in compared if c.same_rank_1)
+    taus = [c.kendall_tau for c in compared if c.kendall_tau is not None]
+    mean_tau = sum(taus) / len(taus) if taus else None
+    lines = [f"rankings of the {len(compared)} feasible experiment scenes, these networks against the shipped training "
+             f"data's: rank-1 the same in {same}, mean Kendall tau "
+             + (f"{mean_tau:.2f}" if mean_tau is not None else "-")]
+    for c in compared:
+        if not c.same_rank_1:
+            changed = "; ".join(f"step {n} {a} -> {b}" for n, (a, b) in enumerate(zip(*c.rank_1), start=1) if a != b)
+            lines.append(f"  scene {c.id} ({c.scene.object}, {c.scene.orientation}, {c.scene.support}, {c.scene.receiver}): "
+                         f"rank 1 changes at {changed}")
+    return {"scenes": len(compared), "same_rank_1": same, "mean_kendall_tau": None if mean_tau is None else round(mean_tau, 4),
+            "per_scene": [c.record() for c in compared]}, lines
+
+
+def _scene_ids(text: str | None) -> set[int] | None:
+    """``--scenes 4,10,31`` as a set of ids (None: every scene)."""
+    if not text:
+        return None
+    try:
+        return {int(part) for part in text.split(",")}
+    except ValueError:
+        raise KBError(f"--scenes must be catalogue ids separated by commas, e.g. 4,10,31, got {text!r}") from None
 
 
 # --- trials -----------------------------------------------------------------------------------
@@ -760,5 +870,5 @@ def cmd_console(reasoner: Reasoner, args) -> dict:
 
 COMMANDS = {"scenes": cmd_scenes, "repertoire": cmd_repertoire, "affordances": cmd_affordances, "query": cmd_query,
             "plan": cmd_plan, "explain": cmd_explain, "bn": cmd_bn, "feedback": cmd_feedback, "console": cmd_console,
-            "navigate": cmd_navigate, "simcheck": cmd_simcheck,
+            "navigate": cmd_navigate, "simcheck": cmd_simcheck, "train": cmd_train,
             "trials": lambda reasoner, args: cmd_trials(args, reasoner)}

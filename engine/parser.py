@@ -113,6 +113,24 @@ def get_parser() -> argparse.ArgumentParser:
     simcheck.add_argument("--render", type=Path, metavar="DIR", help="save PNG snapshots of the run's key moments to DIR")
     _db(simcheck)
 
+    train = commands.add_parser("train", help="learn the ranking networks from the catalogue; --sim first explores the "
+                                              "training scenes in PyBullet (section 7.2.1)")
+    _common(train)
+    train.add_argument("--sim", action="store_true",
+                       help="self-exploration: try every step value the label rules try on each Appendix A scene in "
+                            "PyBullet (kb/sim/physics.yaml training.trials noisy trials each), label S by physics and "
+                            "catalogue the trials (source simulation)")
+    train.add_argument("--scenes", metavar="IDS", help="with --sim: only these training scene ids, e.g. 1,20,28")
+    train.add_argument("--seed", type=int, default=0, help="seed of the trials' perception noise (default: 0)")
+    train.add_argument("--workers", type=int, metavar="N", help="processes --sim runs in (default: training.workers)")
+    train.add_argument("--simulation-only", action="store_true",
+                       help="the catalogue (--db, which must not exist yet) starts empty, not with the shipped "
+                            "training data: the networks learn from the simulated trials alone")
+    train.add_argument("--compare", action="store_true",
+                       help="compare the experiment scenes' rankings learned from this catalogue with those learned "
+                            "from the shipped training data alone")
+    _db(train)
+
     trials = commands.add_parser("trials", help="the trial catalogue: import, export, count (SQLite); author the training data")
     _common(trials)
     trials.add_argument("action", choices=("import", "export", "count", "author"),

@@ -89,6 +89,75 @@ def execute(world: World, terms: list[str], seed: int = 0, noisy: bool = False, 
                    round(time.perf_counter() - started, 3), failed)
 
 
+@dataclass
+class PickUp:
+    """How a pick-up went (the first four steps, as a training trial tries them, section 4.10.1):
+    whether the object came away and stayed in the hands, and how much it moved in them."""
+
+    steps: list[StepResult]
+    held: bool                      # clear of its support and still in the hands after the hold
+    slip: float                     # in the held part moved relative to the hand, grasp to end of hold
+    turn: float                     # degrees it turned relative to the hand over the same time
+    unstable: str | None            # the simulation became unstable (not a verdict on the strategy)
+    simulated_seconds: float
+    wall_seconds: float
+
+    @property
+    def failed_step(self) -> int | None:
+        """The first step physics did not let happen, if any."""
+        return next((r.step for r in self.steps if not r.ok), None)
+
+
+def pick_up(world: World, terms: list[str], seed: int = 0, noisy: bool = False) -> PickUp:
+    """Execute approach, extension, grasp and retraction (terms) in ``world``, hold the object
+    ``training.hold`` seconds, and measure how far the held part moved in the hand from the
+    moment the grasp closed."""
+    started = time.perf_counter()
+    values = [clingo.parse_term(t) for t in terms]
+    runner = _Runner(world, values, _Perception(world.physics, seed, noisy))
+    results: list[StepResult] = []
+    grasped = None
+    for number, value in enumerate(values, start=1):
+        ok, detail = runner.run(number, value)
+        results.append(StepResult(number, str(value), ok and world.unstable is None, world.unstable or detail))
+        if not results[-1].ok:
+            break
+        if number == 3:
+            grasped = _held_link(world, runner)
+    held, slip, turn = False, 0.0, 0.0
+    if len(results) == len(values) == 4 and all(r.ok for r in results):
+        before = _pose_in_hand(world, runner, grasped)
+        world.step(world.physics["training"]["hold"])
+        held = runner._holding() and not world.touching(world.support_bodies + [world.floor])
+        slip, turn = _pose_change(before, _pose_in_hand(world, runner, grasped))
+    return PickUp(results, held and world.unstable is None, round(slip, 3), round(turn, 2), world.unstable,
+                  round(world.time, 3), round(time.perf_counter() - started, 3))
+
+
+def _held_link(world: World, runner: "_Runner") -> tuple[int, int]:
+    """The (body, link) of the grasped part nearest the first hand: what the slip is measured on."""
+    target = runner.grasp.arguments[1]
+    part = str(target.arguments[0]) if target.name == "part" else None
+    candidates = world.obj.part_bodies(part) if part else [(body, -1) for body in world.obj.bodies]
+    hand = world.hands[runner.hands_used[0]]
+    return min(candidates, key=lambda pair: float(np.linalg.norm(world.link_pose(*pair)[0] - hand.position)))
+
+
+def _pose_in_hand(world: World, runner: "_Runner", link: tuple[int, int]):
+    """The pose of ``link`` in the frame of the first hand (metres, quaternion)."""
+    hand = pb.getBasePositionAndOrientation(world.hands[runner.hands_used[0]].body, physicsClientId=world.client)
+    position, orientation = world.link_pose(*link)
+    inverse = pb.invertTransform(*hand)
+    return pb.multiplyTransforms(*inverse, metres(list(position)), orientation)
+
+
+def _pose_change(before, after) -> tuple[float, float]:
+    """How far (in) and by how much (degrees) a pose in the hand's frame changed."""
+    distance = inches(float(np.linalg.norm(np.array(after[0]) - np.array(before[0]))))
+    dot = min(1.0, abs(float(np.dot(before[1], after[1]))))
+    return distance, math.degrees(2 * math.acos(dot))
+
+
 class _Runner:
     """The motions of each step, and the physical checks after them."""
 

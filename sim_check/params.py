@@ -49,6 +49,10 @@ PHYSICS = {
         "support_type": Field("enum", choices=("surface", "hanging"))}))}),
     "noise": Field("mapping", required=True, schema={
         "object_position": Field("number", required=True), "hand_position": Field("number", required=True)}),
+    "training": Field("mapping", required=True, schema={    # manip train --sim (sim_check/exploration.py)
+        "trials": Field("int", required=True), "hold": Field("positive", required=True),
+        "slip_distance": Field("positive", required=True), "slip_angle": Field("positive", required=True),
+        "workers": Field("int", required=True)}),
     "tap": Field("mapping", required=True, schema={    # Figure 4-7's tap (sim_check/tap.py)
         "height_fraction": Field("positive", required=True), "speed": Field("positive", required=True),
         "stroke": Field("positive", required=True), "approach": Field("positive", required=True),

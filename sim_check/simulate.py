@@ -15,10 +15,10 @@ import clingo
 import numpy as np
 
 from .bodies import object_model, turned
-from .execute import Outcome, execute
+from .execute import Outcome, PickUp, execute, pick_up
 from .navigation import load_room
 from .params import load_physics
-from .world import FRONT_TURN, Place, build_world, support_parts
+from .world import FRONT_TURN, Place, World, build_world, support_parts
 
 
 def _place(room_place) -> Place:
@@ -68,19 +68,27 @@ def setting(physics: dict, kb, scene, support_place: Place, approach: str, part:
     return Place(float(placed[0]), float(placed[1]), support_place.facing), base
 
 
+def _world(kb, scene, terms: list[str]) -> World:
+    """The scene built for executing ``terms``: the support where the room has it, the object
+    set on it, the robot standing to grasp it from the strategy's approach direction, and the
+    receiver where the room has it (none in a training scene: ``scene.receiver`` is None)."""
+    physics = load_physics(kb.root)
+    room = load_room(kb)
+    receiver_place = _place(room.places[scene.receiver]) if scene.receiver else None
+    steps = [clingo.parse_term(term) for term in terms]
+    approach = str(steps[0].arguments[0]) if steps[0].name == "approach" else "front"
+    target = steps[2].arguments[1] if len(steps) > 2 and steps[2].name == "grasp" else None
+    part = str(target.arguments[0]) if target is not None and target.name == "part" else None
+    object_place, base = setting(physics, kb, scene, _place(room.places[scene.support]), approach, part)
+    return build_world(kb, physics, scene, object_place, receiver_place, base)
+
+
 def simulate(kb, scene, terms: list[str], seed: int = 0, noisy: bool = False, on_step=None, snapshots=None) -> Outcome:
     """Build the scene, execute the 8 step values (terms) and report what physics did.
     ``on_step(world, step_result)`` is called after each step; ``snapshots`` (a
     :class:`sim_check.render.Snapshots`) pictures the scene before, after each step and at the end."""
-    physics = load_physics(kb.root)
-    room = load_room(kb)
-    receiver_place = _place(room.places[scene.receiver])
-    steps = [clingo.parse_term(term) for term in terms]
-    approach = str(steps[0].arguments[0]) if steps[0].name == "approach" else "front"
-    target = steps[2].arguments[1] if steps[2].name == "grasp" else None
-    part = str(target.arguments[0]) if target is not None and target.name == "part" else None
-    object_place, base = setting(physics, kb, scene, _place(room.places[scene.support]), approach, part)
-    world = build_world(kb, physics, scene, object_place, receiver_place, base)
+    world = _world(kb, scene, terms)
+
     def after_step(world, result):
         if snapshots is not None:
             snapshots(world, result)
@@ -94,5 +102,15 @@ def simulate(kb, scene, terms: list[str], seed: int = 0, noisy: bool = False, on
         if snapshots is not None:
             snapshots.final(outcome, world)
         return outcome
+    finally:
+        world.close()
+
+
+def simulate_pick_up(kb, scene, terms: list[str], seed: int = 0, noisy: bool = False) -> PickUp:
+    """Build a training scene (no receiver), execute the first four step values (approach,
+    extend, grasp, retract) and report how the object was held (:func:`sim_check.execute.pick_up`)."""
+    world = _world(kb, scene, terms)
+    try:
+        return pick_up(world, terms[:4], seed=seed, noisy=noisy)
     finally:
         world.close()

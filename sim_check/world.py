@@ -146,7 +146,7 @@ class World:
         with ``surface``, points all over its rigid pieces' surfaces."""
         return np.vstack([self.part_points(part, surface) for part in self.obj.part_names()])
 
-    def _link_pose(self, body: int, link: int) -> tuple[np.ndarray, list[float]]:
+    def link_pose(self, body: int, link: int) -> tuple[np.ndarray, list[float]]:
         if link < 0:
             position, orientation = pb.getBasePositionAndOrientation(body, physicsClientId=self.client)
         else:
@@ -161,7 +161,7 @@ class World:
         for body, pieces in self.obj.pieces.items():
             for link, piece in pieces:
                 if piece.part == part:
-                    position, orientation = self._link_pose(body, link)
+                    position, orientation = self.link_pose(body, link)
                     rotation = np.array(pb.getMatrixFromQuaternion(orientation)).reshape(3, 3)
                     points.append(((piece.surface() if surface else piece.vertices) - piece.centroid) @ rotation.T + position)
         for body in self.obj.rope_links.get(part, []):

@@ -75,6 +75,13 @@ tap:                           # Figure 4-7's tap (sim_check/tap.py). The thesis
   roll_turn: 60                # degrees: ... turning at least this much about the object's own axis
   fall_drop: 2                 # in: a lowest point this far below where it rested has fallen off the support
 
+training:                      # manip train --sim: self-exploration of the Appendix A scenes (sim_check/exploration.py)
+  trials: 3                    # per scene and step value, each with its own seeded perception noise (section 4.10: "three times")
+  hold: 1.0                    # s the object is held still after the retraction before it is judged
+  slip_distance: 0.75          # in: the held part moving further than this in the hand is instability, S = 1 ...
+  slip_angle: 10               # degrees: ... as is turning further than this
+  workers: 2                   # processes the trials run in (this machine has 2 cores); --workers overrides
+
 agreement:                     # manip simcheck --all: which rejections physics can judge
   unjudged:                    # rejections not sampled, and why
     - label: criterion(extension_direction)

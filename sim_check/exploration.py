@@ -1,0 +1,203 @@
+"""Self-exploration (section 7.2.1, issue 5): the training of section 4.10.1 done in simulation.
+
+Every step value the shipped label rules try on an Appendix A scene (``training_label`` in
+``kb/training/labels.lp``: the extensions, the grasps the approach allows, the retractions) is
+tried here in PyBullet, ``training.trials`` times with seeded perception noise, and labelled
+by physics alone with the thesis's rule: S = 0 when the pick-up fails, 1 when it is possible
+but unstable (the held part slips or turns in the hand), 2 when it succeeds with little
+instability. A trial executes the first four steps, so the trained value needs companions
+for the other three; they are the scene's own values of those steps with the same number
+of hands, those the reasoner does not reject first (the trained value itself may be one it
+rejects: physics judges it anyway).
+
+Trials are planned in one process (they need the reasoner), run in ``workers`` processes
+(they need only the knowledge base), and come back in plan order, so the catalogue gets the
+same trials whatever the number of workers.
+"""
+
+from __future__ import annotations
+
+import os
+import zlib
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+from datetime import datetime, timezone
+
+import clingo
+
+from engine.catalogue import derive_catalogue
+from engine.trials import UNTRIED, Trial
+
+from .params import load_physics
+
+#: The steps a training trial executes: approach, extend, grasp, retract.
+PICK_UP_STEPS = 4
+
+
+@dataclass(frozen=True)
+class TrainingScene:
+    """An Appendix A scene as the simulation builds it: no receiver, an approach direction."""
+
+    id: int
+    object: str
+    orientation: str
+    support: str
+    approach: str
+    manipulator: str = "nexi"
+    receiver: None = None
+
+
+@dataclass(frozen=True)
+class PlannedTrial:
+    """One trial to run: the scene, the trained step and value, the four executed values."""
+
+    index: int
+    scene: TrainingScene
+    step: int
+    value: str
+    terms: tuple[str, ...]          # approach, extension, grasp, retraction
+    number: int                     # 1 .. trials
+    seed: int
+    authored: int                   # the label rules' S for this value (for comparison only)
+
+
+@dataclass(frozen=True)
+class Label:
+    """Physics's label of one trial."""
+
+    score: int | None               # None: the simulation became unstable (no label)
+    why: str
+
+
+@dataclass(frozen=True)
+class ExploredTrial:
+    """A planned trial, what physics did, and its label."""
+
+    plan: PlannedTrial
+    label: Label
+    failed_step: int | None
+    slip: float
+    turn: float
+    simulated_seconds: float
+    wall_seconds: float
+
+    def trial(self, when: str) -> Trial:
+        """The catalogue's trial: only the trained step's value, as a training trial has it."""
+        plan = self.plan
+        steps = [UNTRIED] * 8
+        steps[plan.step - 1] = plan.value
+        companions = ", ".join(t for n, t in enumerate(plan.terms, start=1) if n != plan.step)
+        return Trial(plan.scene.object, plan.scene.orientation, plan.scene.support, plan.scene.approach, tuple(steps),
+                     "score", "simulation", score=self.label.score, time=when,
+                     note=f"simulation: {self.label.why}; with {companions}; Appendix A scene {plan.scene.id}; "
+                          f"trial {plan.number}; seed {plan.seed}")
+
+
+def _hands(value: str, hands_of: dict[str, int]) -> int:
+    """How many hands a step value uses: extend(D, H) and grasp(M, T, H) say; a retraction's
+    maneuver has its count in the observations."""
+    term = clingo.parse_term(value)
+    if term.name == "retract":
+        return hands_of.get(str(term.arguments[0]), 0)
+    return term.arguments[-1].number
+
+
+def plan_trials(reasoner, seed: int = 0, scene_ids: set[int] | None = None) -> list[PlannedTrial]:
+    """Every trial of the self-exploration, in catalogue order (scene, step, value, trial)."""
+    physics = load_physics(reasoner.kb.root)
+    catalogue = derive_catalogue(reasoner, "training")
+    planned: list[PlannedTrial] = []
+    for entry in catalogue.scenes:
+        if scene_ids is not None and entry.id not in scene_ids:
+            continue
+        s = entry.scene
+        scene = TrainingScene(entry.id, s.object, s.orientation, s.support, s.factor)
+        answer = reasoner.solve({"object": s.object, "orientation": s.orientation, "support": s.support, "approach": s.factor})
+        labels = sorted(((step, str(value), score) for step, value, score, _ in answer.rows("training_label", 4)),
+                        key=lambda row: (row[0], row[1]))
+        rejected = {(step, str(value)) for step, value, *_ in answer.rows("rejected", 4)}
+        hands_of = {str(maneuver): hands for maneuver, hands in answer.rows("obs_hands", 2)}
+        by_step: dict[int, list[str]] = {}
+        for step, value, _ in labels:
+            by_step.setdefault(step, []).append(value)
+
+        def companion(step: int, hands: int) -> str | None:
+            same = [v for v in by_step.get(step, []) if _hands(v, hands_of) == hands]
+            same.sort(key=lambda v: ((step, v) in rejected, v))
+            return same[0] if same else None
+
+        for step, value, authored in labels:
+            hands = _hands(value, hands_of)
+            terms = [f"approach({s.factor})"]
+            for other in range(2, PICK_UP_STEPS + 1):
+                terms.append(value if other == step else companion(other, hands))
+            if None in terms:
+                continue  # no value of another step with this many hands: nothing to execute it with
+            for number in range(1, physics["training"]["trials"] + 1):
+                trial_seed = zlib.crc32(f"{seed}|{entry.id}|{step}|{value}|{number}".encode())
+                planned.append(PlannedTrial(len(planned), scene, step, value, tuple(terms), number, trial_seed, authored))
+    return planned
+
+
+def label(pick_up, training: dict) -> Label:
+    """The thesis's S (section 4.10.1) from what physics did."""
+    if pick_up.unstable:
+        return Label(None, f"the simulation became unstable ({pick_up.unstable})")
+    if pick_up.failed_step is not None:
+        return Label(0, f"step {pick_up.failed_step} failed: {pick_up.steps[pick_up.failed_step - 1].detail}")
+    if not pick_up.held:
+        return Label(0, "the object was not held after the retraction")
+    if pick_up.slip > training["slip_distance"] or pick_up.turn > training["slip_angle"]:
+        return Label(1, f"held, but it moved {pick_up.slip:.2f} in and turned {pick_up.turn:.1f} deg in the hand")
+    return Label(2, f"held steadily (moved {pick_up.slip:.2f} in, turned {pick_up.turn:.1f} deg in the hand)")
+
+
+# --- running, in this process or in workers ---------------------------------------------------
+
+_KB = None  # the knowledge base a worker process simulates with
+
+
+def _start_worker(loader: tuple) -> None:
+    global _KB
+    from engine.kb import load_kb
+
+    root, descriptors, rules, cache_dir = loader
+    _KB = load_kb(root, descriptors, rules, cache_dir=cache_dir)
+
+
+def _run(kb, planned: PlannedTrial) -> ExploredTrial:
+    from .simulate import simulate_pick_up
+
+    outcome = simulate_pick_up(kb, planned.scene, list(planned.terms), seed=planned.seed, noisy=True)
+    return ExploredTrial(planned, label(outcome, load_physics(kb.root)["training"]), outcome.failed_step, outcome.slip, outcome.turn,
+                         outcome.simulated_seconds, outcome.wall_seconds)
+
+
+def _run_in_worker(planned: PlannedTrial) -> ExploredTrial:
+    return _run(_KB, planned)
+
+
+def explore(kb, planned: list[PlannedTrial], workers: int = 1, loader: tuple | None = None, progress=None) -> list[ExploredTrial]:
+    """Run the planned trials, in ``workers`` processes when more than one (``loader``: the
+    arguments each worker loads the knowledge base with); results in plan order.
+    ``progress(done, total)`` is called as trials finish."""
+    results: list[ExploredTrial] = []
+    if workers <= 1 or len(planned) < 2:
+        for planned_trial in planned:
+            results.append(_run(kb, planned_trial))
+            if progress:
+                progress(len(results), len(planned))
+        return results
+    workers = min(workers, os.cpu_count() or 1, len(planned))
+    with ProcessPoolExecutor(max_workers=workers, initializer=_start_worker, initargs=(loader,)) as pool:
+        for result in pool.map(_run_in_worker, planned, chunksize=4):
+            results.append(result)
+            if progress:
+                progress(len(results), len(planned))
+    return results
+
+
+def catalogue_trials(results: list[ExploredTrial], when: str | None = None) -> list[Trial]:
+    """The labelled trials for the catalogue (unstable simulations are not knowledge: left out)."""
+    when = when or datetime.now(timezone.utc).isoformat(timespec="seconds")
+    return [result.trial(when) for result in results if result.label.score is not None]

@@ -1,0 +1,154 @@
+"""Self-exploration (`manip train --sim`, issue 5 item 5): the Appendix A training done in
+PyBullet, labelled by physics, catalogued with source `simulation`, and the networks learned
+from it; and the comparison of rankings learned from two catalogues."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from engine.comparison import compare_rankings, kendall_tau
+from engine.ranking import network_tables
+from engine.training import dataset_path
+from engine.trials import UNTRIED, TrialStore, read_csv
+from sim_check.exploration import PlannedTrial, TrainingScene, catalogue_trials, explore, label, plan_trials
+from sim_check.execute import PickUp, StepResult
+
+from conftest import KB
+
+TRAINING = {"slip_distance": 0.75, "slip_angle": 10}
+
+
+@pytest.fixture(scope="module")
+def planned(reasoner):
+    return plan_trials(reasoner, seed=0)
+
+
+def test_every_value_the_label_rules_try_is_tried_three_times(planned):
+    authored = read_csv(dataset_path(KB))
+    key = lambda scene, step, value: (scene.object, scene.orientation, scene.support, scene.approach, step, value)
+    tried = sorted(key(p.scene, p.step, p.value) for p in planned)
+    shipped = sorted((t.object, t.orientation, t.support, t.factor, n, v)
+                     for t in authored for n, v in enumerate(t.steps, start=1) if v != UNTRIED)
+    assert tried == shipped and len(planned) == 1296
+    assert len({p.seed for p in planned}) == len(planned)  # each trial its own noise
+
+
+def test_the_trained_value_is_executed_with_companions_of_the_same_hands(planned):
+    for p in planned:
+        assert p.terms[0] == f"approach({p.scene.approach})" and p.terms[p.step - 1] == p.value
+        hands = {term.rstrip(")").rsplit(",", 1)[1] for term in p.terms[1:3]}
+        assert len(hands) == 1, p  # extension and grasp with the same number of hands
+        retract_hands = "1" if "unimanual" in p.terms[3] else "2"
+        assert hands == {retract_hands}, p
+
+
+def test_companions_the_reasoner_accepts_come_first(planned):
+    # the flat plate on the table: the only grasp no criterion rejects is Push and Collect
+    plate = [p for p in planned if p.scene.object == "flat_plate" and p.scene.support == "table"
+             and p.scene.approach == "front" and p.step == 2 and p.value == "extend(forward,2)"]
+    assert plate and all(p.terms[2] == "grasp(push_and_collect,ends,2)" for p in plate)
+    assert all(p.terms[3] == "retract(bimanual_retract_upward)" for p in plate)  # downward is rejected off a table
+
+
+def _pick_up(steps_ok=4, held=True, slip=0.0, turn=0.0, unstable=None) -> PickUp:
+    steps = [StepResult(n, "v", n <= steps_ok, "detail") for n in range(1, min(steps_ok + 1, 4) + 1)]
+    return PickUp(steps, held, slip, turn, unstable, 1.0, 0.1)
+
+
+def test_the_thesis_labelling_rule():
+    assert label(_pick_up(steps_ok=2), TRAINING).score == 0       # a step failed: S = 0
+    assert label(_pick_up(held=False), TRAINING).score == 0       # dropped during the hold
+    assert label(_pick_up(slip=1.0), TRAINING).score == 1         # possible but unstable
+    assert label(_pick_up(turn=15.0), TRAINING).score == 1
+    assert label(_pick_up(slip=0.2, turn=2.0), TRAINING).score == 2
+    unstable = label(_pick_up(unstable="a pose became NaN"), TRAINING)
+    assert unstable.score is None and "unstable" in unstable.why
+
+
+def _chosen(planned, obj, support, step, value):
+    return [p for p in planned if p.scene.object == obj and p.scene.support == support and p.scene.approach == "front"
+            and p.step == step and p.value == value]
+
+
+def test_physics_labels_a_pick_up(kb, planned):
+    held = explore(kb, _chosen(planned, "flat_plate", "table", 3, "grasp(push_and_collect,ends,2)")[:1])[0]
+    assert held.label.score in (1, 2) and held.failed_step is None, held.label
+    stays = explore(kb, _chosen(planned, "flat_plate", "table", 4, "retract(unimanual_retract_downward)")[:1])[0]
+    assert stays.label.score == 0 and stays.failed_step == 4, stays.label  # lowered into the table: it stays behind
+
+
+def test_same_seed_same_labels_in_one_process_or_two(kb, planned):
+    sample = _chosen(planned, "flat_plate", "table", 3, "grasp(push_and_collect,ends,2)") + \
+        _chosen(planned, "box", "table", 3, "grasp(bimanual_power_grab,lateral(any),2)")
+    serial = explore(kb, sample)
+    parallel = explore(kb, sample, workers=2, loader=(KB, [], [], None))
+    assert [(r.label, r.slip, r.turn) for r in serial] == [(r.label, r.slip, r.turn) for r in parallel]
+
+
+def test_catalogued_trials_carry_only_the_trained_value_and_skip_unstable_ones():
+    scene = TrainingScene(20, "flat_plate", "flat", "table", "front")
+    plan = PlannedTrial(0, scene, 3, "grasp(push_and_collect,ends,2)",
+                        ("approach(front)", "extend(forward,2)", "grasp(push_and_collect,ends,2)",
+                         "retract(bimanual_retract_upward)"), 1, 7, 2)
+    from sim_check.exploration import ExploredTrial, Label
+
+    good = ExploredTrial(plan, Label(2, "held steadily"), None, 0.1, 1.0, 2.0, 0.2)
+    unstable = ExploredTrial(plan, Label(None, "the simulation became unstable"), None, 0.0, 0.0, 1.0, 0.1)
+    [trial] = catalogue_trials([good, unstable], when="2026-12-12T00:00:00+00:00")
+    assert trial.steps == ("-", "-", "grasp(push_and_collect,ends,2)", "-", "-", "-", "-", "-")
+    assert (trial.source, trial.outcome, trial.score, trial.factor) == ("simulation", "score", 2, "front")
+    assert "extend(forward,2)" in trial.note and "seed 7" in trial.note
+
+
+def test_manip_train_sim_catalogues_the_trials_and_learns_from_them(run, tmp_path):
+    db = tmp_path / "sim.sqlite3"
+    code, out, err = run("train", "--sim", "--scenes", "20", "--simulation-only", "--db", db, "--json")
+    assert code == 0, err
+    record = json.loads(out)
+    sim = record["simulation"]
+    assert sim["scenes"] == 1 and sim["trials"] == 36 and sim["catalogued"] + sim["unstable"] == 36
+    assert sum(sim["by_score"].values()) == sim["catalogued"] and "self-exploration" in err  # the progress bar
+    assert record["by_source"] == {"simulation": sim["catalogued"]} and record["networks"] == 8
+    store = TrialStore(db)
+    try:
+        trials = store.trials()
+    finally:
+        store.close()
+    assert len(trials) == sim["catalogued"] and {t.source for t in trials} == {"simulation"}
+    assert all(sum(v != UNTRIED for v in t.steps) == 1 for t in trials)
+    assert {(t.steps[3], t.score) for t in trials if t.steps[3] == "retract(bimanual_retract_downward)"} == \
+        {("retract(bimanual_retract_downward)", 0)}
+
+
+def test_manip_train_text_and_bad_input(run, tmp_path, catalogue):
+    code, out, err = run("train", "--db", catalogue)
+    assert code == 0, err
+    assert "networks learned from 1296 catalogued trials" in out and "training 1296" in out
+    code, _, err = run("train", "--sim", "--simulation-only", "--db", catalogue)
+    assert code == 2 and "--simulation-only makes a new catalogue" in err and "exists" in err
+    code, _, err = run("train", "--sim", "--scenes", "999", "--db", tmp_path / "x.sqlite3")
+    assert code == 2 and "no training scene has these ids" in err
+    code, _, err = run("train", "--sim", "--workers", "0", "--db", tmp_path / "y.sqlite3")
+    assert code == 2 and "--workers must be at least 1" in err
+    code, _, err = run("train", "--sim", "--scenes", "2O", "--db", tmp_path / "z.sqlite3")
+    assert code == 2 and "--scenes must be catalogue ids" in err
+
+
+def test_kendall_tau():
+    assert kendall_tau(list("abcd"), list("abcd")) == 1.0
+    assert kendall_tau(list("abcd"), list("dcba")) == -1.0
+    assert kendall_tau(list("abc"), list("bac")) == pytest.approx(1 / 3)
+    assert kendall_tau(["a"], ["a"]) is None
+
+
+def test_rankings_compared_with_themselves_are_the_same(reasoner, catalogue):
+    store = TrialStore(catalogue)
+    try:
+        tables = network_tables(reasoner, store)
+    finally:
+        store.close()
+    compared = compare_rankings(reasoner, tables, tables)
+    assert len(compared) == 33 and all(c.same_rank_1 and c.moved == 0 for c in compared)
+    assert all(c.kendall_tau in (None, 1.0) for c in compared)
