@@ -21,6 +21,7 @@ demo: $(STAMP)
 	$(BIN)/manip plan --object ring_on_rope --orientation upright --support hang --receiver xylo --top 2
 	$(BIN)/manip explain --object box_with_handles --orientation flat --support hang --receiver xylo --step 7
 	$(BIN)/manip simcheck --object box_with_handles --orientation flat --support table --receiver human
+	$(BIN)/manip evaluate --random 12 --seed 3 --noise-scale 6 --workers 2 --out report --db report/trials.sqlite3
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q

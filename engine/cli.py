@@ -7,6 +7,8 @@ import io
 import itertools
 import json
 import sys
+import time
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from typing import Any
 
@@ -777,6 +779,133 @@ def _scene_ids(text: str | None) -> set[int] | None:
         raise KBError(f"--scenes must be catalogue ids separated by commas, e.g. 4,10,31, got {text!r}") from None
 
 
+# --- the evaluation (issue 6) ---------------------------------------------------------------
+
+class Interrupted(KBError):
+    """Ctrl-C or a kill during a run: what is stored stays, --resume continues."""
+
+    exit_code = 130
+
+
+def cmd_evaluate(reasoner: Reasoner, args) -> dict:
+    """Run (or resume) the experiment in simulation and write the report."""
+    from engine.progress import ProgressBar
+    from sim_check.evaluation import load_run, run_scenes, stored_scenes
+    from sim_check.params import load_evaluation
+    from sim_check.report import build_report, write_report
+
+    if args.workers < 1:
+        raise KBError(f"--workers must be at least 1, got {args.workers}")
+    run_file = args.out / "run.json"
+    store = _catalogue(args, reasoner)
+    try:
+        run_id = _resumed_run(run_file, store) if args.resume else _start_run(reasoner, store, args, run_file)
+        settings, tables, histories = load_run(store, run_id)
+        entries = {e.id: e.scene for e in derive_catalogue(reasoner, settings.set).scenes}
+        done = stored_scenes(store, run_id)
+        remaining = [(i, PlanScene(entries[i].object, entries[i].orientation, entries[i].support, entries[i].factor))
+                     for i in settings.scenes if i not in done]
+        rules = list(args.rules) + [pack_file(args.kb, name) for name in args.pack]
+        loader = (reasoner.kb.root, list(args.descriptors), rules, args.cache_dir, args.allow_scripts)
+        started = time.perf_counter()
+        try:
+            run_scenes(reasoner.kb, reasoner, store, settings, tables, histories, remaining, args.workers, loader,
+                       progress=ProgressBar(f"run {run_id}" + (f" (resumed, {len(done)} scenes stored)" if done else "")))
+        except (KeyboardInterrupt, BrokenProcessPool) as error:  # Ctrl-C, or a worker process killed
+            stored = len(stored_scenes(store, run_id))
+            why = "interrupted" if isinstance(error, KeyboardInterrupt) else "a worker process died"
+            raise Interrupted(f"{why}: run {run_id} has the attempts of {stored} scenes stored in {store.path}; "
+                              f"`manip evaluate --resume --out {args.out}` continues it") from None
+        scenes_seconds = time.perf_counter() - started
+        _write_json(run_file, {"run": run_id, "db": str(store.path), "complete": True})
+        report = build_report(reasoner, store, run_id, load_evaluation(reasoner.kb.root)["thesis"])
+        paths = write_report(report, args.out)
+    finally:
+        store.close()
+    record = report.record()
+    overall = record["figures"]["overall"]
+    thesis = report.thesis
+    percent = lambda v: "-" if v is None else f"{100 * v:.0f} %"
+    noise = "off" if not settings.noise else "on" + (f" (x{settings.noise:g})" if settings.noise != 1 else "")
+    lines = [f"run {run_id}: {len(settings.scenes)} scenes of the {settings.set} set, seed {settings.seed}, perception noise "
+             f"{noise}; {overall['attempts']} attempts (the thesis: {thesis['trials']} trials)",
+             f"  overall success   {percent(overall['overall_success']):>5}   (thesis {percent(thesis['overall_success'])})",
+             f"  pick-up success   {percent(overall['pick_up_success']):>5}   (thesis {percent(thesis['pick_up_success'])})",
+             f"  delivery success  {percent(overall['delivery_success']):>5}   (thesis {percent(thesis['delivery_success'])}, of those picked up)",
+             f"  failures: perception {percent(overall['sensor_failures'])}, poor strategy {percent(overall['strategy_failures'])}"
+             f"   (thesis {percent(thesis['sensor_failures'])} / {percent(thesis['strategy_failures'])})"]
+    rows = [{"id": r["id"], "object": r["object"], "orientation": r["orientation"], "support": r["support"],
+             "receiver": r["receiver"], "attempts": ", ".join(r["outcomes"]) or "-", "result": r["result"]}
+            for r in record["scenes"]]
+    lines.append(_table(rows, ["id", "object", "orientation", "support", "receiver", "attempts", "result"]))
+    if report.moved:
+        lines.append(f"{len(report.moved)} strategies changed rank with the attempts recorded (the report lists them)")
+    lines.append(f"report: {', '.join(str(p) for p in paths[:3])} and {len(paths) - 3} PNG plots")
+    record["files"] = [str(p) for p in paths]
+    record["timing"] = {"scenes_run": len(remaining), "workers": args.workers, "scenes_wall_seconds": round(scenes_seconds, 2)}
+    return {"text": "\n".join(lines), "json": record}
+
+
+def _start_run(reasoner: Reasoner, store: TrialStore, args, run_file) -> str:
+    """A new run of the chosen scenes; refused over an unfinished run in the same --out."""
+    from sim_check.evaluation import new_run
+
+    if run_file.exists():
+        previous = _read_run_file(run_file)
+        if not previous.get("complete"):
+            raise KBError(f"{args.out} holds the unfinished run {previous.get('run')}: --resume continues it, "
+                          f"or give another --out")
+    catalogue = derive_catalogue(reasoner, args.set)
+    if args.random is not None:
+        entries = draw(catalogue, args.random, args.seed)
+    else:
+        ids = _scene_ids(args.scenes)
+        entries = [e for e in catalogue.scenes if ids is None or e.id in ids]
+        if not entries:
+            raise KBError(f"--scenes {args.scenes}: no {args.set} scene has these ids")
+    scenes = [(e.id, PlanScene(e.scene.object, e.scene.orientation, e.scene.support, e.scene.factor)) for e in entries]
+    if args.noise_scale < 0:
+        raise KBError(f"--noise-scale must be 0 or more, got {args.noise_scale:g}")
+    noise = 0.0 if args.no_noise else args.noise_scale
+    settings = new_run(store, reasoner, args.set, scenes, args.seed, noise, stderr_progress)
+    _write_json(run_file, {"run": settings.run_id, "db": str(store.path), "complete": False})
+    return settings.run_id
+
+
+def _resumed_run(run_file, store: TrialStore) -> str:
+    from sim_check.evaluation import load_run
+
+    if not run_file.exists():
+        raise KBError(f"--resume: {run_file} does not exist: there is no run to continue there")
+    state = _read_run_file(run_file)
+    if state.get("db") != str(store.path):
+        raise KBError(f"--resume: run {state.get('run')} is stored in {state.get('db')}: give --db {state.get('db')}")
+    if load_run(store, state.get("run", "")) is None:
+        raise KBError(f"--resume: {store.path} has no run {state.get('run')!r}")
+    return state["run"]
+
+
+def _read_run_file(path) -> dict:
+    try:
+        state = json.loads(path.read_text())
+    except (OSError, ValueError) as error:
+        raise KBError(f"{path}: not a run file of manip evaluate ({error})") from None
+    if not isinstance(state, dict):
+        raise KBError(f"{path}: not a run file of manip evaluate")
+    return state
+
+
+def _write_json(path, data: dict) -> None:
+    """Write a small JSON file atomically (a kill leaves the old one or the new one)."""
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        partial = path.with_name(path.name + ".partial")
+        partial.write_text(json.dumps(data, indent=2) + "\n")
+        partial.replace(path)
+    except OSError as error:
+        raise KBError(f"--out: cannot write {path}: {error.strerror or error}") from None
+
+
 # --- trials -----------------------------------------------------------------------------------
 
 def cmd_trials(args, reasoner: Reasoner | None = None) -> dict:
@@ -870,5 +999,5 @@ def cmd_console(reasoner: Reasoner, args) -> dict:
 
 COMMANDS = {"scenes": cmd_scenes, "repertoire": cmd_repertoire, "affordances": cmd_affordances, "query": cmd_query,
             "plan": cmd_plan, "explain": cmd_explain, "bn": cmd_bn, "feedback": cmd_feedback, "console": cmd_console,
-            "navigate": cmd_navigate, "simcheck": cmd_simcheck, "train": cmd_train,
+            "navigate": cmd_navigate, "simcheck": cmd_simcheck, "train": cmd_train, "evaluate": cmd_evaluate,
             "trials": lambda reasoner, args: cmd_trials(args, reasoner)}

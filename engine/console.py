@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from typing import TextIO
 
 from .catalogue import derive_catalogue, draw
-from .protocol import after, attempt_trial
+from .protocol import attempt_trial, run_protocol
 from .ranking import network_tables, rank_plan, strategy_terms
 from .reasoner import Reasoner
 from .render import plan_table
@@ -57,26 +57,22 @@ def run_console(reasoner: Reasoner, store: TrialStore, set_name: str, count: int
             continue
         ranked = rank_plan(reasoner, result, store, network_tables(reasoner, store))
         names = dict(reasoner.solve({"object": s.object}).rows("step_name", 2))
-        current, retried, failed = ranked[0], False, set()
-        while True:
+        def observe(current, retried) -> str:
             say(f"  try rank {current.rank}" + (" again after recalibration" if retried else "") + ":")
             for line in plan_table(current.strategy, names):
                 say("  " + line)
-            verdict = _ask(input, output)
-            if verdict == "quit":
-                record.result = record.result if record.attempts else "not tried"
-                return records
+            return _ask(input, output)
+
+        def on_attempt(current, verdict, retried, move) -> None:
             store.record(attempt_trial(scene, current, verdict, source, note=f"console; {set_name} scene {entry.id}"))
             record.attempts.append({"rank": current.rank, "outcome": verdict, "steps": list(strategy_terms(current.strategy))})
-            move = after(verdict, current, ranked, retried, failed)
             say(f"  recorded: {verdict}. {move.message}")
-            if move.action == "next_rank":
-                failed.add(strategy_terms(current.strategy))
-            if move.strategy is None:
-                record.result = move.action
-                break
-            retried = move.action == "retry"
-            current = move.strategy
+
+        ended = run_protocol(ranked, observe, on_attempt)
+        if ended == "quit":
+            record.result = record.result if record.attempts else "not tried"
+            return records
+        record.result = ended
     return records
 
 

@@ -131,6 +131,23 @@ def get_parser() -> argparse.ArgumentParser:
                             "from the shipped training data alone")
     _db(train)
 
+    evaluate = commands.add_parser("evaluate", help="the thesis's experiment in simulation: plan, rank, execute with "
+                                                    "perception noise, correct errors (section 4.10.4); a report")
+    _common(evaluate)
+    evaluate.add_argument("--set", default="experiment", help="scene set (default: experiment, the 60 of Appendix E)")
+    evaluate.add_argument("--random", type=int, metavar="N", help="N scenes drawn at random (the thesis drew 12 per experiment)")
+    evaluate.add_argument("--scenes", metavar="IDS", help="only these catalogue ids, e.g. 4,10,31")
+    evaluate.add_argument("--seed", type=int, default=0, help="seed of the draw and of the perception noise (default: 0)")
+    evaluate.add_argument("--no-noise", action="store_true", help="perception noise off (every failure is then the strategy's)")
+    evaluate.add_argument("--noise-scale", type=float, default=1.0, metavar="X",
+                          help="perception noise X times kb/sim/physics.yaml's (default: 1)")
+    evaluate.add_argument("--out", type=Path, default=Path("report"), metavar="DIR",
+                          help="where the report goes, and the run's state for --resume (default: ./report)")
+    evaluate.add_argument("--workers", type=int, default=1, metavar="N",
+                          help="scenes run in N processes (default: 1); the results are the same for any N")
+    evaluate.add_argument("--resume", action="store_true", help="continue the interrupted run of --out")
+    _db(evaluate)
+
     trials = commands.add_parser("trials", help="the trial catalogue: import, export, count (SQLite); author the training data")
     _common(trials)
     trials.add_argument("action", choices=("import", "export", "count", "author"),

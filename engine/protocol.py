@@ -57,6 +57,29 @@ def after(outcome: str, tried: RankedStrategy, ranked: list[RankedStrategy], ret
     return Next("next_rank", f"poor strategy: reset the scene and try rank {remaining[0].rank}", remaining[0])
 
 
+def run_protocol(ranked: list[RankedStrategy], observe, on_attempt, max_attempts: int | None = None) -> str:
+    """Run the protocol in one scene from its rank-1 strategy. ``observe(strategy, retried)``
+    gives each attempt's outcome (or ``"quit"``); ``on_attempt(strategy, outcome, retried,
+    move)`` is told of each. Returns how the scene ended: ``done``, ``sensor_failure``,
+    ``exhausted``, ``gave_up`` (``max_attempts`` reached) or ``quit``."""
+    current, retried, failed, attempts = ranked[0], False, set(), 0
+    while True:
+        outcome = observe(current, retried)
+        if outcome == "quit":
+            return "quit"
+        attempts += 1
+        move = after(outcome, current, ranked, retried, failed)
+        on_attempt(current, outcome, retried, move)
+        if move.action == "next_rank":
+            failed.add(strategy_terms(current.strategy))
+        if move.strategy is None:
+            return move.action
+        if max_attempts is not None and attempts >= max_attempts:
+            return "gave_up"
+        retried = move.action == "retry"
+        current = move.strategy
+
+
 def retry_pending(executions: list[tuple[tuple[str, ...], str]], terms: tuple[str, ...]) -> bool:
     """Whether the latest attempts in a scene leave a sensor-error retry of ``terms`` open: the
     last attempt was an odd-numbered run of sensor errors of that strategy."""

@@ -105,9 +105,7 @@ def _learn_tables(reasoner: Reasoner, store: TrialStore, folder: Path, progress)
         model = learn(spec, rows, domains, [], equivalent_sample_size=ess)
         write_network(model, partial / f"step{spec.step}_{spec.name}.xml")
         tables[spec.step] = _table_of(spec, model, rows)
-    (partial / "tables.json").write_text(json.dumps(
-        {str(step): {"name": t.name, "parents": list(t.parents), "trials": t.trials,
-                     "columns": [[list(k), list(v)] for k, v in t.columns.items()]} for step, t in tables.items()}))
+    (partial / "tables.json").write_text(json.dumps(tables_to_json(tables)))
     try:
         partial.rename(folder)  # atomic: a reader sees all of the tables or none
     except OSError:  # another process got there first with the same tables
@@ -131,7 +129,17 @@ def _table_of(spec: NetworkSpec, model, rows: list[dict[str, str]]) -> SuccessTa
 
 
 def _read_tables(path: Path) -> dict[int, SuccessTable]:
-    data = json.loads(path.read_text())
+    return tables_from_json(json.loads(path.read_text()))
+
+
+def tables_to_json(tables: dict[int, SuccessTable]) -> dict:
+    """Success tables as JSON (the networks' cache, an evaluation run's snapshot)."""
+    return {str(step): {"name": t.name, "parents": list(t.parents), "trials": t.trials,
+                        "columns": [[list(k), list(v)] for k, v in t.columns.items()]} for step, t in tables.items()}
+
+
+def tables_from_json(data: dict) -> dict[int, SuccessTable]:
+    """Success tables back from :func:`tables_to_json`."""
     return {int(step): SuccessTable(int(step), t["name"], tuple(t["parents"]),
                                     {tuple(k): tuple(v) for k, v in t["columns"]}, t["trials"])
             for step, t in data.items()}

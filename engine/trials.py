@@ -14,6 +14,7 @@ this catalogue's is refused and left untouched.
 from __future__ import annotations
 
 import csv
+import json
 import os
 import sqlite3
 from contextlib import contextmanager
@@ -27,7 +28,7 @@ import clingo
 from .errors import KBError
 
 #: Version of the schema below, kept in SQLite's ``user_version``.
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
 
 _SCHEMA = """
 CREATE TABLE scenes (
@@ -56,7 +57,26 @@ CREATE TABLE trials (
     CHECK ((outcome = 'failure') = (failure_mode IS NOT NULL))
 );
 """
-_TABLES = {"scenes", "strategies", "trials"}
+#: Version 2 adds the evaluation runs (``manip evaluate``) and what each attempt of one saw;
+#: a version 1 catalogue is migrated in one transaction when opened.
+_SCHEMA_2 = """
+CREATE TABLE runs (
+    id TEXT PRIMARY KEY,
+    started TEXT NOT NULL,
+    parameters TEXT NOT NULL            -- JSON: the run's scenes, seed, noise, networks
+);
+CREATE TABLE attempts (
+    trial_id INTEGER PRIMARY KEY REFERENCES trials(id),
+    run_id TEXT NOT NULL REFERENCES runs(id),
+    scene INTEGER NOT NULL,             -- the scene's catalogue id
+    attempt INTEGER NOT NULL,           -- 1, 2, ... within the scene
+    rank INTEGER NOT NULL,              -- the strategy's rank when it was tried
+    detail TEXT NOT NULL,               -- JSON: what the simulation saw
+    UNIQUE (run_id, scene, attempt)
+);
+"""
+_TABLES_1 = {"scenes", "strategies", "trials"}
+_TABLES = _TABLES_1 | {"runs", "attempts"}
 
 #: A step value a trial did not try (a training trial tries one step).
 UNTRIED = "-"
@@ -81,6 +101,17 @@ class Trial:
     failure_mode: str | None = None
     time: str | None = None
     note: str | None = None
+
+
+@dataclass(frozen=True)
+class Attempt:
+    """One attempt of an evaluation run: the catalogued trial, its number in the scene, the
+    strategy's rank when tried, and what the simulation saw (JSON-able)."""
+
+    trial: Trial
+    number: int
+    rank: int
+    detail: dict
 
 
 def default_path() -> Path:
@@ -108,13 +139,17 @@ class TrialStore:
         if version == 0 and not tables:
             with self.transaction() as db:
                 if not self._schema()[1]:  # another process may have created it meanwhile
-                    for statement in _SCHEMA.split(";"):
-                        if statement.strip():
-                            db.execute(statement)
+                    self._execute_all(db, _SCHEMA + _SCHEMA_2)
                     db.execute(f"PRAGMA user_version = {SCHEMA_VERSION}")
                     for trial in (seed() if seed else ()):
                         self._insert(db, trial)
                     self.created = True
+            version, tables = self._schema()
+        if version == 1 and tables == _TABLES_1:
+            with self.transaction() as db:
+                if self._schema()[0] == 1:  # not migrated by another process meanwhile
+                    self._execute_all(db, _SCHEMA_2)
+                    db.execute(f"PRAGMA user_version = {SCHEMA_VERSION}")
             version, tables = self._schema()
         if version != SCHEMA_VERSION or not _TABLES <= tables:
             self._db.close()
@@ -123,6 +158,12 @@ class TrialStore:
                           f"this manip reads version {SCHEMA_VERSION}: refused, the file is left as it is")
         self._db.execute("PRAGMA journal_mode = WAL")
         self._db.execute("PRAGMA foreign_keys = ON")
+
+    @staticmethod
+    def _execute_all(db: sqlite3.Connection, script: str) -> None:
+        for statement in script.split(";"):
+            if statement.strip():
+                db.execute(statement)
 
     def _schema(self) -> tuple[int, set[str]]:
         version = self._db.execute("PRAGMA user_version").fetchone()[0]
@@ -209,6 +250,41 @@ class TrialStore:
         for steps, what in self.scene_executions(obj, orientation, support, factor):
             result.setdefault(steps, {"success": 0, "poor_strategy": 0, "sensor_error": 0})[what] += 1
         return result
+
+    # --- evaluation runs (manip evaluate) -----------------------------------------------------
+    def start_run(self, run_id: str, parameters: dict) -> None:
+        """Record a new evaluation run and its parameters (JSON)."""
+        with self.transaction() as db:
+            db.execute("INSERT INTO runs (id, started, parameters) VALUES (?, ?, ?)",
+                       (run_id, datetime.now(timezone.utc).isoformat(timespec="seconds"), json.dumps(parameters)))
+
+    def run_parameters(self, run_id: str) -> dict | None:
+        """The parameters a run was started with (None: no such run)."""
+        row = self._db.execute("SELECT parameters FROM runs WHERE id = ?", (run_id,)).fetchone()
+        return json.loads(row[0]) if row else None
+
+    def runs(self) -> list[tuple[str, str]]:
+        """Every evaluation run: its id and when it started, oldest first."""
+        return [tuple(row) for row in self._db.execute("SELECT id, started FROM runs ORDER BY started, rowid")]
+
+    def record_attempts(self, run_id: str, scene: int, attempts: Iterable[Attempt]) -> None:
+        """Store a scene's attempts (each a trial and what the simulation saw) in one
+        transaction: a run interrupted in a scene has all of its attempts or none."""
+        with self.transaction() as db:
+            for attempt in attempts:
+                trial_id = self._insert(db, attempt.trial)
+                db.execute("INSERT INTO attempts (trial_id, run_id, scene, attempt, rank, detail) VALUES (?, ?, ?, ?, ?, ?)",
+                           (trial_id, run_id, scene, attempt.number, attempt.rank, json.dumps(attempt.detail)))
+
+    def run_attempts(self, run_id: str) -> list[tuple[int, Attempt]]:
+        """A run's attempts with their scenes, in scene and attempt order."""
+        rows = self._db.execute(
+            "SELECT a.scene, a.attempt, a.rank, a.detail, s.object, s.orientation, s.support, s.factor, g.step1, g.step2,"
+            " g.step3, g.step4, g.step5, g.step6, g.step7, g.step8, t.outcome, t.score, t.failure_mode, t.source, t.time,"
+            " t.note FROM attempts a JOIN trials t ON a.trial_id = t.id JOIN strategies g ON t.strategy_id = g.id"
+            " JOIN scenes s ON g.scene_id = s.id WHERE a.run_id = ? ORDER BY a.scene, a.attempt", (run_id,))
+        return [(r[0], Attempt(Trial(r[4], r[5], r[6], r[7], tuple(r[8:16]), r[16], r[19], r[17], r[18], r[20], r[21]),
+                               r[1], r[2], json.loads(r[3]))) for r in rows]
 
     def count(self) -> int:
         """How many trials are stored."""

@@ -57,19 +57,24 @@ class Outcome:
 class _Perception:
     """Perception noise: where the object is believed to be, and each hand's placement bias."""
 
-    def __init__(self, physics: dict, seed: int, noisy: bool):
+    def __init__(self, physics: dict, seed: int, noisy: bool | float, recalibrated: bool = False):
         rng = np.random.default_rng(seed)
         noise = physics["noise"]
-        scale = 1.0 if noisy else 0.0
+        scale = float(noisy)  # True: the noise of physics.yaml; a number scales it
         self.object_offset = rng.normal(0, noise["object_position"] * scale, 3)
         self.hand_bias = {side: rng.normal(0, noise["hand_position"] * scale, 3) for side in ("left", "right")}
+        if recalibrated:  # section 4.10.4: after a sensor error the hands are recalibrated
+            self.hand_bias = {side: np.zeros(3) for side in self.hand_bias}
 
 
-def execute(world: World, terms: list[str], seed: int = 0, noisy: bool = False, on_step=None) -> Outcome:
-    """Execute the 8 step values (terms, as the catalogue stores them) in ``world``."""
+def execute(world: World, terms: list[str], seed: int = 0, noisy: bool | float = False, on_step=None,
+            recalibrated: bool = False) -> Outcome:
+    """Execute the 8 step values (terms, as the catalogue stores them) in ``world``. ``noisy``:
+    perception noise (True: as kb/sim/physics.yaml has it; a number scales it);
+    ``recalibrated`` clears the hands' placement bias (the object's pose error stays)."""
     started = time.perf_counter()
     values = [clingo.parse_term(t) for t in terms]
-    perception = _Perception(world.physics, seed, noisy)
+    perception = _Perception(world.physics, seed, noisy, recalibrated)
     runner = _Runner(world, values, perception)
     results: list[StepResult] = []
     for number, value in enumerate(values, start=1):

@@ -78,3 +78,28 @@ def load_physics(kb_root: Path) -> dict:
     if data["tap"]["height_fraction"] > 1:
         raise validator.fail("tap.height_fraction", "must be a fraction of the object's height (at most 1)")
     return data
+
+
+EVALUATION = {
+    "kind": Field("enum", required=True, choices=("evaluation",)),
+    "protocol": Field("mapping", required=True, schema={
+        "max_attempts": Field("int", required=True), "scenes_per_experiment": Field("int", required=True)}),
+    "thesis": Field("mapping", required=True, schema={
+        "trials": Field("int", required=True), "experiments": Field("int", required=True),
+        **{name: Field("nonnegative", required=True) for name in (
+            "overall_success", "pick_up_success", "delivery_success", "sensor_failures", "strategy_failures")}}),
+}
+
+
+def load_evaluation(kb_root: Path) -> dict:
+    """``kb/sim/evaluation.yaml`` checked: the evaluation protocol's settings and the thesis's figures."""
+    path = Path(kb_root) / "sim" / "evaluation.yaml"
+    data = read_yaml(path)
+    validator = Validator(path, "evaluation")
+    validator.check_mapping(data, EVALUATION)
+    if data["protocol"]["max_attempts"] < 1:
+        raise validator.fail("protocol.max_attempts", "must be at least 1")
+    for name, share in data["thesis"].items():
+        if name not in ("trials", "experiments") and share > 1:
+            raise validator.fail(f"thesis.{name}", f"is a share (0 to 1), got {share}")
+    return data

@@ -83,10 +83,12 @@ def _world(kb, scene, terms: list[str]) -> World:
     return build_world(kb, physics, scene, object_place, receiver_place, base)
 
 
-def simulate(kb, scene, terms: list[str], seed: int = 0, noisy: bool = False, on_step=None, snapshots=None) -> Outcome:
+def simulate(kb, scene, terms: list[str], seed: int = 0, noisy: bool | float = False, on_step=None, snapshots=None,
+             recalibrated: bool = False) -> Outcome:
     """Build the scene, execute the 8 step values (terms) and report what physics did.
     ``on_step(world, step_result)`` is called after each step; ``snapshots`` (a
-    :class:`sim_check.render.Snapshots`) pictures the scene before, after each step and at the end."""
+    :class:`sim_check.render.Snapshots`) pictures the scene before, after each step and at the end;
+    ``recalibrated``: the hands' placement bias cleared (a retry after a sensor error)."""
     world = _world(kb, scene, terms)
 
     def after_step(world, result):
@@ -98,7 +100,7 @@ def simulate(kb, scene, terms: list[str], seed: int = 0, noisy: bool = False, on
     try:
         if snapshots is not None:
             snapshots.start(world)
-        outcome = execute(world, terms, seed=seed, noisy=noisy, on_step=after_step)
+        outcome = execute(world, terms, seed=seed, noisy=noisy, on_step=after_step, recalibrated=recalibrated)
         if snapshots is not None:
             snapshots.final(outcome, world)
         return outcome

@@ -77,21 +77,23 @@ def kb_copy(tmp_path) -> Path:
     return target
 
 
+def run_manip(*args) -> tuple[int, str, str]:
+    """Run ``manip`` in process: (exit status, stdout, stderr)."""
+    from engine.cli import main
+
+    out, err = io.StringIO(), io.StringIO()
+    with redirect_stdout(out), redirect_stderr(err):
+        try:
+            code = main([str(a) for a in args])
+        except SystemExit as exit_:  # argparse usage errors
+            code = exit_.code
+    return code, out.getvalue(), err.getvalue()
+
+
 @pytest.fixture
 def run(cache_dir, data_dir):
     """Run ``manip`` in process: returns (exit status, stdout, stderr)."""
-    from engine.cli import main
-
-    def runner(*args: str) -> tuple[int, str, str]:
-        out, err = io.StringIO(), io.StringIO()
-        with redirect_stdout(out), redirect_stderr(err):
-            try:
-                code = main([str(a) for a in args])
-            except SystemExit as exit_:  # argparse usage errors
-                code = exit_.code
-        return code, out.getvalue(), err.getvalue()
-
-    return runner
+    return run_manip
 
 
 def read_csv(name: str) -> list[dict]:

@@ -137,3 +137,27 @@ def test_a_newer_or_unknown_schema_is_refused_and_not_altered(tmp_path, run):
     connection.close()
     with pytest.raises(KBError, match="an unknown database schema"):
         TrialStore(unknown)
+
+
+def test_a_version_1_catalogue_is_migrated_and_keeps_its_trials(tmp_path):
+    from engine import trials as module
+
+    old = tmp_path / "v1.sqlite3"
+    connection = sqlite3.connect(old)
+    for statement in module._SCHEMA.split(";"):
+        if statement.strip():
+            connection.execute(statement)
+    connection.execute("INSERT INTO scenes (object, orientation, support, factor) VALUES ('box', 'flat', 'floor', 'bin')")
+    connection.execute("INSERT INTO strategies (scene_id, step1, step2, step3, step4, step5, step6, step7, step8) "
+                       "VALUES (1, 'a', 'b', 'c', 'd', 'e', 'f', 'g', 'h')")
+    connection.execute("INSERT INTO trials (strategy_id, outcome, source, time) VALUES (1, 'success', 'user', 'now')")
+    connection.execute("PRAGMA user_version = 1")
+    connection.commit()
+    connection.close()
+    store = TrialStore(old)
+    try:
+        store.start_run("r1", {"scenes": [1]})
+        assert store.count() == 1 and store.run_parameters("r1") == {"scenes": [1]} and store.runs()[0][0] == "r1"
+    finally:
+        store.close()
+    assert sqlite3.connect(old).execute("PRAGMA user_version").fetchone()[0] == module.SCHEMA_VERSION == 2

@@ -1,0 +1,189 @@
+"""The thesis's experiment in simulation (chapter 6, issue 6): plan, rank, execute with
+perception noise, and the error-correction protocol of section 4.10.4.
+
+Each scene starts from its rank-1 strategy. An attempt that fails is run again without noise:
+if the noise-free run delivers, the failure came from perception (a sensor error: the hands
+are recalibrated — their placement bias cleared — and the same strategy is retried); if not,
+the strategy is poor and the next rank is tried. Every attempt is a trial in the catalogue
+(source ``experiment``) with what the simulation saw.
+
+A run ranks every scene with the networks learned from the catalogue as it was when the run
+started (kept with the run) and each scene's own execution history, so scenes are
+independent: they run in any number of worker processes with the same results, and a scene's
+attempts are stored in one transaction, so an interrupted run loses no recorded attempt and
+``--resume`` runs only the scenes it has not stored.
+"""
+
+from __future__ import annotations
+
+import os
+import uuid
+import zlib
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, field
+
+from engine.protocol import attempt_trial, run_protocol
+from engine.ranking import network_tables, rank, strategy_terms, tables_from_json, tables_to_json
+from engine.strategies import PlanScene, plan as plan_scene
+from engine.trials import Attempt, TrialStore
+
+from .params import load_evaluation
+
+
+@dataclass(frozen=True)
+class RunSettings:
+    """What a run does: its scenes (catalogue ids, in order), seed, perception noise (a scale of
+    kb/sim/physics.yaml's: 0 off, 1 as given) and attempt limit."""
+
+    run_id: str
+    set: str
+    scenes: tuple[int, ...]
+    seed: int
+    noise: float
+    max_attempts: int
+
+    def record(self) -> dict:
+        return {"run": self.run_id, "set": self.set, "scenes": list(self.scenes), "seed": self.seed,
+                "noise": self.noise, "max_attempts": self.max_attempts}
+
+
+@dataclass
+class SceneRun:
+    """One scene of a run: how it ended and its attempts."""
+
+    id: int
+    scene: PlanScene
+    strategies: int                   # feasible strategies; 0: impossible
+    result: str                       # done, sensor_failure, exhausted, gave_up, impossible
+    attempts: list[Attempt] = field(default_factory=list)
+
+
+def new_run(store: TrialStore, reasoner, set_name: str, scenes: list[tuple[int, PlanScene]], seed: int,
+            noise: float = 1.0, progress=None) -> RunSettings:
+    """Start a run: its settings, the networks as the catalogue has them now and each scene's
+    execution history, stored with the run so a resumed run ranks as the first sitting did."""
+    settings = RunSettings(uuid.uuid4().hex[:12], set_name, tuple(i for i, _ in scenes), seed, noise,
+                           load_evaluation(reasoner.kb.root)["protocol"]["max_attempts"])
+    tables = network_tables(reasoner, store, progress)
+    histories = {str(i): [[list(terms), counts] for terms, counts in store.executions(*_where(scene)).items()]
+                 for i, scene in scenes}
+    store.start_run(settings.run_id, {**settings.record(), "networks": tables_to_json(tables), "histories": histories})
+    return settings
+
+
+def load_run(store: TrialStore, run_id: str) -> tuple[RunSettings, dict, dict] | None:
+    """A stored run's settings, networks and histories (None if the catalogue has no such run)."""
+    data = store.run_parameters(run_id)
+    if data is None:
+        return None
+    settings = RunSettings(data["run"], data["set"], tuple(data["scenes"]), data["seed"], data["noise"], data["max_attempts"])
+    histories = {int(i): {tuple(terms): counts for terms, counts in rows} for i, rows in data["histories"].items()}
+    return settings, tables_from_json(data["networks"]), histories
+
+
+def _where(scene: PlanScene) -> tuple[str, str, str, str]:
+    return scene.object, scene.orientation, scene.support, scene.receiver
+
+
+def attempt_seed(seed: int, scene_id: int, attempt: int) -> int:
+    """The perception noise of one attempt: fixed by the run's seed, the scene and the attempt."""
+    return zlib.crc32(f"{seed}|{scene_id}|{attempt}".encode())
+
+
+def run_scene(kb, reasoner, settings: RunSettings, scene_id: int, scene: PlanScene, tables: dict, history: dict) -> SceneRun:
+    """Plan, rank and execute one scene under the error-correction protocol."""
+    from .simulate import simulate
+
+    result = plan_scene(reasoner, scene)
+    if result.impossible:
+        return SceneRun(scene_id, result.scene, 0, "impossible")
+    ranked = rank(reasoner, result, tables, history)
+    run = SceneRun(scene_id, result.scene, len(ranked), "")
+    noise_free: dict[tuple[str, ...], object] = {}
+    seen: list[tuple] = []
+
+    def observe(current, retried) -> str:
+        terms = strategy_terms(current.strategy)
+        seed = attempt_seed(settings.seed, scene_id, len(run.attempts) + 1)
+        outcome = simulate(kb, result.scene, list(terms), seed=seed, noisy=settings.noise, recalibrated=retried)
+        clean = None
+        if not outcome.success:
+            if not settings.noise:
+                clean = outcome
+            elif terms not in noise_free:
+                noise_free[terms] = simulate(kb, result.scene, list(terms))
+            clean = clean or noise_free[terms]
+        verdict = "success" if outcome.success else "sensor-error" if clean.success else "poor-strategy"
+        seen.append((outcome, clean, seed))
+        return verdict
+
+    def on_attempt(current, verdict, retried, move) -> None:
+        outcome, clean, seed = seen[-1]
+        number = len(run.attempts) + 1
+        picked_up = len(outcome.steps) >= 4 and all(step.ok for step in outcome.steps[:4])
+        detail = {"picked_up": picked_up, "delivered": outcome.success, "final": outcome.final, "detail": outcome.detail,
+                  "failed_step": outcome.failed_step, "noise_free": None if clean is None else clean.final,
+                  "recalibrated": retried, "seed": seed, "next": move.action,
+                  "simulated_seconds": outcome.simulated_seconds}
+        trial = attempt_trial(result.scene, current, verdict, "experiment",
+                              note=f"manip evaluate run {settings.run_id}; {settings.set} scene {scene_id}; attempt {number}"
+                                   + ("; retry after recalibration" if retried else ""))
+        run.attempts.append(Attempt(trial, number, current.rank, detail))
+
+    run.result = run_protocol(ranked, observe, on_attempt, settings.max_attempts)
+    return run
+
+
+# --- running the scenes, here or in worker processes -----------------------------------------
+
+_WORKER: dict = {}
+
+
+def _start_worker(loader: tuple) -> None:
+    from engine.kb import load_kb
+    from engine.reasoner import Reasoner
+
+    root, descriptors, rules, cache_dir, allow_scripts = loader
+    kb = load_kb(root, descriptors, rules, cache_dir=cache_dir)
+    _WORKER.update(kb=kb, reasoner=Reasoner(kb, allow_scripts=allow_scripts))
+
+
+def _run_in_worker(job: tuple) -> SceneRun:
+    return run_scene(_WORKER["kb"], _WORKER["reasoner"], *job)
+
+
+def run_scenes(kb, reasoner, store: TrialStore, settings: RunSettings, tables: dict, histories: dict,
+               scenes: list[tuple[int, PlanScene]], workers: int = 1, loader: tuple | None = None,
+               progress=None) -> list[SceneRun]:
+    """Run the scenes (in ``workers`` processes when more than one; ``loader``: what each worker
+    loads the knowledge base with) and store each scene's attempts as it finishes, in scene
+    order; ``progress(done, total, what)`` is told of each."""
+    jobs = [(settings, i, scene, tables, histories.get(i, {})) for i, scene in scenes]
+    done: list[SceneRun] = []
+
+    def finished(run: SceneRun) -> None:
+        if run.attempts:
+            store.record_attempts(settings.run_id, run.id, run.attempts)
+        done.append(run)
+        if progress:
+            progress(len(done), len(jobs), f"scene {run.id}: {run.result}")
+
+    if workers <= 1 or len(jobs) < 2:
+        for job in jobs:
+            finished(run_scene(kb, reasoner, *job))
+        return done
+    pool = ProcessPoolExecutor(max_workers=min(workers, os.cpu_count() or 1, len(jobs)), initializer=_start_worker,
+                               initargs=(loader,))
+    try:
+        for run in pool.map(_run_in_worker, jobs):
+            finished(run)
+    except BaseException:  # Ctrl-C or a failure: what is stored stays; drop the rest at once
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown()
+    return done
+
+
+def stored_scenes(store: TrialStore, run_id: str) -> set[int]:
+    """The scenes of a run whose attempts are stored (a scene's attempts land together)."""
+    return {scene for scene, _ in store.run_attempts(run_id)}
