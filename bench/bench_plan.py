@@ -30,7 +30,7 @@ def median_ms(times: list[float]) -> str:
 
 def plan_all(reasoner: Reasoner) -> int:
     catalogue = derive_catalogue(reasoner, "experiment")
-    return sum(len(plan(reasoner, PlanScene(s.object, s.orientation, s.support, s.factor)).strategies)
+    return sum(len(plan(reasoner, PlanScene.of(s)).strategies)
                for s in (e.scene for e in catalogue.scenes))
 
 
@@ -93,7 +93,7 @@ def main() -> None:
             firsts.setdefault(entry.scene.object, entry.scene)
         start = time.perf_counter()
         for s in firsts.values():
-            plan(reasoner, PlanScene(s.object, s.orientation, s.support, s.factor))
+            plan(reasoner, PlanScene.of(s))
         planned = time.perf_counter() - start
         objects = len(big.descriptors.objects)
         print(f"  {objects:>7}  {grounded * 1000:>14.0f}  {len(catalogue.scenes):>16}  {derived * 1000:>21.0f}"

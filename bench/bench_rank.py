@@ -33,7 +33,7 @@ def rank_all(reasoner: Reasoner, store) -> int:
     ranked = 0
     for entry in derive_catalogue(reasoner, "experiment").scenes:
         s = entry.scene
-        result = plan(reasoner, PlanScene(s.object, s.orientation, s.support, s.factor))
+        result = plan(reasoner, PlanScene.of(s))
         if not result.impossible:
             ranked += len(rank_plan(reasoner, result, store, tables))
     return ranked

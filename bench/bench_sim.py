@@ -33,7 +33,7 @@ def rank_one_strategies(reasoner: Reasoner, store) -> list[tuple[int, PlanScene,
     found = []
     for entry in derive_catalogue(reasoner, "experiment").scenes:
         s = entry.scene
-        result = plan(reasoner, PlanScene(s.object, s.orientation, s.support, s.factor))
+        result = plan(reasoner, PlanScene.of(s))
         if not result.impossible:
             best = rank_plan(reasoner, result, store, tables)[0]
             found.append((entry.id, result.scene, list(strategy_terms(best.strategy))))

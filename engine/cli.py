@@ -803,8 +803,7 @@ def cmd_evaluate(reasoner: Reasoner, args) -> dict:
         settings, tables, histories = load_run(store, run_id)
         entries = {e.id: e.scene for e in derive_catalogue(reasoner, settings.set).scenes}
         done = stored_scenes(store, run_id)
-        remaining = [(i, PlanScene(entries[i].object, entries[i].orientation, entries[i].support, entries[i].factor))
-                     for i in settings.scenes if i not in done]
+        remaining = [(i, PlanScene.of(entries[i])) for i in settings.scenes if i not in done]
         rules = list(args.rules) + [pack_file(args.kb, name) for name in args.pack]
         loader = (reasoner.kb.root, list(args.descriptors), rules, args.cache_dir, args.allow_scripts)
         started = time.perf_counter()
@@ -863,7 +862,7 @@ def _start_run(reasoner: Reasoner, store: TrialStore, args, run_file) -> str:
         entries = [e for e in catalogue.scenes if ids is None or e.id in ids]
         if not entries:
             raise KBError(f"--scenes {args.scenes}: no {args.set} scene has these ids")
-    scenes = [(e.id, PlanScene(e.scene.object, e.scene.orientation, e.scene.support, e.scene.factor)) for e in entries]
+    scenes = [(e.id, PlanScene.of(e.scene)) for e in entries]
     if args.noise_scale < 0:
         raise KBError(f"--noise-scale must be 0 or more, got {args.noise_scale:g}")
     noise = 0.0 if args.no_noise else args.noise_scale
@@ -963,7 +962,7 @@ def cmd_feedback(reasoner: Reasoner, args) -> dict:
             raise KBError(f"--rank: the scene has strategies ranked 1 to {len(ranked)}, not {args.rank}")
         tried = ranked[args.rank - 1]
         terms = strategy_terms(tried.strategy)
-        retried = retry_pending(store.scene_executions(scene.object, scene.orientation, scene.support, scene.receiver), terms)
+        retried = retry_pending(store.scene_executions(*scene.where()), terms)
         trial_id = store.record(attempt_trial(scene, tried, args.outcome, "user", note="manip feedback"
                                               + ("; retry after a sensor error" if retried else "")))
         unfit = {strategy_terms(r.strategy) for r in ranked if r.unfit}  # never suggested again

@@ -54,7 +54,7 @@ def compare_rankings(reasoner: Reasoner, first: dict[int, SuccessTable], second:
     compared = []
     for entry in derive_catalogue(reasoner, set_name).scenes:
         s = entry.scene
-        plan = plan_scene(reasoner, PlanScene(s.object, s.orientation, s.support, s.factor))
+        plan = plan_scene(reasoner, PlanScene.of(s))
         if plan.impossible:
             continue
         orders = [[strategy_terms(r.strategy) for r in rank(reasoner, plan, tables, {})] for tables in (first, second)]

@@ -45,7 +45,7 @@ def run_console(reasoner: Reasoner, store: TrialStore, set_name: str, count: int
 
     for entry in draw(catalogue, count, seed):
         s = entry.scene
-        scene = PlanScene(s.object, s.orientation, s.support, s.factor)
+        scene = PlanScene.of(s)
         record = SceneRecord(scene, entry.id)
         records.append(record)
         say(f"\nscene {entry.id} of the {set_name} set: {s.object.replace('_', ' ')}, {s.orientation}, "

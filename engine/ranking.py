@@ -178,17 +178,13 @@ def strategy_terms(strategy: Strategy) -> tuple[str, ...]:
     return tuple(str(step.value) for step in strategy.steps)
 
 
-def _where(scene) -> tuple[str, str, str, str]:
-    return scene.object, scene.orientation, scene.support, scene.receiver
-
-
 def rank(reasoner: Reasoner, plan: Plan, tables: dict[int, SuccessTable],
          executions: dict[tuple[str, ...], dict[str, int]]) -> list[RankedStrategy]:
     """The plan's strategies in rank order (R = 1 first), each with the reason for its place."""
     scene = plan.scene
     settings = reasoner.kb.parameters["ranking"]
-    answer = scene_answer(reasoner, *_where(scene))
-    factors, targets = scene_factors(reasoner, *_where(scene), answer=answer), grasp_targets(answer)
+    answer = scene_answer(reasoner, *scene.where())
+    factors, targets = scene_factors(reasoner, *scene.where(), answer=answer), grasp_targets(answer)
     texts = {(str(label), value): text for label, value, text in answer.rows("rank_value_text", 3)}
     priorities = sorted({k.priority for s in plan.strategies for k in s.rank_keys})
     ranked = []
@@ -256,4 +252,4 @@ def rank_plan(reasoner: Reasoner, plan: Plan, store: TrialStore, tables: dict[in
     """Rank a plan against the catalogue: its learned networks and the scene's executions."""
     if tables is None:
         tables = network_tables(reasoner, store, progress)
-    return rank(reasoner, plan, tables, store.executions(*_where(plan.scene)))
+    return rank(reasoner, plan, tables, store.executions(*plan.scene.where()))

@@ -22,6 +22,15 @@ class PlanScene:
     manipulator: str = "nexi"
     human_attentive: bool = True
 
+    @classmethod
+    def of(cls, scene) -> "PlanScene":
+        """The scene of an experiment catalogue entry (its factor is the receiver), planned for Nexi."""
+        return cls(scene.object, scene.orientation, scene.support, scene.factor)
+
+    def where(self) -> tuple[str, str, str, str]:
+        """Object, orientation, support and receiver: how the trial catalogue keys a scene."""
+        return self.object, self.orientation, self.support, self.receiver
+
     def scope(self) -> dict[str, str]:
         """The scene as the reasoner's scope."""
         return {"object": self.object, "orientation": self.orientation, "support": self.support,

@@ -133,7 +133,7 @@ def run_agreement(kb, reasoner, set_name: str, store, tables, rejected_sample: i
     pool = []
     for index, entry in enumerate(entries, start=1):
         s = entry.scene
-        scene = PlanScene(s.object, s.orientation, s.support, s.factor)
+        scene = PlanScene.of(s)
         plan = plan_scene(reasoner, scene)
         if plan.impossible:
             report.impossible_scenes.append(entry.id)

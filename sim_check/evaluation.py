@@ -65,7 +65,7 @@ def new_run(store: TrialStore, reasoner, set_name: str, scenes: list[tuple[int, 
     settings = RunSettings(uuid.uuid4().hex[:12], set_name, tuple(i for i, _ in scenes), seed, noise,
                            load_evaluation(reasoner.kb.root)["protocol"]["max_attempts"])
     tables = network_tables(reasoner, store, progress)
-    histories = {str(i): [[list(terms), counts] for terms, counts in store.executions(*_where(scene)).items()]
+    histories = {str(i): [[list(terms), counts] for terms, counts in store.executions(*scene.where()).items()]
                  for i, scene in scenes}
     store.start_run(settings.run_id, {**settings.record(), "networks": tables_to_json(tables), "histories": histories})
     return settings
@@ -79,10 +79,6 @@ def load_run(store: TrialStore, run_id: str) -> tuple[RunSettings, dict, dict] |
     settings = RunSettings(data["run"], data["set"], tuple(data["scenes"]), data["seed"], data["noise"], data["max_attempts"])
     histories = {int(i): {tuple(terms): counts for terms, counts in rows} for i, rows in data["histories"].items()}
     return settings, tables_from_json(data["networks"]), histories
-
-
-def _where(scene: PlanScene) -> tuple[str, str, str, str]:
-    return scene.object, scene.orientation, scene.support, scene.receiver
 
 
 def attempt_seed(seed: int, scene_id: int, attempt: int) -> int:

@@ -16,6 +16,7 @@ from pathlib import Path
 from engine.catalogue import derive_catalogue
 from engine.ranking import network_tables, rank, strategy_terms
 from engine.strategies import PlanScene, plan as plan_scene
+from engine.trials import Attempt
 
 from .evaluation import SceneRun, load_run
 
@@ -64,9 +65,8 @@ class Rates:
                 "sensor_failures": share(self.sensor_share), "strategy_failures": share(self.strategy_share)}
 
 
-def rates(runs: list[SceneRun]) -> Rates:
-    """The figures over every attempt of ``runs``."""
-    attempts = [a for run in runs for a in run.attempts]
+def rates(attempts: list[Attempt]) -> Rates:
+    """The figures over ``attempts``."""
     return Rates(len(attempts), sum(a.trial.outcome == "success" for a in attempts),
                  sum(bool(a.detail["picked_up"]) for a in attempts),
                  sum(bool(a.detail["picked_up"] and a.detail["delivered"]) for a in attempts),
@@ -77,7 +77,7 @@ def rates(runs: list[SceneRun]) -> Rates:
 def breakdown(runs: list[SceneRun], by: str) -> dict[str, Rates]:
     """The figures per object or per receiver (``by``: a scene field)."""
     keys = sorted({getattr(run.scene, by) for run in runs if run.attempts})
-    return {key: rates([run for run in runs if getattr(run.scene, by) == key]) for key in keys}
+    return {key: rates([a for run in runs if getattr(run.scene, by) == key for a in run.attempts]) for key in keys}
 
 
 @dataclass
@@ -102,7 +102,7 @@ class Report:
     history: list[dict]               # earlier runs in the catalogue: id, started, figures
 
     def figures(self) -> dict:
-        return {"overall": rates(self.runs).record(),
+        return {"overall": rates([a for run in self.runs for a in run.attempts]).record(),
                 "by_object": {k: v.record() for k, v in breakdown(self.runs, "object").items()},
                 "by_receiver": {k: v.record() for k, v in breakdown(self.runs, "receiver").items()}}
 
@@ -137,7 +137,7 @@ def scene_runs(reasoner, store, run_id: str) -> list[SceneRun]:
     runs = []
     for scene_id in settings.scenes:
         s = entries[scene_id]
-        result = plan_scene(reasoner, PlanScene(s.object, s.orientation, s.support, s.factor))
+        result = plan_scene(reasoner, PlanScene.of(s))
         attempts = stored.get(scene_id, [])
         if result.impossible:
             ended = "impossible"
@@ -161,8 +161,7 @@ def moved_strategies(reasoner, store, run_id: str, runs: list[SceneRun]) -> list
         if not run.attempts:
             continue
         result = plan_scene(reasoner, run.scene)
-        where = (run.scene.object, run.scene.orientation, run.scene.support, run.scene.receiver)
-        executions = store.executions(*where)
+        executions = store.executions(*run.scene.where())
         before = {strategy_terms(r.strategy): r for r in rank(reasoner, result, before_tables, histories.get(run.id, {}))}
         after = {strategy_terms(r.strategy): r for r in rank(reasoner, result, after_tables, executions)}
         watched = [tuple(a.trial.steps) for a in run.attempts]
@@ -188,7 +187,7 @@ def build_report(reasoner, store, run_id: str, thesis: dict) -> Report:
         if other == run_id:
             break
         attempts = [a for _, a in store.run_attempts(other)]
-        figures = rates([SceneRun(0, None, 0, "", attempts)]).record()
+        figures = rates(attempts).record()
         history.append({"run": other, "started": started, "scenes": len(load_run(store, other)[0].scenes), "figures": figures})
     return Report(settings.record(), runs, thesis, moved_strategies(reasoner, store, run_id, runs), history)
 
