@@ -2,7 +2,7 @@
 with perception noise, error correction, the report), serial and with 2 workers, from a cold
 CLI into a throw-away copy of the shipped training catalogue.
 
-    .venv/bin/python bench/bench_evaluate.py [--workers 1 2]
+    .venv/bin/python bench/bench_evaluate.py [--workers 1 2] [--noise-scale X]
 
 Figures go to docs/performance.md. Targets: under 10 minutes serial, near 2x faster with 2 workers.
 """
@@ -24,6 +24,7 @@ ROOT = Path(__file__).resolve().parents[1]
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--workers", type=int, nargs="+", default=[1, 2], help="worker counts to time (default: 1 2)")
+    parser.add_argument("--noise-scale", default="1", help="perception noise scale of the runs (default: 1)")
     args = parser.parse_args()
     walls, scenes = {}, {}
     with tempfile.TemporaryDirectory() as folder:
@@ -36,7 +37,7 @@ def main() -> None:
             shutil.copytree(Path(f"{seeded}.networks"), Path(f"{db}.networks"))
             start = time.perf_counter()
             done = subprocess.run([sys.executable, "-m", "engine", "evaluate", "--out", str(Path(folder) / f"report{workers}"),
-                                   "--db", str(db), "--workers", str(workers), "--json"], cwd=ROOT, capture_output=True, text=True)
+                                   "--db", str(db), "--workers", str(workers), "--noise-scale", args.noise_scale, "--json"], cwd=ROOT, capture_output=True, text=True)
             walls[workers] = time.perf_counter() - start
             if done.returncode != 0:
                 sys.exit(f"manip evaluate failed: {done.stderr.strip().splitlines()[-1]}")
