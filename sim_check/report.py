@@ -319,17 +319,22 @@ def _pie_pair(path: Path, title: str, overall: dict, thesis: dict, key: str | No
     """A figure's simulated and thesis values as two pies side by side."""
     figure = _figure(8, 4)
     figure.suptitle(title)
-    for index, (name, source) in enumerate((("simulation", overall), ("thesis (Nexi)", thesis))):
+    sides = ((f"simulation ({overall['attempts']} attempts)", overall), (f"thesis: Nexi ({thesis['trials']} trials)", thesis))
+    for index, (name, source) in enumerate(sides):
         axes = figure.add_subplot(1, 2, index + 1)
         if key is None:
-            values, labels, colours = [source["sensor_failures"], source["strategy_failures"]], ["perception", "poor strategy"], ["#e8a33d", "#c0392b"]
+            share = source["sensor_failures"]
+            slices = [(share, "perception", "#e8a33d"), (None if share is None else 1 - share, "poor strategy", "#c0392b")]
         else:
-            values, labels, colours = [source[key], None if source[key] is None else 1 - source[key]], ["success", "failure"], ["#2e8b57", "#bbbbbb"]
-        if values[0] is None:
-            axes.text(0.5, 0.5, "no attempts" if key else "no failures", ha="center", va="center")
+            share = source[key]
+            slices = [(share, "success", "#2e8b57"), (None if share is None else 1 - share, "failure", "#bbbbbb")]
+        if share is None:
+            axes.text(0.5, 0.5, "no failures" if key is None else "nothing to count", ha="center", va="center")
             axes.axis("off")
         else:
-            axes.pie(values, labels=labels, colors=colours, autopct="%1.0f%%", startangle=90, counterclock=False)
+            shown = [(v, label, colour) for v, label, colour in slices if v > 0]  # no label on an empty slice
+            axes.pie([v for v, _, _ in shown], labels=[label for _, label, _ in shown], colors=[c for _, _, c in shown],
+                     autopct="%1.0f%%", startangle=90, counterclock=False)
         axes.set_title(name)
     figure.savefig(path)
     return path
