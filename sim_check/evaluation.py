@@ -102,13 +102,11 @@ def run_scene(kb, reasoner, settings: RunSettings, scene_id: int, scene: PlanSce
         terms = strategy_terms(current.strategy)
         seed = attempt_seed(settings.seed, scene_id, len(run.attempts) + 1)
         outcome = simulate(kb, result.scene, list(terms), seed=seed, noisy=settings.noise, recalibrated=retried)
-        clean = None
+        clean = None  # the same strategy without noise: did the failure come from perception?
         if not outcome.success:
-            if not settings.noise:
-                clean = outcome
-            elif terms not in noise_free:
+            if settings.noise and terms not in noise_free:
                 noise_free[terms] = simulate(kb, result.scene, list(terms))
-            clean = clean or noise_free[terms]
+            clean = noise_free[terms] if settings.noise else outcome
         verdict = "success" if outcome.success else "sensor-error" if clean.success else "poor-strategy"
         seen.append((outcome, clean, seed))
         return verdict
