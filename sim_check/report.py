@@ -207,6 +207,8 @@ def write_report(report: Report, out: Path) -> list[Path]:
     pictures = [_pie_pair(out / f"{name}.png", title, figures["overall"], report.thesis, key) for name, title, key in FIGURES]
     pictures.append(_bars(out / "by_object.png", "by object", figures["by_object"]))
     pictures.append(_bars(out / "by_receiver.png", "by receiver", figures["by_receiver"]))
+    if report.history:
+        pictures.append(_runs(out / "runs.png", [*report.history, {"run": report.settings["run"], "figures": figures["overall"]}]))
     (out / "report.json").write_text(json.dumps(report.record(), indent=2) + "\n")
     (out / "report.md").write_text(_markdown(report, figures, pictures))
     (out / "report.html").write_text(_html(report, figures, pictures))
@@ -356,6 +358,25 @@ def _bars(path: Path, title: str, table: dict) -> Path:
     axes.set_ylabel("% of attempts (delivery: of those picked up)")
     axes.set_title(f"Simulated experiment {title} (attempts)")
     axes.legend(loc="upper center", ncols=3, frameon=False)
+    figure.tight_layout()
+    figure.savefig(path)
+    return path
+
+
+def _runs(path: Path, runs: list[dict]) -> Path:
+    """The four figures run after run in one catalogue: what the recorded attempts taught."""
+    figure = _figure(8, 4)
+    axes = figure.add_subplot(1, 1, 1)
+    numbers = list(range(1, len(runs) + 1))
+    for name, field, colour in (("success", "overall_success", "#2e8b57"), ("pick-up", "pick_up_success", "#3c78d8"),
+                                ("delivery", "delivery_success", "#e8a33d")):
+        axes.plot(numbers, [100 * (r["figures"][field] or 0) for r in runs], marker="o", label=name, color=colour)
+    axes.set_xticks(numbers, [f"{n}\n{r['run'][:6]}" for n, r in zip(numbers, runs)])
+    axes.set_ylim(0, 105)
+    axes.set_xlabel("run in this catalogue (this one last)")
+    axes.set_ylabel("%")
+    axes.set_title("Runs in this catalogue")
+    axes.legend(loc="best")
     figure.tight_layout()
     figure.savefig(path)
     return path

@@ -131,6 +131,7 @@ def test_a_second_run_shows_what_the_first_one_changed(run, serial, tmp_path):
     record, db, _ = serial
     again = _evaluate(run, db, tmp_path / "again")
     assert [r["run"] for r in again["earlier_runs"]][-1] == record["run"]["run"]
+    assert (tmp_path / "again" / "runs.png").exists() and not (serial[2] / "runs.png").exists()  # the learning curve
     assert again["earlier_runs"][-1]["figures"] == record["figures"]["overall"]
     # the first run's rank-1 strategies that failed as poor strategies are not rank 1 any more
     failed = {r["id"]: r["rank_1"] for r in record["scenes"] if r["outcomes"][:1] == ["poor_strategy"]}
