@@ -790,16 +790,16 @@ class Interrupted(KBError):
 def cmd_evaluate(reasoner: Reasoner, args) -> dict:
     """Run (or resume) the experiment in simulation and write the report."""
     from engine.progress import ProgressBar
-    from sim_check.evaluation import load_run, run_scenes, stored_scenes
+    from sim_check.evaluation import RunFolder, load_run, run_scenes, stored_scenes
     from sim_check.params import load_evaluation
     from sim_check.report import build_report, write_report
 
     if args.workers < 1:
         raise KBError(f"--workers must be at least 1, got {args.workers}")
-    run_file = args.out / "run.json"
+    folder = RunFolder(args.out)
     store = _catalogue(args, reasoner)
     try:
-        run_id = _resumed_run(run_file, store) if args.resume else _start_run(reasoner, store, args, run_file)
+        run_id = folder.resumable(store) if args.resume else _start_run(reasoner, store, args, folder)
         settings, tables, histories = load_run(store, run_id)
         entries = {e.id: e.scene for e in derive_catalogue(reasoner, settings.set).scenes}
         done = stored_scenes(store, run_id)
@@ -816,7 +816,7 @@ def cmd_evaluate(reasoner: Reasoner, args) -> dict:
             raise Interrupted(f"{why}: run {run_id} has the attempts of {stored} scenes stored in {store.path}; "
                               f"`manip evaluate --resume --out {args.out}` continues it") from None
         scenes_seconds = time.perf_counter() - started
-        _write_json(run_file, {"run": run_id, "db": str(store.path), "complete": True})
+        folder.record(run_id, store, complete=True)
         report = build_report(reasoner, store, run_id, load_evaluation(reasoner.kb.root)["thesis"])
         paths = write_report(report, args.out)
     finally:
@@ -845,15 +845,13 @@ def cmd_evaluate(reasoner: Reasoner, args) -> dict:
     return {"text": "\n".join(lines), "json": record}
 
 
-def _start_run(reasoner: Reasoner, store: TrialStore, args, run_file) -> str:
+def _start_run(reasoner: Reasoner, store: TrialStore, args, folder) -> str:
     """A new run of the chosen scenes; refused over an unfinished run in the same --out."""
     from sim_check.evaluation import new_run
 
-    if run_file.exists():
-        previous = _read_run_file(run_file)
-        if not previous.get("complete"):
-            raise KBError(f"{args.out} holds the unfinished run {previous.get('run')}: --resume continues it, "
-                          f"or give another --out")
+    folder.check_free()
+    if args.noise_scale < 0:
+        raise KBError(f"--noise-scale must be 0 or more, got {args.noise_scale:g}")
     catalogue = derive_catalogue(reasoner, args.set)
     if args.random is not None:
         entries = draw(catalogue, args.random, args.seed)
@@ -862,47 +860,11 @@ def _start_run(reasoner: Reasoner, store: TrialStore, args, run_file) -> str:
         entries = [e for e in catalogue.scenes if ids is None or e.id in ids]
         if not entries:
             raise KBError(f"--scenes {args.scenes}: no {args.set} scene has these ids")
-    scenes = [(e.id, PlanScene.of(e.scene)) for e in entries]
-    if args.noise_scale < 0:
-        raise KBError(f"--noise-scale must be 0 or more, got {args.noise_scale:g}")
     noise = 0.0 if args.no_noise else args.noise_scale
-    settings = new_run(store, reasoner, args.set, scenes, args.seed, noise, stderr_progress)
-    _write_json(run_file, {"run": settings.run_id, "db": str(store.path), "complete": False})
+    settings = new_run(store, reasoner, args.set, [(e.id, PlanScene.of(e.scene)) for e in entries], args.seed, noise,
+                       stderr_progress)
+    folder.record(settings.run_id, store, complete=False)
     return settings.run_id
-
-
-def _resumed_run(run_file, store: TrialStore) -> str:
-    from sim_check.evaluation import load_run
-
-    if not run_file.exists():
-        raise KBError(f"--resume: {run_file} does not exist: there is no run to continue there")
-    state = _read_run_file(run_file)
-    if state.get("db") != str(store.path):
-        raise KBError(f"--resume: run {state.get('run')} is stored in {state.get('db')}: give --db {state.get('db')}")
-    if load_run(store, state.get("run", "")) is None:
-        raise KBError(f"--resume: {store.path} has no run {state.get('run')!r}")
-    return state["run"]
-
-
-def _read_run_file(path) -> dict:
-    try:
-        state = json.loads(path.read_text())
-    except (OSError, ValueError) as error:
-        raise KBError(f"{path}: not a run file of manip evaluate ({error})") from None
-    if not isinstance(state, dict):
-        raise KBError(f"{path}: not a run file of manip evaluate")
-    return state
-
-
-def _write_json(path, data: dict) -> None:
-    """Write a small JSON file atomically (a kill leaves the old one or the new one)."""
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        partial = path.with_name(path.name + ".partial")
-        partial.write_text(json.dumps(data, indent=2) + "\n")
-        partial.replace(path)
-    except OSError as error:
-        raise KBError(f"--out: cannot write {path}: {error.strerror or error}") from None
 
 
 # --- trials -----------------------------------------------------------------------------------

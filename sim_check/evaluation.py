@@ -16,12 +16,15 @@ attempts are stored in one transaction, so an interrupted run loses no recorded 
 
 from __future__ import annotations
 
+import json
 import os
 import uuid
 import zlib
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
+from pathlib import Path
 
+from engine.errors import KBError
 from engine.protocol import attempt_trial, run_protocol
 from engine.ranking import network_tables, rank, strategy_terms, tables_from_json, tables_to_json
 from engine.strategies import PlanScene, plan as plan_scene
@@ -56,6 +59,53 @@ class SceneRun:
     strategies: int                   # feasible strategies; 0: impossible
     result: str                       # done, sensor_failure, exhausted, gave_up, impossible
     attempts: list[Attempt] = field(default_factory=list)
+
+
+class RunFolder:
+    """``--out DIR``: where the report goes, and ``run.json``, which names the run the folder
+    holds, its catalogue, and whether it finished (what ``--resume`` reads)."""
+
+    def __init__(self, out: Path):
+        self.out = Path(out)
+        self.file = self.out / "run.json"
+
+    def _state(self) -> dict | None:
+        if not self.file.exists():
+            return None
+        try:
+            state = json.loads(self.file.read_text())
+        except (OSError, ValueError) as error:
+            raise KBError(f"{self.file}: not a run file of manip evaluate ({error})") from None
+        if not isinstance(state, dict) or not isinstance(state.get("run"), str):
+            raise KBError(f"{self.file}: not a run file of manip evaluate")
+        return state
+
+    def check_free(self) -> None:
+        """Refuse to start a new run over an unfinished one."""
+        state = self._state()
+        if state is not None and not state.get("complete"):
+            raise KBError(f"{self.out} holds the unfinished run {state['run']}: --resume continues it, or give another --out")
+
+    def resumable(self, store: TrialStore) -> str:
+        """The id of the unfinished (or finished) run to continue, checked against ``store``."""
+        state = self._state()
+        if state is None:
+            raise KBError(f"--resume: {self.file} does not exist: there is no run to continue there")
+        if Path(state.get("db", "")).resolve() != store.path.resolve():
+            raise KBError(f"--resume: run {state['run']} is stored in {state.get('db')}: give --db {state.get('db')}")
+        if store.run_parameters(state["run"]) is None:
+            raise KBError(f"--resume: {store.path} has no run {state['run']!r}")
+        return state["run"]
+
+    def record(self, run_id: str, store: TrialStore, complete: bool) -> None:
+        """Name the folder's run, atomically (a kill leaves the old file or the new one)."""
+        try:
+            self.out.mkdir(parents=True, exist_ok=True)
+            partial = self.file.with_name(self.file.name + ".partial")
+            partial.write_text(json.dumps({"run": run_id, "db": str(store.path.resolve()), "complete": complete}, indent=2) + "\n")
+            partial.replace(self.file)
+        except OSError as error:
+            raise KBError(f"--out: cannot write {self.file}: {error.strerror or error}") from None
 
 
 def new_run(store: TrialStore, reasoner, set_name: str, scenes: list[tuple[int, PlanScene]], seed: int,

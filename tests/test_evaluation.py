@@ -173,7 +173,7 @@ def test_an_interrupted_run_loses_nothing_and_resumes_to_the_same_results(run, s
     stopped = _interrupted(catalogue, out, signal.SIGKILL)
     assert stopped.returncode == -signal.SIGKILL
     stored = _stored_scenes(catalogue)
-    assert 1 <= stored < 6
+    assert 1 <= stored < sum(1 for row in record["scenes"] if row["attempts"])  # stopped part-way
     code, _, err = run("evaluate", "--out", out, "--db", catalogue)  # a new run over an unfinished one is refused
     assert code == 2 and "--resume continues it" in err
     resumed = json.loads(run("evaluate", "--resume", "--out", out, "--db", catalogue, "--json")[1])
