@@ -32,6 +32,7 @@ bench: $(STAMP)
 	$(BIN)/python bench/bench_rank.py
 	$(BIN)/python bench/bench_sim.py
 	$(BIN)/python bench/bench_train.py
+	$(BIN)/python bench/bench_evaluate.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info
