@@ -122,9 +122,12 @@ def step_nodes(step: int, term: str, targets: dict[str, str]) -> dict[str, str]:
     return {"value": term}
 
 
-def training_rows(reasoner: Reasoner, trials: list[Trial], spec: NetworkSpec) -> list[dict[str, str]]:
-    """One row per trial that tried the step: its scene's factors, the step's value, success."""
-    evidence: dict[tuple, tuple[dict[str, str], dict[str, str]]] = {}
+def training_rows(reasoner: Reasoner, trials: list[Trial], spec: NetworkSpec,
+                  evidence: dict | None = None) -> list[dict[str, str]]:
+    """One row per trial that tried the step: its scene's factors, the step's value, success.
+    ``evidence`` caches each scene's factors and grasp targets; pass the same dict for the
+    eight networks so each scene is solved once."""
+    evidence = {} if evidence is None else evidence
     rows = []
     for trial in trials:
         term, success = trial.steps[spec.step - 1], success_of(trial)

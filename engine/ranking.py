@@ -100,8 +100,9 @@ def _learn_tables(reasoner: Reasoner, store: TrialStore, folder: Path, progress)
     tables = {}
     if progress:
         progress(f"learning the eight networks from the {len(trials)} catalogued trials (once per change of the catalogue)")
+    evidence: dict = {}  # each scene's factors, solved once for the eight networks
     for spec in specs:
-        rows = training_rows(reasoner, trials, spec)
+        rows = training_rows(reasoner, trials, spec, evidence)
         model = learn(spec, rows, domains, [], equivalent_sample_size=ess)
         write_network(model, partial / f"step{spec.step}_{spec.name}.xml")
         tables[spec.step] = _table_of(spec, model, rows)
