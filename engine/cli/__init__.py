@@ -1,0 +1,50 @@
+"""The ``manip`` commands: each loads the knowledge base, asks the reasoner and prints the
+answer as text (default) or JSON (``--json``). Bad input exits with status 2 and one message.
+
+One module per kind of command: reasoning (scenes ... explain), simulation (navigate ...
+evaluate), trials (bn, trials, feedback, console); common has what they share."""
+
+from __future__ import annotations
+
+import json
+import sys
+
+from ..errors import KBError
+from ..kb import load_kb, pack_file, stderr_progress
+from ..parser import get_parser
+from ..reasoner import Reasoner
+from .reasoning import cmd_scenes, cmd_repertoire, cmd_affordances, cmd_query, cmd_plan, cmd_explain
+from .simulation import cmd_navigate, cmd_simcheck, cmd_train, cmd_evaluate
+from .trials import cmd_bn, cmd_trials, cmd_feedback, cmd_console
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run ``manip``; returns the exit status."""
+    args = get_parser().parse_args(argv)
+    try:
+        if args.command == "trials" and args.action != "author":  # the catalogue needs no knowledge base
+            output = cmd_trials(args)
+            return _print(output, args)
+        rules = list(args.rules) + [pack_file(args.kb, name) for name in args.pack]
+        kb = load_kb(args.kb, args.descriptors, rules, cache_dir=args.cache_dir, progress=stderr_progress)
+        reasoner = Reasoner(kb, allow_scripts=args.allow_scripts)
+        output = COMMANDS[args.command](reasoner, args)
+    except KBError as error:
+        print(f"manip: error: {error}", file=sys.stderr)
+        return error.exit_code
+    return _print(output, args)
+
+
+def _print(output: dict, args) -> int:
+    if args.json or getattr(args, "format", None) == "json":
+        json.dump(output["json"], sys.stdout, indent=2)
+        sys.stdout.write("\n")
+    else:
+        sys.stdout.write(output["text"].rstrip("\n") + "\n")
+    return 0
+
+
+COMMANDS = {"scenes": cmd_scenes, "repertoire": cmd_repertoire, "affordances": cmd_affordances, "query": cmd_query,
+            "plan": cmd_plan, "explain": cmd_explain, "bn": cmd_bn, "feedback": cmd_feedback, "console": cmd_console,
+            "navigate": cmd_navigate, "simcheck": cmd_simcheck, "train": cmd_train, "evaluate": cmd_evaluate,
+            "trials": lambda reasoner, args: cmd_trials(args, reasoner)}

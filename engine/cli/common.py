@@ -1,0 +1,78 @@
+"""What the ``manip`` commands share: reasons as text and JSON, tables, the scene options,
+the trial catalogue of ``--db``."""
+
+from __future__ import annotations
+
+from ..answers import Reason, words
+from ..errors import KBError
+from ..kb import kb_root
+from ..reasoner import Reasoner
+from ..strategies import PlanScene, resolve_scene
+from ..training import open_catalogue
+from ..trials import TrialStore
+
+
+def reason_record(reasoner: Reasoner, reason: Reason) -> dict:
+    """A reason as JSON: its label, the rule's text and location, and the triggering facts."""
+    label = reasoner.kb.label(reason.label)
+    return {
+        "label": reason.label,
+        "text": label.text if label else None,
+        "location": label.location() if label else None,
+        "detail": [str(d) for d in reason.detail],
+    }
+
+
+def reason_text(reasoner: Reasoner, reason: Reason) -> str:
+    """A reason in one line: ``label (file:line): facts``."""
+    label = reasoner.kb.label(reason.label)
+    where = f" ({label.location()})" if label else ""
+    return f"{reason.label}{where}: {words(reason.detail)}"
+
+
+def table(records: list[dict], columns: list[str]) -> str:
+    widths = {c: max([len(c)] + [len(str(r.get(c, ""))) for r in records]) for c in columns}
+    rows = ["  ".join(c.ljust(widths[c]) for c in columns)]
+    rows += ["  ".join(str(r.get(c, "")).ljust(widths[c]) for c in columns) for r in records]
+    return "\n".join(row.rstrip() for row in rows)
+
+
+def scene_from_args(reasoner: Reasoner, args) -> PlanScene:
+    missing = [f"--{key}" for key in ("object", "orientation", "support", "receiver") if not getattr(args, key)]
+    if missing:
+        raise KBError(f"a scene needs {', '.join(missing)} (or use --all)")
+    return resolve_scene(reasoner, args.object, args.orientation, args.support, args.receiver,
+                         args.manipulator, args.human_attentive == "yes")
+
+
+def step_names(reasoner: Reasoner, obj: str) -> dict[int, str]:
+    """The thesis's names of the 8 steps, from the object's grounding (already there)."""
+    return dict(reasoner.solve({"object": obj}).rows("step_name", 2))
+
+
+def impossible_summary(plan) -> tuple[int | None, list[str]]:
+    """The first impossible step and its decisive labels: those that reject every value of the
+    step (reach rejects every grasp), or else every label that rejects one."""
+    step = plan.impossible_steps[0] if plan.impossible_steps else None
+    if step is None:
+        return None, []
+    here = [r for r in plan.rejections if r.step == step]
+    values = {str(r.value) for r in here}
+    decisive = sorted(label for label in {r.reason.label for r in here}
+                      if {str(r.value) for r in here if r.reason.label == label} == values)
+    return step, decisive or sorted({r.reason.label for r in here})
+
+
+def open_store(args, reasoner: Reasoner | None = None) -> TrialStore:
+    """The trial catalogue of ``--db`` (seeded with the shipped training data on first use)."""
+    return open_catalogue(reasoner.kb.root if reasoner else kb_root(args.kb), args.db)
+
+
+def scene_ids(text: str | None) -> set[int] | None:
+    """``--scenes 4,10,31`` as a set of ids (None: every scene)."""
+    if not text:
+        return None
+    try:
+        return {int(part) for part in text.split(",")}
+    except ValueError:
+        raise KBError(f"--scenes must be catalogue ids separated by commas, e.g. 4,10,31, got {text!r}") from None

@@ -1,0 +1,338 @@
+"""The reasoning commands: scenes, repertoire, affordances, query, plan and explain."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from ..answers import Reason, label_text, read_affordances, read_configurations, read_repertoire, words
+from ..catalogue import derive_catalogue, display_support, draw, scene_record
+from ..derivation import to_dict, to_dot
+from ..errors import KBError
+from ..kb import stderr_progress
+from ..pattern import find, parse_pattern
+from ..reasoner import Reasoner
+from ..ranking import RankedStrategy, network_tables, rank_plan
+from ..render import derivation_text, plan_table, rejection_dot, scene_words, target_words
+from ..strategies import PlanScene, check_strategy, derivations, plan as plan_scene, step_record, strategy_record
+from .common import impossible_summary, open_store, reason_record, reason_text, scene_from_args, step_names, table
+
+
+def cmd_scenes(reasoner: Reasoner, args) -> dict:
+    catalogue = derive_catalogue(reasoner, args.set)
+    entries = draw(catalogue, args.random, args.seed) if args.random is not None else catalogue.scenes
+    records = [scene_record(reasoner, catalogue, entry) for entry in entries]
+    header = f"{catalogue.set} scene catalogue: {len(catalogue.raw)} raw combinations, " \
+             f"{len(catalogue.dropped)} dropped, {len(catalogue.scenes)} kept"
+    if args.random is not None:
+        header += f"; {len(entries)} drawn with seed {args.seed}"
+    lines = [header, table(records, ["id", "object", "support", "orientation", catalogue.factor])]
+    payload: Any = records
+    if args.explain:
+        dropped = []
+        lines.append(f"\ndropped combinations ({len(catalogue.dropped)}):")
+        for scene, reasons in catalogue.dropped:
+            fields = [scene.object, scene.orientation, scene.support, scene.factor]
+            lines.append("  " + " ".join(f"{f:<17}" for f in fields).rstrip())
+            lines.extend(f"      - {reason_text(reasoner, r)}" for r in reasons)
+            dropped.append({
+                "object": scene.object, "orientation": scene.orientation,
+                "support": display_support(reasoner, scene.support), "support_name": scene.support,
+                catalogue.factor: scene.factor,
+                "reasons": [reason_record(reasoner, r) for r in reasons],
+            })
+        lines.append("\ndropped by label:")
+        counts: dict[str, int] = {}
+        for _, reasons in catalogue.dropped:
+            for r in reasons:
+                counts[r.label] = counts.get(r.label, 0) + 1
+        lines.extend(f"  {label}: {count}" for label, count in sorted(counts.items()))
+        payload = {"set": catalogue.set, "raw": len(catalogue.raw), "dropped_count": len(catalogue.dropped),
+                   "kept": len(catalogue.scenes), "scenes": records, "dropped": dropped}
+    return {"text": "\n".join(lines), "json": payload}
+
+
+def cmd_repertoire(reasoner: Reasoner, args) -> dict:
+    agent = args.agent
+    entry = reasoner.kb.descriptors.by_name(agent)
+    if entry is None or entry.kind != "agent" or "manipulator" not in entry.data["roles"]:
+        manipulators = [e.name for e in reasoner.kb.descriptors.agents if "manipulator" in e.data["roles"]]
+        raise KBError(f"unknown manipulator {agent!r} (known: {', '.join(manipulators)})")
+    entries, dropped, navigation = read_repertoire(reasoner.solve(), agent)
+    records = [{"number": index, "name": e.name, "observed": list(e.maneuvers)}
+               for index, e in enumerate(entries, start=1)]
+    lines = [f"repertoire of {entry.get('label', agent)}: {len(records)} maneuvers"]
+    lines += [f"  {r['number']:>2}  {r['name']}" for r in records]
+    payload: Any = records
+    if args.explain:
+        drops = []
+        lines.append(f"\nnavigation kept: {', '.join(navigation) or 'none'}")
+        lines.append(f"human maneuvers dropped or replaced ({len(dropped)}):")
+        for d in dropped:
+            reason = Reason(d.label, d.detail)
+            if d.replaced_by:
+                lines.append(f"  {d.maneuver}: replaced by {d.replaced_by} - {reason_text(reasoner, reason)}")
+            else:
+                lines.append(f"  {d.maneuver}: {reason_text(reasoner, reason)}")
+            drops.append({"maneuver": d.maneuver, "replaced_by": d.replaced_by, **reason_record(reasoner, reason)})
+        payload = {"agent": agent, "repertoire": records, "navigation": navigation, "dropped": drops}
+    return {"text": "\n".join(lines), "json": payload}
+
+
+def cmd_affordances(reasoner: Reasoner, args) -> dict:
+    scope = {"object": args.object}
+    if args.orientation:
+        scope["orientation"] = args.orientation
+    supports = resolve_support(reasoner, args.object, args.support) if args.support else None
+    answer = reasoner.solve(scope)
+    configs, excluded = read_configurations(answer)
+    affordances = read_affordances(answer)
+    records, lines = [], []
+    for obj, orientation, support in configs:
+        if supports is not None and support not in supports:
+            continue
+        found = [a for a in affordances if (a.orientation, a.support) == (orientation, support)]
+        reasons = excluded.get((obj, orientation, support), [])
+        records.append({
+            "object": obj, "orientation": orientation, "support": support,
+            "excluded": [reason_record(reasoner, r) for r in reasons],
+            "affordances": [{"name": a.name, "labels": list(a.labels)} for a in found],
+        })
+        lines.append(f"{obj}, {orientation}, on {support}:")
+        lines.extend(f"  not considered - {reason_text(reasoner, r)}" for r in reasons)
+        lines.extend(f"  {a.name:<28} {', '.join(a.labels)}" for a in found)
+        if not found and not reasons:
+            lines.append("  (no affordance derived)")
+    return {"text": "\n".join(lines), "json": records}
+
+
+def resolve_support(reasoner: Reasoner, obj: str, support: str) -> list[str]:
+    """A support name, where ``hang`` stands for either hanging support."""
+    names = [e.name for e in reasoner.kb.descriptors.supports]
+    if support == "hang":
+        return [e.name for e in reasoner.kb.descriptors.supports if e.get("type") == "hanging"]
+    if support not in names:
+        raise KBError(f"unknown support {support!r} (known: hang, {', '.join(names)})")
+    return [support]
+
+
+def cmd_query(reasoner: Reasoner, args) -> dict:
+    pattern = parse_pattern(args.pattern)
+    scope = {key: getattr(args, key) for key in ("object", "orientation", "support") if getattr(args, key)}
+    if args.scene:
+        scope.update(scene_scope(reasoner, args.scene))
+    answer = reasoner.solve(scope)
+    found = find(pattern, answer.atoms)
+    records = [{"atom": str(atom), "bindings": {k: str(v) for k, v in bindings.items()}} for atom, bindings in found]
+    text = "\n".join(r["atom"] for r in records) if records else f"no atom matches {args.pattern}"
+    return {"text": text, "json": records}
+
+
+def scene_scope(reasoner: Reasoner, spec: str) -> dict:
+    """``SET:ID`` of a catalogue scene as a scope (object, orientation, support, receiver)."""
+    set_name, _, number = spec.partition(":")
+    if not number.isdigit():
+        raise KBError(f"--scene must be SET:ID, e.g. experiment:12, got {spec!r}")
+    catalogue = derive_catalogue(reasoner, set_name)
+    entries = {entry.id: entry.scene for entry in catalogue.scenes}
+    scene = entries.get(int(number))
+    if scene is None:
+        raise KBError(f"--scene: the {set_name} catalogue has scenes 1 to {len(entries)}, not {number}")
+    scope = {"object": scene.object, "orientation": scene.orientation, "support": scene.support}
+    if catalogue.factor == "receiver":
+        scope["receiver"] = scene.factor
+    return scope
+
+
+def cmd_plan(reasoner: Reasoner, args) -> dict:
+    if args.all:
+        return _plan_all(reasoner, args)
+    plan = plan_scene(reasoner, scene_from_args(reasoner, args))
+    names = step_names(reasoner, plan.scene.object)
+    ranked = _ranked(reasoner, plan, args)
+    lines = [f"{scene_words(plan)}: " + (f"{len(plan.strategies)} feasible strategies" if plan.strategies else "impossible")]
+    if plan.impossible:
+        step, _ = impossible_summary(plan)
+        lines.append(f"impossible at step {step} ({names.get(step, '')}); every value is rejected:" if step
+                     else "no combination of the steps' options satisfies the cross-step criteria")
+        lines.extend(f"  - {r.text or r.value}: {reason_text(reasoner, r.reason)}" for r in plan.rejections if r.step == step)
+        lines.append("(manip explain gives every rejection)")
+    elif ranked is not None:
+        lines.append(f"ranked by Constraint 5, the receiver's capabilities, one hand before two and the networks "
+                     f"learned from {ranked.trials} catalogued trials (section 4.10.3)")
+    shown = ranked.strategies if ranked is not None else plan.strategies
+    for index, item in enumerate(shown[:args.top] if args.top else shown, start=1):
+        strategy = item.strategy if ranked is not None else item
+        head = f"rank {item.rank}" if ranked is not None else f"strategy {index}"
+        if ranked is not None:
+            informed = [n for n in range(1, 9) if n not in item.untrained_steps]
+            head += f", probability of success {item.probability:.3f}"
+            if item.untrained_steps and informed:
+                head += f" ({item.informed_probability:.3f} over the steps trials inform: {', '.join(map(str, informed))})"
+            head += f": {item.reason}"
+        if args.compact:
+            lines.append(f"{index:>3}. " + (f"[{head}] " if ranked is not None else "") + " | ".join(step.text for step in strategy.steps))
+            continue
+        lines.append(f"\n{head}")
+        lines.extend(plan_table(strategy, names))
+        if ranked is not None and item.untrained_steps:
+            lines.append(f"  (no trial informs steps {', '.join(map(str, item.untrained_steps))} for these values yet: "
+                         "an even chance is assumed there)")
+    if args.top and len(shown) > args.top:
+        lines.append(f"\n... {len(shown) - args.top} more (drop --top to see them all)")
+    if plan.handoff and plan.strategies:
+        lines.append("\nhanding over to the human (section 4.6.2):")
+        lines.extend(f"  {i}. {text}" for i, text in enumerate(plan.handoff, start=1))
+    if ranked is not None:
+        records = [ranked_record(reasoner, r, plan.handoff) for r in ranked.strategies]
+    else:
+        records = [{**strategy_record(s), "handoff": plan.handoff, "rank": None} for s in plan.strategies]
+    return {"text": "\n".join(lines), "json": records}
+
+
+def ranked_record(reasoner: Reasoner, ranked: RankedStrategy, handoff: list[str]) -> dict:
+    """A ranked strategy as JSON: its steps, rank, probability and the keys that placed it."""
+    texts = ranked.key_texts
+    return {**strategy_record(ranked.strategy), "handoff": handoff, "rank": ranked.rank,
+            "probability": round(ranked.probability, 6), "step_probabilities": [round(p, 6) for p in ranked.step_probabilities],
+            "untrained_steps": ranked.untrained_steps, "informed_probability": round(ranked.informed_probability, 6), "reason": ranked.reason, "tied": ranked.tied,
+            "keys": [{"label": k.label, "priority": k.priority, "value": k.value, "text": texts.get((k.label, k.value)),
+                      "location": (reasoner.kb.label(k.label).location() if reasoner.kb.label(k.label) else None)}
+                     for k in ranked.keys],
+            "executions": ranked.history, "unfit": ranked.unfit}
+
+
+@dataclass
+class _Ranking:
+    strategies: list
+    tables: dict
+    trials: int
+
+
+def _ranked(reasoner: Reasoner, plan, args) -> _Ranking | None:
+    if args.no_rank or plan.impossible:
+        return None
+    store = open_store(args, reasoner)
+    try:
+        tables = network_tables(reasoner, store, stderr_progress)
+        return _Ranking(rank_plan(reasoner, plan, store, tables), tables, store.count())
+    finally:
+        store.close()
+
+
+def _plan_all(reasoner: Reasoner, args) -> dict:
+    catalogue = derive_catalogue(reasoner, args.set)
+    if catalogue.factor != "receiver":
+        raise KBError(f"--all plans scenes with receivers; the {args.set} set has approach directions instead")
+    store = None if args.no_rank else open_store(args, reasoner)
+    try:
+        tables = network_tables(reasoner, store, stderr_progress) if store else None
+        records = []
+        for entry in catalogue.scenes:
+            s = entry.scene
+            plan = plan_scene(reasoner, PlanScene(s.object, s.orientation, s.support, s.factor, args.manipulator,
+                                                  args.human_attentive == "yes"))
+            step, labels = impossible_summary(plan)
+            best = rank_plan(reasoner, plan, store, tables)[0] if store and plan.strategies else None
+            records.append({**scene_record(reasoner, catalogue, entry), "feasible": len(plan.strategies),
+                            "impossible_step": step, "reasons": labels,
+                            "rank1": {"steps": [step_record(st) for st in best.strategy.steps],
+                                      "probability": round(best.probability, 6), "reason": best.reason} if best else None})
+    finally:
+        if store:
+            store.close()
+
+    def result(r: dict) -> str:
+        if not r["feasible"]:
+            return f"impossible at step {r['impossible_step']}: {', '.join(r['reasons'])}"
+        if not r["rank1"]:
+            return str(r["feasible"])
+        grasp = r["rank1"]["steps"][2]
+        return f"{r['feasible']}; rank 1 grasps with {grasp['value']} at {target_words(grasp['grasp_target'])} (P {r['rank1']['probability']:.3f})"
+
+    rows = [{**r, "result": result(r)} for r in records]
+    impossible = sum(1 for r in records if not r["feasible"])
+    header = f"{args.set}: {len(records)} scenes planned, {len(records) - impossible} feasible, {impossible} impossible"
+    return {"text": header + "\n" + table(rows, ["id", "object", "support", "orientation", "receiver", "result"]), "json": records}
+
+
+def cmd_explain(reasoner: Reasoner, args) -> dict:
+    if args.strategy:
+        return _explain_strategy(reasoner, args)
+    plan = plan_scene(reasoner, scene_from_args(reasoner, args))
+    names = step_names(reasoner, plan.scene.object)
+    rejections = [r for r in plan.rejections
+                  if (args.step is None or r.step == args.step)
+                  and (args.value is None or args.value.lower() in (r.text or str(r.value)).lower())]
+    trees = derivations(reasoner, plan.scene, rejections)
+    records = [{"step": r.step, "value": r.text, "term": str(r.value), **reason_record(reasoner, r.reason),
+                "derivation": to_dict(tree)} for r, tree in zip(rejections, trees)]
+    payload = {"scene": plan.scene.scope(), "feasible": len(plan.strategies), "impossible": plan.impossible,
+               "impossible_steps": plan.impossible_steps, "rejected": records}
+    if args.format == "dot" and len(trees) == 1:
+        dot = to_dot(trees[0], "explanation")
+        if args.png:
+            _render_png(dot, args.png)
+        return {"text": dot, "json": payload}
+    if args.format == "dot":
+        def location(label: str) -> str:
+            found = reasoner.kb.label(label)
+            return found.location() if found else "no annotation"
+        dot = rejection_dot(plan, rejections, location)
+        if args.png:
+            _render_png(dot, args.png)
+        return {"text": dot, "json": payload}
+    lines = [f"{scene_words(plan)}: " + (f"{len(plan.strategies)} feasible strategies" if plan.strategies
+                                         else f"impossible at step {', '.join(map(str, plan.impossible_steps)) or '?'}")]
+    if not rejections:
+        lines.append("no explanation: nothing was rejected" + (" for that step or value" if args.step or args.value else ""))
+    shown: set = set()  # atoms already explained: later trees point back to them
+    for step in sorted({r.step for r in rejections}):
+        lines.append(f"\nstep {step} ({names.get(step, '')}):")
+        for r in (r for r in rejections if r.step == step):
+            label = reasoner.kb.label(r.reason.label)
+            lines.append(f"  {r.text or r.value} [{r.value}] is rejected by {r.reason.label}"
+                         + (f" ({label.location()})" if label else ""))
+            if label:
+                lines.append(f"      {label.text}")
+            lines.append(f"      because: {words(r.reason.detail)}")
+            lines.append("      derivation (down to descriptor and geometry facts):")
+            lines.extend("        " + line for line in derivation_text(trees[rejections.index(r)], seen=shown))
+    return {"text": "\n".join(lines), "json": payload}
+
+
+def _explain_strategy(reasoner: Reasoner, args) -> dict:
+    scene = scene_from_args(reasoner, args)
+    check = check_strategy(reasoner, scene, args.strategy.split("|"))
+    verdict = "feasible" if check.feasible else "not feasible"
+    lines = [f"the strategy is {verdict} for the {scene.object.replace('_', ' ')}, {scene.orientation}, on the "
+             f"{scene.support.replace('_', ' ')}, to {scene.receiver}"]
+    records = []
+    for number, given in check.unknown:
+        lines.append(f"  step {number}: {given!r} is not a value this scene offers for step {number}")
+        records.append({"step": number, "value": given, "known": False, "rejected": []})
+    for number, given, values, rejections in check.steps:
+        all_rejected = len({str(r.value) for r in rejections}) == len(values)
+        if rejections:
+            lines.append(f"  step {number}: {given}" + (" is rejected:" if all_rejected else " is rejected in some forms:"))
+            lines.extend(f"    {r.value}: {reason_text(reasoner, r.reason)}" for r in rejections)
+        records.append({"step": number, "value": given, "known": True, "terms": values,
+                        "rejected": [{"term": str(r.value), **reason_record(reasoner, r.reason)} for r in rejections]})
+    for label, detail in check.clashes:
+        lines.append(f"  across steps: {reason_text(reasoner, Reason(label_text(label), detail))}")
+    if check.feasible:
+        lines.append("  every step is allowed and the steps fit together")
+    elif not check.unknown and not check.clashes and not any(rs for *_, rs in check.steps):
+        lines.append("  no explanation: no criterion rejects it, yet no strategy has these values")
+    payload = {"scene": scene.scope(), "feasible": check.feasible, "steps": records,
+               "clashes": [reason_record(reasoner, Reason(label_text(l), d)) for l, d in check.clashes]}
+    return {"text": "\n".join(lines), "json": payload}
+
+
+def _render_png(dot: str, path) -> None:
+    import shutil
+    import subprocess
+
+    if shutil.which("dot") is None:
+        raise KBError("--png needs Graphviz's `dot` program, which is not installed here; drop --png to get the DOT source")
+    subprocess.run(["dot", "-Tpng", "-o", str(path)], input=dot, text=True, check=True)

@@ -1,0 +1,386 @@
+"""The commands that drive sim_check/ (imported lazily, so the reasoning commands never load
+pybullet): navigate, simcheck, train and evaluate."""
+
+from __future__ import annotations
+
+import time
+from concurrent.futures.process import BrokenProcessPool
+from typing import Any
+
+from ..catalogue import derive_catalogue, draw
+from ..errors import KBError
+from ..kb import display_path, pack_file, stderr_progress
+from ..reasoner import Reasoner
+from ..ranking import network_tables
+from ..render import scene_words
+from ..strategies import PlanScene, check_strategy, plan as plan_scene, resolve_scene, step_record
+from ..training import open_catalogue
+from ..trials import TrialStore
+from .common import open_store, scene_from_args, scene_ids, table
+
+
+def cmd_navigate(reasoner: Reasoner, args) -> dict:
+    from sim_check.navigation import draw_route, load_room, plan_route
+
+    scene, object_approach, receiver_approach, defaults = _navigation_approaches(reasoner, args)
+    route = plan_route(load_room(reasoner.kb, args.room), scene.support, scene.receiver, object_approach, receiver_approach)
+    what = (f"{scene.object.replace('_', ' ')}, {scene.orientation.replace('_', '-')}, " if scene.object and scene.orientation
+            else "the object ")
+    words = f"{what}on the {scene.support.replace('_', ' ')}, to {scene.receiver}"
+    if args.png:
+        try:
+            draw_route(route, args.png, title=f"{words} (room '{route.room.name}')")
+        except OSError as error:
+            raise KBError(f"--png: cannot write {args.png}: {error.strerror or error}") from None
+    payload = route.record()
+    payload["scene"].update(object=scene.object, orientation=scene.orientation, object_approach=object_approach,
+                            receiver_approach=receiver_approach, approach_defaults=defaults)
+    lines = [f"{words}: Nexi's route in room '{route.room.name}' ({display_path(route.room.path)})",
+             f"approach directions: object {object_approach}, receiver {receiver_approach}"
+             + (f" (from {defaults})" if defaults else ""),
+             f"obstacles, inflated by Nexi's {route.room.robot_radius:g} in radius: "
+             + ", ".join(obstacle.name for obstacle in route.obstacles)]
+    for number, leg in enumerate(route.legs, start=1):
+        target = f"the object on the {leg.target}" if leg.kind == "object" else f"the receiver ({leg.target})"
+        approach = f"from the {leg.approach}" if leg.approach != "any" else "from any direction"
+        if leg.forced_front:
+            approach += " (a human always is" + (f"; {leg.asked!r} was asked)" if leg.asked != "front" else ")")
+        waypoints = " -> ".join(f"({x:.0f}, {y:.0f})" for x, y in leg.waypoints)
+        lines.append(f"leg {number} to {target}, {approach}: {leg.length:.1f} in ({leg.length / 12:.1f} ft); "
+                     f"waypoints {waypoints}; final heading {leg.final_heading:.0f} deg")
+    lines.append(f"total {route.length:.1f} in ({route.length / 12:.1f} ft)" + (f"; drawn to {args.png}" if args.png else ""))
+    return {"text": "\n".join(lines), "json": payload}
+
+
+def _navigation_approaches(reasoner: Reasoner, args) -> tuple[PlanScene, str, str, str | None]:
+    """The scene and its approach directions: as given, else steps 1 and 5 of the scene's first
+    strategy as `manip plan --no-rank` lists it (no trial catalogue needed); the last item says
+    where defaults came from (None when both were given)."""
+    given = bool(args.approach_object and args.approach_receiver)
+    needed = ("support", "receiver") if given else ("object", "orientation", "support", "receiver")
+    missing = [f"--{key}" for key in needed if not getattr(args, key)]
+    if given and args.support == "hang" and not args.object:
+        missing.append("--object (to choose the hanging support)")
+    if missing:
+        raise KBError(f"navigate needs {', '.join(missing)}"
+                      + ("" if given else " (or both --approach-object and --approach-receiver)"))
+    scene = resolve_scene(reasoner, args.object, args.orientation, args.support, args.receiver,
+                          args.manipulator, args.human_attentive == "yes")
+    if given:
+        return scene, args.approach_object, args.approach_receiver, None
+    plan = plan_scene(reasoner, scene)
+    if plan.impossible:
+        raise KBError(f"{scene_words(plan)} is impossible, so no strategy gives the approach directions: "
+                      "give --approach-object and --approach-receiver")
+    first = plan.strategies[0]
+    return (scene, args.approach_object or step_record(first.value(1))["direction"],
+            args.approach_receiver or step_record(first.value(5))["direction"],
+            f"strategy 1 of {len(plan.strategies)}, unranked")
+
+
+def cmd_simcheck(reasoner: Reasoner, args) -> dict:
+    from sim_check.agreement import check_given, check_ranked
+
+    if args.all:
+        return _simcheck_all(reasoner, args)
+    if args.tap:
+        return _simcheck_tap(reasoner, args)
+    plan = plan_scene(reasoner, scene_from_args(reasoner, args))
+    snapshots = _snapshots(args.render)
+    if args.steps:
+        verdict = check_strategy(reasoner, plan.scene, [t.strip() for t in args.steps.split("|")], "--steps")
+        if verdict.unknown:
+            raise KBError("--steps: " + "; ".join(f"step {n}: {words!r} names no value of the step" for n, words in verdict.unknown))
+        terms = [values[0] for _, _, values, _ in verdict.steps]
+        reasons = sorted({r.reason.label for *_, rejected in verdict.steps for r in rejected} | {str(c[0]) for c in verdict.clashes})
+        check = check_given(reasoner.kb, plan.scene, terms, verdict.feasible, reasons, args.seed, args.noisy, snapshots)
+    else:
+        if plan.impossible:
+            raise KBError(f"{scene_words(plan)} is impossible: there is no strategy to execute (give --steps to execute one anyway)")
+        if not 1 <= args.strategy <= len(plan.strategies):
+            raise KBError(f"--strategy: the scene has strategies ranked 1 to {len(plan.strategies)}, not {args.strategy}")
+        store = open_store(args, reasoner)
+        try:
+            check = check_ranked(reasoner.kb, reasoner, plan.scene, store, network_tables(reasoner, store, stderr_progress),
+                                 args.strategy, args.seed, args.noisy, snapshots, plan=plan)
+        finally:
+            store.close()
+    outcome = check.outcome
+    what = f"rank-{check.rank} strategy" if check.rank else "the given strategy"
+    lines = [f"{scene_words(plan)}: {what} ({check.symbolic}"
+             + (f": {', '.join(check.reasons)}" if check.reasons else "") + f"), seed {args.seed}, "
+             + f"perception noise {'on' if args.noisy else 'off'}"]
+    lines.extend(f"  {s.step}) {s.value:<52} {'ok' if s.ok else 'FAILED':<6} {s.detail}" for s in outcome.steps)
+    lines.extend(_simcheck_summary(check))
+    if snapshots is not None:
+        lines.append(f"pictures: {len(snapshots.paths)} PNG in {args.render}")
+    payload = check.record()
+    payload["pictures"] = [str(path) for path in snapshots.paths] if snapshots is not None else []
+    return {"text": "\n".join(lines), "json": payload}
+
+
+def _simcheck_tap(reasoner: Reasoner, args) -> dict:
+    """Figure 4-7: tap each surface configuration; physics against rules 9 and 30."""
+    from sim_check.tap import agreement_table, tap_agreement
+
+    if args.object and args.object not in {e.name for e in reasoner.kb.descriptors.objects}:
+        raise KBError(f"--object: unknown object {args.object!r}")
+    checks = tap_agreement(reasoner.kb, reasoner, [args.object] if args.object else None, seed=args.seed)
+    records = [{"object": c.object, "orientation": c.orientation, "support": c.support, "rules": list(c.expected),
+                "physics": {"verdict": c.outcome.verdict, "detail": c.outcome.detail, "toppled": c.outcome.toppled,
+                            "rolled": c.outcome.rolled, "fell_off": c.outcome.fell_off, "tilt": round(c.outcome.tilt, 1),
+                            "displacement": round(c.outcome.displacement, 2), "turn": round(c.outcome.turn, 1)},
+                "agrees": c.agrees} for c in checks]
+    return {"text": "a tap on each configuration resting on a surface (Figure 4-7), against roll_when_tapped (rule 9) "
+                    "and topple_when_tapped (rule 30):\n" + agreement_table(checks), "json": records}
+
+
+def _simcheck_summary(check) -> list[str]:
+    outcome = check.outcome
+    where = ", ".join(f"{v:.0f}" for v in outcome.position)
+    physics = f"{outcome.final} - {outcome.detail}" + (f" (step {outcome.failed_step} failed)" if outcome.failed_step else "")
+    agreement = ("agrees with the reasoner" if check.agrees else "DISAGREES with the reasoner") + \
+        f" ({check.symbolic}; physics {'delivered' if outcome.success else 'did not deliver'})"
+    speed = outcome.simulated_seconds / outcome.wall_seconds if outcome.wall_seconds else float("inf")
+    return [f"physics: {physics}; expected {outcome.expected}; the object ends at ({where}) in", agreement,
+            f"simulated {outcome.simulated_seconds:.1f} s in {outcome.wall_seconds:.2f} s of wall time ({speed:.0f}x real time)"]
+
+
+def _snapshots(directory, name: str | None = None):
+    """PNG snapshots for --render (None without it); a bad directory is a clear error."""
+    if directory is None:
+        return None
+    from sim_check.render import Snapshots
+
+    try:
+        return Snapshots(directory / name if name else directory)
+    except OSError as error:
+        raise KBError(f"--render: cannot write to {directory}: {error.strerror or error}") from None
+
+
+def _simcheck_all(reasoner: Reasoner, args) -> dict:
+    from engine.progress import ProgressBar
+    from sim_check.agreement import run_agreement
+
+    ids = scene_ids(args.scenes)
+    store = open_store(args, reasoner)
+    try:
+        tables = network_tables(reasoner, store, stderr_progress)
+        report = run_agreement(reasoner.kb, reasoner, args.set, store, tables, args.rejected, args.seed, args.noisy, ids,
+                               progress=ProgressBar("rank-1 strategies"), rejected_progress=ProgressBar("rejected candidates"),
+                               snapshots_for=(lambda name: _snapshots(args.render, name)) if args.render else None)
+    finally:
+        store.close()
+
+    def share(checks) -> str:
+        fraction = report.share(checks)
+        return f"{sum(c.agrees for c in checks)} of {len(checks)} agree" + (f" ({100 * fraction:.1f} %)" if checks else "")
+
+    lines = [f"{args.set}: rank-1 strategies of {len(report.feasible)} feasible scenes: {share(report.feasible)}; "
+             f"{len(report.rejected)} rejected candidates: {share(report.rejected)}; "
+             f"{len(report.impossible_scenes)} impossible scenes (nothing to execute); "
+             f"seed {args.seed}, perception noise {'on' if args.noisy else 'off'}"]
+    disagreements = report.disagreements()
+    if disagreements:
+        lines.append("disagreements:")
+    for check in disagreements:
+        which = f"rank {check.rank}" if check.rank else f"step {check.changed_step} swapped to {check.terms[check.changed_step - 1]} ({', '.join(check.reasons)})"
+        failed = f" at step {check.outcome.failed_step}: {check.outcome.steps[check.outcome.failed_step - 1].detail}" \
+            if check.outcome.failed_step and check.outcome.failed_step <= len(check.outcome.steps) else ""
+        lines.append(f"  scene {check.catalogue_id} ({check.scene.object}, {check.scene.orientation}, {check.scene.support}, "
+                     f"{check.scene.receiver}), {which}: reasoner {check.symbolic}, physics {check.outcome.final} - "
+                     f"{check.outcome.detail}{failed}")
+    rows = [{"id": c.catalogue_id, "object": c.scene.object, "orientation": c.scene.orientation, "support": c.scene.support,
+             "receiver": c.scene.receiver, "strategy": f"rank {c.rank}" if c.rank else f"step {c.changed_step} rejected",
+             "physics": c.outcome.final, "agrees": "yes" if c.agrees else "NO"} for c in report.feasible + report.rejected]
+    lines.append(table(rows, ["id", "object", "orientation", "support", "receiver", "strategy", "physics", "agrees"]))
+    return {"text": "\n".join(lines), "json": report.record()}
+
+
+def cmd_train(reasoner: Reasoner, args) -> dict:
+    """Learn the networks from the catalogue; with --sim, first catalogue simulated trials."""
+    store = _training_catalogue(reasoner, args)
+    payload: dict[str, Any] = {"db": str(store.path), "simulation": None, "comparison": None}
+    lines = []
+    try:
+        if args.sim:
+            payload["simulation"], sim_lines = _explore(reasoner, args, store)
+            lines.extend(sim_lines)
+        trials = store.trials()
+        tables = network_tables(reasoner, store, stderr_progress)
+        by_source = {source: sum(1 for t in trials if t.source == source) for source in sorted({t.source for t in trials})}
+        payload |= {"trials": len(trials), "by_source": by_source, "networks": len(tables)}
+        lines.append(f"the {len(tables)} networks learned from {len(trials)} catalogued trials in {store.path} ("
+                     + ", ".join(f"{source} {count}" for source, count in by_source.items()) + ")")
+        if args.compare:
+            payload["comparison"], compare_lines = _compare(reasoner, tables)
+            lines.extend(compare_lines)
+    finally:
+        store.close()
+    return {"text": "\n".join(lines), "json": payload}
+
+
+def _training_catalogue(reasoner: Reasoner, args) -> TrialStore:
+    if not args.simulation_only:
+        return open_store(args, reasoner)
+    if args.db is None or args.db.exists():
+        raise KBError("--simulation-only makes a new catalogue: give --db with a path that does not exist yet"
+                      + (f" ({args.db} exists)" if args.db else ""))
+    return TrialStore(args.db)  # not seeded with the shipped training data
+
+
+def _explore(reasoner: Reasoner, args, store: TrialStore) -> tuple[dict, list[str]]:
+    """``--sim``: plan, run and catalogue the self-exploration trials."""
+    from engine.progress import ProgressBar
+    from sim_check.exploration import catalogue_trials, explore, plan_trials
+    from sim_check.params import load_physics
+
+    ids = scene_ids(args.scenes)
+    workers = args.workers if args.workers is not None else load_physics(reasoner.kb.root)["training"]["workers"]
+    if workers < 1:
+        raise KBError(f"--workers must be at least 1, got {workers}")
+    planned = plan_trials(reasoner, args.seed, ids)
+    if not planned:
+        raise KBError(f"--scenes {args.scenes}: no training scene has these ids")
+    rules = list(args.rules) + [pack_file(args.kb, name) for name in args.pack]
+    loader = (reasoner.kb.root, list(args.descriptors), rules, args.cache_dir)
+    results = explore(reasoner.kb, planned, workers, loader, progress=ProgressBar("self-exploration"))
+    added = store.record_all(catalogue_trials(results))
+    labelled = [r for r in results if r.label.score is not None]
+    by_score = {score: sum(1 for r in labelled if r.label.score == score) for score in (0, 1, 2)}
+    agree = sum(1 for r in labelled if r.label.score == r.plan.authored)
+    wall = sum(r.wall_seconds for r in results)
+    simulated = sum(r.simulated_seconds for r in results)
+    by_step = {}
+    for step in sorted({r.plan.step for r in labelled}):
+        mine = [r for r in labelled if r.plan.step == step]
+        by_step[step] = {"trials": len(mine), "agree": sum(1 for r in mine if r.label.score == r.plan.authored)}
+    record = {"trials": len(results), "catalogued": added, "unstable": len(results) - len(labelled),
+              "scenes": len({r.plan.scene.id for r in results}), "by_score": by_score, "agree_with_label_rules": agree,
+              "by_step": by_step, "workers": workers, "seed": args.seed,
+              "simulated_seconds": round(simulated, 1), "simulation_wall_seconds": round(wall, 1),
+              "results": [{"scene": r.plan.scene.id, "step": r.plan.step, "value": r.plan.value, "trial": r.plan.number,
+                           "steps": list(r.plan.terms), "score": r.label.score, "label_rules": r.plan.authored,
+                           "why": r.label.why, "seed": r.plan.seed} for r in results]}
+    lines = [f"self-exploration: {len(results)} trials on {record['scenes']} training scenes ({workers} workers, seed "
+             f"{args.seed}, perception noise on); S = 0: {by_score[0]}, 1: {by_score[1]}, 2: {by_score[2]}"
+             + (f"; {record['unstable']} unstable simulations left out" if record["unstable"] else ""),
+             f"catalogued {added} trials (source simulation); physics gives the label rules' S in {agree} of "
+             f"{len(labelled)} trials (" + ", ".join(f"step {n}: {v['agree']}/{v['trials']}" for n, v in by_step.items()) + ")",
+             f"simulated {simulated:.0f} s of physics in {wall:.0f} s of the workers' time"]
+    return record, lines
+
+
+def _compare(reasoner: Reasoner, tables) -> tuple[dict, list[str]]:
+    """``--compare``: this catalogue's networks against those of the shipped training data alone."""
+    import tempfile
+    from pathlib import Path
+
+    from ..comparison import compare_rankings
+
+    with tempfile.TemporaryDirectory() as folder:
+        authored = open_catalogue(reasoner.kb.root, Path(folder) / "authored.sqlite3")
+        try:
+            reference = network_tables(reasoner, authored)
+        finally:
+            authored.close()
+    compared = compare_rankings(reasoner, reference, tables)
+    same = sum(1 for c in compared if c.same_rank_1)
+    taus = [c.kendall_tau for c in compared if c.kendall_tau is not None]
+    mean_tau = sum(taus) / len(taus) if taus else None
+    lines = [f"rankings of the {len(compared)} feasible experiment scenes, these networks against the shipped training "
+             f"data's: rank-1 the same in {same}, mean Kendall tau "
+             + (f"{mean_tau:.2f}" if mean_tau is not None else "-")]
+    for c in compared:
+        if not c.same_rank_1:
+            changed = "; ".join(f"step {n} {a} -> {b}" for n, (a, b) in enumerate(zip(*c.rank_1), start=1) if a != b)
+            lines.append(f"  scene {c.id} ({c.scene.object}, {c.scene.orientation}, {c.scene.support}, {c.scene.receiver}): "
+                         f"rank 1 changes at {changed}")
+    return {"scenes": len(compared), "same_rank_1": same, "mean_kendall_tau": None if mean_tau is None else round(mean_tau, 4),
+            "per_scene": [c.record() for c in compared]}, lines
+
+
+class Interrupted(KBError):
+    """Ctrl-C or a kill during a run: what is stored stays, --resume continues."""
+
+    exit_code = 130
+
+
+def cmd_evaluate(reasoner: Reasoner, args) -> dict:
+    """Run (or resume) the experiment in simulation and write the report."""
+    from engine.progress import ProgressBar
+    from sim_check.evaluation import RunFolder, load_run, run_scenes, stored_scenes
+    from sim_check.params import load_evaluation
+    from sim_check.report import build_report, write_report
+
+    if args.workers < 1:
+        raise KBError(f"--workers must be at least 1, got {args.workers}")
+    folder = RunFolder(args.out)
+    store = open_store(args, reasoner)
+    try:
+        run_id = folder.resumable(store) if args.resume else _start_run(reasoner, store, args, folder)
+        settings, tables, histories = load_run(store, run_id)
+        entries = {e.id: e.scene for e in derive_catalogue(reasoner, settings.set).scenes}
+        done = stored_scenes(store, run_id)
+        remaining = [(i, PlanScene.of(entries[i])) for i in settings.scenes if i not in done]
+        rules = list(args.rules) + [pack_file(args.kb, name) for name in args.pack]
+        loader = (reasoner.kb.root, list(args.descriptors), rules, args.cache_dir, args.allow_scripts)
+        started = time.perf_counter()
+        try:
+            run_scenes(reasoner.kb, reasoner, store, settings, tables, histories, remaining, args.workers, loader,
+                       progress=ProgressBar(f"run {run_id}" + (f" (resumed, {len(done)} scenes stored)" if done else "")))
+        except (KeyboardInterrupt, BrokenProcessPool) as error:  # Ctrl-C, or a worker process killed
+            stored = len(stored_scenes(store, run_id))
+            why = "interrupted" if isinstance(error, KeyboardInterrupt) else "a worker process died"
+            raise Interrupted(f"{why}: run {run_id} has the attempts of {stored} scenes stored in {store.path}; "
+                              f"`manip evaluate --resume --out {args.out}` continues it") from None
+        scenes_seconds = time.perf_counter() - started
+        folder.record(run_id, store, complete=True)
+        report = build_report(reasoner, store, run_id, load_evaluation(reasoner.kb.root)["thesis"])
+        paths = write_report(report, args.out)
+    finally:
+        store.close()
+    record = report.record()
+    overall = record["figures"]["overall"]
+    thesis = report.thesis
+    percent = lambda v: "-" if v is None else f"{100 * v:.0f} %"
+    noise = "off" if not settings.noise else "on" + (f" (x{settings.noise:g})" if settings.noise != 1 else "")
+    lines = [f"run {run_id}: {len(settings.scenes)} scenes of the {settings.set} set, seed {settings.seed}, perception noise "
+             f"{noise}; {overall['attempts']} attempts (the thesis: {thesis['trials']} trials)",
+             f"  overall success   {percent(overall['overall_success']):>5}   (thesis {percent(thesis['overall_success'])})",
+             f"  pick-up success   {percent(overall['pick_up_success']):>5}   (thesis {percent(thesis['pick_up_success'])})",
+             f"  delivery success  {percent(overall['delivery_success']):>5}   (thesis {percent(thesis['delivery_success'])}, of those picked up)",
+             f"  failures: perception {percent(overall['sensor_failures'])}, poor strategy {percent(overall['strategy_failures'])}"
+             f"   (thesis {percent(thesis['sensor_failures'])} / {percent(thesis['strategy_failures'])})"]
+    rows = [{"id": r["id"], "object": r["object"], "orientation": r["orientation"], "support": r["support"],
+             "receiver": r["receiver"], "attempts": ", ".join(r["outcomes"]) or "-", "result": r["result"]}
+            for r in record["scenes"]]
+    lines.append(table(rows, ["id", "object", "orientation", "support", "receiver", "attempts", "result"]))
+    if report.moved:
+        lines.append(f"{len(report.moved)} strategies changed rank with the attempts recorded (the report lists them)")
+    lines.append(f"report: {', '.join(str(p) for p in paths[:3])} and {len(paths) - 3} PNG plots")
+    record["files"] = [str(p) for p in paths]
+    record["timing"] = {"scenes_run": len(remaining), "workers": args.workers, "scenes_wall_seconds": round(scenes_seconds, 2)}
+    return {"text": "\n".join(lines), "json": record}
+
+
+def _start_run(reasoner: Reasoner, store: TrialStore, args, folder) -> str:
+    """A new run of the chosen scenes; refused over an unfinished run in the same --out."""
+    from sim_check.evaluation import new_run
+
+    folder.check_free()
+    if args.noise_scale < 0:
+        raise KBError(f"--noise-scale must be 0 or more, got {args.noise_scale:g}")
+    catalogue = derive_catalogue(reasoner, args.set)
+    if args.random is not None:
+        entries = draw(catalogue, args.random, args.seed)
+    else:
+        ids = scene_ids(args.scenes)
+        entries = [e for e in catalogue.scenes if ids is None or e.id in ids]
+        if not entries:
+            raise KBError(f"--scenes {args.scenes}: no {args.set} scene has these ids")
+    noise = 0.0 if args.no_noise else args.noise_scale
+    settings = new_run(store, reasoner, args.set, [(e.id, PlanScene.of(e.scene)) for e in entries], args.seed, noise,
+                       stderr_progress)
+    folder.record(settings.run_id, store, complete=False)
+    return settings.run_id

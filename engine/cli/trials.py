@@ -1,0 +1,143 @@
+"""The commands of the trial catalogue and the networks: bn, trials, feedback and console."""
+
+from __future__ import annotations
+
+import io
+import itertools
+import sys
+
+from ..errors import KBError
+from ..kb import stderr_progress
+from ..reasoner import Reasoner
+from ..ranking import network_tables, rank_plan, strategy_terms
+from ..render import scene_words
+from ..strategies import plan as plan_scene
+from ..training import author_trials, dataset_path
+from ..trials import read_csv as read_trials_csv, write_csv as write_trials_csv
+from .common import open_store, scene_from_args
+
+
+def cmd_bn(reasoner: Reasoner, args) -> dict:
+    from ..networks import factor_domains, learn, load_structure, training_rows
+
+    spec = load_structure(reasoner.kb.root)[args.step - 1]
+    store = open_store(args, reasoner)
+    try:
+        trials = store.trials()
+    finally:
+        store.close()
+    payload = {"step": spec.step, "name": spec.name, "nodes": spec.nodes, "edges": [list(e) for e in spec.edges],
+               "trials": len(trials), "success": None}
+    lines = [f"network of step {spec.step} ({spec.name}): nodes {', '.join(spec.nodes)}",
+             "edges: " + ", ".join(f"{a} -> {b}" for a, b in spec.edges)]
+    if args.format == "dot":
+        dot = ["digraph network {", "  rankdir=LR;", *(f'  "{a}" -> "{b}";' for a, b in spec.edges), "}"]
+        return {"text": "\n".join(dot), "json": payload}
+    if not trials:
+        lines.append(f"no trial is catalogued in {store.path} yet: nothing to learn the success table from")
+        return {"text": "\n".join(lines), "json": payload}
+    rows_of_trials = training_rows(reasoner, trials, spec)
+    model = learn(spec, rows_of_trials, factor_domains(reasoner), [])
+    cpd = model.get_cpds("success")
+    table = cpd.values.reshape(len(cpd.state_names["success"]), -1)
+    parents = cpd.variables[1:]
+    rows = []
+    for column, combination in enumerate(itertools.product(*(cpd.state_names[p] for p in parents))):
+        rows.append({"given": dict(zip(parents, combination)),
+                     "p": {s: round(float(table[i, column]), 4) for i, s in enumerate(cpd.state_names["success"])}})
+    payload["success"] = rows
+    lines.append(f"success table, learned from {len(trials)} trials (BDeu prior), P(S = 0 / 1 / 2 | parents):")
+    observed = {tuple(r[p] for p in parents) for r in rows_of_trials}
+    for row in rows:
+        if tuple(row["given"].values()) in observed:  # the combinations trials have seen, for brevity
+            given = ", ".join(f"{k}={v}" for k, v in row["given"].items())
+            lines.append(f"  {given}: " + " / ".join(f"{row['p'][s]:.2f}" for s in cpd.state_names["success"]))
+    lines.append(f"({len(rows)} parent combinations in all; --format json lists every one)")
+    return {"text": "\n".join(lines), "json": payload}
+
+
+def cmd_trials(args, reasoner: Reasoner | None = None) -> dict:
+    if args.action == "author":
+        return _author(reasoner, args)
+    store = open_store(args)
+    try:
+        if args.action == "import":
+            if not args.file:
+                raise KBError("manip trials import needs a CSV file")
+            added = store.record_all(read_trials_csv(args.file))
+            return {"text": f"imported {added} trials into {store.path} ({store.count()} in all)",
+                    "json": {"imported": added, "total": store.count(), "db": str(store.path)}}
+        if args.action == "export":
+            trials = store.trials()
+            if args.file:
+                with open(args.file, "w", newline="", encoding="utf-8") as handle:
+                    write_trials_csv(trials, handle)
+                return {"text": f"exported {len(trials)} trials to {args.file}",
+                        "json": {"exported": len(trials), "file": str(args.file)}}
+            buffer = io.StringIO()
+            write_trials_csv(trials, buffer)
+            return {"text": buffer.getvalue(), "json": [t.__dict__ | {"steps": list(t.steps)} for t in trials]}
+        return {"text": f"{store.count()} trials in {store.path}", "json": {"total": store.count(), "db": str(store.path)}}
+    finally:
+        store.close()
+
+
+def _author(reasoner: Reasoner, args) -> dict:
+    """Write the training dataset the label rules give (``manip trials author``)."""
+    trials = author_trials(reasoner)
+    path = args.file or dataset_path(reasoner.kb.root)
+    with open(path, "w", newline="", encoding="utf-8") as handle:
+        write_trials_csv(trials, handle)
+    by_score = {score: sum(1 for t in trials if t.score == score) for score in (0, 1, 2)}
+    scenes = len({(t.object, t.orientation, t.support, t.factor) for t in trials})
+    return {"text": f"wrote {len(trials)} training trials ({scenes} scenes; S = 0: {by_score[0]}, 1: {by_score[1]}, "
+                    f"2: {by_score[2]}) to {path}",
+            "json": {"trials": len(trials), "scenes": scenes, "by_score": by_score, "file": str(path)}}
+
+
+def cmd_feedback(reasoner: Reasoner, args) -> dict:
+    from ..protocol import after, attempt_trial, retry_pending
+
+    scene = scene_from_args(reasoner, args)
+    plan = plan_scene(reasoner, scene)
+    if plan.impossible:
+        raise KBError(f"{scene_words(plan)} is impossible: there is no strategy to give feedback on")
+    store = open_store(args, reasoner)
+    try:
+        ranked = rank_plan(reasoner, plan, store, network_tables(reasoner, store, stderr_progress))
+        if not 1 <= args.rank <= len(ranked):
+            raise KBError(f"--rank: the scene has strategies ranked 1 to {len(ranked)}, not {args.rank}")
+        tried = ranked[args.rank - 1]
+        terms = strategy_terms(tried.strategy)
+        retried = retry_pending(store.scene_executions(*scene.where()), terms)
+        trial_id = store.record(attempt_trial(scene, tried, args.outcome, "user", note="manip feedback"
+                                              + ("; retry after a sensor error" if retried else "")))
+        unfit = {strategy_terms(r.strategy) for r in ranked if r.unfit}  # never suggested again
+        move = after(args.outcome, tried, ranked, retried, unfit)
+        total = store.count()
+    finally:
+        store.close()
+    lines = [f"{scene_words(plan)}: recorded {args.outcome} of the rank-{tried.rank} strategy (trial {trial_id}; {total} in the catalogue)",
+             f"next: {move.message}"]
+    if move.strategy is not None:
+        lines.extend(f"  {step.step}) {step.text}" for step in move.strategy.strategy.steps)
+    payload = {"scene": scene.scope(), "recorded": {"trial": trial_id, "rank": tried.rank, "outcome": args.outcome,
+                                                     "steps": list(terms), "retry": retried},
+               "next": {"action": move.action, "message": move.message,
+                        "rank": move.strategy.rank if move.strategy else None,
+                        "steps": list(strategy_terms(move.strategy.strategy)) if move.strategy else None}}
+    return {"text": "\n".join(lines), "json": payload}
+
+
+def cmd_console(reasoner: Reasoner, args) -> dict:
+    from ..console import run_console
+
+    store = open_store(args, reasoner)
+    try:
+        records = run_console(reasoner, store, args.set, args.scenes, args.seed, sys.stdin,
+                              sys.stderr if args.json else sys.stdout)
+    finally:
+        store.close()
+    rows = [{"id": r.catalogue_id, **r.scene.scope(), "attempts": r.attempts, "result": r.result} for r in records]
+    summary = ", ".join(f"{sum(1 for r in rows if r['result'] == k)} {k}" for k in sorted({r["result"] for r in rows}))
+    return {"text": f"\nsession over: {len(rows)} scenes ({summary}); every attempt is in the catalogue", "json": rows}
