@@ -207,3 +207,18 @@ def test_bad_input(run, catalogue, tmp_path):
     (tmp_path / "d" / "run.json").write_text("not json")
     code, _, err = run("evaluate", "--resume", "--out", tmp_path / "d", "--db", catalogue)
     assert code == 2 and "not a run file" in err
+
+
+def test_a_bad_evaluation_or_training_file_names_the_file_and_field(run, kb_copy, catalogue, tmp_path):
+    evaluation = kb_copy / "sim" / "evaluation.yaml"
+    evaluation.write_text(evaluation.read_text().replace("max_attempts: 8", "max_attempts: 0"))
+    code, _, err = run("evaluate", "--kb", kb_copy, "--scenes", "10", "--out", tmp_path / "a", "--db", catalogue)
+    assert code == 2 and "evaluation.yaml" in err and "protocol.max_attempts" in err and "Traceback" not in err
+    evaluation.write_text(evaluation.read_text().replace("max_attempts: 0", "max_attempts: 8")
+                          .replace("overall_success: 0.44", "overall_success: 44"))
+    code, _, err = run("evaluate", "--kb", kb_copy, "--scenes", "10", "--out", tmp_path / "b", "--db", catalogue)
+    assert code == 2 and "thesis.overall_success" in err and "is a share" in err
+    physics = kb_copy / "sim" / "physics.yaml"
+    physics.write_text(physics.read_text().replace("  slip_angle: 10 ", "  slip_angel: 10 "))
+    code, _, err = run("train", "--kb", kb_copy, "--sim", "--scenes", "20", "--db", tmp_path / "t.sqlite3")
+    assert code == 2 and "physics.yaml" in err and "slip_angel" in err
