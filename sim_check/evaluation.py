@@ -27,7 +27,7 @@ from pathlib import Path
 from engine.errors import KBError
 from engine.protocol import attempt_trial, run_protocol
 from engine.ranking import network_tables, rank, strategy_terms, tables_from_json, tables_to_json
-from engine.strategies import PlanScene, plan as plan_scene
+from engine.strategies import Plan, PlanScene, plan as plan_scene
 from engine.trials import Attempt, TrialStore
 
 from .params import load_evaluation
@@ -59,6 +59,7 @@ class SceneRun:
     strategies: int                   # feasible strategies; 0: impossible
     result: str                       # done, sensor_failure, exhausted, gave_up, impossible
     attempts: list[Attempt] = field(default_factory=list)
+    plan: Plan | None = None          # the scene's plan, where the report has it at hand
 
 
 class RunFolder:

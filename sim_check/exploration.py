@@ -154,27 +154,27 @@ def label(pick_up, training: dict) -> Label:
 
 # --- running, in this process or in workers ---------------------------------------------------
 
-_KB = None  # the knowledge base a worker process simulates with
+_WORKER: dict = {}  # what a worker process simulates with: the knowledge base, the labelling thresholds
 
 
 def _start_worker(loader: tuple) -> None:
-    global _KB
     from engine.kb import load_kb
 
     root, descriptors, rules, cache_dir = loader
-    _KB = load_kb(root, descriptors, rules, cache_dir=cache_dir)
+    kb = load_kb(root, descriptors, rules, cache_dir=cache_dir)
+    _WORKER.update(kb=kb, training=load_physics(kb.root)["training"])
 
 
-def _run(kb, planned: PlannedTrial) -> ExploredTrial:
+def _run(kb, training: dict, planned: PlannedTrial) -> ExploredTrial:
     from .simulate import simulate_pick_up
 
     outcome = simulate_pick_up(kb, planned.scene, list(planned.terms), seed=planned.seed, noisy=True)
-    return ExploredTrial(planned, label(outcome, load_physics(kb.root)["training"]), outcome.failed_step, outcome.slip, outcome.turn,
+    return ExploredTrial(planned, label(outcome, training), outcome.failed_step, outcome.slip, outcome.turn,
                          outcome.simulated_seconds, outcome.wall_seconds)
 
 
 def _run_in_worker(planned: PlannedTrial) -> ExploredTrial:
-    return _run(_KB, planned)
+    return _run(_WORKER["kb"], _WORKER["training"], planned)
 
 
 def explore(kb, planned: list[PlannedTrial], workers: int = 1, loader: tuple | None = None, progress=None) -> list[ExploredTrial]:
@@ -183,8 +183,9 @@ def explore(kb, planned: list[PlannedTrial], workers: int = 1, loader: tuple | N
     ``progress(done, total)`` is called as trials finish."""
     results: list[ExploredTrial] = []
     if workers <= 1 or len(planned) < 2:
+        training = load_physics(kb.root)["training"]
         for planned_trial in planned:
-            results.append(_run(kb, planned_trial))
+            results.append(_run(kb, training, planned_trial))
             if progress:
                 progress(len(results), len(planned))
         return results

@@ -126,10 +126,10 @@ def scene_row(run: SceneRun) -> dict:
             "final": f"{last.detail['final']} - {last.detail['detail']}" if last else None}
 
 
-def scene_runs(reasoner, store, run_id: str) -> list[SceneRun]:
-    """A run's scenes, in run order, with their stored attempts; a scene with none is
-    impossible, or not run yet (an interrupted run)."""
-    settings, _, _ = load_run(store, run_id)
+def scene_runs(reasoner, store, settings) -> list[SceneRun]:
+    """A run's scenes, in run order, with their plans and stored attempts; a scene with no
+    attempt is impossible, or not run yet (an interrupted run)."""
+    run_id = settings.run_id
     entries = {e.id: e.scene for e in derive_catalogue(reasoner, settings.set).scenes}
     stored: dict[int, list] = {}
     for scene_id, attempt in store.run_attempts(run_id):
@@ -147,20 +147,20 @@ def scene_runs(reasoner, store, run_id: str) -> list[SceneRun]:
             ended = attempts[-1].detail["next"]
             if ended in ("retry", "next_rank"):
                 ended = "gave_up"
-        runs.append(SceneRun(scene_id, result.scene, len(result.strategies), ended, attempts))
+        runs.append(SceneRun(scene_id, result.scene, len(result.strategies), ended, attempts, result))
     return runs
 
 
-def moved_strategies(reasoner, store, run_id: str, runs: list[SceneRun]) -> list[Moved]:
-    """The strategies of the run's scenes whose rank differs between the run's start and the
-    catalogue as it is now (networks relearned, each scene's executions)."""
-    _, before_tables, histories = load_run(store, run_id)
+def moved_strategies(reasoner, store, before_tables: dict, histories: dict, runs: list[SceneRun]) -> list[Moved]:
+    """The strategies of the run's scenes whose rank differs between the run's start (its
+    networks and histories) and the catalogue as it is now (networks relearned, each scene's
+    executions)."""
     after_tables = network_tables(reasoner, store)
     moved = []
     for run in runs:
         if not run.attempts:
             continue
-        result = plan_scene(reasoner, run.scene)
+        result = run.plan or plan_scene(reasoner, run.scene)
         executions = store.executions(*run.scene.where())
         before = {strategy_terms(r.strategy): r for r in rank(reasoner, result, before_tables, histories.get(run.id, {}))}
         after = {strategy_terms(r.strategy): r for r in rank(reasoner, result, after_tables, executions)}
@@ -180,16 +180,17 @@ def moved_strategies(reasoner, store, run_id: str, runs: list[SceneRun]) -> list
 
 def build_report(reasoner, store, run_id: str, thesis: dict) -> Report:
     """The report of a stored run, with the catalogue's earlier runs for comparison."""
-    settings, _, _ = load_run(store, run_id)
-    runs = scene_runs(reasoner, store, run_id)
+    settings, tables, histories = load_run(store, run_id)
+    runs = scene_runs(reasoner, store, settings)
     history = []
     for other, started in store.runs():
         if other == run_id:
             break
         attempts = [a for _, a in store.run_attempts(other)]
         figures = rates(attempts).record()
-        history.append({"run": other, "started": started, "scenes": len(load_run(store, other)[0].scenes), "figures": figures})
-    return Report(settings.record(), runs, thesis, moved_strategies(reasoner, store, run_id, runs), history)
+        history.append({"run": other, "started": started, "scenes": len(store.run_parameters(other)["scenes"]),
+                        "figures": figures})
+    return Report(settings.record(), runs, thesis, moved_strategies(reasoner, store, tables, histories, runs), history)
 
 
 # --- the files ----------------------------------------------------------------------------------

@@ -172,8 +172,19 @@ def test_an_interrupted_run_loses_nothing_and_resumes_to_the_same_results(run, s
     out = tmp_path / "report"
     stopped = _interrupted(catalogue, out, signal.SIGKILL)
     assert stopped.returncode == -signal.SIGKILL
-    stored = _stored_scenes(catalogue)
-    assert 1 <= stored < sum(1 for row in record["scenes"] if row["attempts"])  # stopped part-way
+    # what the kill left: whole scenes only, the first ones of the run, each as the uninterrupted run has it
+    run_id = json.loads((out / "run.json").read_text())["run"]
+    store = TrialStore(catalogue)
+    try:
+        kept: dict[int, list] = {}
+        for scene, attempt in store.run_attempts(run_id):
+            kept.setdefault(scene, []).append(attempt.trial.outcome if attempt.trial.outcome == "success"
+                                              else attempt.trial.failure_mode)
+    finally:
+        store.close()
+    executed = [row for row in record["scenes"] if row["attempts"]]
+    assert 1 <= len(kept) < len(executed), "the kill did not land part-way through the run"
+    assert kept == {row["id"]: row["outcomes"] for row in executed[:len(kept)]}
     code, _, err = run("evaluate", "--out", out, "--db", catalogue)  # a new run over an unfinished one is refused
     assert code == 2 and "--resume continues it" in err
     resumed = json.loads(run("evaluate", "--resume", "--out", out, "--db", catalogue, "--json")[1])
