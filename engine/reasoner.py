@@ -21,7 +21,7 @@ from . import facts as F
 from .answers import Answer
 from .errors import KBError
 from .kb import KnowledgeBase
-from .solver import Messages, add_statements, ground, make_control, parse_programs
+from .solver import Messages, add_statements, ground, interrupts_held, make_control, parse_programs
 
 
 class Reasoner:
@@ -86,7 +86,7 @@ class Reasoner:
         ``shown_only``, only the atoms that kb/show.lp shows."""
         control = self._switch(scope or {}, generating=False)
         control.configuration.solve.models = 1
-        with control.solve(yield_=True) as handle:
+        with interrupts_held(), control.solve(yield_=True) as handle:
             for model in handle:
                 return Answer(model.symbols(shown=True) if shown_only else model.symbols(atoms=True))
         from .diagnosis import minimal_conflict, unsatisfiable_error
@@ -101,7 +101,7 @@ class Reasoner:
         holding only the atoms that kb/show.lp shows (its steps)."""
         control = self._switch(scope, generating=True)
         control.configuration.solve.models = 0
-        with control.solve(yield_=True) as handle:
+        with interrupts_held(), control.solve(yield_=True) as handle:
             return [Answer(model.symbols(shown=True)) for model in handle]
 
     def check(self, scope: dict[str, str], chosen: dict[int, list[clingo.Symbol]], limit: int = 20) -> list[Answer]:
@@ -115,7 +115,7 @@ class Reasoner:
             step, value = atom.symbol.arguments
             if step.number in chosen and value not in chosen[step.number]:
                 assumptions.append((atom.symbol, False))
-        with control.solve(yield_=True, assumptions=assumptions) as handle:
+        with interrupts_held(), control.solve(yield_=True, assumptions=assumptions) as handle:
             return [Answer(model.symbols(shown=True)) for model in handle]
 
     def _check_scope(self, scope: dict[str, str]) -> None:

@@ -9,6 +9,9 @@ explicitly allowed.
 from __future__ import annotations
 
 import re
+import signal
+import threading
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Iterable
@@ -39,6 +42,25 @@ class Messages:
             (self.errors if code == clingo.MessageCode.RuntimeError else self.warnings).append(text)
         else:
             self.warnings.append(text)
+
+
+@contextmanager
+def interrupts_held():
+    """Hold Ctrl-C back while clingo may call into Python (its logger, the parser's callback):
+    a KeyboardInterrupt raised inside one of clingo's callbacks aborts the whole process
+    ("exception in nothrow scope"). The interrupt is raised once clingo has returned. Nested
+    uses and threads other than the main one leave the handler alone."""
+    if threading.current_thread() is not threading.main_thread() or signal.getsignal(signal.SIGINT) is not signal.default_int_handler:
+        yield
+        return
+    received = []
+    signal.signal(signal.SIGINT, lambda number, frame: received.append(number))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+    if received:
+        raise KeyboardInterrupt
 
 
 def make_control(arguments: Iterable[str] = ()) -> tuple[clingo.Control, Messages]:
@@ -73,7 +95,8 @@ def parse_programs(files: list[Path], allow_scripts: bool = False) -> list:
         if not path.is_file():
             raise KBError(f"{path}: no such rule file")
         try:
-            clingo.ast.parse_files([str(path)], add, logger=messages, message_limit=100)
+            with interrupts_held():
+                clingo.ast.parse_files([str(path)], add, logger=messages, message_limit=100)
         except RuntimeError:
             raise KBError(_format_errors(messages, f"{path}: parsing failed")) from None
         if scripts:
@@ -83,7 +106,7 @@ def parse_programs(files: list[Path], allow_scripts: bool = False) -> list:
 
 def add_statements(control: clingo.Control, statements: list) -> None:
     """Add parsed statements to a control."""
-    with clingo.ast.ProgramBuilder(control) as builder:
+    with interrupts_held(), clingo.ast.ProgramBuilder(control) as builder:
         for statement in statements:
             try:
                 builder.add(statement)
@@ -100,7 +123,8 @@ def ground(control: clingo.Control, messages: Messages, facts: list[clingo.Symbo
         for symbol in facts:
             backend.add_rule([backend.add_atom(symbol)])
     try:
-        control.ground([("base", [])])
+        with interrupts_held():
+            control.ground([("base", [])])
     except RuntimeError:
         raise KBError(_format_errors(messages, "grounding stopped because of errors")) from None
     if messages.errors:

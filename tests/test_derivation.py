@@ -316,3 +316,20 @@ def test_explaining_is_fast(reasoner, statements, labels):
     start = time.perf_counter()
     explain_atom(atom, statements, atoms, labels)
     assert time.perf_counter() - start < 0.1
+
+
+def test_ctrl_c_waits_until_clingo_has_returned():
+    """A KeyboardInterrupt raised inside one of clingo's callbacks aborts the process, so
+    Ctrl-C is held back while clingo runs and raised as soon as it returns."""
+    import os
+    import signal
+
+    from engine.solver import interrupts_held
+
+    reached = []
+    with pytest.raises(KeyboardInterrupt):
+        with interrupts_held():
+            os.kill(os.getpid(), signal.SIGINT)
+            reached.append("after the signal")
+    assert reached == ["after the signal"]
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
