@@ -21,7 +21,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from engine import Reasoner, derive_catalogue, load_kb  # noqa: E402
 from engine.descriptors import Entry  # noqa: E402
-from engine.strategies import PlanScene, derivations, plan  # noqa: E402
+from engine.scenes import Scene  # noqa: E402
+from engine.strategies import derivations, plan  # noqa: E402
 
 
 def median_ms(times: list[float]) -> str:
@@ -30,7 +31,7 @@ def median_ms(times: list[float]) -> str:
 
 def plan_all(reasoner: Reasoner) -> int:
     catalogue = derive_catalogue(reasoner, "experiment")
-    return sum(len(plan(reasoner, PlanScene.of(s)).strategies)
+    return sum(len(plan(reasoner, s).strategies)
                for s in (e.scene for e in catalogue.scenes))
 
 
@@ -66,7 +67,7 @@ def main() -> None:
         times.append(time.perf_counter() - start)
     print(f"plan all 60 experiment scenes in process ({strategies} strategies): {median_ms(times)}; target 1000 ms")
 
-    scene = PlanScene("box_with_handles", "flat", "hang_small", "xylo")
+    scene = Scene("box_with_handles", "flat", "hang_small", receiver="xylo")
     times = []
     for _ in range(args.runs * 4):
         reasoner = Reasoner(kb)  # a fresh process's work, the KB already loaded
@@ -93,7 +94,7 @@ def main() -> None:
             firsts.setdefault(entry.scene.object, entry.scene)
         start = time.perf_counter()
         for s in firsts.values():
-            plan(reasoner, PlanScene.of(s))
+            plan(reasoner, s)
         planned = time.perf_counter() - start
         objects = len(big.descriptors.objects)
         print(f"  {objects:>7}  {grounded * 1000:>14.0f}  {len(catalogue.scenes):>16}  {derived * 1000:>21.0f}"

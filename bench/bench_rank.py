@@ -23,7 +23,7 @@ sys.path.insert(0, str(ROOT))
 from bench_cli import _manip, report  # noqa: E402
 from engine import Reasoner, derive_catalogue, load_kb  # noqa: E402
 from engine.ranking import network_tables, rank_plan  # noqa: E402
-from engine.strategies import PlanScene, plan  # noqa: E402
+from engine.strategies import plan  # noqa: E402
 from engine.training import open_catalogue  # noqa: E402
 
 
@@ -33,7 +33,7 @@ def rank_all(reasoner: Reasoner, store) -> int:
     ranked = 0
     for entry in derive_catalogue(reasoner, "experiment").scenes:
         s = entry.scene
-        result = plan(reasoner, PlanScene.of(s))
+        result = plan(reasoner, s)
         if not result.impossible:
             ranked += len(rank_plan(reasoner, result, store, tables))
     return ranked

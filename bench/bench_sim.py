@@ -22,18 +22,19 @@ sys.path.insert(0, str(ROOT))
 
 from engine import Reasoner, derive_catalogue, load_kb  # noqa: E402
 from engine.ranking import network_tables, rank_plan, strategy_terms  # noqa: E402
-from engine.strategies import PlanScene, plan  # noqa: E402
+from engine.scenes import Scene  # noqa: E402
+from engine.strategies import plan  # noqa: E402
 from engine.training import open_catalogue  # noqa: E402
 from sim_check.simulate import simulate  # noqa: E402
 
 
-def rank_one_strategies(reasoner: Reasoner, store) -> list[tuple[int, PlanScene, list[str]]]:
+def rank_one_strategies(reasoner: Reasoner, store) -> list[tuple[int, Scene, list[str]]]:
     """Every feasible experiment scene with its rank-1 strategy (terms)."""
     tables = network_tables(reasoner, store)
     found = []
     for entry in derive_catalogue(reasoner, "experiment").scenes:
         s = entry.scene
-        result = plan(reasoner, PlanScene.of(s))
+        result = plan(reasoner, s)
         if not result.impossible:
             best = rank_plan(reasoner, result, store, tables)[0]
             found.append((entry.id, result.scene, list(strategy_terms(best.strategy))))

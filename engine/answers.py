@@ -14,6 +14,7 @@ from typing import Any
 import clingo
 
 from .facts import SCALE
+from .scenes import Scene
 
 
 _CONVERTED: dict[clingo.Symbol, Any] = {}
@@ -117,37 +118,31 @@ class Reason:
     detail: tuple
 
 
-@dataclass(frozen=True)
-class Scene:
-    """One scene of a catalogue; ``factor`` is the receiver (experiment) or approach (training)."""
-
-    set: str
-    object: str
-    orientation: str
-    support: str
-    factor: str
-
-
-def _scene(set_name: str, term: Any) -> Scene:
+def _scene(term: Any, factor: str) -> Scene:
+    """A catalogue's ``scene(O, Or, S, F)`` term: ``F`` is the set's ``factor`` (receiver or approach)."""
     if not (isinstance(term, Term) and term.name == "scene" and len(term.args) == 4):
         raise ValueError(f"unexpected scene term {term!r} in the answer set")
-    return Scene(set_name, *term.args)
+    return Scene.keyed(*term.args, training=factor == "approach")
 
 
-def read_catalogue(answer: Answer) -> tuple[dict[str, list[Scene]], dict[str, list[Scene]], dict[Scene, list[Reason]]]:
-    """Raw scenes and kept scenes per set, and the reasons of every dropped scene."""
+def read_catalogue(answer: Answer) -> tuple[dict[str, list[Scene]], dict[str, list[Scene]],
+                                            dict[tuple[str, Scene], list[Reason]], dict[str, str]]:
+    """Raw scenes and kept scenes per set, the reasons of every dropped scene (by set and
+    scene), and each set's factor (``receiver`` or ``approach``)."""
+    factors = {set_name: factor for set_name, factor in answer.rows("set_factor", 2)}
     raw: dict[str, list[Scene]] = defaultdict(list)
     kept: dict[str, list[Scene]] = defaultdict(list)
-    reasons: dict[Scene, list[Reason]] = defaultdict(list)
+    reasons: dict[tuple[str, Scene], list[Reason]] = defaultdict(list)
     for set_name, term in answer.rows("raw_scene", 2):
-        raw[set_name].append(_scene(set_name, term))
+        raw[set_name].append(_scene(term, factors.get(set_name, "receiver")))
     for set_name, term in answer.rows("catalogue", 2):
-        kept[set_name].append(_scene(set_name, term))
+        kept[set_name].append(_scene(term, factors.get(set_name, "receiver")))
     for set_name, term, label, detail in answer.rows("drop", 4):
-        reasons[_scene(set_name, term)].append(Reason(label_text(label), detail if isinstance(detail, tuple) else (detail,)))
+        scene = _scene(term, factors.get(set_name, "receiver"))
+        reasons[(set_name, scene)].append(Reason(label_text(label), detail if isinstance(detail, tuple) else (detail,)))
     for scene_reasons in reasons.values():
         scene_reasons.sort(key=lambda reason: reason.label)
-    return raw, kept, reasons
+    return raw, kept, reasons, factors
 
 
 @dataclass(frozen=True)

@@ -6,9 +6,10 @@ from __future__ import annotations
 import random
 from dataclasses import dataclass
 
-from .answers import Reason, Scene, read_catalogue
+from .answers import Reason, read_catalogue
 from .errors import KBError
 from .reasoner import Reasoner
+from .scenes import Scene
 
 
 @dataclass(frozen=True)
@@ -41,12 +42,12 @@ def derive_catalogue(reasoner: Reasoner, set_name: str) -> Catalogue:
     if set_name not in known:
         raise KBError(f"unknown scene set {set_name!r} (known: {', '.join(known)})")
     answer = reasoner.solve(shown_only=True)
-    raw, kept, reasons = read_catalogue(answer)
-    factor = "approach" if any(row == (set_name, "approach") for row in answer.rows("set_factor", 2)) else "receiver"
+    raw, kept, reasons, factors = read_catalogue(answer)
+    factor = factors.get(set_name, "receiver")
     order = _ordering(reasoner)
     raw_scenes = sorted(raw[set_name], key=order)
     kept_scenes = sorted(kept[set_name], key=order)
-    dropped = [(scene, reasons[scene]) for scene in raw_scenes if scene in reasons]
+    dropped = [(scene, reasons[(set_name, scene)]) for scene in raw_scenes if (set_name, scene) in reasons]
     return Catalogue(
         set_name, factor, raw_scenes, [CatalogueEntry(i, s) for i, s in enumerate(kept_scenes, start=1)], dropped
     )

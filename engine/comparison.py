@@ -14,7 +14,8 @@ from dataclasses import dataclass
 from .catalogue import derive_catalogue
 from .ranking import SuccessTable, rank, strategy_terms
 from .reasoner import Reasoner
-from .strategies import PlanScene, plan as plan_scene
+from .scenes import Scene
+from .strategies import plan as plan_scene
 
 
 @dataclass(frozen=True)
@@ -22,7 +23,7 @@ class SceneComparison:
     """One scene ranked by both sets of networks."""
 
     id: int
-    scene: PlanScene
+    scene: Scene
     strategies: int
     rank_1: tuple[tuple[str, ...], tuple[str, ...]]   # the rank-1 strategy's terms: first, second
     moved: int                                        # strategies ranked differently
@@ -54,7 +55,7 @@ def compare_rankings(reasoner: Reasoner, first: dict[int, SuccessTable], second:
     compared = []
     for entry in derive_catalogue(reasoner, set_name).scenes:
         s = entry.scene
-        plan = plan_scene(reasoner, PlanScene.of(s))
+        plan = plan_scene(reasoner, s)
         if plan.impossible:
             continue
         orders = [[strategy_terms(r.strategy) for r in rank(reasoner, plan, tables, {})] for tables in (first, second)]

@@ -17,7 +17,8 @@ from .protocol import attempt_trial, run_protocol
 from .ranking import network_tables, rank_plan, strategy_terms
 from .reasoner import Reasoner
 from .render import plan_table
-from .strategies import PlanScene, plan
+from .scenes import Scene
+from .strategies import plan
 from .trials import TrialStore
 
 CHOICES = {"s": "success", "success": "success", "e": "sensor-error", "sensor-error": "sensor-error",
@@ -28,7 +29,7 @@ CHOICES = {"s": "success", "success": "success", "e": "sensor-error", "sensor-er
 class SceneRecord:
     """What happened in one scene of a console session."""
 
-    scene: PlanScene
+    scene: Scene
     catalogue_id: int
     attempts: list[dict] = field(default_factory=list)
     result: str = "not tried"
@@ -45,7 +46,7 @@ def run_console(reasoner: Reasoner, store: TrialStore, set_name: str, count: int
 
     for entry in draw(catalogue, count, seed):
         s = entry.scene
-        scene = PlanScene.of(s)
+        scene = s
         record = SceneRecord(scene, entry.id)
         records.append(record)
         say(f"\nscene {entry.id} of the {set_name} set: {s.object.replace('_', ' ')}, {s.orientation}, "

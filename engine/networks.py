@@ -19,6 +19,7 @@ from pathlib import Path
 from .descriptors import read_yaml
 from .answers import Answer
 from .reasoner import Reasoner
+from .scenes import Scene
 from .schema import Field, Validator
 from .trials import UNTRIED, Trial
 
@@ -71,20 +72,18 @@ def load_structure(root: Path) -> list[NetworkSpec]:
     return sorted(specs, key=lambda s: s.step)
 
 
-def scene_answer(reasoner: Reasoner, obj: str, orientation: str, support: str, factor: str | None = None) -> Answer:
-    """The answer set of a scene (a training scene's factor is its approach direction, an
-    experiment scene's its receiver), from which its network evidence is read."""
-    scope = {"object": obj, "orientation": orientation, "support": support}
-    receivers = {e.name for e in reasoner.kb.descriptors.agents if "receiver" in e.data["roles"]}
-    if factor in receivers:
-        scope["receiver"] = factor
+def scene_answer(reasoner: Reasoner, scene: Scene) -> Answer:
+    """The answer set of a scene's configuration and receiver (a training scene has none),
+    from which its network evidence is read."""
+    scope = {"object": scene.object, "orientation": scene.orientation, "support": scene.support}
+    if scene.receiver is not None:
+        scope["receiver"] = scene.receiver
     return reasoner.solve(scope)
 
 
-def scene_factors(reasoner: Reasoner, obj: str, orientation: str, support: str, receiver: str | None = None,
-                  answer: Answer | None = None) -> dict[str, str]:
+def scene_factors(reasoner: Reasoner, scene: Scene, answer: Answer | None = None) -> dict[str, str]:
     """The factors kb/bn/factors.lp derives for a scene (a training scene has no receiver)."""
-    answer = answer or scene_answer(reasoner, obj, orientation, support, receiver)
+    answer = answer or scene_answer(reasoner, scene)
     return {name: str(value) for name, value in answer.rows("bn_factor", 2)}
 
 
@@ -133,10 +132,10 @@ def training_rows(reasoner: Reasoner, trials: list[Trial], spec: NetworkSpec,
         term, success = trial.steps[spec.step - 1], success_of(trial)
         if term == UNTRIED or success is None:
             continue
-        key = (trial.object, trial.orientation, trial.support, trial.factor)
+        key = trial.scene
         if key not in evidence:
-            answer = scene_answer(reasoner, *key)
-            evidence[key] = (scene_factors(reasoner, *key, answer=answer), grasp_targets(answer))
+            answer = scene_answer(reasoner, key)
+            evidence[key] = (scene_factors(reasoner, key, answer=answer), grasp_targets(answer))
         factors, targets = evidence[key]
         row = {node: factors.get(node, "none") for node in spec.nodes}
         row.update(step_nodes(spec.step, term, targets))

@@ -13,7 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from .ranking import RankedStrategy, strategy_terms
-from .strategies import PlanScene
+from .scenes import Scene
 from .trials import Trial
 
 #: What an observer can report, as typed on the command line.
@@ -29,12 +29,12 @@ class Next:
     strategy: RankedStrategy | None = None   # the one to try next (retry or next rank)
 
 
-def attempt_trial(scene: PlanScene, strategy: RankedStrategy, outcome: str, source: str, note: str | None = None) -> Trial:
+def attempt_trial(scene: Scene, strategy: RankedStrategy, outcome: str, source: str, note: str | None = None) -> Trial:
     """The catalogue record of one attempt."""
     if outcome not in OUTCOMES:
         raise ValueError(f"outcome must be one of {', '.join(OUTCOMES)}, got {outcome!r}")
     failure = None if outcome == "success" else outcome.replace("-", "_")
-    return Trial(scene.object, scene.orientation, scene.support, scene.receiver, strategy_terms(strategy.strategy),
+    return Trial(scene.catalogued(), strategy_terms(strategy.strategy),
                  "success" if outcome == "success" else "failure", source, failure_mode=failure, note=note)
 
 

@@ -184,8 +184,8 @@ def rank(reasoner: Reasoner, plan: Plan, tables: dict[int, SuccessTable],
     """The plan's strategies in rank order (R = 1 first), each with the reason for its place."""
     scene = plan.scene
     settings = reasoner.kb.parameters["ranking"]
-    answer = scene_answer(reasoner, *scene.where())
-    factors, targets = scene_factors(reasoner, *scene.where(), answer=answer), grasp_targets(answer)
+    answer = scene_answer(reasoner, scene)
+    factors, targets = scene_factors(reasoner, scene, answer=answer), grasp_targets(answer)
     texts = {(str(label), value): text for label, value, text in answer.rows("rank_value_text", 3)}
     priorities = sorted({k.priority for s in plan.strategies for k in s.rank_keys})
     ranked = []
@@ -253,4 +253,4 @@ def rank_plan(reasoner: Reasoner, plan: Plan, store: TrialStore, tables: dict[in
     """Rank a plan against the catalogue: its learned networks and the scene's executions."""
     if tables is None:
         tables = network_tables(reasoner, store, progress)
-    return rank(reasoner, plan, tables, store.executions(*plan.scene.where()))
+    return rank(reasoner, plan, tables, store.executions(plan.scene))

@@ -9,40 +9,14 @@ from .answers import Rejection, Strategy, Term, read_step_analysis, read_strateg
 from .derivation import explain_atom, label_index
 from .errors import KBError
 from .reasoner import Reasoner
-
-
-@dataclass(frozen=True)
-class PlanScene:
-    """What to plan: manipulator, object, orientation, support and receiver."""
-
-    object: str
-    orientation: str
-    support: str
-    receiver: str
-    manipulator: str = "nexi"
-    human_attentive: bool = True
-
-    @classmethod
-    def of(cls, scene) -> "PlanScene":
-        """The scene of an experiment catalogue entry (its factor is the receiver), planned for Nexi."""
-        return cls(scene.object, scene.orientation, scene.support, scene.factor)
-
-    def where(self) -> tuple[str, str, str, str]:
-        """Object, orientation, support and receiver: how the trial catalogue keys a scene."""
-        return self.object, self.orientation, self.support, self.receiver
-
-    def scope(self) -> dict[str, str]:
-        """The scene as the reasoner's scope."""
-        return {"object": self.object, "orientation": self.orientation, "support": self.support,
-                "receiver": self.receiver, "manipulator": self.manipulator,
-                "human_attentive": "yes" if self.human_attentive else "no"}
+from .scenes import Scene
 
 
 @dataclass
 class Plan:
     """The feasible strategies of a scene, and why the other step values were rejected."""
 
-    scene: PlanScene
+    scene: Scene
     strategies: list[Strategy]
     options: dict[int, list]
     rejections: list[Rejection]
@@ -56,7 +30,7 @@ class Plan:
 
 
 def resolve_scene(reasoner: Reasoner, obj: str, orientation: str, support: str, receiver: str,
-                  manipulator: str = "nexi", human_attentive: bool = True) -> PlanScene:
+                  manipulator: str = "nexi", human_attentive: bool = True) -> Scene:
     """A scene from command-line words: ``hang`` is the hanging support that suits the object."""
     if support == "hang":
         answer = reasoner.solve({"object": obj})
@@ -64,10 +38,10 @@ def resolve_scene(reasoner: Reasoner, obj: str, orientation: str, support: str, 
         if not suited:
             raise KBError(f"no hanging support suits {obj!r}")
         support = suited[0]
-    return PlanScene(obj, orientation, support, receiver, manipulator, human_attentive)
+    return Scene(obj, orientation, support, receiver=receiver, manipulator=manipulator, human_attentive=human_attentive)
 
 
-def analyse(reasoner: Reasoner, scene: PlanScene):
+def analyse(reasoner: Reasoner, scene: Scene):
     """Options, rejections, impossible steps and the social hand-off of a scene (one
     deterministic solve, the generator off)."""
     answer = reasoner.solve(scene.scope(), shown_only=True)
@@ -80,7 +54,7 @@ def analyse(reasoner: Reasoner, scene: PlanScene):
     return (*read_step_analysis(answer), handoff)
 
 
-def plan(reasoner: Reasoner, scene: PlanScene) -> Plan:
+def plan(reasoner: Reasoner, scene: Scene) -> Plan:
     """Every feasible strategy of the scene, with the analysis of its step options."""
     options, rejections, impossible, handoff = analyse(reasoner, scene)
     models = reasoner.enumerate(scene.scope()) if not impossible else []
@@ -88,7 +62,7 @@ def plan(reasoner: Reasoner, scene: PlanScene) -> Plan:
     return Plan(scene, strategies, options, rejections, impossible, handoff)
 
 
-def derivations(reasoner: Reasoner, scene: PlanScene, rejections: list[Rejection]) -> list:
+def derivations(reasoner: Reasoner, scene: Scene, rejections: list[Rejection]) -> list:
     """The derivation tree of each rejection: the rules and facts that made it hold."""
     answer = reasoner.solve(scene.scope())
     atoms = frozenset(answer.atoms)
@@ -133,7 +107,7 @@ class StrategyCheck:
     clashes: list                                         # (label, detail) of the cross-step criteria broken
 
 
-def check_strategy(reasoner: Reasoner, scene: PlanScene, given: list[str], option: str = "--strategy") -> StrategyCheck:
+def check_strategy(reasoner: Reasoner, scene: Scene, given: list[str], option: str = "--strategy") -> StrategyCheck:
     """Check a strategy given as 8 step values (each the thesis's wording, e.g. ``Bimanual
     Smash``, or a term such as ``grasp(bimanual_power_grab,lateral(side),2)``); ``option`` names
     the command-line option they came from, for the message when they are not 8."""

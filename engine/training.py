@@ -34,14 +34,12 @@ def author_trials(reasoner: Reasoner) -> list[Trial]:
     trials = []
     for entry in catalogue.scenes:
         scene = entry.scene
-        scope = {"object": scene.object, "orientation": scene.orientation, "support": scene.support,
-                 "approach": scene.factor}
-        labels = sorted(reasoner.solve(scope).rows("training_label", 4), key=lambda r: (r[0], str(r[1])))
+        labels = sorted(reasoner.solve(scene.scope()).rows("training_label", 4), key=lambda r: (r[0], str(r[1])))
         for step, value, score, label in labels:
             steps = [UNTRIED] * 8
             steps[step - 1] = str(value)
             for number in range(1, TRIALS_PER_SET + 1):
-                trials.append(Trial(scene.object, scene.orientation, scene.support, scene.factor, tuple(steps),
+                trials.append(Trial(scene, tuple(steps),
                                     "score", "training", score=score, time=AUTHORED,
                                     note=f"{label}; Appendix A scene {entry.id}; trial {number} of {TRIALS_PER_SET}"))
     return trials

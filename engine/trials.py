@@ -26,6 +26,7 @@ from typing import Callable, Iterable, Iterator
 import clingo
 
 from .errors import KBError
+from .scenes import Scene
 
 #: Version of the schema below, kept in SQLite's ``user_version``.
 SCHEMA_VERSION = 2
@@ -88,12 +89,11 @@ CSV_COLUMNS = ["object", "orientation", "support", "factor", *(f"step{n}" for n 
 
 @dataclass(frozen=True)
 class Trial:
-    """One catalogued trial: the scene, the strategy's 8 step values and what happened."""
+    """One catalogued trial: the scene, the strategy's 8 step values (as the catalogue stores
+    them: terms, ``-`` for a step not tried) and what happened. A scored trial is a training
+    trial, whose scene has an approach direction; an execution's scene has a receiver."""
 
-    object: str
-    orientation: str
-    support: str
-    factor: str
+    scene: Scene
     steps: tuple[str, ...]
     outcome: str                   # "score" (training, with score), "success" or "failure"
     source: str
@@ -185,7 +185,7 @@ class TrialStore:
         self._db.execute("COMMIT")
 
     def _strategy_id(self, db: sqlite3.Connection, trial: Trial) -> int:
-        scene = (trial.object, trial.orientation, trial.support, trial.factor)
+        scene = trial.scene.where()
         db.execute("INSERT OR IGNORE INTO scenes (object, orientation, support, factor) VALUES (?, ?, ?, ?)", scene)
         scene_id = db.execute("SELECT id FROM scenes WHERE object = ? AND orientation = ? AND support = ? AND factor = ?",
                               scene).fetchone()[0]
@@ -222,10 +222,9 @@ class TrialStore:
     def trials(self) -> list[Trial]:
         """Every trial, oldest first."""
         rows = self._db.execute(
-            "SELECT s.object, s.orientation, s.support, s.factor, g.step1, g.step2, g.step3, g.step4, g.step5, g.step6,"
-            " g.step7, g.step8, t.outcome, t.score, t.failure_mode, t.source, t.time, t.note"
+            f"SELECT {_TRIAL_COLUMNS}"
             " FROM trials t JOIN strategies g ON t.strategy_id = g.id JOIN scenes s ON g.scene_id = s.id ORDER BY t.id")
-        return [Trial(r[0], r[1], r[2], r[3], tuple(r[4:12]), r[12], r[15], r[13], r[14], r[16], r[17]) for r in rows]
+        return [_trial(r) for r in rows]
 
     def fingerprint(self) -> str:
         """Changes whenever a trial the networks learn from is added (not a sensor error, which
@@ -234,20 +233,20 @@ class TrialStore:
                                        " WHERE failure_mode IS NULL OR failure_mode != 'sensor_error'").fetchone()
         return f"{count}:{last}"
 
-    def scene_executions(self, obj: str, orientation: str, support: str, factor: str) -> list[tuple[tuple[str, ...], str]]:
+    def scene_executions(self, scene: Scene) -> list[tuple[tuple[str, ...], str]]:
         """The executions recorded in a scene, oldest first: the strategy's steps and what
         happened (``success``, ``sensor_error`` or ``poor_strategy``)."""
         rows = self._db.execute(
             "SELECT g.step1, g.step2, g.step3, g.step4, g.step5, g.step6, g.step7, g.step8, t.failure_mode"
             " FROM trials t JOIN strategies g ON t.strategy_id = g.id JOIN scenes s ON g.scene_id = s.id"
             " WHERE s.object = ? AND s.orientation = ? AND s.support = ? AND s.factor = ? AND t.outcome != 'score'"
-            " ORDER BY t.id", (obj, orientation, support, factor))
+            " ORDER BY t.id", scene.where())
         return [(tuple(row[:8]), row[8] or "success") for row in rows]
 
-    def executions(self, obj: str, orientation: str, support: str, factor: str) -> dict[tuple[str, ...], dict[str, int]]:
+    def executions(self, scene: Scene) -> dict[tuple[str, ...], dict[str, int]]:
         """How often each strategy succeeded or failed (by mode) when executed in a scene."""
         result: dict[tuple[str, ...], dict[str, int]] = {}
-        for steps, what in self.scene_executions(obj, orientation, support, factor):
+        for steps, what in self.scene_executions(scene):
             result.setdefault(steps, {"success": 0, "poor_strategy": 0, "sensor_error": 0})[what] += 1
         return result
 
@@ -279,16 +278,27 @@ class TrialStore:
     def run_attempts(self, run_id: str) -> list[tuple[int, Attempt]]:
         """A run's attempts with their scenes, in scene and attempt order."""
         rows = self._db.execute(
-            "SELECT a.scene, a.attempt, a.rank, a.detail, s.object, s.orientation, s.support, s.factor, g.step1, g.step2,"
-            " g.step3, g.step4, g.step5, g.step6, g.step7, g.step8, t.outcome, t.score, t.failure_mode, t.source, t.time,"
-            " t.note FROM attempts a JOIN trials t ON a.trial_id = t.id JOIN strategies g ON t.strategy_id = g.id"
+            f"SELECT a.scene, a.attempt, a.rank, a.detail, {_TRIAL_COLUMNS}"
+            " FROM attempts a JOIN trials t ON a.trial_id = t.id JOIN strategies g ON t.strategy_id = g.id"
             " JOIN scenes s ON g.scene_id = s.id WHERE a.run_id = ? ORDER BY a.scene, a.attempt", (run_id,))
-        return [(r[0], Attempt(Trial(r[4], r[5], r[6], r[7], tuple(r[8:16]), r[16], r[19], r[17], r[18], r[20], r[21]),
-                               r[1], r[2], json.loads(r[3]))) for r in rows]
+        return [(r[0], Attempt(_trial(r[4:]), r[1], r[2], json.loads(r[3]))) for r in rows]
 
     def count(self) -> int:
         """How many trials are stored."""
         return self._db.execute("SELECT count(*) FROM trials").fetchone()[0]
+
+
+#: The columns :func:`_trial` reads, in order (after the table prefixes s, g and t).
+_TRIAL_COLUMNS = ("s.object, s.orientation, s.support, s.factor, g.step1, g.step2, g.step3, g.step4, g.step5, g.step6,"
+                  " g.step7, g.step8, t.outcome, t.score, t.failure_mode, t.source, t.time, t.note")
+
+
+def _trial(row) -> Trial:
+    """A trial from a row of :data:`_TRIAL_COLUMNS`."""
+    obj, orientation, support, factor, *rest = row
+    steps, (outcome, score, failure_mode, source, when, note) = tuple(rest[:8]), rest[8:]
+    return Trial(Scene.keyed(obj, orientation, support, factor, training=outcome == "score"), steps, outcome, source,
+                 score, failure_mode, when, note)
 
 
 def read_csv(path: Path) -> list[Trial]:
@@ -313,8 +323,8 @@ def read_csv(path: Path) -> list[Trial]:
                 if not _is_term(row[f"step{n}"]):
                     raise KBError(f"{path}:{line}: field 'step{n}': a step value is a term such as "
                                   f"grasp(unimanual_power_grab,part(rope),1) or {UNTRIED} (not tried), got {row[f'step{n}']!r}")
-            trials.append(Trial(row["object"], row["orientation"], row["support"], row["factor"],
-                                tuple(row[f"step{n}"] for n in range(1, 9)), row["outcome"], row["source"], score,
+            scene = Scene.keyed(row["object"], row["orientation"], row["support"], row["factor"], training=row["outcome"] == "score")
+            trials.append(Trial(scene, tuple(row[f"step{n}"] for n in range(1, 9)), row["outcome"], row["source"], score,
                                 row.get("failure_mode") or None, row.get("time") or None, row.get("note") or None))
     return trials
 
@@ -333,5 +343,5 @@ def write_csv(trials: list[Trial], handle) -> None:
     writer = csv.writer(handle)
     writer.writerow(CSV_COLUMNS)
     for t in trials:
-        writer.writerow([t.object, t.orientation, t.support, t.factor, *t.steps, t.outcome,
+        writer.writerow([*t.scene.where(), *t.steps, t.outcome,
                          "" if t.score is None else t.score, t.failure_mode or "", t.source, t.time or "", t.note or ""])

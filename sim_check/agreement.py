@@ -12,7 +12,8 @@ from dataclasses import dataclass, field
 
 from engine.catalogue import derive_catalogue
 from engine.ranking import rank_plan, strategy_terms
-from engine.strategies import PlanScene, plan as plan_scene
+from engine.scenes import Scene
+from engine.strategies import plan as plan_scene
 
 from .execute import Outcome
 from .params import load_physics
@@ -23,7 +24,7 @@ from .simulate import simulate
 class SimCheck:
     """One strategy executed in simulation, and whether physics agrees with the reasoner."""
 
-    scene: PlanScene
+    scene: Scene
     terms: list[str]
     symbolic: str                     # "feasible" (with its rank) or "rejected"
     rank: int | None
@@ -77,7 +78,7 @@ class AgreementReport:
                 "checks": [c.record() for c in self.feasible + self.rejected]}
 
 
-def check_ranked(kb, reasoner, scene: PlanScene, store, tables, rank: int = 1, seed: int = 0, noisy: bool = False,
+def check_ranked(kb, reasoner, scene: Scene, store, tables, rank: int = 1, seed: int = 0, noisy: bool = False,
                  snapshots=None, plan=None) -> SimCheck:
     """Execute the scene's rank-``rank`` strategy in simulation."""
     plan = plan or plan_scene(reasoner, scene)
@@ -88,7 +89,7 @@ def check_ranked(kb, reasoner, scene: PlanScene, store, tables, rank: int = 1, s
     return SimCheck(plan.scene, terms, "feasible", chosen.rank, [], outcome)
 
 
-def check_given(kb, scene: PlanScene, terms: list[str], feasible: bool, reasons: list[str],
+def check_given(kb, scene: Scene, terms: list[str], feasible: bool, reasons: list[str],
                 seed: int = 0, noisy: bool = False, snapshots=None) -> SimCheck:
     """Execute any 8 step values (terms) whose symbolic verdict is already known."""
     outcome = simulate(kb, scene, terms, seed=seed, noisy=noisy, snapshots=snapshots)
@@ -133,7 +134,7 @@ def run_agreement(kb, reasoner, set_name: str, store, tables, rejected_sample: i
     pool = []
     for index, entry in enumerate(entries, start=1):
         s = entry.scene
-        scene = PlanScene.of(s)
+        scene = s
         plan = plan_scene(reasoner, scene)
         if plan.impossible:
             report.impossible_scenes.append(entry.id)

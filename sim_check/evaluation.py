@@ -27,7 +27,8 @@ from pathlib import Path
 from engine.errors import KBError
 from engine.protocol import attempt_trial, run_protocol
 from engine.ranking import network_tables, rank, strategy_terms, tables_from_json, tables_to_json
-from engine.strategies import Plan, PlanScene, plan as plan_scene
+from engine.scenes import Scene
+from engine.strategies import Plan, plan as plan_scene
 from engine.trials import Attempt, TrialStore
 
 from .params import load_evaluation
@@ -55,7 +56,7 @@ class SceneRun:
     """One scene of a run: how it ended and its attempts."""
 
     id: int
-    scene: PlanScene
+    scene: Scene
     strategies: int                   # feasible strategies; 0: impossible
     result: str                       # done, sensor_failure, exhausted, gave_up, impossible
     attempts: list[Attempt] = field(default_factory=list)
@@ -109,14 +110,14 @@ class RunFolder:
             raise KBError(f"--out: cannot write {self.file}: {error.strerror or error}") from None
 
 
-def new_run(store: TrialStore, reasoner, set_name: str, scenes: list[tuple[int, PlanScene]], seed: int,
+def new_run(store: TrialStore, reasoner, set_name: str, scenes: list[tuple[int, Scene]], seed: int,
             noise: float = 1.0, progress=None) -> RunSettings:
     """Start a run: its settings, the networks as the catalogue has them now and each scene's
     execution history, stored with the run so a resumed run ranks as the first sitting did."""
     settings = RunSettings(uuid.uuid4().hex[:12], set_name, tuple(i for i, _ in scenes), seed, noise,
                            load_evaluation(reasoner.kb.root)["protocol"]["max_attempts"])
     tables = network_tables(reasoner, store, progress)
-    histories = {str(i): [[list(terms), counts] for terms, counts in store.executions(*scene.where()).items()]
+    histories = {str(i): [[list(terms), counts] for terms, counts in store.executions(scene).items()]
                  for i, scene in scenes}
     store.start_run(settings.run_id, {**settings.record(), "networks": tables_to_json(tables), "histories": histories})
     return settings
@@ -137,7 +138,7 @@ def attempt_seed(seed: int, scene_id: int, attempt: int) -> int:
     return zlib.crc32(f"{seed}|{scene_id}|{attempt}".encode())
 
 
-def run_scene(kb, reasoner, settings: RunSettings, scene_id: int, scene: PlanScene, tables: dict, history: dict) -> SceneRun:
+def run_scene(kb, reasoner, settings: RunSettings, scene_id: int, scene: Scene, tables: dict, history: dict) -> SceneRun:
     """Plan, rank and execute one scene under the error-correction protocol."""
     from .simulate import simulate
 
@@ -198,7 +199,7 @@ def _run_in_worker(job: tuple) -> SceneRun:
 
 
 def run_scenes(kb, reasoner, store: TrialStore, settings: RunSettings, tables: dict, histories: dict,
-               scenes: list[tuple[int, PlanScene]], workers: int = 1, loader: tuple | None = None,
+               scenes: list[tuple[int, Scene]], workers: int = 1, loader: tuple | None = None,
                progress=None) -> list[SceneRun]:
     """Run the scenes (in ``workers`` processes when more than one; ``loader``: what each worker
     loads the knowledge base with) and store each scene's attempts as it finishes, in scene

@@ -26,6 +26,7 @@ from datetime import datetime, timezone
 import clingo
 
 from engine.catalogue import derive_catalogue
+from engine.scenes import Scene
 from engine.trials import UNTRIED, Trial
 
 from .params import load_physics
@@ -35,24 +36,12 @@ PICK_UP_STEPS = 4
 
 
 @dataclass(frozen=True)
-class TrainingScene:
-    """An Appendix A scene as the simulation builds it: no receiver, an approach direction."""
-
-    id: int
-    object: str
-    orientation: str
-    support: str
-    approach: str
-    manipulator: str = "nexi"
-    receiver: None = None
-
-
-@dataclass(frozen=True)
 class PlannedTrial:
     """One trial to run: the scene, the trained step and value, the four executed values."""
 
     index: int
-    scene: TrainingScene
+    scene_id: int                   # the Appendix A scene's number in the training catalogue
+    scene: Scene                    # a training scene: an approach direction, no receiver
     step: int
     value: str
     terms: tuple[str, ...]          # approach, extension, grasp, retraction
@@ -87,9 +76,9 @@ class ExploredTrial:
         steps = [UNTRIED] * 8
         steps[plan.step - 1] = plan.value
         companions = ", ".join(t for n, t in enumerate(plan.terms, start=1) if n != plan.step)
-        return Trial(plan.scene.object, plan.scene.orientation, plan.scene.support, plan.scene.approach, tuple(steps),
+        return Trial(plan.scene, tuple(steps),
                      "score", "simulation", score=self.label.score, time=when,
-                     note=f"simulation: {self.label.why}; with {companions}; Appendix A scene {plan.scene.id}; "
+                     note=f"simulation: {self.label.why}; with {companions}; Appendix A scene {plan.scene_id}; "
                           f"trial {plan.number}; seed {plan.seed}")
 
 
@@ -110,9 +99,8 @@ def plan_trials(reasoner, seed: int = 0, scene_ids: set[int] | None = None) -> l
     for entry in catalogue.scenes:
         if scene_ids is not None and entry.id not in scene_ids:
             continue
-        s = entry.scene
-        scene = TrainingScene(entry.id, s.object, s.orientation, s.support, s.factor)
-        answer = reasoner.solve({"object": s.object, "orientation": s.orientation, "support": s.support, "approach": s.factor})
+        scene = entry.scene
+        answer = reasoner.solve(scene.scope())
         labels = sorted(((step, str(value), score) for step, value, score, _ in answer.rows("training_label", 4)),
                         key=lambda row: (row[0], row[1]))
         rejected = {(step, str(value)) for step, value, *_ in answer.rows("rejected", 4)}
@@ -128,14 +116,14 @@ def plan_trials(reasoner, seed: int = 0, scene_ids: set[int] | None = None) -> l
 
         for step, value, authored in labels:
             hands = _hands(value, hands_of)
-            terms = [f"approach({s.factor})"]
+            terms = [f"approach({scene.approach})"]
             for other in range(2, PICK_UP_STEPS + 1):
                 terms.append(value if other == step else companion(other, hands))
             if None in terms:
                 continue  # no value of another step with this many hands: nothing to execute it with
             for number in range(1, physics["training"]["trials"] + 1):
                 trial_seed = zlib.crc32(f"{seed}|{entry.id}|{step}|{value}|{number}".encode())
-                planned.append(PlannedTrial(len(planned), scene, step, value, tuple(terms), number, trial_seed, authored))
+                planned.append(PlannedTrial(len(planned), entry.id, scene, step, value, tuple(terms), number, trial_seed, authored))
     return planned
 
 

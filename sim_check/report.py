@@ -15,7 +15,7 @@ from pathlib import Path
 
 from engine.catalogue import derive_catalogue
 from engine.ranking import network_tables, rank, strategy_terms
-from engine.strategies import PlanScene, plan as plan_scene
+from engine.strategies import plan as plan_scene
 from engine.trials import Attempt
 
 from .evaluation import SceneRun, load_run
@@ -137,7 +137,7 @@ def scene_runs(reasoner, store, settings) -> list[SceneRun]:
     runs = []
     for scene_id in settings.scenes:
         s = entries[scene_id]
-        result = plan_scene(reasoner, PlanScene.of(s))
+        result = plan_scene(reasoner, s)
         attempts = stored.get(scene_id, [])
         if result.impossible:
             ended = "impossible"
@@ -161,7 +161,7 @@ def moved_strategies(reasoner, store, before_tables: dict, histories: dict, runs
         if not run.attempts:
             continue
         result = run.plan or plan_scene(reasoner, run.scene)
-        executions = store.executions(*run.scene.where())
+        executions = store.executions(run.scene)
         before = {strategy_terms(r.strategy): r for r in rank(reasoner, result, before_tables, histories.get(run.id, {}))}
         after = {strategy_terms(r.strategy): r for r in rank(reasoner, result, after_tables, executions)}
         watched = [tuple(a.trial.steps) for a in run.attempts]

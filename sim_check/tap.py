@@ -39,6 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from engine.answers import read_affordances, read_configurations
+from engine.scenes import Scene
 
 from ._pybullet import pb
 from .params import load_physics
@@ -61,17 +62,6 @@ FINGER_GRACE = 0.25
 
 #: How long (s) slower than ``tap.rest_speed`` counts as having come to rest.
 REST_TIME = 0.25
-
-
-@dataclass(frozen=True)
-class TapScene:
-    """What :func:`~sim_check.world.build_world` builds for a tap: the object on its support, no receiver."""
-
-    object: str
-    orientation: str
-    support: str
-    receiver: None = None
-    manipulator: str = "nexi"
 
 
 @dataclass
@@ -128,7 +118,7 @@ def tap(kb, obj: str, orientation: str, support: str, seed: int = 0, noisy: bool
     if entry is None or entry.data.get("type") != "surface":
         raise ValueError(f"a tap needs a surface support (floor, table, post), not {support!r}")
     physics = load_physics(kb.root)
-    world = build_world(kb, physics, TapScene(obj, orientation, support), OBJECT_PLACE, ROBOT_PLACE, ROBOT_PLACE)
+    world = build_world(kb, physics, Scene(obj, orientation, support), OBJECT_PLACE, ROBOT_PLACE, ROBOT_PLACE)
     try:
         body = _tapped_body(world)
         watch = _Watch(world, body, _is_round(kb, world, body), physics["tap"])

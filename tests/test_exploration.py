@@ -12,7 +12,8 @@ from engine.comparison import compare_rankings, kendall_tau
 from engine.ranking import network_tables
 from engine.training import dataset_path
 from engine.trials import UNTRIED, TrialStore, read_csv
-from sim_check.exploration import PlannedTrial, TrainingScene, catalogue_trials, explore, label, plan_trials
+from engine.scenes import Scene
+from sim_check.exploration import PlannedTrial, catalogue_trials, explore, label, plan_trials
 from sim_check.execute import PickUp, StepResult
 
 from conftest import KB
@@ -29,7 +30,7 @@ def test_every_value_the_label_rules_try_is_tried_three_times(planned):
     authored = read_csv(dataset_path(KB))
     key = lambda scene, step, value: (scene.object, scene.orientation, scene.support, scene.approach, step, value)
     tried = sorted(key(p.scene, p.step, p.value) for p in planned)
-    shipped = sorted((t.object, t.orientation, t.support, t.factor, n, v)
+    shipped = sorted((*t.scene.where(), n, v)
                      for t in authored for n, v in enumerate(t.steps, start=1) if v != UNTRIED)
     assert tried == shipped and len(planned) == 1296
     assert len({p.seed for p in planned}) == len(planned)  # each trial its own noise
@@ -88,8 +89,8 @@ def test_same_seed_same_labels_in_one_process_or_two(kb, planned):
 
 
 def test_catalogued_trials_carry_only_the_trained_value_and_skip_unstable_ones():
-    scene = TrainingScene(20, "flat_plate", "flat", "table", "front")
-    plan = PlannedTrial(0, scene, 3, "grasp(push_and_collect,ends,2)",
+    scene = Scene("flat_plate", "flat", "table", approach="front")
+    plan = PlannedTrial(0, 20, scene, 3, "grasp(push_and_collect,ends,2)",
                         ("approach(front)", "extend(forward,2)", "grasp(push_and_collect,ends,2)",
                          "retract(bimanual_retract_upward)"), 1, 7, 2)
     from sim_check.exploration import ExploredTrial, Label
@@ -98,7 +99,7 @@ def test_catalogued_trials_carry_only_the_trained_value_and_skip_unstable_ones()
     unstable = ExploredTrial(plan, Label(None, "the simulation became unstable"), None, 0.0, 0.0, 1.0, 0.1)
     [trial] = catalogue_trials([good, unstable], when="2026-12-12T00:00:00+00:00")
     assert trial.steps == ("-", "-", "grasp(push_and_collect,ends,2)", "-", "-", "-", "-", "-")
-    assert (trial.source, trial.outcome, trial.score, trial.factor) == ("simulation", "score", 2, "front")
+    assert (trial.source, trial.outcome, trial.score, trial.scene.approach) == ("simulation", "score", 2, "front")
     assert "extend(forward,2)" in trial.note and "seed 7" in trial.note
 
 

@@ -12,7 +12,7 @@ import pytest
 
 from conftest import KB, ROOT
 from engine.errors import KBError
-from engine.strategies import PlanScene, plan, step_record
+from engine.strategies import plan, resolve_scene, step_record
 from sim_check.navigation import load_room, plan_route
 
 ROOM_FILE = "descriptors/room/lab.yaml"
@@ -301,7 +301,7 @@ def test_navigate_json_shape(run, reasoner, room):
 
 @pytest.mark.parametrize("scene", [("box_with_handles", "flat", "table", "bin"), ("cylinder", "upright", "floor", "bin")])
 def test_navigate_defaults_are_steps_1_and_5_of_the_first_strategy(run, reasoner, scene):
-    first = plan(reasoner, PlanScene(*scene)).strategies[0]
+    first = plan(reasoner, resolve_scene(reasoner, *scene)).strategies[0]
     options = [f"--{key}={value}" for key, value in zip(("object", "orientation", "support", "receiver"), scene)]
     code, out, _ = run("navigate", *options, "--json")
     payload = json.loads(out)["scene"]

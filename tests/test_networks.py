@@ -7,6 +7,7 @@ import itertools
 import pytest
 
 from engine.errors import KBError
+from engine.scenes import Scene
 from engine.networks import factor_domains, learn, load_structure, read_network, scene_factors, training_rows, write_network
 from engine.trials import Trial
 
@@ -35,15 +36,15 @@ def test_a_bad_structure_is_refused(kb_copy):
 
 
 def test_scene_factors_come_from_the_asp_layer(reasoner):
-    box = scene_factors(reasoner, "box_with_handles", "flat", "table", "human")
+    box = scene_factors(reasoner, Scene("box_with_handles", "flat", "table", receiver="human"))
     assert box == {"shape": "other", "round": "yes", "handles": "yes", "flexible": "no", "orientation": "flat",
                    "support": "surface", "receiver": "human"}
-    ball = scene_factors(reasoner, "foam_ball", "flat", "post", "front")  # a training scene: no receiver
+    ball = scene_factors(reasoner, Scene("foam_ball", "flat", "post", approach="front"))  # a training scene: no receiver
     assert ball["shape"] == "sphere" and ball["support"] == "pedestal" and ball["receiver"] == "none"
 
 
 def _trial(steps, score, obj="box", support="floor"):
-    return Trial(obj, "flat", support, "front", steps, "score", "training", score=score)
+    return Trial(Scene(obj, "flat", support, approach="front"), steps, "score", "training", score=score)
 
 
 def test_learned_success_table_matches_hand_counted_bdeu_frequencies(reasoner, tmp_path):

@@ -39,9 +39,9 @@ def test_the_shipped_training_dataset_is_what_the_label_rules_give(authored):
 
 def test_training_covers_every_appendix_a_scene_and_tried_value_three_times(authored, reasoner):
     scenes = read_reference("appendix_a_training_scenes.csv")
-    tried = {(t.object, t.orientation, t.factor) for t in authored}
+    tried = {(t.scene.object, t.scene.orientation, t.scene.approach) for t in authored}
     assert tried == {(s["object"], s["orientation"], s["approach"]) for s in scenes} and len(scenes) == 34
-    sets = Counter((t.object, t.orientation, t.support, t.factor, t.steps) for t in authored)
+    sets = Counter((t.scene, t.steps) for t in authored)
     assert set(sets.values()) == {TRIALS_PER_SET}
     for trial in authored:
         tried_steps = [n for n, v in enumerate(trial.steps, start=1) if v != UNTRIED]
@@ -51,14 +51,13 @@ def test_training_covers_every_appendix_a_scene_and_tried_value_three_times(auth
         assert trial.source == "training" and trial.outcome == "score"
     # every repertoire grasp and retraction is tried on each scene (close fingers ends a power grab)
     repertoire = {"push_and_collect", "bimanual_power_grab", "unimanual_power_grab"}
-    for scene in {(t.object, t.orientation, t.support, t.factor) for t in authored}:
-        grasps = {t.steps[2].split("(")[1].split(",")[0] for t in authored
-                  if (t.object, t.orientation, t.support, t.factor) == scene and t.steps[2] != UNTRIED}
+    for scene in {t.scene for t in authored}:
+        grasps = {t.steps[2].split("(")[1].split(",")[0] for t in authored if t.scene == scene and t.steps[2] != UNTRIED}
         assert grasps == repertoire, scene
 
 
 def test_figure_4_20_box_labels(authored):
-    box = {t.steps[2]: t.score for t in authored if t.object == "box" and t.support == "table" and t.steps[2] != UNTRIED}
+    box = {t.steps[2]: t.score for t in authored if t.scene.object == "box" and t.scene.support == "table" and t.steps[2] != UNTRIED}
     assert box["grasp(unimanual_power_grab,part(body),1)"] == 0   # (a) one hand cannot pick it up
     assert box["grasp(bimanual_power_grab,top,2)"] == 1           # (b) two hands, few contact points
     assert box["grasp(bimanual_power_grab,lateral(any),2)"] == 2  # (c) two hands, more contact

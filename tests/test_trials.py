@@ -13,6 +13,7 @@ from pathlib import Path
 import pytest
 
 from engine.errors import KBError
+from engine.scenes import Scene
 from engine.trials import Trial, TrialStore, read_csv, write_csv
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -21,11 +22,10 @@ STEPS = ("approach(front)", "extend(forward,2)", "grasp(bimanual_power_grab,late
          "retract(bimanual_outward_retract)")
 
 
-def _trial(score: int | None = 2, **changes) -> Trial:
-    fields = dict(object="box", orientation="flat", support="floor", factor="front", steps=STEPS, outcome="score",
-                  source="training", score=score, time="2011-06-01T10:00:00")
+def _trial(score: int | None = 2, factor: str = "front", **changes) -> Trial:
+    fields = dict(steps=STEPS, outcome="score", source="training", score=score, time="2011-06-01T10:00:00")
     fields.update(changes)
-    return Trial(**fields)
+    return Trial(Scene.keyed("box", "flat", "floor", factor, training=fields["outcome"] == "score"), **fields)
 
 
 def test_record_and_read_back(tmp_path):
@@ -108,11 +108,12 @@ def test_two_processes_recording_at_once_both_land(tmp_path):
     db = tmp_path / "t.sqlite3"
     TrialStore(db).close()
     writer = """
+        from engine.scenes import Scene
         from engine.trials import Trial, TrialStore
         store = TrialStore({db!r})
         steps = tuple("step %d" % n for n in range(1, 9))
         for index in range(40):
-            store.record(Trial("box", "flat", "floor", "{who}", steps, "score", "training", score=index % 3))
+            store.record(Trial(Scene("box", "flat", "floor", approach="{who}"), steps, "score", "training", score=index % 3))
     """
     processes = [_python(writer.format(db=str(db), who=who)) for who in ("front", "side")]
     assert [p.wait(timeout=120) for p in processes] == [0, 0]

@@ -7,7 +7,8 @@ from ..answers import Reason, words
 from ..errors import KBError
 from ..kb import kb_root
 from ..reasoner import Reasoner
-from ..strategies import PlanScene, resolve_scene
+from ..scenes import Scene
+from ..strategies import resolve_scene
 from ..training import open_catalogue
 from ..trials import TrialStore
 
@@ -37,7 +38,7 @@ def table(records: list[dict], columns: list[str]) -> str:
     return "\n".join(row.rstrip() for row in rows)
 
 
-def scene_from_args(reasoner: Reasoner, args) -> PlanScene:
+def scene_from_args(reasoner: Reasoner, args) -> Scene:
     missing = [f"--{key}" for key in ("object", "orientation", "support", "receiver") if not getattr(args, key)]
     if missing:
         raise KBError(f"a scene needs {', '.join(missing)} (or use --all)")

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 from ..answers import Reason, label_text, read_affordances, read_configurations, read_repertoire, words
@@ -14,7 +14,7 @@ from ..pattern import find, parse_pattern
 from ..reasoner import Reasoner
 from ..ranking import RankedStrategy, network_tables, rank_plan
 from ..render import derivation_text, plan_table, rejection_dot, scene_words, target_words
-from ..strategies import PlanScene, check_strategy, derivations, plan as plan_scene, step_record, strategy_record
+from ..strategies import check_strategy, derivations, plan as plan_scene, step_record, strategy_record
 from .common import impossible_summary, open_store, reason_record, reason_text, scene_from_args, step_names, table
 
 
@@ -229,9 +229,8 @@ def _plan_all(reasoner: Reasoner, args) -> dict:
         tables = network_tables(reasoner, store, stderr_progress) if store else None
         records = []
         for entry in catalogue.scenes:
-            s = entry.scene
-            plan = plan_scene(reasoner, PlanScene(s.object, s.orientation, s.support, s.factor, args.manipulator,
-                                                  args.human_attentive == "yes"))
+            plan = plan_scene(reasoner, replace(entry.scene, manipulator=args.manipulator,
+                                                human_attentive=args.human_attentive == "yes"))
             step, labels = impossible_summary(plan)
             best = rank_plan(reasoner, plan, store, tables)[0] if store and plan.strategies else None
             records.append({**scene_record(reasoner, catalogue, entry), "feasible": len(plan.strategies),

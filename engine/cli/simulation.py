@@ -13,7 +13,8 @@ from ..kb import display_path, pack_file, stderr_progress
 from ..reasoner import Reasoner
 from ..ranking import network_tables
 from ..render import scene_words
-from ..strategies import PlanScene, check_strategy, plan as plan_scene, resolve_scene, step_record
+from ..scenes import Scene
+from ..strategies import check_strategy, plan as plan_scene, resolve_scene, step_record
 from ..training import open_catalogue
 from ..trials import TrialStore
 from .common import open_store, scene_from_args, scene_ids, table
@@ -52,7 +53,7 @@ def cmd_navigate(reasoner: Reasoner, args) -> dict:
     return {"text": "\n".join(lines), "json": payload}
 
 
-def _navigation_approaches(reasoner: Reasoner, args) -> tuple[PlanScene, str, str, str | None]:
+def _navigation_approaches(reasoner: Reasoner, args) -> tuple[Scene, str, str, str | None]:
     """The scene and its approach directions: as given, else steps 1 and 5 of the scene's first
     strategy as `manip plan --no-rank` lists it (no trial catalogue needed); the last item says
     where defaults came from (None when both were given)."""
@@ -256,10 +257,10 @@ def _explore(reasoner: Reasoner, args, store: TrialStore) -> tuple[dict, list[st
         mine = [r for r in labelled if r.plan.step == step]
         by_step[step] = {"trials": len(mine), "agree": sum(1 for r in mine if r.label.score == r.plan.authored)}
     record = {"trials": len(results), "catalogued": added, "unstable": len(results) - len(labelled),
-              "scenes": len({r.plan.scene.id for r in results}), "by_score": by_score, "agree_with_label_rules": agree,
+              "scenes": len({r.plan.scene_id for r in results}), "by_score": by_score, "agree_with_label_rules": agree,
               "by_step": by_step, "workers": workers, "seed": args.seed,
               "simulated_seconds": round(simulated, 1), "simulation_wall_seconds": round(wall, 1),
-              "results": [{"scene": r.plan.scene.id, "step": r.plan.step, "value": r.plan.value, "trial": r.plan.number,
+              "results": [{"scene": r.plan.scene_id, "step": r.plan.step, "value": r.plan.value, "trial": r.plan.number,
                            "steps": list(r.plan.terms), "score": r.label.score, "label_rules": r.plan.authored,
                            "why": r.label.why, "seed": r.plan.seed} for r in results]}
     lines = [f"self-exploration: {len(results)} trials on {record['scenes']} training scenes ({workers} workers, seed "
@@ -322,7 +323,7 @@ def cmd_evaluate(reasoner: Reasoner, args) -> dict:
         settings, tables, histories = load_run(store, run_id)
         entries = {e.id: e.scene for e in derive_catalogue(reasoner, settings.set).scenes}
         done = stored_scenes(store, run_id)
-        remaining = [(i, PlanScene.of(entries[i])) for i in settings.scenes if i not in done]
+        remaining = [(i, entries[i]) for i in settings.scenes if i not in done]
         rules = list(args.rules) + [pack_file(args.kb, name) for name in args.pack]
         loader = (reasoner.kb.root, list(args.descriptors), rules, args.cache_dir, args.allow_scripts)
         started = time.perf_counter()
@@ -380,7 +381,7 @@ def _start_run(reasoner: Reasoner, store: TrialStore, args, folder) -> str:
         if not entries:
             raise KBError(f"--scenes {args.scenes}: no {args.set} scene has these ids")
     noise = 0.0 if args.no_noise else args.noise_scale
-    settings = new_run(store, reasoner, args.set, [(e.id, PlanScene.of(e.scene)) for e in entries], args.seed, noise,
+    settings = new_run(store, reasoner, args.set, [(e.id, e.scene) for e in entries], args.seed, noise,
                        stderr_progress)
     folder.record(settings.run_id, store, complete=False)
     return settings.run_id

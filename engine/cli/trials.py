@@ -89,7 +89,7 @@ def _author(reasoner: Reasoner, args) -> dict:
     with open(path, "w", newline="", encoding="utf-8") as handle:
         write_trials_csv(trials, handle)
     by_score = {score: sum(1 for t in trials if t.score == score) for score in (0, 1, 2)}
-    scenes = len({(t.object, t.orientation, t.support, t.factor) for t in trials})
+    scenes = len({t.scene for t in trials})
     return {"text": f"wrote {len(trials)} training trials ({scenes} scenes; S = 0: {by_score[0]}, 1: {by_score[1]}, "
                     f"2: {by_score[2]}) to {path}",
             "json": {"trials": len(trials), "scenes": scenes, "by_score": by_score, "file": str(path)}}
@@ -109,7 +109,7 @@ def cmd_feedback(reasoner: Reasoner, args) -> dict:
             raise KBError(f"--rank: the scene has strategies ranked 1 to {len(ranked)}, not {args.rank}")
         tried = ranked[args.rank - 1]
         terms = strategy_terms(tried.strategy)
-        retried = retry_pending(store.scene_executions(*scene.where()), terms)
+        retried = retry_pending(store.scene_executions(scene), terms)
         trial_id = store.record(attempt_trial(scene, tried, args.outcome, "user", note="manip feedback"
                                               + ("; retry after a sensor error" if retried else "")))
         unfit = {strategy_terms(r.strategy) for r in ranked if r.unfit}  # never suggested again
