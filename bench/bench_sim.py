@@ -21,15 +21,15 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from engine import Reasoner, derive_catalogue, load_kb  # noqa: E402
-from engine.ranking import network_tables, rank_plan, strategy_terms  # noqa: E402
+from engine.ranking import network_tables, rank_plan  # noqa: E402
 from engine.scenes import Scene  # noqa: E402
 from engine.strategies import plan  # noqa: E402
 from engine.training import open_catalogue  # noqa: E402
 from sim_check.simulate import simulate  # noqa: E402
 
 
-def rank_one_strategies(reasoner: Reasoner, store) -> list[tuple[int, Scene, list[str]]]:
-    """Every feasible experiment scene with its rank-1 strategy (terms)."""
+def rank_one_strategies(reasoner: Reasoner, store) -> list[tuple[int, Scene, tuple]]:
+    """Every feasible experiment scene with its rank-1 strategy (its typed step values)."""
     tables = network_tables(reasoner, store)
     found = []
     for entry in derive_catalogue(reasoner, "experiment").scenes:
@@ -37,7 +37,7 @@ def rank_one_strategies(reasoner: Reasoner, store) -> list[tuple[int, Scene, lis
         result = plan(reasoner, s)
         if not result.impossible:
             best = rank_plan(reasoner, result, store, tables)[0]
-            found.append((entry.id, result.scene, list(strategy_terms(best.strategy))))
+            found.append((entry.id, result.scene, best.strategy.values()))
     return found
 
 

@@ -13,6 +13,7 @@ from typing import Any
 
 import clingo
 
+from .errors import KBError
 from .facts import SCALE
 from .scenes import Scene
 
@@ -227,9 +228,131 @@ class RankKey:
     label: str
 
 
+# --- step values (section 4.2): typed, and printed as the knowledge base writes them ------
+
+@dataclass(frozen=True)
+class Approach:
+    """Steps 1 and 5: the direction the robot approaches from (front, side, any)."""
+
+    direction: str
+
+    def __str__(self) -> str:
+        return f"approach({self.direction})"
+
+
+@dataclass(frozen=True)
+class Extend:
+    """Steps 2 and 6: the hands extended (forward, upward, outwards) with one or two hands."""
+
+    direction: str
+    hands: int
+
+    def __str__(self) -> str:
+        return f"extend({self.direction},{self.hands})"
+
+
+@dataclass(frozen=True)
+class Lateral:
+    """A grasp target: the two opposite faces the hands meet when approached from ``direction``."""
+
+    direction: str
+
+    def __str__(self) -> str:
+        return f"lateral({self.direction})"
+
+
+@dataclass(frozen=True)
+class Part:
+    """A grasp target: one part of the object (a thin member or a compact part)."""
+
+    name: str
+
+    def __str__(self) -> str:
+        return f"part({self.name})"
+
+
+#: The grasp targets that are plain names: the object's top, one end and then the other.
+TOP, ENDS = "top", "ends"
+
+
+@dataclass(frozen=True)
+class Grasp:
+    """Step 3: a grasp maneuver on a target (:class:`Lateral`, :class:`Part`, ``top``, ``ends``)."""
+
+    maneuver: str
+    target: Any
+    hands: int
+
+    @property
+    def part(self) -> str | None:
+        """The part held, when the target is one."""
+        return self.target.name if isinstance(self.target, Part) else None
+
+    def __str__(self) -> str:
+        return f"grasp({self.maneuver},{self.target},{self.hands})"
+
+
+@dataclass(frozen=True)
+class Retract:
+    """Steps 4 and 8: a retraction maneuver of the repertoire."""
+
+    maneuver: str
+
+    def __str__(self) -> str:
+        return f"retract({self.maneuver})"
+
+
+@dataclass(frozen=True)
+class Release:
+    """Step 7: a release maneuver and how the receiver takes the object."""
+
+    maneuver: str
+    mode: str
+
+    def __str__(self) -> str:
+        return f"release({self.maneuver},{self.mode})"
+
+
+_TARGETS = {"lateral": Lateral, "part": Part}
+_STEP_FORMS = {("approach", 1): Approach, ("extend", 2): Extend, ("grasp", 3): Grasp, ("retract", 1): Retract,
+               ("release", 2): Release}
+
+
+def step_value(value: Any) -> Any:
+    """A step value read from an answer set (a :class:`Term`) as its typed form; a form the
+    simulation does not know stays a :class:`Term` (a rule file may add new ones)."""
+    if not isinstance(value, Term):
+        return value
+    form = _STEP_FORMS.get((value.name, len(value.args)))
+    if form is None:
+        return value
+    args = list(value.args)
+    if form is Grasp and isinstance(args[1], Term) and (args[1].name, len(args[1].args)) in (("lateral", 1), ("part", 1)):
+        args[1] = _TARGETS[args[1].name](*args[1].args)
+    return form(*args)
+
+
+_PARSED: dict[str, Any] = {}
+
+
+def parse_step(text: str) -> Any:
+    """A step value as the catalogue stores it (its term as text) in its typed form; a
+    :class:`~engine.errors.KBError` when the text is not a term."""
+    known = _PARSED.get(text)
+    if known is None:
+        try:
+            symbol = clingo.parse_term(text)
+        except RuntimeError:
+            symbol = None
+        if symbol is None or symbol.type != clingo.SymbolType.Function:
+            raise KBError(f"not a step value: {text!r} (a term such as grasp(unimanual_power_grab,part(rope),1))")
+        known = _PARSED[text] = step_value(to_python(symbol))
+    return known
+
+
 @dataclass(frozen=True)
 class StepValue:
-    """One step of a strategy: its number, its value as a term and the thesis's wording."""
+    """One step of a strategy: its number, its typed value and the thesis's wording."""
 
     step: int
     value: Any
@@ -247,10 +370,15 @@ class Strategy:
         """The value of step ``step`` (1-8)."""
         return self.steps[step - 1]
 
+    def values(self) -> tuple:
+        """The 8 typed step values."""
+        return tuple(step.value for step in self.steps)
+
 
 def read_strategy(answer: Answer) -> Strategy:
     """The strategy of one answer set of the generator."""
-    steps = sorted((StepValue(n, value, text) for n, value, text in answer.rows("plan_step", 3)), key=lambda s: s.step)
+    steps = sorted((StepValue(n, step_value(value), text) for n, value, text in answer.rows("plan_step", 3)),
+                   key=lambda s: s.step)
     if [s.step for s in steps] != list(range(1, 9)):
         raise ValueError(f"a strategy needs one worded value per step 1-8, got steps {[s.step for s in steps]}")
     keys = sorted(RankKey(priority, value, str(label)) for priority, value, label in answer.rows("rank_key", 3))
@@ -272,10 +400,96 @@ def read_step_analysis(answer: Answer) -> tuple[dict[int, list], list[Rejection]
     wording = {(n, str(v)): text for n, v, text in answer.rows("wording", 3)}
     options: dict[int, list] = defaultdict(list)
     for n, value in answer.rows("option", 2):
-        options[n].append(value)
+        options[n].append(step_value(value))
     rejections = [
-        Rejection(n, value, wording.get((n, str(value))), Reason(label_text(label), detail if isinstance(detail, tuple) else (detail,)))
+        Rejection(n, step_value(value), wording.get((n, str(value))),
+                  Reason(label_text(label), detail if isinstance(detail, tuple) else (detail,)))
         for n, value, label, detail in answer.rows("rejected", 4)
     ]
     impossible = sorted(n for (n,) in answer.rows("impossible_at", 1))
     return options, sorted(rejections, key=lambda r: (r.step, str(r.value), r.reason.label)), impossible
+
+
+def read_handoff(answer: Answer) -> list[str]:
+    """The social hand-off's utterances and actions of a scene, in order (section 4.6.2)."""
+    return [text for _, text in sorted(answer.rows("handoff", 2))]
+
+
+def is_planning_scene(answer: Answer) -> bool:
+    """Whether the scope is a scene the strategy generator plans (a manipulator, a receiver)."""
+    return bool(answer.rows("planning_scene", 5))
+
+
+def read_wordings(answer: Answer) -> dict[int, dict[str, list[clingo.Symbol]]]:
+    """Each step's candidate values by the thesis's wording: step -> words -> the values
+    (as clingo symbols: :meth:`engine.reasoner.Reasoner.check` assumes them)."""
+    wordings: dict[int, dict[str, list[clingo.Symbol]]] = {}
+    for atom in answer.symbols("wording", 3):
+        step, value, text = atom.arguments
+        wordings.setdefault(step.number, {}).setdefault(text.string, []).append(value)
+    return wordings
+
+
+def read_clashes(answer: Answer) -> list[tuple]:
+    """The cross-step criteria a strategy breaks: (label, detail) pairs."""
+    return answer.rows("clash", 2)
+
+
+def rejection_atoms(answer: Answer) -> dict[tuple[int, str, str], clingo.Symbol]:
+    """The ``rejected/4`` atoms themselves (what a derivation explains), by step, value and label."""
+    return {(s.arguments[0].number, str(s.arguments[1]), str(s.arguments[2])): s for s in answer.symbols("rejected", 4)}
+
+
+def read_step_names(answer: Answer) -> dict[int, str]:
+    """The thesis's names of the 8 steps (section 4.2)."""
+    return dict(answer.rows("step_name", 2))
+
+
+def read_suited_supports(answer: Answer, obj: str) -> list[str]:
+    """The hanging supports that suit an object, sorted."""
+    return sorted(support for support, suited in answer.rows("suits", 2) if suited == obj)
+
+
+@dataclass(frozen=True)
+class TrainingLabel:
+    """A training trial's label (kb/training/labels.lp): the step, the value tried, S and the rule."""
+
+    step: int
+    value: Any
+    score: int
+    label: str
+
+
+def read_training_labels(answer: Answer) -> list[TrainingLabel]:
+    """The label of every step value a training scene tries, by step and value."""
+    labels = [TrainingLabel(step, step_value(value), score, str(label))
+              for step, value, score, label in answer.rows("training_label", 4)]
+    return sorted(labels, key=lambda l: (l.step, str(l.value)))
+
+
+def read_maneuver_hands(answer: Answer) -> dict[str, int]:
+    """How many hands each observed maneuver uses (the pilot study's observations)."""
+    return {str(maneuver): hands for maneuver, hands in answer.rows("obs_hands", 2)}
+
+
+def read_network_factors(answer: Answer) -> dict[str, str]:
+    """The networks' scene factors (kb/bn/factors.lp): factor -> value."""
+    return {name: str(value) for name, value in answer.rows("bn_factor", 2)}
+
+
+def read_network_domains(answer: Answer) -> dict[str, list[str]]:
+    """Every value each network factor can take, sorted."""
+    domains: dict[str, list[str]] = {}
+    for name, value in sorted(answer.rows("bn_domain", 2)):
+        domains.setdefault(name, []).append(str(value))
+    return domains
+
+
+def read_grasp_targets(answer: Answer) -> dict[str, str]:
+    """The kind of each grasp target of the scene's object: ``part(rope)`` -> ``flexible_member``."""
+    return {str(target): str(kind) for target, kind in answer.rows("bn_target", 2)}
+
+
+def read_rank_value_texts(answer: Answer) -> dict[tuple[str, Any], str]:
+    """The words of each rank key's values (kb/ranking/keys.lp): (label, value) -> text."""
+    return {(str(label), value): text for label, value, text in answer.rows("rank_value_text", 3)}

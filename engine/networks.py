@@ -12,12 +12,11 @@ from __future__ import annotations
 
 import warnings
 
-import clingo
 from dataclasses import dataclass
 from pathlib import Path
 
 from .descriptors import read_yaml
-from .answers import Answer
+from .answers import Answer, Grasp, parse_step, read_grasp_targets, read_network_domains, read_network_factors
 from .reasoner import Reasoner
 from .scenes import Scene
 from .schema import Field, Validator
@@ -84,15 +83,12 @@ def scene_answer(reasoner: Reasoner, scene: Scene) -> Answer:
 def scene_factors(reasoner: Reasoner, scene: Scene, answer: Answer | None = None) -> dict[str, str]:
     """The factors kb/bn/factors.lp derives for a scene (a training scene has no receiver)."""
     answer = answer or scene_answer(reasoner, scene)
-    return {name: str(value) for name, value in answer.rows("bn_factor", 2)}
+    return read_network_factors(answer)
 
 
 def factor_domains(reasoner: Reasoner) -> dict[str, list[str]]:
     """Every value each factor can take."""
-    domains: dict[str, list[str]] = {}
-    for name, value in sorted(reasoner.solve({}).rows("bn_domain", 2)):
-        domains.setdefault(name, []).append(str(value))
-    return domains
+    return read_network_domains(reasoner.solve({}))
 
 
 def success_of(trial: Trial) -> str | None:
@@ -108,16 +104,15 @@ def success_of(trial: Trial) -> str | None:
 def grasp_targets(answer: Answer) -> dict[str, str]:
     """The kind of each grasp target of the scene's object (kb/bn/factors.lp): ``part(rope)``
     → ``flexible_member``."""
-    return {str(target): str(kind) for target, kind in answer.rows("bn_target", 2)}
+    return read_grasp_targets(answer)
 
 
 def step_nodes(step: int, term: str, targets: dict[str, str]) -> dict[str, str]:
     """The network nodes a step value sets: a grasp gives its maneuver as `value` and the kind
     of what it holds as `target`; any other value is its own `value`."""
-    symbol = clingo.parse_term(term)
-    if step == 3 and symbol.name == "grasp" and len(symbol.arguments) == 3:
-        maneuver, target, _ = symbol.arguments
-        return {"value": str(maneuver), "target": targets.get(str(target), "compact_part")}
+    value = parse_step(term)
+    if step == 3 and isinstance(value, Grasp):
+        return {"value": value.maneuver, "target": targets.get(str(value.target), "compact_part")}
     return {"value": term}
 
 

@@ -26,7 +26,7 @@ import shutil
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .answers import RankKey, Strategy
+from .answers import RankKey, Strategy, read_rank_value_texts
 from .networks import SUCCESS_STATES, NetworkSpec, grasp_targets, load_structure, scene_answer, scene_factors, step_nodes
 from .reasoner import Reasoner
 from .strategies import Plan
@@ -186,7 +186,7 @@ def rank(reasoner: Reasoner, plan: Plan, tables: dict[int, SuccessTable],
     settings = reasoner.kb.parameters["ranking"]
     answer = scene_answer(reasoner, scene)
     factors, targets = scene_factors(reasoner, scene, answer=answer), grasp_targets(answer)
-    texts = {(str(label), value): text for label, value, text in answer.rows("rank_value_text", 3)}
+    texts = read_rank_value_texts(answer)
     priorities = sorted({k.priority for s in plan.strategies for k in s.rank_keys})
     ranked = []
     for strategy in plan.strategies:

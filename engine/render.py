@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from .answers import words
+from .answers import Grasp, words
 from .kb import display_path
 from .strategies import Plan
 
@@ -14,8 +14,8 @@ def plan_table(strategy, step_names: dict[int, str]) -> list[str]:
     for step in strategy.steps:
         label = f"{step.step}) {step_names.get(step.step, '')}"
         detail = ""
-        if step.step == 3 and hasattr(step.value, "args"):
-            detail = f"  (at {target_words(step.value.args[1])})"
+        if isinstance(step.value, Grasp):
+            detail = f"  (at {target_words(step.value.target)})"
         lines.append(f"  {label.ljust(width)}  {step.text}{detail}")
     return lines
 

@@ -5,7 +5,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from .answers import Rejection, Strategy, Term, read_step_analysis, read_strategy
+from .answers import (Approach, Extend, Grasp, Rejection, Release, Strategy, is_planning_scene, read_clashes, read_handoff,
+                      read_step_analysis, read_strategy, read_suited_supports, read_wordings, rejection_atoms, step_value,
+                      to_python)
 from .derivation import explain_atom, label_index
 from .errors import KBError
 from .reasoner import Reasoner
@@ -33,8 +35,7 @@ def resolve_scene(reasoner: Reasoner, obj: str, orientation: str, support: str, 
                   manipulator: str = "nexi", human_attentive: bool = True) -> Scene:
     """A scene from command-line words: ``hang`` is the hanging support that suits the object."""
     if support == "hang":
-        answer = reasoner.solve({"object": obj})
-        suited = sorted(s for s, o in answer.rows("suits", 2) if o == obj)
+        suited = read_suited_supports(reasoner.solve({"object": obj}), obj)
         if not suited:
             raise KBError(f"no hanging support suits {obj!r}")
         support = suited[0]
@@ -45,13 +46,12 @@ def analyse(reasoner: Reasoner, scene: Scene):
     """Options, rejections, impossible steps and the social hand-off of a scene (one
     deterministic solve, the generator off)."""
     answer = reasoner.solve(scene.scope(), shown_only=True)
-    if not answer.rows("planning_scene", 5):
+    if not is_planning_scene(answer):
         raise KBError(
             f"not a scene to plan: {scene.object} {scene.orientation} on {scene.support} to {scene.receiver} "
             f"by {scene.manipulator} (is the manipulator a manipulator and the receiver a receiver?)"
         )
-    handoff = [text for _, text in sorted(answer.rows("handoff", 2))]
-    return (*read_step_analysis(answer), handoff)
+    return (*read_step_analysis(answer), read_handoff(answer))
 
 
 def plan(reasoner: Reasoner, scene: Scene) -> Plan:
@@ -66,7 +66,7 @@ def derivations(reasoner: Reasoner, scene: Scene, rejections: list[Rejection]) -
     """The derivation tree of each rejection: the rules and facts that made it hold."""
     answer = reasoner.solve(scene.scope())
     atoms = frozenset(answer.atoms)
-    by_key = {(s.arguments[0].number, str(s.arguments[1]), str(s.arguments[2])): s for s in answer.symbols("rejected", 4)}
+    by_key = rejection_atoms(answer)
     labels = label_index(reasoner.kb.labels)
     return [explain_atom(by_key[(r.step, str(r.value), r.reason.label)], reasoner.statements, atoms, labels, max_depth=8)
             for r in rejections]
@@ -80,15 +80,14 @@ def step_record(step) -> dict:
     """A step of a strategy as JSON: ``step``, ``value`` (the thesis's wording) and details."""
     record = {"step": step.step, "value": step.text, "term": str(step.value)}
     value = step.value
-    if isinstance(value, Term) and value.name == "grasp":
-        maneuver, target, hands = value.args
-        record.update({"maneuver": maneuver, "grasp_target": str(target), "hands": hands})
-    elif isinstance(value, Term) and value.name == "extend":
-        record.update({"direction": value.args[0], "hands": value.args[1]})
-    elif isinstance(value, Term) and value.name == "release":
-        record.update({"maneuver": value.args[0], "release_mode": value.args[1]})
-    elif isinstance(value, Term) and value.name == "approach":
-        record.update({"direction": value.args[0]})
+    if isinstance(value, Grasp):
+        record.update({"maneuver": value.maneuver, "grasp_target": str(value.target), "hands": value.hands})
+    elif isinstance(value, Extend):
+        record.update({"direction": value.direction, "hands": value.hands})
+    elif isinstance(value, Release):
+        record.update({"maneuver": value.maneuver, "release_mode": value.mode})
+    elif isinstance(value, Approach):
+        record.update({"direction": value.direction})
     return record
 
 
@@ -101,7 +100,7 @@ def strategy_record(strategy: Strategy) -> dict:
 class StrategyCheck:
     """How a strategy given by its steps fares in a scene (``manip explain --strategy``)."""
 
-    steps: list[tuple[int, str, list, list[Rejection]]]  # step, words given, values meant, their rejections
+    steps: list[tuple[int, str, list, list[Rejection]]]  # step, words given, (typed) values meant, their rejections
     unknown: list[tuple[int, str]]                        # steps whose words name no candidate value
     feasible: bool
     clashes: list                                         # (label, detail) of the cross-step criteria broken
@@ -115,12 +114,8 @@ def check_strategy(reasoner: Reasoner, scene: Scene, given: list[str], option: s
         raise KBError(f"{option} needs the 8 step values separated by '|', got {len(given)}")
     answer = reasoner.solve(scene.scope(), shown_only=True)
     options, rejections, _ = read_step_analysis(answer)
-    candidates: dict[int, dict[str, list]] = {}
-    symbols = {}
-    for atom in answer.symbols("wording", 3):
-        step, value, text = atom.arguments
-        candidates.setdefault(step.number, {}).setdefault(text.string, []).append(value)
-        symbols[(step.number, str(value))] = value
+    candidates = read_wordings(answer)
+    symbols = {(step, str(value)): value for step, worded in candidates.items() for values in worded.values() for value in values}
     steps, unknown, chosen = [], [], {}
     for number, words in enumerate(given, start=1):
         words = words.strip()
@@ -130,7 +125,7 @@ def check_strategy(reasoner: Reasoner, scene: Scene, given: list[str], option: s
             continue
         chosen[number] = meant
         meant_text = {str(v) for v in meant}
-        steps.append((number, words, [str(v) for v in meant],
+        steps.append((number, words, [step_value(to_python(v)) for v in meant],
                       [r for r in rejections if r.step == number and str(r.value) in meant_text]))
     feasible, clashes = False, []
     all_rejected = any(len({str(r.value) for r in rs}) == len(vs) for _, _, vs, rs in steps)
@@ -138,7 +133,7 @@ def check_strategy(reasoner: Reasoner, scene: Scene, given: list[str], option: s
         live = {n: [v for v in vs if str(v) in {str(o) for o in options.get(n, [])}] for n, vs in chosen.items()}
         models = reasoner.check(scene.scope(), live)
         for model in models:
-            found = model.rows("clash", 2)
+            found = read_clashes(model)
             if not found:
                 feasible, clashes = True, []
                 break

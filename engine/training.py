@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from .answers import read_training_labels
 from .catalogue import derive_catalogue
 from .errors import KBError
 from .reasoner import Reasoner
@@ -34,10 +35,10 @@ def author_trials(reasoner: Reasoner) -> list[Trial]:
     trials = []
     for entry in catalogue.scenes:
         scene = entry.scene
-        labels = sorted(reasoner.solve(scene.scope()).rows("training_label", 4), key=lambda r: (r[0], str(r[1])))
-        for step, value, score, label in labels:
+        for training in read_training_labels(reasoner.solve(scene.scope())):
+            step, score, label = training.step, training.score, training.label
             steps = [UNTRIED] * 8
-            steps[step - 1] = str(value)
+            steps[step - 1] = str(training.value)
             for number in range(1, TRIALS_PER_SET + 1):
                 trials.append(Trial(scene, tuple(steps),
                                     "score", "training", score=score, time=AUTHORED,

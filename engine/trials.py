@@ -23,8 +23,8 @@ from datetime import datetime, timezone
 from pathlib import Path
 from typing import Callable, Iterable, Iterator
 
-import clingo
 
+from .answers import parse_step
 from .errors import KBError
 from .scenes import Scene
 
@@ -333,9 +333,10 @@ def _is_term(text: str) -> bool:
     if text == UNTRIED:
         return True
     try:
-        return clingo.parse_term(text).type == clingo.SymbolType.Function
-    except RuntimeError:
+        parse_step(text)
+    except KBError:
         return False
+    return True
 
 
 def write_csv(trials: list[Trial], handle) -> None:

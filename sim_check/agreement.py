@@ -11,7 +11,7 @@ import random
 from dataclasses import dataclass, field
 
 from engine.catalogue import derive_catalogue
-from engine.ranking import rank_plan, strategy_terms
+from engine.ranking import rank_plan
 from engine.scenes import Scene
 from engine.strategies import plan as plan_scene
 
@@ -25,7 +25,7 @@ class SimCheck:
     """One strategy executed in simulation, and whether physics agrees with the reasoner."""
 
     scene: Scene
-    terms: list[str]
+    steps: tuple                      # the 8 typed step values executed
     symbolic: str                     # "feasible" (with its rank) or "rejected"
     rank: int | None
     reasons: list[str]                # for a rejected candidate: the labels that reject it
@@ -40,7 +40,7 @@ class SimCheck:
     def record(self) -> dict:
         """The check as JSON (the stable shape of ``manip simcheck --json``)."""
         outcome = self.outcome
-        return {"id": self.catalogue_id, "scene": self.scene.scope(), "steps": self.terms, "symbolic": self.symbolic,
+        return {"id": self.catalogue_id, "scene": self.scene.scope(), "steps": [str(value) for value in self.steps], "symbolic": self.symbolic,
                 "rank": self.rank, "reasons": self.reasons, "changed_step": self.changed_step,
                 "physics": {"verdict": outcome.final, "detail": outcome.detail, "expected": outcome.expected,
                             "delivered": outcome.success, "failed_step": outcome.failed_step,
@@ -84,16 +84,16 @@ def check_ranked(kb, reasoner, scene: Scene, store, tables, rank: int = 1, seed:
     plan = plan or plan_scene(reasoner, scene)
     ranked = rank_plan(reasoner, plan, store, tables)
     chosen = ranked[rank - 1]
-    terms = list(strategy_terms(chosen.strategy))
-    outcome = simulate(kb, plan.scene, terms, seed=seed, noisy=noisy, snapshots=snapshots)
-    return SimCheck(plan.scene, terms, "feasible", chosen.rank, [], outcome)
+    steps = chosen.strategy.values()
+    outcome = simulate(kb, plan.scene, steps, seed=seed, noisy=noisy, snapshots=snapshots)
+    return SimCheck(plan.scene, steps, "feasible", chosen.rank, [], outcome)
 
 
-def check_given(kb, scene: Scene, terms: list[str], feasible: bool, reasons: list[str],
+def check_given(kb, scene: Scene, steps: tuple, feasible: bool, reasons: list[str],
                 seed: int = 0, noisy: bool = False, snapshots=None) -> SimCheck:
-    """Execute any 8 step values (terms) whose symbolic verdict is already known."""
-    outcome = simulate(kb, scene, terms, seed=seed, noisy=noisy, snapshots=snapshots)
-    return SimCheck(scene, terms, "feasible" if feasible else "rejected", None, reasons, outcome)
+    """Execute any 8 (typed) step values whose symbolic verdict is already known."""
+    outcome = simulate(kb, scene, steps, seed=seed, noisy=noisy, snapshots=snapshots)
+    return SimCheck(scene, tuple(steps), "feasible" if feasible else "rejected", None, reasons, outcome)
 
 
 def unjudged_labels(kb, physics: dict, support: str) -> set[str]:
@@ -103,15 +103,15 @@ def unjudged_labels(kb, physics: dict, support: str) -> set[str]:
     return {entry["label"] for entry in physics["agreement"]["unjudged"] if entry.get("support_type") in (None, kind)}
 
 
-def rejected_candidates(plan, best_terms: list[str], unjudged: set[str]) -> list[tuple[int, str, str]]:
+def rejected_candidates(plan, best: tuple, unjudged: set[str]) -> list[tuple[int, object, str]]:
     """Strategies the reasoner rejects, one step away from the rank-1 one: (step, the rejected
     value swapped in, the label that rejects it). Left out: approaches (physics does not judge
     a direction the reasoner forbids for social reasons, humans from the front) and the
     ``unjudged`` labels."""
     seen, candidates = set(), []
     for rejection in plan.rejections:
-        value = str(rejection.value)
-        if (rejection.step in (1, 5) or rejection.reason.label in unjudged or value == best_terms[rejection.step - 1]
+        value = rejection.value
+        if (rejection.step in (1, 5) or rejection.reason.label in unjudged or value == best[rejection.step - 1]
                 or (rejection.step, value) in seen):
             continue
         seen.add((rejection.step, value))
@@ -148,11 +148,11 @@ def run_agreement(kb, reasoner, set_name: str, store, tables, rejected_sample: i
         if progress:
             progress(index, len(entries), f"scene {entry.id}: {check.outcome.final}")
         unjudged = unjudged_labels(kb, physics, plan.scene.support)
-        pool.extend((entry.id, plan.scene, check.terms, candidate) for candidate in rejected_candidates(plan, check.terms, unjudged))
+        pool.extend((entry.id, plan.scene, check.steps, candidate) for candidate in rejected_candidates(plan, check.steps, unjudged))
     sample = random.Random(seed).sample(pool, min(rejected_sample, len(pool)))
     for index, (catalogue_id, scene, best, (step, value, label)) in enumerate(sample, start=1):
-        terms = best[:step - 1] + [value] + best[step:]
-        check = check_given(kb, scene, terms, False, [label], seed=seed, noisy=noisy,
+        steps = best[:step - 1] + (value,) + best[step:]
+        check = check_given(kb, scene, steps, False, [label], seed=seed, noisy=noisy,
                             snapshots=pictures(f"scene-{catalogue_id:02d}-step-{step}-rejected"))
         check.catalogue_id, check.changed_step = catalogue_id, step
         report.rejected.append(check)

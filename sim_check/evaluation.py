@@ -26,7 +26,7 @@ from pathlib import Path
 
 from engine.errors import KBError
 from engine.protocol import attempt_trial, run_protocol
-from engine.ranking import network_tables, rank, strategy_terms, tables_from_json, tables_to_json
+from engine.ranking import network_tables, rank, tables_from_json, tables_to_json
 from engine.scenes import Scene
 from engine.strategies import Plan, plan as plan_scene
 from engine.trials import Attempt, TrialStore
@@ -147,18 +147,18 @@ def run_scene(kb, reasoner, settings: RunSettings, scene_id: int, scene: Scene, 
         return SceneRun(scene_id, result.scene, 0, "impossible")
     ranked = rank(reasoner, result, tables, history)
     run = SceneRun(scene_id, result.scene, len(ranked), "")
-    noise_free: dict[tuple[str, ...], object] = {}
+    noise_free: dict[tuple, object] = {}
     seen: list[tuple] = []
 
     def observe(current, retried) -> str:
-        terms = strategy_terms(current.strategy)
+        steps = current.strategy.values()
         seed = attempt_seed(settings.seed, scene_id, len(run.attempts) + 1)
-        outcome = simulate(kb, result.scene, list(terms), seed=seed, noisy=settings.noise, recalibrated=retried)
+        outcome = simulate(kb, result.scene, steps, seed=seed, noisy=settings.noise, recalibrated=retried)
         clean = None  # the same strategy without noise: did the failure come from perception?
         if not outcome.success:
-            if settings.noise and terms not in noise_free:
-                noise_free[terms] = simulate(kb, result.scene, list(terms))
-            clean = noise_free[terms] if settings.noise else outcome
+            if settings.noise and steps not in noise_free:
+                noise_free[steps] = simulate(kb, result.scene, steps)
+            clean = noise_free[steps] if settings.noise else outcome
         verdict = "success" if outcome.success else "sensor-error" if clean.success else "poor-strategy"
         seen.append((outcome, clean, seed))
         return verdict

@@ -11,9 +11,11 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
+from typing import Sequence
 
-import clingo
 import numpy as np
+
+from engine.answers import ENDS, TOP, Grasp, Release
 
 from ._pybullet import pb
 from .units import inches, metres
@@ -67,13 +69,13 @@ class _Perception:
             self.hand_bias = {side: np.zeros(3) for side in self.hand_bias}
 
 
-def execute(world: World, terms: list[str], seed: int = 0, noisy: bool | float = False, on_step=None,
+def execute(world: World, values: Sequence, seed: int = 0, noisy: bool | float = False, on_step=None,
             recalibrated: bool = False) -> Outcome:
-    """Execute the 8 step values (terms, as the catalogue stores them) in ``world``. ``noisy``:
+    """Execute the 8 step values (typed, :mod:`engine.answers`) in ``world``. ``noisy``:
     perception noise (True: as kb/sim/physics.yaml has it; a number scales it);
     ``recalibrated`` clears the hands' placement bias (the object's pose error stays)."""
     started = time.perf_counter()
-    values = [clingo.parse_term(t) for t in terms]
+    values = list(values)
     perception = _Perception(world.physics, seed, noisy, recalibrated)
     runner = _Runner(world, values, perception)
     results: list[StepResult] = []
@@ -113,12 +115,12 @@ class PickUp:
         return next((r.step for r in self.steps if not r.ok), None)
 
 
-def pick_up(world: World, terms: list[str], seed: int = 0, noisy: bool = False) -> PickUp:
-    """Execute approach, extension, grasp and retraction (terms) in ``world``, hold the object
+def pick_up(world: World, values: Sequence, seed: int = 0, noisy: bool = False) -> PickUp:
+    """Execute approach, extension, grasp and retraction (typed values) in ``world``, hold the object
     ``training.hold`` seconds, and measure how far the held part moved in the hand from the
     moment the grasp closed."""
     started = time.perf_counter()
-    values = [clingo.parse_term(t) for t in terms]
+    values = list(values)
     runner = _Runner(world, values, _Perception(world.physics, seed, noisy))
     results: list[StepResult] = []
     grasped = None
@@ -141,8 +143,7 @@ def pick_up(world: World, terms: list[str], seed: int = 0, noisy: bool = False) 
 
 def _held_link(world: World, runner: "_Runner") -> tuple[int, int]:
     """The (body, link) of the grasped part nearest the first hand: what the slip is measured on."""
-    target = runner.grasp.arguments[1]
-    part = str(target.arguments[0]) if target.name == "part" else None
+    part = runner.grasp.part
     candidates = world.obj.part_bodies(part) if part else [(body, -1) for body in world.obj.bodies]
     hand = world.hands[runner.hands_used[0]]
     return min(candidates, key=lambda pair: float(np.linalg.norm(world.link_pose(*pair)[0] - hand.position)))
@@ -185,7 +186,6 @@ class _Runner:
 
     # -- the steps --------------------------------------------------------------------------
     def run(self, number: int, value) -> tuple[bool, str]:
-        name = value.name
         if number in (1, 5):
             return self.approach(number, value)
         if number == 2:
@@ -200,18 +200,18 @@ class _Runner:
             return self.release(value)
         if number == 8:
             return self.withdraw()
-        return False, f"unknown step value {name}"
+        return False, f"unknown step {number} ({value})"
 
     def approach(self, number: int, value) -> tuple[bool, str]:
         if number == 1:
-            return True, f"at the object, facing it ({value.arguments[0]})"
+            return True, f"at the object, facing it ({value.direction})"
         receiver = self.world.receiver
         if receiver is None:
             return False, "no receiver in the scene"
         world = self.world
         direction = receiver.target[:2] - np.array([world.base_place.x, world.base_place.y])
         front = _facing_of(receiver)
-        offset = front[:2] if receiver.kind in ("human", "xylo") or str(value.arguments[0]) == "front" else -direction / np.linalg.norm(direction)
+        offset = front[:2] if receiver.kind in ("human", "xylo") or value.direction == "front" else -direction / np.linalg.norm(direction)
         # stop where the held object comes 3 in short of the target (the extension brings it
         # the rest of the way), and no nearer than the safe delivery distance
         base_heading = math.radians(world.base_place.facing)
@@ -254,25 +254,21 @@ class _Runner:
 
     def _grasp_poses(self, value, clearance: float) -> dict[str, tuple[np.ndarray, list[float]]]:
         """Hand poses for a grasp, ``clearance`` inches off the surfaces they close on."""
-        maneuver, target, hands = value.arguments
         palm_half = self.world.physics["hands"]["palm"][2] / 2
         left = self._grasp_axis()
-        if target.name == "part":
-            points = self.perceived_points(str(target.arguments[0]))
-        else:
-            points = self.perceived_points()
+        part = value.part
+        points = self.perceived_points(part) if part else self.perceived_points()
         low, high = points.min(axis=0), points.max(axis=0)
         centre = (low + high) / 2
-        if hands.number == 1:
-            part = str(target.arguments[0]) if target.name == "part" else None
+        if value.hands == 1:
             hand = self.hands_used[0] if self.hands_used else self._one_hand(part)  # chosen once, at the extension
             return {hand: self._grab_pose(part, clearance)}
         spread = float(np.max((points - centre) @ left))
         spread_other = float(np.max((points - centre) @ -left))
         height = centre[2]
-        if target.name == "top":
+        if value.target == TOP:
             height = high[2] - min(1.0, (high[2] - low[2]) / 4)
-        elif target.name == "ends":
+        elif value.target == ENDS:
             height = low[2] + min(1.5, (high[2] - low[2]) / 2)
         base = np.array([centre[0], centre[1], height])
         return {"left": (base + left * (spread + palm_half + clearance), palm_facing(-left)),
@@ -317,7 +313,7 @@ class _Runner:
         return position, _orientation(approach, axis)
 
     def extend_to_object(self, value) -> tuple[bool, str]:
-        if self.grasp is None or self.grasp.name != "grasp":
+        if not isinstance(self.grasp, Grasp):
             return False, "no grasp follows"
         contact = self._with_bias(self._grasp_poses(self.grasp, clearance=0.0))
         if not all(self.world.reachable(side, position) for side, (position, _) in contact.items()):
@@ -337,14 +333,13 @@ class _Runner:
 
     def close_grasp(self, value) -> tuple[bool, str]:
         world = self.world
-        maneuver, target, hands = value.arguments
-        if hands.number == 1:
+        if value.hands == 1:
             goals = self._grasp_poses(value, clearance=-0.4)
             if not world.move_hands(self._with_bias(goals)):
                 return False, "the part lies outside the safe range H or the arms' reach"
-            part = str(target.arguments[0]) if target.name == "part" else None
+            part = value.part
             if part is None or not world.grip(self.hands_used[0], part):
-                return False, f"the hand closed on nothing: the {part or target} is not within its fingers"
+                return False, f"the hand closed on nothing: the {part or value.target} is not within its fingers"
             world.step(0.3)
             return True, f"power grab closed on the {part}"
         goals = self._grasp_poses(value, clearance=-0.6)  # press into the surfaces
@@ -366,7 +361,7 @@ class _Runner:
 
     def retract_with_object(self, value) -> tuple[bool, str]:
         world = self.world
-        maneuver = str(value.arguments[0])
+        maneuver = value.maneuver
         lift = world.physics["robot"]["lift"]
         before = world.object_position()
         if world.hanging:
@@ -391,7 +386,7 @@ class _Runner:
         world = self.world
         receiver = world.receiver
         release = self.values[6] if len(self.values) > 6 else None
-        self.release_mode = str(release.arguments[1]) if release is not None and release.name == "release" else None
+        self.release_mode = release.mode if isinstance(release, Release) else None
         points = world.object_points()
         centre = (points.min(axis=0) + points.max(axis=0)) / 2
         half_height = (points[:, 2].max() - points[:, 2].min()) / 2
@@ -664,7 +659,7 @@ def _ring_axis(points: np.ndarray) -> np.ndarray:
 
 def _free_ring(world: World, grasp) -> str | None:
     """The ring (or handle) the hands do not hold: the hook goes through it."""
-    held = str(grasp.arguments[1].arguments[0]) if grasp is not None and grasp.arguments[1].name == "part" else None
+    held = grasp.part if isinstance(grasp, Grasp) else None
     rings = [p.part for p in world.obj.model.pieces if p.role in ("ring", "handle")]
     free = [r for r in dict.fromkeys(rings) if r != held]
     return free[0] if free else (held if held in rings else None)

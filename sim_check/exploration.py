@@ -23,8 +23,7 @@ from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from datetime import datetime, timezone
 
-import clingo
-
+from engine.answers import Approach, Retract, read_maneuver_hands, read_step_analysis, read_training_labels
 from engine.catalogue import derive_catalogue
 from engine.scenes import Scene
 from engine.trials import UNTRIED, Trial
@@ -43,8 +42,8 @@ class PlannedTrial:
     scene_id: int                   # the Appendix A scene's number in the training catalogue
     scene: Scene                    # a training scene: an approach direction, no receiver
     step: int
-    value: str
-    terms: tuple[str, ...]          # approach, extension, grasp, retraction
+    value: object                   # the trained step's (typed) value
+    steps: tuple                    # the executed values: approach, extension, grasp, retraction
     number: int                     # 1 .. trials
     seed: int
     authored: int                   # the label rules' S for this value (for comparison only)
@@ -74,21 +73,20 @@ class ExploredTrial:
         """The catalogue's trial: only the trained step's value, as a training trial has it."""
         plan = self.plan
         steps = [UNTRIED] * 8
-        steps[plan.step - 1] = plan.value
-        companions = ", ".join(t for n, t in enumerate(plan.terms, start=1) if n != plan.step)
+        steps[plan.step - 1] = str(plan.value)
+        companions = ", ".join(str(v) for n, v in enumerate(plan.steps, start=1) if n != plan.step)
         return Trial(plan.scene, tuple(steps),
                      "score", "simulation", score=self.label.score, time=when,
                      note=f"simulation: {self.label.why}; with {companions}; Appendix A scene {plan.scene_id}; "
                           f"trial {plan.number}; seed {plan.seed}")
 
 
-def _hands(value: str, hands_of: dict[str, int]) -> int:
-    """How many hands a step value uses: extend(D, H) and grasp(M, T, H) say; a retraction's
+def _hands(value, hands_of: dict[str, int]) -> int:
+    """How many hands a step value uses: an extension and a grasp say; a retraction's
     maneuver has its count in the observations."""
-    term = clingo.parse_term(value)
-    if term.name == "retract":
-        return hands_of.get(str(term.arguments[0]), 0)
-    return term.arguments[-1].number
+    if isinstance(value, Retract):
+        return hands_of.get(value.maneuver, 0)
+    return value.hands
 
 
 def plan_trials(reasoner, seed: int = 0, scene_ids: set[int] | None = None) -> list[PlannedTrial]:
@@ -101,29 +99,30 @@ def plan_trials(reasoner, seed: int = 0, scene_ids: set[int] | None = None) -> l
             continue
         scene = entry.scene
         answer = reasoner.solve(scene.scope())
-        labels = sorted(((step, str(value), score) for step, value, score, _ in answer.rows("training_label", 4)),
-                        key=lambda row: (row[0], row[1]))
-        rejected = {(step, str(value)) for step, value, *_ in answer.rows("rejected", 4)}
-        hands_of = {str(maneuver): hands for maneuver, hands in answer.rows("obs_hands", 2)}
-        by_step: dict[int, list[str]] = {}
-        for step, value, _ in labels:
-            by_step.setdefault(step, []).append(value)
+        labels = read_training_labels(answer)
+        rejected = {(r.step, r.value) for r in read_step_analysis(answer)[1]}
+        hands_of = read_maneuver_hands(answer)
+        by_step: dict[int, list] = {}
+        for training in labels:
+            by_step.setdefault(training.step, []).append(training.value)
 
-        def companion(step: int, hands: int) -> str | None:
+        def companion(step: int, hands: int):
             same = [v for v in by_step.get(step, []) if _hands(v, hands_of) == hands]
-            same.sort(key=lambda v: ((step, v) in rejected, v))
+            same.sort(key=lambda v: ((step, v) in rejected, str(v)))
             return same[0] if same else None
 
-        for step, value, authored in labels:
+        for training in labels:
+            step, value = training.step, training.value
             hands = _hands(value, hands_of)
-            terms = [f"approach({scene.approach})"]
+            steps = [Approach(scene.approach)]
             for other in range(2, PICK_UP_STEPS + 1):
-                terms.append(value if other == step else companion(other, hands))
-            if None in terms:
+                steps.append(value if other == step else companion(other, hands))
+            if None in steps:
                 continue  # no value of another step with this many hands: nothing to execute it with
             for number in range(1, physics["training"]["trials"] + 1):
                 trial_seed = zlib.crc32(f"{seed}|{entry.id}|{step}|{value}|{number}".encode())
-                planned.append(PlannedTrial(len(planned), entry.id, scene, step, value, tuple(terms), number, trial_seed, authored))
+                planned.append(PlannedTrial(len(planned), entry.id, scene, step, value, tuple(steps), number, trial_seed,
+                                            training.score))
     return planned
 
 
@@ -156,7 +155,7 @@ def _start_worker(loader: tuple) -> None:
 def _run(kb, training: dict, planned: PlannedTrial) -> ExploredTrial:
     from .simulate import simulate_pick_up
 
-    outcome = simulate_pick_up(kb, planned.scene, list(planned.terms), seed=planned.seed, noisy=True)
+    outcome = simulate_pick_up(kb, planned.scene, planned.steps, seed=planned.seed, noisy=True)
     return ExploredTrial(planned, label(outcome, training), outcome.failed_step, outcome.slip, outcome.turn,
                          outcome.simulated_seconds, outcome.wall_seconds)
 

@@ -9,10 +9,11 @@ as its base and the support's footprint allow.
 from __future__ import annotations
 
 import math
-
-import clingo
+from typing import Sequence
 
 import numpy as np
+
+from engine.answers import Approach, Grasp
 
 from .bodies import object_model, turned
 from .execute import Outcome, PickUp, execute, pick_up
@@ -68,28 +69,26 @@ def setting(physics: dict, kb, scene, support_place: Place, approach: str, part:
     return Place(float(placed[0]), float(placed[1]), support_place.facing), base
 
 
-def _world(kb, scene, terms: list[str]) -> World:
-    """The scene built for executing ``terms``: the support where the room has it, the object
+def _world(kb, scene, steps: Sequence) -> World:
+    """The scene built for executing ``steps``: the support where the room has it, the object
     set on it, the robot standing to grasp it from the strategy's approach direction, and the
     receiver where the room has it (none in a training scene: ``scene.receiver`` is None)."""
     physics = load_physics(kb.root)
     room = load_room(kb)
     receiver_place = _place(room.places[scene.receiver]) if scene.receiver else None
-    steps = [clingo.parse_term(term) for term in terms]
-    approach = str(steps[0].arguments[0]) if steps[0].name == "approach" else "front"
-    target = steps[2].arguments[1] if len(steps) > 2 and steps[2].name == "grasp" else None
-    part = str(target.arguments[0]) if target is not None and target.name == "part" else None
+    approach = steps[0].direction if isinstance(steps[0], Approach) else "front"
+    part = steps[2].part if len(steps) > 2 and isinstance(steps[2], Grasp) else None
     object_place, base = setting(physics, kb, scene, _place(room.places[scene.support]), approach, part)
     return build_world(kb, physics, scene, object_place, receiver_place, base)
 
 
-def simulate(kb, scene, terms: list[str], seed: int = 0, noisy: bool | float = False, on_step=None, snapshots=None,
+def simulate(kb, scene, steps: Sequence, seed: int = 0, noisy: bool | float = False, on_step=None, snapshots=None,
              recalibrated: bool = False) -> Outcome:
-    """Build the scene, execute the 8 step values (terms) and report what physics did.
+    """Build the scene, execute the 8 (typed) step values and report what physics did.
     ``on_step(world, step_result)`` is called after each step; ``snapshots`` (a
     :class:`sim_check.render.Snapshots`) pictures the scene before, after each step and at the end;
     ``recalibrated``: the hands' placement bias cleared (a retry after a sensor error)."""
-    world = _world(kb, scene, terms)
+    world = _world(kb, scene, steps)
 
     def after_step(world, result):
         if snapshots is not None:
@@ -100,7 +99,7 @@ def simulate(kb, scene, terms: list[str], seed: int = 0, noisy: bool | float = F
     try:
         if snapshots is not None:
             snapshots.start(world)
-        outcome = execute(world, terms, seed=seed, noisy=noisy, on_step=after_step, recalibrated=recalibrated)
+        outcome = execute(world, steps, seed=seed, noisy=noisy, on_step=after_step, recalibrated=recalibrated)
         if snapshots is not None:
             snapshots.final(outcome, world)
         return outcome
@@ -108,11 +107,11 @@ def simulate(kb, scene, terms: list[str], seed: int = 0, noisy: bool | float = F
         world.close()
 
 
-def simulate_pick_up(kb, scene, terms: list[str], seed: int = 0, noisy: bool = False) -> PickUp:
+def simulate_pick_up(kb, scene, steps: Sequence, seed: int = 0, noisy: bool = False) -> PickUp:
     """Build a training scene (no receiver), execute the first four step values (approach,
     extend, grasp, retract) and report how the object was held (:func:`sim_check.execute.pick_up`)."""
-    world = _world(kb, scene, terms)
+    world = _world(kb, scene, steps)
     try:
-        return pick_up(world, terms[:4], seed=seed, noisy=noisy)
+        return pick_up(world, list(steps)[:4], seed=seed, noisy=noisy)
     finally:
         world.close()

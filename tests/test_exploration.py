@@ -12,6 +12,7 @@ from engine.comparison import compare_rankings, kendall_tau
 from engine.ranking import network_tables
 from engine.training import dataset_path
 from engine.trials import UNTRIED, TrialStore, read_csv
+from engine.answers import parse_step
 from engine.scenes import Scene
 from sim_check.exploration import PlannedTrial, catalogue_trials, explore, label, plan_trials
 from sim_check.execute import PickUp, StepResult
@@ -29,7 +30,7 @@ def planned(reasoner):
 def test_every_value_the_label_rules_try_is_tried_three_times(planned):
     authored = read_csv(dataset_path(KB))
     key = lambda scene, step, value: (scene.object, scene.orientation, scene.support, scene.approach, step, value)
-    tried = sorted(key(p.scene, p.step, p.value) for p in planned)
+    tried = sorted(key(p.scene, p.step, str(p.value)) for p in planned)
     shipped = sorted((*t.scene.where(), n, v)
                      for t in authored for n, v in enumerate(t.steps, start=1) if v != UNTRIED)
     assert tried == shipped and len(planned) == 1296
@@ -38,19 +39,19 @@ def test_every_value_the_label_rules_try_is_tried_three_times(planned):
 
 def test_the_trained_value_is_executed_with_companions_of_the_same_hands(planned):
     for p in planned:
-        assert p.terms[0] == f"approach({p.scene.approach})" and p.terms[p.step - 1] == p.value
-        hands = {term.rstrip(")").rsplit(",", 1)[1] for term in p.terms[1:3]}
+        assert str(p.steps[0]) == f"approach({p.scene.approach})" and p.steps[p.step - 1] == p.value
+        hands = {value.hands for value in p.steps[1:3]}
         assert len(hands) == 1, p  # extension and grasp with the same number of hands
-        retract_hands = "1" if "unimanual" in p.terms[3] else "2"
+        retract_hands = 1 if "unimanual" in p.steps[3].maneuver else 2
         assert hands == {retract_hands}, p
 
 
 def test_companions_the_reasoner_accepts_come_first(planned):
     # the flat plate on the table: the only grasp no criterion rejects is Push and Collect
     plate = [p for p in planned if p.scene.object == "flat_plate" and p.scene.support == "table"
-             and p.scene.approach == "front" and p.step == 2 and p.value == "extend(forward,2)"]
-    assert plate and all(p.terms[2] == "grasp(push_and_collect,ends,2)" for p in plate)
-    assert all(p.terms[3] == "retract(bimanual_retract_upward)" for p in plate)  # downward is rejected off a table
+             and p.scene.approach == "front" and p.step == 2 and str(p.value) == "extend(forward,2)"]
+    assert plate and all(str(p.steps[2]) == "grasp(push_and_collect,ends,2)" for p in plate)
+    assert all(str(p.steps[3]) == "retract(bimanual_retract_upward)" for p in plate)  # downward is rejected off a table
 
 
 def _pick_up(steps_ok=4, held=True, slip=0.0, turn=0.0, unstable=None) -> PickUp:
@@ -70,7 +71,7 @@ def test_the_thesis_labelling_rule():
 
 def _chosen(planned, obj, support, step, value):
     return [p for p in planned if p.scene.object == obj and p.scene.support == support and p.scene.approach == "front"
-            and p.step == step and p.value == value]
+            and p.step == step and str(p.value) == value]
 
 
 def test_physics_labels_a_pick_up(kb, planned):
@@ -90,9 +91,9 @@ def test_same_seed_same_labels_in_one_process_or_two(kb, planned):
 
 def test_catalogued_trials_carry_only_the_trained_value_and_skip_unstable_ones():
     scene = Scene("flat_plate", "flat", "table", approach="front")
-    plan = PlannedTrial(0, 20, scene, 3, "grasp(push_and_collect,ends,2)",
-                        ("approach(front)", "extend(forward,2)", "grasp(push_and_collect,ends,2)",
-                         "retract(bimanual_retract_upward)"), 1, 7, 2)
+    steps = tuple(parse_step(t) for t in ("approach(front)", "extend(forward,2)", "grasp(push_and_collect,ends,2)",
+                                          "retract(bimanual_retract_upward)"))
+    plan = PlannedTrial(0, 20, scene, 3, steps[2], steps, 1, 7, 2)
     from sim_check.exploration import ExploredTrial, Label
 
     good = ExploredTrial(plan, Label(2, "held steadily"), None, 0.1, 1.0, 2.0, 0.2)

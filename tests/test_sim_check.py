@@ -7,18 +7,20 @@ import sys
 
 import pytest
 
+from engine.answers import parse_step
 from engine.strategies import plan, resolve_scene
 from sim_check.simulate import simulate
 
 from conftest import ROOT
 
-ONTO_ARMS = ["approach(front)", "extend(forward,2)", "grasp(bimanual_power_grab,lateral(front),2)",
-             "retract(bimanual_retract_upward)", "approach(front)", "extend(outward,2)",
-             "release(open_fingers,onto_arms)", "retract(bimanual_outward_retract)"]
+ONTO_ARMS = tuple(parse_step(term) for term in (
+    "approach(front)", "extend(forward,2)", "grasp(bimanual_power_grab,lateral(front),2)",
+    "retract(bimanual_retract_upward)", "approach(front)", "extend(outward,2)",
+    "release(open_fingers,onto_arms)", "retract(bimanual_outward_retract)"))
 
 def _first_strategy(reasoner, *scene):
     result = plan(reasoner, resolve_scene(reasoner, *scene))
-    return result.scene, [str(step.value) for step in result.strategies[0].steps], result
+    return result.scene, result.strategies[0].values(), result
 
 @pytest.mark.parametrize("scene, grasp, delivered", [
     (("balls_on_rope", "flat", "table", "bin"), "grasp(unimanual_power_grab,part(rope),1)", "inside the bin"),
@@ -28,7 +30,7 @@ def _first_strategy(reasoner, *scene):
 def test_feasible_strategies_deliver_in_simulation(kb, reasoner, scene, grasp, delivered):
     result = plan(reasoner, resolve_scene(reasoner, *scene))
     strategy = next(s for s in result.strategies if str(s.value(3).value) == grasp)
-    outcome = simulate(kb, result.scene, [str(step.value) for step in strategy.steps])
+    outcome = simulate(kb, result.scene, strategy.values())
     assert outcome.final == "delivered" and outcome.detail == delivered, (outcome.final, outcome.detail, outcome.steps)
     assert [s.ok for s in outcome.steps] == [True] * 8
     assert outcome.simulated_seconds > 5 and outcome.wall_seconds < outcome.simulated_seconds

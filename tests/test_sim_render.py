@@ -19,7 +19,7 @@ SIZE = (640, 480)
 def _terms(reasoner):
     result = plan(reasoner, resolve_scene(reasoner, *SCENE))
     strategy = next(s for s in result.strategies if str(s.value(3).value) == GRASP)
-    return result.scene, [str(step.value) for step in strategy.steps]
+    return result.scene, strategy.values()
 
 
 @pytest.fixture(scope="module")

@@ -7,6 +7,7 @@ import json
 
 import pytest
 
+from engine.answers import parse_step
 from engine.strategies import plan, resolve_scene
 from sim_check.simulate import simulate
 
@@ -17,14 +18,14 @@ BOX_TO_HUMAN = ("--object", "box_with_handles", "--orientation", "flat", "--supp
 
 def test_figure_4_18b_the_flat_cylinder_rests_across_xylos_arms(kb, reasoner):
     scene = resolve_scene(reasoner, "cylinder", "flat", "table", "xylo")
-    outcome = simulate(kb, scene, ONTO_ARMS.split("|"))
+    outcome = simulate(kb, scene, [parse_step(term) for term in ONTO_ARMS.split("|")])
     assert outcome.success and outcome.detail == "resting across Xylo's arms", (outcome.final, outcome.detail, outcome.steps)
 
 
 def test_figure_4_18c_the_ring_on_rope_hangs_on_an_end_effector(kb, reasoner):
     result = plan(reasoner, resolve_scene(reasoner, "ring_on_rope", "upright", "hang", "xylo"))
     strategy = next(s for s in result.strategies if str(s.value(3).value) == "grasp(unimanual_power_grab,part(ring),1)")
-    outcome = simulate(kb, result.scene, [str(step.value) for step in strategy.steps])
+    outcome = simulate(kb, result.scene, strategy.values())
     assert outcome.success and outcome.detail == "looped over Xylo's end effector", (outcome.final, outcome.detail, outcome.steps)
 
 

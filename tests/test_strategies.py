@@ -44,7 +44,7 @@ def test_the_thesis_rank_1_strategy_is_feasible(reasoner, key):
 def test_scenario_a_grasps_the_handles_and_c_the_sides_without_them(reasoner):
     a = _plan(reasoner, "scenario_a")
     c = _plan(reasoner, "scenario_c")
-    smash_a = {str(s.value(3).value.args[1]) for s in a.strategies if s.value(1).text.endswith("front") and s.value(3).text == "Bimanual Smash"}
+    smash_a = {str(s.value(3).value.target) for s in a.strategies if s.value(1).text.endswith("front") and s.value(3).text == "Bimanual Smash"}
     assert "lateral(front)" in smash_a
     # Constraint 5: for the human, no strategy presses both handles (the front faces)
     for strategy in c.strategies:
@@ -62,7 +62,7 @@ def test_criteria_forbid_what_the_thesis_forbids(reasoner):
                 assert texts[4] == "Approach receiver from the front"  # humans only from the front
             if receiver == "bin":
                 assert texts[6] == "Open Fingers"
-            hands = {step.value.args[-1] for step in strategy.steps if step.step in (2, 3, 6)}
+            hands = {step.value.hands for step in strategy.steps if step.step in (2, 3, 6)}
             assert len(hands) == 1  # the same hands throughout
     # Figure 4-19: grasping the upright floor cylinder at its top does not clear the bin
     table_4_1 = _plan(reasoner, "table_4_1")

@@ -3,7 +3,7 @@ the trial catalogue of ``--db``."""
 
 from __future__ import annotations
 
-from ..answers import Reason, words
+from ..answers import Reason, read_step_names, words
 from ..errors import KBError
 from ..kb import kb_root
 from ..reasoner import Reasoner
@@ -48,7 +48,7 @@ def scene_from_args(reasoner: Reasoner, args) -> Scene:
 
 def step_names(reasoner: Reasoner, obj: str) -> dict[int, str]:
     """The thesis's names of the 8 steps, from the object's grounding (already there)."""
-    return dict(reasoner.solve({"object": obj}).rows("step_name", 2))
+    return read_step_names(reasoner.solve({"object": obj}))
 
 
 def impossible_summary(plan) -> tuple[int | None, list[str]]:

@@ -315,7 +315,7 @@ def _explain_strategy(reasoner: Reasoner, args) -> dict:
         if rejections:
             lines.append(f"  step {number}: {given}" + (" is rejected:" if all_rejected else " is rejected in some forms:"))
             lines.extend(f"    {r.value}: {reason_text(reasoner, r.reason)}" for r in rejections)
-        records.append({"step": number, "value": given, "known": True, "terms": values,
+        records.append({"step": number, "value": given, "known": True, "terms": [str(v) for v in values],
                         "rejected": [{"term": str(r.value), **reason_record(reasoner, r.reason)} for r in rejections]})
     for label, detail in check.clashes:
         lines.append(f"  across steps: {reason_text(reasoner, Reason(label_text(label), detail))}")

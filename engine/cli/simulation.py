@@ -92,9 +92,9 @@ def cmd_simcheck(reasoner: Reasoner, args) -> dict:
         verdict = check_strategy(reasoner, plan.scene, [t.strip() for t in args.steps.split("|")], "--steps")
         if verdict.unknown:
             raise KBError("--steps: " + "; ".join(f"step {n}: {words!r} names no value of the step" for n, words in verdict.unknown))
-        terms = [values[0] for _, _, values, _ in verdict.steps]
+        steps = tuple(values[0] for _, _, values, _ in verdict.steps)
         reasons = sorted({r.reason.label for *_, rejected in verdict.steps for r in rejected} | {str(c[0]) for c in verdict.clashes})
-        check = check_given(reasoner.kb, plan.scene, terms, verdict.feasible, reasons, args.seed, args.noisy, snapshots)
+        check = check_given(reasoner.kb, plan.scene, steps, verdict.feasible, reasons, args.seed, args.noisy, snapshots)
     else:
         if plan.impossible:
             raise KBError(f"{scene_words(plan)} is impossible: there is no strategy to execute (give --steps to execute one anyway)")
@@ -185,7 +185,7 @@ def _simcheck_all(reasoner: Reasoner, args) -> dict:
     if disagreements:
         lines.append("disagreements:")
     for check in disagreements:
-        which = f"rank {check.rank}" if check.rank else f"step {check.changed_step} swapped to {check.terms[check.changed_step - 1]} ({', '.join(check.reasons)})"
+        which = f"rank {check.rank}" if check.rank else f"step {check.changed_step} swapped to {check.steps[check.changed_step - 1]} ({', '.join(check.reasons)})"
         failed = f" at step {check.outcome.failed_step}: {check.outcome.steps[check.outcome.failed_step - 1].detail}" \
             if check.outcome.failed_step and check.outcome.failed_step <= len(check.outcome.steps) else ""
         lines.append(f"  scene {check.catalogue_id} ({check.scene.object}, {check.scene.orientation}, {check.scene.support}, "
@@ -260,8 +260,8 @@ def _explore(reasoner: Reasoner, args, store: TrialStore) -> tuple[dict, list[st
               "scenes": len({r.plan.scene_id for r in results}), "by_score": by_score, "agree_with_label_rules": agree,
               "by_step": by_step, "workers": workers, "seed": args.seed,
               "simulated_seconds": round(simulated, 1), "simulation_wall_seconds": round(wall, 1),
-              "results": [{"scene": r.plan.scene_id, "step": r.plan.step, "value": r.plan.value, "trial": r.plan.number,
-                           "steps": list(r.plan.terms), "score": r.label.score, "label_rules": r.plan.authored,
+              "results": [{"scene": r.plan.scene_id, "step": r.plan.step, "value": str(r.plan.value), "trial": r.plan.number,
+                           "steps": [str(v) for v in r.plan.steps], "score": r.label.score, "label_rules": r.plan.authored,
                            "why": r.label.why, "seed": r.plan.seed} for r in results]}
     lines = [f"self-exploration: {len(results)} trials on {record['scenes']} training scenes ({workers} workers, seed "
              f"{args.seed}, perception noise on); S = 0: {by_score[0]}, 1: {by_score[1]}, 2: {by_score[2]}"
