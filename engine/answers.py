@@ -87,15 +87,29 @@ def label_text(value: Any) -> str:
 
 
 class Answer:
-    """The atoms of one answer set, indexed by predicate name and arity."""
+    """The atoms of one answer set, indexed by predicate name and arity.
 
-    def __init__(self, atoms: list[clingo.Symbol]):
+    ``readable`` is what the answer set can hold: the predicates the knowledge base defines
+    (rule heads, ``#external``, ``#defined``, the input facts) or, for an answer of shown
+    atoms only, those it shows. Reading any other predicate is an error, not an empty answer.
+    """
+
+    def __init__(self, atoms: list[clingo.Symbol], readable: frozenset[tuple[str, int]] | None = None,
+                 shown_only: bool = False):
         self.atoms = atoms
+        self.readable = readable
+        self.shown_only = shown_only
         self._rows: dict[tuple[str, int], list[tuple]] = {}
         self._by_signature: dict[tuple[str, int], list[clingo.Symbol]] | None = None
 
     def symbols(self, name: str, arity: int) -> list[clingo.Symbol]:
         """The ``name/arity`` atoms themselves."""
+        if self.readable is not None and (name, arity) not in self.readable:
+            if self.shown_only:
+                raise KBError(f"the knowledge base never shows (kb/show.lp) {name}/{arity}, which the engine reads "
+                              "from the answer sets of shown atoms")
+            raise KBError(f"the knowledge base never defines {name}/{arity} (in a rule head, #external, #defined or an "
+                          "input fact), which the engine reads: a rule file that defined it is missing or misspells it")
         if self._by_signature is None:  # one pass over the atoms, however many predicates are read
             self._by_signature = {}
             for atom in self.atoms:

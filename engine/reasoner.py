@@ -21,7 +21,7 @@ from . import facts as F
 from .answers import Answer
 from .errors import KBError
 from .kb import KnowledgeBase
-from .solver import Messages, add_statements, ground, interrupts_held, make_control, parse_programs
+from .solver import Messages, add_statements, ground, interrupts_held, make_control, parse_programs, program_signatures
 
 
 class Reasoner:
@@ -34,6 +34,8 @@ class Reasoner:
         self.kb = kb
         self.allow_scripts = allow_scripts
         self.statements = parse_programs(kb.rule_files, allow_scripts)  # parsed once; explanations read them
+        self._defined, self._shown = program_signatures(self.statements)
+        self._readable: dict[tuple, frozenset] = {}  # each control's: defined predicates and its input facts'
         self._controls: dict[tuple, clingo.Control] = {}  # by (object, manipulator); None: all
         self._facts: dict[tuple, list[clingo.Symbol]] = {}  # each control's facts, for diagnosis
         self._on: dict[tuple, list[clingo.Symbol]] = {}
@@ -55,14 +57,15 @@ class Reasoner:
         """The grounded control of the scope's object and manipulator (or of the whole world),
         with the rest of the scope and the generator switched on as external atoms."""
         self._check_scope(scope)
-        key = tuple(scope.get(k) for k in self.GROUNDED_KEYS)
+        key = self._key(scope)
         control = self._controls.get(key)
         if control is None:
             if len(self._controls) >= self.CACHED_CONTROLS:
                 evicted = next(iter(self._controls))
-                for cache in (self._controls, self._facts, self._on):
+                for cache in (self._controls, self._facts, self._on, self._readable):
                     cache.pop(evicted, None)
             self._facts[key] = self._facts_of(key)
+            self._readable[key] = self._defined | {(f.name, len(f.arguments)) for f in self._facts[key]}
             control = self._controls[key] = self._control(self._facts[key])
             self._on[key] = []
         for atom in self._on[key]:
@@ -88,11 +91,13 @@ class Reasoner:
         control.configuration.solve.models = 1
         with interrupts_held(), control.solve(yield_=True) as handle:
             for model in handle:
-                return Answer(model.symbols(shown=True) if shown_only else model.symbols(atoms=True))
+                if shown_only:
+                    return self._shown_answer(model)
+                return Answer(model.symbols(atoms=True), self._readable[self._key(scope or {})])
         from .diagnosis import minimal_conflict, unsatisfiable_error
 
         user_files = [p for p in self.kb.rule_files if self.kb.root.resolve() not in p.resolve().parents]
-        key = tuple((scope or {}).get(k) for k in self.GROUNDED_KEYS)
+        key = self._key(scope or {})
         raise unsatisfiable_error(minimal_conflict(self.statements, self._facts[key], self.kb.labels,
                                                    self._on.get(key, []), user_files))
 
@@ -102,7 +107,7 @@ class Reasoner:
         control = self._switch(scope, generating=True)
         control.configuration.solve.models = 0
         with interrupts_held(), control.solve(yield_=True) as handle:
-            return [Answer(model.symbols(shown=True)) for model in handle]
+            return [self._shown_answer(model) for model in handle]
 
     def check(self, scope: dict[str, str], chosen: dict[int, list[clingo.Symbol]], limit: int = 20) -> list[Answer]:
         """Answer sets of the generator with each step's value among ``chosen[step]`` and the
@@ -116,7 +121,13 @@ class Reasoner:
             if step.number in chosen and value not in chosen[step.number]:
                 assumptions.append((atom.symbol, False))
         with interrupts_held(), control.solve(yield_=True, assumptions=assumptions) as handle:
-            return [Answer(model.symbols(shown=True)) for model in handle]
+            return [self._shown_answer(model) for model in handle]
+
+    def _shown_answer(self, model: clingo.Model) -> Answer:
+        return Answer(model.symbols(shown=True), self._shown, shown_only=True)
+
+    def _key(self, scope: dict[str, str]) -> tuple:
+        return tuple(scope.get(k) for k in self.GROUNDED_KEYS)
 
     def _check_scope(self, scope: dict[str, str]) -> None:
         known = self._known_scope

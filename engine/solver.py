@@ -104,6 +104,57 @@ def parse_programs(files: list[Path], allow_scripts: bool = False) -> list:
     return statements
 
 
+Signature = tuple[str, int]
+
+
+def program_signatures(statements: list) -> tuple[frozenset[Signature], frozenset[Signature]]:
+    """The predicates the statements define (in a rule's head, ``#external`` or ``#defined``)
+    and those they show (``#show p/n`` and ``#show p(...) : ...``)."""
+    defined: set[Signature] = set()
+    shown: set[Signature] = set()
+    for statement in statements:
+        kind = statement.ast_type
+        if kind == clingo.ast.ASTType.Rule:
+            defined.update(filter(None, (_signature(literal.atom) for literal in _head_literals(statement.head))))
+        elif kind == clingo.ast.ASTType.External:
+            defined.add(_signature(statement.atom))
+        elif kind == clingo.ast.ASTType.Defined:
+            defined.add((statement.name, statement.arity))
+        elif kind == clingo.ast.ASTType.ShowSignature:
+            shown.add((statement.name, statement.arity))
+        elif kind == clingo.ast.ASTType.ShowTerm:
+            shown.add(_term_signature(statement.term))
+    return frozenset(s for s in defined if s), frozenset(s for s in shown if s)
+
+
+def _head_literals(head):
+    kind = head.ast_type
+    if kind == clingo.ast.ASTType.Literal:
+        yield head
+    elif kind in (clingo.ast.ASTType.Disjunction, clingo.ast.ASTType.Aggregate):
+        for element in head.elements:
+            yield element.literal
+    elif kind == clingo.ast.ASTType.HeadAggregate:
+        for element in head.elements:
+            yield element.condition.literal
+
+
+def _signature(atom) -> Signature | None:
+    if atom.ast_type != clingo.ast.ASTType.SymbolicAtom:
+        return None  # #true, #false, a comparison or a theory atom
+    return _term_signature(atom.symbol)
+
+
+def _term_signature(term) -> Signature | None:
+    if term.ast_type == clingo.ast.ASTType.UnaryOperation:  # classical negation: -p(X)
+        term = term.argument
+    if term.ast_type == clingo.ast.ASTType.Function:
+        return (term.name, len(term.arguments))
+    if term.ast_type == clingo.ast.ASTType.SymbolicTerm and term.symbol.type == clingo.SymbolType.Function:
+        return (term.symbol.name, len(term.symbol.arguments))
+    return None
+
+
 def add_statements(control: clingo.Control, statements: list) -> None:
     """Add parsed statements to a control."""
     with interrupts_held(), clingo.ast.ProgramBuilder(control) as builder:

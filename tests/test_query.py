@@ -41,3 +41,26 @@ def test_query_cli_with_and_without_a_scene(run):
     assert code == 2 and "query pattern:1:10:" in err
     code, _, err = run("query", "object(O)", "--scene", "experiment:99")
     assert code == 2 and "scenes 1 to 60" in err
+
+
+def test_reading_a_predicate_the_knowledge_base_never_defines_is_an_error(reasoner):
+    from engine.answers import read_step_names
+
+    answer = reasoner.solve({"object": "cylinder"})
+    assert read_step_names(answer)[3] and answer.rows("affords", 2)   # defined: read as usual
+    assert answer.rows("desc_part_role", 3) == []                    # #defined input, no such facts: empty
+    with pytest.raises(KBError, match="never defines affordz/2"):
+        answer.rows("affordz", 2)                                     # a misspelt predicate is not an empty answer
+    shown = reasoner.solve({"object": "cylinder"}, shown_only=True)
+    with pytest.raises(KBError, match=r"never shows \(kb/show.lp\) affords/2"):
+        shown.rows("affords", 2)                                      # defined, but not in an answer of shown atoms
+
+
+def test_a_rule_file_that_no_longer_defines_what_the_engine_reads_is_one_message(run, kb_copy):
+    steps = kb_copy / "strategies" / "vocabulary.lp"
+    text = steps.read_text()
+    assert "step_name(" in text
+    steps.write_text(text.replace("step_name(", "step_title("))
+    code, _, err = run("plan", "--kb", str(kb_copy), "--object", "cylinder", "--orientation", "upright",
+                       "--support", "floor", "--receiver", "bin", "--no-rank")
+    assert code == 2 and "never defines step_name/2" in err and "Traceback" not in err, err
