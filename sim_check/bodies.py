@@ -296,3 +296,49 @@ def _piece_touching(built: BuiltObject, point: np.ndarray, tolerance: float):
             if distance <= 4 * tolerance + 0.5 and (best is None or distance < best[0]):
                 best = (distance, body, link, piece.centroid)
     return None if best is None else best[1:]
+
+
+# --- places and static primitives -------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Place:
+    """Where something stands: its centre on the floor (inches) and the direction its front faces."""
+
+    x: float
+    y: float
+    facing: float  # degrees, 0 = +x, counter-clockwise
+
+    def front(self) -> np.ndarray:
+        angle = math.radians(self.facing)
+        return np.array([math.cos(angle), math.sin(angle), 0.0])
+
+    def left(self) -> np.ndarray:
+        """The horizontal direction to the left of the front."""
+        front = self.front()
+        return np.array([-front[1], front[0], 0.0])
+
+    def centre(self) -> np.ndarray:
+        return np.array([self.x, self.y, 0.0])
+
+
+def static_box(client: int, size_in, centre_in, material: dict, yaw: float = 0.0) -> int:
+    """A static box (inches), turned ``yaw`` radians about the vertical."""
+    shape = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=metres([s / 2 for s in size_in]), physicsClientId=client)
+    body = pb.createMultiBody(0, shape, -1, metres(list(centre_in)), pb.getQuaternionFromEuler([0, 0, yaw]),
+                              physicsClientId=client)
+    set_material(client, body, -1, material)
+    return body
+
+
+def static_cylinder(client: int, radius: float, length: float, centre_in, axis, material: dict) -> int:
+    """A static cylinder (inches) along ``axis``."""
+    shape = pb.createCollisionShape(pb.GEOM_CYLINDER, radius=metres(radius), height=metres(length), physicsClientId=client)
+    body = pb.createMultiBody(0, shape, -1, metres(list(centre_in)), quaternion_z_to(_unit(axis)), physicsClientId=client)
+    set_material(client, body, -1, material)
+    return body
+
+
+def static_sphere(client: int, radius: float, centre_in) -> int:
+    """A static sphere (inches), of the engine's default material (a ball tip)."""
+    shape = pb.createCollisionShape(pb.GEOM_SPHERE, radius=metres(radius), physicsClientId=client)
+    return pb.createMultiBody(0, shape, -1, metres(list(centre_in)), physicsClientId=client)

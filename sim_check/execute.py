@@ -19,11 +19,8 @@ from engine.answers import ENDS, TOP, Grasp, Release
 
 from ._pybullet import pb
 from .units import inches, metres
-from .world import World, body_position, palm_facing
-
-#: What each release mode counts as delivered.
-EXPECTED = {"into_receptacle": "inside the bin", "onto_arms": "resting across Xylo's arms",
-            "onto_end_effector": "looped over Xylo's end effector", "into_hands": "held at the human's hands"}
+from .receivers import Hands, Rods
+from .world import World, palm_facing
 
 
 @dataclass
@@ -91,7 +88,7 @@ def execute(world: World, values: Sequence, seed: int = 0, noisy: bool | float =
     failed = next((r.step for r in results if not r.ok), None)
     if final != "delivered" and failed is None:
         failed = 7 if len(results) == 8 else len(results)
-    return Outcome(results, final, detail, EXPECTED.get(runner.release_mode or "", "delivered"),
+    return Outcome(results, final, detail, runner.expected(),
                    [round(v, 2) for v in world.object_position()], round(world.time, 3),
                    round(time.perf_counter() - started, 3), failed)
 
@@ -172,9 +169,16 @@ class _Runner:
         self.values = values
         self.perception = perception
         self.hands_used: list[str] = []
-        self.release_mode: str | None = None
         self.handles_held: set[str] = set()   # the handles Nexi's hands hold at the hand-over
         self.grasp = values[2] if len(values) > 2 else None
+        release = values[6] if len(values) > 6 else None
+        self.release_mode = release.mode if isinstance(release, Release) else None
+        # the receiver's capability the strategy delivers with (None: it has none for this release)
+        self.delivery = world.receiver.capability(self.release_mode) if world.receiver is not None else None
+
+    def expected(self) -> str:
+        """What the strategy's release counts as delivered."""
+        return self.delivery.expected() if self.delivery is not None else "delivered"
 
     # -- perception -------------------------------------------------------------------------
     def perceived_points(self, part: str | None = None) -> np.ndarray:
@@ -209,9 +213,10 @@ class _Runner:
         if receiver is None:
             return False, "no receiver in the scene"
         world = self.world
-        direction = receiver.target[:2] - np.array([world.base_place.x, world.base_place.y])
-        front = _facing_of(receiver)
-        offset = front[:2] if receiver.kind in ("human", "xylo") or value.direction == "front" else -direction / np.linalg.norm(direction)
+        target = (self.delivery or receiver).target()
+        direction = target[:2] - np.array([world.base_place.x, world.base_place.y])
+        front = receiver.front()
+        offset = front[:2] if receiver.approach == "front" or value.direction == "front" else -direction / np.linalg.norm(direction)
         # stop where the held object comes 3 in short of the target (the extension brings it
         # the rest of the way), and no nearer than the safe delivery distance
         base_heading = math.radians(world.base_place.facing)
@@ -222,7 +227,7 @@ class _Runner:
         distance = max(world.physics["robot"]["delivery_distance"], ahead + 3.0)
         heading = math.degrees(math.atan2(-offset[1], -offset[0]))
         new_left = np.array([offset[1], -offset[0]])  # the robot's left when it faces -offset
-        goal = receiver.target[:2] + offset * distance - new_left * aside
+        goal = target[:2] + offset * distance - new_left * aside
         self._carry_above(receiver)
         _carry(world, goal, heading)
         # a large object would end up inside the receiver's body: stop short, clear of it
@@ -230,7 +235,7 @@ class _Runner:
             if world.clearance(receiver.rigid()) > 1.0:
                 break
             distance += 1.0
-            _carry(world, receiver.target[:2] + offset * distance - new_left * aside, heading)
+            _carry(world, target[:2] + offset * distance - new_left * aside, heading)
         world.step(0.5)
         if self.hands_used and not self._holding():
             return False, "the object fell while the robot drove to the receiver"
@@ -240,7 +245,7 @@ class _Runner:
         """Raise what the hands hold (within H) until its bottom clears the top of what
         receives it by 2 in, so it is carried over the receiver's edges, not into them."""
         world = self.world
-        top = max(inches(pb.getAABB(body, physicsClientId=world.client)[1][2]) for body in receiver.receiving())
+        top = max(inches(pb.getAABB(body, physicsClientId=world.client)[1][2]) for body in receiver.receiving_bodies())
         rise = top + 2.0 - float(world.object_points()[:, 2].min())
         if rise > 0:
             room = min(world.reach[1] - world.hands[side].position[2] for side in self.hands_used)
@@ -384,21 +389,15 @@ class _Runner:
 
     def extend_to_receiver(self, value) -> tuple[bool, str]:
         world = self.world
-        receiver = world.receiver
-        release = self.values[6] if len(self.values) > 6 else None
-        self.release_mode = release.mode if isinstance(release, Release) else None
+        delivery = self.delivery
+        if delivery is None:
+            return False, f"the {world.receiver.name} has nothing that takes an object {self.release_mode or 'so'}"
+        if isinstance(delivery, Rods):
+            return self._thread_ring(value)
         points = world.object_points()
         centre = (points.min(axis=0) + points.max(axis=0)) / 2
         half_height = (points[:, 2].max() - points[:, 2].min()) / 2
-        if self.release_mode == "onto_end_effector":
-            return self._thread_ring(value)
-        if receiver.kind == "bin":
-            goal = receiver.target + [0, 0, half_height + 2.0]
-        elif receiver.kind == "human":  # the human reaches to where it is held (criterion(human_unbounded_range))
-            goal = np.array([receiver.target[0], receiver.target[1], centre[2]])
-        else:
-            goal = receiver.target + [0, 0, half_height + 1.0]
-        delta = goal - centre
+        delta = delivery.goal(centre, half_height) - centre
         delta[2] = min(delta[2], min(world.reach[1] - world.hands[side].position[2] for side in self.hands_used))  # within H
         delta = _clear_of_receiver(world, world.object_points(surface=True), delta)
         # up first, then across, then down: over the receiver's edges, not through them
@@ -408,30 +407,27 @@ class _Runner:
             goals = {side: (world.hands[side].position + move, world.hands[side].orientation) for side in self.hands_used}
             reachable &= world.move_hands(goals)
         world.step(0.3)
-        if receiver.kind == "human":
-            _palms_under(world, receiver)
+        delivery.receive(world)
         if not self._holding():
             return False, "the object slipped out of the hands on the way"
         # whether the object is where it can be received is physics' to say at the release
         return True, "the object is over the receiver" if reachable else "as far toward the receiver as the arms reach"
 
     def _thread_ring(self, value) -> tuple[bool, str]:
-        """Loop a ring the hands leave free over the nearer of Xylo's end effectors: turn the
+        """Loop a ring the hands leave free over the nearer of the receiver's rods: turn the
         wrist so the ring faces the rod, bring the hole in front of the tip, slide it on."""
         world, receiver = self.world, self.world.receiver
         ring = _free_ring(world, self.grasp)
         if ring is None:
             return False, "no free ring to hang the object by"
-        front = _facing_of(receiver)
-        arms = ("arm_left", "arm_right")
-        tips = {name: body_position(world.client, receiver.bodies[name + "_tip"]) for name in arms}
+        front = receiver.front()
         ring_points = world.part_points(ring)
         ring_centre = ring_points.mean(axis=0)
-        arm = min(arms, key=lambda a: float(np.linalg.norm(tips[a][:2] - ring_centre[:2])))
+        rod = min(receiver.rods, key=lambda r: float(np.linalg.norm(r.tip[:2] - ring_centre[:2])))
         _turn_held(world, self.hands_used, _ring_axis(ring_points), -front)
         # in front of the tip, then onto the rod in 1 in moves, each corrected by where the ring
         # is seen to be (the motion capture's closed loop): the hole clears the tip by little
-        path = [tips[arm] + front * 4.0] + [tips[arm] + front * (3.0 - inch) for inch in range(8)]
+        path = [rod.tip + front * 4.0] + [rod.tip + front * (3.0 - inch) for inch in range(8)]
         for goal in path:
             for _ in range(3):
                 delta = goal - world.part_points(ring).mean(axis=0)
@@ -441,16 +437,17 @@ class _Runner:
                 if not world.move_hands(goals, speed=world.physics["hands"]["speed"] / 2):
                     return False, "the end effector lies outside the safe range H or the arms' reach"
         centre = world.part_points(ring).mean(axis=0)
-        hole = _distance_to_segment(centre[None, :], tips[arm], tips[arm] - front * world.physics["receivers"]["xylo"]["arm_length"])
+        hole = _distance_to_segment(centre[None, :], rod.tip, rod.root)
+        where = f"{receiver.label}'s {rod.name.replace('_', ' ')}"
         if hole > 1.0:
-            return False, f"the {ring.replace('_', ' ')} did not go over Xylo's {arm.replace('_', ' ')} ({hole:.1f} in off its rod)"
-        return True, f"the {ring.replace('_', ' ')} is around Xylo's {arm.replace('_', ' ')}"
+            return False, f"the {ring.replace('_', ' ')} did not go over {where} ({hole:.1f} in off its rod)"
+        return True, f"the {ring.replace('_', ' ')} is around {where}"
 
     def release(self, value) -> tuple[bool, str]:
         world = self.world
         handles = {p.part for p in world.obj.model.pieces if p.role == "handle"}
         self.handles_held = world.touching_parts([world.hands[side].body for side in self.hands_used], margin=0.3) & handles
-        taken = _human_takes(world) if world.receiver is not None and world.receiver.kind == "human" else []
+        taken = self.delivery.take(world) if self.delivery is not None else []
         for side in self.hands_used:
             world.open_hand(side)
         goals = {}
@@ -460,7 +457,8 @@ class _Runner:
             goals[side] = (hand.position - rotation[:, 0] * 2.5, hand.orientation)
         world.move_hands(goals)
         world.step(0.3)
-        return True, "the hands let go" + (f"; the human closed {len(taken)} hand{'s' if len(taken) > 1 else ''} on it" if taken else "")
+        closed = f"; the {world.receiver.label} closed {len(taken)} hand{'s' if len(taken) > 1 else ''} on it" if taken else ""
+        return True, "the hands let go" + closed
 
     def withdraw(self) -> tuple[bool, str]:
         """Away from the delivered object: further apart, then up, then back to rest."""
@@ -480,79 +478,17 @@ class _Runner:
 
 def _clear_of_receiver(world: World, points: np.ndarray, delta: np.ndarray) -> np.ndarray:
     """The move ``delta`` of the held object, pushed out along the receiver's front until the
-    object would not run into the receiver's body (what receives it — Xylo's arms, the human's
-    palms, the bin's cavity — does not count)."""
+    object would not run into the receiver's body (what receives it — arms, palms, a cavity —
+    does not count)."""
     receiver = world.receiver
-    boxes = [pb.getAABB(body, physicsClientId=world.client) for body in receiver.body()]
+    boxes = [pb.getAABB(body, physicsClientId=world.client) for body in receiver.body_bodies()]
     boxes = [(np.array(inches(list(low))) - 1.0, np.array(inches(list(high))) + 1.0) for low, high in boxes]
-    front = _facing_of(receiver)
+    front = receiver.front()
     for outward in range(0, 40):
         moved = points + delta + front * outward
         if not any(np.any(np.all((moved >= low) & (moved <= high), axis=1)) for low, high in boxes):
             return delta + front * outward
     return delta
-
-
-def _palms_under(world: World, receiver) -> None:
-    """The human's open palms come to just under the object where it is held (humans receive
-    anywhere within their reach, criterion(human_unbounded_range)): under its centre of mass,
-    side by side, each as high as the object's underside above it; a palm with nothing above
-    stays where it was."""
-    spec = world.physics["receivers"]["human"]
-    front = _facing_of(receiver)
-    side = np.array([-front[1], front[0], 0.0])
-    torso = body_position(world.client, receiver.bodies["torso"])
-    along = float((world.object_position() - torso) @ front)
-    along = min(max(along, spec["torso_radius"] + spec["palm"][0] / 2 + 1.0), spec["max_reach"])
-    bodies = set(world.obj.all_bodies())
-    for name, sign in (("palm_left", 1), ("palm_right", -1)):
-        body = receiver.bodies[name]
-        position, orientation = pb.getBasePositionAndOrientation(body, physicsClientId=world.client)
-        centre = torso + front * along + side * sign * spec["palm_gap"] / 2
-        offsets = [front * dx + side * dy for dx in np.linspace(-spec["palm"][0] / 2, spec["palm"][0] / 2, 5)
-                   for dy in np.linspace(-spec["palm"][1] / 2, spec["palm"][1] / 2, 5)]
-        starts = [metres(list((centre + offset)[:2]) + [0.5]) for offset in offsets]
-        ends = [metres(list((centre + offset)[:2]) + [90.0]) for offset in offsets]
-        pb.resetBasePositionAndOrientation(body, [position[0], position[1], -1.0], orientation, physicsClientId=world.client)
-        hits = [inches(hit[3][2]) for hit in pb.rayTestBatch(starts, ends, physicsClientId=world.client) if hit[0] in bodies]
-        if not hits:
-            pb.resetBasePositionAndOrientation(body, position, orientation, physicsClientId=world.client)
-            continue
-        height = min(hits) - spec["palm"][2] / 2 - 0.3
-        pb.resetBasePositionAndOrientation(body, metres([centre[0], centre[1], height]), orientation, physicsClientId=world.client)
-
-
-def _human_takes(world: World) -> list[str]:
-    """A human closes each palm the object rests on around it (a hand-over: the human grips
-    what is put in their hands, up to ``grip_force``); the palms it touches."""
-    receiver = world.receiver
-    force = world.physics["receivers"]["human"]["grip_force"]
-    taken = []
-    for name in ("palm_left", "palm_right"):
-        palm = receiver.bodies[name]
-        contacts = [c for b in world.obj.all_bodies()
-                    for c in pb.getClosestPoints(palm, b, metres(0.5), physicsClientId=world.client)]
-        if contacts:
-            receiver.grips.append(world.fasten(palm, contacts[0][2], contacts[0][4], force))
-            taken.append(name)
-    return taken
-
-
-def _facing_of(receiver) -> np.ndarray:
-    body = receiver.bodies.get("torso") or receiver.bodies.get("bottom")
-    position = np.array(receiver.target[:2])
-    if receiver.kind == "xylo":
-        tip = body_position(receiver.client, receiver.bodies["arm_left_tip"])[:2]
-        root = body_position(receiver.client, receiver.bodies["arm_left"])[:2]
-        front = tip - root
-    elif receiver.kind == "human":
-        torso = body_position(receiver.client, body)[:2]
-        front = position - torso
-    else:
-        _, orientation = pb.getBasePositionAndOrientation(body, physicsClientId=receiver.client)
-        front = np.array(pb.getMatrixFromQuaternion(orientation)).reshape(3, 3)[:2, 0]
-    front = front / np.linalg.norm(front)
-    return np.array([front[0], front[1], 0.0])
 
 
 def _carry(world: World, goal_xy: np.ndarray, heading: float) -> None:
@@ -667,7 +603,6 @@ def _free_ring(world: World, grasp) -> str | None:
 
 def _verdict(world: World, runner: _Runner, results: list[StepResult]) -> tuple[str, str]:
     """What the bodies say happened."""
-    release_mode = runner.release_mode
     if world.unstable:
         return "unstable", world.unstable
     position = world.object_position()
@@ -676,38 +611,22 @@ def _verdict(world: World, runner: _Runner, results: list[StepResult]) -> tuple[
         return ("held", "still in the robot's hands") if picked else ("not picked up", "at the support, in the hands' way")
     receiver = world.receiver
     floor = world.touching([world.floor])
-    if receiver is not None and receiver.kind == "bin" and _inside_bin(receiver, position, float(world.object_points()[:, 2].min())):
-        return "delivered", "inside the bin"
-    if receiver is not None and receiver.kind == "xylo":
-        arms = [receiver.bodies[n] for n in ("arm_left", "arm_right")]
-        tips = [receiver.bodies[n] for n in ("arm_left_tip", "arm_right_tip")]
-        on = [world.touching([a, t]) for a, t in zip(arms, tips)]
-        if not floor and world.object_speed() < 2:
-            if all(on):  # leaning on the torso as well is still resting across the arms
-                return ("delivered" if release_mode == "onto_arms" else "misdelivered"), "resting across Xylo's arms"
-            if any(on):
-                return ("delivered" if release_mode == "onto_end_effector" else "misdelivered"), "looped over Xylo's end effector"
-    if receiver is not None and receiver.kind == "human":
-        palms = [receiver.bodies["palm_left"], receiver.bodies["palm_right"]]
-        if (world.touching(palms) or receiver.grips) and not floor:  # on the palms, or in the hands closed on it
+    found = receiver.delivered(world, floor) if receiver is not None else None
+    if found is not None:
+        capability, detail = found
+        if capability is not runner.delivery:
+            return "misdelivered", detail
+        if isinstance(capability, Hands):
             handles = {p.part for p in world.obj.model.pieces if p.role == "handle"}
+            palms = list(capability.bodies.values())
             if handles and runner.handles_held == handles:  # constraint(5): a handle for the human to take
-                return "misdelivered", "held at the human's hands, but Nexi's hands held every handle at the hand-over"
+                return "misdelivered", f"{detail}, but Nexi's hands held every handle at the hand-over"
             if handles and world.touching_parts(palms) & handles == handles:
-                return "misdelivered", "held at the human's hands with no handle free"
-            return "delivered", "held at the human's hands" + (" with a handle free" if handles else "")
+                return "misdelivered", f"{detail} with no handle free"
+            return "delivered", detail + (" with a handle free" if handles else "")
+        return "delivered", detail
     if floor:
         return "dropped", f"on the floor at ({position[0]:.0f}, {position[1]:.0f}) in"
     if world.touching(world.support_bodies):
         return "not picked up", "on its support"
     return "dropped", f"resting at ({position[0]:.0f}, {position[1]:.0f}, {position[2]:.0f}) in"
-
-
-def _inside_bin(receiver, position: np.ndarray, lowest: float) -> bool:
-    """The object's centre of mass is over the cavity and its lowest point inside it (a tall
-    object may stand out of the bin)."""
-    place, half_depth, half_width, floor_z, rim = receiver.cavity
-    front = place.front()
-    side = np.array([-front[1], front[0], 0.0])
-    offset = position - np.array([place.x, place.y, 0.0])
-    return abs(offset @ front) <= half_depth and abs(offset @ side) <= half_width and floor_z - 1 <= lowest <= rim

@@ -11,6 +11,16 @@ _MATERIAL = Field("mapping", schema={
     "density": Field("number", required=True), "friction": Field("number", required=True),
     "rolling_friction": Field("number", required=True), "restitution": Field("number", required=True)})
 
+#: The numbers of each receiver capability (sim_check/receivers.py).
+CAPABILITIES = {
+    "cavity": Field("mapping", schema={"wall": Field("positive")}),
+    "arms": Field("mapping", schema={"height": Field("positive"), "length": Field("positive"), "tip_diameter": Field("positive")}),
+    "rods": Field("mapping", schema={"height": Field("positive"), "length": Field("positive"), "tip_diameter": Field("positive")}),
+    "hands": Field("mapping", schema={
+        "palm": Field("size"), "height": Field("positive"), "gap": Field("positive"), "reach": Field("positive"),
+        "max_reach": Field("positive"), "grip_force": Field("positive")}),
+}
+
 PHYSICS = {
     "kind": Field("enum", required=True, choices=("physics",)),
     "simulation": Field("mapping", required=True, schema={
@@ -27,17 +37,10 @@ PHYSICS = {
         "press_force": Field("positive", required=True), "grip_force": Field("positive", required=True),
         "speed": Field("positive", required=True), "reach": Field("positive", required=True)}),
     "rope": Field("mapping", required=True, schema={"link_length": Field("positive", required=True)}),
-    "receivers": Field("mapping", required=True, schema={
-        "xylo": Field("mapping", required=True, schema={
-            "stand": Field("size", required=True), "torso": Field("size", required=True),
-            "arm_height": Field("positive", required=True), "arm_length": Field("positive", required=True),
-            "tip_diameter": Field("positive", required=True)}),
-        "human": Field("mapping", required=True, schema={
-            "torso_radius": Field("positive", required=True), "torso_height": Field("positive", required=True),
-            "palm": Field("size", required=True), "palm_height": Field("positive", required=True),
-            "palm_gap": Field("positive", required=True), "reach": Field("positive", required=True),
-            "max_reach": Field("positive", required=True), "grip_force": Field("positive", required=True)}),
-        "bin": Field("mapping", required=True, schema={"wall": Field("positive", required=True)})}),
+    "receiver_capabilities": Field("mapping", required=True, schema=CAPABILITIES),
+    "receivers": Field("dict", required=True, item=Field("mapping", schema={
+        "body": Field("dict", item=Field("mapping", schema={"box": Field("size"), "cylinder": Field("size", length=2)})),
+        **CAPABILITIES})),
     "scene": Field("mapping", required=True, schema={"edge_inset": Field("number", required=True)}),
     "robot": Field("mapping", required=True, schema={
         "base_radius": Field("positive", required=True), "base_height": Field("positive", required=True),
@@ -75,6 +78,15 @@ def load_physics(kb_root: Path) -> dict:
     for name in REQUIRED_MATERIALS:
         if name not in data["materials"]:
             raise validator.fail("materials", f"needs a material {name!r}")
+    for name, receiver in data["receivers"].items():
+        for part, shape in ((receiver or {}).get("body") or {}).items():
+            if len(shape or {}) != 1:
+                raise validator.fail(f"receivers.{name}.body.{part}", "must be one shape: box: [depth, width, height] "
+                                                                     "or cylinder: [radius, height]")
+    for section, fields in CAPABILITIES.items():
+        missing = [key for key in fields.schema if key not in (data["receiver_capabilities"].get(section) or {})]
+        if missing:
+            raise validator.fail(f"receiver_capabilities.{section}", f"needs {', '.join(missing)}")
     if data["tap"]["height_fraction"] > 1:
         raise validator.fail("tap.height_fraction", "must be a fraction of the object's height (at most 1)")
     return data

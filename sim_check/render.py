@@ -102,7 +102,7 @@ def view_direction(world, elevation: float = ELEVATION) -> np.ndarray:
     from the object to the receiver, on the side away from the robot's base, ``elevation``
     degrees above the horizontal."""
     obj = world.object_position()
-    towards = (world.receiver.target if world.receiver is not None else obj + [1.0, 0, 0])[:2] - obj[:2]
+    towards = (world.receiver.target() if world.receiver is not None else obj + [1.0, 0, 0])[:2] - obj[:2]
     if np.linalg.norm(towards) < 1e-6:
         towards = np.array([1.0, 0.0])
     towards = towards / np.linalg.norm(towards)

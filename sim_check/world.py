@@ -14,54 +14,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ._pybullet import pb
-from .bodies import BuiltObject, Piece, _multibody, _unit, build_object, object_model, quaternion_z_to, set_material, turned
+from .bodies import BuiltObject, Piece, Place, _multibody, build_object, object_model, set_material, static_cylinder, turned
+from .receivers import Receiver, build_receiver
+from .units import KG_PER_POUND, inches, metres, newtons
 
 #: A descriptor's front is its -y side: turned by a place's facing plus this, it faces that way
 #: (the room's convention, kb/descriptors/room/lab.yaml).
 FRONT_TURN = 90.0
-from .units import KG_PER_POUND, inches, metres, newtons
-
-
-@dataclass(frozen=True)
-class Place:
-    """Where something stands: its centre on the floor (inches) and the direction its front faces."""
-
-    x: float
-    y: float
-    facing: float  # degrees, 0 = +x, counter-clockwise
-
-    def front(self) -> np.ndarray:
-        angle = math.radians(self.facing)
-        return np.array([math.cos(angle), math.sin(angle), 0.0])
-
-
-@dataclass
-class Receiver:
-    """The receiver's bodies and the points a delivery aims at."""
-
-    name: str
-    kind: str                          # "xylo", "human" or "bin"
-    bodies: dict[str, int]             # named static bodies (arm_left, palm_left, walls, ...)
-    target: np.ndarray                 # where a delivered object's centre goes (inches)
-    cavity: tuple | None = None        # bin: (place, half depth along its front, half width, floor z, rim z)
-    grips: list[int] = field(default_factory=list)  # a human's hand-over grips (constraints)
-
-    #: The bodies that take the object: Xylo's arms and tips, a human's palms (the bin: all of it).
-    RECEIVING = ("arm_left", "arm_right", "arm_left_tip", "arm_right_tip", "palm_left", "palm_right")
-
-    def receiving(self) -> list[int]:
-        """What takes the object (Xylo's arms, the human's palms; the whole bin)."""
-        return [body for name, body in self.bodies.items() if self.kind == "bin" or name in self.RECEIVING]
-
-    def body(self) -> list[int]:
-        """The rest of the receiver, which a delivered object must not run into."""
-        receiving = set(self.receiving())
-        return [body for body in self.bodies.values() if body not in receiving]
-
-    def rigid(self) -> list[int]:
-        """Everything but a human's palms, which move to meet the object."""
-        return [body for name, body in self.bodies.items() if not name.startswith("palm")]
-    client: int = 0
 
 
 @dataclass
@@ -345,20 +304,6 @@ def palm_facing(direction) -> list[float]:
 
 # --- building -------------------------------------------------------------------------------
 
-def _static_box(client: int, size_in, centre_in, material: dict, yaw: float = 0.0) -> int:
-    shape = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=metres([s / 2 for s in size_in]), physicsClientId=client)
-    body = pb.createMultiBody(0, shape, -1, metres(list(centre_in)), pb.getQuaternionFromEuler([0, 0, yaw]), physicsClientId=client)
-    set_material(client, body, -1, material)
-    return body
-
-
-def _static_cylinder(client: int, radius: float, length: float, centre_in, axis, material: dict) -> int:
-    shape = pb.createCollisionShape(pb.GEOM_CYLINDER, radius=metres(radius), height=metres(length), physicsClientId=client)
-    body = pb.createMultiBody(0, shape, -1, metres(list(centre_in)), quaternion_z_to(_unit(axis)), physicsClientId=client)
-    set_material(client, body, -1, material)
-    return body
-
-
 def _support_bodies(client: int, entry, place: Place, geometry_params: dict, materials: dict) -> tuple[list[int], float]:
     """The support's parts as static bodies at its place, and the height of its top (inches)."""
     static = {**materials, "support": {**materials["support"], "density": 0}}  # supports never move
@@ -407,14 +352,15 @@ def build_world(kb, physics: dict, scene, object_place: Place, receiver_place: P
     obj = build_object(client, model, origin, materials, physics["rope"]["link_length"])
     strings = _hang(client, obj, origin) if hanging else []
 
-    receiver = _receiver(client, kb, physics, entries[scene.receiver], receiver_place, materials) if scene.receiver else None
-    if receiver is not None:
-        receiver.client = client
+    receiver = None
+    if scene.receiver:
+        receiver = build_receiver(client, entries[scene.receiver], physics["receivers"].get(scene.receiver) or {},
+                                  physics["receiver_capabilities"], receiver_place, materials["support"])
     reach = entries[scene.manipulator].data["reach"]
     low_h = reach["range_start_height"]
     world = World(client, physics, (low_h, low_h + reach["safe_vertical_range"]), floor, scene.support, support_bodies, obj, receiver,
                   -1, base_place, {}, strings)
-    world.base = _static_cylinder(client, physics["robot"]["base_radius"], physics["robot"]["base_height"],
+    world.base = static_cylinder(client, physics["robot"]["base_radius"], physics["robot"]["base_height"],
                                   [base_place.x, base_place.y, physics["robot"]["base_height"] / 2], [0, 0, 1], materials["support"])
     for side in ("left", "right"):
         position, orientation = world.rest_pose(side)
@@ -463,52 +409,3 @@ def _hand_body(client: int, physics: dict, position, orientation) -> int:
     body = pb.createMultiBody(max(mass, 0.05), shape, -1, metres(list(position)), orientation, physicsClientId=client)
     set_material(client, body, -1, physics["materials"]["hand"])
     return body
-
-
-def _receiver(client: int, kb, physics: dict, entry, place: Place, materials: dict) -> Receiver:
-    """Xylo (stand, torso and two arms 22 in apart), a human (torso and two palms) or the bin."""
-    front = place.front()
-    side = np.array([-front[1], front[0], 0.0])
-    centre = np.array([place.x, place.y, 0.0])
-    material = materials["support"]
-    kind = entry.data.get("agent_type")
-    receiving = entry.data.get("receiving", {})
-    yaw = math.radians(place.facing)
-    if kind == "robot":  # Xylo
-        spec = physics["receivers"]["xylo"]
-        stand = _static_box(client, spec["stand"], centre + [0, 0, spec["stand"][2] / 2], material, yaw)
-        torso = _static_box(client, spec["torso"], centre + [0, 0, spec["stand"][2] + spec["torso"][2] / 2], material, yaw)
-        gap, radius, length = receiving["arm_gap"], receiving["rod_diameter"] / 2, spec["arm_length"]
-        bodies = {"stand": stand, "torso": torso}
-        for name, sign in (("arm_left", 1), ("arm_right", -1)):
-            # the ball-and-stick arms reach forward from the torso's front face
-            root = centre + front * spec["torso"][0] / 2 + side * sign * gap / 2 + [0, 0, spec["arm_height"]]
-            bodies[name] = _static_cylinder(client, radius, length, root + front * length / 2, front, material)
-            tip = pb.createCollisionShape(pb.GEOM_SPHERE, radius=metres(spec["tip_diameter"] / 2), physicsClientId=client)
-            bodies[name + "_tip"] = pb.createMultiBody(0, tip, -1, metres(list(root + front * length)), physicsClientId=client)
-        target = centre + front * (spec["torso"][0] / 2 + length * 0.6) + [0, 0, spec["arm_height"]]
-        return Receiver(entry.name, "xylo", bodies, target)
-    if kind == "human":
-        spec = physics["receivers"]["human"]
-        torso = _static_cylinder(client, spec["torso_radius"], spec["torso_height"], centre + [0, 0, spec["torso_height"] / 2],
-                                 [0, 0, 1], material)
-        bodies = {"torso": torso}
-        for name, sign in (("palm_left", 1), ("palm_right", -1)):
-            palm_centre = centre + front * spec["reach"] + side * sign * spec["palm_gap"] / 2 + [0, 0, spec["palm_height"]]
-            bodies[name] = _static_box(client, spec["palm"], palm_centre, {**material, "friction": 1.0}, yaw)
-        target = centre + front * spec["reach"] + [0, 0, spec["palm_height"] + spec["palm"][2] / 2]
-        return Receiver(entry.name, "human", bodies, target)
-    # the receptacle
-    wall = physics["receivers"]["bin"]["wall"]
-    width, depth_y = receiving["cavity_opening"]
-    height = entry.data["height"]
-    floor_z = height - receiving["cavity_depth"]
-    # local x along the front: the cavity is depth_y deep along the front and width across it
-    bodies = {"bottom": _static_box(client, [depth_y + 2 * wall, width + 2 * wall, floor_z], centre + [0, 0, floor_z / 2], material, yaw)}
-    for name, offset, size in (("wall_front", front * (depth_y / 2 + wall / 2), [wall, width + 2 * wall, height]),
-                               ("wall_back", -front * (depth_y / 2 + wall / 2), [wall, width + 2 * wall, height]),
-                               ("wall_left", side * (width / 2 + wall / 2), [depth_y + 2 * wall, wall, height]),
-                               ("wall_right", -side * (width / 2 + wall / 2), [depth_y + 2 * wall, wall, height])):
-        bodies[name] = _static_box(client, size, centre + offset + [0, 0, height / 2], material, yaw)
-    cavity = (place, depth_y / 2, width / 2, floor_z, height)
-    return Receiver(entry.name, "bin", bodies, centre + [0, 0, height], cavity)

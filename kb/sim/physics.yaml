@@ -42,10 +42,18 @@ noise:                         # perception noise (section 4.6.1: motion capture
   object_position: 0.12        # in, standard deviation of the object's reported position
   hand_position: 0.6           # in, standard deviation of where a hand lands
 
-receivers:                     # the receivers' bodies (sizes the thesis does not give: our choice)
-  xylo:  {stand: [16, 16, 18], torso: [8, 6, 12], arm_height: 26, arm_length: 18, tip_diameter: 2}   # Xylo (22 in) on its 18 in support; torso depth first; arms from its front face
-  human: {torso_radius: 8, torso_height: 60, palm: [4, 6, 1], palm_height: 20, palm_gap: 8, reach: 14, max_reach: 26, grip_force: 15}   # reach: where the palms wait; max_reach: how far they come to an object; grip_force: lbf a human's hands hold
-  bin:   {wall: 0.5}
+receiver_capabilities:         # how each capability is built (sim_check/receivers.py), where a receiver's entry does not say
+  cavity: {wall: 0.5}                                      # the walls and floor round a descriptor's cavity_opening
+  arms:   {height: 26, length: 18, tip_diameter: 2}        # rods arm_gap apart, from the body's front face, a ball at each end
+  rods:   {height: 26, length: 18, tip_diameter: 2}        # one rod of its own, for a receiver with rods but no arms
+  hands:  {palm: [4, 6, 1], height: 20, gap: 8, reach: 14, max_reach: 26, grip_force: 15}   # reach: where the palms wait; max_reach: how far they come to an object; grip_force: lbf the hands hold
+
+receivers:                     # each receiver's body, stacked from the floor, depth along its front first (sizes the thesis does not give: our choice)
+  xylo:                        # Xylo (22 in) on its 18 in support; its arms leave the torso's front face
+    body: {stand: {box: [16, 16, 18]}, torso: {box: [8, 6, 12]}}
+  human:
+    body: {torso: {cylinder: [8, 60]}}   # radius, height
+  bin: {}                      # the bin is all cavity
 
 scene:                         # how the experimenter sets a scene up
   edge_inset: 2                # in: on a support wider than the object, its nearest point is this far in from the edge Nexi approaches

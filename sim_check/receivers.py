@@ -1,0 +1,402 @@
+"""Receivers built from their capabilities, never from their names.
+
+A receiver is a body (``receivers.<name>.body`` of kb/sim/physics.yaml: boxes and cylinders
+stacked from the floor; none for a bin) and the capabilities its descriptor's ``receiving``
+section and end effectors give it, one small class each:
+
+* :class:`Cavity` — ``cavity_opening`` and ``cavity_depth``: a floor and four walls; the
+  object is delivered when it lies inside (the receptacle, section 4.9.3);
+* :class:`Arms` — ``arm_gap``: two horizontal rods that far apart, reaching forward from the
+  body; the object is delivered when it rests across both (Xylo, Figure 4-18a/b);
+* :class:`Rods` — ``rod_diameter``: an end effector a ring can be looped over; the arms'
+  rods when the receiver has arms, else one rod; delivered when it hangs on one (Figure 4-18c);
+* :class:`Hands` — a receiver that can manipulate and has end effectors: two palms that come
+  under the object and close on it (the human's hand-over, section 4.6.2).
+
+Each capability builds its bodies, says where a delivery to it aims, what the receiver does as
+the object is released, and — from the bodies alone — whether the object is delivered to it.
+The capability a delivery uses is the one whose ``mode`` is the release mode of step 7
+(kb/strategies/steps.lp offers each mode for the descriptor field that gives the capability).
+Numbers the simulation needs are ``receiver_capabilities`` in kb/sim/physics.yaml, which a
+receiver's own entry in ``receivers`` may override.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import ClassVar
+
+import numpy as np
+
+from ._pybullet import pb
+from .bodies import Place, static_box, static_cylinder, static_sphere
+from .units import inches, metres
+
+
+# --- the capabilities -----------------------------------------------------------------------
+
+@dataclass
+class Capability:
+    """One way a receiver takes an object: its bodies, its aim, its delivered test."""
+
+    #: The release mode of step 7 that delivers with this capability.
+    mode: ClassVar[str] = ""
+    #: The name of its numbers in ``receiver_capabilities`` (kb/sim/physics.yaml).
+    section: ClassVar[str] = ""
+
+    receiver: "Receiver"
+    spec: dict
+    bodies: dict[str, int] = field(default_factory=dict)
+
+    def build(self, client: int, material: dict) -> None:
+        """Create the capability's bodies (static unless it moves them itself)."""
+
+    def target(self) -> np.ndarray:
+        """Where a delivery to it aims (inches): the base drives to face this point."""
+        return self.receiver.place.centre()
+
+    def goal(self, centre: np.ndarray, half_height: float) -> np.ndarray:
+        """Where the held object's centre goes for the release (its centre ``centre`` now)."""
+        return self.target() + [0, 0, half_height + 1.0]
+
+    def moving(self) -> list[int]:
+        """Its bodies that move to meet the object (none: all are rigid)."""
+        return []
+
+    def receive(self, world) -> None:
+        """What the receiver does as the object arrives, before the release."""
+
+    def take(self, world) -> list[str]:
+        """What the receiver does at the release; the names of the bodies that took hold."""
+        return []
+
+    def expected(self) -> str:
+        """What a delivery to it looks like, in words."""
+        return f"delivered to the {self.receiver.name}"
+
+    def delivered(self, world, floor: bool) -> str | None:
+        """How the object is delivered to it (:meth:`expected`), from the bodies alone; None
+        when it is not. ``floor``: the object touches the floor."""
+        return None
+
+
+@dataclass
+class Cavity(Capability):
+    """An open box (a receptacle): a floor and four walls round ``cavity_opening``."""
+
+    mode: ClassVar[str] = "into_receptacle"
+    section: ClassVar[str] = "cavity"
+
+    def build(self, client: int, material: dict) -> None:
+        receiving = self.receiver.receiving
+        place, wall = self.receiver.place, self.spec["wall"]
+        width, depth = receiving["cavity_opening"]     # across the front, along it
+        height = self.receiver.height
+        floor_z = height - receiving["cavity_depth"]
+        front, left, centre = place.front(), place.left(), place.centre()
+        yaw = math.radians(place.facing)
+        self.bodies["bottom"] = static_box(client, [depth + 2 * wall, width + 2 * wall, floor_z], centre + [0, 0, floor_z / 2],
+                                           material, yaw)
+        for name, offset, size in (("wall_front", front * (depth / 2 + wall / 2), [wall, width + 2 * wall, height]),
+                                   ("wall_back", -front * (depth / 2 + wall / 2), [wall, width + 2 * wall, height]),
+                                   ("wall_left", left * (width / 2 + wall / 2), [depth + 2 * wall, wall, height]),
+                                   ("wall_right", -left * (width / 2 + wall / 2), [depth + 2 * wall, wall, height])):
+            self.bodies[name] = static_box(client, size, centre + offset + [0, 0, height / 2], material, yaw)
+
+    def target(self) -> np.ndarray:
+        return self.receiver.place.centre() + [0, 0, self.receiver.height]
+
+    def goal(self, centre: np.ndarray, half_height: float) -> np.ndarray:
+        return self.target() + [0, 0, half_height + 2.0]
+
+    def delivered(self, world, floor: bool) -> str | None:
+        """Its centre of mass over the cavity and its lowest point inside it (a tall object may
+        stand out of the opening)."""
+        receiving, place = self.receiver.receiving, self.receiver.place
+        width, depth = receiving["cavity_opening"]
+        floor_z = self.receiver.height - receiving["cavity_depth"]
+        offset = world.object_position() - place.centre()
+        lowest = float(world.object_points()[:, 2].min())
+        inside = (abs(offset @ place.front()) <= depth / 2 and abs(offset @ place.left()) <= width / 2
+                  and floor_z - 1 <= lowest <= self.receiver.height)
+        return self.expected() if inside else None
+
+    def expected(self) -> str:
+        return f"inside the {self.receiver.name}"
+
+
+@dataclass
+class Arms(Capability):
+    """Two horizontal rods ``arm_gap`` apart, reaching ``length`` forward from the body's front
+    at ``height``, each ending in a ball."""
+
+    mode: ClassVar[str] = "onto_arms"
+    section: ClassVar[str] = "arms"
+
+    def build(self, client: int, material: dict) -> None:
+        place, receiving = self.receiver.place, self.receiver.receiving
+        gap, radius, length = receiving["arm_gap"], receiving.get("rod_diameter", 1.5) / 2, self.spec["length"]
+        front = place.front()
+        for name, sign in (("arm_left", 1), ("arm_right", -1)):
+            root = self.root(sign * gap / 2)
+            self.bodies[name] = static_cylinder(client, radius, length, root + front * length / 2, front, material)
+            self.bodies[name + "_tip"] = static_sphere(client, self.spec["tip_diameter"] / 2, root + front * length)
+            self.receiver.rods.append(Rod(name, self.bodies[name], self.bodies[name + "_tip"], root, root + front * length))
+
+    def root(self, aside: float) -> np.ndarray:
+        """Where an arm leaves the body's front face, ``aside`` inches to the left of its middle."""
+        place = self.receiver.place
+        height = self.spec["height"]
+        return (place.centre() + place.front() * self.receiver.front_face(height) + place.left() * aside
+                + [0, 0, height])
+
+    def target(self) -> np.ndarray:
+        return self.receiver.rods_target()
+
+    def delivered(self, world, floor: bool) -> str | None:
+        """Resting across both arms (leaning on the body as well still counts), at rest."""
+        on = [world.touching([rod.body, rod.tip_body]) for rod in self.receiver.rods]
+        if not floor and world.object_speed() < 2 and len(on) >= 2 and all(on):
+            return self.expected()
+        return None
+
+    def expected(self) -> str:
+        return f"resting across {self.receiver.label}'s arms"
+
+
+@dataclass
+class Rods(Capability):
+    """End effectors a ring can be looped over: the arms' rods, or one rod of its own."""
+
+    mode: ClassVar[str] = "onto_end_effector"
+    section: ClassVar[str] = "rods"
+
+    def build(self, client: int, material: dict) -> None:
+        if self.receiver.rods:
+            return  # the arms are the rods
+        place, receiving = self.receiver.place, self.receiver.receiving
+        length, height = self.spec["length"], self.spec["height"]
+        root = place.centre() + place.front() * self.receiver.front_face(height) + [0, 0, height]
+        tip = root + place.front() * length
+        self.bodies["rod"] = static_cylinder(client, receiving["rod_diameter"] / 2, length, (root + tip) / 2, place.front(), material)
+        self.bodies["rod_tip"] = static_sphere(client, self.spec["tip_diameter"] / 2, tip)
+        self.receiver.rods.append(Rod("rod", self.bodies["rod"], self.bodies["rod_tip"], root, tip))
+
+    def target(self) -> np.ndarray:
+        return self.receiver.rods_target()
+
+    def delivered(self, world, floor: bool) -> str | None:
+        """Hanging on one rod (not lying across two), at rest."""
+        on = [world.touching([rod.body, rod.tip_body]) for rod in self.receiver.rods]
+        if not floor and world.object_speed() < 2 and any(on) and not (len(on) >= 2 and all(on)):
+            return self.expected()
+        return None
+
+    def expected(self) -> str:
+        return f"looped over {self.receiver.label}'s end effector"
+
+
+@dataclass
+class Hands(Capability):
+    """Two palms held ``reach`` in front of the body at ``height``, ``gap`` apart: they come
+    under the object where it is held and close on it (a hand-over)."""
+
+    mode: ClassVar[str] = "into_hands"
+    section: ClassVar[str] = "hands"
+    grips: list[int] = field(default_factory=list)
+
+    def build(self, client: int, material: dict) -> None:
+        place, spec = self.receiver.place, self.spec
+        for name, sign in (("palm_left", 1), ("palm_right", -1)):
+            centre = (place.centre() + place.front() * spec["reach"] + place.left() * sign * spec["gap"] / 2
+                      + [0, 0, spec["height"]])
+            self.bodies[name] = static_box(client, spec["palm"], centre, {**material, "friction": 1.0}, math.radians(place.facing))
+
+    def target(self) -> np.ndarray:
+        spec = self.spec
+        return self.receiver.place.centre() + self.receiver.place.front() * spec["reach"] + [0, 0, spec["height"] + spec["palm"][2] / 2]
+
+    def goal(self, centre: np.ndarray, half_height: float) -> np.ndarray:
+        """The human reaches to where the object is held (criterion(human_unbounded_range)): it
+        comes at the height it is carried."""
+        target = self.target()
+        return np.array([target[0], target[1], centre[2]])
+
+    def moving(self) -> list[int]:
+        return list(self.bodies.values())
+
+    def receive(self, world) -> None:
+        """The open palms come to just under the object where it is held (humans receive
+        anywhere within their reach): under its centre of mass, side by side, each as high as
+        the object's underside above it; a palm with nothing above stays where it was."""
+        spec, place = self.spec, self.receiver.place
+        front, left = place.front(), place.left()
+        along = float((world.object_position() - place.centre()) @ front)
+        along = min(max(along, self.receiver.front_face(spec["height"]) + spec["palm"][0] / 2 + 1.0), spec["max_reach"])
+        bodies = set(world.obj.all_bodies())
+        for name, sign in (("palm_left", 1), ("palm_right", -1)):
+            body = self.bodies[name]
+            position, orientation = pb.getBasePositionAndOrientation(body, physicsClientId=world.client)
+            centre = place.centre() + front * along + left * sign * spec["gap"] / 2
+            offsets = [front * dx + left * dy for dx in np.linspace(-spec["palm"][0] / 2, spec["palm"][0] / 2, 5)
+                       for dy in np.linspace(-spec["palm"][1] / 2, spec["palm"][1] / 2, 5)]
+            starts = [metres(list((centre + offset)[:2]) + [0.5]) for offset in offsets]
+            ends = [metres(list((centre + offset)[:2]) + [90.0]) for offset in offsets]
+            pb.resetBasePositionAndOrientation(body, [position[0], position[1], -1.0], orientation, physicsClientId=world.client)
+            hits = [inches(hit[3][2]) for hit in pb.rayTestBatch(starts, ends, physicsClientId=world.client) if hit[0] in bodies]
+            if not hits:
+                pb.resetBasePositionAndOrientation(body, position, orientation, physicsClientId=world.client)
+                continue
+            height = min(hits) - spec["palm"][2] / 2 - 0.3
+            pb.resetBasePositionAndOrientation(body, metres([centre[0], centre[1], height]), orientation, physicsClientId=world.client)
+
+    def take(self, world) -> list[str]:
+        """Each palm the object rests on closes round it (the receiver grips what is put in its
+        hands, up to ``grip_force``); the palms that did."""
+        taken = []
+        for name, palm in self.bodies.items():
+            contacts = [c for b in world.obj.all_bodies()
+                        for c in pb.getClosestPoints(palm, b, metres(0.5), physicsClientId=world.client)]
+            if contacts:
+                self.grips.append(world.fasten(palm, contacts[0][2], contacts[0][4], self.spec["grip_force"]))
+                taken.append(name)
+        return taken
+
+    def delivered(self, world, floor: bool) -> str | None:
+        """Held at its hands: on the palms, or in the hands closed on it, off the floor."""
+        if (world.touching(list(self.bodies.values())) or self.grips) and not floor:
+            return self.expected()
+        return None
+
+    def expected(self) -> str:
+        return f"held at the {self.receiver.label}'s hands"
+
+
+#: The capabilities in the order a delivery is judged (resting across arms before hanging on one).
+CAPABILITIES = (Cavity, Arms, Rods, Hands)
+
+
+def capabilities_of(entry) -> list[type[Capability]]:
+    """The capability classes a receiver's descriptor gives it."""
+    data = entry.data
+    receiving = data.get("receiving") or {}
+    found = []
+    if "cavity_opening" in receiving and "cavity_depth" in receiving:
+        found.append(Cavity)
+    if "arm_gap" in receiving:
+        found.append(Arms)
+    if "rod_diameter" in receiving:
+        found.append(Rods)
+    if data.get("can_manipulate") and (data.get("end_effectors") or {}).get("count"):
+        found.append(Hands)
+    return found
+
+
+# --- the receiver ---------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Rod:
+    """A horizontal rod a ring can be looped over: its body, its ball tip, its two ends (inches)."""
+
+    name: str
+    body: int
+    tip_body: int
+    root: np.ndarray
+    tip: np.ndarray
+
+
+@dataclass
+class Receiver:
+    """A receiver in the simulation: its body, its capabilities and where it stands."""
+
+    name: str
+    label: str
+    place: Place
+    height: float
+    receiving: dict
+    approach: str                                   # front: it must be approached from the front
+    body: dict[str, int] = field(default_factory=dict)
+    parts: list[tuple[float, float, float]] = field(default_factory=list)  # the body's (depth, bottom, top)
+    capabilities: list[Capability] = field(default_factory=list)
+    rods: list["Rod"] = field(default_factory=list)   # the end effectors a ring can hang on (its arms, or a rod)
+
+    @property
+    def bodies(self) -> dict[str, int]:
+        """Every body of the receiver by name."""
+        named = dict(self.body)
+        for capability in self.capabilities:
+            named.update(capability.bodies)
+        return named
+
+    def front(self) -> np.ndarray:
+        return self.place.front()
+
+    def front_face(self, height: float) -> float:
+        """How far in front of its centre the body's front face is at ``height`` (inches): the
+        part at that height, else the highest part below it (0 without a body)."""
+        below = [(bottom, depth) for depth, bottom, top in self.parts if bottom <= height]
+        at = [depth for depth, bottom, top in self.parts if bottom <= height <= top]
+        return (at[0] if at else max(below)[1] if below else 0.0) / 2
+
+    def target(self) -> np.ndarray:
+        """Where a delivery to the receiver aims when the strategy names none of its capabilities."""
+        return self.capabilities[0].target() if self.capabilities else self.place.centre()
+
+    def rods_target(self) -> np.ndarray:
+        """Between the rods, 0.6 of their length out: where a delivery onto them aims."""
+        return np.mean([rod.root + (rod.tip - rod.root) * 0.6 for rod in self.rods], axis=0)
+
+    def capability(self, mode: str | None) -> Capability | None:
+        """The capability a release mode delivers with (None: the receiver has none)."""
+        return next((c for c in self.capabilities if c.mode == mode), None)
+
+    def receiving_bodies(self) -> list[int]:
+        """What takes the object: every capability's bodies."""
+        return [body for capability in self.capabilities for body in capability.bodies.values()]
+
+    def body_bodies(self) -> list[int]:
+        """The rest of the receiver, which a delivered object must not run into."""
+        return list(self.body.values())
+
+    def rigid(self) -> list[int]:
+        """Everything but the bodies that move to meet the object (a human's palms)."""
+        moving = {body for capability in self.capabilities for body in capability.moving()}
+        return [body for body in self.bodies.values() if body not in moving]
+
+    def delivered(self, world, floor: bool) -> tuple[Capability, str] | None:
+        """The capability the object is delivered to, and how, from the bodies alone."""
+        for capability in self.capabilities:
+            detail = capability.delivered(world, floor)
+            if detail is not None:
+                return capability, detail
+        return None
+
+
+def build_receiver(client: int, entry, spec: dict, defaults: dict, place: Place, material: dict) -> Receiver:
+    """The receiver of a descriptor ``entry`` at ``place``: its body (``spec['body']``, parts
+    stacked from the floor) and its capabilities, each with ``defaults[section]`` updated by
+    ``spec[section]``."""
+    data = entry.data
+    receiver = Receiver(entry.name, data.get("label", entry.name), place, float(data.get("height", 0)),
+                        data.get("receiving") or {}, (data.get("receiving") or {}).get("approach", "any"))
+    bottom = 0.0
+    for name, part in (spec.get("body") or {}).items():
+        (shape, size), = part.items()
+        height = size[-1]
+        centre = place.centre() + [0, 0, bottom + height / 2]
+        if shape == "box":
+            receiver.body[name] = static_box(client, size, centre, material, math.radians(place.facing))
+            receiver.parts.append((size[0], bottom, bottom + height))
+        else:
+            receiver.body[name] = static_cylinder(client, size[0], height, centre, [0, 0, 1], material)
+            receiver.parts.append((2 * size[0], bottom, bottom + height))
+        bottom += height
+    for kind in capabilities_of(entry):
+        numbers = {**defaults.get(kind.section, {}), **spec.get(kind.section, {})}
+        capability = kind(receiver, numbers)
+        capability.build(client, material)
+        receiver.capabilities.append(capability)
+    # judged in a fixed order: resting across arms before hanging on one
+    receiver.capabilities.sort(key=lambda c: CAPABILITIES.index(type(c)))
+    return receiver

@@ -1,0 +1,55 @@
+"""Receivers in the simulation are built from the capabilities in their descriptors, never from
+their names (sim_check/receivers.py)."""
+
+from __future__ import annotations
+
+import pytest
+
+from engine import Reasoner, load_kb
+from engine.strategies import plan, resolve_scene
+from sim_check.receivers import Arms, Cavity, Hands, Rods, capabilities_of
+from sim_check.simulate import simulate
+
+
+def test_capabilities_come_from_the_descriptor(kb):
+    agents = {entry.name: entry for entry in kb.descriptors.agents}
+    assert capabilities_of(agents["bin"]) == [Cavity]
+    assert capabilities_of(agents["xylo"]) == [Arms, Rods]
+    assert capabilities_of(agents["human"]) == [Hands]
+
+
+CRATE = """kind: agent
+name: crate
+label: crate
+agent_type: receptacle
+physical: true
+roles: [receiver]
+height: 16
+arms: 0
+mobile: false
+can_manipulate: false
+has_face: false
+has_eyes: false
+receiving:
+  cavity_opening: [26, 20]
+  cavity_depth: 15
+  approach: any
+"""
+
+
+@pytest.fixture
+def crate_kb(kb_copy, cache_dir):
+    (kb_copy / "descriptors" / "agents" / "crate.yaml").write_text(CRATE)
+    room = kb_copy / "descriptors" / "room" / "lab.yaml"
+    room.write_text(room.read_text().replace("  bin:        {position: [156, 28], facing: 180}",
+                                             "  bin:        {position: [156, 28], facing: 180}\n"
+                                             "  crate:      {position: [132, 130], facing: 270}"))
+    return load_kb(kb_copy, cache_dir=cache_dir)
+
+
+def test_a_receptacle_added_as_data_is_built_and_judged_by_its_cavity(crate_kb):
+    reasoner = Reasoner(crate_kb)
+    result = plan(reasoner, resolve_scene(reasoner, "cylinder", "upright", "floor", "crate"))
+    assert result.strategies and all(str(s.value(7).value) == "release(open_fingers,into_receptacle)" for s in result.strategies)
+    outcome = simulate(crate_kb, result.scene, result.strategies[0].values())
+    assert outcome.success and outcome.detail == "inside the crate", (outcome.final, outcome.detail, outcome.steps)
