@@ -19,7 +19,7 @@ from engine.answers import ENDS, TOP, Grasp, Release
 
 from ._pybullet import pb
 from .units import inches, metres
-from .receivers import Hands, Rods
+from .receivers import Rods
 from .world import World, palm_facing
 
 
@@ -38,7 +38,7 @@ class Outcome:
     """How an executed strategy ended."""
 
     steps: list[StepResult]
-    final: str                      # delivered, dropped, held, not picked up, misdelivered, unstable
+    final: str                      # delivered, dropped, held, not picked up, unstable (:func:`verdict`)
     detail: str                     # e.g. "inside the bin", "on the floor at (52, 71)"
     expected: str                   # what the release mode counts as delivered
     position: list[float]           # the object's centre at the end (inches)
@@ -84,7 +84,7 @@ def execute(world: World, values: Sequence, seed: int = 0, noisy: bool | float =
         if not ok or world.unstable:
             break
     world.settle()
-    final, detail = _verdict(world, runner, results)
+    final, detail = verdict(world)
     failed = next((r.step for r in results if not r.ok), None)
     if final != "delivered" and failed is None:
         failed = 7 if len(results) == 8 else len(results)
@@ -169,7 +169,6 @@ class _Runner:
         self.values = values
         self.perception = perception
         self.hands_used: list[str] = []
-        self.handles_held: set[str] = set()   # the handles Nexi's hands hold at the hand-over
         self.grasp = values[2] if len(values) > 2 else None
         release = values[6] if len(values) > 6 else None
         self.release_mode = release.mode if isinstance(release, Release) else None
@@ -445,8 +444,6 @@ class _Runner:
 
     def release(self, value) -> tuple[bool, str]:
         world = self.world
-        handles = {p.part for p in world.obj.model.pieces if p.role == "handle"}
-        self.handles_held = world.touching_parts([world.hands[side].body for side in self.hands_used], margin=0.3) & handles
         taken = self.delivery.take(world) if self.delivery is not None else []
         for side in self.hands_used:
             world.open_hand(side)
@@ -601,30 +598,21 @@ def _free_ring(world: World, grasp) -> str | None:
     return free[0] if free else (held if held in rings else None)
 
 
-def _verdict(world: World, runner: _Runner, results: list[StepResult]) -> tuple[str, str]:
-    """What the bodies say happened."""
+def verdict(world: World) -> tuple[str, str]:
+    """What the bodies say happened, from the simulated world alone (contacts, poses, speeds):
+    ``delivered`` to one of the receiver's capabilities, ``held`` (still in the robot's hands,
+    clear of its support), ``not picked up`` (at its support), ``dropped`` (where), or
+    ``unstable``; and how, in words."""
     if world.unstable:
         return "unstable", world.unstable
     position = world.object_position()
-    if world.touching([h.body for h in world.hands.values()]) or any(h.grip is not None for h in world.hands.values()):
-        picked = len(results) >= 4 and results[3].ok
-        return ("held", "still in the robot's hands") if picked else ("not picked up", "at the support, in the hands' way")
-    receiver = world.receiver
     floor = world.touching([world.floor])
-    found = receiver.delivered(world, floor) if receiver is not None else None
+    on_support = floor or world.touching(world.support_bodies)
+    if world.touching(world.robot_hands()) or any(h.grip is not None for h in world.hands.values()):
+        return ("not picked up", "at the support, in the hands' way") if on_support else ("held", "still in the robot's hands")
+    found = world.receiver.delivered(world, floor) if world.receiver is not None else None
     if found is not None:
-        capability, detail = found
-        if capability is not runner.delivery:
-            return "misdelivered", detail
-        if isinstance(capability, Hands):
-            handles = {p.part for p in world.obj.model.pieces if p.role == "handle"}
-            palms = list(capability.bodies.values())
-            if handles and runner.handles_held == handles:  # constraint(5): a handle for the human to take
-                return "misdelivered", f"{detail}, but Nexi's hands held every handle at the hand-over"
-            if handles and world.touching_parts(palms) & handles == handles:
-                return "misdelivered", f"{detail} with no handle free"
-            return "delivered", detail + (" with a handle free" if handles else "")
-        return "delivered", detail
+        return "delivered", found[1]
     if floor:
         return "dropped", f"on the floor at ({position[0]:.0f}, {position[1]:.0f}) in"
     if world.touching(world.support_bodies):

@@ -69,17 +69,22 @@ def setting(physics: dict, kb, scene, support_place: Place, approach: str, part:
     return Place(float(placed[0]), float(placed[1]), support_place.facing), base
 
 
-def _world(kb, scene, steps: Sequence) -> World:
-    """The scene built for executing ``steps``: the support where the room has it, the object
-    set on it, the robot standing to grasp it from the strategy's approach direction, and the
+def build_scene(kb, scene, approach: str = "front", part: str | None = None) -> World:
+    """The scene built in the room: the support where the room has it, the object set on it,
+    the robot standing to grasp it (the ``part`` of it) from the ``approach`` direction, and the
     receiver where the room has it (none in a training scene: ``scene.receiver`` is None)."""
     physics = load_physics(kb.root)
     room = load_room(kb)
     receiver_place = _place(room.places[scene.receiver]) if scene.receiver else None
-    approach = steps[0].direction if isinstance(steps[0], Approach) else "front"
-    part = steps[2].part if len(steps) > 2 and isinstance(steps[2], Grasp) else None
     object_place, base = setting(physics, kb, scene, _place(room.places[scene.support]), approach, part)
     return build_world(kb, physics, scene, object_place, receiver_place, base)
+
+
+def _world(kb, scene, steps: Sequence) -> World:
+    """The scene built for executing ``steps``: approached as step 1 says, for step 3's grasp."""
+    approach = steps[0].direction if isinstance(steps[0], Approach) else "front"
+    part = steps[2].part if len(steps) > 2 and isinstance(steps[2], Grasp) else None
+    return build_scene(kb, scene, approach, part)
 
 
 def simulate(kb, scene, steps: Sequence, seed: int = 0, noisy: bool | float = False, on_step=None, snapshots=None,

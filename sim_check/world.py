@@ -95,6 +95,14 @@ class World:
             weighted += mass * np.array(inches(list(position)))
         return weighted / total
 
+    def move_object(self, offset) -> None:
+        """Move every body of the object by ``offset`` (inches), at rest."""
+        for body in self.obj.all_bodies():
+            position, orientation = pb.getBasePositionAndOrientation(body, physicsClientId=self.client)
+            pb.resetBasePositionAndOrientation(body, metres(list(np.array(inches(list(position))) + offset)), orientation,
+                                               physicsClientId=self.client)
+            pb.resetBaseVelocity(body, [0, 0, 0], [0, 0, 0], physicsClientId=self.client)
+
     def object_speed(self) -> float:
         """The fastest of the object's bodies (in/s)."""
         return max(inches(float(np.linalg.norm(pb.getBaseVelocity(b, physicsClientId=self.client)[0])))
@@ -276,6 +284,10 @@ class World:
         if hand.grip is not None:
             pb.removeConstraint(hand.grip, physicsClientId=self.client)
             hand.grip = None
+
+    def robot_hands(self) -> list[int]:
+        """The bodies of the robot's hands."""
+        return [h.body for h in self.hands.values()]
 
     def robot_bodies(self) -> list[int]:
         return [self.base] + [h.body for h in self.hands.values()]

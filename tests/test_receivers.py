@@ -7,8 +7,9 @@ import pytest
 
 from engine import Reasoner, load_kb
 from engine.strategies import plan, resolve_scene
+from sim_check.execute import verdict
 from sim_check.receivers import Arms, Cavity, Hands, Rods, capabilities_of
-from sim_check.simulate import simulate
+from sim_check.simulate import build_scene, simulate
 
 
 def test_capabilities_come_from_the_descriptor(kb):
@@ -53,3 +54,36 @@ def test_a_receptacle_added_as_data_is_built_and_judged_by_its_cavity(crate_kb):
     assert result.strategies and all(str(s.value(7).value) == "release(open_fingers,into_receptacle)" for s in result.strategies)
     outcome = simulate(crate_kb, result.scene, result.strategies[0].values())
     assert outcome.success and outcome.detail == "inside the crate", (outcome.final, outcome.detail, outcome.steps)
+
+
+def _placed(world, where) -> tuple[str, str]:
+    """The verdict after the object's lowest point is put at ``where`` (inches) and it settles."""
+    points = world.object_points()
+    lowest = points[points[:, 2].argmin()]
+    centre = world.object_position()
+    world.move_object([where[0] - centre[0], where[1] - centre[1], where[2] - lowest[2] + 0.2])
+    world.settle()
+    return verdict(world)
+
+
+def _scene_world(kb, reasoner, *scene):
+    return build_scene(kb, resolve_scene(reasoner, *scene))
+
+
+def test_the_verdict_reads_the_bodies_alone(kb, reasoner):
+    """Worlds set by hand, no strategy executed: the verdict sees where the object lies."""
+    world = _scene_world(kb, reasoner, "half_cylinder", "flat", "table", "bin")
+    try:
+        assert verdict(world) == ("not picked up", "on its support")
+        bin_floor = world.receiver.capabilities[0].target() - [0, 0, 15]
+        assert _placed(world, bin_floor) == ("delivered", "inside the bin")
+        assert _placed(world, [40.0, 20.0, 0.0])[0] == "dropped"
+    finally:
+        world.close()
+    world = _scene_world(kb, reasoner, "cylinder", "flat", "table", "xylo")
+    try:
+        across = world.receiver.target() + [0, 0, 1.5]
+        assert _placed(world, across) == ("delivered", "resting across Xylo's arms")
+    finally:
+        world.close()
+

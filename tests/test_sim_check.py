@@ -25,7 +25,7 @@ def _first_strategy(reasoner, *scene):
 @pytest.mark.parametrize("scene, grasp, delivered", [
     (("balls_on_rope", "flat", "table", "bin"), "grasp(unimanual_power_grab,part(rope),1)", "inside the bin"),
     (("box_with_handles", "flat", "table", "human"), "grasp(unimanual_power_grab,part(handle_right),1)",
-     "held at the human's hands with a handle free"),
+     "held at the human's hands"),
 ])
 def test_feasible_strategies_deliver_in_simulation(kb, reasoner, scene, grasp, delivered):
     result = plan(reasoner, resolve_scene(reasoner, *scene))

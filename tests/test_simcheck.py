@@ -37,7 +37,7 @@ def test_simcheck_reports_each_step_and_the_physical_verdict(run, catalogue):
     assert record["rank"] == 1 and record["symbolic"] == "feasible"
     physics = record["physics"]
     assert [s["step"] for s in physics["steps"]] == list(range(1, 9)) and all(s["ok"] for s in physics["steps"])
-    assert physics["verdict"] == "delivered" and physics["detail"] == "held at the human's hands with a handle free"
+    assert physics["verdict"] == "delivered" and physics["detail"] == "held at the human's hands"
     assert record["agrees"] is True and physics["simulated_seconds"] > physics["wall_seconds"]
     code, text, _ = run("simcheck", *BOX_TO_HUMAN, "--db", catalogue)
     assert code == 0 and "agrees with the reasoner" in text and "8) retract(unimanual_retract_upward)" in text

@@ -92,6 +92,8 @@ training:                      # manip train --sim: self-exploration of the Appe
 
 agreement:                     # manip simcheck --all: which rejections physics can judge
   unjudged:                    # rejections not sampled, and why
+    - label: constraint(5)
+      why: a social criterion (a handle left for the human to take, Table 3.3); physics reports only whether the human's hands hold the object
     - label: criterion(extension_direction)
       why: a convention of Tables 4.1 and 6.1-6.4 (forward to a surface, upward to a hanging object); the hands reach the grasp pose either way
     - label: criterion(push_needs_a_surface)
