@@ -101,13 +101,27 @@ class Reasoner:
         raise unsatisfiable_error(minimal_conflict(self.statements, self._facts[key], self.kb.labels,
                                                    self._on.get(key, []), user_files))
 
-    def enumerate(self, scope: dict[str, str]) -> list[Answer]:
+    def enumerate(self, scope: dict[str, str], lifted: tuple[int, clingo.Symbol] | None = None,
+                  allow_clashes: bool = False, limit: int = 0) -> list[Answer]:
         """Every answer set with the strategy generator on: one per feasible strategy, each
-        holding only the atoms that kb/show.lp shows (its steps)."""
-        control = self._switch(scope, generating=True)
-        control.configuration.solve.models = 0
-        with interrupts_held(), control.solve(yield_=True) as handle:
-            return [self._shown_answer(model) for model in handle]
+        holding only the atoms that kb/show.lp shows (its steps). With ``lifted`` (a step and
+        a value the criteria reject), the strategies that use that value as if nothing
+        rejected it (kb/strategies/steps.lp, ``lifted/2``); with ``allow_clashes``, the
+        cross-step clashes derived instead of forbidden. At most ``limit`` (0: all)."""
+        control = self._switch(scope, generating=True, allow_clashes=allow_clashes)
+        control.configuration.solve.models = limit
+        assumptions = []
+        if lifted is not None:
+            step, value = lifted
+            atom = clingo.Function("lifted", [clingo.Number(step), value])
+            control.assign_external(atom, True)
+            assumptions = [(clingo.Function("chosen", [clingo.Number(step), value]), True)]
+        try:
+            with interrupts_held(), control.solve(yield_=True, assumptions=assumptions) as handle:
+                return [self._shown_answer(model) for model in handle]
+        finally:
+            if lifted is not None:
+                control.assign_external(atom, False)
 
     def check(self, scope: dict[str, str], chosen: dict[int, list[clingo.Symbol]], limit: int = 20) -> list[Answer]:
         """Answer sets of the generator with each step's value among ``chosen[step]`` and the

@@ -5,6 +5,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+import clingo
+
 from .answers import (Approach, Extend, Grasp, Rejection, Release, Strategy, is_planning_scene, read_clashes, read_handoff,
                       read_step_analysis, read_strategy, read_suited_supports, read_wordings, rejection_atoms, step_value,
                       to_python)
@@ -140,3 +142,22 @@ def check_strategy(reasoner: Reasoner, scene: Scene, given: list[str], option: s
             if not clashes or len(found) < len(clashes):
                 clashes = sorted(set(found), key=str)
     return StrategyCheck(steps, unknown, feasible, clashes)
+
+
+def lifted_plan(reasoner: Reasoner, scene: Scene, step: int, value, clash_limit: int = 50) -> tuple[Plan, list]:
+    """The strategies of a scene that use ``value`` at ``step`` with its rejection lifted (and
+    no other): what physics checks a rejection by. Every other step is consistent with it
+    where it can be; where no strategy is, those with the fewest clashes (among the first
+    ``clash_limit`` found), and the clashes they have."""
+    options, rejections, impossible, handoff = analyse(reasoner, scene)
+    lifted = (step, clingo.parse_term(str(value)))
+    models = reasoner.enumerate(scene.scope(), lifted=lifted)
+    clashes: list = []
+    if not models:
+        found = [(sorted(set(read_clashes(m)), key=str), m) for m in reasoner.enumerate(scene.scope(), lifted=lifted,
+                                                                                        allow_clashes=True, limit=clash_limit)]
+        fewest = min((len(c) for c, _ in found), default=0)
+        models = [m for c, m in found if len(c) == fewest]
+        clashes = next((c for c, _ in found if len(c) == fewest), [])
+    strategies = sorted((read_strategy(m) for m in models), key=_strategy_key)
+    return Plan(scene, strategies, options, rejections, impossible, handoff), clashes

@@ -17,10 +17,8 @@ attempts are stored in one transaction, so an interrupted run loses no recorded 
 from __future__ import annotations
 
 import json
-import os
 import uuid
 import zlib
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -32,6 +30,7 @@ from engine.strategies import Plan, plan as plan_scene
 from engine.trials import Attempt, TrialStore
 
 from .params import load_evaluation
+from .workers import Loader, run_jobs
 
 
 @dataclass(frozen=True)
@@ -182,28 +181,16 @@ def run_scene(kb, reasoner, settings: RunSettings, scene_id: int, scene: Scene, 
 
 # --- running the scenes, here or in worker processes -----------------------------------------
 
-_WORKER: dict = {}
-
-
-def _start_worker(loader: tuple) -> None:
-    from engine.kb import load_kb
-    from engine.reasoner import Reasoner
-
-    root, descriptors, rules, cache_dir, allow_scripts = loader
-    kb = load_kb(root, descriptors, rules, cache_dir=cache_dir)
-    _WORKER.update(kb=kb, reasoner=Reasoner(kb, allow_scripts=allow_scripts))
-
-
-def _run_in_worker(job: tuple) -> SceneRun:
-    return run_scene(_WORKER["kb"], _WORKER["reasoner"], *job)
+def _run_job(state: dict, job: tuple) -> SceneRun:
+    return run_scene(state["kb"], state["reasoner"], *job)
 
 
 def run_scenes(kb, reasoner, store: TrialStore, settings: RunSettings, tables: dict, histories: dict,
-               scenes: list[tuple[int, Scene]], workers: int = 1, loader: tuple | None = None,
+               scenes: list[tuple[int, Scene]], workers: int = 1, loader: Loader | None = None,
                progress=None) -> list[SceneRun]:
-    """Run the scenes (in ``workers`` processes when more than one; ``loader``: what each worker
-    loads the knowledge base with) and store each scene's attempts as it finishes, in scene
-    order; ``progress(done, total, what)`` is told of each."""
+    """Run the scenes (in ``workers`` processes when more than one; ``loader``: how each worker
+    loads the knowledge base) and store each scene's attempts as it finishes, in scene order;
+    ``progress(done, total, what)`` is told of each."""
     jobs = [(settings, i, scene, tables, histories.get(i, {})) for i, scene in scenes]
     done: list[SceneRun] = []
 
@@ -214,20 +201,7 @@ def run_scenes(kb, reasoner, store: TrialStore, settings: RunSettings, tables: d
         if progress:
             progress(len(done), len(jobs), f"scene {run.id}: {run.result}")
 
-    if workers <= 1 or len(jobs) < 2:
-        for job in jobs:
-            finished(run_scene(kb, reasoner, *job))
-        return done
-    pool = ProcessPoolExecutor(max_workers=min(workers, os.cpu_count() or 1, len(jobs)), initializer=_start_worker,
-                               initargs=(loader,))
-    try:
-        for run in pool.map(_run_in_worker, jobs):
-            finished(run)
-    except BaseException:  # Ctrl-C or a failure: what is stored stays; drop the rest at once
-        pool.shutdown(wait=False, cancel_futures=True)
-        raise
-    pool.shutdown()
-    return done
+    return run_jobs(_run_job, jobs, {"kb": kb, "reasoner": reasoner}, workers, loader, finished, with_reasoner=True)
 
 
 def stored_scenes(store: TrialStore, run_id: str) -> set[int]:

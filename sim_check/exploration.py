@@ -17,9 +17,7 @@ same trials whatever the number of workers.
 
 from __future__ import annotations
 
-import os
 import zlib
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from datetime import datetime, timezone
 
@@ -29,6 +27,7 @@ from engine.scenes import Scene
 from engine.trials import UNTRIED, Trial
 
 from .params import load_physics
+from .workers import Loader, run_jobs
 
 #: The steps a training trial executes: approach, extend, grasp, retract.
 PICK_UP_STEPS = 4
@@ -141,48 +140,28 @@ def label(pick_up, training: dict) -> Label:
 
 # --- running, in this process or in workers ---------------------------------------------------
 
-_WORKER: dict = {}  # what a worker process simulates with: the knowledge base, the labelling thresholds
-
-
-def _start_worker(loader: tuple) -> None:
-    from engine.kb import load_kb
-
-    root, descriptors, rules, cache_dir = loader
-    kb = load_kb(root, descriptors, rules, cache_dir=cache_dir)
-    _WORKER.update(kb=kb, training=load_physics(kb.root)["training"])
-
-
-def _run(kb, training: dict, planned: PlannedTrial) -> ExploredTrial:
+def _run(state: dict, planned: PlannedTrial) -> ExploredTrial:
     from .simulate import simulate_pick_up
 
+    kb = state["kb"]
+    training = state.setdefault("training", load_physics(kb.root)["training"])  # read once per process
     outcome = simulate_pick_up(kb, planned.scene, planned.steps, seed=planned.seed, noisy=True)
     return ExploredTrial(planned, label(outcome, training), outcome.failed_step, outcome.slip, outcome.turn,
                          outcome.simulated_seconds, outcome.wall_seconds)
 
 
-def _run_in_worker(planned: PlannedTrial) -> ExploredTrial:
-    return _run(_WORKER["kb"], _WORKER["training"], planned)
+def explore(kb, planned: list[PlannedTrial], workers: int = 1, loader: Loader | None = None, progress=None) -> list[ExploredTrial]:
+    """Run the planned trials, in ``workers`` processes when more than one (``loader``: how each
+    worker loads the knowledge base); results in plan order. ``progress(done, total)`` is
+    called as trials finish."""
+    done = []
 
+    def finished(result: ExploredTrial) -> None:
+        done.append(result)
+        if progress:
+            progress(len(done), len(planned))
 
-def explore(kb, planned: list[PlannedTrial], workers: int = 1, loader: tuple | None = None, progress=None) -> list[ExploredTrial]:
-    """Run the planned trials, in ``workers`` processes when more than one (``loader``: the
-    arguments each worker loads the knowledge base with); results in plan order.
-    ``progress(done, total)`` is called as trials finish."""
-    results: list[ExploredTrial] = []
-    if workers <= 1 or len(planned) < 2:
-        training = load_physics(kb.root)["training"]
-        for planned_trial in planned:
-            results.append(_run(kb, training, planned_trial))
-            if progress:
-                progress(len(results), len(planned))
-        return results
-    workers = min(workers, os.cpu_count() or 1, len(planned))
-    with ProcessPoolExecutor(max_workers=workers, initializer=_start_worker, initargs=(loader,)) as pool:
-        for result in pool.map(_run_in_worker, planned, chunksize=4):
-            results.append(result)
-            if progress:
-                progress(len(results), len(planned))
-    return results
+    return run_jobs(_run, planned, {"kb": kb}, workers, loader, finished, chunksize=4)
 
 
 def catalogue_trials(results: list[ExploredTrial], when: str | None = None) -> list[Trial]:

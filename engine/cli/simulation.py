@@ -243,9 +243,7 @@ def _explore(reasoner: Reasoner, args, store: TrialStore) -> tuple[dict, list[st
     planned = plan_trials(reasoner, args.seed, ids)
     if not planned:
         raise KBError(f"--scenes {args.scenes}: no training scene has these ids")
-    rules = list(args.rules) + [pack_file(args.kb, name) for name in args.pack]
-    loader = (reasoner.kb.root, list(args.descriptors), rules, args.cache_dir)
-    results = explore(reasoner.kb, planned, workers, loader, progress=ProgressBar("self-exploration"))
+    results = explore(reasoner.kb, planned, workers, _loader(reasoner, args), progress=ProgressBar("self-exploration"))
     added = store.record_all(catalogue_trials(results))
     labelled = [r for r in results if r.label.score is not None]
     by_score = {score: sum(1 for r in labelled if r.label.score == score) for score in (0, 1, 2)}
@@ -270,6 +268,14 @@ def _explore(reasoner: Reasoner, args, store: TrialStore) -> tuple[dict, list[st
              f"{len(labelled)} trials (" + ", ".join(f"step {n}: {v['agree']}/{v['trials']}" for n, v in by_step.items()) + ")",
              f"simulated {simulated:.0f} s of physics in {wall:.0f} s of the workers' time"]
     return record, lines
+
+
+def _loader(reasoner: Reasoner, args):
+    """How a worker process loads the knowledge base this command was given."""
+    from sim_check.workers import Loader
+
+    rules = list(args.rules) + [pack_file(args.kb, name) for name in args.pack]
+    return Loader.of(reasoner.kb, args.descriptors, rules, args.cache_dir, args.allow_scripts)
 
 
 def _compare(reasoner: Reasoner, tables) -> tuple[dict, list[str]]:
@@ -324,11 +330,9 @@ def cmd_evaluate(reasoner: Reasoner, args) -> dict:
         entries = {e.id: e.scene for e in derive_catalogue(reasoner, settings.set).scenes}
         done = stored_scenes(store, run_id)
         remaining = [(i, entries[i]) for i in settings.scenes if i not in done]
-        rules = list(args.rules) + [pack_file(args.kb, name) for name in args.pack]
-        loader = (reasoner.kb.root, list(args.descriptors), rules, args.cache_dir, args.allow_scripts)
         started = time.perf_counter()
         try:
-            run_scenes(reasoner.kb, reasoner, store, settings, tables, histories, remaining, args.workers, loader,
+            run_scenes(reasoner.kb, reasoner, store, settings, tables, histories, remaining, args.workers, _loader(reasoner, args),
                        progress=ProgressBar(f"run {run_id}" + (f" (resumed, {len(done)} scenes stored)" if done else "")))
         except (KeyboardInterrupt, BrokenProcessPool) as error:  # Ctrl-C, or a worker process killed
             stored = len(stored_scenes(store, run_id))

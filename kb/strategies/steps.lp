@@ -69,5 +69,9 @@ candidate(8, retract(M)) :- sc(_, _, _, _, A), valid(A, M), obs_kind(M, retract)
 
 % --- what survives -------------------------------------------------------------------------
 option(N, V) :- candidate(N, V), not rejected(N, V, _, _).
+% A rejected value lifted (manip simcheck --all): an option anyway, so that physics can judge
+% the strategies that use it. Off in every other query.
+#external lifted(N, V) : candidate(N, V).
+option(N, V) :- candidate(N, V), lifted(N, V).
 has_option(N) :- option(N, _).
 impossible_at(N) :- sc(_, _, _, _, _), step(N), not has_option(N).
