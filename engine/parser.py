@@ -101,14 +101,14 @@ def get_parser() -> argparse.ArgumentParser:
     simcheck.add_argument("--steps", metavar="'STEP1 | ... | STEP8'",
                           help="execute these 8 step values (terms) instead; the reasoner's verdict on them is shown")
     simcheck.add_argument("--all", action="store_true",
-                          help="every scene of --set: its rank-1 strategy and a sample of rejected candidates")
+                          help="every scene of --set: its rank-1 strategy and, for every step value the reasoner "
+                               "rejects there, the best strategy that uses it (exit status 1 if physics disagrees)")
     simcheck.add_argument("--tap", action="store_true",
                           help="tap every surface configuration (of --object) and compare with rules 9 and 30 (Figure 4-7)")
     simcheck.add_argument("--set", default="experiment", help="catalogue for --all (default: experiment)")
     simcheck.add_argument("--scenes", metavar="IDS", help="with --all: only these catalogue ids, e.g. 4,10,31")
-    simcheck.add_argument("--rejected", type=int, default=12, metavar="N",
-                          help="with --all: how many rejected candidates to sample (default: 12)")
-    simcheck.add_argument("--seed", type=int, default=0, help="seed of the perception noise and the sample (default: 0)")
+    simcheck.add_argument("--workers", type=int, default=1, metavar="N", help="with --all: processes the checks run in (default: 1)")
+    simcheck.add_argument("--seed", type=int, default=0, help="seed of the perception noise (default: 0)")
     simcheck.add_argument("--noisy", action="store_true", help="perception noise on (kb/sim/physics.yaml noise)")
     simcheck.add_argument("--render", type=Path, metavar="DIR", help="save PNG snapshots of the run's key moments to DIR")
     _db(simcheck)

@@ -1,47 +1,60 @@
 """Physics against the symbolic verdict: one strategy checked in simulation, or every scene of
-a catalogue (its rank-1 strategy and a sample of the candidates the reasoner rejects).
+a catalogue — its rank-1 strategy and, for every step value the reasoner rejects there, the
+best-ranked strategy that uses that value with its rejection lifted (every other step
+consistent with it); for an impossible scene, the rejected values of the impossible step.
 
 A check *agrees* when physics delivers what the reasoner calls feasible, and does not deliver
-what it rejects. The verdict always comes from the simulation (:mod:`sim_check.execute`).
+what it rejects. The verdict always comes from the simulation (:func:`sim_check.execute.verdict`).
+Rejections physics cannot judge — social criteria and the thesis's wording conventions,
+``agreement.unjudged`` of kb/sim/physics.yaml — are listed with their reason, not executed.
 """
 
 from __future__ import annotations
 
-import random
+from collections import defaultdict
 from dataclasses import dataclass, field
 
 from engine.catalogue import derive_catalogue
-from engine.ranking import rank_plan
+from engine.ranking import rank, rank_plan
 from engine.scenes import Scene
-from engine.strategies import plan as plan_scene
+from engine.strategies import Plan, lifted_plan, plan as plan_scene
 
 from .execute import Outcome
 from .params import load_physics
 from .simulate import simulate
+from .workers import Loader, run_jobs
+
+
+@dataclass(frozen=True)
+class PlannedCheck:
+    """A strategy to execute and what the reasoner says of it."""
+
+    catalogue_id: int | None
+    scene: Scene
+    steps: tuple                      # the 8 typed step values
+    symbolic: str                     # "feasible" or "rejected"
+    rank: int | None = None           # a feasible strategy's rank
+    reasons: tuple[str, ...] = ()     # a rejected one's labels (the lifted value's, and any clash)
+    changed_step: int | None = None   # a rejected one: the step whose rejected value it uses
 
 
 @dataclass
 class SimCheck:
     """One strategy executed in simulation, and whether physics agrees with the reasoner."""
 
-    scene: Scene
-    steps: tuple                      # the 8 typed step values executed
-    symbolic: str                     # "feasible" (with its rank) or "rejected"
-    rank: int | None
-    reasons: list[str]                # for a rejected candidate: the labels that reject it
+    planned: PlannedCheck
     outcome: Outcome
-    catalogue_id: int | None = None
-    changed_step: int | None = None   # a rejected candidate: the step whose value was swapped in
 
     @property
     def agrees(self) -> bool:
-        return self.outcome.success == (self.symbolic == "feasible")
+        return self.outcome.success == (self.planned.symbolic == "feasible")
 
     def record(self) -> dict:
         """The check as JSON (the stable shape of ``manip simcheck --json``)."""
-        outcome = self.outcome
-        return {"id": self.catalogue_id, "scene": self.scene.scope(), "steps": [str(value) for value in self.steps], "symbolic": self.symbolic,
-                "rank": self.rank, "reasons": self.reasons, "changed_step": self.changed_step,
+        outcome, planned = self.outcome, self.planned
+        return {"id": planned.catalogue_id, "scene": planned.scene.scope(), "steps": [str(v) for v in planned.steps],
+                "symbolic": planned.symbolic, "rank": planned.rank, "reasons": list(planned.reasons),
+                "changed_step": planned.changed_step,
                 "physics": {"verdict": outcome.final, "detail": outcome.detail, "expected": outcome.expected,
                             "delivered": outcome.success, "failed_step": outcome.failed_step,
                             "position": outcome.position,
@@ -50,9 +63,25 @@ class SimCheck:
                 "agrees": self.agrees}
 
 
+@dataclass(frozen=True)
+class NotChecked:
+    """A rejected value no check executes: unjudged (with why) or no strategy can use it."""
+
+    catalogue_id: int
+    scene: Scene
+    step: int
+    value: str
+    labels: tuple[str, ...]
+    why: str
+
+    def record(self) -> dict:
+        return {"id": self.catalogue_id, "scene": self.scene.scope(), "step": self.step, "value": self.value,
+                "labels": list(self.labels), "why": self.why}
+
+
 @dataclass
 class AgreementReport:
-    """Every check of a catalogue run, and the share that agrees."""
+    """Every check of a catalogue run, the rejections left unchecked, and the shares that agree."""
 
     set_name: str
     seed: int
@@ -60,6 +89,8 @@ class AgreementReport:
     feasible: list[SimCheck] = field(default_factory=list)
     rejected: list[SimCheck] = field(default_factory=list)
     impossible_scenes: list[int] = field(default_factory=list)
+    unjudged: list[NotChecked] = field(default_factory=list)
+    unusable: list[NotChecked] = field(default_factory=list)
 
     @staticmethod
     def share(checks: list[SimCheck]) -> float | None:
@@ -68,94 +99,148 @@ class AgreementReport:
     def disagreements(self) -> list[SimCheck]:
         return [c for c in self.feasible + self.rejected if not c.agrees]
 
+    def by_label(self) -> dict[str, list[SimCheck]]:
+        """The rejected checks of each label (a check counts for every label it tests)."""
+        labels: dict[str, list[SimCheck]] = defaultdict(list)
+        for check in self.rejected:
+            for label in check.planned.reasons:
+                labels[label].append(check)
+        return dict(sorted(labels.items()))
+
+    def unjudged_labels(self) -> dict[str, tuple[int, str]]:
+        """Each unjudged label: how many rejections it left unchecked, and why."""
+        counts: dict[str, list] = {}
+        for item in self.unjudged:
+            for label in item.labels:
+                entry = counts.setdefault(label, [0, item.why])
+                entry[0] += 1
+        return {label: (count, why) for label, (count, why) in sorted(counts.items())}
+
     def record(self) -> dict:
+        def summary(checks):
+            return {"checked": len(checks), "agree": sum(c.agrees for c in checks), "share": self.share(checks)}
+
         return {"set": self.set_name, "seed": self.seed, "noisy": self.noisy,
-                "feasible": {"checked": len(self.feasible), "agree": sum(c.agrees for c in self.feasible),
-                             "share": self.share(self.feasible)},
-                "rejected": {"checked": len(self.rejected), "agree": sum(c.agrees for c in self.rejected),
-                             "share": self.share(self.rejected)},
+                "feasible": summary(self.feasible), "rejected": summary(self.rejected),
+                "by_label": {label: summary(checks) for label, checks in self.by_label().items()},
+                "unjudged": {label: {"rejections": count, "why": why} for label, (count, why) in self.unjudged_labels().items()},
                 "impossible_scenes": self.impossible_scenes,
+                "not_checked": [item.record() for item in self.unjudged + self.unusable],
                 "checks": [c.record() for c in self.feasible + self.rejected]}
 
 
-def check_ranked(kb, reasoner, scene: Scene, store, tables, rank: int = 1, seed: int = 0, noisy: bool = False,
+def check_ranked(kb, reasoner, scene: Scene, store, tables, rank_number: int = 1, seed: int = 0, noisy: bool = False,
                  snapshots=None, plan=None) -> SimCheck:
-    """Execute the scene's rank-``rank`` strategy in simulation."""
+    """Execute the scene's rank-``rank_number`` strategy in simulation."""
     plan = plan or plan_scene(reasoner, scene)
-    ranked = rank_plan(reasoner, plan, store, tables)
-    chosen = ranked[rank - 1]
-    steps = chosen.strategy.values()
-    outcome = simulate(kb, plan.scene, steps, seed=seed, noisy=noisy, snapshots=snapshots)
-    return SimCheck(plan.scene, steps, "feasible", chosen.rank, [], outcome)
+    chosen = rank_plan(reasoner, plan, store, tables)[rank_number - 1]
+    planned = PlannedCheck(None, plan.scene, chosen.strategy.values(), "feasible", chosen.rank)
+    return SimCheck(planned, simulate(kb, plan.scene, planned.steps, seed=seed, noisy=noisy, snapshots=snapshots))
 
 
 def check_given(kb, scene: Scene, steps: tuple, feasible: bool, reasons: list[str],
                 seed: int = 0, noisy: bool = False, snapshots=None) -> SimCheck:
     """Execute any 8 (typed) step values whose symbolic verdict is already known."""
-    outcome = simulate(kb, scene, steps, seed=seed, noisy=noisy, snapshots=snapshots)
-    return SimCheck(scene, tuple(steps), "feasible" if feasible else "rejected", None, reasons, outcome)
+    planned = PlannedCheck(None, scene, tuple(steps), "feasible" if feasible else "rejected", None, tuple(reasons))
+    return SimCheck(planned, simulate(kb, scene, planned.steps, seed=seed, noisy=noisy, snapshots=snapshots))
 
 
-def unjudged_labels(kb, physics: dict, support: str) -> set[str]:
-    """The labels whose rejections physics cannot judge on this support
-    (``agreement.unjudged`` of kb/sim/physics.yaml)."""
-    kind = next(e.get("type") for e in kb.descriptors.supports if e.name == support)
-    return {entry["label"] for entry in physics["agreement"]["unjudged"] if entry.get("support_type") in (None, kind)}
-
-
-def rejected_candidates(plan, best: tuple, unjudged: set[str]) -> list[tuple[int, object, str]]:
-    """Strategies the reasoner rejects, one step away from the rank-1 one: (step, the rejected
-    value swapped in, the label that rejects it). Left out: approaches (physics does not judge
-    a direction the reasoner forbids for social reasons, humans from the front) and the
-    ``unjudged`` labels."""
-    seen, candidates = set(), []
-    for rejection in plan.rejections:
-        value = rejection.value
-        if (rejection.step in (1, 5) or rejection.reason.label in unjudged or value == best[rejection.step - 1]
-                or (rejection.step, value) in seen):
+def unjudged_reason(physics: dict, support_type: str, label: str, detail: tuple) -> str | None:
+    """Why physics does not judge a rejection (``agreement.unjudged``), or None when it does.
+    An entry may name a term the rejection's detail must hold and the support type it is for."""
+    for entry in physics["agreement"]["unjudged"]:
+        if entry["label"] != label or entry.get("support_type") not in (None, support_type):
             continue
-        seen.add((rejection.step, value))
-        candidates.append((rejection.step, value, rejection.reason.label))
-    return candidates
+        if entry.get("detail") and entry["detail"] not in {str(d) for d in detail}:
+            continue
+        return entry["why"]
+    return None
 
 
-def run_agreement(kb, reasoner, set_name: str, store, tables, rejected_sample: int = 12, seed: int = 0,
-                  noisy: bool = False, scene_ids: set[int] | None = None, progress=None,
-                  rejected_progress=None, snapshots_for=None) -> AgreementReport:
-    """Every scene of the catalogue ``set_name`` (or those of ``scene_ids``): its rank-1
-    strategy in simulation, and a seeded sample of ``rejected_sample`` rejected candidates drawn
-    over all scenes. ``progress(done, total, what)`` and ``rejected_progress`` are told of each
-    check; ``snapshots_for(name)`` gives each check its Snapshots (or None)."""
-    pictures = snapshots_for or (lambda name: None)
+def rejected_values(plan: Plan) -> dict[tuple[int, object], list]:
+    """Each rejected (step, value) of a scene and its rejections; for an impossible scene,
+    those of its impossible steps only (no other value can make it possible)."""
+    found: dict[tuple[int, object], list] = {}
+    for rejection in plan.rejections:
+        if plan.impossible and rejection.step not in plan.impossible_steps:
+            continue
+        found.setdefault((rejection.step, rejection.value), []).append(rejection)
+    return found
+
+
+def plan_checks(kb, reasoner, set_name: str, store, tables, scene_ids: set[int] | None = None,
+                progress=None) -> tuple[list[PlannedCheck], AgreementReport]:
+    """Every check of the catalogue ``set_name`` (or of the scenes ``scene_ids``), in catalogue
+    order, and the report they will fill (its impossible scenes and unchecked rejections
+    already in). ``progress(done, total, what)`` is told of each scene."""
     physics = load_physics(kb.root)
+    supports = {entry.name: entry.get("type") for entry in kb.descriptors.supports}
     catalogue = derive_catalogue(reasoner, set_name)
-    report = AgreementReport(set_name, seed, noisy)
+    report = AgreementReport(set_name, 0, False)
     entries = [e for e in catalogue.scenes if scene_ids is None or e.id in scene_ids]
-    pool = []
+    planned: list[PlannedCheck] = []
     for index, entry in enumerate(entries, start=1):
-        s = entry.scene
-        scene = s
-        plan = plan_scene(reasoner, scene)
+        plan = plan_scene(reasoner, entry.scene)
+        scene = plan.scene
         if plan.impossible:
             report.impossible_scenes.append(entry.id)
-            if progress:
-                progress(index, len(entries), f"scene {entry.id}: impossible")
-            continue
-        check = check_ranked(kb, reasoner, scene, store, tables, seed=seed, noisy=noisy, plan=plan,
-                             snapshots=pictures(f"scene-{entry.id:02d}-rank-1"))
-        check.catalogue_id = entry.id
-        report.feasible.append(check)
+        else:
+            best = rank_plan(reasoner, plan, store, tables)[0]
+            planned.append(PlannedCheck(entry.id, scene, best.strategy.values(), "feasible", best.rank))
+        executions = store.executions(scene) if store is not None else {}
+        for (step, value), rejections in rejected_values(plan).items():
+            labels = tuple(dict.fromkeys(r.reason.label for r in rejections))
+            judged = [r.reason.label for r in rejections
+                      if unjudged_reason(physics, supports.get(scene.support), r.reason.label, r.reason.detail) is None]
+            if not judged:
+                why = unjudged_reason(physics, supports.get(scene.support), labels[0], rejections[0].reason.detail)
+                report.unjudged.append(NotChecked(entry.id, scene, step, str(value), labels, why))
+                continue
+            lifted, clashes = lifted_plan(reasoner, scene, step, value)
+            if not lifted.strategies:
+                report.unusable.append(NotChecked(entry.id, scene, step, str(value), labels,
+                                                  "no strategy can use it: another step has no option"))
+                continue
+            best = rank(reasoner, lifted, tables, executions)[0]
+            reasons = tuple(dict.fromkeys(judged + [str(label) for label, _ in clashes]))
+            planned.append(PlannedCheck(entry.id, scene, best.strategy.values(), "rejected", None, reasons, step))
         if progress:
-            progress(index, len(entries), f"scene {entry.id}: {check.outcome.final}")
-        unjudged = unjudged_labels(kb, physics, plan.scene.support)
-        pool.extend((entry.id, plan.scene, check.steps, candidate) for candidate in rejected_candidates(plan, check.steps, unjudged))
-    sample = random.Random(seed).sample(pool, min(rejected_sample, len(pool)))
-    for index, (catalogue_id, scene, best, (step, value, label)) in enumerate(sample, start=1):
-        steps = best[:step - 1] + (value,) + best[step:]
-        check = check_given(kb, scene, steps, False, [label], seed=seed, noisy=noisy,
-                            snapshots=pictures(f"scene-{catalogue_id:02d}-step-{step}-rejected"))
-        check.catalogue_id, check.changed_step = catalogue_id, step
-        report.rejected.append(check)
-        if rejected_progress:
-            rejected_progress(index, len(sample), f"scene {catalogue_id}, step {step}: {check.outcome.final}")
+            progress(index, len(entries), f"scene {entry.id}: {'impossible' if plan.impossible else 'planned'}")
+    return planned, report
+
+
+def _execute(state: dict, job: tuple) -> SimCheck:
+    planned, seed, noisy, render = job
+    snapshots = None
+    if render is not None:
+        from .render import Snapshots
+
+        what = "rank-1" if planned.symbolic == "feasible" else f"step-{planned.changed_step}-rejected-{_slug(planned.steps[planned.changed_step - 1])}"
+        snapshots = Snapshots(render / f"scene-{planned.catalogue_id:02d}-{what}")
+    return SimCheck(planned, simulate(state["kb"], planned.scene, planned.steps, seed=seed, noisy=noisy, snapshots=snapshots))
+
+
+def _slug(value) -> str:
+    return "".join(c if c.isalnum() else "-" for c in str(value)).strip("-")
+
+
+def run_agreement(kb, reasoner, set_name: str, store, tables, seed: int = 0, noisy: bool = False,
+                  scene_ids: set[int] | None = None, workers: int = 1, loader: Loader | None = None,
+                  plan_progress=None, progress=None, render=None) -> AgreementReport:
+    """Every check of the catalogue ``set_name`` (or of ``scene_ids``) executed, in
+    ``workers`` processes when more than one; ``progress(done, total, what)`` is told of each
+    check; ``render`` (a directory) gives each check a folder of pictures."""
+    planned, report = plan_checks(kb, reasoner, set_name, store, tables, scene_ids, plan_progress)
+    report.seed, report.noisy = seed, noisy
+    done = []
+
+    def finished(check: SimCheck) -> None:
+        done.append(check)
+        planned_check = check.planned
+        (report.feasible if planned_check.symbolic == "feasible" else report.rejected).append(check)
+        if progress:
+            which = "rank 1" if planned_check.symbolic == "feasible" else f"step {planned_check.changed_step} rejected"
+            progress(len(done), len(planned), f"scene {planned_check.catalogue_id}, {which}: {check.outcome.final}")
+
+    run_jobs(_execute, [(p, seed, noisy, render) for p in planned], {"kb": kb}, workers, loader, finished)
     return report

@@ -15,7 +15,7 @@ from typing import Sequence
 
 import numpy as np
 
-from engine.answers import ENDS, TOP, Grasp, Release
+from engine.answers import ENDS, TOP, Extend, Grasp, Release
 
 from ._pybullet import pb
 from .units import inches, metres
@@ -272,8 +272,8 @@ class _Runner:
         height = centre[2]
         if value.target == TOP:
             height = high[2] - min(1.0, (high[2] - low[2]) / 4)
-        elif value.target == ENDS:
-            height = low[2] + min(1.5, (high[2] - low[2]) / 2)
+        elif value.target == ENDS:  # low on the ends, the palms' lower edges just clear of what it rests on
+            height = low[2] + self.world.physics["hands"]["palm"][1] / 2 + 0.03
         base = np.array([centre[0], centre[1], height])
         return {"left": (base + left * (spread + palm_half + clearance), palm_facing(-left)),
                 "right": (base - left * (spread_other + palm_half + clearance), palm_facing(left))}
@@ -287,7 +287,8 @@ class _Runner:
         """A power grab's hand pose: the U's fingers straddle the member, the palm against it.
         A hung rope is taken sideways at its middle; a ring (or handle) from outside it, at the
         first of these sides where the hand is clear of the rest of the object: the robot's,
-        above, the side it sticks out to, below."""
+        above (not when the hand rises to it: an upward extension), the side it sticks out to,
+        below."""
         world = self.world
         heading = math.radians(world.base_place.facing)
         forward = np.array([math.cos(heading), math.sin(heading), 0.0])
@@ -308,8 +309,9 @@ class _Runner:
         else:
             others = [world.part_points(name, surface=True) + self.perception.object_offset
                       for name in world.obj.part_names() if name != part]
-            point, approach, axis = _ring_grab(points, np.vstack(others) if others else np.zeros((0, 3)),
-                                               [-forward, np.array([0.0, 0.0, 1.0]), side, np.array([0.0, 0.0, -1.0])],
+            rising = isinstance(self.values[1], Extend) and self.values[1].direction == "upward"
+            sides = [-forward] + ([] if rising else [np.array([0.0, 0.0, 1.0])]) + [side, np.array([0.0, 0.0, -1.0])]
+            point, approach, axis = _ring_grab(points, np.vstack(others) if others else np.zeros((0, 3)), sides,
                                                world.physics["hands"]["palm"][0] / 2 + 0.5)
             radius = 0.5
         palm_half = world.physics["hands"]["palm"][2] / 2
@@ -323,16 +325,36 @@ class _Runner:
         if not all(self.world.reachable(side, position) for side, (position, _) in contact.items()):
             return False, "the grasp's target lies outside the safe range H or the arms' reach"
         # clear of the fingers (they stick out of the palm), first in front of the object, level
-        # with the goal, then in to the goal (as near as the arms allow)
+        # with the goal (forward) or below the object (upward), then in to the goal
+        world = self.world
         goals = self._with_bias(self._grasp_poses(self.grasp, clearance=3.0))
         self.hands_used = sorted(goals)
-        heading = math.radians(self.world.base_place.facing)
+        heading = math.radians(world.base_place.facing)
         forward = np.array([math.cos(heading), math.sin(heading), 0.0])
-        nearest = float(np.min(self.perceived_points() @ forward)) - self.world.physics["hands"]["palm"][2] - 3.0
-        staging = {side: (position - forward * max(0.0, float(position @ forward) - nearest), orientation)
-                   for side, (position, orientation) in goals.items()}
-        self.world.move_hands(staging)
-        self.world.move_hands(goals)
+        margin = world.physics["hands"]["palm"][2] + 3.0
+
+        def in_front(poses, points):
+            """The poses pulled back toward the robot until in front of ``points``."""
+            nearest = float(np.min(points @ forward)) - margin
+            return {side: (position - forward * max(0.0, float(position @ forward) - nearest), orientation)
+                    for side, (position, orientation) in poses.items()}
+
+        if value.direction != "upward":
+            world.move_hands(in_front(goals, self.perceived_points()))
+            world.move_hands(goals)
+            return True, f"hands extended ({value})"
+        # upward: the hands rise the last ``rise`` inches to the grasp: they go down in front of
+        # the object and its support, in under the grasp, then up
+        rise = world.physics["hands"]["rise"]
+        under = {side: (position - [0, 0, rise], orientation) for side, (position, orientation) in goals.items()}
+        if any(position[2] < world.reach[0] for position, _ in under.values()):
+            return False, "the hands cannot rise to the grasp from inside the safe range H"
+        support = world.support_points()
+        for poses in (in_front(under, np.vstack([self.perceived_points(), support])), under, goals):
+            world.move_hands(poses)
+        blocked = max(float(np.linalg.norm(world.hand_position(side) - world.hands[side].position)) for side in goals)
+        if blocked > 1.0:
+            return False, f"the hands could not rise to the object: something under it stopped them {blocked:.1f} in short"
         return True, f"hands extended ({value})"
 
     def close_grasp(self, value) -> tuple[bool, str]:
@@ -346,6 +368,10 @@ class _Runner:
                 return False, f"the hand closed on nothing: the {part or value.target} is not within its fingers"
             world.step(0.3)
             return True, f"power grab closed on the {part}"
+        if value.target == ENDS:
+            pushed, detail = self._push_across(value)
+            if not pushed:
+                return False, detail
         goals = self._grasp_poses(value, clearance=-0.6)  # press into the surfaces
         world.press(["left", "right"])
         reachable = world.move_hands(self._with_bias(goals), speed=world.physics["hands"]["speed"] / 2)
@@ -357,6 +383,34 @@ class _Runner:
             return False, f"only {', '.join(touched) or 'no'} palm touches the object"
         return True, "both palms press the object"
 
+    def _push_across(self, value) -> tuple[bool, str]:
+        """Push and Collect's push (Table 4.2: one hand pushes the object across a surface to
+        the other): the left hand presses the object's end and pushes it ``push_distance``
+        toward the right hand, which waits that far beyond the other end. Physics says whether
+        it slid across its support (rule 6) — it may rest on none, or tip instead."""
+        world = self.world
+        hands = world.physics["hands"]
+        push = hands["push_distance"]
+        toward = -self._grasp_axis()  # from the left hand to the right
+        # the fingertips (they stand out of the palm) just off the ends
+        goals = self._with_bias(self._grasp_poses(value, clearance=hands["finger_length"] + 0.2))
+        waiting = {"left": goals["left"], "right": (goals["right"][0] + toward * push, goals["right"][1])}
+        world.move_hands(waiting)
+        if not world.touching(world.support_bodies):
+            return False, "the object rests on no surface to push it across (rule 6)"
+        before_position, before_rotation = world.object_position(), world.object_rotation()
+        world.press(["left"])
+        world.move_hands({"left": (world.hands["left"].position + toward * (push + 0.2), world.hands["left"].orientation)},
+                         speed=hands["speed"] / 2)
+        world.step(0.2)
+        slid = float((world.object_position() - before_position) @ toward)
+        tilt = world.tipped_since(before_rotation)
+        if tilt > hands["push_tilt"]:
+            return False, f"pushed at its end, the object tipped {tilt:.0f} deg instead of sliding across its support"
+        if slid < push / 2 or not world.touching(world.support_bodies):
+            return False, f"the object did not slide across its support (it moved {slid:.1f} in)"
+        return True, f"pushed {slid:.1f} in across its support"
+
     def _holding(self) -> bool:
         """The hands hold the object: a closed grab, or palms in contact with it."""
         world = self.world
@@ -365,12 +419,9 @@ class _Runner:
 
     def retract_with_object(self, value) -> tuple[bool, str]:
         world = self.world
-        maneuver = value.maneuver
         lift = world.physics["robot"]["lift"]
         before = world.object_position()
-        if world.hanging:
-            world.unhook()
-        direction = -1 if "downward" in maneuver else 1
+        direction = -1 if world.maneuver_direction(value.maneuver) == "downward" else 1
         # lift (or lower) by `lift`, then on until the object clears its support, within H
         clear = False
         for _ in range(8):
@@ -378,12 +429,15 @@ class _Runner:
                      for side in self.hands_used}
             within = world.move_hands(goals, speed=world.physics["hands"]["speed"] / 2)
             world.step(0.3)
-            clear = not world.touching(world.support_bodies + [world.floor])
+            clear = not world.touching(world.support_bodies + [world.floor]) and not world.hanging
             if clear or not within or not self._holding():
                 break
         moved = world.object_position() - before
         if not self._holding() or not clear:
-            return False, "the object stayed behind or slipped out of the hands" + ("" if clear else " (it still rests on its support)")
+            return False, "the object stayed behind or slipped out of the hands" + (
+                "" if clear else " (its support still holds it)")
+        if moved[2] * direction < 1.0:
+            return False, f"the hands did not take the object {'down' if direction < 0 else 'up'} ({moved[2]:+.1f} in)"
         return True, f"the object came away with the hands ({moved[2]:+.1f} in)"
 
     def extend_to_receiver(self, value) -> tuple[bool, str]:

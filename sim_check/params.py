@@ -35,20 +35,23 @@ PHYSICS = {
         "palm": Field("vector", required=True), "finger_length": Field("positive", required=True),
         "finger_thickness": Field("positive", required=True), "drive_force": Field("positive", required=True),
         "press_force": Field("positive", required=True), "grip_force": Field("positive", required=True),
-        "speed": Field("positive", required=True), "reach": Field("positive", required=True)}),
+        "speed": Field("positive", required=True), "reach": Field("positive", required=True),
+        "push_distance": Field("positive", required=True), "push_tilt": Field("positive", required=True),
+        "rise": Field("positive", required=True)}),
     "rope": Field("mapping", required=True, schema={"link_length": Field("positive", required=True)}),
     "receiver_capabilities": Field("mapping", required=True, schema=CAPABILITIES),
     "receivers": Field("dict", required=True, item=Field("mapping", schema={
         "body": Field("dict", item=Field("mapping", schema={"box": Field("size"), "cylinder": Field("size", length=2)})),
         **CAPABILITIES})),
     "scene": Field("mapping", required=True, schema={"edge_inset": Field("number", required=True)}),
+    "hanging_support": Field("mapping", required=True, schema={"release_force": Field("positive", required=True)}),
     "robot": Field("mapping", required=True, schema={
         "base_radius": Field("positive", required=True), "base_height": Field("positive", required=True),
         "shoulder_height": Field("positive", required=True), "shoulder_width": Field("positive", required=True),
         "approach_distance": Field("positive", required=True), "delivery_distance": Field("positive", required=True),
         "lift": Field("positive", required=True)}),
     "agreement": Field("mapping", required=True, schema={"unjudged": Field("list", required=True, item=Field("mapping", schema={
-        "label": Field("text", required=True), "why": Field("text", required=True),
+        "label": Field("text", required=True), "why": Field("text", required=True), "detail": Field("text"),
         "support_type": Field("enum", choices=("surface", "hanging"))}))}),
     "noise": Field("mapping", required=True, schema={
         "object_position": Field("number", required=True), "hand_position": Field("number", required=True)}),

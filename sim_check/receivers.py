@@ -128,8 +128,9 @@ class Cavity(Capability):
 
 @dataclass
 class Arms(Capability):
-    """Two horizontal rods ``arm_gap`` apart, reaching ``length`` forward from the body's front
-    at ``height``, each ending in a ball."""
+    """Two horizontal rods with ``arm_gap`` of clear space between them (what an object laid
+    across must span, criterion(xylo_lay_across)), reaching ``length`` forward from the body's
+    front at ``height``, each ending in a ball."""
 
     mode: ClassVar[str] = "onto_arms"
     section: ClassVar[str] = "arms"
@@ -139,7 +140,7 @@ class Arms(Capability):
         gap, radius, length = receiving["arm_gap"], receiving.get("rod_diameter", 1.5) / 2, self.spec["length"]
         front = place.front()
         for name, sign in (("arm_left", 1), ("arm_right", -1)):
-            root = self.root(sign * gap / 2)
+            root = self.root(sign * (gap / 2 + radius))
             self.bodies[name] = static_cylinder(client, radius, length, root + front * length / 2, front, material)
             self.bodies[name + "_tip"] = static_sphere(client, self.spec["tip_diameter"] / 2, root + front * length)
             self.receiver.rods.append(Rod(name, self.bodies[name], self.bodies[name + "_tip"], root, root + front * length))

@@ -51,7 +51,9 @@ class World:
     base: int
     base_place: Place
     hands: dict[str, Hand]
-    hanging: list[int] = field(default_factory=list)   # the strings an object hangs by
+    hanging: list[int] = field(default_factory=list)   # the clips an object hangs by
+    hung_load: float = 0.0                             # N the clips bear when nothing but gravity pulls
+    directions: dict[str, str] = field(default_factory=dict)  # each maneuver's direction (kb/observations)
     time: float = 0.0                                  # simulated seconds stepped
     unstable: str | None = None
 
@@ -60,9 +62,19 @@ class World:
         """Advance the physics; watch for an unstable simulation (bodies flying off, NaN)."""
         dt = self.physics["simulation"]["timestep"]
         for _ in range(max(1, round(seconds / dt))):
-            pb.stepSimulation(physicsClientId=self.client)
+            self._tick()
         self.time += seconds
         self._check_stable()
+
+    def _tick(self) -> None:
+        """One time step, and the hanging support's clip lets go if pulled down hard enough."""
+        pb.stepSimulation(physicsClientId=self.client)
+        if self.hanging and self.clip_pull() > newtons(self.physics["hanging_support"]["release_force"]):
+            self.unhook()
+
+    def clip_pull(self) -> float:
+        """How much harder than gravity alone the object pulls down on its clips (N)."""
+        return -sum(pb.getConstraintState(c, physicsClientId=self.client)[2] for c in self.hanging) - self.hung_load
 
     def settle(self) -> None:
         """Step until the object has come to rest (``rest_speed``), at least ``settle_time``
@@ -102,6 +114,17 @@ class World:
             pb.resetBasePositionAndOrientation(body, metres(list(np.array(inches(list(position))) + offset)), orientation,
                                                physicsClientId=self.client)
             pb.resetBaseVelocity(body, [0, 0, 0], [0, 0, 0], physicsClientId=self.client)
+
+    def object_rotation(self) -> np.ndarray:
+        """The rotation matrix of the object's first body."""
+        _, orientation = pb.getBasePositionAndOrientation(self.obj.all_bodies()[0], physicsClientId=self.client)
+        return np.array(pb.getMatrixFromQuaternion(orientation)).reshape(3, 3)
+
+    def tipped_since(self, rotation: np.ndarray) -> float:
+        """How far (degrees) the object has tipped since it had ``rotation``: the angle the
+        vertical turned through (turning about the vertical is not tipping)."""
+        up = (self.object_rotation() @ rotation.T)[:, 2]
+        return math.degrees(math.acos(max(-1.0, min(1.0, float(up[2])))))
 
     def object_speed(self) -> float:
         """The fastest of the object's bodies (in/s)."""
@@ -182,7 +205,7 @@ class World:
             share = index / steps
             for side, (position, orientation) in clipped.items():
                 self._drive(side, starts[side] + (position - starts[side]) * share, orientation)
-            pb.stepSimulation(physicsClientId=self.client)
+            self._tick()
         self.time += steps * self.physics["simulation"]["timestep"]
         self._check_stable()
         return reachable
@@ -192,6 +215,22 @@ class World:
         hand.position, hand.orientation = np.array(position, float), list(orientation)
         pb.changeConstraint(hand.drive, metres(list(hand.position)), jointChildFrameOrientation=hand.orientation,
                             maxForce=newtons(hand.force or self.physics["hands"]["drive_force"]), physicsClientId=self.client)
+
+    def support_points(self) -> np.ndarray:
+        """The corners of the support's parts' bounding boxes (inches; none on a hanging support)."""
+        corners = []
+        for body in self.support_bodies:
+            low, high = (np.array(inches(list(v))) for v in pb.getAABB(body, physicsClientId=self.client))
+            corners.extend([[x, y, z] for x in (low[0], high[0]) for y in (low[1], high[1]) for z in (low[2], high[2])])
+        return np.array(corners) if corners else np.zeros((0, 3))
+
+    def maneuver_direction(self, maneuver: str) -> str | None:
+        """The direction a repertoire maneuver moves the hands in (the pilot study's observations)."""
+        return self.directions.get(maneuver)
+
+    def hand_position(self, side: str) -> np.ndarray:
+        """Where a hand actually is (inches); ``Hand.position`` is where it is driven to."""
+        return body_position(self.client, self.hands[side].body)
 
     def press(self, sides: list[str]) -> None:
         """From now on the hands push no harder than the press force: palms squeezing an object
@@ -293,7 +332,7 @@ class World:
         return [self.base] + [h.body for h in self.hands.values()]
 
     def unhook(self) -> None:
-        """Take the object off its hanging support's strings."""
+        """The hanging support lets go of the object."""
         for constraint in self.hanging:
             pb.removeConstraint(constraint, physicsClientId=self.client)
         self.hanging = []
@@ -383,26 +422,35 @@ def build_world(kb, physics: dict, scene, object_place: Place, receiver_place: P
         world._drive(side, position, orientation)
     pb.setCollisionFilterPair(world.hands["left"].body, world.base, -1, -1, 0, physicsClientId=client)
     pb.setCollisionFilterPair(world.hands["right"].body, world.base, -1, -1, 0, physicsClientId=client)
+    world.directions = {m.name: m.data.get("direction") for m in kb.descriptors.maneuvers if m.data.get("direction")}
+    if world.hanging:  # the clips bear the object's weight: a pull beyond it is the hands'
+        world.hung_load = 9.81 * sum(pb.getDynamicsInfo(b, link, physicsClientId=client)[0]
+                                     for b in obj.all_bodies() for link in range(-1, pb.getNumJoints(b, physicsClientId=client)))
     world.step(sim["settle_time"])
     return world
 
 
 def _hang(client: int, obj: BuiltObject, origin: np.ndarray) -> list[int]:
-    """Strings from a fixed point to the object's highest point above its centre of mass (a
-    rope's upper end when it has one)."""
-    points = obj.model.points() + origin
-    top = points[:, 2].max()
+    """The hanging support's clip: a point fixed in space holding the object where it is — at
+    its highest point above its centre of mass, or a rope's upper end when it has one."""
     if obj.rope_links:
         chain = next(iter(obj.rope_links.values()))
         body = max((chain[0], chain[-1]), key=lambda b: pb.getBasePositionAndOrientation(b, physicsClientId=client)[0][2])
-        position = np.array(inches(list(pb.getBasePositionAndOrientation(body, physicsClientId=client)[0])))
-        return [pb.createConstraint(body, -1, -1, -1, pb.JOINT_POINT2POINT, [0, 0, 0], [0, 0, 0],
-                                    metres(list(position + [0, 0, 1])), physicsClientId=client)]
+        centre = body_position(client, body)
+        return [_clip(client, body, centre + [0, 0, 1])]
     body = obj.bodies[0]
-    com = np.array(inches(list(pb.getBasePositionAndOrientation(body, physicsClientId=client)[0])))
-    anchor = np.array([com[0], com[1], top])
-    return [pb.createConstraint(body, -1, -1, -1, pb.JOINT_POINT2POINT, [0, 0, 0], metres(list(anchor - com)),
-                                metres(list(anchor + [0, 0, 0.5])), physicsClientId=client)]
+    centre = body_position(client, body)
+    top = (obj.model.points() + origin)[:, 2].max()
+    return [_clip(client, body, np.array([centre[0], centre[1], top]))]
+
+
+def _clip(client: int, body: int, point: np.ndarray) -> int:
+    """A point constraint holding ``body`` at ``point`` (inches, world), as it is now."""
+    position, orientation = pb.getBasePositionAndOrientation(body, physicsClientId=client)
+    inverse = pb.invertTransform(position, orientation)
+    local, _ = pb.multiplyTransforms(*inverse, metres(list(point)), [0, 0, 0, 1])
+    return pb.createConstraint(body, -1, -1, -1, pb.JOINT_POINT2POINT, [0, 0, 0], local, metres(list(point)),
+                               physicsClientId=client)
 
 
 def _hand_body(client: int, physics: dict, position, orientation) -> int:

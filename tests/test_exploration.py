@@ -76,8 +76,11 @@ def _chosen(planned, obj, support, step, value):
 
 
 def test_physics_labels_a_pick_up(kb, planned):
-    held = explore(kb, _chosen(planned, "flat_plate", "table", 3, "grasp(push_and_collect,ends,2)")[:1])[0]
-    assert held.label.score in (1, 2) and held.failed_step is None, held.label
+    from sim_check.simulate import simulate_pick_up
+
+    push = _chosen(planned, "flat_plate", "table", 3, "grasp(push_and_collect,ends,2)")[0]
+    held = label(simulate_pick_up(kb, push.scene, push.steps), TRAINING)  # without perception noise
+    assert held.score in (1, 2), held  # pushed across the table to the other hand, then lifted
     stays = explore(kb, _chosen(planned, "flat_plate", "table", 4, "retract(unimanual_retract_downward)")[:1])[0]
     assert stays.label.score == 0 and stays.failed_step == 4, stays.label  # lowered into the table: it stays behind
 

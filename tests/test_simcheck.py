@@ -54,20 +54,34 @@ def test_a_rejected_strategy_fails_in_physics_too(run):
     assert record["physics"]["delivered"] is False and record["agrees"] is True
 
 
-def test_simcheck_all_reports_agreement_and_disagreements(run, catalogue):
-    args = ("simcheck", "--all", "--scenes", "31,41,44", "--rejected", "3", "--db", catalogue, "--json")
+def test_simcheck_all_checks_every_rejected_value_and_reports_by_label(run, catalogue):
+    args = ("simcheck", "--all", "--scenes", "31,44", "--db", catalogue, "--json")
     code, out, err = run(*args)
-    assert code == 0, err
     report = json.loads(out)
-    assert report["feasible"]["checked"] == 3 and report["feasible"]["agree"] == 3 and report["feasible"]["share"] == 1.0
+    assert code == 0, err  # every check agrees: exit status 0
+    assert report["feasible"]["checked"] == 2 and report["feasible"]["share"] == 1.0
     rejected = [c for c in report["checks"] if c["symbolic"] == "rejected"]
-    assert len(rejected) == report["rejected"]["checked"] == 3
-    assert all(c["changed_step"] and c["reasons"] and c["steps"][c["changed_step"] - 1] for c in rejected)
-    assert "rank-1 strategies" in err  # the progress bar
-    again = json.loads(run(*args)[1])
-    assert [c["steps"] for c in again["checks"]] == [c["steps"] for c in report["checks"]]  # the seeded sample
-    code, text, _ = run("simcheck", "--all", "--scenes", "31,41,44", "--rejected", "3", "--db", catalogue)
-    assert code == 0 and "3 of 3 agree (100.0 %)" in text
+    assert len(rejected) == report["rejected"]["checked"] >= 6
+    for check in rejected:  # the lifted value is in the strategy executed, every other step is an option
+        assert check["changed_step"] and check["reasons"] and check["steps"][check["changed_step"] - 1]
+    by_label = report["by_label"]
+    assert sum(v["checked"] for v in by_label.values()) >= len(rejected)
+    assert {"criterion(grasp_capacity)", "criterion(retract_direction)"} <= set(by_label)
+    assert report["unjudged"]["constraint(5)"]["why"].startswith("a social criterion")  # the human scene, 44
+    assert "rank-1 strategies" not in err and "checks" in err  # the progress bar
+    again = json.loads(run(*args, "--workers", "2")[1])
+    assert [(c["steps"], c["agrees"]) for c in again["checks"]] == [(c["steps"], c["agrees"]) for c in report["checks"]]
+    code, text, _ = run("simcheck", "--all", "--scenes", "31,44", "--db", catalogue)
+    assert code == 0 and "2 of 2 agree (100.0 %)" in text and "not judged by physics" in text
+
+
+def test_simcheck_exits_1_when_physics_disagrees(run, catalogue):
+    """Scene 10, the half cylinder lying on the table: a one-hand grab of its body, rejected by
+    criterion(grasp_capacity) (section 4.9.2), holds in simulation."""
+    code, out, _ = run("simcheck", "--all", "--scenes", "10", "--db", catalogue, "--json")
+    report = json.loads(out)
+    disagree = [c for c in report["checks"] if not c["agrees"]]
+    assert code == 1 and disagree and report["rejected"]["share"] < 1.0
 
 
 def test_simcheck_renders_the_run(run, catalogue, tmp_path):

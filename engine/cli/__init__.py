@@ -41,7 +41,7 @@ def _print(output: dict, args) -> int:
         sys.stdout.write("\n")
     else:
         sys.stdout.write(output["text"].rstrip("\n") + "\n")
-    return 0
+    return output.get("status", 0)  # e.g. simcheck: 1 when physics disagrees with the reasoner
 
 
 COMMANDS = {"scenes": cmd_scenes, "repertoire": cmd_repertoire, "affordances": cmd_affordances, "query": cmd_query,

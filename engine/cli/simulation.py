@@ -106,10 +106,10 @@ def cmd_simcheck(reasoner: Reasoner, args) -> dict:
                                  args.strategy, args.seed, args.noisy, snapshots, plan=plan)
         finally:
             store.close()
-    outcome = check.outcome
-    what = f"rank-{check.rank} strategy" if check.rank else "the given strategy"
-    lines = [f"{scene_words(plan)}: {what} ({check.symbolic}"
-             + (f": {', '.join(check.reasons)}" if check.reasons else "") + f"), seed {args.seed}, "
+    outcome, planned = check.outcome, check.planned
+    what = f"rank-{planned.rank} strategy" if planned.rank else "the given strategy"
+    lines = [f"{scene_words(plan)}: {what} ({planned.symbolic}"
+             + (f": {', '.join(planned.reasons)}" if planned.reasons else "") + f"), seed {args.seed}, "
              + f"perception noise {'on' if args.noisy else 'off'}"]
     lines.extend(f"  {s.step}) {s.value:<52} {'ok' if s.ok else 'FAILED':<6} {s.detail}" for s in outcome.steps)
     lines.extend(_simcheck_summary(check))
@@ -117,7 +117,7 @@ def cmd_simcheck(reasoner: Reasoner, args) -> dict:
         lines.append(f"pictures: {len(snapshots.paths)} PNG in {args.render}")
     payload = check.record()
     payload["pictures"] = [str(path) for path in snapshots.paths] if snapshots is not None else []
-    return {"text": "\n".join(lines), "json": payload}
+    return {"text": "\n".join(lines), "json": payload, "status": 0 if check.agrees else 1}
 
 
 def _simcheck_tap(reasoner: Reasoner, args) -> dict:
@@ -141,7 +141,7 @@ def _simcheck_summary(check) -> list[str]:
     where = ", ".join(f"{v:.0f}" for v in outcome.position)
     physics = f"{outcome.final} - {outcome.detail}" + (f" (step {outcome.failed_step} failed)" if outcome.failed_step else "")
     agreement = ("agrees with the reasoner" if check.agrees else "DISAGREES with the reasoner") + \
-        f" ({check.symbolic}; physics {'delivered' if outcome.success else 'did not deliver'})"
+        f" ({check.planned.symbolic}; physics {'delivered' if outcome.success else 'did not deliver'})"
     speed = outcome.simulated_seconds / outcome.wall_seconds if outcome.wall_seconds else float("inf")
     return [f"physics: {physics}; expected {outcome.expected}; the object ends at ({where}) in", agreement,
             f"simulated {outcome.simulated_seconds:.1f} s in {outcome.wall_seconds:.2f} s of wall time ({speed:.0f}x real time)"]
@@ -163,13 +163,17 @@ def _simcheck_all(reasoner: Reasoner, args) -> dict:
     from engine.progress import ProgressBar
     from sim_check.agreement import run_agreement
 
+    if args.workers < 1:
+        raise KBError(f"--workers must be at least 1, got {args.workers}")
+    if args.render is not None:
+        _snapshots(args.render)  # a directory that cannot be written is refused before anything runs
     ids = scene_ids(args.scenes)
     store = open_store(args, reasoner)
     try:
         tables = network_tables(reasoner, store, stderr_progress)
-        report = run_agreement(reasoner.kb, reasoner, args.set, store, tables, args.rejected, args.seed, args.noisy, ids,
-                               progress=ProgressBar("rank-1 strategies"), rejected_progress=ProgressBar("rejected candidates"),
-                               snapshots_for=(lambda name: _snapshots(args.render, name)) if args.render else None)
+        report = run_agreement(reasoner.kb, reasoner, args.set, store, tables, args.seed, args.noisy, ids, args.workers,
+                               _loader(reasoner, args), plan_progress=ProgressBar("planning the checks"),
+                               progress=ProgressBar("checks"), render=args.render)
     finally:
         store.close()
 
@@ -178,24 +182,32 @@ def _simcheck_all(reasoner: Reasoner, args) -> dict:
         return f"{sum(c.agrees for c in checks)} of {len(checks)} agree" + (f" ({100 * fraction:.1f} %)" if checks else "")
 
     lines = [f"{args.set}: rank-1 strategies of {len(report.feasible)} feasible scenes: {share(report.feasible)}; "
-             f"{len(report.rejected)} rejected candidates: {share(report.rejected)}; "
-             f"{len(report.impossible_scenes)} impossible scenes (nothing to execute); "
-             f"seed {args.seed}, perception noise {'on' if args.noisy else 'off'}"]
+             f"{len(report.rejected)} rejected values checked: {share(report.rejected)}; "
+             f"{len(report.impossible_scenes)} impossible scenes; seed {args.seed}, "
+             f"perception noise {'on' if args.noisy else 'off'}", "by label (rejected values):"]
+    lines.extend(f"  {label:<40} {share(checks)}" for label, checks in report.by_label().items())
+    for label, (count, why) in report.unjudged_labels().items():
+        lines.append(f"  {label:<40} not judged by physics ({count} rejections): {why}")
+    if report.unusable:
+        lines.append(f"  {len(report.unusable)} rejected values no strategy can use (another step has no option)")
     disagreements = report.disagreements()
     if disagreements:
         lines.append("disagreements:")
     for check in disagreements:
-        which = f"rank {check.rank}" if check.rank else f"step {check.changed_step} swapped to {check.steps[check.changed_step - 1]} ({', '.join(check.reasons)})"
-        failed = f" at step {check.outcome.failed_step}: {check.outcome.steps[check.outcome.failed_step - 1].detail}" \
-            if check.outcome.failed_step and check.outcome.failed_step <= len(check.outcome.steps) else ""
-        lines.append(f"  scene {check.catalogue_id} ({check.scene.object}, {check.scene.orientation}, {check.scene.support}, "
-                     f"{check.scene.receiver}), {which}: reasoner {check.symbolic}, physics {check.outcome.final} - "
-                     f"{check.outcome.detail}{failed}")
-    rows = [{"id": c.catalogue_id, "object": c.scene.object, "orientation": c.scene.orientation, "support": c.scene.support,
-             "receiver": c.scene.receiver, "strategy": f"rank {c.rank}" if c.rank else f"step {c.changed_step} rejected",
+        planned, outcome = check.planned, check.outcome
+        which = (f"rank {planned.rank}" if planned.symbolic == "feasible" else
+                 f"step {planned.changed_step} {planned.steps[planned.changed_step - 1]} ({', '.join(planned.reasons)})")
+        failed = f" at step {outcome.failed_step}: {outcome.steps[outcome.failed_step - 1].detail}" \
+            if outcome.failed_step and outcome.failed_step <= len(outcome.steps) else ""
+        scene = planned.scene
+        lines.append(f"  scene {planned.catalogue_id} ({scene.object}, {scene.orientation}, {scene.support}, {scene.receiver}), "
+                     f"{which}: reasoner {planned.symbolic}, physics {outcome.final} - {outcome.detail}{failed}")
+    rows = [{"id": c.planned.catalogue_id, "object": c.planned.scene.object, "orientation": c.planned.scene.orientation,
+             "support": c.planned.scene.support, "receiver": c.planned.scene.receiver,
+             "strategy": f"rank {c.planned.rank}" if c.planned.rank else f"step {c.planned.changed_step} rejected",
              "physics": c.outcome.final, "agrees": "yes" if c.agrees else "NO"} for c in report.feasible + report.rejected]
     lines.append(table(rows, ["id", "object", "orientation", "support", "receiver", "strategy", "physics", "agrees"]))
-    return {"text": "\n".join(lines), "json": report.record()}
+    return {"text": "\n".join(lines), "json": report.record(), "status": 1 if disagreements else 0}
 
 
 def cmd_train(reasoner: Reasoner, args) -> dict:

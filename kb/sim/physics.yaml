@@ -33,6 +33,9 @@ hands:                         # Nexi's U-shaped hands (section 2.2.1, Figure 4-
   press_force: 6               # lbf a palm pushes with while two press an object between them (they hold by friction)
   grip_force: 25               # lbf a closed power grab can hold before it slips
   speed: 12                    # in/s
+  rise: 6                      # in: an upward extension (step 2) rises this far to the grasp, from below it
+  push_distance: 2             # in: Push and Collect's push across the support (Table 4.2, maneuver 1)
+  push_tilt: 15                # degrees: a pushed object turned further than this tipped instead of sliding
   reach: 32                    # in from the shoulder the hands can reach horizontally
 
 rope:
@@ -54,6 +57,10 @@ receivers:                     # each receiver's body, stacked from the floor, d
   human:
     body: {torso: {cylinder: [8, 60]}}   # radius, height
   bin: {}                      # the bin is all cavity
+
+hanging_support:               # a hanging support holds the object by a clip from above (Figure 2-8a, b: the thesis does not say how)
+  release_force: 4             # lbf: the clip lets go when the object is pulled down this much harder than its weight; pulled up, it holds
+                               # (the thesis's hands retract downward to take an object off a hanging support, Tables 6.2 and 6.4)
 
 scene:                         # how the experimenter sets a scene up
   edge_inset: 2                # in: on a support wider than the object, its nearest point is this far in from the edge Nexi approaches
@@ -90,14 +97,16 @@ training:                      # manip train --sim: self-exploration of the Appe
   slip_angle: 10               # degrees: ... as is turning further than this
   workers: 2                   # processes the trials run in (this machine has 2 cores); --workers overrides
 
-agreement:                     # manip simcheck --all: which rejections physics can judge
-  unjudged:                    # rejections not sampled, and why
+agreement:                     # manip simcheck --all: the rejections physics does not judge, and why
+  unjudged:                    # an entry may name a term the rejection's detail holds, and a support_type
     - label: constraint(5)
-      why: a social criterion (a handle left for the human to take, Table 3.3); physics reports only whether the human's hands hold the object
+      why: a social criterion (Table 3.3, a handle left for the human to take); physics reports only whether the human's hands hold the object
+    - label: criterion(receiver_approach)
+      detail: social(front_approach)
+      why: a social criterion (section 4.6.2, humans are approached from the front); physics reports only whether the delivery is made
+    - label: criterion(receiver_approach)
+      why: a wording (Table 4.1, section 6.2.2) - the receiver's stated approach, 'any direction' for a receptacle; the rejected value names no motion that could fail
     - label: criterion(extension_direction)
-      why: a convention of Tables 4.1 and 6.1-6.4 (forward to a surface, upward to a hanging object); the hands reach the grasp pose either way
-    - label: criterion(push_needs_a_surface)
-      why: the executor has no model of Push and Collect's sweep along a surface
-    - label: criterion(retract_direction)
-      support_type: hanging
-      why: the thesis retracts downward off a hanging support (Tables 6.2, 6.4); the simulated support lets go of the object when it is taken, whichever way the hands then move
+      why: a wording (Tables 4.1, 6.1-6.4) - the arm animation played before the grasp, forward to an object on a surface, upward to a hung one; the simulation rises to the grasp from below for 'upward', which reaches a tall object on a surface as well
+    - label: criterion(approach_equivalence)
+      why: a wording (Appendix B) - 'any direction' when the approach does not matter, front or side when it does; the rejected value names the same motion as the kept one
