@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 import re
+import textwrap
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -33,8 +34,11 @@ COLOURS = {
     "object": (1.0, 0.50, 0.05, 1.0),       # orange: the only saturated warm colour
     "receiver": (0.20, 0.40, 0.85, 1.0),    # blue
     "base": (0.30, 0.30, 0.33, 1.0),        # dark grey
-    "hand": (0.15, 0.65, 0.30, 1.0),        # green
+    "hand": (0.15, 0.65, 0.30, 1.0),        # green: the palm
+    "finger": (0.55, 0.85, 0.35, 1.0),      # light green: the fingers (a hand's links)
 }
+#: Where a hand touches the object, drawn over the picture.
+CONTACT_COLOUR = "#d01c8b"
 
 #: The camera's elevation above the horizontal (degrees) and vertical field of view (degrees).
 ELEVATION = 55.0
@@ -44,8 +48,10 @@ FILL = 0.9
 #: Bodies farther than this from the first framed box (inches) are left out of the frame (an
 #: unstable simulation's bodies fly off).
 FRAME_LIMIT = 240.0
-#: The caption strip below the image (pixels).
+#: The caption strip below the image (pixels): at least this, more for a long caption.
 CAPTION_HEIGHT = 52
+#: Pixels a caption line takes.
+LINE_HEIGHT = 15
 
 
 @dataclass(frozen=True)
@@ -65,6 +71,14 @@ class Camera:
         projection = pb.computeProjectionMatrixFOV(self.fov, width / height, self.near, self.far)
         return view, projection
 
+    def pixels(self, points_in, width: int, height: int) -> np.ndarray:
+        """Where world points (inches, n × 3) fall in the image: (column, row) pixels."""
+        view, projection = (np.array(m).reshape(4, 4).T for m in self.matrices(width, height))
+        points = np.asarray(points_in, float).reshape(-1, 3) * metres(1.0)
+        clip = (projection @ view @ np.c_[points, np.ones(len(points))].T).T
+        ndc = clip[:, :2] / clip[:, 3:]
+        return np.c_[(ndc[:, 0] + 1) / 2 * width, (1 - ndc[:, 1]) / 2 * height]
+
 
 def colour_bodies(world) -> None:
     """Give the scene's bodies the colours of :data:`COLOURS` (every link of a multibody); the
@@ -78,7 +92,26 @@ def colour_bodies(world) -> None:
         for body in bodies:
             for link in range(-1, pb.getNumJoints(body, physicsClientId=client)):
                 options = {"textureUniqueId": -1} if name == "floor" else {}
-                pb.changeVisualShape(body, link, rgbaColor=list(COLOURS[name]), physicsClientId=client, **options)
+                colour = COLOURS["finger" if name == "hand" and link >= 0 else name]
+                pb.changeVisualShape(body, link, rgbaColor=list(colour), physicsClientId=client, **options)
+
+
+def hand_contacts(world) -> np.ndarray:
+    """Where the robot's hands touch the object now (inches, n × 3)."""
+    points = [contact[5] for hand in world.hands.values() for body in world.obj.all_bodies()
+              for contact in pb.getContactPoints(hand.body, body, physicsClientId=world.client)]
+    return np.array([inches(list(p)) for p in points]) if points else np.zeros((0, 3))
+
+
+def legend(world) -> list[tuple[str, tuple]]:
+    """What each colour of a picture is, in words."""
+    entries = [(f"object: {world.obj.model.name.replace('_', ' ')}", COLOURS["object"])]
+    if world.support_bodies:
+        entries.append((f"support: {world.support.replace('_', ' ')}", COLOURS["support"]))
+    if world.receiver is not None:
+        entries.append((f"receiver: {world.receiver.label}", COLOURS["receiver"]))
+    entries += [("Nexi (base)", COLOURS["base"]), ("Nexi's hands: palm", COLOURS["hand"]), ("fingers", COLOURS["finger"])]
+    return entries
 
 
 def scene_points(world) -> np.ndarray:
@@ -160,28 +193,63 @@ def step_name(step) -> str:
     return f"step-{step.step}-{match.group(1) if match else 'value'}"
 
 
-def save_png(path: Path, rgb: np.ndarray, lines: list[tuple[str, str]]) -> None:
+def save_png(path: Path, rgb: np.ndarray, lines: list[tuple[str, str]], key: list[tuple[str, tuple]] | None = None,
+             contacts: np.ndarray | None = None, inset: tuple[np.ndarray, np.ndarray] | None = None) -> None:
     """Write ``rgb`` to ``path`` as a PNG with a caption strip below it: ``lines`` are (text,
-    colour) pairs, one a line."""
+    colour) pairs, each wrapped to the picture's width and shown whole. ``key`` (label,
+    colour) pairs become a legend in the picture's corner; ``contacts`` (pixels, n × 2) are
+    marked where a hand touches the object; ``inset`` (an image and its contacts' pixels) is
+    a close-up of the hands drawn in the lower right corner."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
 
     height, width = rgb.shape[:2]
     dpi = 100
-    strip = CAPTION_HEIGHT if lines else 0
-    figure = Figure(figsize=(width / dpi, (height + strip) / dpi), dpi=dpi, facecolor="white")
+    wrapped = [(part, colour) for text, colour in lines for part in _wrap(text, width)]
+    strip = max(CAPTION_HEIGHT, 10 + LINE_HEIGHT * len(wrapped)) if wrapped else 0
+    # a hundredth of a pixel more: 2.05 in at 100 dpi is 204.99999 pixels and would lose a row
+    figure = Figure(figsize=(width / dpi, (height + strip + 0.01) / dpi), dpi=dpi, facecolor="white")
     FigureCanvasAgg(figure)
     figure.figimage(rgb, xo=0, yo=strip, origin="upper")
-    for index, (text, colour) in enumerate(lines):
-        figure.text(6 / width, (strip - 6 - 15 * index) / (height + strip), _fit(text, width), color=colour,
+    for index, (text, colour) in enumerate(wrapped):
+        figure.text(6 / width, (strip - 6 - LINE_HEIGHT * index) / (height + strip), text, color=colour,
                     fontsize=9, family="DejaVu Sans", va="top", ha="left")
+    if key or (contacts is not None and len(contacts)):
+        axes = figure.add_axes((0, strip / (height + strip), 1, height / (height + strip)))
+        axes.set_xlim(0, width)
+        axes.set_ylim(height, 0)
+        axes.set_axis_off()
+        axes.patch.set_alpha(0)
+        axes.set_zorder(2)  # above the picture (a figure image)
+        handles = [Patch(facecolor=colour, edgecolor="black", linewidth=0.4, label=label) for label, colour in key or []]
+        if contacts is not None and len(contacts):
+            axes.scatter(contacts[:, 0], contacts[:, 1], s=14, marker="o", facecolor="white", edgecolor=CONTACT_COLOUR,
+                         linewidth=1.4, zorder=3)
+            handles.append(Line2D([], [], marker="o", linestyle="", markerfacecolor="white", markeredgecolor=CONTACT_COLOUR,
+                                  label=f"hand on object ({len(contacts)} contacts)"))
+        if handles and width >= 320:
+            axes.legend(handles=handles, loc="upper left", fontsize=7, framealpha=0.85, borderpad=0.4, handlelength=1.2)
+    if inset is not None:
+        close, marks = inset
+        tall, wide = close.shape[:2]
+        box = figure.add_axes((1 - wide / width - 0.01, (strip + 4) / (height + strip), wide / width, tall / (height + strip)))
+        box.imshow(close, extent=(0, wide, tall, 0))
+        box.set_xlim(0, wide)
+        box.set_ylim(tall, 0)
+        box.set_xticks([])
+        box.set_yticks([])
+        box.set_zorder(3)
+        if len(marks):
+            box.scatter(marks[:, 0], marks[:, 1], s=18, marker="o", facecolor="white", edgecolor=CONTACT_COLOUR, linewidth=1.4)
+        box.set_title("close-up of the hands", fontsize=7, pad=2)
     figure.savefig(path, dpi=dpi)
 
 
-def _fit(text: str, width: int) -> str:
-    """A caption line cut to the picture's width (about 7 pixels a character at 9 pt)."""
-    room = max(10, (width - 12) // 7)
-    return text if len(text) <= room else text[:room - 1] + "…"
+def _wrap(text: str, width: int) -> list[str]:
+    """A caption line wrapped to the picture's width (about 7 pixels a character at 9 pt)."""
+    return textwrap.wrap(text, max(10, (width - 12) // 7)) or [""]
 
 
 class Snapshots:
@@ -206,7 +274,8 @@ class Snapshots:
         self._direction: np.ndarray | None = None
         self._points: np.ndarray | None = None                      # the points framed so far (inches)
         self._limits: tuple[np.ndarray, np.ndarray] | None = None  # the box they may grow to
-        self._last: np.ndarray | None = None
+        self._last: tuple | None = None          # the last picture: its image, contacts and close-up
+        self._key: list[tuple[str, tuple]] | None = None
         self._scene = ""
 
     # --- the three kinds of picture -----------------------------------------------------------
@@ -240,7 +309,8 @@ class Snapshots:
             raise ValueError("no picture to reuse: pass the world to final() or take a picture first")
         started = time.perf_counter()
         path = self.directory / "final.png"
-        save_png(path, self._last, lines if self.caption else [])
+        rgb, contacts, inset = self._last
+        save_png(path, rgb, lines if self.caption else [], self._key if self.caption else None, contacts, inset)
         self._written(path, started)
         return path
 
@@ -262,12 +332,34 @@ class Snapshots:
     def _picture(self, world, name: str, lines: list[tuple[str, str]]) -> Path:
         started = time.perf_counter()
         colour_bodies(world)
-        rgb, _ = render(world, self.camera(world), self.size, self.shadows)
-        self._last = rgb
+        camera = self.camera(world)
+        rgb, _ = render(world, camera, self.size, self.shadows)
+        self._key = legend(world)
         path = self.directory / f"{name}.png"
-        save_png(path, rgb, lines if self.caption else [])
+        touching = hand_contacts(world)
+        contacts = camera.pixels(touching, *self.size)
+        inset = self._close_up(world, touching) if self.caption else None
+        self._last = (rgb, contacts, inset)
+        save_png(path, rgb, lines if self.caption else [], self._key if self.caption else None, contacts, inset)
         self._written(path, started)
         return path
+
+    def _close_up(self, world, touching: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+        """A close-up of the hands and the object while a hand touches it (None otherwise):
+        the fingers and where they touch are hard to see in the whole scene."""
+        if not len(touching):
+            return None
+        client = world.client
+        bodies = [hand.body for hand in world.hands.values()] + world.obj.all_bodies()
+        corners = []
+        for body in bodies:
+            for link in range(-1, pb.getNumJoints(body, physicsClientId=client)):
+                low, high = (np.array(inches(list(c))) for c in pb.getAABB(body, link, physicsClientId=client))
+                corners += [np.where(pick, high, low) for pick in np.ndindex(2, 2, 2)]
+        size = (max(64, int(self.size[0] * 0.4)), max(48, int(self.size[1] * 0.4)))
+        camera = frame(np.array(corners), self._direction, size[0] / size[1], fill=0.85)
+        image, _ = render(world, camera, size, shadows=False)
+        return image, camera.pixels(touching, *size)
 
     def _written(self, path: Path, started: float) -> None:
         self.paths.append(path)

@@ -8,7 +8,7 @@ import pytest
 from matplotlib.image import imread
 
 from engine.strategies import plan, resolve_scene
-from sim_check.render import CAPTION_HEIGHT, Camera, Snapshots, frame, render, scene_points, step_name, view_direction
+from sim_check.render import CAPTION_HEIGHT, Camera, Snapshots, frame, render, save_png, scene_points, step_name, view_direction
 from sim_check.simulate import simulate
 
 SCENE = ("balls_on_rope", "flat", "table", "bin")
@@ -71,7 +71,7 @@ def test_the_pictures_are_pngs_that_show_the_scene(run):
     for path in snapshots.paths:
         assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", path.name
         picture = imread(path)
-        assert picture.shape[:2] == (SIZE[1] + CAPTION_HEIGHT, SIZE[0]), (path.name, picture.shape)
+        assert picture.shape[1] == SIZE[0] and picture.shape[0] >= SIZE[1] + CAPTION_HEIGHT, (path.name, picture.shape)
         image = _image(path)
         assert image.std() > 0.05, (path.name, image.std())          # not blank
         assert _blue(image) > 1000, (path.name, _blue(image))        # the bin is in view
@@ -102,7 +102,7 @@ def test_final_without_the_world_reuses_the_last_picture(kb, run, tmp_path):
     names = [path.name for path in snapshots.paths]
     assert names[-1] == "final.png" and names[-2] == f"{step_name(outcome.steps[-1])}.png", names
     last, final = imread(snapshots.paths[-2]), imread(snapshots.paths[-1])
-    assert final.shape == last.shape == (120 + CAPTION_HEIGHT, 160, 4)
+    assert final.shape[1:] == last.shape[1:] == (160, 4) and min(final.shape[0], last.shape[0]) >= 120 + CAPTION_HEIGHT
     assert np.array_equal(final[:120], last[:120]) and not np.array_equal(final[120:], last[120:])
     with pytest.raises(ValueError):
         Snapshots(tmp_path / "empty").final(outcome)
@@ -135,3 +135,28 @@ def test_the_camera_frames_every_point():
     assert np.all(np.abs(ndc[:, :2]) <= 0.9 + 1e-6), np.abs(ndc[:, :2]).max(axis=0)
     assert np.abs(ndc[:, :2]).max() > 0.85          # and no farther than needed
     assert np.all(np.abs(ndc[:, 2]) < 1)            # within the clipping planes
+
+
+def _magenta(image: np.ndarray) -> int:
+    """Pixels of the contact markers' colour (CONTACT_COLOUR, #d01c8b)."""
+    red, green, blue = image[..., 0], image[..., 1], image[..., 2]
+    return int(((red > 0.7) & (green < 0.25) & (blue > 0.4) & (blue < 0.7)).sum())
+
+
+def test_a_picture_has_a_legend_its_whole_caption_and_the_hands_contacts(kb, reasoner, tmp_path):
+    """While the hands touch the object its contacts are marked, in the scene and in a close-up
+    of the hands; a legend names every colour; a long caption wraps instead of being cut."""
+    result = plan(reasoner, resolve_scene(reasoner, "cylinder", "upright", "floor", "bin"))
+    snapshots = Snapshots(tmp_path / "run", SIZE)
+    simulate(kb, result.scene, result.strategies[0].values()[:4], on_step=snapshots)
+    paths = {path.name: path for path in snapshots.paths}
+    retract, approach = _image(paths["step-4-retract.png"]), _image(paths["step-1-approach.png"])
+    assert _magenta(retract) > 20 and _magenta(approach) == 0, (_magenta(retract), _magenta(approach))
+    inset = retract[int(SIZE[1] * 0.55):, int(SIZE[0] * 0.55):]   # the close-up sits in the lower right corner
+    assert _magenta(inset) > 10 and np.abs(inset - approach[int(SIZE[1] * 0.55):, int(SIZE[0] * 0.55):]).mean() > 0.05
+    legend = approach[:100, :160]                                 # a light box (the floor is grey) with swatches and text
+    assert (legend.min(axis=2) > 0.9).mean() > 0.3 and legend.std() > 0.1
+    long = "x " * 400
+    path = tmp_path / "long.png"
+    save_png(path, np.zeros((120, 160, 3), np.uint8), [(long, "black")])
+    assert imread(path).shape[0] > 120 + CAPTION_HEIGHT * 4       # every word of it, on many lines
