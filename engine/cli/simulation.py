@@ -133,7 +133,8 @@ def _simcheck_tap(reasoner: Reasoner, args) -> dict:
                             "displacement": round(c.outcome.displacement, 2), "turn": round(c.outcome.turn, 1)},
                 "agrees": c.agrees} for c in checks]
     return {"text": "a tap on each configuration resting on a surface (Figure 4-7), against roll_when_tapped (rule 9) "
-                    "and topple_when_tapped (rule 30):\n" + agreement_table(checks), "json": records}
+                    "and topple_when_tapped (rule 30):\n" + agreement_table(checks), "json": records,
+            "status": 0 if all(c.agrees for c in checks) else 1}
 
 
 def _simcheck_summary(check) -> list[str]:
