@@ -25,7 +25,14 @@ PHYSICS = {
         "palm": Field("vector", required=True), "finger_length": Field("positive", required=True),
         "finger_thickness": Field("positive", required=True), "drive_force": Field("positive", required=True),
         "press_force": Field("positive", required=True), "grip_force": Field("positive", required=True),
-        "speed": Field("positive", required=True), "reach": Field("positive", required=True)}),
+        "speed": Field("positive", required=True), "reach": Field("positive", required=True),
+        # the contact-only hand (sim_check/hand.py)
+        "opening": Field("positive", required=True), "finger_force": Field("positive", required=True),
+        "finger_speed": Field("positive", required=True), "acceleration": Field("positive", required=True),
+        "palm_mass": Field("positive", required=True), "finger_mass": Field("positive", required=True),
+        "spinning_friction": Field("nonnegative", required=True), "gear_erp": Field("positive", required=True),
+        "contact_stiffness": Field("positive", required=True), "contact_damping": Field("positive", required=True),
+        "confined": Field("enum", required=True, choices=("whole_hand", "palm_centre"))}),
     "rope": Field("mapping", required=True, schema={"link_length": Field("positive", required=True)}),
     "receivers": Field("mapping", required=True, schema={
         "xylo": Field("mapping", required=True, schema={
@@ -75,6 +82,8 @@ def load_physics(kb_root: Path) -> dict:
     for name in REQUIRED_MATERIALS:
         if name not in data["materials"]:
             raise validator.fail("materials", f"needs a material {name!r}")
+    if not 0 < data["hands"]["opening"] < data["hands"]["palm"][0]:
+        raise validator.fail("hands.opening", "must be less than the palm's width (the fingers lie within it)")
     if data["tap"]["height_fraction"] > 1:
         raise validator.fail("tap.height_fraction", "must be a fraction of the object's height (at most 1)")
     return data

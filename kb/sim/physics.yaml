@@ -26,15 +26,26 @@ materials:                     # effective densities (lb/in^3) of the bodies as 
   hand:      {density: 0.01,   friction: 1.0, rolling_friction: 0.002, restitution: 0.0}
 
 hands:                         # Nexi's U-shaped hands (section 2.2.1, Figure 4-17)
-  palm: [4.1, 4.1, 0.6]        # width, height, thickness of the palm plate
-  finger_length: 2.5           # the U's fingers, along the palm's normal
-  finger_thickness: 0.5
-  drive_force: 40              # lbf: the force limit of the constraint that drives each hand
+  palm: [4.1, 4.1, 0.6]        # width, height, thickness of the palm plate: a square of area P = 16.92 in^2 (the fingers spread flush with its sides)
+  finger_length: 2.5           # the U's fingers, along the palm's normal: deep enough to take the 2 in tube of the ring on rope with 0.5 in to spare
+  finger_thickness: 0.5        # world.py's fixed U only (sim_check/hand.py's fingers are (palm width - opening) / 2 thick)
+  drive_force: 40              # lbf: the force limit of the constraint that drives each hand (the arm)
   press_force: 6               # lbf a palm pushes with while two press an object between them (they hold by friction)
-  grip_force: 25               # lbf a closed power grab can hold before it slips
+  grip_force: 25               # lbf world.py's welded power grab holds (to go: sim_check/hand.py holds by contact)
   speed: 12                    # in/s
   reach: 32                    # in from the shoulder the hands can reach horizontally
-
+  # sim_check/hand.py, the contact-only hand (docs/sim-check.md, "The hand")
+  opening: 2.1                 # in between the finger pads fully open: the balls' split (1.92 in held, 2.53 in not) with margin
+  finger_force: 0.5            # lbf each finger squeezes with: 3x the heaviest one-hand load (ring on rope, 0.18 lb) at friction 0.5; more and the contact solver cannot hold a 1 g foam ball (measured)
+  finger_speed: 1              # in/s the fingers close and open at (closing faster drives a finger into a light object before the solver stops it)
+  acceleration: 24             # in/s^2: the hands' peak acceleration along a path (minimum-jerk moves)
+  palm_mass: 0.11              # lb (50 g): the drive carries the hand; light, so the contact solver sees no huge mass ratios
+  finger_mass: 0.011           # lb (5 g) each: light fingers keep the solver's mass ratios with 1-10 g foam balls small
+  spinning_friction: 0.05      # in: torsional friction of a rubber pad's contact patch (about 0.1 in across)
+  contact_stiffness: 30000     # N/m: rubber-covered pads (6 lbf presses them 0.035 in); a compliant contact also lets the solver squeeze 1 g balls without driving through them
+  contact_damping: 30          # N s/m
+  gear_erp: 0.2                # the gear constraint's drift correction per step (it keeps the fingers centred)
+  confined: whole_hand         # what H confines: every point of the hand, fingertips included (the arc of Figure 4-15 ends at the end effectors' ends)
 rope:
   link_length: 2               # ropes are chains of capsules this long, joined at their ends
 
