@@ -15,10 +15,14 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ._pybullet import pb
-from .bodies import BuiltObject, build_object, object_model, set_material
+from pathlib import Path
+
+from engine.descriptors import read_yaml
+
+from .bodies import ObjectModel, Rope, build_object, quaternion_z_to, set_material
 from .hand import (FINGER_LEFT, FINGER_RIGHT, PALM, Hand, build_hand, confine, motion_duration, orientation_from,
                    slerp, smooth_share, vertical_extent)
-from .units import KG_PER_POUND, inches, metres
+from .units import KG_PER_POUND, inches, metres, newtons
 
 #: The table's top (kb/descriptors/supports/table.yaml: a 1.5 in top centred at 28.25 in).
 TABLE_TOP = 29.0
@@ -103,11 +107,12 @@ class Rig:
                 self.watch(self)
 
     def move(self, goals: dict, speed: float | None = None, acceleration: float | None = None,
-             guard: list[int] | None = None, guard_force: float = 0.3) -> bool:
+             guard: list[int] | None = None, guard_force: float = 0.3, guard_links=None) -> bool:
         """Drive hands to goal poses along straight lines (minimum-jerk, at most the hands'
         speed and acceleration). Every goal is confined to H first; False if one had to be.
         With ``guard``, a hand stops where it first presses one of those bodies with more than
-        ``guard_force`` lbf (a guarded move: Nexi feels the contact in its motor currents)."""
+        ``guard_force`` lbf (a guarded move: Nexi feels the contact in its motor currents),
+        counting only the hand's ``guard_links`` if given."""
         hands_cfg = self.physics["hands"]
         speed = speed or hands_cfg["speed"]
         acceleration = acceleration or hands_cfg["acceleration"]
@@ -132,7 +137,8 @@ class Rig:
             self.step(steps=1)
             if guard:
                 for hand, *_ in plans:
-                    if hand.body not in stopped and sum(c.normal_force for c in hand.contacts(guard)) > guard_force:
+                    pressed = sum(c.normal_force for c in hand.contacts(guard) if guard_links is None or c.hand_link in guard_links)
+                    if hand.body not in stopped and pressed > guard_force:
                         stopped.add(hand.body)
                         position, _ = hand.pose()
                         hand.drive_to(position)
@@ -149,6 +155,8 @@ class Rig:
             waited += 12 * self.dt
             if all(hand.stalled() or hand.fully_closed() for hand in hands):
                 break
+        for hand in hands:
+            hand.hold()
 
     def open(self, hands: list[Hand], timeout: float = 2.0) -> None:
         for hand in hands:
@@ -244,9 +252,11 @@ def ball_one_hand(physics: dict, diameter: float, reach=(3.0, 43.8), hold: float
 
 
 def ball_two_hands(physics: dict, diameter: float, reach=(3.0, 43.8), hold: float = 1.5, trace: dict | None = None) -> bool:
-    """Two hands press a foam ball on the table from opposite sides with the press force (the
-    closed fingers' tips on the ball's sides, closing axis horizontal, each hand's lower edge
-    just above the table), then lift 5 in and hold."""
+    """Two hands press a foam ball on the table from opposite sides with the press force: the
+    U's open towards it with their closing axis vertical, the lower finger's underside 0.15 in
+    above the table, so the lower fingertip meets the ball at (or, for the two larger balls,
+    just below) its equator. Then both lift 5 in and hold. (Two opposed open U's cannot press
+    a ball narrower than their opening between their palms: their fingertips meet first.)"""
     rig = Rig(physics, reach)
     try:
         rig.table()
@@ -255,24 +265,14 @@ def ball_two_hands(physics: dict, diameter: float, reach=(3.0, 43.8), hold: floa
         rig.step(0.2)
         spec = _spec(physics)
         centre = rig.position(ball)
-        height = TABLE_TOP + 0.2 + spec.palm_height / 2
+        height = TABLE_TOP + 0.15 + spec.palm_width / 2
         hands = []
         for side in (1, -1):
             normal = np.array([-side, 0.0, 0.0])
-            orientation = orientation_from(normal, [0, 1, 0])
-            # the fingertips (or palm, inside the U) 1 in off the ball
-            # offset across by half a finger: the ball meets one closed finger's tip face, not the
-            # seam between the two (pressed at the seam, a ball pries the fingers apart: the press
-            # force is 12 times the finger force)
-            start = np.array([centre[0] + side * (radius + spec.finger_length + spec.palm_thickness / 2 + 1.0),
-                              centre[1] - spec.finger_thickness / 2, height])
-            hands.append(rig.hand(start, orientation))
-        # the fingers closed: two opposed open U's meet fingertip to fingertip round a ball
-        # narrower than the opening (their palms cannot reach it), so the hands press with the
-        # tips of their closed fingers, whatever the ball's size
-        rig.close(hands)
+            start = np.array([centre[0] + side * (radius + spec.finger_length + spec.palm_thickness / 2 + 1.0), centre[1], height])
+            hands.append(rig.hand(start, orientation_from(normal, UP)))
+        rig.step(0.2)
         press_pair(rig, hands, [ball], centre)
-        rig.step(0.5)
         grasped = rig.position(ball)
         rig.move({hand: (hand.target + [0, 0, 5.0], None) for hand in hands})
         rig.step(hold)
@@ -286,10 +286,10 @@ def ball_two_hands(physics: dict, diameter: float, reach=(3.0, 43.8), hold: floa
         rig.close_world()
 
 
-def press_pair(rig: Rig, hands: list[Hand], bodies: list[int], centre, depth: float = 0.6, timeout: float = 4.0) -> bool:
+def press_pair(rig: Rig, hands: list[Hand], bodies: list[int], centre) -> bool:
     """Two hands facing each other close on ``bodies`` along their palm normals (a guarded
-    move: each stops where it first touches), then each drive pushes with at most the press
-    force towards a point ``depth`` inches further in. True if both touch."""
+    move: each stops where it first touches), then each presses with the press force
+    (Hand.press). True if both touch."""
     centre = np.array(centre, float)
     goals = {}
     for hand in hands:
@@ -299,9 +299,7 @@ def press_pair(rig: Rig, hands: list[Hand], bodies: list[int], centre, depth: fl
         goals[hand] = (hand.target + normal * along, None)
     rig.move(goals, speed=rig.physics["hands"]["speed"] / 2, guard=bodies, guard_force=0.02)
     for hand in hands:
-        normal = hand.rotation()[:, 0]
         hand.press()
-        hand.drive_to(hand.pose()[0] + normal * depth)
     rig.step(0.5)
     return all(hand.touching(bodies) for hand in hands)
 
@@ -314,4 +312,361 @@ def balls(physics: dict, reach=(3.0, 43.8), hold: float = 1.5) -> list[dict]:
         rows.append({"area": area, "diameter": round(diameter, 3),
                      "one_hand_held": ball_one_hand(physics, diameter, reach, hold),
                      "two_hands_held": ball_two_hands(physics, diameter, reach, hold)})
+    return rows
+
+
+# --- the adjustable hanging support (section 4.10.2) -----------------------------------------
+
+KB_ROOT = Path(__file__).resolve().parents[1] / "kb"
+
+
+def descriptor(kind: str, name: str, root: Path = KB_ROOT) -> dict:
+    """A descriptor's YAML (kind: objects, supports, agents)."""
+    return read_yaml(Path(root) / "descriptors" / kind / f"{name}.yaml")
+
+
+def safe_range(root: Path = KB_ROOT) -> tuple[float, float]:
+    """H from Nexi's descriptor: (low, high) inches above the floor."""
+    reach = descriptor("agents", "nexi", root)["reach"]
+    return reach["range_start_height"], reach["range_start_height"] + reach["safe_vertical_range"]
+
+
+def _part(entry: dict, name: str) -> dict:
+    return next(part for part in entry["parts"] if part["name"] == name)
+
+
+@dataclass
+class Hung:
+    """An object held still by the adjustable support until the grasp has closed."""
+
+    bodies: list[int]
+    held: int                      # the rigid body the hands take (the cylinder, the ring)
+    support: list[int]             # the support's constraints (removed when it lets go)
+    diameter: float                # the member's vertical dimension D (in)
+    centre: np.ndarray             # the member's centre where the hands take it (in)
+    across: np.ndarray             # horizontal, across the member there (a one-hand U closes along it)
+
+    def let_go(self, rig: Rig) -> None:
+        for constraint in self.support:
+            pb.removeConstraint(constraint, physicsClientId=rig.client)
+        self.support = []
+
+
+def _hold_still(rig: Rig, body: int) -> int:
+    """The support: the body held where it is (a fixed constraint to the world; the hands are
+    never joined to anything)."""
+    position, orientation = pb.getBasePositionAndOrientation(body, physicsClientId=rig.client)
+    constraint = pb.createConstraint(body, -1, -1, -1, pb.JOINT_FIXED, [0, 0, 0], [0, 0, 0], position,
+                                     childFrameOrientation=orientation, physicsClientId=rig.client)
+    pb.changeConstraint(constraint, maxForce=newtons(1000), physicsClientId=rig.client)
+    return constraint
+
+
+def hang_cylinder(rig: Rig, centre_height: float, root: Path = KB_ROOT) -> Hung:
+    """The training cylinder lying flat (its axis horizontal, along x: end-on to the robot,
+    which stands on the -x side), its centre at ``centre_height``. A primitive cylinder, so its
+    surface normals are exact (the 20-sided hull the scenes use turns them in 18 degree steps,
+    which would decide the wedge angles this experiment measures)."""
+    part = _part(descriptor("objects", "cylinder", root), "body")
+    radius, length = float(part["radius"]), float(part["length"])
+    material = rig.physics["materials"][part.get("material", "foam")]
+    mass = math.pi * radius ** 2 * length * material["density"] * KG_PER_POUND
+    shape = pb.createCollisionShape(pb.GEOM_CYLINDER, radius=metres(radius), height=metres(length), physicsClientId=rig.client)
+    centre = np.array([0.0, 0.0, centre_height])
+    body = pb.createMultiBody(mass, shape, -1, metres(list(centre)), pb.getQuaternionFromEuler([0, math.pi / 2, 0]),
+                              physicsClientId=rig.client)
+    set_material(rig.client, body, -1, material)
+    return Hung([body], body, [_hold_still(rig, body)], 2 * radius, centre, np.array([0.0, 1.0, 0.0]))
+
+
+def hang_ring(rig: Rig, centre_height: float, root: Path = KB_ROOT, segments: int = 16) -> Hung:
+    """The ring on rope lying flat (ring horizontal) with its centre at ``centre_height``, the
+    rope tied to its +x edge and hanging free. The ring is a closed chain of ``segments``
+    capsules along its centre circle (each capsule's section is the tube's exact circle; the
+    8-sided tube of the scenes' meshes would turn its normals in 45 degree steps); 16, the most
+    one PyBullet compound shape takes (more are dropped silently), put its centre line within
+    0.1 in of the circle. The rope is sim_check/bodies.py's capsule chain."""
+    assert segments <= 16, "a PyBullet compound shape has at most 16 children"
+    entry = descriptor("objects", "ring_on_rope", root)
+    ring, rope = _part(entry, "ring"), _part(entry, "rope")
+    major, minor = float(ring["major_radius"]), float(ring["minor_radius"])
+    material = rig.physics["materials"][ring.get("material", "foam")]
+    chord = 2 * major * math.sin(math.pi / segments)
+    shapes = []
+    positions, orientations = [], []
+    for index in range(segments):
+        angle = 2 * math.pi * (index + 0.5) / segments
+        positions.append(metres([major * math.cos(angle) * math.cos(math.pi / segments),
+                                 major * math.sin(angle) * math.cos(math.pi / segments), 0.0]))
+        tangent = np.array([-math.sin(angle), math.cos(angle), 0.0])
+        orientations.append(quaternion_z_to(tangent))
+    shape = pb.createCollisionShapeArray([pb.GEOM_CAPSULE] * segments, radii=[metres(minor)] * segments,
+                                         lengths=[metres(chord)] * segments, collisionFramePositions=positions,
+                                         collisionFrameOrientations=orientations, physicsClientId=rig.client)
+    mass = 2 * math.pi ** 2 * major * minor ** 2 * material["density"] * KG_PER_POUND
+    centre = np.array([0.0, 0.0, centre_height])
+    body = pb.createMultiBody(mass, shape, -1, metres(list(centre)), [0, 0, 0, 1], physicsClientId=rig.client)
+    set_material(rig.client, body, -1, material)
+    support = [_hold_still(rig, body)]
+    bodies = [body]
+    if rope is not None:
+        axis = np.array(rope.get("axis", [1, 0, 0]), float)
+        axis /= np.linalg.norm(axis)
+        middle = np.array(rope.get("center", [0, 0, 0]), float)
+        half = axis * float(rope["length"]) / 2
+        tie = middle - half
+        # hanging from its tie, slanting outwards just enough to end above the floor
+        length = float(rope["length"])
+        drop = min(length, centre_height + tie[2] - 0.5)
+        end = tie + np.array([math.sqrt(max(length ** 2 - drop ** 2, 0.0)), 0.0, -drop])
+        model = ObjectModel("rope", [], [Rope("rope", tie, end, float(rope["radius"]), rope.get("material", "rope"))])
+        built = build_object(rig.client, model, centre, rig.physics["materials"], rig.physics["rope"]["link_length"])
+        chain = built.rope_links["rope"]
+        half_link = _capsule_half(float(rope["length"]), rig.physics["rope"]["link_length"])
+        # tied to the ring's outer edge: the rope's first capsule's end at its tie
+        pb.createConstraint(body, -1, chain[0], -1, pb.JOINT_POINT2POINT, [0, 0, 0], metres(list(tie)),
+                            [0, 0, -metres(half_link)], physicsClientId=rig.client)
+        for link in chain[:2]:
+            pb.setCollisionFilterPair(body, link, -1, -1, 0, physicsClientId=rig.client)
+        bodies.extend(chain)
+    # the hand takes the tube 30 degrees round from the rope's tie: the rope then hangs beside the
+    # hand (0.7 in off the tube's tangent there), not from the far side of the ring, and the
+    # palm clears it
+    angle = math.radians(30.0)
+    radial = np.array([math.cos(angle), math.sin(angle), 0.0])
+    # the chain's centre line there (a chord of the circle, up to 0.1 in inside it)
+    step = 2 * math.pi / segments
+    off_middle = (angle % step) - step / 2
+    along = major * math.cos(step / 2) / math.cos(off_middle)
+    return Hung(bodies, body, support, 2 * minor, centre + radial * along, radial)
+
+
+def _capsule_half(length: float, link_length: float) -> float:
+    count = max(1, round(length / link_length))
+    return length / count / 2
+
+
+@dataclass
+class Trial:
+    """One grasp at the hanging support."""
+
+    object: str
+    grasp: str
+    height: float                # the member's centre (in)
+    fraction_in_h: float         # the share of D inside H
+    held: bool
+    reached: bool                # the hand(s) touched the member before the support let go
+    note: str = ""
+
+
+def fraction_inside(centre: float, diameter: float, reach: tuple[float, float]) -> float:
+    """The share of a member's vertical dimension D (centred at ``centre``) inside H."""
+    low, high = centre - diameter / 2, centre + diameter / 2
+    inside = max(0.0, min(high, reach[1]) - max(low, reach[0]))
+    return inside / diameter
+
+
+def _retract(rig: Rig, hands: list[Hand]) -> None:
+    """The retraction off the hanging support: 4 in back towards the robot (-x) and down as
+    far as H allows, up to 2 in (the thesis retracts downward off a hanging support)."""
+    room = min(vertical_extent(hand.spec, hand.target, hand.orientation)[0] - rig.reach[0] for hand in hands)
+    down = max(0.0, min(2.0, room))
+    rig.move({hand: (hand.target + [-4.0, 0.0, -down], None) for hand in hands})
+
+
+def _followed(rig: Rig, body: int, start_body: np.ndarray, hands: list[Hand], start_hands: list[np.ndarray],
+              tolerance: float = 1.5) -> bool:
+    """The body moved with the hands (within ``tolerance`` inches)."""
+    moved = rig.position(body) - start_body
+    hand_moved = np.mean([hand.pose()[0] - start for hand, start in zip(hands, start_hands)], axis=0)
+    return float(np.linalg.norm(moved - hand_moved)) < tolerance
+
+
+def grab_member(rig: Rig, hung: Hung, from_side: str) -> tuple[Hand, bool]:
+    """One hand's power grab of a horizontal round member running along y at ``hung.centre``:
+    the U comes up from below (``from_side`` "below"), down from above ("above") or in from
+    the robot's side ("side"), as close as H allows, and the fingers close on it."""
+    spec = _spec(rig.physics)
+    centre, radius = hung.centre, hung.diameter / 2
+    depth = radius + 0.1 + spec.palm_thickness / 2          # palm centre to the member's centre
+    if from_side == "below":
+        normal, across = UP, hung.across
+    elif from_side == "above":
+        normal, across = DOWN, hung.across
+    else:   # from outside the ring, the U's fingers above and below the tube
+        normal, across = -hung.across, UP
+    orientation = orientation_from(normal, across)
+    hand = rig.hand(centre - normal * (depth + 3.0), orientation)
+    rig.step(0.1)
+    # the U slides on until its palm meets the member (a finger brushing it does not stop it)
+    rig.move({hand: (centre - normal * depth, None)}, speed=rig.physics["hands"]["speed"] / 2, guard=[hung.held],
+             guard_links=[PALM])
+    rig.close([hand])
+    return hand, bool(hand.touching([hung.held]))
+
+
+def press_member(rig: Rig, hung: Hung, centres: list[np.ndarray], normals: list[np.ndarray], across) -> tuple[list[Hand], bool]:
+    """Two hands press a member at ``centres`` along ``normals`` (fingers open, their closing
+    axis ``across``), each as close to the member's height as H allows, with the press force."""
+    spec = _spec(rig.physics)
+    hands = []
+    for centre, normal in zip(centres, normals):
+        start = np.array(centre, float) - np.array(normal) * (spec.finger_length + spec.palm_thickness / 2 + 1.5)
+        hands.append(rig.hand(start, orientation_from(normal, across)))
+    rig.step(0.1)
+    touching = press_pair(rig, hands, [hung.held], np.mean(centres, axis=0))
+    return hands, touching
+
+
+def reach_trial(physics: dict, obj: str, grasp: str, centre_height: float, reach=None, root: Path = KB_ROOT,
+                hold: float = 1.0) -> Trial:
+    """One trial at the adjustable hanging support: the object hung flat with its member's
+    centre at ``centre_height``; the grasp closes; the support lets go; the hands retract and
+    hold for ``hold`` s. ``obj``: "cylinder" or "ring_on_rope"; ``grasp``: "press" (two hands
+    on the member's sides), "below", "above", "side" (one hand's U round the ring's tube) or
+    "grab" (below or above, whichever side of H's middle the member is)."""
+    reach = reach or safe_range(root)
+    rig = Rig(physics, reach)
+    try:
+        if obj == "cylinder":
+            hung = hang_cylinder(rig, centre_height, root)
+        else:
+            hung = hang_ring(rig, centre_height, root)
+        rig.step(1.0)                                     # a rope settles
+        radius = hung.diameter / 2
+        if grasp == "grab":
+            grasp = "below" if centre_height > sum(reach) / 2 else "above"
+        if grasp == "press":
+            if obj == "cylinder":
+                centre = hung.centre
+                centres = [centre + [0, radius, 0], centre - [0, radius, 0]]
+            else:   # the ring's rim at +-y, where its tube runs along x
+                ring_centre = rig.position(hung.held)
+                major = float(np.linalg.norm((hung.centre - ring_centre)[:2]))
+                centres = [ring_centre + [0, major + radius, 0], ring_centre - [0, major + radius, 0]]
+            normals = [np.array([0.0, -1.0, 0.0]), np.array([0.0, 1.0, 0.0])]
+            # the closing axis vertical: the upper finger's top is the hand's top (and the
+            # lower finger's underside its bottom), the hand's extremes meet the member
+            hands, reached = press_member(rig, hung, centres, normals, UP)
+        else:
+            hand, reached = grab_member(rig, hung, grasp)
+            hands = [hand]
+        start_body = rig.position(hung.held)
+        start_hands = [hand.pose()[0] for hand in hands]
+        hung.let_go(rig)
+        rig.step(0.3)
+        _retract(rig, hands)
+        rig.step(hold)
+        if grasp == "press":
+            held = all(hand.touching([hung.held]) for hand in hands)
+        else:   # still gripped by both fingers (it may have turned in the hand: see ring_lever)
+            held = hands[0].holds([hung.held])
+        held = reached and held and not rig.touching(hung.held, rig.supports)
+        steady = _followed(rig, hung.held, start_body, hands, start_hands)
+        return Trial(obj, grasp, centre_height, round(fraction_inside(centre_height, hung.diameter, reach), 4), bool(held),
+                     bool(reached), "" if steady or not held else "turned or slid in the hand")
+    finally:
+        rig.close_world()
+
+
+# --- Figure 4-20: the training box (section 4.10.1) ------------------------------------------
+
+def _box_on_floor(rig: Rig, root: Path = KB_ROOT) -> tuple[int, np.ndarray]:
+    """The training box (24 x 18 x 18 in cardboard) on the floor, its 24 in length along x, its
+    front (-y) towards the robot. On the floor its faces lie inside H (3-18 in); on the 29 in
+    table its top (47 in) would be above H's 43.8 in and a 5 in lift would take the hands out
+    of H. A primitive box (exact faces)."""
+    part = _part(descriptor("objects", "box", root), "body")
+    size = [float(v) for v in part["size"]]
+    material = rig.physics["materials"][part.get("material", "cardboard")]
+    mass = size[0] * size[1] * size[2] * material["density"]
+    centre = np.array([0.0, 0.0, size[2] / 2 + 0.001])
+    body = rig.box(size, centre, part.get("material", "cardboard"), mass=mass)
+    return body, np.array(size)
+
+
+def _pose_in(frame_position, frame_orientation, position, orientation):
+    inverse = pb.invertTransform(metres(list(frame_position)), frame_orientation)
+    local_position, local_orientation = pb.multiplyTransforms(inverse[0], inverse[1], metres(list(position)), orientation)
+    return np.array(inches(list(local_position))), local_orientation
+
+
+def box_trial(physics: dict, grasp: str, offset: float = 0.0, root: Path = KB_ROOT, hold: float = 1.0,
+              trace: dict | None = None) -> int:
+    """One Figure 4-20 trial on the box; returns S by the rule of section 4.10.1 measured in
+    physics: 0 the pick-up failed (the box is not held clear of the floor after the hold), 1
+    held but it moved more than ``training.slip_distance`` or turned more than
+    ``training.slip_angle`` in the hands from the grasp to the end of the hold, 2 held steadily.
+
+    ``grasp``: "one_hand" (a hand's fingertips pressed on a side face at the box's centre height
+    with the press force, fingers closing, then the lift: Figure 4-20a); "few_contacts" (two
+    hands press the side faces at their top edge: only each hand's lower fingertip meets its
+    face, over its top 0.5 in: Figure 4-20b); "more_contact" (two hands press the side faces at
+    the box's centre height, both fingertips of each hand on its face, 3.1 in apart: Figure
+    4-20c). ``offset``: where the hands land along the faces (y, in) off their centres (a
+    placement error). Then the hands lift 5 in and retract 4 in towards the robot (minimum-jerk,
+    the hands' speed and acceleration) and hold."""
+    rig = Rig(physics, safe_range(root))
+    try:
+        box, size = _box_on_floor(rig, root)
+        rig.step(0.3)
+        spec = _spec(physics)
+        reach_in = spec.finger_length + spec.palm_thickness / 2
+        top = size[2]
+        if grasp == "few_contacts":
+            # the lower finger (its underside 2.05 in below the hand's centre) half over the edge
+            height = top + spec.palm_width / 2 - spec.finger_thickness / 2
+        else:
+            height = size[2] / 2
+        sides = (1,) if grasp == "one_hand" else (1, -1)
+        hands = []
+        for side in sides:
+            face = np.array([side * size[0] / 2, offset, height])
+            normal = np.array([-side, 0.0, 0.0])
+            hands.append(rig.hand(face - normal * (reach_in + 1.5), orientation_from(normal, UP)))
+        rig.step(0.1)
+        centre = np.array([0.0, offset, height])
+        press_pair(rig, hands, [box], centre)
+        if grasp == "one_hand":
+            rig.close(hands)
+        rig.step(0.3)
+        def frame():
+            positions = [hand.pose()[0] for hand in hands]
+            return np.mean(positions, axis=0), hands[0].pose()[1]
+        grasp_pose = _pose_in(*frame(), rig.position(box), rig.orientation(box))
+        rig.move({hand: (hand.target + [0.0, 0.0, 5.0], None) for hand in hands})
+        rig.move({hand: (hand.target + [0.0, -4.0, 0.0], None) for hand in hands})
+        rig.step(hold)
+        final_pose = _pose_in(*frame(), rig.position(box), rig.orientation(box))
+        lowest = inches(pb.getAABB(box, physicsClientId=rig.client)[0][2])
+        held = lowest > 1.0 and all(hand.touching([box]) for hand in hands) and not rig.touching(box, rig.supports)
+        moved = float(np.linalg.norm(final_pose[0] - grasp_pose[0]))
+        turned = math.degrees(_angle_between(final_pose[1], grasp_pose[1]))
+        if trace is not None:
+            trace.update(held=held, moved=round(moved, 3), turned=round(turned, 2), lowest=round(lowest, 2))
+        if not held:
+            return 0
+        training = physics["training"]
+        return 1 if moved > training["slip_distance"] or turned > training["slip_angle"] else 2
+    finally:
+        rig.close_world()
+
+
+FIGURE_4_20 = ("one_hand", "few_contacts", "more_contact")
+
+
+def figure_4_20(physics: dict, root: Path = KB_ROOT) -> list[dict]:
+    """Figure 4-20's three grasps of the box, each tried three times (section 4.10: "three
+    times"), the hands landing at their aim and one perception error (``noise.hand_position``)
+    either side of it along the faces; S is the worst trial's (a maneuver that fails or slips in
+    one of three trials has "a high probability of failure")."""
+    error = physics["noise"]["hand_position"]
+    rows = []
+    for grasp in FIGURE_4_20:
+        trials = []
+        for offset in (0.0, -error, error):
+            trace: dict = {}
+            score = box_trial(physics, grasp, offset, root, trace=trace)
+            trials.append({"offset": offset, "S": score, **trace})
+        rows.append({"grasp": grasp, "S": min(t["S"] for t in trials), "trials": trials})
     return rows

@@ -13,10 +13,10 @@ The hand's frame: origin at the palm's centre, +x the palm's normal (the U's fin
 way), +y across the opening (the fingers close along it), +z along the palm's height. Lengths
 are inches and forces pounds-force here; :mod:`sim_check.units` converts them once.
 
-The hand's geometry is an extruded U: the palm is ``palm[0]`` wide (y) and ``palm[1]`` tall (z),
-the fingers are as tall as the palm, and fully open their outer faces are flush with the palm's
-sides, so the outline with the fingers spread (thesis Figure 4-17) is the palm's square of area
-P; each finger is ``(palm width - opening) / 2`` thick.
+The hand's geometry: the palm is ``palm[0]`` wide (y) and ``palm[1]`` tall (z); each finger is
+``finger_height`` tall (z), at the palm's middle, and ``(palm width - opening) / 2`` thick, so
+fully open the fingers' outer faces are flush with the palm's sides and the outline with the
+fingers spread (thesis Figure 4-17) is the palm's rectangle of area P.
 """
 
 from __future__ import annotations
@@ -39,6 +39,13 @@ CLOSING = (1, 1)
 #: position gain: together they set how hard a blocked finger pushes (up to its force cap).
 FINGER_LEAD = 0.25
 FINGER_GAIN = 0.3
+#: While the fingers close the arm yields beyond this many times the finger force (it still
+#: carries the hand's own weight).
+COMPLY = 0.3
+#: A press aims this far (inches) beyond the face it meets: far enough that the capped drive
+#: pushes with its whole press force while the face holds, near enough that a hand whose object
+#: gives way (squirts out, slips) does not chase it.
+PRESS_DEPTH = 0.5
 #: PyBullet's gear constraint holds qdot_left + ratio * qdot_right = 0: with the axes facing
 #: each other, ratio -1 makes the fingers close by the same amount (measured: +1 makes them
 #: drift together to one side).
@@ -47,10 +54,12 @@ GEAR_RATIO = -1
 
 @dataclass(frozen=True)
 class HandSpec:
-    """The numbers of a hand, from ``physics["hands"]`` and ``physics["materials"]["hand"]``."""
+    """The numbers of a hand, from ``physics["hands"]`` (rolling friction and restitution from
+    ``physics["materials"]["hand"]``)."""
 
     palm_width: float        # y, in
-    palm_height: float       # z, in (the fingers are as tall)
+    palm_height: float       # z, in
+    finger_height: float     # z, in: each finger's width along the palm's height, at its middle
     palm_thickness: float    # x, in
     opening: float           # the gap between the finger pads fully open, in
     finger_length: float     # x, from the palm's face to the fingertips, in
@@ -76,9 +85,9 @@ class HandSpec:
     def from_physics(cls, physics: dict) -> "HandSpec":
         hands, material = physics["hands"], physics["materials"]["hand"]
         width, height, thickness = hands["palm"]
-        return cls(width, height, thickness, hands["opening"], hands["finger_length"], hands["finger_force"],
+        return cls(width, height, hands["finger_height"], thickness, hands["opening"], hands["finger_length"], hands["finger_force"],
                    hands["finger_speed"], hands["drive_force"], hands["press_force"], hands["palm_mass"],
-                   hands["finger_mass"], material["friction"], hands["spinning_friction"], material["rolling_friction"],
+                   hands["finger_mass"], hands["friction"], hands["spinning_friction"], material["rolling_friction"],
                    material["restitution"], hands["gear_erp"], hands["contact_stiffness"], hands["contact_damping"])
 
     def outline(self) -> np.ndarray:
@@ -94,9 +103,10 @@ class HandSpec:
     def boxes(self, opening: float) -> list[tuple[np.ndarray, np.ndarray]]:
         """The palm's and the fingers' boxes (low and high corners, hand frame) at an opening."""
         t, w, h, length, f = self.palm_thickness, self.palm_width, self.palm_height, self.finger_length, self.finger_thickness
+        fh = self.finger_height
         palm = (np.array([-t / 2, -w / 2, -h / 2]), np.array([t / 2, w / 2, h / 2]))
-        left = (np.array([t / 2, opening / 2, -h / 2]), np.array([t / 2 + length, opening / 2 + f, h / 2]))
-        right = (np.array([t / 2, -opening / 2 - f, -h / 2]), np.array([t / 2 + length, -opening / 2, h / 2]))
+        left = (np.array([t / 2, opening / 2, -fh / 2]), np.array([t / 2 + length, opening / 2 + f, fh / 2]))
+        right = (np.array([t / 2, -opening / 2 - f, -fh / 2]), np.array([t / 2 + length, -opening / 2, fh / 2]))
         return [palm, left, right]
 
 
@@ -128,34 +138,56 @@ class Hand:
     closing: bool = False
     finger_force: float = 0.0
     targets: list[float] = field(default_factory=lambda: [0.0, 0.0])   # how far each finger's target has closed (in)
+    pressing: np.ndarray | None = None        # the press direction (world) while pressing
     history: list[float] = field(default_factory=list)   # recent openings, for stall detection
 
     # --- the arm's drive ----------------------------------------------------------------------
     def drive_to(self, position, orientation=None, force: float | None = None) -> None:
-        """Hold the palm's centre at ``position`` (inches) and ``orientation``; the drive pushes
-        with at most ``force`` lbf (the drive force unless a press lowered it)."""
+        """Drive the palm's centre to ``position`` (inches) and ``orientation``; the drive pushes
+        with at most ``force`` lbf (the drive force unless given). While pressing, ``position``
+        is the path's point and the drive aims PRESS_DEPTH inches beyond it along the press
+        direction."""
         self.target = np.array(position, float)
         if orientation is not None:
             self.orientation = list(orientation)
         if force is not None:
             self.drive_force = force
-        pb.changeConstraint(self.drive, metres(list(self.target)), jointChildFrameOrientation=self.orientation,
+        goal = self.target if self.pressing is None else self.target + self.pressing * PRESS_DEPTH
+        pb.changeConstraint(self.drive, metres(list(goal)), jointChildFrameOrientation=self.orientation,
                             maxForce=newtons(self.drive_force), physicsClientId=self.client)
 
-    def press(self, force: float | None = None) -> None:
-        """From now on the drive pushes no harder than ``force`` lbf (the press force): a palm
-        driven into a face presses it with that force, and friction does the rest."""
-        self.drive_to(self.target, force=self.spec.press_force if force is None else force)
+    def press(self, force: float | None = None, normal=None) -> None:
+        """Press along ``normal`` (world; the palm's normal unless given) with at most ``force``
+        lbf (the press force): from where the hand is, its drive aims PRESS_DEPTH inches further
+        along the normal with its force capped at the press force, as an arm whose motors'
+        current is limited pushes a palm into a face; the cap holds in every direction (the
+        arm yields to any larger load). A palm (or the fingertips) driven into a face presses
+        it with that force, and friction does the rest."""
+        self.pressing = self.rotation()[:, 0] if normal is None else np.array(normal, float) / np.linalg.norm(normal)
+        self.drive_to(self.pose()[0], force=self.spec.press_force if force is None else force)
 
     def unpress(self) -> None:
-        """The drive's full force again."""
-        self.drive_to(self.target, force=self.spec.drive_force)
+        """Stop pressing: the drive holds the hand where it is with its full force again."""
+        self.pressing = None
+        self.drive_to(self.pose()[0], force=self.spec.drive_force)
 
     # --- the fingers --------------------------------------------------------------------------
-    def close(self, force: float | None = None) -> None:
+    def close(self, force: float | None = None, comply: bool = True) -> None:
         """Close the fingers at the finger speed, each pushing with at most ``force`` lbf: they
-        stop where they meet something (and squeeze it with that force) or fully closed."""
+        stop where they meet something (and squeeze it with that force) or fully closed. With
+        ``comply`` the arm yields while they close (its drive's force capped at COMPLY times
+        the finger force, from where the hand is): the fingers close by the same amount (the
+        gear), so on a member that cannot move and is not exactly centred in the U the first
+        finger to touch pulls the hand across until the other touches too; a rigid arm would
+        instead drive the second finger into it. Call :meth:`hold` once they have stalled."""
         self.closing, self.finger_force = True, self.spec.finger_force if force is None else force
+        if comply and self.pressing is None:
+            self.drive_to(self.pose()[0], force=COMPLY * self.finger_force)
+
+    def hold(self) -> None:
+        """The arm holds the hand where it is now with its full drive force."""
+        if self.pressing is None:
+            self.drive_to(self.pose()[0], force=self.spec.drive_force)
 
     def open(self) -> None:
         """Open the fingers fully at the finger speed (the release)."""

@@ -27,10 +27,10 @@ PHYSICS = {
         "press_force": Field("positive", required=True), "grip_force": Field("positive", required=True),
         "speed": Field("positive", required=True), "reach": Field("positive", required=True),
         # the contact-only hand (sim_check/hand.py)
-        "opening": Field("positive", required=True), "finger_force": Field("positive", required=True),
+        "opening": Field("positive", required=True), "finger_height": Field("positive", required=True), "finger_force": Field("positive", required=True),
         "finger_speed": Field("positive", required=True), "acceleration": Field("positive", required=True),
         "palm_mass": Field("positive", required=True), "finger_mass": Field("positive", required=True),
-        "spinning_friction": Field("nonnegative", required=True), "gear_erp": Field("positive", required=True),
+        "friction": Field("positive", required=True), "spinning_friction": Field("nonnegative", required=True), "gear_erp": Field("positive", required=True),
         "contact_stiffness": Field("positive", required=True), "contact_damping": Field("positive", required=True),
         "confined": Field("enum", required=True, choices=("whole_hand", "palm_centre"))}),
     "rope": Field("mapping", required=True, schema={"link_length": Field("positive", required=True)}),

@@ -6,7 +6,7 @@ kind: physics
 
 simulation:
   timestep: 0.004166667        # 240 Hz, PyBullet's default
-  solver_iterations: 50
+  solver_iterations: 100        # was 50: a 1 lbf finger squeeze on a 1 g foam ball converges at 100 (measured), not at 50
   settle_time: 1.0             # the scene settles this long before and after the strategy
   rest_speed: 0.5              # in/s: after the strategy the object is watched until it is this slow (at rest) ...
   max_settle_time: 6           # ... or this many seconds have passed
@@ -30,17 +30,19 @@ hands:                         # Nexi's U-shaped hands (section 2.2.1, Figure 4-
   finger_length: 2.5           # the U's fingers, along the palm's normal: deep enough to take the 2 in tube of the ring on rope with 0.5 in to spare
   finger_thickness: 0.5        # world.py's fixed U only (sim_check/hand.py's fingers are (palm width - opening) / 2 thick)
   drive_force: 40              # lbf: the force limit of the constraint that drives each hand (the arm)
-  press_force: 6               # lbf a palm pushes with while two press an object between them (they hold by friction)
+  press_force: 10              # lbf a palm (or the fingertips) presses with: holds the 4.7 lb training box between two hands at rubber-on-cardboard friction 0.33 (2 x 0.33 x 10 = 6.6 lbf)
   grip_force: 25               # lbf world.py's welded power grab holds (to go: sim_check/hand.py holds by contact)
   speed: 12                    # in/s
   reach: 32                    # in from the shoulder the hands can reach horizontally
   # sim_check/hand.py, the contact-only hand (docs/sim-check.md, "The hand")
-  opening: 2.1                 # in between the finger pads fully open: the balls' split (1.92 in held, 2.53 in not) with margin
-  finger_force: 0.5            # lbf each finger squeezes with: 3x the heaviest one-hand load (ring on rope, 0.18 lb) at friction 0.5; more and the contact solver cannot hold a 1 g foam ball (measured)
+  finger_height: 1.0           # in: each side of the U is a finger 1 in wide (along the palm's height); fingers as tall as the palm could not straddle the ring's 2 in tube, curved round a 4 in hole
+  opening: 2.0                 # in between the finger pads fully open: the middle of the openings that reproduce the balls' split (1.75-2.25 in at friction 0.5)
+  finger_force: 1.0            # lbf each finger squeezes with: holds the ring on rope at its rim against its 0.6 lbf in lever at friction 0.5 (2 mu F r = 1 lbf in); more and the 100-iteration solver cannot squeeze a 1 g ball steadily (measured)
   finger_speed: 1              # in/s the fingers close and open at (closing faster drives a finger into a light object before the solver stops it)
-  acceleration: 24             # in/s^2: the hands' peak acceleration along a path (minimum-jerk moves)
+  acceleration: 48             # in/s^2 (1.2 m/s^2, a deliberate human reach): a 5 in lift at the 12 in/s speed, minimum-jerk, peaks at 47
   palm_mass: 0.11              # lb (50 g): the drive carries the hand; light, so the contact solver sees no huge mass ratios
   finger_mass: 0.011           # lb (5 g) each: light fingers keep the solver's mass ratios with 1-10 g foam balls small
+  friction: 0.55               # the rubber's lateral friction (Bullet multiplies: 0.50 with foam, 0.33 with cardboard); materials.hand.friction is world.py's
   spinning_friction: 0.05      # in: torsional friction of a rubber pad's contact patch (about 0.1 in across)
   contact_stiffness: 30000     # N/m: rubber-covered pads (6 lbf presses them 0.035 in); a compliant contact also lets the solver squeeze 1 g balls without driving through them
   contact_damping: 30          # N s/m
