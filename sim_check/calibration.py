@@ -482,10 +482,21 @@ def _followed(rig: Rig, body: int, start_body: np.ndarray, hands: list[Hand], st
     return float(np.linalg.norm(moved - hand_moved)) < tolerance
 
 
-def grab_member(rig: Rig, hung: Hung, from_side: str) -> tuple[Hand, bool]:
+def _squeezing(hand: Hand, body: int) -> bool:
+    """The hand presses ``body`` from the side: its contact force (normals weighted by their
+    forces) points within 45 degrees of horizontal (not up under the body, as when it rests on
+    the fingers)."""
+    total = sum((c.normal * c.normal_force for c in hand.contacts([body])), np.zeros(3))
+    norm = float(np.linalg.norm(total))
+    return norm > 0 and abs(total[2]) / norm < math.sin(math.radians(45))
+
+
+def grab_member(rig: Rig, hung: Hung, from_side: str, guard_links=(PALM,)) -> tuple[Hand, bool]:
     """One hand's power grab of a horizontal round member running along y at ``hung.centre``:
     the U comes up from below (``from_side`` "below"), down from above ("above") or in from
-    the robot's side ("side"), as close as H allows, and the fingers close on it."""
+    the robot's side ("side"), as close as H allows, and the fingers close on it. The U slides
+    on until one of ``guard_links`` meets the member (its palm: a finger brushing a member that
+    fits does not stop it; all links for a member that may not fit)."""
     spec = _spec(rig.physics)
     centre, radius = hung.centre, hung.diameter / 2
     depth = radius + 0.1 + spec.palm_thickness / 2          # palm centre to the member's centre
@@ -498,9 +509,8 @@ def grab_member(rig: Rig, hung: Hung, from_side: str) -> tuple[Hand, bool]:
     orientation = orientation_from(normal, across)
     hand = rig.hand(centre - normal * (depth + 3.0), orientation)
     rig.step(0.1)
-    # the U slides on until its palm meets the member (a finger brushing it does not stop it)
     rig.move({hand: (centre - normal * depth, None)}, speed=rig.physics["hands"]["speed"] / 2, guard=[hung.held],
-             guard_links=[PALM])
+             guard_links=guard_links)
     rig.close([hand])
     return hand, bool(hand.touching([hung.held]))
 
@@ -534,7 +544,7 @@ def reach_trial(physics: dict, obj: str, grasp: str, centre_height: float, reach
             hung = hang_ring(rig, centre_height, root)
         rig.step(1.0)                                     # a rope settles
         radius = hung.diameter / 2
-        if grasp == "grab":
+        if grasp == "grab":   # the U's open end towards where the member sticks out of H
             grasp = "below" if centre_height > sum(reach) / 2 else "above"
         if grasp == "press":
             if obj == "cylinder":
@@ -557,14 +567,20 @@ def reach_trial(physics: dict, obj: str, grasp: str, centre_height: float, reach
         rig.step(0.3)
         _retract(rig, hands)
         rig.step(hold)
+        note = ""
         if grasp == "press":
             held = all(hand.touching([hung.held]) for hand in hands)
+            if held and not all(_squeezing(hand, hung.held) for hand in hands):
+                # the squeeze pushed it up off the fingertips' edges and it came down on top of
+                # the fingers: carried like a tray, no longer pressed between the hands
+                held, note = False, "rests on the fingers"
         else:   # still gripped by both fingers (it may have turned in the hand: see ring_lever)
             held = hands[0].holds([hung.held])
         held = reached and held and not rig.touching(hung.held, rig.supports)
-        steady = _followed(rig, hung.held, start_body, hands, start_hands)
+        if held and not note and not _followed(rig, hung.held, start_body, hands, start_hands):
+            note = "turned or slid in the hand"
         return Trial(obj, grasp, centre_height, round(fraction_inside(centre_height, hung.diameter, reach), 4), bool(held),
-                     bool(reached), "" if steady or not held else "turned or slid in the hand")
+                     bool(reached), note)
     finally:
         rig.close_world()
 
@@ -670,3 +686,288 @@ def figure_4_20(physics: dict, root: Path = KB_ROOT) -> list[dict]:
             trials.append({"offset": offset, "S": score, **trace})
         rows.append({"grasp": grasp, "S": min(t["S"] for t in trials), "trials": trials})
     return rows
+
+
+#: The grasps tried at the hanging support: the cylinder is two-handed (its 6 in body does not
+#: fit a U), the ring on rope is taken by one hand round its tube (from below at H's top, from
+#: above at its bottom) or pressed by two hands at opposite sides of its rim.
+REACH_GRASPS = {"cylinder": ("press",), "ring_on_rope": ("press", "grab")}
+DIAMETERS = {"cylinder": 6.0, "ring_on_rope": 2.0}
+#: A hung object's lowest point must stay this far above the floor (below, the floor holds it).
+FLOOR_CLEARANCE = 0.3
+
+
+def reach_centre(fraction: float, diameter: float, limit: str, reach: tuple[float, float]) -> float:
+    """The member's centre height that puts ``fraction`` of its D inside H at H's ``limit``
+    ("top": the member above H's top, or "bottom": below H's bottom)."""
+    if limit == "top":
+        return reach[1] + diameter / 2 - fraction * diameter
+    return reach[0] - diameter / 2 + fraction * diameter
+
+
+def reach(physics: dict, root: Path = KB_ROOT, step: float = 1.0) -> list[dict]:
+    """Section 4.10.2's adjustable hanging support: each object hung flat at centre heights
+    ``step`` inches apart around H's top and bottom (where the floor allows), each grasp of
+    REACH_GRASPS tried there; each row {object, grasp, limit, height, fraction_in_h, held,
+    note}."""
+    H = safe_range(root)
+    rows = []
+    for obj, grasps in REACH_GRASPS.items():
+        diameter = DIAMETERS[obj]
+        for grasp in grasps:
+            for limit in ("top", "bottom"):
+                count = int(round(diameter / step))
+                for index in range(count + 1):
+                    centre = reach_centre(index * step / diameter, diameter, limit, H)
+                    if centre - diameter / 2 < FLOOR_CLEARANCE:
+                        continue
+                    trial = reach_trial(physics, obj, grasp, centre, H, root)
+                    rows.append({"object": obj, "grasp": trial.grasp, "limit": limit, "height": round(centre, 3),
+                                 "fraction_in_h": trial.fraction_in_h, "held": trial.held, "note": trial.note})
+    return rows
+
+
+def limiting_fraction(physics: dict, obj: str, grasp: str, limit: str, root: Path = KB_ROOT,
+                      tolerance: float = 0.02) -> float | None:
+    """The least share of D inside H at which ``grasp`` holds ``obj`` hung at H's ``limit``
+    (bisection, to ``tolerance``, assuming more inside never holds worse). None if it does not
+    hold even wholly inside H, or the floor is in the way of the search."""
+    H = safe_range(root)
+    diameter = DIAMETERS[obj]
+
+    def holds(fraction: float) -> bool:
+        centre = reach_centre(fraction, diameter, limit, H)
+        return reach_trial(physics, obj, grasp, centre, H, root).held
+
+    if reach_centre(0.0, diameter, limit, H) - diameter / 2 < FLOOR_CLEARANCE or not holds(1.0):
+        return None
+    low, high = 0.0, 1.0
+    while high - low > tolerance:
+        middle = (low + high) / 2
+        if holds(middle):
+            high = middle
+        else:
+            low = middle
+    return round(high, 3)
+
+
+# --- one hand: what fits, what turns, what slips, what is carried ----------------------------
+
+def _hold_member(rig: Rig, body: int, member_centre, across, diameter: float, from_side: str) -> Hand:
+    hung = Hung([body], body, [_hold_still(rig, body)], diameter, np.array(member_centre, float), np.array(across, float))
+    hand, _ = grab_member(rig, hung, from_side)
+    hung.let_go(rig)
+    return hand
+
+
+def _ring_body(rig: Rig, major: float, minor: float, centre, material: str = "foam", segments: int = 16, box=None) -> int:
+    """A flat ring (axis vertical) of capsules round its centre circle, as in hang_ring; with
+    ``box`` = (size, offset, material), a box in the same body (the box with handles: its
+    handle turned flat, the box beside it), the body's centre of mass where the masses put it."""
+    children = segments + (1 if box else 0)
+    assert children <= 16, "a PyBullet compound shape has at most 16 children"
+    chord = 2 * major * math.sin(math.pi / segments)
+    types, radii, lengths, halves, positions, orientations = [], [], [], [], [], []
+    for index in range(segments):
+        angle = 2 * math.pi * (index + 0.5) / segments
+        types.append(pb.GEOM_CAPSULE)
+        radii.append(metres(minor))
+        lengths.append(metres(chord))
+        halves.append([0, 0, 0])
+        positions.append(metres([major * math.cos(angle) * math.cos(math.pi / segments),
+                                 major * math.sin(angle) * math.cos(math.pi / segments), 0.0]))
+        orientations.append(quaternion_z_to(np.array([-math.sin(angle), math.cos(angle), 0.0])))
+    ring_mass = 2 * math.pi ** 2 * major * minor ** 2 * rig.physics["materials"][material]["density"]
+    mass, moment = ring_mass, np.zeros(3)
+    if box:
+        size, offset, box_material = box
+        types.append(pb.GEOM_BOX)
+        radii.append(0)
+        lengths.append(0)
+        halves.append(metres([v / 2 for v in size]))
+        positions.append(metres(list(offset)))
+        orientations.append([0, 0, 0, 1])
+        box_mass = size[0] * size[1] * size[2] * rig.physics["materials"][box_material]["density"]
+        mass += box_mass
+        moment = np.array(offset, float) * box_mass
+    com = moment / mass
+    # the shapes' frames relative to the centre of mass (the body's frame)
+    positions = [list(np.array(p) - metres(list(com))) for p in positions]
+    shape = pb.createCollisionShapeArray(types, radii=radii, lengths=lengths, halfExtents=halves, collisionFramePositions=positions,
+                                         collisionFrameOrientations=orientations, physicsClientId=rig.client)
+    body = pb.createMultiBody(mass * KG_PER_POUND, shape, -1, metres(list(np.array(centre, float) + com)), [0, 0, 0, 1],
+                              physicsClientId=rig.client)
+    set_material(rig.client, body, -1, rig.physics["materials"][material])
+    return body
+
+
+def _grab_and_hold(rig: Rig, body: int, member, across, diameter: float, from_side: str, hold: float = 1.5,
+                   guard_links=(PALM,)) -> dict:
+    """The support holds ``body`` still; one hand's U closes on the member at ``member``; the
+    support lets go; the hand lifts 2 in and holds. How it went: held (both fingers grip it,
+    off every support), and how far it turned and moved in the hand."""
+    hung = Hung([body], body, [_hold_still(rig, body)], diameter, np.array(member, float), np.array(across, float))
+    hand, reached = grab_member(rig, hung, from_side, guard_links)
+    before = _pose_in(*hand.pose(), rig.position(body), rig.orientation(body))
+    hung.let_go(rig)
+    rig.step(0.3)
+    rig.move({hand: (hand.target + [0.0, 0.0, 2.0], None)})
+    rig.step(hold)
+    after = _pose_in(*hand.pose(), rig.position(body), rig.orientation(body))
+    held = reached and hand.holds([body]) and not rig.touching(body, rig.supports)
+    return {"held": bool(held), "turned": round(math.degrees(_angle_between(before[1], after[1])), 1),
+            "moved": round(float(np.linalg.norm(after[0] - before[0])), 2)}
+
+
+def one_hand(physics: dict, root: Path = KB_ROOT) -> dict:
+    """The consequences of the hand the balls fix, each from physics: what one hand's power grab
+    holds. The 3 in foam ball (on the table, as the balls) and the 3 in thick half cylinder
+    (hung flat, the U from its side across its thickness) do not fit the U; the box with
+    handles' 1 in handle tube (alone), the ring on rope's 2 in tube (beside the rope's tie) and
+    the 0.5 in rope (hung from its top end, taken at its middle) do."""
+    results = {"foam ball 3 in": ball_one_hand(physics, 3.0)}
+    reach_ = safe_range(root)
+    # the half cylinder, 6 in wide and 3 in thick, flat face down, 18 in long along y
+    rig = Rig(physics, reach_)
+    try:
+        part = _part(descriptor("objects", "half_cylinder", root), "body")
+        radius, length = float(part["radius"]), float(part["length"])
+        angles = np.linspace(0, math.pi, 48)
+        section = [(radius * math.cos(a), radius * math.sin(a)) for a in angles]
+        centroid_z = 4 * radius / (3 * math.pi)
+        vertices = [metres([x, y, z - centroid_z]) for x, z in section for y in (-length / 2, length / 2)]
+        shape = pb.createCollisionShape(pb.GEOM_MESH, vertices=vertices, physicsClientId=rig.client)
+        material = rig.physics["materials"][part.get("material", "foam")]
+        mass = math.pi * radius ** 2 / 2 * length * material["density"] * KG_PER_POUND
+        centre = np.array([0.0, 0.0, 24.0 + centroid_z])
+        body = pb.createMultiBody(mass, shape, -1, metres(list(centre)), physicsClientId=rig.client)
+        set_material(rig.client, body, -1, material)
+        # the U from the -x side at the body's middle, its fingers above and below the 3 in
+        # thickness (centred on it): it does not fit, the fingertips meet the rounded edge
+        member = np.array([-radius + 0.5, 0.0, 24.0 + radius / 2])
+        results["half cylinder 3 in thick"] = _grab_and_hold(rig, body, member, [-1, 0, 0], radius, "side",
+                                                             guard_links=(PALM, FINGER_LEFT, FINGER_RIGHT))["held"]
+    finally:
+        rig.close_world()
+    # the box with handles' handle alone: a 4.5 in ring of 1 in foam tube
+    handle = _part(descriptor("objects", "box_with_handles", root), "handle_right")
+    rig = Rig(physics, reach_)
+    try:
+        major, minor = float(handle["major_radius"]), float(handle["minor_radius"])
+        body = _ring_body(rig, major, minor, [0, 0, 24.0], handle.get("material", "foam"), segments=12)
+        step = 2 * math.pi / 12
+        along = major * math.cos(step / 2) / math.cos((0.0 % step) - step / 2)
+        results["handle tube 1 in"] = _grab_and_hold(rig, body, [along, 0, 24.0], [1, 0, 0], 2 * minor, "below")["held"]
+    finally:
+        rig.close_world()
+    results["ring tube 2 in"] = reach_trial(physics, "ring_on_rope", "below", sum(reach_) / 2 + 5, reach_, root).held
+    # the rope: 18 in of 0.5 in rope hanging from its top end
+    rig = Rig(physics, reach_)
+    try:
+        rope = _part(descriptor("objects", "ring_on_rope", root), "rope")
+        top = np.array([0.0, 0.0, 40.0])
+        model = ObjectModel("rope", [], [Rope("rope", top, top - [0, 0, float(rope["length"])], float(rope["radius"]),
+                                                  rope.get("material", "rope"))])
+        chain = build_object(rig.client, model, np.zeros(3), rig.physics["materials"], rig.physics["rope"]["link_length"]).rope_links["rope"]
+        half = _capsule_half(float(rope["length"]), rig.physics["rope"]["link_length"])
+        string = pb.createConstraint(chain[0], -1, -1, -1, pb.JOINT_POINT2POINT, [0, 0, 0], [0, 0, metres(half)],
+                                     metres(list(top)), physicsClientId=rig.client)
+        rig.step(0.5)
+        middle = chain[len(chain) // 2]
+        at = rig.position(middle)
+        hand = rig.hand(at - [4.0, 0, 0], orientation_from([1, 0, 0], [0, 1, 0]))
+        rig.step(0.1)
+        spec = _spec(physics)
+        rig.move({hand: (at - [spec.palm_thickness / 2 + float(rope["radius"]) + 0.1, 0, 0], None)},
+                 speed=physics["hands"]["speed"] / 2, guard=chain, guard_links=[PALM])
+        rig.close([hand])
+        pb.removeConstraint(string, physicsClientId=rig.client)
+        rig.step(0.3)
+        rig.move({hand: (hand.target + [0.0, 0.0, 2.0], None)})
+        rig.step(1.5)
+        results["rope 0.5 in"] = bool(hand.holds(chain))
+    finally:
+        rig.close_world()
+    return results
+
+
+def ring_lever(physics: dict, root: Path = KB_ROOT) -> dict:
+    """A ring held by one hand at its rim, where its weight has a lever: the ring on rope's ring
+    taken opposite the rope's tie (the ring's centre 5 in and the rope 10 in from the grasp),
+    and the box with handles taken by a handle turned flat (the box's centre 10.5 in from the
+    grasp). Does it turn in the hand, and does it stay there?"""
+    reach_ = safe_range(root)
+    results = {}
+    rig = Rig(physics, reach_)
+    try:
+        hung = hang_ring(rig, 24.0, root)
+        rig.step(1.0)
+        ring_centre = rig.position(hung.held)
+        radial = np.array([-1.0, 0.0, 0.0])
+        step = 2 * math.pi / 16
+        along = 5.0 * math.cos(step / 2) / math.cos((math.pi % step) - step / 2)
+        results["ring on rope, opposite its rope"] = _grab_and_hold(rig, hung.held, ring_centre + radial * along, radial, 2.0, "below")
+    finally:
+        rig.close_world()
+    rig = Rig(physics, reach_)
+    try:
+        entry = descriptor("objects", "box_with_handles", root)
+        box, handle = _part(entry, "body"), _part(entry, "handle_right")
+        major, minor = float(handle["major_radius"]), float(handle["minor_radius"])
+        size = [float(v) for v in box["size"]]
+        # the handle flat (its ring horizontal), the box beside it on -x, joined as one body
+        offset = [-(float(handle["center"][0])), 0.0, 0.0]
+        body = _ring_body(rig, major, minor, [0, 0, 24.0], handle.get("material", "foam"), segments=12,
+                          box=(size, offset, box.get("material", "cardboard")))
+        step = 2 * math.pi / 12
+        along = major * math.cos(step / 2) / math.cos((0.0 % step) - step / 2)
+        results["box with handles, by a handle"] = _grab_and_hold(rig, body, [along, 0, 24.0], [1, 0, 0], 2 * minor, "below")
+    finally:
+        rig.close_world()
+    return results
+
+
+def carry(physics: dict, root: Path = KB_ROOT, distance: float = 40.0, speed: float = 12.0, lower: float = 10.0) -> dict:
+    """An object held by one hand carried ``distance`` inches sideways at ``speed`` in/s
+    (minimum-jerk, the hands' acceleration) and lowered ``lower`` inches: ball 2 (1.92 in,
+    taken from the table) and the ring on rope (by its tube beside the rope's tie). Held
+    throughout: both fingers grip it at every step; slip: how far it moved in the hand."""
+    results = {}
+    for name in ("ball 2", "ring on rope"):
+        rig = Rig(physics, safe_range(root))
+        try:
+            if name == "ball 2":
+                rig.table()
+                diameter = ball_diameter(BALL_AREAS[1])
+                body = rig.sphere(diameter, [0, 0, TABLE_TOP + diameter / 2 + 0.001])
+                rig.step(0.2)
+                spec = _spec(physics)
+                goal = np.array([0.0, 0.0, TABLE_TOP + 0.15 + spec.palm_thickness / 2 + spec.finger_length])
+                hand = rig.hand(goal + [0, 0, 3.0], orientation_from(DOWN, [1, 0, 0]))
+                rig.step(0.2)
+                rig.move({hand: (goal, None)}, guard=[body])
+                rig.close([hand])
+                rig.move({hand: (hand.target + [0, 0, 5.0], None)})
+            else:
+                hung = hang_ring(rig, 30.0, root)
+                rig.step(1.0)
+                body = hung.held
+                hand, _ = grab_member(rig, hung, "below")
+                hung.let_go(rig)
+                rig.step(0.3)
+                rig.move({hand: (hand.target + [0, 0, -2.0], None)})
+            rig.step(0.5)
+            start = _pose_in(*hand.pose(), rig.position(body), rig.orientation(body))
+            lost = []
+            rig.watch = lambda r: lost.append(r.time) if not hand.holds([body]) else None
+            rig.move({hand: (hand.target + [0.0, distance, 0.0], None)}, speed=speed)
+            rig.move({hand: (hand.target + [0.0, 0.0, -lower], None)}, speed=speed)
+            rig.step(1.0)
+            rig.watch = None
+            end = _pose_in(*hand.pose(), rig.position(body), rig.orientation(body))
+            results[name] = {"held_throughout": not lost, "held_at_end": bool(hand.holds([body])),
+                             "moved": round(float(np.linalg.norm(end[0] - start[0])), 2),
+                             "turned": round(math.degrees(_angle_between(end[1], start[1])), 1)}
+        finally:
+            rig.close_world()
+    return results
