@@ -50,7 +50,8 @@ class Rig:
         self.client = pb.connect(pb.DIRECT)
         pb.setGravity(0, 0, -9.81, physicsClientId=self.client)
         pb.setPhysicsEngineParameter(fixedTimeStep=sim["timestep"], numSolverIterations=sim["solver_iterations"],
-                                     deterministicOverlappingPairs=1, physicsClientId=self.client)
+                                     solverResidualThreshold=sim["residual_threshold"], deterministicOverlappingPairs=1,
+                                     physicsClientId=self.client)
         self.floor = pb.createMultiBody(0, pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=self.client),
                                         physicsClientId=self.client)
         set_material(self.client, self.floor, -1, self.physics["materials"]["support"])

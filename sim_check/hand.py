@@ -1,11 +1,13 @@
 """Nexi's U-shaped hand, holding by contact, friction and force only.
 
 A hand is one PyBullet multibody: a palm plate (the base) and two fingers on prismatic joints
-that slide across the U's opening. The fingers are driven by velocity motors with a force cap
-(the finger force), and a gear constraint (ratio -1 in joint space: both fingers close by the
-same amount) keeps them centred on the palm. The hand's base is held by a fixed constraint to
-the world whose target is moved along a path and whose force is capped (the arm's drive): a
-press is that drive pushing the palm (or fingertips) into a face with the press force. Nothing
+that slide across the U's opening. The fingers are position-controlled motors whose force is
+capped (the finger force) and whose target moves at the finger speed; a gear constraint (ratio
+-1 in joint space: both fingers close by the same amount) keeps them centred on the palm. The
+hand's base is held by a fixed constraint to the world whose target is moved along a path and
+whose force is capped (the arm's drive): a press is that drive aiming the palm (or fingertips)
+past a face with its force capped at the press force. The fingers and palm are rubber: friction
+(Bullet multiplies it by the object's), a torsional friction and a compliant contact. Nothing
 ever joins the hand to the object it holds: an object comes away only if the contact forces,
 inside their friction cones, carry it.
 

@@ -15,6 +15,7 @@ PHYSICS = {
     "kind": Field("enum", required=True, choices=("physics",)),
     "simulation": Field("mapping", required=True, schema={
         "timestep": Field("positive", required=True), "solver_iterations": Field("int", required=True),
+        "residual_threshold": Field("positive", required=True),
         "settle_time": Field("positive", required=True), "unstable_speed": Field("positive", required=True),
         "rest_speed": Field("positive", required=True), "max_settle_time": Field("positive", required=True)}),
     "meshes": Field("mapping", required=True, schema={
