@@ -896,7 +896,8 @@ def ring_lever(physics: dict, root: Path = KB_ROOT) -> dict:
     """A ring held by one hand at its rim, where its weight has a lever: the ring on rope's ring
     taken opposite the rope's tie (the ring's centre 5 in and the rope 10 in from the grasp),
     and the box with handles taken by a handle turned flat (the box's centre 10.5 in from the
-    grasp). Does it turn in the hand, and does it stay there?"""
+    grasp); and a wide object, the flat plate by a long edge. Does it turn in the hand, and does
+    it stay there?"""
     reach_ = safe_range(root)
     results = {}
     rig = Rig(physics, reach_)
@@ -923,6 +924,19 @@ def ring_lever(physics: dict, root: Path = KB_ROOT) -> dict:
         step = 2 * math.pi / 12
         along = major * math.cos(step / 2) / math.cos((0.0 % step) - step / 2)
         results["box with handles, by a handle"] = _grab_and_hold(rig, body, [along, 0, 24.0], [1, 0, 0], 2 * minor, "below")
+    finally:
+        rig.close_world()
+    # a wide object: the flat plate (30 x 18 x 0.25 in cardboard) by the middle of a long edge,
+    # the U's fingers above and below it (its centre of mass 9 in out)
+    rig = Rig(physics, reach_)
+    try:
+        part = _part(descriptor("objects", "flat_plate", root), "plate")
+        length, width, thickness = (float(v) for v in part["size"])
+        material = part.get("material", "cardboard")
+        size = [width, length, thickness]
+        body = rig.box(size, [0, 0, 24.0], material, mass=width * length * thickness * physics["materials"][material]["density"])
+        results["flat plate, by a long edge"] = _grab_and_hold(rig, body, [-width / 2 + 0.5, 0, 24.0], [-1, 0, 0], thickness, "side",
+                                                               guard_links=(PALM, FINGER_LEFT, FINGER_RIGHT))
     finally:
         rig.close_world()
     return results
