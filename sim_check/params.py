@@ -33,7 +33,7 @@ PHYSICS = {
         "palm_mass": Field("positive", required=True), "finger_mass": Field("positive", required=True),
         "friction": Field("positive", required=True), "spinning_friction": Field("nonnegative", required=True), "gear_erp": Field("positive", required=True),
         "contact_stiffness": Field("positive", required=True), "contact_damping": Field("positive", required=True),
-        "confined": Field("enum", required=True, choices=("whole_hand", "palm_centre"))}),
+        "confined": Field("enum", required=True, choices=("whole_hand",))}),
     "rope": Field("mapping", required=True, schema={"link_length": Field("positive", required=True)}),
     "receivers": Field("mapping", required=True, schema={
         "xylo": Field("mapping", required=True, schema={

@@ -43,9 +43,9 @@ hands:                         # Nexi's U-shaped hands (section 2.2.1, Figure 4-
   acceleration: 48             # in/s^2 (1.2 m/s^2, a deliberate human reach): a 5 in lift at the 12 in/s speed, minimum-jerk, peaks at 47
   palm_mass: 0.11              # lb (50 g): the drive carries the hand; light, so the contact solver sees no huge mass ratios
   finger_mass: 0.011           # lb (5 g) each: light fingers keep the solver's mass ratios with 1-10 g foam balls small
-  friction: 0.55               # the rubber's lateral friction (Bullet multiplies: 0.50 with foam, 0.33 with cardboard); materials.hand.friction is world.py's
+  friction: 0.55               # the rubber's (Bullet multiplies: 0.50 with foam, 0.33 with cardboard), from the balls: a 2.0 in U envelops ball 2 and must not pinch ball 3 (pinch angle 37.8 deg: needs foam friction < 0.78); at 0.5 the split holds for openings 1.75-2.25. (world.py's hand keeps materials.hand.friction, 1.0)
   spinning_friction: 0.05      # in: torsional friction of a rubber pad's contact patch (about 0.1 in across)
-  contact_stiffness: 30000     # N/m: rubber-covered pads (6 lbf presses them 0.035 in); a compliant contact also lets the solver squeeze 1 g balls without driving through them
+  contact_stiffness: 30000     # N/m: rubber-covered pads (a 10 lbf press sinks 0.06 in); a compliant contact also lets the solver squeeze 1 g balls without driving through them
   contact_damping: 30          # N s/m
   gear_erp: 0.2                # the gear constraint's drift correction per step (it keeps the fingers centred)
   confined: whole_hand         # what H confines: every point of the hand, fingertips included (the arc of Figure 4-15 ends at the end effectors' ends)
