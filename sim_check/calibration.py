@@ -9,7 +9,6 @@ joins a hand to an object.
 from __future__ import annotations
 
 import math
-import time
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -90,8 +89,6 @@ class Rig:
 
     def hand(self, position, orientation) -> Hand:
         hand = build_hand(self.client, self.physics, confine(_spec(self.physics), position, orientation, self.reach), orientation)
-        for support in self.supports:
-            pass
         self.hands.append(hand)
         return hand
 
@@ -198,13 +195,6 @@ def _spec(physics: dict):
 def _angle_between(q0, q1) -> float:
     dot = abs(float(np.dot(np.array(q0, float), np.array(q1, float))))
     return 2 * math.acos(min(1.0, dot))
-
-
-def reach_of(kb) -> tuple[float, float]:
-    """H from Nexi's descriptor: (low, high) inches above the floor."""
-    nexi = next(entry for entry in kb.descriptors.agents if entry.name == "nexi")
-    low = nexi.data["reach"]["range_start_height"]
-    return low, low + nexi.data["reach"]["safe_vertical_range"]
 
 
 # --- the four balls (section 4.10.2) ----------------------------------------------------------
@@ -393,7 +383,6 @@ def hang_ring(rig: Rig, centre_height: float, root: Path = KB_ROOT, segments: in
     major, minor = float(ring["major_radius"]), float(ring["minor_radius"])
     material = rig.physics["materials"][ring.get("material", "foam")]
     chord = 2 * major * math.sin(math.pi / segments)
-    shapes = []
     positions, orientations = [], []
     for index in range(segments):
         angle = 2 * math.pi * (index + 0.5) / segments
