@@ -25,6 +25,7 @@ PHYSICS = {
     "kind": Field("enum", required=True, choices=("physics",)),
     "simulation": Field("mapping", required=True, schema={
         "timestep": Field("positive", required=True), "solver_iterations": Field("int", required=True),
+        "residual_threshold": Field("positive", required=True),
         "settle_time": Field("positive", required=True), "unstable_speed": Field("positive", required=True),
         "rest_speed": Field("positive", required=True), "max_settle_time": Field("positive", required=True)}),
     "meshes": Field("mapping", required=True, schema={
@@ -37,7 +38,14 @@ PHYSICS = {
         "press_force": Field("positive", required=True), "grip_force": Field("positive", required=True),
         "speed": Field("positive", required=True), "reach": Field("positive", required=True),
         "push_distance": Field("positive", required=True), "push_tilt": Field("positive", required=True),
-        "rise": Field("positive", required=True)}),
+        "rise": Field("positive", required=True),
+        # the contact-only hand (sim_check/hand.py)
+        "opening": Field("positive", required=True), "finger_height": Field("positive", required=True), "finger_force": Field("positive", required=True),
+        "finger_speed": Field("positive", required=True), "acceleration": Field("positive", required=True),
+        "palm_mass": Field("positive", required=True), "finger_mass": Field("positive", required=True),
+        "friction": Field("positive", required=True), "spinning_friction": Field("nonnegative", required=True), "gear_erp": Field("positive", required=True),
+        "contact_stiffness": Field("positive", required=True), "contact_damping": Field("positive", required=True),
+        "confined": Field("enum", required=True, choices=("whole_hand",))}),
     "rope": Field("mapping", required=True, schema={"link_length": Field("positive", required=True)}),
     "receiver_capabilities": Field("mapping", required=True, schema=CAPABILITIES),
     "receivers": Field("dict", required=True, item=Field("mapping", schema={
@@ -90,6 +98,8 @@ def load_physics(kb_root: Path) -> dict:
         missing = [key for key in fields.schema if key not in (data["receiver_capabilities"].get(section) or {})]
         if missing:
             raise validator.fail(f"receiver_capabilities.{section}", f"needs {', '.join(missing)}")
+    if not 0 < data["hands"]["opening"] < data["hands"]["palm"][0]:
+        raise validator.fail("hands.opening", "must be less than the palm's width (the fingers lie within it)")
     if data["tap"]["height_fraction"] > 1:
         raise validator.fail("tap.height_fraction", "must be a fraction of the object's height (at most 1)")
     return data
