@@ -238,6 +238,8 @@ def geometry_facts(metrics: dict) -> Iterator[Fact]:
             yield fact("geom_part_side", name, orientation, part_name, position["side"].replace("+", "pos_").replace("-", "neg_"))
             if position["at_top"]:
                 yield fact("geom_part_at_top", name, orientation, part_name)
+            if position["at_bottom"]:
+                yield fact("geom_part_at_bottom", name, orientation, part_name)
             if position["above_center_of_mass"]:
                 yield fact("geom_part_above_center_of_mass", name, orientation, part_name)
         for support, rest in values["supports"].items():

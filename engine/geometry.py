@@ -950,10 +950,11 @@ def _part_positions(part_points: dict, rotation: np.ndarray, com: np.ndarray, hu
 
     ``side``: the axis (``x``, ``y`` or ``z``) and sign along which the part's centre lies
     farthest from the centre of mass, or ``centre`` when it is within 1 in of it;
-    ``at_top``: the part reaches the object's top; ``above_center_of_mass``: hung from this
-    part, the object would stay as it is (the part's centre is over the centre of mass).
+    ``at_top``: the part reaches the object's top; ``at_bottom``: its bottom (what it rests
+    on); ``above_center_of_mass``: hung from this part, the object would stay as it is (the
+    part's centre is over the centre of mass).
     """
-    top = hull_points[:, 2].max()
+    top, bottom = hull_points[:, 2].max(), hull_points[:, 2].min()
     result = {}
     for name, points in part_points.items():
         posed = points @ rotation.T
@@ -964,6 +965,7 @@ def _part_positions(part_points: dict, rotation: np.ndarray, com: np.ndarray, hu
         result[name] = {
             "side": side,
             "at_top": bool(posed[:, 2].max() >= top - tolerance),
+            "at_bottom": bool(posed[:, 2].min() <= bottom + tolerance),
             "above_center_of_mass": bool(np.hypot(*offset[:2]) <= 0.5 and offset[2] >= 1.0),
         }
     return result

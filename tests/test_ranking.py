@@ -144,11 +144,13 @@ def test_a_strategy_that_keeps_failing_drops_in_rank(reasoner, catalogue, run):
     top = before[0]
     code, out, err = run("feedback", *scene, "--rank", "1", "--outcome", "poor-strategy", "--db", catalogue, "--json")
     assert code == 0, err
-    assert json.loads(out)["next"]["action"] == "next_rank"
+    move = json.loads(out)["next"]
+    assert move["action"] == "next_rank" and move["rank"] == 2  # section 4.10.4: try R = 2 next
+    assert move["steps"] == [s["term"] for s in before[1]["steps"]]
     after = json.loads(run("plan", *scene, "--db", catalogue, "--json")[1])
     moved = next(r for r in after if [s["term"] for s in r["steps"]] == [s["term"] for s in top["steps"]])
     assert moved["rank"] == len(after) and moved["unfit"] and "recorded unfit" in moved["reason"]
-    assert after[0]["steps"] == before[1]["steps"]  # the former rank 2 is tried first now
+    assert after[0]["steps"] != top["steps"]  # ranked again, the unfit strategy is not tried first
     # the networks learned from it too: the same step values are less likely to succeed
     assert moved["probability"] < top["probability"]
     code, out, err = run("feedback", *scene, "--rank", str(len(after)), "--outcome", "success", "--db", catalogue, "--json")

@@ -160,7 +160,7 @@ def test_explain_cli(run):
 
 
 def test_the_japan_gift_pack_makes_hand_overs_two_handed(run):
-    scene = ["--object", "box_with_handles", "--support", "table", "--orientation", "flat", "--receiver", "human"]
+    scene = ["--object", "balls_on_rope", "--support", "hang", "--orientation", "upright", "--receiver", "human"]
     code, out, err = run("plan", *scene, "--json")
     assert code == 0, err
     without = json.loads(out)

@@ -2,15 +2,21 @@
 % what the receivers can take. Each criterion is labelled; the strategy layer applies them.
 
 %@ criterion(grasp_capacity): One hand suffices when the palm area P is more than 0.84 of the grasped surface's area; otherwise two hands are needed (section 4.9.2; cut-off from the calibration balls of section 4.10.2).
-% The grasped surface of a compact part is its whole surface (the calibration balls); of a thin
-% member held locally (a ring's tube, a rope) it is the half of its girth under the palm over
-% the palm's width. Areas in thousandths of in^2; P * 1000 / area > ratio (in thousandths).
+% The grasped surface of a compact part is its whole surface (the calibration balls). A thin
+% member (a ring's tube, a rope) held locally carries the rest of the object: on a flexible
+% object the rest hangs from it within the flexible member's limits (rule 5), so the surface
+% is the half of its girth under the palm over the palm's width (Table 4.3 a, c: one hand holds
+% the ring on rope by its ring or rope); on a rigid object the hand must carry the whole object,
+% and it is the object's whole surface (section 4.9.2, "the surface area of each object";
+% Scenarios A-C take the box with handles with two hands). Areas in thousandths of in^2;
+% P * 1000 / area > ratio (in thousandths).
 thin_member(O, P) :- geom_ring(O, P, _, _, _).
 thin_member(O, P) :- desc_part_flexible(O, P).
 member_thickness(O, P, T) :- geom_ring(O, P, _, _, T).
 member_thickness(O, P, T) :- desc_part_flexible(O, P), geom_part_thickness(O, P, T), not geom_ring(O, P, _, _, _).
 grasp_area(A, O, P, Area) :- manipulator(A), geom_part_area(O, P, Area), not thin_member(O, P).
-grasp_area(A, O, P, 3142 * T / 2000 * W / 1000) :- manipulator(A), member_thickness(O, P, T), desc_palm_width(A, W).
+grasp_area(A, O, P, 3142 * T / 2000 * W / 1000) :- manipulator(A), member_thickness(O, P, T), flexible(O), desc_palm_width(A, W).
+grasp_area(A, O, P, Area) :- manipulator(A), thin_member(O, P), rigid(O), geom_surface_area(O, Area).
 hands_needed(A, O, P, 1) :- desc_palm_area(A, Palm), grasp_area(A, O, P, Area), Area > 0,
     param(grasp_ratio, R), Palm * 1000 / Area > R.
 hands_needed(A, O, P, 2) :- desc_palm_area(A, _), grasp_area(A, O, P, _), not hands_needed(A, O, P, 1).

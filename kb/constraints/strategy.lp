@@ -38,6 +38,18 @@ rejected(3, grasp(M, T, 2), constraint(3), (criterion(press_height), vertical_di
     candidate(3, grasp(M, T, 2)), press_target(T), sc(O, Or, S, _, _), surface(S),
     geom_vertical_dimension(O, Or, D), param(min_press_height, Min), D < Min.
 
+%@ criterion(press_across_a_flexible_member): Two hands pressing an object between them squeeze what lies between them; rigid parts joined by a flexible member move within its limits when pushed together (rule 5), so pressing an object made of two or more of them holds none.
+rigid_part(O, P) :- desc_part(O, P), not desc_part_flexible(O, P).
+joined_parts(O) :- flexible(O), rigid_part(O, P), rigid_part(O, Q), P < Q.
+rejected(3, grasp(M, T, 2), rule(5), (criterion(press_across_a_flexible_member),)) :-
+    candidate(3, grasp(M, T, 2)), press_target(T), sc(O, _, _, _, _), joined_parts(O).
+
+%@ criterion(wrap_on_support): A power grab wraps the fingers round a thin member; round one that lies on a surface support they would pass under it, touching the support (Constraint 3). A flexible member of an object on a surface lies on it (it cannot hold itself up, rule 3); so does a ring lying at the object's bottom.
+member_on_support(O, Or, S, P) :- sc(O, Or, S, _, _), surface(S), desc_part_flexible(O, P).
+member_on_support(O, Or, S, P) :- sc(O, Or, S, _, _), surface(S), thin_member(O, P), geom_part_at_bottom(O, Or, P).
+rejected(3, grasp(M, part(P), 1), constraint(3), (criterion(wrap_on_support), resting_on(S))) :-
+    candidate(3, grasp(M, part(P), 1)), sc(O, Or, S, _, _), member_on_support(O, Or, S, P).
+
 %@ criterion(push_needs_a_surface): Push and collect slides the object across its support (rule 6): it needs a flat face resting on a surface support.
 rejected(3, grasp(M, ends, 2), criterion(push_needs_a_surface), (rule(6), support(S))) :-
     candidate(3, grasp(M, ends, 2)), sc(O, Or, S, _, _), not affords(O, slide_when_pushed, Or, S).
@@ -88,6 +100,11 @@ clash(criterion(same_hands), (step(N1), step(N2))) :- step_hands(N1, H1), step_h
 %@ criterion(grasp_follows_approach): Pressing between the hands meets the faces that the approach direction presents (Scenarios A and C).
 clash(criterion(grasp_follows_approach), (approach(X), grasp_faces(Y))) :-
     chosen(1, approach(X)), chosen(3, grasp(_, lateral(Y), _)), X != Y.
+
+%@ criterion(press_both_sides): Two hands press a thin member between them from its two sides; a member joined to the rest of a rigid object has the object's body on the side it sticks out from, where no hand fits, so the hands press it across that direction (Table 4.3 b, d press the ring on rope's free ring and rope; the box with handles, Scenarios A-C).
+clash(criterion(press_both_sides), (approach(X), part(P))) :-
+    chosen(1, approach(X)), chosen(3, grasp(_, part(P), 2)), sc(O, Or, _, _, _), rigid(O), thin_member(O, P),
+    desc_part(O, Q), Q != P, lateral_axis(X, Axis), part_on_axis(O, Or, P, Axis).
 
 %@ criterion(hang_needs_a_free_ring): To be hung on an end effector the object keeps a ring whose hole the rod can pass: one the hands do not hold (Scenario B), or one wide enough for the rod beside the fingers (Table 4.3: the ring on rope held at its ring).
 ring_free_for_hanging(V) :- chosen(3, V), sc(O, Or, _, _, _), hang_ring(O, Or, P), not covers(V, P).
