@@ -11,16 +11,16 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-import numpy as np
-
-from ._pybullet import pb
 from pathlib import Path
+
+import numpy as np
 
 from engine.descriptors import read_yaml
 
+from ._pybullet import pb
 from .bodies import ObjectModel, Rope, build_object, quaternion_z_to, set_material
-from .hand import (FINGER_LEFT, FINGER_RIGHT, PALM, Hand, build_hand, confine, motion_duration, orientation_from,
-                   slerp, smooth_share, vertical_extent)
+from .hand import FINGER_LEFT, FINGER_RIGHT, PALM, Hand, build_hand, confine, orientation_from, vertical_extent
+from .motion import HandWorld, angle_between
 from .units import KG_PER_POUND, inches, metres, newtons
 
 #: The table's top (kb/descriptors/supports/table.yaml: a 1.5 in top centred at 28.25 in).
@@ -31,7 +31,7 @@ UP = np.array([0.0, 0.0, 1.0])
 
 
 @dataclass
-class Rig:
+class Rig(HandWorld):
     """A minimal world: a floor, gravity, static supports, objects and hands."""
 
     physics: dict
@@ -55,10 +55,6 @@ class Rig:
                                         physicsClientId=self.client)
         set_material(self.client, self.floor, -1, self.physics["materials"]["support"])
         self.supports.append(self.floor)
-
-    @property
-    def dt(self) -> float:
-        return self.physics["simulation"]["timestep"]
 
     def close_world(self) -> None:
         pb.disconnect(self.client)
@@ -92,77 +88,13 @@ class Rig:
         self.hands.append(hand)
         return hand
 
-    # --- stepping ---------------------------------------------------------------------------
-    def step(self, seconds: float = 0.0, steps: int | None = None) -> None:
-        for _ in range(steps if steps is not None else max(1, round(seconds / self.dt))):
-            for hand in self.hands:
-                hand.update(self.dt)
-            pb.stepSimulation(physicsClientId=self.client)
-            self.time += self.dt
-            for hand in self.hands:
-                hand.observe()
-            if self.watch is not None:
-                self.watch(self)
+    # --- stepping and motions: sim_check.motion.HandWorld -----------------------------------
+    def hand_list(self) -> list[Hand]:
+        return self.hands
 
-    def move(self, goals: dict, speed: float | None = None, acceleration: float | None = None,
-             guard: list[int] | None = None, guard_force: float = 0.3, guard_links=None) -> bool:
-        """Drive hands to goal poses along straight lines (minimum-jerk, at most the hands'
-        speed and acceleration). Every goal is confined to H first; False if one had to be.
-        With ``guard``, a hand stops where it first presses one of those bodies with more than
-        ``guard_force`` lbf (a guarded move: Nexi feels the contact in its motor currents),
-        counting only the hand's ``guard_links`` if given."""
-        hands_cfg = self.physics["hands"]
-        speed = speed or hands_cfg["speed"]
-        acceleration = acceleration or hands_cfg["acceleration"]
-        within = True
-        plans = []
-        for hand, (position, orientation) in goals.items():
-            orientation = hand.orientation if orientation is None else orientation
-            confined = confine(hand.spec, position, orientation, self.reach)
-            within &= bool(np.allclose(confined, position, atol=1e-6))
-            plans.append((hand, hand.target.copy(), confined, list(hand.orientation), orientation))
-        distance = max(float(np.linalg.norm(end - start)) for _, start, end, _, _ in plans)
-        turn = max(_angle_between(q0, q1) for _, _, _, q0, q1 in plans)
-        duration = max(motion_duration(distance, speed, acceleration), motion_duration(turn * 3.0, speed, acceleration), self.dt)
-        steps = max(1, round(duration / self.dt))
-        stopped: set[int] = set()
-        for index in range(1, steps + 1):
-            share = smooth_share(index / steps)
-            for hand, start, end, q0, q1 in plans:
-                if hand.body in stopped:
-                    continue
-                hand.drive_to(start + (end - start) * share, slerp(q0, q1, share))
-            self.step(steps=1)
-            if guard:
-                for hand, *_ in plans:
-                    pressed = sum(c.normal_force for c in hand.contacts(guard) if guard_links is None or c.hand_link in guard_links)
-                    if hand.body not in stopped and pressed > guard_force:
-                        stopped.add(hand.body)
-                        position, _ = hand.pose()
-                        hand.drive_to(position)
-        return within
-
-    def close(self, hands: list[Hand], force: float | None = None, timeout: float = 3.0) -> None:
-        """Close the fingers of ``hands`` and wait until each has stalled or closed fully."""
-        for hand in hands:
-            hand.history.clear()
-            hand.close(force)
-        waited = 0.0
-        while waited < timeout:
-            self.step(steps=12)
-            waited += 12 * self.dt
-            if all(hand.stalled() or hand.fully_closed() for hand in hands):
-                break
-        for hand in hands:
-            hand.hold()
-
-    def open(self, hands: list[Hand], timeout: float = 2.0) -> None:
-        for hand in hands:
-            hand.open()
-        waited = 0.0
-        while waited < timeout and not all(hand.fully_open() for hand in hands):
-            self.step(steps=12)
-            waited += 12 * self.dt
+    def after_tick(self) -> None:
+        if self.watch is not None:
+            self.watch(self)
 
     # --- observing --------------------------------------------------------------------------
     def position(self, body: int) -> np.ndarray:
@@ -190,11 +122,6 @@ class Rig:
 def _spec(physics: dict):
     from .hand import HandSpec
     return HandSpec.from_physics(physics)
-
-
-def _angle_between(q0, q1) -> float:
-    dot = abs(float(np.dot(np.array(q0, float), np.array(q1, float))))
-    return 2 * math.acos(min(1.0, dot))
 
 
 # --- the four balls (section 4.10.2) ----------------------------------------------------------
@@ -227,7 +154,7 @@ def ball_one_hand(physics: dict, diameter: float, reach=(3.0, 43.8), hold: float
         hand = rig.hand(goal + [0, 0, 3.0], down)
         rig.step(0.2)
         rig.move({hand: (goal, None)}, guard=[ball])
-        rig.close([hand])
+        rig.close_fingers([hand])
         grasped = rig.position(ball)
         rig.move({hand: (hand.target + [0, 0, 5.0], None)})
         rig.step(hold)
@@ -263,7 +190,7 @@ def ball_two_hands(physics: dict, diameter: float, reach=(3.0, 43.8), hold: floa
             start = np.array([centre[0] + side * (radius + spec.finger_length + spec.palm_thickness / 2 + 1.0), centre[1], height])
             hands.append(rig.hand(start, orientation_from(normal, UP)))
         rig.step(0.2)
-        press_pair(rig, hands, [ball], centre)
+        rig.press_pair(hands, [ball], centre)
         grasped = rig.position(ball)
         rig.move({hand: (hand.target + [0, 0, 5.0], None) for hand in hands})
         rig.step(hold)
@@ -275,24 +202,6 @@ def ball_two_hands(physics: dict, diameter: float, reach=(3.0, 43.8), hold: floa
         return bool(held)
     finally:
         rig.close_world()
-
-
-def press_pair(rig: Rig, hands: list[Hand], bodies: list[int], centre) -> bool:
-    """Two hands facing each other close on ``bodies`` along their palm normals (a guarded
-    move: each stops where it first touches), then each presses with the press force
-    (Hand.press). True if both touch."""
-    centre = np.array(centre, float)
-    goals = {}
-    for hand in hands:
-        normal = hand.rotation()[:, 0]
-        # as far as the palm's centre would go to reach the centre line: the guard stops it first
-        along = float((centre - hand.target) @ normal)
-        goals[hand] = (hand.target + normal * along, None)
-    rig.move(goals, speed=rig.physics["hands"]["speed"] / 2, guard=bodies, guard_force=0.02)
-    for hand in hands:
-        hand.press()
-    rig.step(0.5)
-    return all(hand.touching(bodies) for hand in hands)
 
 
 def balls(physics: dict, reach=(3.0, 43.8), hold: float = 1.5) -> list[dict]:
@@ -501,7 +410,7 @@ def grab_member(rig: Rig, hung: Hung, from_side: str, guard_links=(PALM,)) -> tu
     rig.step(0.1)
     rig.move({hand: (centre - normal * depth, None)}, speed=rig.physics["hands"]["speed"] / 2, guard=[hung.held],
              guard_links=guard_links)
-    rig.close([hand])
+    rig.close_fingers([hand])
     return hand, bool(hand.touching([hung.held]))
 
 
@@ -514,7 +423,7 @@ def press_member(rig: Rig, hung: Hung, centres: list[np.ndarray], normals: list[
         start = np.array(centre, float) - np.array(normal) * (spec.finger_length + spec.palm_thickness / 2 + 1.5)
         hands.append(rig.hand(start, orientation_from(normal, across)))
     rig.step(0.1)
-    touching = press_pair(rig, hands, [hung.held], np.mean(centres, axis=0))
+    touching = rig.press_pair(hands, [hung.held], np.mean(centres, axis=0))
     return hands, touching
 
 
@@ -632,9 +541,9 @@ def box_trial(physics: dict, grasp: str, offset: float = 0.0, root: Path = KB_RO
             hands.append(rig.hand(face - normal * (reach_in + 1.5), orientation_from(normal, UP)))
         rig.step(0.1)
         centre = np.array([0.0, offset, height])
-        press_pair(rig, hands, [box], centre)
+        rig.press_pair(hands, [box], centre)
         if grasp == "one_hand":
-            rig.close(hands)
+            rig.close_fingers(hands)
         rig.step(0.3)
         def frame():
             positions = [hand.pose()[0] for hand in hands]
@@ -647,7 +556,7 @@ def box_trial(physics: dict, grasp: str, offset: float = 0.0, root: Path = KB_RO
         lowest = inches(pb.getAABB(box, physicsClientId=rig.client)[0][2])
         held = lowest > 1.0 and all(hand.touching([box]) for hand in hands) and not rig.touching(box, rig.supports)
         moved = float(np.linalg.norm(final_pose[0] - grasp_pose[0]))
-        turned = math.degrees(_angle_between(final_pose[1], grasp_pose[1]))
+        turned = math.degrees(angle_between(final_pose[1], grasp_pose[1]))
         if trace is not None:
             trace.update(held=held, moved=round(moved, 3), turned=round(turned, 2), lowest=round(lowest, 2))
         if not held:
@@ -805,7 +714,7 @@ def _grab_and_hold(rig: Rig, body: int, member, across, diameter: float, from_si
     rig.step(hold)
     after = _pose_in(*hand.pose(), rig.position(body), rig.orientation(body))
     held = reached and hand.holds([body]) and not rig.touching(body, rig.supports)
-    return {"held": bool(held), "turned": round(math.degrees(_angle_between(before[1], after[1])), 1),
+    return {"held": bool(held), "turned": round(math.degrees(angle_between(before[1], after[1])), 1),
             "moved": round(float(np.linalg.norm(after[0] - before[0])), 2)}
 
 
@@ -870,7 +779,7 @@ def one_hand(physics: dict, root: Path = KB_ROOT) -> dict:
         spec = _spec(physics)
         rig.move({hand: (at - [spec.palm_thickness / 2 + float(rope["radius"]) + 0.1, 0, 0], None)},
                  speed=physics["hands"]["speed"] / 2, guard=chain, guard_links=[PALM])
-        rig.close([hand])
+        rig.close_fingers([hand])
         pb.removeConstraint(string, physicsClientId=rig.client)
         rig.step(0.3)
         rig.move({hand: (hand.target + [0.0, 0.0, 2.0], None)})
@@ -950,7 +859,7 @@ def carry(physics: dict, root: Path = KB_ROOT, distance: float = 40.0, speed: fl
                 hand = rig.hand(goal + [0, 0, 3.0], orientation_from(DOWN, [1, 0, 0]))
                 rig.step(0.2)
                 rig.move({hand: (goal, None)}, guard=[body])
-                rig.close([hand])
+                rig.close_fingers([hand])
                 rig.move({hand: (hand.target + [0, 0, 5.0], None)})
             else:
                 hung = hang_ring(rig, 30.0, root)
@@ -971,7 +880,7 @@ def carry(physics: dict, root: Path = KB_ROOT, distance: float = 40.0, speed: fl
             end = _pose_in(*hand.pose(), rig.position(body), rig.orientation(body))
             results[name] = {"held_throughout": not lost, "held_at_end": bool(hand.holds([body])),
                              "moved": round(float(np.linalg.norm(end[0] - start[0])), 2),
-                             "turned": round(math.degrees(_angle_between(end[1], start[1])), 1)}
+                             "turned": round(math.degrees(angle_between(end[1], start[1])), 1)}
         finally:
             rig.close_world()
     return results

@@ -20,7 +20,8 @@ from engine.answers import ENDS, TOP, Extend, Grasp, Release
 from ._pybullet import pb
 from .units import inches, metres
 from .receivers import Rods
-from .world import World, palm_facing
+from .hand import PALM, orientation_from
+from .world import World
 
 
 @dataclass
@@ -132,7 +133,7 @@ def pick_up(world: World, values: Sequence, seed: int = 0, noisy: bool = False) 
     if len(results) == len(values) == 4 and all(r.ok for r in results):
         before = _pose_in_hand(world, runner, grasped)
         world.step(world.physics["training"]["hold"])
-        held = runner._holding() and not world.touching(world.support_bodies + [world.floor])
+        held = world.holding(runner.hands_used) and not world.touching(world.support_bodies + [world.floor])
         slip, turn = _pose_change(before, _pose_in_hand(world, runner, grasped))
     return PickUp(results, held and world.unstable is None, round(slip, 3), round(turn, 2), world.unstable,
                   round(world.time, 3), round(time.perf_counter() - started, 3))
@@ -143,7 +144,7 @@ def _held_link(world: World, runner: "_Runner") -> tuple[int, int]:
     part = runner.grasp.part
     candidates = world.obj.part_bodies(part) if part else [(body, -1) for body in world.obj.bodies]
     hand = world.hands[runner.hands_used[0]]
-    return min(candidates, key=lambda pair: float(np.linalg.norm(world.link_pose(*pair)[0] - hand.position)))
+    return min(candidates, key=lambda pair: float(np.linalg.norm(world.link_pose(*pair)[0] - hand.target)))
 
 
 def _pose_in_hand(world: World, runner: "_Runner", link: tuple[int, int]):
@@ -169,6 +170,7 @@ class _Runner:
         self.values = values
         self.perception = perception
         self.hands_used: list[str] = []
+        self._grab_sides: dict = {}            # a power grab's approach and member axis, once chosen
         self.grasp = values[2] if len(values) > 2 else None
         release = values[6] if len(values) > 6 else None
         self.release_mode = release.mode if isinstance(release, Release) else None
@@ -236,7 +238,7 @@ class _Runner:
             distance += 1.0
             _carry(world, target[:2] + offset * distance - new_left * aside, heading)
         world.step(0.5)
-        if self.hands_used and not self._holding():
+        if self.hands_used and not world.holding(self.hands_used):
             return False, "the object fell while the robot drove to the receiver"
         return True, f"in front of the {receiver.name}, {distance:.0f} in from its target"
 
@@ -247,18 +249,26 @@ class _Runner:
         top = max(inches(pb.getAABB(body, physicsClientId=world.client)[1][2]) for body in receiver.receiving_bodies())
         rise = top + 2.0 - float(world.object_points()[:, 2].min())
         if rise > 0:
-            room = min(world.reach[1] - world.hands[side].position[2] for side in self.hands_used)
-            lift = np.array([0.0, 0.0, min(rise, max(room, 0.0))])
-            world.move_hands({side: (world.hands[side].position + lift, world.hands[side].orientation) for side in self.hands_used},
+            lift = np.array([0.0, 0.0, min(rise, self._room_above())])
+            world.move_hands({side: (world.hands[side].target + lift, None) for side in self.hands_used},
                              speed=world.physics["hands"]["speed"] / 2)
+
+    def _room_above(self) -> float:
+        """How far the hands in use can rise with the whole hand still inside H (inches)."""
+        world = self.world
+        return max(0.0, min(world.reach[1] - world.hands[side].vertical_extent()[1] for side in self.hands_used))
 
     def _grasp_axis(self) -> np.ndarray:
         heading = math.radians(self.world.base_place.facing)
         return np.array([-math.sin(heading), math.cos(heading), 0.0])  # the robot's left
 
     def _grasp_poses(self, value, clearance: float) -> dict[str, tuple[np.ndarray, list[float]]]:
-        """Hand poses for a grasp, ``clearance`` inches off the surfaces they close on."""
-        palm_half = self.world.physics["hands"]["palm"][2] / 2
+        """Hand poses for a grasp: a power grab's palm ``clearance`` inches off the member it
+        takes; two hands' fingertips ``clearance`` inches off the faces they press, the U's
+        closing axis vertical (both fingertips of a hand on its face, at the press height: the
+        object's middle, its top edge under the lower fingertip, or its ends low over the support)."""
+        hands = self.world.physics["hands"]
+        reach_out = hands["palm"][2] / 2 + hands["finger_length"]   # palm centre to fingertips
         left = self._grasp_axis()
         part = value.part
         points = self.perceived_points(part) if part else self.perceived_points()
@@ -269,14 +279,19 @@ class _Runner:
             return {hand: self._grab_pose(part, clearance)}
         spread = float(np.max((points - centre) @ left))
         spread_other = float(np.max((points - centre) @ -left))
+        # at the middle; on a surface, with the hand's lower edge clear of it
         height = centre[2]
-        if value.target == TOP:
-            height = high[2] - min(1.0, (high[2] - low[2]) / 4)
-        elif value.target == ENDS:  # low on the ends, the palms' lower edges just clear of what it rests on
-            height = low[2] + self.world.physics["hands"]["palm"][1] / 2 + 0.03
+        if self.world.touching(self.world.support_bodies + [self.world.floor]):
+            height = max(height, low[2] + hands["palm"][0] / 2 + 0.15)
+        finger = (hands["palm"][0] - hands["opening"]) / 2
+        if value.target == TOP:   # the lower fingertip half over the top edge (Figure 4-20b)
+            height = high[2] + hands["palm"][0] / 2 - finger / 2
+        elif value.target == ENDS:  # low on the ends, the hand's lower edge just clear of what it rests on
+            height = low[2] + hands["palm"][0] / 2 + 0.03
         base = np.array([centre[0], centre[1], height])
-        return {"left": (base + left * (spread + palm_half + clearance), palm_facing(-left)),
-                "right": (base - left * (spread_other + palm_half + clearance), palm_facing(left))}
+        up = np.array([0.0, 0.0, 1.0])
+        return {"left": (base + left * (spread + reach_out + clearance), orientation_from(-left, up)),
+                "right": (base - left * (spread_other + reach_out + clearance), orientation_from(left, up))}
 
     def _one_hand(self, part: str | None) -> str:
         """The hand a one-handed grasp uses: the one whose shoulder is nearer the part."""
@@ -288,10 +303,12 @@ class _Runner:
         A hung rope is taken sideways at its middle; a ring (or handle) from outside it, at the
         first of these sides where the hand is clear of the rest of the object: the robot's,
         above (not when the hand rises to it: an upward extension), the side it sticks out to,
-        below."""
+        below. The side and the hand's orientation are chosen once (at the extension), where
+        the member is seen then; later calls follow the member with them."""
         world = self.world
         heading = math.radians(world.base_place.facing)
         forward = np.array([math.cos(heading), math.sin(heading), 0.0])
+        chosen = self._grab_sides.get(part)
         whole = self.perceived_points()
         points = self.perceived_points(part) if part else whole
         centre, part_centre = whole.mean(axis=0), points.mean(axis=0)
@@ -302,10 +319,18 @@ class _Runner:
             chain = [np.array(p) for p in world.part_points(part)]
             middle = len(chain) // 2
             point = chain[middle] + self.perception.object_offset
-            axis = chain[min(middle + 1, len(chain) - 1)] - chain[max(middle - 1, 0)]
+            # the rope's run: the direction its links spread along most (a hung rope sways)
+            links = np.array(chain)
+            axis = np.linalg.svd(links - links.mean(axis=0), full_matrices=False)[2][0]
             radius = next(r.radius for r in world.obj.model.ropes if r.part == part)
-            axis = axis / (np.linalg.norm(axis) or 1.0)
             approach = -side if abs(axis[2]) > 0.7 else np.array([0.0, 0.0, -1.0])
+            if chosen is not None:
+                approach, axis = chosen
+        elif chosen is not None:
+            approach, axis = chosen
+            centre_part = points.mean(axis=0)
+            point = centre_part - approach * float(np.max((points - centre_part) @ -approach))
+            radius = 0.0
         else:
             others = [world.part_points(name, surface=True) + self.perception.object_offset
                       for name in world.obj.part_names() if name != part]
@@ -313,7 +338,8 @@ class _Runner:
             sides = [-forward] + ([] if rising else [np.array([0.0, 0.0, 1.0])]) + [side, np.array([0.0, 0.0, -1.0])]
             point, approach, axis = _ring_grab(points, np.vstack(others) if others else np.zeros((0, 3)), sides,
                                                world.physics["hands"]["palm"][0] / 2 + 0.5)
-            radius = 0.5
+            radius = 0.0  # the point is on the rim's surface
+        self._grab_sides[part] = (approach, axis)
         palm_half = world.physics["hands"]["palm"][2] / 2
         position = point - approach * (palm_half + radius + clearance)
         return position, _orientation(approach, axis)
@@ -322,7 +348,7 @@ class _Runner:
         if not isinstance(self.grasp, Grasp):
             return False, "no grasp follows"
         contact = self._with_bias(self._grasp_poses(self.grasp, clearance=0.0))
-        if not all(self.world.reachable(side, position) for side, (position, _) in contact.items()):
+        if not all(self.world.reachable(side, position, orientation) for side, (position, orientation) in contact.items()):
             return False, "the grasp's target lies outside the safe range H or the arms' reach"
         # clear of the fingers (they stick out of the palm), first in front of the object, level
         # with the goal (forward) or below the object (upward), then in to the goal
@@ -352,36 +378,44 @@ class _Runner:
         support = world.support_points()
         for poses in (in_front(under, np.vstack([self.perceived_points(), support])), under, goals):
             world.move_hands(poses)
-        blocked = max(float(np.linalg.norm(world.hand_position(side) - world.hands[side].position)) for side in goals)
+        blocked = max(float(np.linalg.norm(world.hand_position(side) - world.hands[side].target)) for side in goals)
         if blocked > 1.0:
             return False, f"the hands could not rise to the object: something under it stopped them {blocked:.1f} in short"
         return True, f"hands extended ({value})"
 
     def close_grasp(self, value) -> tuple[bool, str]:
         world = self.world
+        slow = world.physics["hands"]["speed"] / 2
         if value.hands == 1:
-            goals = self._grasp_poses(value, clearance=-0.4)
-            if not world.move_hands(self._with_bias(goals)):
+            part, side = value.part, self.hands_used[0]
+            if part is None:
+                return False, f"a power grab takes a part, not the {value.target}"
+            # the U goes on over the member until its palm meets it (a guarded move: Nexi feels
+            # the contact in its motor currents; a tenth of an inch past where it should meet
+            # it), then the fingers close
+            goals = self._with_bias(self._grasp_poses(value, clearance=-0.1))
+            if not world.move_hands(goals, speed=slow, guard=world.part_body_ids(part), guard_links=(PALM,)):
                 return False, "the part lies outside the safe range H or the arms' reach"
-            part = value.part
-            if part is None or not world.grip(self.hands_used[0], part):
-                return False, f"the hand closed on nothing: the {part or value.target} is not within its fingers"
+            if not world.grip(side, part):
+                return False, f"the fingers closed but do not grip the {part.replace('_', ' ')}: it is not between them"
             world.step(0.3)
-            return True, f"power grab closed on the {part}"
+            return True, f"the fingers grip the {part.replace('_', ' ')}"
         if value.target == ENDS:
             pushed, detail = self._push_across(value)
             if not pushed:
                 return False, detail
-        goals = self._grasp_poses(value, clearance=-0.6)  # press into the surfaces
-        world.press(["left", "right"])
-        reachable = world.move_hands(self._with_bias(goals), speed=world.physics["hands"]["speed"] / 2)
-        world.step(0.3)
-        touched = [side for side in ("left", "right") if world.touching([world.hands[side].body])]
-        if not reachable:
-            return False, "a palm cannot reach its face inside the safe range H"
+        # both hands close on the object along their palms' normals until each touches it (a
+        # guarded move), then press it with the press force: friction holds it between them
+        goals = self._with_bias(self._grasp_poses(value, clearance=-1.0))
+        reachable = world.move_hands(goals, speed=slow, guard=world.obj.all_bodies(), guard_force=0.02)
+        for side in ("left", "right"):
+            world.hands[side].press()
+        world.step(0.5)
+        touched = [side for side in ("left", "right") if world.hands[side].touching(world.obj.all_bodies())]
         if len(touched) < 2:
-            return False, f"only {', '.join(touched) or 'no'} palm touches the object"
-        return True, "both palms press the object"
+            where = "" if reachable else " (a hand's goal lies outside the safe range H or the arm's reach)"
+            return False, f"only {', '.join(touched) or 'no'} hand touches the object{where}"
+        return True, "both hands press the object"
 
     def _push_across(self, value) -> tuple[bool, str]:
         """Push and Collect's push (Table 4.2: one hand pushes the object across a surface to
@@ -392,16 +426,14 @@ class _Runner:
         hands = world.physics["hands"]
         push = hands["push_distance"]
         toward = -self._grasp_axis()  # from the left hand to the right
-        # the fingertips (they stand out of the palm) just off the ends
-        goals = self._with_bias(self._grasp_poses(value, clearance=hands["finger_length"] + 0.2))
+        goals = self._with_bias(self._grasp_poses(value, clearance=0.2))  # the fingertips just off the ends
         waiting = {"left": goals["left"], "right": (goals["right"][0] + toward * push, goals["right"][1])}
         world.move_hands(waiting)
         if not world.touching(world.support_bodies):
             return False, "the object rests on no surface to push it across (rule 6)"
         before_position, before_rotation = world.object_position(), world.object_rotation()
-        world.press(["left"])
-        world.move_hands({"left": (world.hands["left"].position + toward * (push + 0.2), world.hands["left"].orientation)},
-                         speed=hands["speed"] / 2)
+        world.hands["left"].press(normal=toward)
+        world.move_hands({"left": (world.hands["left"].target + toward * (push + 0.2), None)}, speed=hands["speed"] / 2)
         world.step(0.2)
         slid = float((world.object_position() - before_position) @ toward)
         tilt = world.tipped_since(before_rotation)
@@ -411,12 +443,6 @@ class _Runner:
             return False, f"the object did not slide across its support (it moved {slid:.1f} in)"
         return True, f"pushed {slid:.1f} in across its support"
 
-    def _holding(self) -> bool:
-        """The hands hold the object: a closed grab, or palms in contact with it."""
-        world = self.world
-        return (any(world.hands[s].grip is not None for s in self.hands_used)
-                or world.touching([world.hands[s].body for s in self.hands_used]))
-
     def retract_with_object(self, value) -> tuple[bool, str]:
         world = self.world
         lift = world.physics["robot"]["lift"]
@@ -425,15 +451,14 @@ class _Runner:
         # lift (or lower) by `lift`, then on until the object clears its support, within H
         clear = False
         for _ in range(8):
-            goals = {side: (world.hands[side].position + [0, 0, direction * lift], world.hands[side].orientation)
-                     for side in self.hands_used}
+            goals = {side: (world.hands[side].target + [0, 0, direction * lift], None) for side in self.hands_used}
             within = world.move_hands(goals, speed=world.physics["hands"]["speed"] / 2)
             world.step(0.3)
             clear = not world.touching(world.support_bodies + [world.floor]) and not world.hanging
-            if clear or not within or not self._holding():
+            if clear or not within or not world.holding(self.hands_used):
                 break
         moved = world.object_position() - before
-        if not self._holding() or not clear:
+        if not world.holding(self.hands_used) or not clear:
             return False, "the object stayed behind or slipped out of the hands" + (
                 "" if clear else " (its support still holds it)")
         if moved[2] * direction < 1.0:
@@ -451,17 +476,17 @@ class _Runner:
         centre = (points.min(axis=0) + points.max(axis=0)) / 2
         half_height = (points[:, 2].max() - points[:, 2].min()) / 2
         delta = delivery.goal(centre, half_height) - centre
-        delta[2] = min(delta[2], min(world.reach[1] - world.hands[side].position[2] for side in self.hands_used))  # within H
+        delta[2] = min(delta[2], self._room_above())  # within H
         delta = _clear_of_receiver(world, world.object_points(surface=True), delta)
         # up first, then across, then down: over the receiver's edges, not through them
         up, down = np.array([0, 0, max(delta[2], 0.0)]), np.array([0, 0, min(delta[2], 0.0)])
         reachable = True
         for move in (up, delta - up - down, down):
-            goals = {side: (world.hands[side].position + move, world.hands[side].orientation) for side in self.hands_used}
+            goals = {side: (world.hands[side].target + move, None) for side in self.hands_used}
             reachable &= world.move_hands(goals)
         world.step(0.3)
         delivery.receive(world)
-        if not self._holding():
+        if not world.holding(self.hands_used):
             return False, "the object slipped out of the hands on the way"
         # whether the object is where it can be received is physics' to say at the release
         return True, "the object is over the receiver" if reachable else "as far toward the receiver as the arms reach"
@@ -486,7 +511,7 @@ class _Runner:
                 delta = goal - world.part_points(ring).mean(axis=0)
                 if np.linalg.norm(delta) < 0.1:
                     break
-                goals = {side: (world.hands[side].position + delta, world.hands[side].orientation) for side in self.hands_used}
+                goals = {side: (world.hands[side].target + delta, None) for side in self.hands_used}
                 if not world.move_hands(goals, speed=world.physics["hands"]["speed"] / 2):
                     return False, "the end effector lies outside the safe range H or the arms' reach"
         centre = world.part_points(ring).mean(axis=0)
@@ -499,30 +524,21 @@ class _Runner:
     def release(self, value) -> tuple[bool, str]:
         world = self.world
         taken = self.delivery.take(world) if self.delivery is not None else []
-        for side in self.hands_used:
-            world.open_hand(side)
-        goals = {}
-        for side in self.hands_used:
-            hand = world.hands[side]
-            rotation = np.array(pb.getMatrixFromQuaternion(hand.orientation)).reshape(3, 3)
-            goals[side] = (hand.position - rotation[:, 0] * 2.5, hand.orientation)
-        world.move_hands(goals)
+        world.let_go(self.hands_used)
+        # back off along the palms' normals: the open fingers slide off what they held
+        world.move_hands({side: (world.hands[side].target - world.hands[side].rotation()[:, 0] * 2.5, None)
+                          for side in self.hands_used})
         world.step(0.3)
-        closed = f"; the {world.receiver.label} closed {len(taken)} hand{'s' if len(taken) > 1 else ''} on it" if taken else ""
+        closed = f"; the {world.receiver.label}'s hands are under it ({len(taken)})" if taken else ""
         return True, "the hands let go" + closed
 
     def withdraw(self) -> tuple[bool, str]:
         """Away from the delivered object: further apart, then up, then back to rest."""
         world = self.world
         world.step(0.5)  # the released object settles first
-        apart = {}
-        for side in self.hands_used:
-            hand = world.hands[side]
-            normal = np.array(pb.getMatrixFromQuaternion(hand.orientation)).reshape(3, 3)[:, 0]
-            apart[side] = (hand.position - normal * 3.0, hand.orientation)
-        world.move_hands(apart)
-        world.move_hands({side: (world.hands[side].position + [0, 0, 8.0], world.hands[side].orientation)
+        world.move_hands({side: (world.hands[side].target - world.hands[side].rotation()[:, 0] * 3.0, None)
                           for side in self.hands_used})
+        world.move_hands({side: (world.hands[side].target + [0, 0, 8.0], None) for side in self.hands_used})
         world.move_hands({side: world.rest_pose(side) for side in self.hands_used})
         return True, "the hands are back at rest"
 
@@ -563,8 +579,7 @@ def _carry(world: World, goal_xy: np.ndarray, heading: float) -> None:
         pb.resetBasePositionAndOrientation(body, metres(list(new_position)), new_orientation, physicsClientId=world.client)
         pb.resetBaseVelocity(body, [0, 0, 0], [0, 0, 0], physicsClientId=world.client)
     for hand in world.hands.values():
-        _, orientation = pb.multiplyTransforms([0, 0, 0], quaternion, [0, 0, 0], hand.orientation)
-        world._drive(hand.side, moved(hand.position), orientation)
+        _turn_hand(hand, rotation, quaternion, moved(hand.target))
     world.base_place = Place(float(goal_xy[0]), float(goal_xy[1]), heading)
     pb.resetBasePositionAndOrientation(world.base, metres([goal_xy[0], goal_xy[1], world.physics["robot"]["base_height"] / 2]),
                                        [0, 0, 0, 1], physicsClientId=world.client)
@@ -578,7 +593,7 @@ def _turn_held(world: World, sides: list[str], axis: np.ndarray, wanted: np.ndar
     turn = (goal - current + math.pi / 2) % math.pi - math.pi / 2
     if abs(turn) < 1e-3:
         return
-    pivot = np.mean([world.hands[s].position for s in sides], axis=0)
+    pivot = np.mean([world.hands[s].target for s in sides], axis=0)
     rotation = np.array([[math.cos(turn), -math.sin(turn), 0], [math.sin(turn), math.cos(turn), 0], [0, 0, 1]])
     quaternion = pb.getQuaternionFromEuler([0, 0, turn])
     for body in world.obj.all_bodies() + [world.hands[s].body for s in sides]:
@@ -588,9 +603,17 @@ def _turn_held(world: World, sides: list[str], axis: np.ndarray, wanted: np.ndar
         pb.resetBasePositionAndOrientation(body, metres(list(new_position)), new_orientation, physicsClientId=world.client)
     for side in sides:
         hand = world.hands[side]
-        _, orientation = pb.multiplyTransforms([0, 0, 0], quaternion, [0, 0, 0], hand.orientation)
-        world._drive(side, rotation @ (hand.position - pivot) + pivot, orientation)
+        _turn_hand(hand, rotation, quaternion, rotation @ (hand.target - pivot) + pivot)
     world.step(0.2)
+
+
+def _turn_hand(hand, rotation: np.ndarray, quaternion, target: np.ndarray) -> None:
+    """A hand's drive after the hand was turned by ``rotation`` (``quaternion``) and moved to
+    ``target``: its orientation, and the direction it presses in, turn with it."""
+    _, orientation = pb.multiplyTransforms([0, 0, 0], quaternion, [0, 0, 0], hand.orientation)
+    if hand.pressing is not None:
+        hand.pressing = rotation @ hand.pressing
+    hand.drive_to(target, orientation)
 
 
 def _orientation(normal: np.ndarray, up: np.ndarray) -> list[float]:
@@ -608,9 +631,10 @@ def _orientation(normal: np.ndarray, up: np.ndarray) -> list[float]:
 
 
 def _ring_grab(points: np.ndarray, others: np.ndarray, sides: list[np.ndarray], room: float):
-    """Where a hand takes a ring: (the point, the hand's approach direction, the ring's tangent
-    there). The first of ``sides`` (directions from the ring's centre) whose 6 in in front of the
-    ring's rim there are at least ``room`` inches clear of ``others``, else the clearest."""
+    """Where a hand takes a ring: (the point of its rim's outer surface on the tube's middle
+    line, the hand's approach direction, the ring's tangent there). The first of ``sides``
+    (directions from the ring's centre) whose 6 in in front of the ring's rim there are at least
+    ``room`` inches clear of ``others``, else the clearest."""
     ring_axis = _ring_axis(points)
     centre = points.mean(axis=0)
     best = None
@@ -619,7 +643,8 @@ def _ring_grab(points: np.ndarray, others: np.ndarray, sides: list[np.ndarray], 
         if np.linalg.norm(outward) < 0.3:
             continue
         outward /= np.linalg.norm(outward)
-        point = points[np.argmax(points @ outward)]
+        # on the tube's middle line (not a facet's corner): the U centres on the tube
+        point = centre + outward * float(np.max((points - centre) @ outward))
         tangent = np.cross(ring_axis, point - centre)
         tangent /= np.linalg.norm(tangent) or 1.0
         gap = _distance_to_segment(others, point, point + outward * 6.0) if len(others) else math.inf
@@ -662,7 +687,7 @@ def verdict(world: World) -> tuple[str, str]:
     position = world.object_position()
     floor = world.touching([world.floor])
     on_support = floor or world.touching(world.support_bodies)
-    if world.touching(world.robot_hands()) or any(h.grip is not None for h in world.hands.values()):
+    if world.touching(world.robot_hands()):
         return ("not picked up", "at the support, in the hands' way") if on_support else ("held", "still in the robot's hands")
     found = world.receiver.delivered(world, floor) if world.receiver is not None else None
     if found is not None:

@@ -18,7 +18,7 @@ CAPABILITIES = {
     "rods": Field("mapping", schema={"height": Field("positive"), "length": Field("positive"), "tip_diameter": Field("positive")}),
     "hands": Field("mapping", schema={
         "palm": Field("size"), "height": Field("positive"), "gap": Field("positive"), "reach": Field("positive"),
-        "max_reach": Field("positive"), "grip_force": Field("positive")}),
+        "max_reach": Field("positive")}),
 }
 
 PHYSICS = {
@@ -52,7 +52,8 @@ PHYSICS = {
         "body": Field("dict", item=Field("mapping", schema={"box": Field("size"), "cylinder": Field("size", length=2)})),
         **CAPABILITIES})),
     "scene": Field("mapping", required=True, schema={"edge_inset": Field("number", required=True)}),
-    "hanging_support": Field("mapping", required=True, schema={"release_force": Field("positive", required=True)}),
+    "hanging_support": Field("mapping", required=True, schema={"release_force": Field("positive", required=True),
+                                                                "pull_time": Field("positive", required=True)}),
     "robot": Field("mapping", required=True, schema={
         "base_radius": Field("positive", required=True), "base_height": Field("positive", required=True),
         "shoulder_height": Field("positive", required=True), "shoulder_width": Field("positive", required=True),

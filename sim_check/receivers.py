@@ -188,10 +188,13 @@ class Rods(Capability):
         return self.receiver.rods_target()
 
     def delivered(self, world, floor: bool) -> str | None:
-        """Hanging on one rod (not lying across two), at rest."""
-        on = [world.touching([rod.body, rod.tip_body]) for rod in self.receiver.rods]
-        if not floor and world.object_speed() < 2 and any(on) and not (len(on) >= 2 and all(on)):
-            return self.expected()
+        """Looped over a rod: it touches the rod and one of its rings is round it (the rod
+        passes through the ring's hole), off the floor; it may still swing."""
+        if floor:
+            return None
+        for rod in self.receiver.rods:
+            if world.touching([rod.body, rod.tip_body]) and world.ring_around(rod.root, rod.tip) is not None:
+                return self.expected()
         return None
 
     def expected(self) -> str:
@@ -201,11 +204,11 @@ class Rods(Capability):
 @dataclass
 class Hands(Capability):
     """Two palms held ``reach`` in front of the body at ``height``, ``gap`` apart: they come
-    under the object where it is held and close on it (a hand-over)."""
+    under the object where it is held and take its weight as the robot lets go (a hand-over);
+    nothing joins them to it, so it stays only if it rests on them."""
 
     mode: ClassVar[str] = "into_hands"
     section: ClassVar[str] = "hands"
-    grips: list[int] = field(default_factory=list)
 
     def build(self, client: int, material: dict) -> None:
         place, spec = self.receiver.place, self.spec
@@ -253,20 +256,14 @@ class Hands(Capability):
             pb.resetBasePositionAndOrientation(body, metres([centre[0], centre[1], height]), orientation, physicsClientId=world.client)
 
     def take(self, world) -> list[str]:
-        """Each palm the object rests on closes round it (the receiver grips what is put in its
-        hands, up to ``grip_force``); the palms that did."""
-        taken = []
-        for name, palm in self.bodies.items():
-            contacts = [c for b in world.obj.all_bodies()
-                        for c in pb.getClosestPoints(palm, b, metres(0.5), physicsClientId=world.client)]
-            if contacts:
-                self.grips.append(world.fasten(palm, contacts[0][2], contacts[0][4], self.spec["grip_force"]))
-                taken.append(name)
-        return taken
+        """The palms under the object as the robot lets go (within half an inch of it)."""
+        return [name for name, palm in self.bodies.items()
+                if any(pb.getClosestPoints(palm, body, metres(0.5), physicsClientId=world.client)
+                       for body in world.obj.all_bodies())]
 
     def delivered(self, world, floor: bool) -> str | None:
-        """Held at its hands: on the palms, or in the hands closed on it, off the floor."""
-        if (world.touching(list(self.bodies.values())) or self.grips) and not floor:
+        """Held at its hands: resting on the palms, off the floor."""
+        if world.touching(list(self.bodies.values())) and not floor:
             return self.expected()
         return None
 

@@ -350,7 +350,9 @@ class Snapshots:
         if not len(touching):
             return None
         client = world.client
-        bodies = [hand.body for hand in world.hands.values()] + world.obj.all_bodies()
+        hands = [hand.body for hand in world.hands.values()   # only the hands that touch it
+                 if any(pb.getContactPoints(hand.body, body, physicsClientId=client) for body in world.obj.all_bodies())]
+        bodies = hands + world.obj.all_bodies()
         corners = []
         for body in bodies:
             for link in range(-1, pb.getNumJoints(body, physicsClientId=client)):

@@ -1,6 +1,7 @@
 """A simulated scene (PyBullet DIRECT mode): floor, the scene's support, its receiver, the
 object on or hanging from the support, and a simplified Nexi — a mobile base and two U-shaped
-hands driven by force-limited constraints, confined to the safe range H.
+hands (:mod:`sim_check.hand`) that hold by contact alone, the whole hand confined to the safe
+range H and each within its arm's horizontal reach.
 
 Positions are inches and degrees in this module's interface; PyBullet gets metres through
 :mod:`sim_check.units`. The world frame: x and y on the floor, z up.
@@ -15,8 +16,10 @@ import numpy as np
 
 from ._pybullet import pb
 from .bodies import BuiltObject, Piece, Place, _multibody, build_object, object_model, set_material, static_cylinder, turned
+from .hand import Hand, build_hand, confine, orientation_from
+from .motion import HandWorld
 from .receivers import Receiver, build_receiver
-from .units import KG_PER_POUND, inches, metres, newtons
+from .units import inches, metres, newtons
 
 #: A descriptor's front is its -y side: turned by a place's facing plus this, it faces that way
 #: (the room's convention, kb/descriptors/room/lab.yaml).
@@ -24,21 +27,8 @@ FRONT_TURN = 90.0
 
 
 @dataclass
-class Hand:
-    """One of Nexi's hands and the constraint that drives it."""
-
-    side: str
-    body: int
-    drive: int
-    position: np.ndarray
-    orientation: list[float]
-    grip: int | None = None            # the constraint of a closed power grab
-    force: float | None = None         # lbf the drive may exert; None: the full drive force
-
-
-@dataclass
-class World:
-    """A simulated scene and its bodies."""
+class World(HandWorld):
+    """A simulated scene and its bodies; it steps and moves its hands as :class:`HandWorld` does."""
 
     client: int
     physics: dict
@@ -53,24 +43,29 @@ class World:
     hands: dict[str, Hand]
     hanging: list[int] = field(default_factory=list)   # the clips an object hangs by
     hung_load: float = 0.0                             # N the clips bear when nothing but gravity pulls
+    pulls: list[float] = field(default_factory=list)   # N: the clips' recent pulls beyond that
     directions: dict[str, str] = field(default_factory=dict)  # each maneuver's direction (kb/observations)
     time: float = 0.0                                  # simulated seconds stepped
     unstable: str | None = None
 
-    # --- stepping ---------------------------------------------------------------------------
-    def step(self, seconds: float) -> None:
-        """Advance the physics; watch for an unstable simulation (bodies flying off, NaN)."""
-        dt = self.physics["simulation"]["timestep"]
-        for _ in range(max(1, round(seconds / dt))):
-            self._tick()
-        self.time += seconds
-        self._check_stable()
+    # --- stepping (HandWorld) ----------------------------------------------------------------
+    def hand_list(self) -> list[Hand]:
+        return list(self.hands.values())
 
-    def _tick(self) -> None:
-        """One time step, and the hanging support's clip lets go if pulled down hard enough."""
-        pb.stepSimulation(physicsClientId=self.client)
-        if self.hanging and self.clip_pull() > newtons(self.physics["hanging_support"]["release_force"]):
+    def after_tick(self) -> None:
+        """The hanging support's clip lets go once the object has been pulled down harder than
+        its weight by more than the release force, on average over the last ``pull_time``."""
+        if not self.hanging:
+            return
+        support = self.physics["hanging_support"]
+        self.pulls.append(self.clip_pull())
+        del self.pulls[:-max(1, round(support["pull_time"] / self.dt))]
+        if sum(self.pulls) / len(self.pulls) > newtons(support["release_force"]):
             self.unhook()
+
+    def after_step(self) -> None:
+        """Watch for an unstable simulation (bodies flying off, NaN)."""
+        self._check_stable()
 
     def clip_pull(self) -> float:
         """How much harder than gravity alone the object pulls down on its clips (N)."""
@@ -127,9 +122,14 @@ class World:
         return math.degrees(math.acos(max(-1.0, min(1.0, float(up[2])))))
 
     def object_speed(self) -> float:
-        """The fastest of the object's bodies (in/s)."""
-        return max(inches(float(np.linalg.norm(pb.getBaseVelocity(b, physicsClientId=self.client)[0])))
-                   for b in self.obj.all_bodies())
+        """How fast the object's centre of mass moves (in/s): a rope's links may jitter while
+        the object as a whole is at rest."""
+        total, momentum = 0.0, np.zeros(3)
+        for body in self.obj.all_bodies():
+            mass = pb.getDynamicsInfo(body, -1, physicsClientId=self.client)[0] or 1e-6
+            total += mass
+            momentum += mass * np.array(pb.getBaseVelocity(body, physicsClientId=self.client)[0])
+        return inches(float(np.linalg.norm(momentum / total)))
 
     def object_points(self, surface: bool = False) -> np.ndarray:
         """The object's vertices (rope capsule centres included) where they are now (inches);
@@ -157,6 +157,28 @@ class World:
         for body in self.obj.rope_links.get(part, []):
             points.append(np.array([inches(list(pb.getBasePositionAndOrientation(body, physicsClientId=self.client)[0]))]))
         return np.vstack(points) if points else np.zeros((0, 3))
+
+    def ring_around(self, start, end) -> str | None:
+        """The object's ring (a part with a hole: role ``ring`` or ``handle``) that the segment
+        from ``start`` to ``end`` (inches) passes through the hole of, if any."""
+        start, end = np.array(start, float), np.array(end, float)
+        rings = dict.fromkeys(piece.part for piece in self.obj.model.pieces if piece.role in ("ring", "handle"))
+        for part in rings:
+            points = self.part_points(part)
+            centre = points.mean(axis=0)
+            axis = np.linalg.svd(points - centre, full_matrices=False)[2][-1]   # the direction of least spread
+            along = float((end - start) @ axis)
+            if abs(along) < 1e-6:
+                continue
+            share = float((centre - start) @ axis) / along
+            if not 0.0 <= share <= 1.0:
+                continue
+            crossing = start + (end - start) * share
+            offsets = points - centre
+            hole = float(np.min(np.linalg.norm(offsets - np.outer(offsets @ axis, axis), axis=1)))
+            if float(np.linalg.norm(crossing - centre)) < hole:
+                return part
+        return None
 
     def touching(self, bodies: list[int]) -> bool:
         """Whether any of the object's bodies touches any of ``bodies``."""
@@ -188,33 +210,29 @@ class World:
         return parts
 
     # --- the hands ----------------------------------------------------------------------------
-    def move_hands(self, goals: dict[str, tuple[np.ndarray, list[float]]], speed: float | None = None) -> bool:
-        """Drive hands to goal poses at the hands' speed; False if a goal lies outside the
-        safe range H or the arms' reach (the hand stops at the limit)."""
-        speed = speed or self.physics["hands"]["speed"]
-        reachable = True
-        clipped = {}
-        for side, (position, orientation) in goals.items():
-            limited = self._within_reach(np.array(position, float), side)
-            reachable &= bool(np.allclose(limited, position, atol=1e-6))
-            clipped[side] = (limited, orientation)
-        distance = max(float(np.linalg.norm(p - self.hands[s].position)) for s, (p, _) in clipped.items())
-        steps = max(1, int(distance / speed / self.physics["simulation"]["timestep"]))
-        starts = {side: self.hands[side].position.copy() for side in clipped}
-        for index in range(1, steps + 1):
-            share = index / steps
-            for side, (position, orientation) in clipped.items():
-                self._drive(side, starts[side] + (position - starts[side]) * share, orientation)
-            self._tick()
-        self.time += steps * self.physics["simulation"]["timestep"]
-        self._check_stable()
-        return reachable
+    def move_hands(self, goals: dict[str, tuple[np.ndarray, list[float]]], speed: float | None = None,
+                   guard: list[int] | None = None, guard_force: float = 0.3, guard_links=None) -> bool:
+        """Drive hands (by side) to goal poses (:meth:`HandWorld.move`); False if a goal lies
+        outside the safe range H or the arm's reach (the hand stops at the limit)."""
+        return self.move({self.hands[side]: goal for side, goal in goals.items()}, speed, guard=guard,
+                         guard_force=guard_force, guard_links=guard_links)
 
-    def _drive(self, side: str, position: np.ndarray, orientation: list[float]) -> None:
-        hand = self.hands[side]
-        hand.position, hand.orientation = np.array(position, float), list(orientation)
-        pb.changeConstraint(hand.drive, metres(list(hand.position)), jointChildFrameOrientation=hand.orientation,
-                            maxForce=newtons(hand.force or self.physics["hands"]["drive_force"]), physicsClientId=self.client)
+    def limit(self, hand: Hand, position, orientation) -> np.ndarray:
+        """Where a hand may go nearest ``position``: the whole hand inside H, the end of the
+        hand (its fingertips: the arc of Figure 4-15 "extends to the ends of her end
+        effectors") within the arm's horizontal reach from its shoulder."""
+        limited = confine(hand.spec, position, orientation, self.reach)
+        shoulder = self.shoulder(self.side_of(hand))
+        normal = np.array(pb.getMatrixFromQuaternion(list(orientation))).reshape(3, 3)[:, 0]
+        tips = normal * (hand.spec.palm_thickness / 2 + hand.spec.finger_length)
+        horizontal = limited[:2] + tips[:2] - shoulder[:2]
+        reach = self.physics["hands"]["reach"]
+        if np.linalg.norm(horizontal) > reach:
+            limited[:2] = shoulder[:2] + horizontal / np.linalg.norm(horizontal) * reach - tips[:2]
+        return limited
+
+    def side_of(self, hand: Hand) -> str:
+        return next(side for side, other in self.hands.items() if other is hand)
 
     def support_points(self) -> np.ndarray:
         """The corners of the support's parts' bounding boxes (inches; none on a hanging support)."""
@@ -229,29 +247,15 @@ class World:
         return self.directions.get(maneuver)
 
     def hand_position(self, side: str) -> np.ndarray:
-        """Where a hand actually is (inches); ``Hand.position`` is where it is driven to."""
-        return body_position(self.client, self.hands[side].body)
+        """Where a hand's palm actually is (inches); ``Hand.target`` is where it is driven to."""
+        return self.hands[side].pose()[0]
 
-    def press(self, sides: list[str]) -> None:
-        """From now on the hands push no harder than the press force: palms squeezing an object
-        between them hold it by friction, not by crushing it."""
-        for side in sides:
-            self.hands[side].force = self.physics["hands"]["press_force"]
-
-    def reachable(self, side: str, position) -> bool:
-        """Whether a hand can reach ``position`` (inches): inside H and the arm's reach."""
-        return bool(np.allclose(self._within_reach(np.array(position, float), side), position, atol=1e-6))
-
-    def _within_reach(self, position: np.ndarray, side: str) -> np.ndarray:
-        low, high = self.reach
-        limited = position.copy()
-        limited[2] = min(max(limited[2], low), high)
-        shoulder = self.shoulder(side)
-        horizontal = limited[:2] - shoulder[:2]
-        reach = self.physics["hands"]["reach"]
-        if np.linalg.norm(horizontal) > reach:
-            limited[:2] = shoulder[:2] + horizontal / np.linalg.norm(horizontal) * reach
-        return limited
+    def reachable(self, side: str, position, orientation=None) -> bool:
+        """Whether a hand can reach ``position`` (inches) with ``orientation`` (its own unless
+        given): the whole hand inside H, within the arm's reach."""
+        hand = self.hands[side]
+        orientation = hand.orientation if orientation is None else orientation
+        return bool(np.allclose(self.limit(hand, np.array(position, float), orientation), position, atol=1e-6))
 
     def shoulder(self, side: str) -> np.ndarray:
         """A shoulder's position (inches): at the base, half the shoulder width to its side."""
@@ -262,74 +266,43 @@ class World:
         return np.array([self.base_place.x + offset[0], self.base_place.y + offset[1], robot["shoulder_height"]])
 
     def rest_pose(self, side: str) -> tuple[np.ndarray, list[float]]:
-        """A hand at rest: in front of its shoulder, palm facing the other hand."""
+        """A hand at rest: in front of its shoulder, palm facing the other hand, fingers open."""
         heading = math.radians(self.base_place.facing)
         forward = np.array([math.cos(heading), math.sin(heading), 0.0])
         position = self.shoulder(side) + forward * 8 - np.array([0, 0, 6])
         inward = (self.shoulder("right" if side == "left" else "left") - self.shoulder(side))
-        return position, palm_facing(inward)
+        return position, orientation_from(inward, [0.0, 0.0, 1.0])
 
     def grip(self, side: str, part: str) -> bool:
-        """Close a power grab on a part within the hand's fingers: a constraint that holds up to
-        the grip force. False when no piece of the part is within the hand."""
+        """Close a power grab's fingers: they close until they stall on what lies between them
+        (or close fully); True if both fingers then press the part (friction does the holding)."""
         hand = self.hands[side]
-        reach = self.physics["hands"]["finger_length"] + self.physics["hands"]["palm"][2]
-        best = None
-        for body, link in self.obj.part_bodies(part):
-            for contact in pb.getClosestPoints(hand.body, body, metres(reach), -1, link, physicsClientId=self.client):
-                if best is None or contact[8] < best[0]:
-                    best = (contact[8], body, link)
-        if best is None or not self.fits_between_fingers(side, part):
-            return False
-        _, body, link = best
-        hand.grip = self.fasten(hand.body, body, link, self.physics["hands"]["grip_force"])
-        return True
+        self.close_fingers([hand])
+        return hand.holds(self.part_body_ids(part))
 
-    def fits_between_fingers(self, side: str, part: str) -> bool:
-        """Whether the part, where it lies in the U's channel, is no wider than the gap between
-        the fingers (a ball or a box face is not gripped just because the palm touches it)."""
-        if part in self.obj.rope_links:
-            return True  # a rope near the fingers is drawn in as they close: it always fits
-        hands = self.physics["hands"]
-        hand = self.hands[side]
-        rotation = np.array(pb.getMatrixFromQuaternion(hand.orientation)).reshape(3, 3)
-        local = (self.part_points(part, surface=True) - hand.position) @ rotation  # x: palm normal, y: across the fingers
-        palm_face = hands["palm"][2] / 2
-        in_channel = local[(local[:, 0] > palm_face - 0.5) & (local[:, 0] < palm_face + hands["finger_length"])
-                           & (np.abs(local[:, 2]) < hands["palm"][1] / 2)]
-        gap = hands["palm"][0] - 2 * hands["finger_thickness"]
-        return len(in_channel) > 0 and float(np.ptp(in_channel[:, 1])) <= gap + 0.2
+    def part_body_ids(self, part: str) -> list[int]:
+        """The bodies a part of the object is made of."""
+        return list(dict.fromkeys(body for body, _ in self.obj.part_bodies(part)))
 
-    def fasten(self, holder: int, body: int, link: int, force: float) -> int:
-        """Hold ``body`` (``link``) where it is relative to ``holder``: a fixed constraint that
-        gives way beyond ``force`` (lbf). Returns the constraint."""
-        holder_pos, holder_orn = pb.getBasePositionAndOrientation(holder, physicsClientId=self.client)
-        if link < 0:
-            obj_pos, obj_orn = pb.getBasePositionAndOrientation(body, physicsClientId=self.client)
-        else:
-            state = pb.getLinkState(body, link, physicsClientId=self.client)
-            obj_pos, obj_orn = state[0], state[1]
-        inverse_pos, inverse_orn = pb.invertTransform(holder_pos, holder_orn)
-        local_pos, local_orn = pb.multiplyTransforms(inverse_pos, inverse_orn, obj_pos, obj_orn)
-        constraint = pb.createConstraint(holder, -1, body, link, pb.JOINT_FIXED, [0, 0, 0], local_pos, [0, 0, 0],
-                                         parentFrameOrientation=local_orn, physicsClientId=self.client)
-        pb.changeConstraint(constraint, maxForce=newtons(force), physicsClientId=self.client)
-        return constraint
+    def holding(self, sides: list[str]) -> bool:
+        """The hands hold the object: each touches it (fingers closed on it, or pressing it)."""
+        bodies = self.obj.all_bodies()
+        return bool(sides) and all(self.hands[side].touching(bodies) for side in sides)
 
-    def open_hand(self, side: str) -> None:
-        """Open a closed grab, or stop pressing."""
-        hand = self.hands[side]
-        hand.force = None
-        if hand.grip is not None:
-            pb.removeConstraint(hand.grip, physicsClientId=self.client)
-            hand.grip = None
+    def let_go(self, sides: list[str]) -> None:
+        """Stop pressing and open the fingers fully: the release."""
+        hands = [self.hands[side] for side in sides]
+        for hand in hands:
+            if hand.pressing is not None:
+                hand.unpress()
+        self.open_fingers(hands)
 
     def robot_hands(self) -> list[int]:
         """The bodies of the robot's hands."""
         return [h.body for h in self.hands.values()]
 
     def robot_bodies(self) -> list[int]:
-        return [self.base] + [h.body for h in self.hands.values()]
+        return [self.base] + self.robot_hands()
 
     def unhook(self) -> None:
         """The hanging support lets go of the object."""
@@ -381,7 +354,8 @@ def build_world(kb, physics: dict, scene, object_place: Place, receiver_place: P
     sim = physics["simulation"]
     pb.setGravity(0, 0, -9.81, physicsClientId=client)
     pb.setPhysicsEngineParameter(fixedTimeStep=sim["timestep"], numSolverIterations=sim["solver_iterations"],
-                                 deterministicOverlappingPairs=1, physicsClientId=client)
+                                 solverResidualThreshold=sim["residual_threshold"], deterministicOverlappingPairs=1,
+                                 physicsClientId=client)
     materials = physics["materials"]
     floor = pb.createMultiBody(0, pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=client), physicsClientId=client)
     set_material(client, floor, -1, materials["support"])
@@ -415,13 +389,9 @@ def build_world(kb, physics: dict, scene, object_place: Place, receiver_place: P
                                   [base_place.x, base_place.y, physics["robot"]["base_height"] / 2], [0, 0, 1], materials["support"])
     for side in ("left", "right"):
         position, orientation = world.rest_pose(side)
-        body = _hand_body(client, physics, position, orientation)
-        drive = pb.createConstraint(body, -1, -1, -1, pb.JOINT_FIXED, [0, 0, 0], [0, 0, 0], metres(list(position)),
-                                    childFrameOrientation=orientation, physicsClientId=client)
-        world.hands[side] = Hand(side, body, drive, position, orientation)
-        world._drive(side, position, orientation)
-    pb.setCollisionFilterPair(world.hands["left"].body, world.base, -1, -1, 0, physicsClientId=client)
-    pb.setCollisionFilterPair(world.hands["right"].body, world.base, -1, -1, 0, physicsClientId=client)
+        world.hands[side] = hand = build_hand(client, physics, position, orientation)
+        for link in range(-1, pb.getNumJoints(hand.body, physicsClientId=client)):  # the base is the arm's: no collisions
+            pb.setCollisionFilterPair(hand.body, world.base, link, -1, 0, physicsClientId=client)
     world.directions = {m.name: m.data.get("direction") for m in kb.descriptors.maneuvers if m.data.get("direction")}
     if world.hanging:  # the clips bear the object's weight: a pull beyond it is the hands'
         world.hung_load = 9.81 * sum(pb.getDynamicsInfo(b, link, physicsClientId=client)[0]
@@ -451,21 +421,3 @@ def _clip(client: int, body: int, point: np.ndarray) -> int:
     local, _ = pb.multiplyTransforms(*inverse, metres(list(point)), [0, 0, 0, 1])
     return pb.createConstraint(body, -1, -1, -1, pb.JOINT_POINT2POINT, [0, 0, 0], local, metres(list(point)),
                                physicsClientId=client)
-
-
-def _hand_body(client: int, physics: dict, position, orientation) -> int:
-    """A U-shaped hand: a palm plate and two fingers along the palm's normal (local +x)."""
-    hands = physics["hands"]
-    width, height, thickness = hands["palm"]
-    finger, finger_t = hands["finger_length"], hands["finger_thickness"]
-    shape = pb.createCollisionShapeArray(
-        [pb.GEOM_BOX] * 3,
-        halfExtents=[metres([thickness / 2, width / 2, height / 2]),
-                     metres([finger / 2, finger_t / 2, height / 2]), metres([finger / 2, finger_t / 2, height / 2])],
-        collisionFramePositions=[[0, 0, 0], metres([finger / 2, width / 2 - finger_t / 2, 0]),
-                                 metres([finger / 2, -(width / 2 - finger_t / 2), 0])],
-        physicsClientId=client)
-    mass = width * height * thickness * physics["materials"]["hand"]["density"] * KG_PER_POUND
-    body = pb.createMultiBody(max(mass, 0.05), shape, -1, metres(list(position)), orientation, physicsClientId=client)
-    set_material(client, body, -1, physics["materials"]["hand"])
-    return body

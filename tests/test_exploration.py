@@ -81,8 +81,9 @@ def test_physics_labels_a_pick_up(kb, planned):
     push = _chosen(planned, "flat_plate", "table", 3, "grasp(push_and_collect,ends,2)")[0]
     held = label(simulate_pick_up(kb, push.scene, push.steps), TRAINING)  # without perception noise
     assert held.score in (1, 2), held  # pushed across the table to the other hand, then lifted
-    stays = explore(kb, _chosen(planned, "flat_plate", "table", 4, "retract(unimanual_retract_downward)")[:1])[0]
-    assert stays.label.score == 0 and stays.failed_step == 4, stays.label  # lowered into the table: it stays behind
+    lowered = _chosen(planned, "flat_plate", "table", 4, "retract(bimanual_retract_downward)")[0]
+    stays = simulate_pick_up(kb, lowered.scene, lowered.steps)
+    assert label(stays, TRAINING).score == 0 and stays.failed_step == 4, stays.steps  # lowered into the table: it stays
 
 
 def test_same_seed_same_labels_in_one_process_or_two(kb, planned):

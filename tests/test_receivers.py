@@ -50,7 +50,7 @@ def crate_kb(kb_copy, cache_dir):
 
 def test_a_receptacle_added_as_data_is_built_and_judged_by_its_cavity(crate_kb):
     reasoner = Reasoner(crate_kb)
-    result = plan(reasoner, resolve_scene(reasoner, "cylinder", "upright", "floor", "crate"))
+    result = plan(reasoner, resolve_scene(reasoner, "half_cylinder", "flat", "table", "crate"))
     assert result.strategies and all(str(s.value(7).value) == "release(open_fingers,into_receptacle)" for s in result.strategies)
     outcome = simulate(crate_kb, result.scene, result.strategies[0].values())
     assert outcome.success and outcome.detail == "inside the crate", (outcome.final, outcome.detail, outcome.steps)

@@ -23,8 +23,8 @@ def _first_strategy(reasoner, *scene):
     return result.scene, result.strategies[0].values(), result
 
 @pytest.mark.parametrize("scene, grasp, delivered", [
-    (("balls_on_rope", "flat", "table", "bin"), "grasp(unimanual_power_grab,part(rope),1)", "inside the bin"),
-    (("box_with_handles", "flat", "table", "human"), "grasp(unimanual_power_grab,part(handle_right),1)",
+    (("balls_on_rope", "upright", "hang", "bin"), "grasp(unimanual_power_grab,part(rope),1)", "inside the bin"),
+    (("box_with_handles", "flat", "table", "human"), "grasp(bimanual_power_grab,lateral(side),2)",
      "held at the human's hands"),
 ])
 def test_feasible_strategies_deliver_in_simulation(kb, reasoner, scene, grasp, delivered):

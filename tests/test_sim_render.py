@@ -11,8 +11,8 @@ from engine.strategies import plan, resolve_scene
 from sim_check.render import CAPTION_HEIGHT, Camera, Snapshots, frame, render, save_png, scene_points, step_name, view_direction
 from sim_check.simulate import simulate
 
-SCENE = ("balls_on_rope", "flat", "table", "bin")
-GRASP = "grasp(unimanual_power_grab,part(rope),1)"  # the strategy test_sim_check delivers: all 8 steps run
+SCENE = ("half_cylinder", "flat", "table", "bin")
+GRASP = "grasp(bimanual_power_grab,lateral(front),2)"  # the rank-1 strategy `simcheck --all` delivers: all 8 steps run
 SIZE = (640, 480)
 
 

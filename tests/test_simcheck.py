@@ -40,7 +40,7 @@ def test_simcheck_reports_each_step_and_the_physical_verdict(run, catalogue):
     assert physics["verdict"] == "delivered" and physics["detail"] == "held at the human's hands"
     assert record["agrees"] is True and physics["simulated_seconds"] > physics["wall_seconds"]
     code, text, _ = run("simcheck", *BOX_TO_HUMAN, "--db", catalogue)
-    assert code == 0 and "agrees with the reasoner" in text and "8) retract(unimanual_retract_upward)" in text
+    assert code == 0 and "agrees with the reasoner" in text and "8) retract(bimanual_outward_retract)" in text
 
 
 def test_a_rejected_strategy_fails_in_physics_too(run):
@@ -55,7 +55,7 @@ def test_a_rejected_strategy_fails_in_physics_too(run):
 
 
 def test_simcheck_all_checks_every_rejected_value_and_reports_by_label(run, catalogue):
-    args = ("simcheck", "--all", "--scenes", "31,44", "--db", catalogue, "--json")
+    args = ("simcheck", "--all", "--scenes", "10,44", "--db", catalogue, "--json")
     code, out, err = run(*args)
     report = json.loads(out)
     assert code == 0, err  # every check agrees: exit status 0
@@ -66,19 +66,20 @@ def test_simcheck_all_checks_every_rejected_value_and_reports_by_label(run, cata
         assert check["changed_step"] and check["reasons"] and check["steps"][check["changed_step"] - 1]
     by_label = report["by_label"]
     assert sum(v["checked"] for v in by_label.values()) >= len(rejected)
-    assert {"criterion(grasp_capacity)", "criterion(retract_direction)"} <= set(by_label)
+    assert {"criterion(grasp_capacity)", "criterion(retract_direction)"} <= set(by_label), by_label
     assert report["unjudged"]["constraint(5)"]["why"].startswith("a social criterion")  # the human scene, 44
     assert "rank-1 strategies" not in err and "checks" in err  # the progress bar
     again = json.loads(run(*args, "--workers", "2")[1])
     assert [(c["steps"], c["agrees"]) for c in again["checks"]] == [(c["steps"], c["agrees"]) for c in report["checks"]]
-    code, text, _ = run("simcheck", "--all", "--scenes", "31,44", "--db", catalogue)
+    code, text, _ = run("simcheck", "--all", "--scenes", "10,44", "--db", catalogue)
     assert code == 0 and "2 of 2 agree (100.0 %)" in text and "not judged by physics" in text
 
 
 def test_simcheck_exits_1_when_physics_disagrees(run, catalogue):
-    """Scene 10, the half cylinder lying on the table: a one-hand grab of its body, rejected by
-    criterion(grasp_capacity) (section 4.9.2), holds in simulation."""
-    code, out, _ = run("simcheck", "--all", "--scenes", "10", "--db", catalogue, "--json")
+    """Scene 16, the half cylinder upside down on the table: Push and Collect, rejected by
+    criterion(push_needs_a_surface) (rule 6: it rests on its round side, no flat face), slides
+    across the table in simulation when pushed along its length."""
+    code, out, _ = run("simcheck", "--all", "--scenes", "16", "--db", catalogue, "--json")
     report = json.loads(out)
     disagree = [c for c in report["checks"] if not c["agrees"]]
     assert code == 1 and disagree and report["rejected"]["share"] < 1.0

@@ -39,8 +39,8 @@ hands:                         # Nexi's U-shaped hands (section 2.2.1, Figure 4-
   push_tilt: 15                # degrees: a pushed object turned further than this tipped instead of sliding
   reach: 32                    # in from the shoulder the hands can reach horizontally
   # sim_check/hand.py, the contact-only hand (docs/sim-check.md, "The hand")
-  finger_height: 1.0           # in: each side of the U is a finger 1 in wide (along the palm's height); fingers as tall as the palm could not straddle the ring's 2 in tube, curved round a 4 in hole
-  opening: 2.0                 # in between the finger pads fully open: the middle of the openings that reproduce the balls' split (1.75-2.25 in at friction 0.5)
+  finger_height: 1.5           # in: each side of the U is a finger this wide (along the palm's height): tall enough that the pads' contact holds a ring by its rim against its lever (the ring on rope, 0.6 lbf in: Figure 4-18c), short enough to straddle the box's handle tube curved round a 2.5 in hole (fingers as tall as the palm could not)
+  opening: 2.2                 # in between the finger pads fully open: the balls' split holds for 1.75-2.25 in (at friction 0.5); near its top, so the ring on rope's 2 in tube fits the U (Table 4.3 c holds it by its ring)
   finger_force: 1.0            # lbf each finger squeezes with: holds the ring on rope at its rim against its 0.6 lbf in lever at friction 0.5 (2 mu F r = 1 lbf in); more and the 100-iteration solver cannot squeeze a 1 g ball steadily (measured)
   finger_speed: 1              # in/s the fingers close and open at (closing faster drives a finger into a light object before the solver stops it)
   acceleration: 48             # in/s^2 (1.2 m/s^2, a deliberate human reach): a 5 in lift at the 12 in/s speed, minimum-jerk, peaks at 47
@@ -63,7 +63,7 @@ receiver_capabilities:         # how each capability is built (sim_check/receive
   cavity: {wall: 0.5}                                      # the walls and floor round a descriptor's cavity_opening
   arms:   {height: 26, length: 18, tip_diameter: 2}        # rods arm_gap apart, from the body's front face, a ball at each end
   rods:   {height: 26, length: 18, tip_diameter: 2}        # one rod of its own, for a receiver with rods but no arms
-  hands:  {palm: [4, 6, 1], height: 20, gap: 8, reach: 14, max_reach: 26, grip_force: 15}   # reach: where the palms wait; max_reach: how far they come to an object; grip_force: lbf the hands hold
+  hands:  {palm: [4, 6, 1], height: 20, gap: 8, reach: 14, max_reach: 26}   # reach: where the palms wait; max_reach: how far they come to an object
 
 receivers:                     # each receiver's body, stacked from the floor, depth along its front first (sizes the thesis does not give: our choice)
   xylo:                        # Xylo (22 in) on its 18 in support; its arms leave the torso's front face
@@ -73,7 +73,8 @@ receivers:                     # each receiver's body, stacked from the floor, d
   bin: {}                      # the bin is all cavity
 
 hanging_support:               # a hanging support holds the object by a clip from above (Figure 2-8a, b: the thesis does not say how)
-  release_force: 4             # lbf: the clip lets go when the object is pulled down this much harder than its weight; pulled up, it holds
+  release_force: 0.5           # lbf: the clip lets go when the object is pulled down this much harder than its weight (less than one hand's 1 lbf grip can pull); pulled up, it holds
+  pull_time: 0.1               # s the pull is averaged over: a press's jolts do not open it
                                # (the thesis's hands retract downward to take an object off a hanging support, Tables 6.2 and 6.4)
 
 scene:                         # how the experimenter sets a scene up
