@@ -62,3 +62,32 @@ def test_the_engine_never_imports_pybullet():
             "assert 'pybullet' not in sys.modules, 'pybullet imported'")
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=120)
     assert result.returncode == 0, result.stderr
+
+
+def test_no_constraint_ever_joins_a_hand_to_the_object(kb, reasoner, monkeypatch):
+    """A whole strategy executed (a two-hand press, carried to the human, handed over): after
+    every motion and wait, no constraint of any kind joins Nexi's hands or the receiver to the
+    object. The object is held by contact and friction alone."""
+    from sim_check._pybullet import pb
+    from sim_check.world import World
+
+    joined, looked = [], []
+    original = World.after_step
+
+    def watching(world):
+        original(world)
+        holders = set(world.robot_hands()) | set(world.receiver.bodies.values() if world.receiver else [])
+        held = set(world.obj.all_bodies())
+        for index in range(pb.getNumConstraints(physicsClientId=world.client)):
+            info = pb.getConstraintInfo(pb.getConstraintUniqueId(index, physicsClientId=world.client), physicsClientId=world.client)
+            looked.append(info[4])
+            pair = {info[0], info[2]}
+            if pair & holders and pair & held:
+                joined.append((info[0], info[2], info[4]))
+
+    monkeypatch.setattr(World, "after_step", watching)
+    result = plan(reasoner, resolve_scene(reasoner, "box_with_handles", "flat", "table", "human"))
+    strategy = next(s for s in result.strategies if str(s.value(3).value) == "grasp(bimanual_power_grab,lateral(side),2)")
+    outcome = simulate(kb, result.scene, strategy.values())
+    assert outcome.success, outcome.steps
+    assert looked and not joined, joined
