@@ -103,6 +103,9 @@ def get_parser() -> argparse.ArgumentParser:
     simcheck.add_argument("--all", action="store_true",
                           help="every scene of --set: its rank-1 strategy and, for every step value the reasoner "
                                "rejects there, the best strategy that uses it (exit status 1 if physics disagrees)")
+    simcheck.add_argument("--calibrate", action="store_true",
+                          help="the thesis's calibration experiments in physics beside its findings (section 4.10.2's "
+                               "balls and adjustable hanging support, Figure 4-20's box); --render DIR draws them")
     simcheck.add_argument("--tap", action="store_true",
                           help="tap every surface configuration (of --object) and compare with rules 9 and 30 (Figure 4-7)")
     simcheck.add_argument("--set", default="experiment", help="catalogue for --all (default: experiment)")

@@ -21,7 +21,11 @@ from ._pybullet import pb
 from .bodies import ObjectModel, Rope, build_object, quaternion_z_to, set_material
 from .hand import FINGER_LEFT, FINGER_RIGHT, PALM, Hand, build_hand, confine, orientation_from, vertical_extent
 from .motion import HandWorld, angle_between
+from .params import load_calibration
 from .units import KG_PER_POUND, inches, metres, newtons
+
+#: The shipped knowledge base (the experiments' objects and the thesis's findings).
+KB_ROOT = Path(__file__).resolve().parents[1] / "kb"
 
 #: The table's top (kb/descriptors/supports/table.yaml: a 1.5 in top centred at 28.25 in).
 TABLE_TOP = 29.0
@@ -126,11 +130,19 @@ def _spec(physics: dict):
 
 # --- the four balls (section 4.10.2) ----------------------------------------------------------
 
-#: The thesis's balls: total surface areas (in^2). A sphere of area A has diameter sqrt(A / pi).
-BALL_AREAS = (6.79, 11.522, 20.143, 25.804)
+def thesis(root=None) -> dict:
+    """The thesis's calibration experiments and findings (kb/sim/calibration.yaml)."""
+    return load_calibration(root or KB_ROOT)
+
+
+def ball_areas(root=None) -> list[float]:
+    """The thesis's four balls: their total surface areas (in^2)."""
+    return [ball["area"] for ball in thesis(root)["balls"]]
 
 
 def ball_diameter(area: float) -> float:
+    """A sphere of total surface area ``area`` has diameter sqrt(area / pi) (the reading the
+    reasoner's criterion(grasp_capacity) uses: docs/decisions.md)."""
     return math.sqrt(area / math.pi)
 
 
@@ -204,10 +216,10 @@ def ball_two_hands(physics: dict, diameter: float, reach=(3.0, 43.8), hold: floa
         rig.close_world()
 
 
-def balls(physics: dict, reach=(3.0, 43.8), hold: float = 1.5) -> list[dict]:
+def balls(physics: dict, reach=(3.0, 43.8), hold: float = 1.5, root=None) -> list[dict]:
     """Each of the thesis's four balls taken by one hand and by two: which are held."""
     rows = []
-    for area in BALL_AREAS:
+    for area in ball_areas(root):
         diameter = ball_diameter(area)
         rows.append({"area": area, "diameter": round(diameter, 3),
                      "one_hand_held": ball_one_hand(physics, diameter, reach, hold),
@@ -216,9 +228,6 @@ def balls(physics: dict, reach=(3.0, 43.8), hold: float = 1.5) -> list[dict]:
 
 
 # --- the adjustable hanging support (section 4.10.2) -----------------------------------------
-
-KB_ROOT = Path(__file__).resolve().parents[1] / "kb"
-
 
 def descriptor(kind: str, name: str, root: Path = KB_ROOT) -> dict:
     """A descriptor's YAML (kind: objects, supports, agents)."""
@@ -591,7 +600,11 @@ def figure_4_20(physics: dict, root: Path = KB_ROOT) -> list[dict]:
 #: fit a U), the ring on rope is taken by one hand round its tube (from below at H's top, from
 #: above at its bottom) or pressed by two hands at opposite sides of its rim.
 REACH_GRASPS = {"cylinder": ("press",), "ring_on_rope": ("press", "grab")}
-DIAMETERS = {"cylinder": 6.0, "ring_on_rope": 2.0}
+
+
+def diameter_of(obj: str, root=None) -> float:
+    """The vertical dimension D the thesis gives an object hung flat (kb/sim/calibration.yaml)."""
+    return float(thesis(root)["reach"]["objects"][obj])
 #: A hung object's lowest point must stay this far above the floor (below, the floor holds it).
 FLOOR_CLEARANCE = 0.3
 
@@ -612,7 +625,7 @@ def reach(physics: dict, root: Path = KB_ROOT, step: float = 1.0) -> list[dict]:
     H = safe_range(root)
     rows = []
     for obj, grasps in REACH_GRASPS.items():
-        diameter = DIAMETERS[obj]
+        diameter = diameter_of(obj, root)
         for grasp in grasps:
             for limit in ("top", "bottom"):
                 count = int(round(diameter / step))
@@ -632,7 +645,7 @@ def limiting_fraction(physics: dict, obj: str, grasp: str, limit: str, root: Pat
     (bisection, to ``tolerance``, assuming more inside never holds worse). None if it does not
     hold even wholly inside H, or the floor is in the way of the search."""
     H = safe_range(root)
-    diameter = DIAMETERS[obj]
+    diameter = diameter_of(obj, root)
 
     def holds(fraction: float) -> bool:
         centre = reach_centre(fraction, diameter, limit, H)
@@ -851,7 +864,7 @@ def carry(physics: dict, root: Path = KB_ROOT, distance: float = 40.0, speed: fl
         try:
             if name == "ball 2":
                 rig.table()
-                diameter = ball_diameter(BALL_AREAS[1])
+                diameter = ball_diameter(ball_areas(root)[1])
                 body = rig.sphere(diameter, [0, 0, TABLE_TOP + diameter / 2 + 0.001])
                 rig.step(0.2)
                 spec = _spec(physics)
@@ -884,3 +897,110 @@ def carry(physics: dict, root: Path = KB_ROOT, distance: float = 40.0, speed: fl
         finally:
             rig.close_world()
     return results
+
+
+# --- all three, beside the thesis (manip simcheck --calibrate) ---------------------------------
+
+#: The reach trials whose limit is compared with the thesis's 31 %: the presses, at H's top and
+#: bottom where the floor allows (the one-hand grab is reported beside them).
+REACH_LIMITS = (("cylinder", "press", "top"), ("ring_on_rope", "press", "top"), ("ring_on_rope", "press", "bottom"))
+
+
+def calibrate(physics: dict, root: Path = KB_ROOT, progress=None) -> dict:
+    """The calibration experiments in physics beside the thesis's findings: the balls, the
+    adjustable hanging support (each height's trial, and the limiting share of D inside H for
+    each press) and Figure 4-20's box. ``progress(done, total, what)`` is told of each."""
+    found = thesis(root)
+    H = safe_range(root)
+    steps = ["balls", "reach", *(f"limit: {obj} {limit}" for obj, _, limit in REACH_LIMITS), "figure 4-20"]
+    done = []
+
+    def tell(what):
+        done.append(what)
+        if progress:
+            progress(len(done), len(steps), what)
+
+    ball_rows = balls(physics, H, root=root)
+    for row, expected in zip(ball_rows, found["balls"]):
+        row["thesis_hands"] = expected["hands"]
+        row["agrees"] = row["one_hand_held"] == (expected["hands"] == 1) and row["two_hands_held"]
+    tell("balls")
+    reach_rows = reach(physics, root)
+    tell("reach")
+    low, high = found["reach"]["fraction"] - found["reach"]["tolerance"], found["reach"]["fraction"] + found["reach"]["tolerance"]
+    limits = []
+    for obj, grasp, limit in REACH_LIMITS:
+        fraction = limiting_fraction(physics, obj, grasp, limit, root)
+        limits.append({"object": obj, "grasp": grasp, "limit": limit, "D": diameter_of(obj, root), "fraction_in_h": fraction,
+                       "thesis": found["reach"]["fraction"], "agrees": fraction is not None and low <= fraction <= high})
+        tell(f"limit: {obj} {limit}")
+    box_rows = figure_4_20(physics, root)
+    for row in box_rows:
+        row["thesis_S"] = found["figure_4_20"][row["grasp"]]
+        row["agrees"] = row["S"] == row["thesis_S"]
+    tell("figure 4-20")
+    rows = ball_rows + limits + box_rows
+    return {"balls": ball_rows, "reach": reach_rows, "reach_limits": limits, "figure_4_20": box_rows,
+            "safe_range": list(H), "agrees": all(row["agrees"] for row in rows)}
+
+
+def draw_balls(rows: list[dict], path: Path) -> None:
+    """The ball experiment as one figure: each ball's diameter (its area beneath), held by one
+    hand and by two in physics, and the thesis's verdict beside."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    from matplotlib.lines import Line2D
+
+    figure = Figure(figsize=(7.0, 3.6), dpi=100)
+    FigureCanvasAgg(figure)
+    axes = figure.add_subplot(1, 1, 1)
+    diameters = [row["diameter"] for row in rows]
+    for y, key in ((1.0, "one_hand_held"), (0.0, "two_hands_held")):
+        for x, row in zip(diameters, rows):
+            held = row[key]
+            axes.scatter([x], [y], s=900 * (x / max(diameters)) ** 2, color="#2e9e4f" if held else "white",
+                         edgecolor="#2e9e4f" if held else "firebrick", linewidth=2, zorder=3)
+            axes.annotate("held" if held else "not held", (x, y), xytext=(0, -26), textcoords="offset points",
+                          ha="center", fontsize=8, color="black" if held else "firebrick")
+    for x, row in zip(diameters, rows):
+        axes.annotate(f"thesis: {row['thesis_hands']} hand{'s' if row['thesis_hands'] > 1 else ''}", (x, 1.45),
+                      ha="center", fontsize=8, color="#1f4e9a")
+    axes.set_yticks([1.0, 0.0], ["one hand", "two hands"])
+    axes.set_xticks(diameters, [f"{row['diameter']:.2f} in\n({row['area']:g} in²)" for row in rows], fontsize=8)
+    axes.set_ylim(-0.6, 2.2)
+    axes.set_xlim(min(diameters) - 0.35, max(diameters) + 0.35)
+    axes.set_xlabel("ball diameter (total surface area), foam, on the table", fontsize=9)
+    axes.set_title("Section 4.10.2's balls in physics: held by one hand, by two (green), and the thesis", fontsize=10)
+    axes.legend(handles=[Line2D([], [], marker="o", linestyle="", markerfacecolor="#2e9e4f", markeredgecolor="#2e9e4f",
+                                label="held in simulation"),
+                         Line2D([], [], marker="o", linestyle="", markerfacecolor="white", markeredgecolor="firebrick",
+                                label="not held")], loc="upper left", fontsize=8, ncol=2)
+    figure.tight_layout()
+    figure.savefig(path)
+
+
+def draw_reach(rows: list[dict], limits: list[dict], thesis_fraction: float, path: Path) -> None:
+    """The hanging-support trials: each height's share of D inside H and whether it held, one
+    row per object, grasp and limit of H, the thesis's 31 % drawn across."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    series = sorted({(row["object"], row["grasp"], row["limit"]) for row in rows})
+    figure = Figure(figsize=(7.0, 0.9 + 0.55 * len(series)), dpi=100)
+    FigureCanvasAgg(figure)
+    axes = figure.add_subplot(1, 1, 1)
+    for y, key in enumerate(series):
+        points = [row for row in rows if (row["object"], row["grasp"], row["limit"]) == key]
+        axes.scatter([100 * row["fraction_in_h"] for row in points], [y] * len(points), s=60,
+                     c=["#2e9e4f" if row["held"] else "white" for row in points],
+                     edgecolors=["#2e9e4f" if row["held"] else "firebrick" for row in points], zorder=3)
+        limit = next((l["fraction_in_h"] for l in limits if (l["object"], l["grasp"], l["limit"]) == key), None)
+        if limit is not None:
+            axes.plot([100 * limit], [y], marker="|", markersize=16, color="black")
+    axes.axvline(100 * thesis_fraction, color="#1f4e9a", linestyle="--", label=f"thesis: {100 * thesis_fraction:.0f} %")
+    axes.set_yticks(range(len(series)), [f"{o.replace('_', ' ')}, {g}, H's {l}" for o, g, l in series], fontsize=8)
+    axes.set_xlabel("share of D inside H (%): green held, white not; | the limit found by bisection", fontsize=9)
+    axes.set_xlim(-5, 105)
+    axes.legend(loc="lower right", fontsize=8)
+    figure.tight_layout()
+    figure.savefig(path)

@@ -106,6 +106,30 @@ def load_physics(kb_root: Path) -> dict:
     return data
 
 
+CALIBRATION = {
+    "kind": Field("enum", required=True, choices=("calibration",)),
+    "balls": Field("list", required=True, non_empty=True, item=Field("mapping", schema={
+        "area": Field("positive", required=True), "hands": Field("enum", required=True, choices=(1, 2))})),
+    "reach": Field("mapping", required=True, schema={
+        "objects": Field("dict", required=True, item=Field("positive")),
+        "fraction": Field("positive", required=True), "tolerance": Field("positive", required=True)}),
+    "figure_4_20": Field("mapping", required=True, schema={
+        name: Field("enum", required=True, choices=(0, 1, 2)) for name in ("one_hand", "few_contacts", "more_contact")}),
+}
+
+
+def load_calibration(kb_root: Path) -> dict:
+    """``kb/sim/calibration.yaml`` checked: the thesis's calibration experiments and findings."""
+    path = Path(kb_root) / "sim" / "calibration.yaml"
+    data = read_yaml(path)
+    validator = Validator(path, "calibration")
+    validator.check_mapping(data, CALIBRATION)
+    for name in ("fraction", "tolerance"):
+        if data["reach"][name] > 1:
+            raise validator.fail(f"reach.{name}", f"is a share of D (0 to 1), got {data['reach'][name]}")
+    return data
+
+
 EVALUATION = {
     "kind": Field("enum", required=True, choices=("evaluation",)),
     "protocol": Field("mapping", required=True, schema={

@@ -35,7 +35,7 @@ def test_reach_limit_is_31_percent_within_10_points(physics, obj, limit):
     lies inside H: not at 21 %, and at 41 %. (The cylinder cannot be hung low enough to test
     H's bottom: the floor is in the way.)"""
     H = C.safe_range()
-    D = C.DIAMETERS[obj]
+    D = C.diameter_of(obj)
     below = C.reach_trial(physics, obj, "press", C.reach_centre(0.21, D, limit, H), H)
     above = C.reach_trial(physics, obj, "press", C.reach_centre(0.41, D, limit, H), H)
     assert above.held, above
@@ -83,7 +83,7 @@ def test_no_constraint_ever_joins_a_hand_to_an_object(physics):
     try:
         assert C.reach_trial(physics, "ring_on_rope", "below", sum(H) / 2 + 5, H).held
         assert C.reach_trial(physics, "cylinder", "press", 40.0, H).held
-        assert C.ball_one_hand(physics, C.ball_diameter(C.BALL_AREAS[0]))
+        assert C.ball_one_hand(physics, C.ball_diameter(C.ball_areas()[0]))
     finally:
         C.Rig.step = original
     assert seen, "no constraint was looked at"
@@ -105,3 +105,26 @@ def test_the_whole_hand_stays_inside_H(physics):
             assert high <= H[1] + 0.05 and low >= H[0]
     finally:
         rig.close_world()
+
+
+def test_simcheck_calibrate_prints_the_experiments_beside_the_thesis(run, tmp_path):
+    import json
+
+    from matplotlib.image import imread
+
+    code, out, err = run("simcheck", "--calibrate", "--render", tmp_path / "pictures", "--json")
+    assert code == 0, err
+    record = json.loads(out)
+    assert [(row["area"], row["one_hand_held"], row["two_hands_held"]) for row in record["balls"]] == [
+        (6.79, True, True), (11.522, True, True), (20.143, False, True), (25.804, False, True)]
+    assert all({"object", "height", "fraction_in_h", "held"} <= set(row) for row in record["reach"])
+    assert {row["object"] for row in record["reach"]} == {"cylinder", "ring_on_rope"}
+    assert all(0.21 <= row["fraction_in_h"] <= 0.41 for row in record["reach_limits"]), record["reach_limits"]
+    assert [(row["grasp"], row["S"]) for row in record["figure_4_20"]] == [("one_hand", 0), ("few_contacts", 1), ("more_contact", 2)]
+    assert record["agrees"] is True
+    for path in record["pictures"]:
+        picture = imread(path)
+        assert picture.std() > 0.05, path                      # a figure, not a blank page
+    assert [Path(p).name for p in record["pictures"]] == ["calibration-balls.png", "calibration-reach.png"]
+    code, text, _ = run("simcheck", "--calibrate")
+    assert code == 0 and "thesis: 31 %" in text and "thesis: S = 1" in text and "DIFFERS" not in text

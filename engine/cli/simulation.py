@@ -86,6 +86,8 @@ def cmd_simcheck(reasoner: Reasoner, args) -> dict:
         return _simcheck_all(reasoner, args)
     if args.tap:
         return _simcheck_tap(reasoner, args)
+    if args.calibrate:
+        return _simcheck_calibrate(reasoner, args)
     plan = plan_scene(reasoner, scene_from_args(reasoner, args))
     snapshots = _snapshots(args.render)
     if args.steps:
@@ -135,6 +137,48 @@ def _simcheck_tap(reasoner: Reasoner, args) -> dict:
     return {"text": "a tap on each configuration resting on a surface (Figure 4-7), against roll_when_tapped (rule 9) "
                     "and topple_when_tapped (rule 30):\n" + agreement_table(checks), "json": records,
             "status": 0 if all(c.agrees for c in checks) else 1}
+
+
+def _simcheck_calibrate(reasoner: Reasoner, args) -> dict:
+    """The calibration experiments (kb/sim/calibration.yaml) in physics, beside the thesis."""
+    from engine.progress import ProgressBar
+    from sim_check.calibration import calibrate, draw_balls, draw_reach
+    from sim_check.params import load_physics
+
+    root = reasoner.kb.root
+    if args.render is not None:
+        _snapshots(args.render)  # a directory that cannot be written is refused before anything runs
+    record = calibrate(load_physics(root), root, progress=ProgressBar("calibration"))
+    held = lambda value: "held" if value else "not held"
+    lines = ["the thesis's calibration experiments in physics (the hand and materials of kb/sim/physics.yaml, "
+             "fixed once and used unchanged everywhere else)",
+             "section 4.10.2, four foam balls on the table (total surface area; diameter):"]
+    lines.extend(f"  {row['area']:7g} in²  {row['diameter']:.2f} in   one hand {held(row['one_hand_held']):<9} two hands "
+                 f"{held(row['two_hands_held']):<9} thesis: {row['thesis_hands']} hand{'s' if row['thesis_hands'] > 1 else ''}"
+                 f"{'' if row['agrees'] else '   DIFFERS'}" for row in record["balls"])
+    lines.append("section 4.10.2, hung flat at H's limits (H = {:g}-{:g} in): the least share of D inside H where the "
+                 "press holds".format(*record["safe_range"]))
+    for row in record["reach_limits"]:
+        found = "-" if row["fraction_in_h"] is None else f"{100 * row['fraction_in_h']:.0f} %"
+        lines.append(f"  {row['object'].replace('_', ' ')} (D {row['D']:g} in), H's {row['limit']}: {found}   thesis: "
+                     f"{100 * row['thesis']:.0f} %{'' if row['agrees'] else '   DIFFERS'}")
+    lines.append("  each trial: " + "; ".join(
+        f"{row['object'].replace('_', ' ')} {row['grasp']} {row['limit']} {100 * row['fraction_in_h']:.0f} % "
+        f"{held(row['held'])}" for row in record["reach"]))
+    lines.append("section 4.10.1, Figure 4-20's box (S of the worst of three trials):")
+    lines.extend(f"  {row['grasp'].replace('_', ' '):<13} S = {row['S']}   thesis: S = {row['thesis_S']}"
+                 f"{'' if row['agrees'] else '   DIFFERS'}" for row in record["figure_4_20"])
+    pictures = []
+    if args.render is not None:
+        from sim_check.params import load_calibration
+
+        args.render.mkdir(parents=True, exist_ok=True)
+        pictures = [args.render / "calibration-balls.png", args.render / "calibration-reach.png"]
+        draw_balls(record["balls"], pictures[0])
+        draw_reach(record["reach"], record["reach_limits"], load_calibration(root)["reach"]["fraction"], pictures[1])
+        lines.append(f"pictures: {', '.join(str(p) for p in pictures)}")
+    record["pictures"] = [str(p) for p in pictures]
+    return {"text": "\n".join(lines), "json": record, "status": 0 if record["agrees"] else 1}
 
 
 def _simcheck_summary(check) -> list[str]:
