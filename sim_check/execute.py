@@ -216,13 +216,19 @@ class _Runner:
         world = self.world
         target = (self.delivery or receiver).target()
         direction = target[:2] - np.array([world.base_place.x, world.base_place.y])
-        front = receiver.front()
-        offset = front[:2] if receiver.approach == "front" or value.direction == "front" else -direction / np.linalg.norm(direction)
-        # stop where the held object comes 3 in short of the target (the extension brings it
-        # the rest of the way), and no nearer than the safe delivery distance
         base_heading = math.radians(world.base_place.facing)
         forward = np.array([math.cos(base_heading), math.sin(base_heading)])
         left = np.array([-forward[1], forward[0]])
+        front = receiver.front()
+        offset = front[:2] if receiver.approach == "front" or value.direction == "front" else -direction / np.linalg.norm(direction)
+        if not (receiver.approach == "front" or value.direction == "front") and self.delivery is not None:
+            # from the nearest side the held object fits the receiver from, if it says
+            points = world.object_points()[:, :2]
+            sides = self.delivery.sides(float(np.ptp(points @ forward)), float(np.ptp(points @ left)))
+            if sides:
+                offset = max(sides, key=lambda side: float(side @ offset))
+        # stop where the held object comes 3 in short of the target (the extension brings it
+        # the rest of the way), and no nearer than the safe delivery distance
         held = world.object_position()[:2] - np.array([world.base_place.x, world.base_place.y])
         ahead, aside = float(held @ forward), float(held @ left)
         distance = max(world.physics["robot"]["delivery_distance"], ahead + 3.0)
@@ -269,9 +275,9 @@ class _Runner:
         object's middle, its top edge under the lower fingertip, or its ends low over the support)."""
         hands = self.world.physics["hands"]
         reach_out = hands["palm"][2] / 2 + hands["finger_length"]   # palm centre to fingertips
-        left = self._grasp_axis()
         part = value.part
         points = self.perceived_points(part) if part else self.perceived_points()
+        left = self._press_axis(points) if part else self._grasp_axis()
         low, high = points.min(axis=0), points.max(axis=0)
         centre = (low + high) / 2
         if value.hands == 1:
@@ -281,17 +287,29 @@ class _Runner:
         spread_other = float(np.max((points - centre) @ -left))
         # at the middle; on a surface, with the hand's lower edge clear of it
         height = centre[2]
+        resting_on = float(self.perceived_points()[:, 2].min())   # the whole object's bottom
         if self.world.touching(self.world.support_bodies + [self.world.floor]):
-            height = max(height, low[2] + hands["palm"][0] / 2 + 0.15)
+            height = max(height, resting_on + hands["palm"][0] / 2 + 0.15)
         finger = (hands["palm"][0] - hands["opening"]) / 2
         if value.target == TOP:   # the lower fingertip half over the top edge (Figure 4-20b)
             height = high[2] + hands["palm"][0] / 2 - finger / 2
         elif value.target == ENDS:  # low on the ends, the hand's lower edge just clear of what it rests on
-            height = low[2] + hands["palm"][0] / 2 + 0.03
+            height = resting_on + hands["palm"][0] / 2 + 0.03
         base = np.array([centre[0], centre[1], height])
         up = np.array([0.0, 0.0, 1.0])
         return {"left": (base + left * (spread + reach_out + clearance), orientation_from(-left, up)),
                 "right": (base - left * (spread_other + reach_out + clearance), orientation_from(left, up))}
+
+    def _press_axis(self, points: np.ndarray) -> np.ndarray:
+        """The direction two hands press a member along (from the right hand to the left):
+        across the member's run when it runs level (pressed along its run the palms would meet
+        what it joins, or squeeze it lengthwise), else the robot's left."""
+        left = self._grasp_axis()
+        run = np.linalg.svd(points - points.mean(axis=0), full_matrices=False)[2][0]
+        if abs(run[2]) > 0.7:
+            return left
+        across = np.array([-run[1], run[0], 0.0]) / np.linalg.norm(run[:2])
+        return across if float(across @ left) >= 0 else -across
 
     def _one_hand(self, part: str | None) -> str:
         """The hand a one-handed grasp uses: the one whose shoulder is nearer the part."""
@@ -300,7 +318,8 @@ class _Runner:
 
     def _grab_pose(self, part: str | None, clearance: float) -> tuple[np.ndarray, list[float]]:
         """A power grab's hand pose: the U's fingers straddle the member, the palm against it.
-        A hung rope is taken sideways at its middle; a ring (or handle) from outside it, at the
+        A rope is taken at its middle, from above when it lies on a surface, else from the
+        robot's side across its run; a ring (or handle) from outside it, at the
         first of these sides where the hand is clear of the rest of the object: the robot's,
         above (not when the hand rises to it: an upward extension), the side it sticks out to,
         below. The side and the hand's orientation are chosen once (at the extension), where
@@ -323,7 +342,12 @@ class _Runner:
             links = np.array(chain)
             axis = np.linalg.svd(links - links.mean(axis=0), full_matrices=False)[2][0]
             radius = next(r.radius for r in world.obj.model.ropes if r.part == part)
-            approach = -side if abs(axis[2]) > 0.7 else np.array([0.0, 0.0, -1.0])
+            if abs(axis[2]) < 0.7 and world.touching(world.support_bodies + [world.floor]):
+                approach = np.array([0.0, 0.0, -1.0])     # lying on a surface: from above
+            else:   # hanging: from the robot's side, across the run
+                across = forward - axis * float(forward @ axis)
+                across[2] = 0.0
+                approach = across / np.linalg.norm(across) if np.linalg.norm(across) > 0.3 else -side
             if chosen is not None:
                 approach, axis = chosen
         elif chosen is not None:
@@ -448,10 +472,12 @@ class _Runner:
         lift = world.physics["robot"]["lift"]
         before = world.object_position()
         direction = -1 if world.maneuver_direction(value.maneuver) == "downward" else 1
+        # the hands the maneuver moves: a one-hand retraction moves one, whatever holds the object
+        moving = self.hands_used[:world.maneuver_hands(value.maneuver) or len(self.hands_used)]
         # lift (or lower) by `lift`, then on until the object clears its support, within H
         clear = False
         for _ in range(8):
-            goals = {side: (world.hands[side].target + [0, 0, direction * lift], None) for side in self.hands_used}
+            goals = {side: (world.hands[side].target + [0, 0, direction * lift], None) for side in moving}
             within = world.move_hands(goals, speed=world.physics["hands"]["speed"] / 2)
             world.step(0.3)
             clear = not world.touching(world.support_bodies + [world.floor]) and not world.hanging

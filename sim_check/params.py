@@ -18,7 +18,8 @@ CAPABILITIES = {
     "rods": Field("mapping", schema={"height": Field("positive"), "length": Field("positive"), "tip_diameter": Field("positive")}),
     "hands": Field("mapping", schema={
         "palm": Field("size"), "height": Field("positive"), "gap": Field("positive"), "reach": Field("positive"),
-        "max_reach": Field("positive")}),
+        "max_reach": Field("positive"), "support": Field("positive"), "squeeze": Field("positive"),
+        "palm_mass": Field("positive")}),
 }
 
 PHYSICS = {
@@ -27,7 +28,8 @@ PHYSICS = {
         "timestep": Field("positive", required=True), "solver_iterations": Field("int", required=True),
         "residual_threshold": Field("positive", required=True),
         "settle_time": Field("positive", required=True), "unstable_speed": Field("positive", required=True),
-        "rest_speed": Field("positive", required=True), "max_settle_time": Field("positive", required=True)}),
+        "rest_speed": Field("positive", required=True), "max_settle_time": Field("positive", required=True),
+        "steadied_damping": Field("positive", required=True), "steadied_speed": Field("positive", required=True)}),
     "meshes": Field("mapping", required=True, schema={
         "cylinder_sections": Field("int", required=True), "sphere_subdivisions": Field("int", required=True),
         "torus_sections": Field("list", required=True, item=Field("int"))}),
@@ -46,7 +48,8 @@ PHYSICS = {
         "friction": Field("positive", required=True), "spinning_friction": Field("nonnegative", required=True), "gear_erp": Field("positive", required=True),
         "contact_stiffness": Field("positive", required=True), "contact_damping": Field("positive", required=True),
         "confined": Field("enum", required=True, choices=("whole_hand",))}),
-    "rope": Field("mapping", required=True, schema={"link_length": Field("positive", required=True)}),
+    "rope": Field("mapping", required=True, schema={"link_length": Field("positive", required=True),
+                                                   "damping": Field("positive", required=True)}),
     "receiver_capabilities": Field("mapping", required=True, schema=CAPABILITIES),
     "receivers": Field("dict", required=True, item=Field("mapping", schema={
         "body": Field("dict", item=Field("mapping", schema={"box": Field("size"), "cylinder": Field("size", length=2)})),

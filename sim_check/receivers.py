@@ -30,8 +30,8 @@ from typing import ClassVar
 import numpy as np
 
 from ._pybullet import pb
-from .bodies import Place, static_box, static_cylinder, static_sphere
-from .units import inches, metres
+from .bodies import Place, set_material, static_box, static_cylinder, static_sphere
+from .units import KG_PER_POUND, inches, metres, newtons
 
 
 # --- the capabilities -----------------------------------------------------------------------
@@ -59,6 +59,12 @@ class Capability:
     def goal(self, centre: np.ndarray, half_height: float) -> np.ndarray:
         """Where the held object's centre goes for the release (its centre ``centre`` now)."""
         return self.target() + [0, 0, half_height + 1.0]
+
+    def sides(self, along: float, across: float) -> list[np.ndarray]:
+        """The horizontal directions (from the target) the robot may come from to deliver an
+        object that spans ``along`` inches along the robot's heading and ``across`` inches
+        across it; empty: any."""
+        return []
 
     def moving(self) -> list[int]:
         """Its bodies that move to meet the object (none: all are rigid)."""
@@ -110,16 +116,26 @@ class Cavity(Capability):
     def goal(self, centre: np.ndarray, half_height: float) -> np.ndarray:
         return self.target() + [0, 0, half_height + 2.0]
 
+    def sides(self, along: float, across: float) -> list[np.ndarray]:
+        """The sides from which the held object, as it is held, fits the opening (every side
+        when it fits none: it is let go as near as it gets)."""
+        width, depth = self.receiver.receiving["cavity_opening"]     # across the front, along it
+        front, left = self.receiver.place.front()[:2], self.receiver.place.left()[:2]
+        facing_front = [front, -front] if along <= depth and across <= width else []
+        facing_side = [left, -left] if along <= width and across <= depth else []
+        return facing_front + facing_side
+
     def delivered(self, world, floor: bool) -> str | None:
-        """Its centre of mass over the cavity and its lowest point inside it (a tall object may
-        stand out of the opening)."""
+        """Its centre of mass over the cavity and its lowest point in the cavity's lower half (a
+        tall object may stand out of the opening; one too big for it rests on the rim, its
+        underside only dipping into the opening)."""
         receiving, place = self.receiver.receiving, self.receiver.place
         width, depth = receiving["cavity_opening"]
         floor_z = self.receiver.height - receiving["cavity_depth"]
         offset = world.object_position() - place.centre()
         lowest = float(world.object_points()[:, 2].min())
         inside = (abs(offset @ place.front()) <= depth / 2 and abs(offset @ place.left()) <= width / 2
-                  and floor_z - 1 <= lowest <= self.receiver.height)
+                  and floor_z - 1 <= lowest <= floor_z + receiving["cavity_depth"] / 2)
         return self.expected() if inside else None
 
     def expected(self) -> str:
@@ -203,23 +219,35 @@ class Rods(Capability):
 
 @dataclass
 class Hands(Capability):
-    """Two palms held ``reach`` in front of the body at ``height``, ``gap`` apart: they come
-    under the object where it is held and take its weight as the robot lets go (a hand-over);
-    nothing joins them to it, so it stays only if it rests on them."""
+    """Two palms, waiting ``reach`` in front of the body at ``height``, ``gap`` apart: at the
+    hand-over one comes under the object's lowest part and the other onto it from above, and
+    they close on it — the lower one holds up to ``support`` lbf, the upper one presses with
+    ``squeeze`` lbf — before the robot lets go. Nothing joins them to the object: it is held by
+    their push and friction, or falls."""
 
     mode: ClassVar[str] = "into_hands"
     section: ClassVar[str] = "hands"
+    drives: dict[str, int] = field(default_factory=dict)
+    pinch: np.ndarray | None = None      # the axis the palms close along from two sides, when they do
 
     def build(self, client: int, material: dict) -> None:
         place, spec = self.receiver.place, self.spec
-        for name, sign in (("palm_left", 1), ("palm_right", -1)):
+        shape = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=metres([s / 2 for s in spec["palm"]]), physicsClientId=client)
+        orientation = pb.getQuaternionFromEuler([0, 0, math.radians(place.facing)])
+        for name, sign in (("palm_under", 1), ("palm_over", -1)):
             centre = (place.centre() + place.front() * spec["reach"] + place.left() * sign * spec["gap"] / 2
                       + [0, 0, spec["height"]])
-            self.bodies[name] = static_box(client, spec["palm"], centre, {**material, "friction": 1.0}, math.radians(place.facing))
+            body = pb.createMultiBody(spec["palm_mass"] * KG_PER_POUND, shape, -1, metres(list(centre)), orientation,
+                                      physicsClientId=client)
+            set_material(client, body, -1, {**material, "friction": 1.0})
+            self.drives[name] = pb.createConstraint(body, -1, -1, -1, pb.JOINT_FIXED, [0, 0, 0], [0, 0, 0], metres(list(centre)),
+                                                    childFrameOrientation=orientation, physicsClientId=client)
+            pb.changeConstraint(self.drives[name], maxForce=newtons(spec["support"]), physicsClientId=client)
+            self.bodies[name] = body
 
     def target(self) -> np.ndarray:
         spec = self.spec
-        return self.receiver.place.centre() + self.receiver.place.front() * spec["reach"] + [0, 0, spec["height"] + spec["palm"][2] / 2]
+        return self.receiver.place.centre() + self.receiver.place.front() * spec["reach"] + [0, 0, spec["height"]]
 
     def goal(self, centre: np.ndarray, half_height: float) -> np.ndarray:
         """The human reaches to where the object is held (criterion(human_unbounded_range)): it
@@ -230,39 +258,69 @@ class Hands(Capability):
     def moving(self) -> list[int]:
         return list(self.bodies.values())
 
+    def _place(self, world, name: str, centre, force: float) -> None:
+        body, orientation = self.bodies[name], pb.getQuaternionFromEuler([0, 0, math.radians(self.receiver.place.facing)])
+        pb.resetBasePositionAndOrientation(body, metres(list(centre)), orientation, physicsClientId=world.client)
+        pb.resetBaseVelocity(body, [0, 0, 0], [0, 0, 0], physicsClientId=world.client)
+        pb.changeConstraint(self.drives[name], metres(list(centre)), jointChildFrameOrientation=orientation,
+                            maxForce=newtons(force), physicsClientId=world.client)
+
     def receive(self, world) -> None:
-        """The open palms come to just under the object where it is held (humans receive
-        anywhere within their reach): under its centre of mass, side by side, each as high as
-        the object's underside above it; a palm with nothing above stays where it was."""
-        spec, place = self.spec, self.receiver.place
-        front, left = place.front(), place.left()
-        along = float((world.object_position() - place.centre()) @ front)
-        along = min(max(along, self.receiver.front_face(spec["height"]) + spec["palm"][0] / 2 + 1.0), spec["max_reach"])
-        bodies = set(world.obj.all_bodies())
-        for name, sign in (("palm_left", 1), ("palm_right", -1)):
-            body = self.bodies[name]
-            position, orientation = pb.getBasePositionAndOrientation(body, physicsClientId=world.client)
-            centre = place.centre() + front * along + left * sign * spec["gap"] / 2
-            offsets = [front * dx + left * dy for dx in np.linspace(-spec["palm"][0] / 2, spec["palm"][0] / 2, 5)
-                       for dy in np.linspace(-spec["palm"][1] / 2, spec["palm"][1] / 2, 5)]
-            starts = [metres(list((centre + offset)[:2]) + [0.5]) for offset in offsets]
-            ends = [metres(list((centre + offset)[:2]) + [90.0]) for offset in offsets]
-            pb.resetBasePositionAndOrientation(body, [position[0], position[1], -1.0], orientation, physicsClientId=world.client)
-            hits = [inches(hit[3][2]) for hit in pb.rayTestBatch(starts, ends, physicsClientId=world.client) if hit[0] in bodies]
-            if not hits:
-                pb.resetBasePositionAndOrientation(body, position, orientation, physicsClientId=world.client)
-                continue
-            height = min(hits) - spec["palm"][2] / 2 - 0.3
-            pb.resetBasePositionAndOrientation(body, metres([centre[0], centre[1], height]), orientation, physicsClientId=world.client)
+        """The palms come to the object where it is held (humans receive anywhere within their
+        reach), at its lowest part: one under it and one over it where nothing else is above
+        it; where something is (a hand holding a hung object), the two close on the part from
+        two sides where nothing is in their way (a hand round a dangling object)."""
+        spec = self.spec
+        self.pinch = None
+        low_part = min(world.obj.part_names(), key=lambda part: float(world.part_points(part)[:, 2].min()))
+        points = world.part_points(low_part, surface=True)
+        centre = (points.min(axis=0) + points.max(axis=0)) / 2
+        for name in self.bodies:   # out of the rays' way (the floor is not in it: they start above it)
+            self._place(world, name, [centre[0], centre[1], -40.0], spec["support"])
+        place = self.receiver.place
+        vertical = np.array([0.0, 0.0, 1.0])
+        for axis in (vertical, place.left(), place.front()):
+            # where a palm coming along ``axis`` (and against it) first meets something
+            reach = 120.0 if axis is vertical else spec["max_reach"]
+            starts = [centre - axis * (centre[2] - 0.5), centre + axis * reach] if axis is vertical else \
+                [centre - axis * reach, centre + axis * reach]
+            hits = pb.rayTestBatch([metres(list(p)) for p in starts], [metres(list(centre))] * 2, physicsClientId=world.client)
+            on_it = [hit[0] in world.obj.all_bodies() for hit in hits]
+            if axis is vertical and on_it[0]:
+                self._place(world, "palm_under", self._off(hits[0], -axis), spec["support"])
+                if on_it[1]:
+                    self._place(world, "palm_over", self._off(hits[1], axis), spec["support"])
+                    return
+                continue  # nothing over it: try a pinch from the sides
+            if all(on_it):
+                self.pinch = axis
+                self._place(world, "palm_under", self._off(hits[0], -axis), spec["support"])
+                self._place(world, "palm_over", self._off(hits[1], axis), spec["support"])
+                return
+
+    def _off(self, hit, outward: np.ndarray) -> np.ndarray:
+        """A palm's centre just off a ray's hit point, on the side ``outward`` points to."""
+        return np.array(inches(list(hit[3]))) + outward * (self.spec["palm"][2] / 2 + 0.3)
 
     def take(self, world) -> list[str]:
-        """The palms under the object as the robot lets go (within half an inch of it)."""
-        return [name for name, palm in self.bodies.items()
-                if any(pb.getClosestPoints(palm, body, metres(0.5), physicsClientId=world.client)
-                       for body in world.obj.all_bodies())]
+        """The palms close on the object: the lower one pushes up, holding at most ``support``
+        lbf, the upper one down with ``squeeze`` lbf (or the two press it from the sides with
+        ``squeeze`` lbf each); the palms that touch it."""
+        spec = self.spec
+        orientation = pb.getQuaternionFromEuler([0, 0, math.radians(self.receiver.place.facing)])
+        if self.pinch is None:
+            moves = (("palm_under", np.array([0, 0, 0.35]), spec["support"]), ("palm_over", np.array([0, 0, -1.0]), spec["squeeze"]))
+        else:
+            moves = (("palm_under", self.pinch * 1.0, spec["squeeze"]), ("palm_over", -self.pinch * 1.0, spec["squeeze"]))
+        for name, move, force in moves:
+            position = np.array(inches(list(pb.getBasePositionAndOrientation(self.bodies[name], physicsClientId=world.client)[0])))
+            pb.changeConstraint(self.drives[name], metres(list(position + move)), jointChildFrameOrientation=orientation,
+                                maxForce=newtons(force), physicsClientId=world.client)
+        world.step(0.3)
+        return [name for name, palm in self.bodies.items() if world.touching([palm])]
 
     def delivered(self, world, floor: bool) -> str | None:
-        """Held at its hands: resting on the palms, off the floor."""
+        """Held at its hands: they touch it, off the floor."""
         if world.touching(list(self.bodies.values())) and not floor:
             return self.expected()
         return None

@@ -24,6 +24,7 @@ from .units import inches, metres, newtons
 #: A descriptor's front is its -y side: turned by a place's facing plus this, it faces that way
 #: (the room's convention, kb/descriptors/room/lab.yaml).
 FRONT_TURN = 90.0
+PYBULLET_DAMPING = 0.04   # PyBullet's default linear and angular damping of every body (1/s)
 
 
 @dataclass
@@ -44,7 +45,7 @@ class World(HandWorld):
     hanging: list[int] = field(default_factory=list)   # the clips an object hangs by
     hung_load: float = 0.0                             # N the clips bear when nothing but gravity pulls
     pulls: list[float] = field(default_factory=list)   # N: the clips' recent pulls beyond that
-    directions: dict[str, str] = field(default_factory=dict)  # each maneuver's direction (kb/observations)
+    maneuvers: dict[str, dict] = field(default_factory=dict)  # each maneuver's observations (kb/observations)
     time: float = 0.0                                  # simulated seconds stepped
     unstable: str | None = None
 
@@ -54,13 +55,14 @@ class World(HandWorld):
 
     def after_tick(self) -> None:
         """The hanging support's clip lets go once the object has been pulled down harder than
-        its weight by more than the release force, on average over the last ``pull_time``."""
+        its weight by more than the release force throughout the last ``pull_time`` (the rigid clip's
+        force swings both ways while hands push the object against it: a swing is not a pull)."""
         if not self.hanging:
             return
         support = self.physics["hanging_support"]
         self.pulls.append(self.clip_pull())
         del self.pulls[:-max(1, round(support["pull_time"] / self.dt))]
-        if sum(self.pulls) / len(self.pulls) > newtons(support["release_force"]):
+        if len(self.pulls) * self.dt >= support["pull_time"] and min(self.pulls) > newtons(support["release_force"]):
             self.unhook()
 
     def after_step(self) -> None:
@@ -71,13 +73,30 @@ class World(HandWorld):
         """How much harder than gravity alone the object pulls down on its clips (N)."""
         return -sum(pb.getConstraintState(c, physicsClientId=self.client)[2] for c in self.hanging) - self.hung_load
 
-    def settle(self) -> None:
-        """Step until the object has come to rest (``rest_speed``), at least ``settle_time``
-        and at most ``max_settle_time`` simulated seconds."""
+    def steady(self) -> None:
+        """The experimenter steadies the object before a trial: its motion damped
+        (``steadied_damping``) until it is at rest (:meth:`settle`), then left to PyBullet's own
+        damping."""
         sim = self.physics["simulation"]
+        self._damp(sim["steadied_damping"])
+        self.settle(sim["steadied_speed"])
+        self._damp(PYBULLET_DAMPING, self.physics["rope"]["damping"])
+
+    def _damp(self, rate: float, rope_rate: float | None = None) -> None:
+        """Damp the object's motion at ``rate`` (1/s), its ropes' links at ``rope_rate``."""
+        ropes = {body for chain in self.obj.rope_links.values() for body in chain}
+        for body in self.obj.all_bodies():
+            damping = rope_rate if body in ropes and rope_rate is not None else rate
+            pb.changeDynamics(body, -1, linearDamping=damping, angularDamping=damping, physicsClientId=self.client)
+
+    def settle(self, speed: float | None = None) -> None:
+        """Step until the object has come to rest (slower than ``speed``, the ``rest_speed``
+        unless given), at least ``settle_time`` and at most ``max_settle_time`` simulated seconds."""
+        sim = self.physics["simulation"]
+        speed = sim["rest_speed"] if speed is None else speed
         self.step(sim["settle_time"])
         waited = sim["settle_time"]
-        while waited < sim["max_settle_time"] and self.unstable is None and self.object_speed() > sim["rest_speed"]:
+        while waited < sim["max_settle_time"] and self.unstable is None and self.object_speed() > speed:
             self.step(0.25)
             waited += 0.25
 
@@ -244,7 +263,11 @@ class World(HandWorld):
 
     def maneuver_direction(self, maneuver: str) -> str | None:
         """The direction a repertoire maneuver moves the hands in (the pilot study's observations)."""
-        return self.directions.get(maneuver)
+        return self.maneuvers.get(maneuver, {}).get("direction")
+
+    def maneuver_hands(self, maneuver: str) -> int | None:
+        """How many hands a repertoire maneuver moves (the pilot study's observations)."""
+        return self.maneuvers.get(maneuver, {}).get("hands")
 
     def hand_position(self, side: str) -> np.ndarray:
         """Where a hand's palm actually is (inches); ``Hand.target`` is where it is driven to."""
@@ -392,11 +415,11 @@ def build_world(kb, physics: dict, scene, object_place: Place, receiver_place: P
         world.hands[side] = hand = build_hand(client, physics, position, orientation)
         for link in range(-1, pb.getNumJoints(hand.body, physicsClientId=client)):  # the base is the arm's: no collisions
             pb.setCollisionFilterPair(hand.body, world.base, link, -1, 0, physicsClientId=client)
-    world.directions = {m.name: m.data.get("direction") for m in kb.descriptors.maneuvers if m.data.get("direction")}
+    world.maneuvers = {m.name: m.data for m in kb.descriptors.maneuvers}
     if world.hanging:  # the clips bear the object's weight: a pull beyond it is the hands'
         world.hung_load = 9.81 * sum(pb.getDynamicsInfo(b, link, physicsClientId=client)[0]
                                      for b in obj.all_bodies() for link in range(-1, pb.getNumJoints(b, physicsClientId=client)))
-    world.step(sim["settle_time"])
+    world.steady()
     return world
 
 

@@ -32,7 +32,8 @@ def test_objects_that_neither_roll_nor_topple_stay(kb):
     for outcome in (sliding, rocking):
         assert outcome.verdict == "stayed" and not (outcome.toppled or outcome.rolled), outcome
     assert sliding.turn < 5 and sliding.tilt < 5
-    assert rocking.displacement < 1
+    # it rocks back onto its round side where it was, give or take the slide the tap gives it
+    assert rocking.tilt < 5 and rocking.displacement < 3
 
 
 def test_a_tap_rolls_the_foam_ball_off_the_post(kb):

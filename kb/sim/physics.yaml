@@ -11,6 +11,8 @@ simulation:
   settle_time: 1.0             # the scene settles this long before and after the strategy
   rest_speed: 0.5              # in/s: after the strategy the object is watched until it is this slow (at rest) ...
   max_settle_time: 6           # ... or this many seconds have passed
+  steadied_damping: 5.0        # 1/s: before the strategy the experimenter steadies the object (a hung one swings on its clip) ...
+  steadied_speed: 0.02         # in/s: ... until it is this slow (a swinging object is slow at each end of its swing: the damping makes those moments rare); PyBullet's own damping (0.04/s) applies again from the first step
   unstable_speed: 400          # in/s: anything faster has flown off (an unstable simulation)
 
 meshes:                        # coarser facets than the geometry layer's: collision cost grows with hull vertices
@@ -54,6 +56,7 @@ hands:                         # Nexi's U-shaped hands (section 2.2.1, Figure 4-
   confined: whole_hand         # what H confines: every point of the hand, fingertips included (the arc of Figure 4-15 ends at the end effectors' ends)
 rope:
   link_length: 2               # ropes are chains of capsules this long, joined at their ends
+  damping: 1.0                 # 1/s: a rope's internal friction, which a chain of frictionless joints lacks, as damping of each link's motion
 
 noise:                         # perception noise (section 4.6.1: motion capture, hand markers)
   object_position: 0.12        # in, standard deviation of the object's reported position
@@ -63,7 +66,7 @@ receiver_capabilities:         # how each capability is built (sim_check/receive
   cavity: {wall: 0.5}                                      # the walls and floor round a descriptor's cavity_opening
   arms:   {height: 26, length: 18, tip_diameter: 2}        # rods arm_gap apart, from the body's front face, a ball at each end
   rods:   {height: 26, length: 18, tip_diameter: 2}        # one rod of its own, for a receiver with rods but no arms
-  hands:  {palm: [4, 6, 1], height: 20, gap: 8, reach: 14, max_reach: 26}   # reach: where the palms wait; max_reach: how far they come to an object
+  hands:  {palm: [4, 6, 1], height: 20, gap: 8, reach: 14, max_reach: 26, support: 20, squeeze: 3, palm_mass: 1}   # reach: where the palms wait; at the hand-over the lower palm holds up to support lbf, the upper presses with squeeze lbf (a human's light grip)
 
 receivers:                     # each receiver's body, stacked from the floor, depth along its front first (sizes the thesis does not give: our choice)
   xylo:                        # Xylo (22 in) on its 18 in support; its arms leave the torso's front face
@@ -74,7 +77,7 @@ receivers:                     # each receiver's body, stacked from the floor, d
 
 hanging_support:               # a hanging support holds the object by a clip from above (Figure 2-8a, b: the thesis does not say how)
   release_force: 0.5           # lbf: the clip lets go when the object is pulled down this much harder than its weight (less than one hand's 1 lbf grip can pull); pulled up, it holds
-  pull_time: 0.1               # s the pull is averaged over: a press's jolts do not open it
+  pull_time: 0.1               # s the pull must last: a press's jolts, and the clip's force swinging both ways as hands push the object up against it, do not open it
                                # (the thesis's hands retract downward to take an object off a hanging support, Tables 6.2 and 6.4)
 
 scene:                         # how the experimenter sets a scene up
@@ -116,6 +119,8 @@ agreement:                     # manip simcheck --all: the rejections physics do
   unjudged:                    # an entry may name a term the rejection's detail holds, and a support_type
     - label: constraint(5)
       why: a social criterion (Table 3.3, a handle left for the human to take); physics reports only whether the human's hands hold the object
+    - label: constraint(2)
+      why: a rule of the repertoire (Table 3.3, the manipulator may not rotate the object, so no regrasp) - in physics a ring released off the centre of mass swings the object round under it, which the rule forbids rather than fails
     - label: criterion(receiver_approach)
       detail: social(front_approach)
       why: a social criterion (section 4.6.2, humans are approached from the front); physics reports only whether the delivery is made
