@@ -271,8 +271,9 @@ class _Runner:
     def _grasp_poses(self, value, clearance: float) -> dict[str, tuple[np.ndarray, list[float]]]:
         """Hand poses for a grasp: a power grab's palm ``clearance`` inches off the member it
         takes; two hands' fingertips ``clearance`` inches off the faces they press, the U's
-        closing axis vertical (both fingertips of a hand on its face, at the press height: the
-        object's middle, its top edge under the lower fingertip, or its ends low over the support)."""
+        closing axis vertical (both fingertips of a hand on its face; side by side on a hung
+        member thinner than the opening), at the press height: the object's middle, its top edge
+        under the lower fingertip, or its ends low over the support)."""
         hands = self.world.physics["hands"]
         reach_out = hands["palm"][2] / 2 + hands["finger_length"]   # palm centre to fingertips
         part = value.part
@@ -288,7 +289,8 @@ class _Runner:
         # at the middle; on a surface, with the hand's lower edge clear of it
         height = centre[2]
         resting_on = float(self.perceived_points()[:, 2].min())   # the whole object's bottom
-        if self.world.touching(self.world.support_bodies + [self.world.floor]):
+        resting = self.world.touching(self.world.support_bodies + [self.world.floor])
+        if resting:
             height = max(height, resting_on + hands["palm"][0] / 2 + 0.15)
         finger = (hands["palm"][0] - hands["opening"]) / 2
         if value.target == TOP:   # the lower fingertip half over the top edge (Figure 4-20b)
@@ -296,9 +298,13 @@ class _Runner:
         elif value.target == ENDS:  # low on the ends, the hand's lower edge just clear of what it rests on
             height = resting_on + hands["palm"][0] / 2 + 0.03
         base = np.array([centre[0], centre[1], height])
-        up = np.array([0.0, 0.0, 1.0])
-        return {"left": (base + left * (spread + reach_out + clearance), orientation_from(-left, up)),
-                "right": (base - left * (spread_other + reach_out + clearance), orientation_from(left, up))}
+        across = np.array([0.0, 0.0, 1.0])   # the U's closing axis: both fingertips on the face
+        if not resting and value.target not in (TOP, ENDS) and high[2] - low[2] < hands["opening"]:
+            # a hung member thinner than the U's opening would pass between the fingertips:
+            # side by side instead, both on its edge
+            across = np.cross(left, across)
+        return {"left": (base + left * (spread + reach_out + clearance), orientation_from(-left, across)),
+                "right": (base - left * (spread_other + reach_out + clearance), orientation_from(left, across))}
 
     def _press_axis(self, points: np.ndarray) -> np.ndarray:
         """The direction two hands press a member along (from the right hand to the left):

@@ -46,6 +46,7 @@ class PlannedTrial:
     number: int                     # 1 .. trials
     seed: int
     authored: int                   # the label rules' S for this value (for comparison only)
+    rule: str = ""                  # the label rule that gives it (a ruled-out value: and the criterion)
 
 
 @dataclass(frozen=True)
@@ -99,7 +100,11 @@ def plan_trials(reasoner, seed: int = 0, scene_ids: set[int] | None = None) -> l
         scene = entry.scene
         answer = reasoner.solve(scene.scope())
         labels = read_training_labels(answer)
-        rejected = {(r.step, r.value) for r in read_step_analysis(answer)[1]}
+        rejections = read_step_analysis(answer)[1]
+        rejected = {(r.step, r.value) for r in rejections}
+        rejected_by = {}
+        for r in sorted(rejections, key=lambda r: r.reason.label):
+            rejected_by.setdefault((r.step, r.value), r.reason.label)
         hands_of = read_maneuver_hands(answer)
         by_step: dict[int, list] = {}
         for training in labels:
@@ -120,8 +125,10 @@ def plan_trials(reasoner, seed: int = 0, scene_ids: set[int] | None = None) -> l
                 continue  # no value of another step with this many hands: nothing to execute it with
             for number in range(1, physics["training"]["trials"] + 1):
                 trial_seed = zlib.crc32(f"{seed}|{entry.id}|{step}|{value}|{number}".encode())
+                rule = training.label + (f" by {rejected_by[(step, value)]}" if (step, value) in rejected_by
+                                         and training.label == "training(ruled_out)" else "")
                 planned.append(PlannedTrial(len(planned), entry.id, scene, step, value, tuple(steps), number, trial_seed,
-                                            training.score))
+                                            training.score, rule))
     return planned
 
 

@@ -36,8 +36,8 @@ PHYSICS = {
     "materials": Field("dict", required=True, item=_MATERIAL),
     "hands": Field("mapping", required=True, schema={
         "palm": Field("vector", required=True), "finger_length": Field("positive", required=True),
-        "finger_thickness": Field("positive", required=True), "drive_force": Field("positive", required=True),
-        "press_force": Field("positive", required=True), "grip_force": Field("positive", required=True),
+        "drive_force": Field("positive", required=True),
+        "press_force": Field("positive", required=True),
         "speed": Field("positive", required=True), "reach": Field("positive", required=True),
         "push_distance": Field("positive", required=True), "push_tilt": Field("positive", required=True),
         "rise": Field("positive", required=True),

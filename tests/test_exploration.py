@@ -118,6 +118,13 @@ def test_manip_train_sim_catalogues_the_trials_and_learns_from_them(run, tmp_pat
     assert sim["scenes"] == 1 and sim["trials"] == 36 and sim["catalogued"] + sim["unstable"] == 36
     assert sum(sim["by_score"].values()) == sim["catalogued"] and "self-exploration" in err  # the progress bar
     assert record["by_source"] == {"simulation": sim["catalogued"]} and record["networks"] == 8
+    # agreement with the label rules, by rule: every labelled trial counted once, under its rule
+    by_rule = sim["by_label_rule"]
+    assert sum(c["trials"] for c in by_rule.values()) == sim["catalogued"]
+    assert sum(c["agree"] for c in by_rule.values()) == sim["agree_with_label_rules"]
+    assert all(sum(c["physics_S"].values()) == c["trials"] for c in by_rule.values())
+    ruled_out = {r["label_rule"] for r in sim["results"] if r["label_rules"] == 0}
+    assert ruled_out and all(rule.startswith("training(ruled_out) by ") for rule in ruled_out)
     store = TrialStore(db)
     try:
         trials = store.trials()

@@ -87,3 +87,33 @@ def test_the_verdict_reads_the_bodies_alone(kb, reasoner):
     finally:
         world.close()
 
+
+
+def _executed(kb, reasoner, scene, steps: str):
+    """``steps`` (the rank-1 strategy of ``manip simcheck --all``) executed in ``scene``."""
+    from engine.answers import parse_step
+
+    return simulate(kb, resolve_scene(reasoner, *scene), [parse_step(term) for term in steps.split("|")])
+
+
+def test_the_human_takes_what_rests_in_its_palms_and_what_dangles_from_nexis_hand(kb, reasoner):
+    """The same two palms: under and over a box carried by two pressing hands; closing from two
+    clear sides on the balls on rope dangling from the one hand that holds its rope (nothing
+    joins them to the object)."""
+    for scene, steps in (
+            (("box_with_handles", "flat", "table", "human"),
+             "approach(side)|extend(forward,2)|grasp(bimanual_power_grab,lateral(side),2)|retract(bimanual_retract_upward)|"
+             "approach(front)|extend(outward,2)|release(open_fingers,into_hands)|retract(bimanual_outward_retract)"),
+            (("balls_on_rope", "upright", "hang_small", "human"),
+             "approach(any)|extend(forward,1)|grasp(unimanual_power_grab,part(rope),1)|retract(unimanual_retract_downward)|"
+             "approach(front)|extend(outward,1)|release(open_fingers,into_hands)|retract(unimanual_retract_upward)")):
+        outcome = _executed(kb, reasoner, scene, steps)
+        assert outcome.success and outcome.detail == "held at the human's hands", (scene, outcome.final, outcome.detail, outcome.steps)
+
+
+def test_a_cavity_is_approached_from_a_side_the_object_fits_from(kb, reasoner):
+    """The 23 in box with handles fits the bin's 24 x 18 in opening only along its 24 in side."""
+    outcome = _executed(kb, reasoner, ("box_with_handles", "flat", "floor", "bin"),
+                        "approach(side)|extend(forward,2)|grasp(bimanual_power_grab,lateral(side),2)|retract(bimanual_retract_upward)|"
+                        "approach(any)|extend(outward,2)|release(open_fingers,into_receptacle)|retract(bimanual_outward_retract)")
+    assert outcome.success and outcome.detail == "inside the bin", (outcome.final, outcome.detail, outcome.steps)

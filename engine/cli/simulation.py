@@ -311,18 +311,29 @@ def _explore(reasoner: Reasoner, args, store: TrialStore) -> tuple[dict, list[st
     for step in sorted({r.plan.step for r in labelled}):
         mine = [r for r in labelled if r.plan.step == step]
         by_step[step] = {"trials": len(mine), "agree": sum(1 for r in mine if r.label.score == r.plan.authored)}
+    by_rule: dict[str, dict] = {}
+    for r in sorted(labelled, key=lambda r: r.plan.rule):
+        counts = by_rule.setdefault(r.plan.rule, {"label_rules_S": r.plan.authored, "trials": 0, "agree": 0,
+                                                  "physics_S": {"0": 0, "1": 0, "2": 0}})
+        counts["trials"] += 1
+        counts["agree"] += r.label.score == r.plan.authored
+        counts["physics_S"][str(r.label.score)] += 1
     record = {"trials": len(results), "catalogued": added, "unstable": len(results) - len(labelled),
               "scenes": len({r.plan.scene_id for r in results}), "by_score": by_score, "agree_with_label_rules": agree,
-              "by_step": by_step, "workers": workers, "seed": args.seed,
+              "by_step": by_step, "by_label_rule": by_rule, "workers": workers, "seed": args.seed,
               "simulated_seconds": round(simulated, 1), "simulation_wall_seconds": round(wall, 1),
               "results": [{"scene": r.plan.scene_id, "step": r.plan.step, "value": str(r.plan.value), "trial": r.plan.number,
                            "steps": [str(v) for v in r.plan.steps], "score": r.label.score, "label_rules": r.plan.authored,
+                           "label_rule": r.plan.rule,
                            "why": r.label.why, "seed": r.plan.seed} for r in results]}
     lines = [f"self-exploration: {len(results)} trials on {record['scenes']} training scenes ({workers} workers, seed "
              f"{args.seed}, perception noise on); S = 0: {by_score[0]}, 1: {by_score[1]}, 2: {by_score[2]}"
              + (f"; {record['unstable']} unstable simulations left out" if record["unstable"] else ""),
              f"catalogued {added} trials (source simulation); physics gives the label rules' S in {agree} of "
              f"{len(labelled)} trials (" + ", ".join(f"step {n}: {v['agree']}/{v['trials']}" for n, v in by_step.items()) + ")",
+             "by label rule (the label rules' S: physics's S = 0/1/2, agreeing):",
+             *(f"  {rule} (S = {c['label_rules_S']}): {c['physics_S']['0']}/{c['physics_S']['1']}/{c['physics_S']['2']}, "
+               f"{c['agree']} of {c['trials']}" for rule, c in by_rule.items()),
              f"simulated {simulated:.0f} s of physics in {wall:.0f} s of the workers' time"]
     return record, lines
 

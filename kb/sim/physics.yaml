@@ -31,16 +31,14 @@ materials:                     # effective densities (lb/in^3) of the bodies as 
 hands:                         # Nexi's U-shaped hands (section 2.2.1, Figure 4-17)
   palm: [4.1, 4.1, 0.6]        # width, height, thickness of the palm plate: a square of area P = 16.92 in^2 (the fingers spread flush with its sides)
   finger_length: 2.5           # the U's fingers, along the palm's normal: deep enough to take the 2 in tube of the ring on rope with 0.5 in to spare
-  finger_thickness: 0.5        # world.py's fixed U only (sim_check/hand.py's fingers are (palm width - opening) / 2 thick)
   drive_force: 40              # lbf: the force limit of the constraint that drives each hand (the arm)
   press_force: 10              # lbf a palm (or the fingertips) presses with: holds the 4.7 lb training box between two hands at rubber-on-cardboard friction 0.33 (2 x 0.33 x 10 = 6.6 lbf)
-  grip_force: 25               # lbf world.py's welded power grab holds (to go: sim_check/hand.py holds by contact)
   speed: 12                    # in/s
   rise: 6                      # in: an upward extension (step 2) rises this far to the grasp, from below it
   push_distance: 2             # in: Push and Collect's push across the support (Table 4.2, maneuver 1)
   push_tilt: 15                # degrees: a pushed object turned further than this tipped instead of sliding
   reach: 32                    # in from the shoulder the hands can reach horizontally
-  # sim_check/hand.py, the contact-only hand (docs/sim-check.md, "The hand")
+  # the contact-only hand of sim_check/hand.py (docs/sim-check.md, "The hand")
   finger_height: 1.5           # in: each side of the U is a finger this wide (along the palm's height): tall enough that the pads' contact holds a ring by its rim against its lever (the ring on rope, 0.6 lbf in: Figure 4-18c), short enough to straddle the box's handle tube curved round a 2.5 in hole (fingers as tall as the palm could not)
   opening: 2.2                 # in between the finger pads fully open: the balls' split holds for 1.75-2.25 in (at friction 0.5); near its top, so the ring on rope's 2 in tube fits the U (Table 4.3 c holds it by its ring)
   finger_force: 1.0            # lbf each finger squeezes with: holds the ring on rope at its rim against its 0.6 lbf in lever at friction 0.5 (2 mu F r = 1 lbf in); more and the 100-iteration solver cannot squeeze a 1 g ball steadily (measured)
@@ -48,7 +46,7 @@ hands:                         # Nexi's U-shaped hands (section 2.2.1, Figure 4-
   acceleration: 48             # in/s^2 (1.2 m/s^2, a deliberate human reach): a 5 in lift at the 12 in/s speed, minimum-jerk, peaks at 47
   palm_mass: 0.11              # lb (50 g): the drive carries the hand; light, so the contact solver sees no huge mass ratios
   finger_mass: 0.011           # lb (5 g) each: light fingers keep the solver's mass ratios with 1-10 g foam balls small
-  friction: 0.55               # the rubber's (Bullet multiplies: 0.50 with foam, 0.33 with cardboard), from the balls: a 2.0 in U envelops ball 2 and must not pinch ball 3 (pinch angle 37.8 deg: needs foam friction < 0.78); at 0.5 the split holds for openings 1.75-2.25. (world.py's hand keeps materials.hand.friction, 1.0)
+  friction: 0.55               # the rubber's (Bullet multiplies: 0.50 with foam, 0.33 with cardboard), from the balls: a 2.0 in U envelops ball 2 and must not pinch ball 3 (pinch angle 37.8 deg: needs foam friction < 0.78); at 0.5 the split holds for openings 1.75-2.25. (materials.hand is the tap's fingertip)
   spinning_friction: 0.05      # in: torsional friction of a rubber pad's contact patch (about 0.1 in across)
   contact_stiffness: 30000     # N/m: rubber-covered pads (a 10 lbf press sinks 0.06 in); a compliant contact also lets the solver squeeze 1 g balls without driving through them
   contact_damping: 30          # N s/m
