@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ._pybullet import pb
-from .units import inches, metres, newtons
+from .units import METRES_PER_INCH, inches, metres, newtons
 
 #: The hand's links: the palm (the multibody's base) and the two fingers.
 PALM, FINGER_LEFT, FINGER_RIGHT = -1, 0, 1
@@ -142,6 +142,8 @@ class Hand:
     targets: list[float] = field(default_factory=lambda: [0.0, 0.0])   # how far each finger's target has closed (in)
     pressing: np.ndarray | None = None        # the press direction (world) while pressing
     history: list[float] = field(default_factory=list)   # recent openings, for stall detection
+    _closed: tuple[float, float] | None = None  # the fingers' closing read since the last physics step
+    _sent: tuple | None = None                  # the finger motors' last command (PyBullet keeps it)
 
     # --- the arm's drive ----------------------------------------------------------------------
     def drive_to(self, position, orientation=None, force: float | None = None) -> None:
@@ -217,15 +219,25 @@ class Hand:
                 target = max(0.0, min(self.targets[index], closed[index] + step) - step)
             self.targets[index] = target
         force = newtons(self.finger_force if self.closing else self.spec.finger_force)
+        command = (*self.targets, force)
+        if command == self._sent:   # a motor keeps its last command: resending it changes nothing
+            return
+        self._sent = command
         pb.setJointMotorControlArray(self.body, list(FINGERS), pb.POSITION_CONTROL,
                                      targetPositions=[sign * metres(t) for t, sign in zip(self.targets, CLOSING)],
                                      forces=[force, force], positionGains=[FINGER_GAIN, FINGER_GAIN],
                                      physicsClientId=self.client)
 
+    def stepped(self) -> None:
+        """The physics has stepped: the fingers' positions must be read anew."""
+        self._closed = None
+
     def _closed_by(self) -> tuple[float, float]:
-        """How far each finger has closed from fully open (inches)."""
-        return tuple(inches(sign * pb.getJointState(self.body, joint, physicsClientId=self.client)[0])
-                     for joint, sign in zip(FINGERS, CLOSING))
+        """How far each finger has closed from fully open (inches); read once per physics step."""
+        if self._closed is None:
+            states = pb.getJointStates(self.body, list(FINGERS), physicsClientId=self.client)
+            self._closed = tuple(sign * state[0] / METRES_PER_INCH for state, sign in zip(states, CLOSING))
+        return self._closed
 
     def opening(self) -> float:
         """The gap between the finger pads now (inches)."""
@@ -411,13 +423,15 @@ def motion_duration(distance: float, speed: float, acceleration: float) -> float
 
 
 def slerp(q0, q1, share: float) -> list[float]:
-    q0, q1 = np.array(q0, float), np.array(q1, float)
-    dot = float(q0 @ q1)
+    """The orientation ``share`` of the way from quaternion ``q0`` to ``q1`` (the shorter arc)."""
+    dot = sum(a * b for a, b in zip(q0, q1))
     if dot < 0:
-        q1, dot = -q1, -dot
+        q1, dot = [-b for b in q1], -dot
     if dot > 0.9995:
-        q = q0 + share * (q1 - q0)
+        q = [a + share * (b - a) for a, b in zip(q0, q1)]
     else:
         angle = math.acos(dot)
-        q = (math.sin((1 - share) * angle) * q0 + math.sin(share * angle) * q1) / math.sin(angle)
-    return list(q / np.linalg.norm(q))
+        wa, wb = math.sin((1 - share) * angle) / math.sin(angle), math.sin(share * angle) / math.sin(angle)
+        q = [wa * a + wb * b for a, b in zip(q0, q1)]
+    norm = math.sqrt(sum(v * v for v in q))
+    return [float(v / norm) for v in q]

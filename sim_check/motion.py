@@ -66,6 +66,7 @@ class HandWorld:
         pb.stepSimulation(physicsClientId=self.client)
         self.time += self.dt
         for hand in hands:
+            hand.stepped()
             hand.observe()
         self.after_tick()
 
