@@ -61,9 +61,12 @@ def draw(catalogue: Catalogue, count: int, seed: int) -> list[CatalogueEntry]:
 
 
 def _ordering(reasoner: Reasoner):
-    """Sort key of the thesis's tables: object, support, orientation, then receiver/approach."""
+    """Sort key of the thesis's tables: object, support, orientation, then receiver/approach
+    (alphabetical, or in the object's ``catalogue_approach_order`` for its orientation)."""
     kb = reasoner.kb
     objects = {e.name: (e.get("catalogue_order", 10**6), e.name) for e in kb.descriptors.objects}
+    factor_orders = {(e.name, orientation): order for e in kb.descriptors.objects
+                     for orientation, order in (e.get("catalogue_approach_order") or {}).items()}
     supports = {e.name: (e.get("catalogue_order", 10**6), e.name) for e in kb.descriptors.supports}
     orientations = {name: index for index, name in enumerate(kb.parameters["geometry"]["default_orientations"])}
 
@@ -73,10 +76,15 @@ def _ordering(reasoner: Reasoner):
             supports.get(scene.support, (10**6, scene.support)),
             orientations.get(scene.orientation, len(orientations)),
             scene.orientation,
-            scene.factor,
+            _listed(factor_orders.get((scene.object, scene.orientation), ()), scene.factor),
         )
 
     return key
+
+
+def _listed(order, factor: str) -> tuple[int, str]:
+    """A factor's place in a listed order (after the listed ones, alphabetically, if not in it)."""
+    return (order.index(factor), factor) if factor in order else (len(order), factor)
 
 
 def display_support(reasoner: Reasoner, support: str) -> str:

@@ -232,6 +232,9 @@ OBJECT = {
     "label": LABEL,
     "set": Field("name", required=True),
     "catalogue_order": Field("int"),
+    # per orientation, the order a training catalogue lists the navigation approaches in
+    # (alphabetical where not given: front, side)
+    "catalogue_approach_order": Field("dict", item=Field("list", item=Field("enum", choices=("front", "side")))),
     "hybrid_of": Field("list", item=Field("ref", ref="object")),
     "parts": Field("list", required=True, non_empty=True, item=Field("any")),
     "orientations": Field("dict", item=Field("vector")),

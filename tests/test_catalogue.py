@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 from collections import Counter
-
+from pathlib import Path
 
 from engine import derive_catalogue, draw
 
@@ -28,15 +28,36 @@ def test_experiment_catalogue_is_appendix_e_in_order(reasoner):
     ]
 
 
-def test_training_catalogue_is_appendix_a(reasoner):
+def test_training_catalogue_is_appendix_a_in_order(reasoner):
     catalogue = derive_catalogue(reasoner, "training")
     assert len(catalogue.raw) == 5 * 3 * 5 * 2
     from engine.catalogue import scene_record
 
-    got = _rows([scene_record(reasoner, catalogue, e) for e in catalogue.scenes], "approach")
-    expected = _rows(read_csv("appendix_a_training_scenes.csv"), "approach")
+    got = [scene_record(reasoner, catalogue, e) for e in catalogue.scenes]
+    expected = read_csv("appendix_a_training_scenes.csv")
     assert len(catalogue.scenes) == 34
-    assert got == expected
+    assert [(g["id"], g["object"], g["support"], g["orientation"], g["approach"]) for g in got] == [
+        (int(r["id"]), r["object"], r["support"], r["orientation"], r["approach"]) for r in expected
+    ]
+
+
+def test_a_listed_approach_order_is_followed_and_others_stay_alphabetical(tmp_path):
+    """catalogue_approach_order is data: an object without it lists front before side."""
+    import shutil
+
+    from engine import Reasoner, load_kb
+
+    root = tmp_path / "kb"
+    shutil.copytree(Path(__file__).resolve().parents[1] / "kb", root)
+    descriptor = root / "descriptors" / "objects" / "ring_on_rope.yaml"
+    descriptor.write_text(descriptor.read_text().replace("flat: [side, front]", "flat: [front, side]"))
+    flat_plate = root / "descriptors" / "objects" / "flat_plate.yaml"
+    flat_plate.write_text(flat_plate.read_text().replace("catalogue_order: 3\n", "catalogue_order: 3\ncatalogue_approach_order: {flat: [side, front]}\n"))
+    scenes = derive_catalogue(Reasoner(load_kb(root)), "training").scenes
+    listed = [(e.scene.object, e.scene.support, e.scene.factor) for e in scenes if e.scene.orientation == "flat"]
+    assert listed[listed.index(("ring_on_rope", "floor", "front")) + 1] == ("ring_on_rope", "floor", "side")
+    assert listed[listed.index(("flat_plate", "floor", "side")) + 1] == ("flat_plate", "floor", "front")
+    assert listed[listed.index(("cylinder", "floor", "front")) + 1] == ("cylinder", "floor", "side")
 
 
 def test_each_object_hangs_from_exactly_one_hanging_support(reasoner):

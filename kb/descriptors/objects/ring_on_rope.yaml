@@ -6,6 +6,8 @@ name: ring_on_rope
 label: ring on rope
 set: training
 catalogue_order: 2
+catalogue_approach_order:   # Appendix A lists the ring lying flat from the side first (scenes 10-15), hung upright from the front first (16, 17)
+  flat: [side, front]
 parts:
   - name: ring
     shape: torus
