@@ -423,15 +423,16 @@ def motion_duration(distance: float, speed: float, acceleration: float) -> float
 
 
 def slerp(q0, q1, share: float) -> list[float]:
-    """The orientation ``share`` of the way from quaternion ``q0`` to ``q1`` (the shorter arc)."""
-    dot = sum(a * b for a, b in zip(q0, q1))
+    """The orientation ``share`` of the way from quaternion ``q0`` to ``q1`` (the shorter arc).
+    (In numpy: the same sums on plain floats round differently, and the Figure 4-18c hang
+    flips on that last bit: tests/test_simcheck.py.)"""
+    q0, q1 = np.array(q0, float), np.array(q1, float)
+    dot = float(q0 @ q1)
     if dot < 0:
-        q1, dot = [-b for b in q1], -dot
+        q1, dot = -q1, -dot
     if dot > 0.9995:
-        q = [a + share * (b - a) for a, b in zip(q0, q1)]
+        q = q0 + share * (q1 - q0)
     else:
         angle = math.acos(dot)
-        wa, wb = math.sin((1 - share) * angle) / math.sin(angle), math.sin(share * angle) / math.sin(angle)
-        q = [wa * a + wb * b for a, b in zip(q0, q1)]
-    norm = math.sqrt(sum(v * v for v in q))
-    return [float(v / norm) for v in q]
+        q = (math.sin((1 - share) * angle) * q0 + math.sin(share * angle) * q1) / math.sin(angle)
+    return list(q / np.linalg.norm(q))
