@@ -424,15 +424,17 @@ def motion_duration(distance: float, speed: float, acceleration: float) -> float
 
 def slerp(q0, q1, share: float) -> list[float]:
     """The orientation ``share`` of the way from quaternion ``q0`` to ``q1`` (the shorter arc).
-    (In numpy: the same sums on plain floats round differently, and the Figure 4-18c hang
-    flips on that last bit: tests/test_simcheck.py.)"""
-    q0, q1 = np.array(q0, float), np.array(q1, float)
-    dot = float(q0 @ q1)
+    On plain floats: numpy's dot and norm may sum in another order on another CPU, and a
+    simulation's marginal outcome can flip on the last bit; Python's arithmetic is the same
+    everywhere."""
+    dot = q0[0] * q1[0] + q0[1] * q1[1] + q0[2] * q1[2] + q0[3] * q1[3]
     if dot < 0:
-        q1, dot = -q1, -dot
+        q1, dot = [-b for b in q1], -dot
     if dot > 0.9995:
-        q = q0 + share * (q1 - q0)
+        q = [a + share * (b - a) for a, b in zip(q0, q1)]
     else:
         angle = math.acos(dot)
-        q = (math.sin((1 - share) * angle) * q0 + math.sin(share * angle) * q1) / math.sin(angle)
-    return list(q / np.linalg.norm(q))
+        wa, wb = math.sin((1 - share) * angle) / math.sin(angle), math.sin(share * angle) / math.sin(angle)
+        q = [wa * a + wb * b for a, b in zip(q0, q1)]
+    norm = math.sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3])
+    return [float(v / norm) for v in q]
