@@ -379,6 +379,7 @@ class Strategy:
 
     steps: tuple[StepValue, ...]
     rank_keys: tuple[RankKey, ...] = ()
+    tie_keys: tuple[RankKey, ...] = ()   # kb/ranking/ties.lp: applied after the learned S
 
     def value(self, step: int) -> StepValue:
         """The value of step ``step`` (1-8)."""
@@ -396,7 +397,8 @@ def read_strategy(answer: Answer) -> Strategy:
     if [s.step for s in steps] != list(range(1, 9)):
         raise ValueError(f"a strategy needs one worded value per step 1-8, got steps {[s.step for s in steps]}")
     keys = sorted(RankKey(priority, value, str(label)) for priority, value, label in answer.rows("rank_key", 3))
-    return Strategy(tuple(steps), tuple(keys))
+    ties = sorted(RankKey(priority, value, str(label)) for priority, value, label in answer.rows("tie_key", 3))
+    return Strategy(tuple(steps), tuple(keys), tuple(ties))
 
 
 @dataclass(frozen=True)
@@ -505,5 +507,5 @@ def read_grasp_targets(answer: Answer) -> dict[str, str]:
 
 
 def read_rank_value_texts(answer: Answer) -> dict[tuple[str, Any], str]:
-    """The words of each rank key's values (kb/ranking/keys.lp): (label, value) -> text."""
+    """The words of each rank or tie key's values (kb/ranking/): (label, value) -> text."""
     return {(str(label), value): text for label, value, text in answer.rows("rank_value_text", 3)}

@@ -7,7 +7,9 @@ The order is lexicographic, most important first:
 2. the preferences of ``kb/ranking/keys.lp`` (the receiver's capabilities, one hand before
    two), each a labelled rule, by their priority;
 3. the probability of success from the eight networks (the success rate S);
-4. a seeded random draw between strategies still tied (the thesis picks at random).
+4. the stated physical criteria of ``kb/ranking/ties.lp`` for strategies S cannot tell apart
+   (more contact, the front approach, forward reach, the delivery extension's direction);
+5. a seeded random draw between strategies still tied (the thesis picks at random).
 
 The networks are learned from the trial catalogue with pgmpy only when the catalogue or the
 knowledge base changed; their success tables are kept as JSON beside the catalogue (with
@@ -188,6 +190,7 @@ def rank(reasoner: Reasoner, plan: Plan, tables: dict[int, SuccessTable],
     factors, targets = scene_factors(reasoner, scene, answer=answer), grasp_targets(answer)
     texts = read_rank_value_texts(answer)
     priorities = sorted({k.priority for s in plan.strategies for k in s.rank_keys})
+    tie_priorities = sorted({k.priority for s in plan.strategies for k in s.tie_keys})
     ranked = []
     for strategy in plan.strategies:
         terms = strategy_terms(strategy)
@@ -201,14 +204,17 @@ def rank(reasoner: Reasoner, plan: Plan, tables: dict[int, SuccessTable],
         unfit = history["poor_strategy"] >= settings["unfit_after_failures"] > 0 and history["poor_strategy"] > history["success"]
         ranked.append(RankedStrategy(0, strategy, probability, steps, untrained, strategy.rank_keys,
                                      history["poor_strategy"], history["success"], unfit, history=history,
-                                     key_texts={(k.label, k.value): texts.get((k.label, k.value)) for k in strategy.rank_keys}))
+                                     key_texts={(k.label, k.value): texts.get((k.label, k.value))
+                                                for k in (*strategy.rank_keys, *strategy.tie_keys)}))
     draw = random.Random(f"{settings['tie_seed']}:{scene.object}:{scene.orientation}:{scene.support}:{scene.receiver}")
     tiebreak = {id(r): draw.random() for r in ranked}
 
     def key(r: RankedStrategy) -> tuple:
         values = {k.priority: k.value for k in r.keys}
+        ties = {k.priority: k.value for k in r.strategy.tie_keys}
         return (r.unfit, r.failures - r.successes if r.unfit else 0,
-                *(values.get(p, 0) for p in priorities), -round(r.probability, 12))
+                *(values.get(p, 0) for p in priorities), -round(r.probability, 12),
+                *(ties.get(p, 0) for p in tie_priorities))
 
     ranked.sort(key=lambda r: (key(r), tiebreak[id(r)]))
     groups: list[list[RankedStrategy]] = []
@@ -245,7 +251,15 @@ def _reason(r: RankedStrategy, other: RankedStrategy, ahead: bool, texts: dict[t
         their = theirs.get(mine.priority)
         if their is not None and their.value != mine.value:
             return f"{where} by {mine.label}: {texts.get((mine.label, mine.value), mine.value)}"
-    return f"{where} by the networks: probability of success {r.probability:.3f} against {other.probability:.3f}"
+    if round(r.probability, 12) != round(other.probability, 12):
+        return f"{where} by the networks: probability of success {r.probability:.3f} against {other.probability:.3f}"
+    theirs = {k.priority: k for k in other.strategy.tie_keys}
+    for mine in r.strategy.tie_keys:
+        their = theirs.get(mine.priority)
+        if their is not None and their.value != mine.value:
+            return (f"{where}, equal on the networks' probability ({r.probability:.3f}), by {mine.label}: "
+                    f"{texts.get((mine.label, mine.value), mine.value)}")
+    return f"{where}: equal on every key"
 
 
 def rank_plan(reasoner: Reasoner, plan: Plan, store: TrialStore, tables: dict[int, SuccessTable] | None = None,

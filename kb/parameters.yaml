@@ -29,6 +29,7 @@ reasoning:
   reach_fraction: 0.31         # share of D that must lie inside H (section 4.9.1)
   finger_thickness: 1         # a finger in a ring's hole leaves the hole this much narrower
   min_press_height: 1         # faces thinner than this cannot be pressed off a surface
+  retract_lift: 5             # how far a retraction lifts (or lowers) the object off its support (as the simulation's robot.lift)
   grasp_margin: 0.5            # the object's mid-height must be this far inside H (Figure 4-16)
   min_press_thickness: 1      # two palms pressing a thinner member touch it at few points (training labels)
   max_hand_lever: 3           # a rigid ring held at its rim by one hand twists beyond this mean radius (training labels)

@@ -12,3 +12,4 @@
 #show wording(N, V, T) : wording(N, V, T), not generating.
 #show handoff(N, T) : handoff(N, T), not generating.
 #show rank_key/3.
+#show tie_key/3.

@@ -97,7 +97,10 @@ def test_table_4_3_rankings(reasoner, catalogue, receiver):
 def test_rank_reasons_name_their_rules(reasoner, catalogue):
     store = TrialStore(catalogue)
     ranked = rank_plan(reasoner, plan(reasoner, resolve_scene(reasoner, "ring_on_rope", "upright", "hang", "xylo")), store)
-    assert "ranking(xylo_hookable)" in ranked[0].reason and reasoner.kb.label("ranking(xylo_hookable)").location().startswith("kb/ranking/keys.lp:")
+    hook = lambda r: next(k.value for k in r.keys if k.label == "ranking(xylo_hookable)")
+    first_harder = next(r for r in ranked if hook(r) != hook(ranked[0]))
+    assert f"behind rank {first_harder.rank - 1} by ranking(xylo_hookable)" in first_harder.reason
+    assert reasoner.kb.label("ranking(xylo_hookable)").location().startswith("kb/ranking/keys.lp:")
     bin_ranked = rank_plan(reasoner, plan(reasoner, resolve_scene(reasoner, "ring_on_rope", "upright", "hang", "bin")), store)
     one_at_ring = next(r for r in bin_ranked if str(r.strategy.value(3).value) == TABLE_4_3["c"])
     assert "by the networks" in one_at_ring.reason  # (c) after (a) for the bin: only the success rate differs
@@ -121,21 +124,62 @@ def test_success_table_lookup_is_pgmpy_inference(reasoner, catalogue):
         assert tables[3].distribution(evidence) == pytest.approx(expected)
 
 
-def test_ties_are_broken_by_a_seeded_draw(reasoner, catalogue, kb_copy, cache_dir):
+def test_ties_left_after_the_criteria_are_broken_by_a_seeded_draw(reasoner, catalogue, kb_copy, cache_dir):
     from engine import Reasoner, load_kb
 
-    scene = ("ring_on_rope", "upright", "hang", "bin")
+    scene = ("box_with_handles", "flat", "table", "bin")   # one hand's grab of the left or the right handle tie
     store = TrialStore(catalogue)
-    first = [strategy_terms(r.strategy) for r in rank_plan(reasoner, plan(reasoner, resolve_scene(reasoner, *scene)), store)]
+    first = rank_plan(reasoner, plan(reasoner, resolve_scene(reasoner, *scene)), store)
     again = [strategy_terms(r.strategy) for r in rank_plan(reasoner, plan(reasoner, resolve_scene(reasoner, *scene)), store)]
-    assert first == again
+    assert [strategy_terms(r.strategy) for r in first] == again
+    assert not first[0].tied
     parameters = kb_copy / "parameters.yaml"
     parameters.write_text(parameters.read_text().replace("tie_seed: 0", "tie_seed: 7"))
     other = Reasoner(load_kb(kb_copy, cache_dir=cache_dir))
     reseeded = rank_plan(other, plan(other, resolve_scene(other, *scene)), store)
-    assert [strategy_terms(r.strategy) for r in reseeded] != first
-    assert {strategy_terms(r.strategy) for r in reseeded[:12]} == set(first[:12])  # only the tied order changes
-    assert reseeded[0].tied and "seeded random draw" in reseeded[0].reason
+    # only the order inside a group tied on every key and criterion may change
+    assert [r.tied for r in reseeded] == [r.tied for r in first]
+    for mine, theirs in zip(first, reseeded):
+        if not mine.tied:
+            assert strategy_terms(mine.strategy) == strategy_terms(theirs.strategy)
+    tied = [r for r in reseeded if r.tied]
+    assert tied and all("seeded random draw" in r.reason for r in tied)
+    assert {strategy_terms(r.strategy) for r in tied} == {strategy_terms(r.strategy) for r in first if r.tied}
+
+
+THESIS_RANK_1 = {"table_4_1": None, "scenario_a": "both", "scenario_b": None, "scenario_c": "none"}
+
+
+@pytest.mark.parametrize("key", sorted(THESIS_RANK_1))
+def test_rank_1_is_the_thesis_strategy_for_every_tie_seed(reasoner, catalogue, monkeypatch, key):
+    """Table 4.1 and Scenarios A-C: rank 1 is the thesis's strategy in all eight steps, whatever
+    the seed of the random draw (no tie is left at rank 1); A presses the faces with the
+    handles, C the faces without them."""
+    import yaml
+
+    from conftest import DATA
+
+    from test_strategies import thesis_wording
+
+    expected = yaml.safe_load((DATA / "expected_strategies.yaml").read_text())[key]
+    scene = expected["scene"]
+    wording = [thesis_wording(int(k.split("_")[0]), v) for k, v in sorted(expected["steps"].items())]
+    store = TrialStore(catalogue)
+    tables = network_tables(reasoner, store)
+    scene_plan = plan(reasoner, resolve_scene(reasoner, scene["object"], scene["orientation"], scene["support"], scene["receiver"]))
+    from engine.ranking import rank
+
+    answer = reasoner.solve(scene_plan.scene.scope())
+    for seed in range(10):
+        monkeypatch.setitem(reasoner.kb.parameters["ranking"], "tie_seed", seed)
+        best = rank(reasoner, scene_plan, tables, store.executions(scene_plan.scene))[0]
+        assert best.rank == 1 and not best.tied
+        assert [step.text for step in best.strategy.steps] == wording, f"tie seed {seed}"
+        grasp = best.strategy.value(3).value
+        if THESIS_RANK_1[key] is not None:
+            covered = {str(part) for value, part in answer.rows("covers", 2) if str(value) == str(grasp)}
+            assert str(grasp.target).startswith("lateral(")  # two faces pressed
+            assert covered == ({"handle_left", "handle_right"} if THESIS_RANK_1[key] == "both" else set())
 
 
 def test_a_strategy_that_keeps_failing_drops_in_rank(reasoner, catalogue, run):
@@ -200,11 +244,16 @@ def test_plan_shows_rank_probability_and_reason(run, catalogue):
     scene = ["--object", "ring_on_rope", "--orientation", "upright", "--support", "hang", "--receiver", "xylo"]
     code, out, err = run("plan", *scene, "--db", catalogue, "--top", "2")
     assert code == 0, err
-    assert "rank 1, probability of success" in out and "ranking(xylo_hookable)" in out and "more (drop --top" in out
+    assert "rank 1, probability of success" in out and "by tie(delivery_extension)" in out and "more (drop --top" in out
+    code, out, err = run("plan", *scene, "--db", catalogue, "--top", "13")
+    assert "rank 13, probability of success" in out and "behind rank 12 by ranking(xylo_hookable)" in out
     records = json.loads(run("plan", *scene, "--db", catalogue, "--json")[1])
     assert [r["rank"] for r in records] == list(range(1, len(records) + 1))
     assert all(0 < r["probability"] <= 1 and len(r["step_probabilities"]) == 8 for r in records)
     assert records[0]["keys"][0]["label"] == "ranking(xylo_hookable)" and records[0]["keys"][0]["location"]
+    # one hand on the ring: no two-hand contact to compare
+    assert [k["label"] for k in records[0]["tie_keys"]] == ["tie(front_approach)", "tie(forward_extension)", "tie(delivery_extension)"]
+    assert all(k["location"].startswith("kb/ranking/ties.lp:") for k in records[0]["tie_keys"])
     unranked = json.loads(run("plan", *scene, "--no-rank", "--json")[1])
     assert all(r["rank"] is None for r in unranked) and len(unranked) == len(records)
 

@@ -199,6 +199,9 @@ def ranked_record(reasoner: Reasoner, ranked: RankedStrategy, handoff: list[str]
             "keys": [{"label": k.label, "priority": k.priority, "value": k.value, "text": texts.get((k.label, k.value)),
                       "location": (reasoner.kb.label(k.label).location() if reasoner.kb.label(k.label) else None)}
                      for k in ranked.keys],
+            "tie_keys": [{"label": k.label, "priority": k.priority, "value": k.value, "text": texts.get((k.label, k.value)),
+                          "location": (reasoner.kb.label(k.label).location() if reasoner.kb.label(k.label) else None)}
+                         for k in ranked.strategy.tie_keys],
             "executions": ranked.history, "unfit": ranked.unfit}
 
 
