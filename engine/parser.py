@@ -151,10 +151,11 @@ def get_parser() -> argparse.ArgumentParser:
     evaluate.add_argument("--resume", action="store_true", help="continue the interrupted run of --out")
     _db(evaluate)
 
-    trials = commands.add_parser("trials", help="the trial catalogue: import, export, count (SQLite); author the training data")
+    trials = commands.add_parser("trials", help="the trial catalogue: import, export, count, reset (SQLite); author the training data")
     _common(trials)
-    trials.add_argument("action", choices=("import", "export", "count", "author"),
-                        help="what to do (author: write the training dataset from kb/training/labels.lp)")
+    trials.add_argument("action", choices=("import", "export", "count", "reset", "author"),
+                        help="what to do (reset: back the catalogue up as <db>.bak and restore the shipped training data; "
+                             "author: write the training dataset from kb/training/labels.lp)")
     trials.add_argument("file", nargs="?", type=Path,
                         help="CSV file to import, or to export or author to (default: standard output; author: the kb's dataset)")
     _db(trials)

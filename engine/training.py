@@ -46,14 +46,15 @@ def author_trials(reasoner: Reasoner) -> list[Trial]:
     return trials
 
 
+def shipped_trials(kb_root: Path) -> list[Trial]:
+    """The shipped training dataset's trials: what a new catalogue starts with."""
+    dataset = dataset_path(kb_root)
+    if not dataset.exists():
+        raise KBError(f"{dataset}: the training dataset is missing (manip trials author writes it)")
+    return read_csv(dataset)
+
+
 def open_catalogue(kb_root: Path, path: Path | None = None) -> TrialStore:
     """The trial catalogue; a new one is seeded with the shipped training dataset, in the
     same transaction that creates it (first use)."""
-    dataset = dataset_path(kb_root)
-
-    def seed() -> list[Trial]:
-        if not dataset.exists():
-            raise KBError(f"{dataset}: the training dataset is missing (manip trials author writes it)")
-        return read_csv(dataset)
-
-    return TrialStore(path, seed=seed)
+    return TrialStore(path, seed=lambda: shipped_trials(kb_root))

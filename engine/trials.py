@@ -283,6 +283,23 @@ class TrialStore:
             " JOIN scenes s ON g.scene_id = s.id WHERE a.run_id = ? ORDER BY a.scene, a.attempt", (run_id,))
         return [(r[0], Attempt(_trial(r[4:]), r[1], r[2], json.loads(r[3]))) for r in rows]
 
+    def reset(self, seed: Callable[[], Iterable[Trial]]) -> Path:
+        """Back the catalogue up beside itself (``<name>.bak``, the whole file) and put back what
+        a new one holds: ``seed()``'s trials, no runs. One transaction: all of it, or none."""
+        backup = self.path.with_name(self.path.name + ".bak")
+        target = sqlite3.connect(backup)
+        try:
+            self._db.backup(target)
+        finally:
+            target.close()
+        trials = list(seed())
+        with self.transaction() as db:
+            for table in ("attempts", "runs", "trials", "strategies", "scenes"):   # children first
+                db.execute(f"DELETE FROM {table}")
+            for trial in trials:
+                self._insert(db, trial)
+        return backup
+
     def count(self) -> int:
         """How many trials are stored."""
         return self._db.execute("SELECT count(*) FROM trials").fetchone()[0]

@@ -162,3 +162,29 @@ def test_a_version_1_catalogue_is_migrated_and_keeps_its_trials(tmp_path):
     finally:
         store.close()
     assert sqlite3.connect(old).execute("PRAGMA user_version").fetchone()[0] == module.SCHEMA_VERSION == 2
+
+
+def test_feedback_names_its_catalogue_and_reset_restores_the_shipped_data(tmp_path, run):
+    import json
+
+    db = tmp_path / "mine.sqlite3"
+    scene = ["--object", "box_with_handles", "--orientation", "flat", "--support", "table", "--receiver", "human"]
+    code, out, err = run("feedback", *scene, "--outcome", "poor-strategy", "--db", db)
+    assert code == 0, err
+    assert f"in the catalogue {db}" in out
+    recorded = json.loads(run("feedback", *scene, "--outcome", "success", "--db", db, "--json")[1])
+    assert recorded["db"] == str(db)
+    shipped = run("trials", "export", "--db", tmp_path / "fresh.sqlite3")[1]
+    assert run("trials", "export", "--db", db)[1] != shipped
+    code, out, err = run("trials", "reset", "--db", db, "--json")
+    assert code == 0, err
+    result = json.loads(out)
+    assert result["before"] == result["total"] + 2 and result["backup"] == f"{db}.bak"
+    assert run("trials", "export", "--db", db)[1] == shipped           # the shipped state, exactly
+    kept = TrialStore(Path(result["backup"]))
+    try:
+        assert kept.count() == result["before"]                         # what was there is kept
+    finally:
+        kept.close()
+    plans = [run("plan", *scene, "--db", path, "--json")[1] for path in (db, tmp_path / "fresh.sqlite3")]
+    assert plans[0] == plans[1]                                         # it ranks as a new catalogue does

@@ -432,7 +432,10 @@ def cmd_evaluate(reasoner: Reasoner, args) -> dict:
     if report.moved:
         lines.append(f"{len(report.moved)} strategies changed rank with the attempts recorded (the report lists them)")
     lines.append(f"report: {', '.join(str(p) for p in paths[:3])} and {len(paths) - 3} PNG plots")
+    lines.append(f"the {overall['attempts']} attempts are recorded in {store.path}: the networks learn from them "
+                 f"(`manip trials reset --db {store.path}` restores the shipped training data)")
     record["files"] = [str(p) for p in paths]
+    record["db"] = str(store.path)
     record["timing"] = {"scenes_run": len(remaining), "workers": args.workers, "scenes_wall_seconds": round(scenes_seconds, 2)}
     return {"text": "\n".join(lines), "json": record}
 

@@ -7,12 +7,12 @@ import itertools
 import sys
 
 from ..errors import KBError
-from ..kb import stderr_progress
+from ..kb import kb_root, stderr_progress
 from ..reasoner import Reasoner
 from ..ranking import network_tables, rank_plan, strategy_terms
 from ..render import scene_words
 from ..strategies import plan as plan_scene
-from ..training import author_trials, dataset_path
+from ..training import author_trials, dataset_path, shipped_trials
 from ..trials import read_csv as read_trials_csv, write_csv as write_trials_csv
 from .common import open_store, scene_from_args
 
@@ -61,6 +61,12 @@ def cmd_trials(args, reasoner: Reasoner | None = None) -> dict:
         return _author(reasoner, args)
     store = open_store(args)
     try:
+        if args.action == "reset":
+            before = store.count()
+            backup = store.reset(lambda: shipped_trials(kb_root(args.kb)))
+            return {"text": f"reset {store.path}: {before} trials replaced by the {store.count()} shipped training trials "
+                            f"(the catalogue as it was: {backup})",
+                    "json": {"db": str(store.path), "before": before, "total": store.count(), "backup": str(backup)}}
         if args.action == "import":
             if not args.file:
                 raise KBError("manip trials import needs a CSV file")
@@ -114,14 +120,14 @@ def cmd_feedback(reasoner: Reasoner, args) -> dict:
                                               + ("; retry after a sensor error" if retried else "")))
         unfit = {strategy_terms(r.strategy) for r in ranked if r.unfit}  # never suggested again
         move = after(args.outcome, tried, ranked, retried, unfit)
-        total = store.count()
+        total, where = store.count(), store.path
     finally:
         store.close()
-    lines = [f"{scene_words(plan)}: recorded {args.outcome} of the rank-{tried.rank} strategy (trial {trial_id}; {total} in the catalogue)",
+    lines = [f"{scene_words(plan)}: recorded {args.outcome} of the rank-{tried.rank} strategy (trial {trial_id}; {total} in the catalogue {where})",
              f"next: {move.message}"]
     if move.strategy is not None:
         lines.extend(f"  {step.step}) {step.text}" for step in move.strategy.strategy.steps)
-    payload = {"scene": scene.scope(), "recorded": {"trial": trial_id, "rank": tried.rank, "outcome": args.outcome,
+    payload = {"scene": scene.scope(), "db": str(where), "recorded": {"trial": trial_id, "rank": tried.rank, "outcome": args.outcome,
                                                      "steps": list(terms), "retry": retried},
                "next": {"action": move.action, "message": move.message,
                         "rank": move.strategy.rank if move.strategy else None,
@@ -133,11 +139,13 @@ def cmd_console(reasoner: Reasoner, args) -> dict:
     from ..console import run_console
 
     store = open_store(args, reasoner)
+    where = store.path
     try:
+        print(f"every attempt is recorded in {where}", file=sys.stderr if args.json else sys.stdout)
         records = run_console(reasoner, store, args.set, args.scenes, args.seed, sys.stdin,
                               sys.stderr if args.json else sys.stdout)
     finally:
         store.close()
     rows = [{"id": r.catalogue_id, **r.scene.scope(), "attempts": r.attempts, "result": r.result} for r in records]
     summary = ", ".join(f"{sum(1 for r in rows if r['result'] == k)} {k}" for k in sorted({r["result"] for r in rows}))
-    return {"text": f"\nsession over: {len(rows)} scenes ({summary}); every attempt is in the catalogue", "json": rows}
+    return {"text": f"\nsession over: {len(rows)} scenes ({summary}); every attempt is in {where}", "json": rows}
