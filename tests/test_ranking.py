@@ -245,6 +245,9 @@ def test_plan_shows_rank_probability_and_reason(run, catalogue):
     code, out, err = run("plan", *scene, "--db", catalogue, "--top", "2")
     assert code == 0, err
     assert "rank 1, probability of success" in out and "by tie(delivery_extension)" in out and "more (drop --top" in out
+    assert len(json.loads(run("plan", *scene, "--db", catalogue, "--top", "2", "--json")[1])) == 2   # --top limits --json too
+    code, out, err = run("plan", *scene, "--db", catalogue, "--top", "0")
+    assert code == 2 and "--top must be at least 1" in err and not out
     code, out, err = run("plan", *scene, "--db", catalogue, "--top", "13")
     assert "rank 13, probability of success" in out and "behind rank 12 by ranking(xylo_hookable)" in out
     records = json.loads(run("plan", *scene, "--db", catalogue, "--json")[1])

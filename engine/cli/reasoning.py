@@ -147,6 +147,8 @@ def scene_scope(reasoner: Reasoner, spec: str) -> dict:
 def cmd_plan(reasoner: Reasoner, args) -> dict:
     if args.all:
         return _plan_all(reasoner, args)
+    if args.top is not None and args.top < 1:
+        raise KBError(f"--top must be at least 1, got {args.top}")
     plan = plan_scene(reasoner, scene_from_args(reasoner, args))
     names = step_names(reasoner, plan.scene.object)
     ranked = _ranked(reasoner, plan, args)
@@ -159,7 +161,7 @@ def cmd_plan(reasoner: Reasoner, args) -> dict:
         lines.append("(manip explain gives every rejection)")
     elif ranked is not None:
         lines.append(f"ranked by Constraint 5, the receiver's capabilities, one hand before two and the networks "
-                     f"learned from {ranked.trials} catalogued trials (section 4.10.3)")
+                     f"learned from {ranked.trials} catalogued trials (section 4.10.3), then the tie criteria (kb/ranking/ties.lp)")
     shown = ranked.strategies if ranked is not None else plan.strategies
     for index, item in enumerate(shown[:args.top] if args.top else shown, start=1):
         strategy = item.strategy if ranked is not None else item
@@ -187,7 +189,7 @@ def cmd_plan(reasoner: Reasoner, args) -> dict:
         records = [ranked_record(reasoner, r, plan.handoff) for r in ranked.strategies]
     else:
         records = [{**strategy_record(s), "handoff": plan.handoff, "rank": None} for s in plan.strategies]
-    return {"text": "\n".join(lines), "json": records}
+    return {"text": "\n".join(lines), "json": records[:args.top] if args.top else records}
 
 
 def ranked_record(reasoner: Reasoner, ranked: RankedStrategy, handoff: list[str]) -> dict:
