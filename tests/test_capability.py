@@ -41,6 +41,21 @@ def test_grasp_capacity_against_the_calibration_cut_off(reasoner):
     assert hands[("inflatable_ball", "ball")] == 2
 
 
+def test_the_grasped_area_is_the_whole_rigid_object_or_the_member_a_flexible_one_hangs_from(reasoner):
+    """Section 4.9.2's "surface area of each object", read as in docs/decisions.md: a compact part
+    (the calibration balls) and any part of a rigid object offer the object's whole surface, so
+    one hand cannot take the 14 x 9 x 10 in box by a handle (Scenarios A-C: two hands); a member
+    of a flexible object offers the girth under the palm, the rest hanging from it (rule 5), so
+    one hand holds the ring on rope at its rope or its ring (Table 4.3 a, c)."""
+    hands = {(obj, part): n for agent, obj, part, n in _rows(reasoner, "hands_needed", 4) if agent == "nexi"}
+    areas = {(obj, part): area for agent, obj, part, area in _rows(reasoner, "grasp_area", 4) if agent == "nexi"}
+    whole = {obj: area for obj, area in _rows(reasoner, "geom_surface_area", 2)}
+    assert hands[("box_with_handles", "handle_left")] == hands[("box_with_handles", "handle_right")] == 2
+    assert areas[("box_with_handles", "handle_left")] == whole["box_with_handles"]
+    assert hands[("ring_on_rope", "rope")] == hands[("ring_on_rope", "ring")] == 1
+    assert areas[("ring_on_rope", "ring")] < whole["ring_on_rope"] / 10
+
+
 CALIBRATION_BALLS = {"ball_1": 6.79, "ball_2": 11.522, "ball_3": 20.143, "ball_4": 25.804}  # in^2, section 4.10.2
 
 
