@@ -380,6 +380,7 @@ class Strategy:
     steps: tuple[StepValue, ...]
     rank_keys: tuple[RankKey, ...] = ()
     tie_keys: tuple[RankKey, ...] = ()   # kb/ranking/ties.lp: applied after the learned S
+    variants: tuple["Strategy", ...] = ()   # the same strategy by a known symmetry (kb/strategies/variants.lp)
 
     def value(self, step: int) -> StepValue:
         """The value of step ``step`` (1-8)."""
@@ -424,6 +425,12 @@ def read_step_analysis(answer: Answer) -> tuple[dict[int, list], list[Rejection]
     ]
     impossible = sorted(n for (n,) in answer.rows("impossible_at", 1))
     return options, sorted(rejections, key=lambda r: (r.step, str(r.value), r.reason.label)), impossible
+
+
+def read_variants(answer: Answer) -> dict[tuple[int, str], Any]:
+    """Step values that are variants of another by a known symmetry: (step, value term) ->
+    the canonical (typed) value (kb/strategies/variants.lp)."""
+    return {(step, str(value)): step_value(canonical) for step, value, canonical in answer.rows("variant_of", 3)}
 
 
 def read_handoff(answer: Answer) -> list[str]:

@@ -208,6 +208,8 @@ def geometry_facts(metrics: dict) -> Iterator[Fact]:
     yield fact("geom_thickness_ratio", name, milli(metrics["thickness_ratio"]))
     if metrics.get("single_shape"):
         yield fact("geom_single_shape", name, metrics["single_shape"])
+    for first, second in metrics.get("mirror_parts", []):
+        yield fact("geom_mirror_parts", name, first, second)
     for part_name, part in metrics["parts"].items():
         yield fact("geom_part_volume", name, part_name, milli(part["volume"]))
         yield fact("geom_part_area", name, part_name, milli(part["surface_area"]))

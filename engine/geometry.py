@@ -904,6 +904,26 @@ class _ObjectGeometry:
     part_points: dict[str, np.ndarray]  # each part's vertices (model frame)
 
 
+def mirror_parts(names: list[str], points: list[np.ndarray], com: np.ndarray, tol: float = 1e-6) -> list[tuple[str, str]]:
+    """Pairs of parts (first name first) that are mirror images of each other through a plane
+    through the centre of mass perpendicular to an axis: the left and the right of two
+    identical handles."""
+    pairs = []
+    for i, j in ((i, j) for i in range(len(names)) for j in range(i + 1, len(names))):
+        a, b = points[i], points[j]
+        if len(a) != len(b) or not len(a):
+            continue
+        tree = cKDTree(b)
+        for axis in range(3):
+            reflected = a.copy()
+            reflected[:, axis] = 2 * com[axis] - reflected[:, axis]
+            distance, _ = tree.query(reflected, distance_upper_bound=tol)
+            if np.all(np.isfinite(distance)):
+                pairs.append(tuple(sorted((names[i], names[j]))))
+                break
+    return pairs
+
+
 def _same_shape(a: _Hull, a_com: np.ndarray, b: _Hull, b_com: np.ndarray,
                 tol: float = 1e-6) -> bool:
     """True if two posed hulls have the same vertices (in any order) and centre of mass."""
@@ -1030,5 +1050,7 @@ def object_metrics(descriptor: dict, supports: list[dict], params: dict, reasoni
         "single_shape": parts[0]["shape"] if len(parts) == 1 else None,
         "thickness_ratio": _r(extent.min() / extent.max()),
         "parts": part_results,
+        "mirror_parts": [list(pair) for pair in mirror_parts([p["name"] for p in parts],
+                                                             [np.array(m.vertices) for m in meshes], com)],
         "orientations": orientations,
     }

@@ -3,11 +3,12 @@ step's options that explains the rejected ones and the impossible scenes."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from typing import Any
 
 import clingo
 
-from .answers import (Approach, Extend, Grasp, Rejection, Release, Strategy, is_planning_scene, read_clashes, read_handoff,
+from .answers import (Approach, Extend, Grasp, Rejection, Release, Strategy, is_planning_scene, read_clashes, read_handoff, read_variants,
                       read_step_analysis, read_strategy, read_suited_supports, read_wordings, rejection_atoms, step_value,
                       to_python)
 from .derivation import explain_atom, label_index
@@ -53,15 +54,38 @@ def analyse(reasoner: Reasoner, scene: Scene):
             f"not a scene to plan: {scene.object} {scene.orientation} on {scene.support} to {scene.receiver} "
             f"by {scene.manipulator} (is the manipulator a manipulator and the receiver a receiver?)"
         )
-    return (*read_step_analysis(answer), read_handoff(answer))
+    return (*read_step_analysis(answer), read_handoff(answer), read_variants(answer))
 
 
 def plan(reasoner: Reasoner, scene: Scene) -> Plan:
     """Every feasible strategy of the scene, with the analysis of its step options."""
-    options, rejections, impossible, handoff = analyse(reasoner, scene)
+    options, rejections, impossible, handoff, variants = analyse(reasoner, scene)
     models = reasoner.enumerate(scene.scope()) if not impossible else []
     strategies = sorted((read_strategy(m) for m in models), key=_strategy_key)
-    return Plan(scene, strategies, options, rejections, impossible, handoff)
+    return Plan(scene, _with_variants(strategies, variants), options, rejections, impossible, handoff)
+
+
+def _with_variants(strategies: list[Strategy], variants: dict[tuple[int, str], Any]) -> list[Strategy]:
+    """One strategy per group of strategies that differ only by known symmetries: the one with
+    the canonical values, carrying the others as its variants. A strategy whose canonical
+    counterpart is not feasible stays on its own."""
+    def canonical(strategy: Strategy) -> tuple[str, ...]:
+        return tuple(str(variants.get((step.step, str(step.value)), step.value)) for step in strategy.steps)
+
+    by_values = {tuple(str(v) for v in s.values()): s for s in strategies}
+    grouped: dict[tuple[str, ...], list[Strategy]] = {}
+    for strategy in strategies:
+        key = canonical(strategy)
+        if key != tuple(str(v) for v in strategy.values()) and key in by_values:
+            grouped.setdefault(key, []).append(strategy)
+    kept = []
+    for strategy in strategies:
+        values = tuple(str(v) for v in strategy.values())
+        if values in grouped:
+            kept.append(replace(strategy, variants=tuple(grouped[values])))
+        elif canonical(strategy) == values or canonical(strategy) not in by_values:
+            kept.append(strategy)
+    return kept
 
 
 def derivations(reasoner: Reasoner, scene: Scene, rejections: list[Rejection]) -> list:
@@ -94,8 +118,9 @@ def step_record(step) -> dict:
 
 
 def strategy_record(strategy: Strategy) -> dict:
-    """A strategy as JSON."""
-    return {"steps": [step_record(step) for step in strategy.steps]}
+    """A strategy as JSON: its steps (the canonical values) and its variants' steps."""
+    return {"steps": [step_record(step) for step in strategy.steps],
+            "variants": [{"steps": [step_record(step) for step in variant.steps]} for variant in strategy.variants]}
 
 
 @dataclass
@@ -149,7 +174,7 @@ def lifted_plan(reasoner: Reasoner, scene: Scene, step: int, value, clash_limit:
     no other): what physics checks a rejection by. Every other step is consistent with it
     where it can be; where no strategy is, those with the fewest clashes (among the first
     ``clash_limit`` found), and the clashes they have."""
-    options, rejections, impossible, handoff = analyse(reasoner, scene)
+    options, rejections, impossible, handoff, _ = analyse(reasoner, scene)
     lifted = (step, clingo.parse_term(str(value)))
     models = reasoner.enumerate(scene.scope(), lifted=lifted)
     clashes: list = []

@@ -7,6 +7,7 @@
 #show clash/2.
 #show planning_scene(O, Or, S, R, A) : planning_scene(O, Or, S, R, A), not generating.
 #show option(N, V) : option(N, V), not generating.
+#show variant_of(N, V, C) : variant_of(N, V, C), not generating.
 #show rejected(N, V, L, D) : rejected(N, V, L, D), not generating.
 #show impossible_at(N) : impossible_at(N), not generating.
 #show wording(N, V, T) : wording(N, V, T), not generating.

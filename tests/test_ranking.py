@@ -124,27 +124,40 @@ def test_success_table_lookup_is_pgmpy_inference(reasoner, catalogue):
         assert tables[3].distribution(evidence) == pytest.approx(expected)
 
 
-def test_ties_left_after_the_criteria_are_broken_by_a_seeded_draw(reasoner, catalogue, kb_copy, cache_dir):
+def test_no_tie_is_left_for_the_seeded_draw(reasoner, catalogue, kb_copy, cache_dir):
+    """The tie criteria and the merged variants leave the draw nothing to order: another
+    tie_seed ranks every strategy of a scene the same."""
     from engine import Reasoner, load_kb
 
-    scene = ("box_with_handles", "flat", "table", "bin")   # one hand's grab of the left or the right handle tie
+    scene = ("box_with_handles", "flat", "table", "bin")
     store = TrialStore(catalogue)
     first = rank_plan(reasoner, plan(reasoner, resolve_scene(reasoner, *scene)), store)
-    again = [strategy_terms(r.strategy) for r in rank_plan(reasoner, plan(reasoner, resolve_scene(reasoner, *scene)), store)]
-    assert [strategy_terms(r.strategy) for r in first] == again
-    assert not first[0].tied
+    assert not any(r.tied for r in first)
     parameters = kb_copy / "parameters.yaml"
     parameters.write_text(parameters.read_text().replace("tie_seed: 0", "tie_seed: 7"))
     other = Reasoner(load_kb(kb_copy, cache_dir=cache_dir))
     reseeded = rank_plan(other, plan(other, resolve_scene(other, *scene)), store)
-    # only the order inside a group tied on every key and criterion may change
-    assert [r.tied for r in reseeded] == [r.tied for r in first]
-    for mine, theirs in zip(first, reseeded):
-        if not mine.tied:
-            assert strategy_terms(mine.strategy) == strategy_terms(theirs.strategy)
-    tied = [r for r in reseeded if r.tied]
-    assert tied and all("seeded random draw" in r.reason for r in tied)
-    assert {strategy_terms(r.strategy) for r in tied} == {strategy_terms(r.strategy) for r in first if r.tied}
+    assert [strategy_terms(r.strategy) for r in reseeded] == [strategy_terms(r.strategy) for r in first]
+
+
+def test_mirror_image_grasps_are_one_strategy_with_its_variant(reasoner, run, catalogue):
+    """The left and the right handle of the box with handles are mirror images: a strategy on
+    the right one is the variant of the same strategy on the left one."""
+    scene = ("box_with_handles", "flat", "table", "bin")
+    result = plan(reasoner, resolve_scene(reasoner, *scene))
+    grasps = [str(s.value(3).value) for s in result.strategies]
+    assert "grasp(bimanual_power_grab,part(handle_left),2)" in grasps
+    assert "grasp(bimanual_power_grab,part(handle_right),2)" not in grasps
+    on_left = [s for s in result.strategies if str(s.value(3).value).endswith("part(handle_left),2)")]
+    for strategy in on_left:
+        assert [str(v.value(3).value) for v in strategy.variants] == ["grasp(bimanual_power_grab,part(handle_right),2)"]
+        assert [str(x) for x in strategy.variants[0].values()][3:] == [str(x) for x in strategy.values()][3:]
+    assert all(not s.variants for s in result.strategies if s not in on_left)
+    records = json.loads(run("plan", "--object", scene[0], "--orientation", scene[1], "--support", scene[2],
+                             "--receiver", scene[3], "--db", catalogue, "--json")[1])
+    with_variant = [r for r in records if r["variants"]]
+    assert len(with_variant) == len(on_left)
+    assert with_variant[0]["variants"][0]["steps"][2]["grasp_target"] == "part(handle_right)"
 
 
 THESIS_RANK_1 = {"table_4_1": None, "scenario_a": "both", "scenario_b": None, "scenario_c": "none"}

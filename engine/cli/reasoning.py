@@ -173,10 +173,15 @@ def cmd_plan(reasoner: Reasoner, args) -> dict:
                 head += f" ({item.informed_probability:.3f} over the steps trials inform: {', '.join(map(str, informed))})"
             head += f": {item.reason}"
         if args.compact:
-            lines.append(f"{index:>3}. " + (f"[{head}] " if ranked is not None else "") + " | ".join(step.text for step in strategy.steps))
+            lines.append(f"{index:>3}. " + (f"[{head}] " if ranked is not None else "") + " | ".join(step.text for step in strategy.steps)
+                         + (f" (+{len(strategy.variants)} variant(s))" if strategy.variants else ""))
             continue
         lines.append(f"\n{head}")
         lines.extend(plan_table(strategy, names))
+        for variant in strategy.variants:
+            differs = [f"step {mine.step}: {_step_detail(theirs)}" for mine, theirs in zip(strategy.steps, variant.steps)
+                       if mine.value != theirs.value]
+            lines.append(f"  (the same strategy, a symmetry apart: {'; '.join(differs)})")
         if ranked is not None and item.untrained_steps:
             lines.append(f"  (no trial informs steps {', '.join(map(str, item.untrained_steps))} for these values yet: "
                          "an even chance is assumed there)")
@@ -190,6 +195,12 @@ def cmd_plan(reasoner: Reasoner, args) -> dict:
     else:
         records = [{**strategy_record(s), "handoff": plan.handoff, "rank": None} for s in plan.strategies]
     return {"text": "\n".join(lines), "json": records[:args.top] if args.top else records}
+
+
+def _step_detail(step) -> str:
+    """A step value's wording with its grasp target where it has one."""
+    target = getattr(step.value, "target", None)
+    return f"{step.text} at {target}" if target is not None else step.text
 
 
 def ranked_record(reasoner: Reasoner, ranked: RankedStrategy, handoff: list[str]) -> dict:
