@@ -246,20 +246,22 @@ def _reason(r: RankedStrategy, other: RankedStrategy, ahead: bool, texts: dict[t
                 else f"{where}, which is recorded unfit for this scene ({other.failures} poor-strategy failures; section 4.10.4)")
     if r.unfit and r.failures - r.successes != other.failures - other.successes:
         return f"{where}: {r.failures} poor-strategy failures recorded here against {other.failures}"
-    theirs = {k.priority: k for k in other.keys}
-    for mine in r.keys:
-        their = theirs.get(mine.priority)
-        if their is not None and their.value != mine.value:
-            return f"{where} by {mine.label}: {texts.get((mine.label, mine.value), mine.value)}"
+    differs = _first_difference(r.keys, other.keys)
+    if differs is not None:
+        return f"{where} by {differs.label}: {texts.get((differs.label, differs.value), differs.value)}"
     if round(r.probability, 12) != round(other.probability, 12):
         return f"{where} by the networks: probability of success {r.probability:.3f} against {other.probability:.3f}"
-    theirs = {k.priority: k for k in other.strategy.tie_keys}
-    for mine in r.strategy.tie_keys:
-        their = theirs.get(mine.priority)
-        if their is not None and their.value != mine.value:
-            return (f"{where}, equal on the networks' probability ({r.probability:.3f}), by {mine.label}: "
-                    f"{texts.get((mine.label, mine.value), mine.value)}")
+    differs = _first_difference(r.strategy.tie_keys, other.strategy.tie_keys)
+    if differs is not None:
+        return (f"{where}, equal on the networks' probability ({r.probability:.3f}), by {differs.label}: "
+                f"{texts.get((differs.label, differs.value), differs.value)}")
     return f"{where}: equal on every key"
+
+
+def _first_difference(mine: tuple[RankKey, ...], theirs: tuple[RankKey, ...]) -> RankKey | None:
+    """The first of ``mine`` (by priority) whose value ``theirs`` has otherwise."""
+    by_priority = {k.priority: k for k in theirs}
+    return next((k for k in mine if k.priority in by_priority and by_priority[k.priority].value != k.value), None)
 
 
 def rank_plan(reasoner: Reasoner, plan: Plan, store: TrialStore, tables: dict[int, SuccessTable] | None = None,

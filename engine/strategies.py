@@ -69,23 +69,19 @@ def _with_variants(strategies: list[Strategy], variants: dict[tuple[int, str], A
     """One strategy per group of strategies that differ only by known symmetries: the one with
     the canonical values, carrying the others as its variants. A strategy whose canonical
     counterpart is not feasible stays on its own."""
-    def canonical(strategy: Strategy) -> tuple[str, ...]:
-        return tuple(str(variants.get((step.step, str(step.value)), step.value)) for step in strategy.steps)
+    def terms(strategy: Strategy) -> tuple[str, ...]:
+        return tuple(str(value) for value in strategy.values())
 
-    by_values = {tuple(str(v) for v in s.values()): s for s in strategies}
-    grouped: dict[tuple[str, ...], list[Strategy]] = {}
+    def canonical(strategy: Strategy) -> tuple[str, ...]:
+        return tuple(str(variants.get((step, term), term)) for step, term in enumerate(terms(strategy), start=1))
+
+    feasible = {terms(s) for s in strategies}
+    variant = {id(s): canonical(s) for s in strategies if canonical(s) != terms(s) and canonical(s) in feasible}
+    of: dict[tuple[str, ...], list[Strategy]] = {}
     for strategy in strategies:
-        key = canonical(strategy)
-        if key != tuple(str(v) for v in strategy.values()) and key in by_values:
-            grouped.setdefault(key, []).append(strategy)
-    kept = []
-    for strategy in strategies:
-        values = tuple(str(v) for v in strategy.values())
-        if values in grouped:
-            kept.append(replace(strategy, variants=tuple(grouped[values])))
-        elif canonical(strategy) == values or canonical(strategy) not in by_values:
-            kept.append(strategy)
-    return kept
+        if id(strategy) in variant:
+            of.setdefault(variant[id(strategy)], []).append(strategy)
+    return [replace(s, variants=tuple(of.get(terms(s), ()))) for s in strategies if id(s) not in variant]
 
 
 def derivations(reasoner: Reasoner, scene: Scene, rejections: list[Rejection]) -> list:

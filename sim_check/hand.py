@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ._pybullet import pb
-from .units import METRES_PER_INCH, inches, metres, newtons
+from .units import inches, metres, newtons
 
 #: The hand's links: the palm (the multibody's base) and the two fingers.
 PALM, FINGER_LEFT, FINGER_RIGHT = -1, 0, 1
@@ -236,7 +236,7 @@ class Hand:
         """How far each finger has closed from fully open (inches); read once per physics step."""
         if self._closed is None:
             states = pb.getJointStates(self.body, list(FINGERS), physicsClientId=self.client)
-            self._closed = tuple(sign * state[0] / METRES_PER_INCH for state, sign in zip(states, CLOSING))
+            self._closed = tuple(inches(sign * state[0]) for state, sign in zip(states, CLOSING))
         return self._closed
 
     def opening(self) -> float:

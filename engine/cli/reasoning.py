@@ -203,18 +203,21 @@ def _step_detail(step) -> str:
     return f"{step.text} at {target}" if target is not None else step.text
 
 
+def _key_record(reasoner: Reasoner, key, texts: dict) -> dict:
+    """A rank or tie key as JSON: its label, priority, value, what the value means and where the rule is."""
+    label = reasoner.kb.label(key.label)
+    return {"label": key.label, "priority": key.priority, "value": key.value, "text": texts.get((key.label, key.value)),
+            "location": label.location() if label else None}
+
+
 def ranked_record(reasoner: Reasoner, ranked: RankedStrategy, handoff: list[str]) -> dict:
     """A ranked strategy as JSON: its steps, rank, probability and the keys that placed it."""
     texts = ranked.key_texts
     return {**strategy_record(ranked.strategy), "handoff": handoff, "rank": ranked.rank,
             "probability": round(ranked.probability, 6), "step_probabilities": [round(p, 6) for p in ranked.step_probabilities],
             "untrained_steps": ranked.untrained_steps, "informed_probability": round(ranked.informed_probability, 6), "reason": ranked.reason, "tied": ranked.tied,
-            "keys": [{"label": k.label, "priority": k.priority, "value": k.value, "text": texts.get((k.label, k.value)),
-                      "location": (reasoner.kb.label(k.label).location() if reasoner.kb.label(k.label) else None)}
-                     for k in ranked.keys],
-            "tie_keys": [{"label": k.label, "priority": k.priority, "value": k.value, "text": texts.get((k.label, k.value)),
-                          "location": (reasoner.kb.label(k.label).location() if reasoner.kb.label(k.label) else None)}
-                         for k in ranked.strategy.tie_keys],
+            "keys": [_key_record(reasoner, k, texts) for k in ranked.keys],
+            "tie_keys": [_key_record(reasoner, k, texts) for k in ranked.strategy.tie_keys],
             "executions": ranked.history, "unfit": ranked.unfit}
 
 
