@@ -1,9 +1,11 @@
-"""Benchmark of issue 5: ``manip train --sim`` over all 34 Appendix A training scenes (1,296
-trials in PyBullet, then the networks learned), from a cold CLI into a throw-away catalogue.
+"""Benchmark of issues 5 and 13: ``manip train --sim`` over all 34 Appendix A training scenes
+(the pick-ups, 1,296 trials, and the deliveries to each receiver, in PyBullet, then the
+networks learned), from a cold CLI into a throw-away catalogue.
 
     .venv/bin/python bench/bench_train.py [--workers 2 1]
 
-Figures go to docs/performance.md. Target: under 10 minutes on this 2-core machine.
+Figures go to docs/performance.md. Target: under 30 minutes with 2 workers on this 2-core
+machine (issue 13: all 8 steps).
 """
 
 from __future__ import annotations
@@ -33,9 +35,12 @@ def main() -> None:
         if done.returncode != 0:
             sys.exit(f"manip train --sim failed: {done.stderr.strip().splitlines()[-1]}")
         sim = json.loads(done.stdout)["simulation"]
-        print(f"manip train --sim, {workers} worker(s): {sim['trials']} trials on {sim['scenes']} scenes in {wall:.0f} s "
-              f"({wall / sim['trials']:.2f} s per trial; {sim['simulated_seconds']:.0f} s simulated); "
-              f"target 600 s: {'meets' if wall < 600 else 'MISSES'}")
+        runs = sim["trials"] + sim["delivery"]["executions"]
+        print(f"manip train --sim, {workers} worker(s): {sim['trials']} pick-ups on {sim['scenes']} scenes and "
+              f"{sim['delivery']['executions']} deliveries on {sim['delivery']['scenes']} scene-receiver pairs in {wall:.0f} s "
+              f"({wall / runs:.2f} s per simulation; pick-ups {sim['simulation_wall_seconds']:.0f} s and deliveries "
+              f"{sim['delivery']['simulation_wall_seconds']:.0f} s of the workers' time); "
+              f"target 1800 s: {'meets' if wall < 1800 else 'MISSES'}")
 
 
 if __name__ == "__main__":

@@ -481,11 +481,13 @@ class TrainingLabel:
     value: Any
     score: int
     label: str
+    authored: bool = True           # False: the label only restates a rejection (no trial is authored)
 
 
 def read_training_labels(answer: Answer) -> list[TrainingLabel]:
     """The label of every step value a training scene tries, by step and value."""
-    labels = [TrainingLabel(step, step_value(value), score, str(label))
+    restating = {str(label) for (label,) in answer.rows("restates_rejection", 1)}
+    labels = [TrainingLabel(step, step_value(value), score, str(label), str(label) not in restating)
               for step, value, score, label in answer.rows("training_label", 4)]
     return sorted(labels, key=lambda l: (l.step, str(l.value)))
 

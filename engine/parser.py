@@ -67,9 +67,11 @@ def get_parser() -> argparse.ArgumentParser:
     _common(plan)
     _scene_options(plan)
     plan.add_argument("--all", action="store_true", help="plan every scene of a catalogue: one row per scene")
-    plan.add_argument("--compact", action="store_true", help="one line per strategy instead of the 8-row tables")
+    plan.add_argument("--compact", action="store_true", help="one line per strategy with its 8 steps' wording")
+    plan.add_argument("--detail", action="store_true",
+                      help="each ranked strategy's 8 steps as Table 4.1 prints them (the default is a short table)")
     plan.add_argument("--set", default="experiment", help="catalogue for --all (default: experiment)")
-    plan.add_argument("--top", type=int, metavar="N", help="show only the N best-ranked strategies")
+    plan.add_argument("--top", type=int, metavar="N", help="show only the N best-ranked strategies, with their 8 steps")
     plan.add_argument("--no-rank", action="store_true", help="list the strategies unranked (no trial catalogue needed)")
     _db(plan)
 
@@ -121,8 +123,13 @@ def get_parser() -> argparse.ArgumentParser:
     _common(train)
     train.add_argument("--sim", action="store_true",
                        help="self-exploration: try every step value the label rules try on each Appendix A scene in "
-                            "PyBullet (kb/sim/physics.yaml training.trials noisy trials each), label S by physics and "
-                            "catalogue the trials (source simulation)")
+                            "PyBullet, and whole strategies on each Appendix A scene with each receiver (every value "
+                            "of steps 1 and 5-8 once), kb/sim/physics.yaml training.trials noisy trials each; label "
+                            "S by physics and catalogue the trials (source simulation)")
+    train.add_argument("--ship", action="store_true",
+                       help="with --sim: also write the simulated trials into the knowledge base "
+                            "(kb/training/simulated_trials.csv and .yaml: seed, digest of kb/sim/physics.yaml), "
+                            "which new catalogues start with")
     train.add_argument("--scenes", metavar="IDS", help="with --sim: only these training scene ids, e.g. 1,20,28")
     train.add_argument("--seed", type=int, default=0, help="seed of the trials' perception noise (default: 0)")
     train.add_argument("--workers", type=int, metavar="N", help="processes --sim runs in (default: training.workers)")
@@ -131,7 +138,7 @@ def get_parser() -> argparse.ArgumentParser:
                             "training data: the networks learn from the simulated trials alone")
     train.add_argument("--compare", action="store_true",
                        help="compare the experiment scenes' rankings learned from this catalogue with those learned "
-                            "from the shipped training data alone")
+                            "from the authored training data alone (the label rules)")
     _db(train)
 
     evaluate = commands.add_parser("evaluate", help="the thesis's experiment in simulation: plan, rank, execute with "

@@ -6,9 +6,11 @@ The order is lexicographic, most important first:
    by being a poor strategy is unfit for the scene; ``ranking.unfit_after_failures``);
 2. the preferences of ``kb/ranking/keys.lp`` (the receiver's capabilities, one hand before
    two), each a labelled rule, by their priority;
-3. the probability of success from the eight networks (the success rate S);
+3. the probability of success from the eight networks (the success rate S), to the trials'
+   resolution (``ranking.probability_resolution``: closer than that fraction is equal);
 4. the stated physical criteria of ``kb/ranking/ties.lp`` for strategies S cannot tell apart
-   (more contact, the front approach, forward reach, the delivery extension's direction);
+   (more contact, the front approach, forward reach, the delivery extension's direction), then
+   the probability's difference below the resolution;
 5. a seeded random draw between strategies still tied (the thesis picks at random).
 
 The networks are learned from the trial catalogue with pgmpy only when the catalogue or the
@@ -35,7 +37,7 @@ from .strategies import Plan
 from .trials import TrialStore
 
 #: Version of the cached tables' format; a change makes old caches stale.
-TABLES_VERSION = "1"
+TABLES_VERSION = "2"  # 2: each column keeps how many trials informed it
 
 
 @dataclass(frozen=True)
@@ -48,15 +50,23 @@ class SuccessTable:
     parents: tuple[str, ...]
     columns: dict[tuple[str, ...], tuple[float, float, float]]
     trials: int
+    counts: dict[tuple[str, ...], int] = field(default_factory=dict)  # trials behind each column
+
+    def _column(self, nodes: dict[str, str]) -> tuple[str, ...]:
+        return tuple(nodes.get(p, "none") for p in self.parents)
 
     def distribution(self, nodes: dict[str, str]) -> tuple[float, float, float]:
         """P(S = 0, 1, 2) given the step's nodes."""
         uniform = (1 / 3, 1 / 3, 1 / 3)
-        return self.columns.get(tuple(nodes.get(p, "none") for p in self.parents), uniform)
+        return self.columns.get(self._column(nodes), uniform)
 
     def seen(self, nodes: dict[str, str]) -> bool:
         """Whether some trial has informed the column of these nodes."""
-        return tuple(nodes.get(p, "none") for p in self.parents) in self.columns
+        return self._column(nodes) in self.columns
+
+    def trials_behind(self, nodes: dict[str, str]) -> int:
+        """How many catalogued trials informed the column of these nodes."""
+        return self.counts.get(self._column(nodes), 0)
 
     def success(self, nodes: dict[str, str]) -> float:
         """The step's probability of success: E[S] / 2 (S = 1 is an even chance)."""
@@ -122,13 +132,14 @@ def _table_of(spec: NetworkSpec, model, rows: list[dict[str, str]]) -> SuccessTa
     parents = tuple(cpd.variables[1:])
     index = {p: {s: i for i, s in enumerate(cpd.state_names[p])} for p in parents}
     order = [cpd.state_names["success"].index(s) for s in SUCCESS_STATES]
-    columns = {}
+    columns, counts = {}, {}
     for row in rows:
         combination = tuple(row[p] for p in parents)
+        counts[combination] = counts.get(combination, 0) + 1
         if combination not in columns:
             cell = tuple(index[p][row[p]] for p in parents)
             columns[combination] = tuple(float(cpd.values[(i, *cell)]) for i in order)
-    return SuccessTable(spec.step, spec.name, parents, columns, len(rows))
+    return SuccessTable(spec.step, spec.name, parents, columns, len(rows), counts)
 
 
 def _read_tables(path: Path) -> dict[int, SuccessTable]:
@@ -138,13 +149,15 @@ def _read_tables(path: Path) -> dict[int, SuccessTable]:
 def tables_to_json(tables: dict[int, SuccessTable]) -> dict:
     """Success tables as JSON (the networks' cache, an evaluation run's snapshot)."""
     return {str(step): {"name": t.name, "parents": list(t.parents), "trials": t.trials,
-                        "columns": [[list(k), list(v)] for k, v in t.columns.items()]} for step, t in tables.items()}
+                        "columns": [[list(k), list(v), t.counts.get(k, 0)] for k, v in t.columns.items()]}
+            for step, t in tables.items()}
 
 
 def tables_from_json(data: dict) -> dict[int, SuccessTable]:
     """Success tables back from :func:`tables_to_json`."""
     return {int(step): SuccessTable(int(step), t["name"], tuple(t["parents"]),
-                                    {tuple(k): tuple(v) for k, v in t["columns"]}, t["trials"])
+                                    {tuple(column[0]): tuple(column[1]) for column in t["columns"]}, t["trials"],
+                                    {tuple(column[0]): column[2] for column in t["columns"] if len(column) > 2})
             for step, t in data.items()}
 
 
@@ -154,9 +167,10 @@ class RankedStrategy:
 
     rank: int
     strategy: Strategy
-    probability: float
-    step_probabilities: list[float]
+    ranking_probability: float         # over the 8 steps, the prior's even chance where no trial informs one
+    step_probabilities: list[float]    # each step's, the prior's 0.5 where no trial informs it
     untrained_steps: list[int]         # steps whose network no trial has informed for this value
+    step_trials: list[int]             # how many trials informed each step's column
     keys: tuple[RankKey, ...]
     failures: int                      # poor-strategy failures recorded in this scene
     successes: int
@@ -167,13 +181,14 @@ class RankedStrategy:
     key_texts: dict = field(default_factory=dict)  # (label, value) -> what it means
 
     @property
-    def informed_probability(self) -> float:
-        """The probability of success over the steps some trial has informed."""
+    def probability(self) -> float | None:
+        """The probability of success over the steps some trial has informed (None: no step
+        has evidence). No assumed even chance is multiplied in."""
+        informed = [p for step, p in enumerate(self.step_probabilities, start=1) if step not in self.untrained_steps]
         product = 1.0
-        for step, p in enumerate(self.step_probabilities, start=1):
-            if step not in self.untrained_steps:
-                product *= p
-        return product
+        for p in informed:
+            product *= p
+        return product if informed else None
 
 
 def strategy_terms(strategy: Strategy) -> tuple[str, ...]:
@@ -197,24 +212,29 @@ def rank(reasoner: Reasoner, plan: Plan, tables: dict[int, SuccessTable],
         nodes = {n: {**factors, **step_nodes(n, terms[n - 1], targets)} for n in range(1, 9)}
         steps = [tables[n].success(nodes[n]) if n in tables else 0.5 for n in range(1, 9)]
         untrained = [n for n in range(1, 9) if n not in tables or not tables[n].seen(nodes[n])]
+        behind = [tables[n].trials_behind(nodes[n]) if n in tables else 0 for n in range(1, 9)]
         probability = 1.0
         for p in steps:
             probability *= p
         history = executions.get(terms, {"success": 0, "poor_strategy": 0, "sensor_error": 0})
         unfit = history["poor_strategy"] >= settings["unfit_after_failures"] > 0 and history["poor_strategy"] > history["success"]
-        ranked.append(RankedStrategy(0, strategy, probability, steps, untrained, strategy.rank_keys,
+        ranked.append(RankedStrategy(0, strategy, probability, steps, untrained, behind, strategy.rank_keys,
                                      history["poor_strategy"], history["success"], unfit, history=history,
                                      key_texts={(k.label, k.value): texts.get((k.label, k.value))
                                                 for k in (*strategy.rank_keys, *strategy.tie_keys)}))
     draw = random.Random(f"{settings['tie_seed']}:{scene.object}:{scene.orientation}:{scene.support}:{scene.receiver}")
     tiebreak = {id(r): draw.random() for r in ranked}
 
-    def key(r: RankedStrategy) -> tuple:
+    def preference(r: RankedStrategy) -> tuple:
         values = {k.priority: k.value for k in r.keys}
+        return (r.unfit, r.failures - r.successes if r.unfit else 0, *(values.get(p, 0) for p in priorities))
+
+    level = _probability_levels(ranked, preference, settings["probability_resolution"])
+
+    def key(r: RankedStrategy) -> tuple:
         ties = {k.priority: k.value for k in r.strategy.tie_keys}
-        return (r.unfit, r.failures - r.successes if r.unfit else 0,
-                *(values.get(p, 0) for p in priorities), -round(r.probability, 12),
-                *(ties.get(p, 0) for p in tie_priorities))
+        # within a level: the tie criteria, then what is left of the probability's difference
+        return (*preference(r), level[id(r)], *(ties.get(p, 0) for p in tie_priorities), -round(r.ranking_probability, 12))
 
     ranked.sort(key=lambda r: (key(r), tiebreak[id(r)]))
     groups: list[list[RankedStrategy]] = []
@@ -229,16 +249,34 @@ def rank(reasoner: Reasoner, plan: Plan, tables: dict[int, SuccessTable],
             if len(groups) == 1:
                 r.reason = "the only feasible strategy" if len(ranked) == 1 else "every feasible strategy is equal on every key"
             elif number == 0:
-                r.reason = _reason(r, groups[1][0], True, texts)
+                r.reason = _reason(r, groups[1][0], True, texts, level)
             else:
-                r.reason = _reason(r, groups[number - 1][-1], False, texts)
+                r.reason = _reason(r, groups[number - 1][-1], False, texts, level)
             if r.tied:
                 r.reason += f"; tied on every key with {len(group) - 1} other(s) (ranks {group[0].rank}-{group[-1].rank}), " \
                             "ordered by a seeded random draw (section 4.10.3)"
     return ranked
 
 
-def _reason(r: RankedStrategy, other: RankedStrategy, ahead: bool, texts: dict[tuple[str, int], str]) -> str:
+def _probability_levels(ranked: list[RankedStrategy], preference, resolution: float) -> dict[int, int]:
+    """Each strategy's level of probability among those equal on the preferences before it:
+    from the most probable down, a strategy starts a new level when its probability is below
+    the level's first by more than ``resolution`` of it (differences the trials cannot resolve
+    are no difference)."""
+    levels: dict[int, int] = {}
+    ordered = sorted(ranked, key=lambda r: (preference(r), -r.ranking_probability))
+    top, current, previous = 0.0, 0, None
+    for r in ordered:
+        if preference(r) != previous:
+            previous, top, current = preference(r), r.ranking_probability, 0
+        elif r.ranking_probability < top * (1 - resolution):
+            top, current = r.ranking_probability, current + 1
+        levels[id(r)] = current
+    return levels
+
+
+def _reason(r: RankedStrategy, other: RankedStrategy, ahead: bool, texts: dict[tuple[str, int], str],
+            level: dict[int, int]) -> str:
     """Why ``r`` is ahead of (or behind) ``other``: the first key that tells them apart."""
     where = f"ahead of rank {other.rank}" if ahead else f"behind rank {other.rank}"
     if r.unfit != other.unfit:
@@ -249,13 +287,37 @@ def _reason(r: RankedStrategy, other: RankedStrategy, ahead: bool, texts: dict[t
     differs = _first_difference(r.keys, other.keys)
     if differs is not None:
         return f"{where} by {differs.label}: {texts.get((differs.label, differs.value), differs.value)}"
-    if round(r.probability, 12) != round(other.probability, 12):
-        return f"{where} by the networks: probability of success {r.probability:.3f} against {other.probability:.3f}"
+    if level[id(r)] != level[id(other)]:
+        return f"{where} by the networks: {_compared(r, other)}"
     differs = _first_difference(r.strategy.tie_keys, other.strategy.tie_keys)
     if differs is not None:
-        return (f"{where}, equal on the networks' probability ({r.probability:.3f}), by {differs.label}: "
+        equal = "equal on the networks' probability" if round(r.ranking_probability, 12) == round(other.ranking_probability, 12) \
+            else f"equal on the networks' probability within the trials' resolution ({_compared(r, other)})"
+        return (f"{where}, {equal}, by {differs.label}: "
                 f"{texts.get((differs.label, differs.value), differs.value)}")
+    if round(r.ranking_probability, 12) != round(other.ranking_probability, 12):
+        return f"{where}, equal on every tie criterion, by the networks below the trials' resolution: {_compared(r, other)}"
     return f"{where}: equal on every key"
+
+
+def probability_text(probability: float | None) -> str:
+    """A probability for people: three decimals, or a dash when no step has evidence."""
+    return "-" if probability is None else f"{probability:.3f}"
+
+
+def _compared(r: RankedStrategy, other: RankedStrategy) -> str:
+    """The networks' probabilities of two strategies, as the ranking compared them: over the
+    steps with evidence when both have evidence at the same steps, else with the prior's even
+    chance at the steps without (said so)."""
+    if r.untrained_steps == other.untrained_steps and r.probability is not None:
+        return f"probability of success {probability_text(r.probability)} against {probability_text(other.probability)}"
+    return (f"probability of success {r.ranking_probability:.3f} against {other.ranking_probability:.3f} with an even "
+            f"chance at the steps without evidence ({_steps_text(r.untrained_steps)} against "
+            f"{_steps_text(other.untrained_steps)})")
+
+
+def _steps_text(steps: list[int]) -> str:
+    return "steps " + ", ".join(map(str, steps)) if steps else "none"
 
 
 def _first_difference(mine: tuple[RankKey, ...], theirs: tuple[RankKey, ...]) -> RankKey | None:

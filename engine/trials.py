@@ -14,6 +14,7 @@ this catalogue's is refused and left untouched.
 from __future__ import annotations
 
 import csv
+import io
 import json
 import os
 import sqlite3
@@ -90,8 +91,9 @@ CSV_COLUMNS = ["object", "orientation", "support", "factor", *(f"step{n}" for n 
 @dataclass(frozen=True)
 class Trial:
     """One catalogued trial: the scene, the strategy's 8 step values (as the catalogue stores
-    them: terms, ``-`` for a step not tried) and what happened. A scored trial is a training
-    trial, whose scene has an approach direction; an execution's scene has a receiver."""
+    them: terms, ``-`` for a step not tried) and what happened. A scored trial of the pick-up
+    steps is a training trial, whose scene has an approach direction; a scored trial of the
+    approach or the delivery, and an execution, have a receiver (:func:`trains_without_receiver`)."""
 
     scene: Scene
     steps: tuple[str, ...]
@@ -198,6 +200,10 @@ class TrialStore:
                           "step4 = ? AND step5 = ? AND step6 = ? AND step7 = ? AND step8 = ?", (scene_id, *steps)).fetchone()[0]
 
     def _insert(self, db: sqlite3.Connection, trial: Trial) -> int:
+        if trial.scene.training != trains_without_receiver(trial.outcome, trial.steps):
+            raise KBError(f"not a valid trial: {'a training scene (an approach, no receiver)' if trial.scene.training else 'a scene with a receiver'} "
+                          f"{'tries only the pick-up steps 2-4 and is scored' if trial.scene.training else 'is executed, or scored on step 1 or 5-8'}; "
+                          f"got outcome {trial.outcome!r} and steps {list(trial.steps)}")
         strategy_id = self._strategy_id(db, trial)
         when = trial.time or datetime.now(timezone.utc).isoformat(timespec="seconds")
         try:
@@ -314,8 +320,21 @@ def _trial(row) -> Trial:
     """A trial from a row of :data:`_TRIAL_COLUMNS`."""
     obj, orientation, support, factor, *rest = row
     steps, (outcome, score, failure_mode, source, when, note) = tuple(rest[:8]), rest[8:]
-    return Trial(Scene.keyed(obj, orientation, support, factor, training=outcome == "score"), steps, outcome, source,
-                 score, failure_mode, when, note)
+    return Trial(Scene.keyed(obj, orientation, support, factor, training=trains_without_receiver(outcome, steps)), steps,
+                 outcome, source, score, failure_mode, when, note)
+
+
+#: The steps a training scene (an approach, no receiver) can try: the pick-up's extension,
+#: grasp and retraction. Its approach is the scene's; the delivery needs a receiver.
+PICK_UP_TRAINING_STEPS = (2, 3, 4)
+
+
+def trains_without_receiver(outcome: str, steps: tuple[str, ...]) -> bool:
+    """Whether a trial's scene is a training scene (its factor an approach): a scored trial that
+    tries only pick-up steps. A scored trial of the approach or a delivery step (the
+    self-exploration's deliveries) was played with a receiver, as executions are."""
+    return outcome == "score" and all(value == UNTRIED for n, value in enumerate(steps, start=1)
+                                      if n not in PICK_UP_TRAINING_STEPS)
 
 
 def read_csv(path: Path) -> list[Trial]:
@@ -340,8 +359,10 @@ def read_csv(path: Path) -> list[Trial]:
                 if not _is_term(row[f"step{n}"]):
                     raise KBError(f"{path}:{line}: field 'step{n}': a step value is a term such as "
                                   f"grasp(unimanual_power_grab,part(rope),1) or {UNTRIED} (not tried), got {row[f'step{n}']!r}")
-            scene = Scene.keyed(row["object"], row["orientation"], row["support"], row["factor"], training=row["outcome"] == "score")
-            trials.append(Trial(scene, tuple(row[f"step{n}"] for n in range(1, 9)), row["outcome"], row["source"], score,
+            steps = tuple(row[f"step{n}"] for n in range(1, 9))
+            scene = Scene.keyed(row["object"], row["orientation"], row["support"], row["factor"],
+                                training=trains_without_receiver(row["outcome"], steps))
+            trials.append(Trial(scene, steps, row["outcome"], row["source"], score,
                                 row.get("failure_mode") or None, row.get("time") or None, row.get("note") or None))
     return trials
 
@@ -363,3 +384,22 @@ def write_csv(trials: list[Trial], handle) -> None:
     for t in trials:
         writer.writerow([*t.scene.where(), *t.steps, t.outcome,
                          "" if t.score is None else t.score, t.failure_mode or "", t.source, t.time or "", t.note or ""])
+
+
+def write_csv_file(path: Path, trials: list[Trial]) -> None:
+    """Trials as a CSV file, replacing ``path`` whole (a reader sees the old file or the new)."""
+    buffer = io.StringIO()
+    write_csv(trials, buffer)
+    replace_text(Path(path), buffer.getvalue())
+
+
+def replace_text(path: Path, text: str) -> None:
+    """Write ``text`` to a temporary file beside ``path``, then rename it over ``path``."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    temporary = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        with open(temporary, "w", newline="", encoding="utf-8") as handle:
+            handle.write(text)
+        os.replace(temporary, path)
+    finally:
+        temporary.unlink(missing_ok=True)

@@ -10,6 +10,15 @@ for the other three; they are the scene's own values of those steps with the sam
 of hands, those the reasoner does not reject first (the trained value itself may be one it
 rejects: physics judges it anyway).
 
+Delivery trials (issue 13) play each Appendix A scene with each receiver: the configuration
+and its approach with a receiver, as an experiment scene has one. Of the scene's feasible
+strategies that approach from the training scene's direction, the fewest are executed, whole,
+that try every value of the approach (step 1) and of the four delivery steps (5-8) at least
+once, best-ranked first (so the pick-up they carry is the one the networks trust most). Each
+executed strategy labels every one of those steps it reached: S = 2 for a step physics let
+happen, 0 for the step it failed at (an object not delivered after the eighth step failed at
+the release, step 7), and nothing for the steps after it.
+
 Trials are planned in one process (they need the reasoner), run in ``workers`` processes
 (they need only the knowledge base), and come back in plan order, so the catalogue gets the
 same trials whatever the number of workers.
@@ -22,6 +31,7 @@ from dataclasses import dataclass
 from datetime import datetime, timezone
 
 from engine.answers import Approach, Retract, read_maneuver_hands, read_step_analysis, read_training_labels
+from engine.strategies import plan as plan_scene
 from engine.catalogue import derive_catalogue
 from engine.scenes import Scene
 from engine.trials import UNTRIED, Trial
@@ -31,6 +41,9 @@ from .workers import Loader, run_jobs
 
 #: The steps a training trial executes: approach, extend, grasp, retract.
 PICK_UP_STEPS = 4
+#: The steps a delivery trial labels: the approach to the object and the delivery (the pick-up
+#: trials label the extension, grasp and retraction).
+DELIVERY_STEPS = (1, 5, 6, 7, 8)
 
 
 @dataclass(frozen=True)
@@ -161,17 +174,135 @@ def explore(kb, planned: list[PlannedTrial], workers: int = 1, loader: Loader | 
     """Run the planned trials, in ``workers`` processes when more than one (``loader``: how each
     worker loads the knowledge base); results in plan order. ``progress(done, total)`` is
     called as trials finish."""
-    done = []
+    return _run_all(_run, kb, planned, workers, loader, progress, chunksize=4)
 
-    def finished(result: ExploredTrial) -> None:
-        done.append(result)
+
+def _run_all(function, kb, planned: list, workers: int, loader: Loader | None, progress, chunksize: int) -> list:
+    done = [0]
+
+    def finished(_result) -> None:
+        done[0] += 1
         if progress:
-            progress(len(done), len(planned))
+            progress(done[0], len(planned))
 
-    return run_jobs(_run, planned, {"kb": kb}, workers, loader, finished, chunksize=4)
+    return run_jobs(function, planned, {"kb": kb}, workers, loader, finished, chunksize=chunksize)
 
 
 def catalogue_trials(results: list[ExploredTrial], when: str | None = None) -> list[Trial]:
     """The labelled trials for the catalogue (unstable simulations are not knowledge: left out)."""
     when = when or datetime.now(timezone.utc).isoformat(timespec="seconds")
     return [result.trial(when) for result in results if result.label.score is not None]
+
+
+# --- delivery: the whole strategy, with each receiver ------------------------------------------
+
+@dataclass(frozen=True)
+class PlannedDelivery:
+    """One whole strategy to execute on an Appendix A scene played with a receiver."""
+
+    index: int
+    scene_id: int                   # the Appendix A scene: its configuration and approach
+    scene: Scene                    # that configuration with the receiver
+    steps: tuple                    # the 8 (typed) values
+    number: int                     # 1 .. trials
+    seed: int
+
+
+@dataclass(frozen=True)
+class ExploredDelivery:
+    """A planned delivery and what physics did with it."""
+
+    plan: PlannedDelivery
+    final: str                      # sim_check.execute.verdict's outcome
+    detail: str
+    failed_step: int | None
+    step_details: tuple[str, ...]
+    simulated_seconds: float
+    wall_seconds: float
+
+    def labels(self) -> dict[int, Label]:
+        """S of each delivery step the execution reached (none when the simulation became unstable)."""
+        if self.final == "unstable":
+            return {}
+        labels = {}
+        for step in DELIVERY_STEPS:
+            if self.failed_step is not None and step > self.failed_step:
+                break
+            if step == self.failed_step:
+                why = self.step_details[step - 1] if step <= len(self.step_details) else self.detail
+                labels[step] = Label(0, f"step {step} failed: {why}")
+            else:
+                labels[step] = Label(2, f"step {step} done; the object {self.final} ({self.detail})")
+        return labels
+
+    def trials(self, when: str) -> list[Trial]:
+        """One catalogued trial per labelled step, as a training trial has it (the other values
+        are in the note)."""
+        plan = self.plan
+        trials = []
+        for step, label in self.labels().items():
+            steps = [UNTRIED] * 8
+            steps[step - 1] = str(plan.steps[step - 1])
+            companions = ", ".join(str(v) for n, v in enumerate(plan.steps, start=1) if n != step)
+            trials.append(Trial(plan.scene, tuple(steps), "score", "simulation", score=label.score, time=when,
+                                note=f"simulation, delivery: {label.why}; with {companions}; Appendix A scene "
+                                     f"{plan.scene_id} to {plan.scene.receiver}; trial {plan.number}; seed {plan.seed}"))
+        return trials
+
+
+def covering_strategies(strategies: list) -> list:
+    """The fewest strategies, taken in the order given, that between them try every value of the
+    delivery steps at least once (greedy: a strategy is kept when it brings a value not yet tried)."""
+    tried: set[tuple[int, str]] = set()
+    kept = []
+    for strategy in strategies:
+        values = {(n, str(strategy.value(n).value)) for n in DELIVERY_STEPS}
+        if values - tried:
+            kept.append(strategy)
+            tried |= values
+    return kept
+
+
+def plan_deliveries(reasoner, seed: int = 0, scene_ids: set[int] | None = None, order=None) -> list[PlannedDelivery]:
+    """Every delivery trial, in catalogue order (Appendix A scene, receiver, strategy, trial).
+    ``order(plan)`` gives the plan's strategies best first (default: the plan's own order)."""
+    physics = load_physics(reasoner.kb.root)
+    receivers = sorted({entry.scene.receiver for entry in derive_catalogue(reasoner, "experiment").scenes})
+    planned: list[PlannedDelivery] = []
+    for entry in derive_catalogue(reasoner, "training").scenes:
+        if scene_ids is not None and entry.id not in scene_ids:
+            continue
+        for receiver in receivers:
+            scene = Scene(entry.scene.object, entry.scene.orientation, entry.scene.support, receiver=receiver)
+            result = plan_scene(reasoner, scene)
+            strategies = order(result) if order else result.strategies
+            approached = ([s for s in strategies if s.value(1).value == Approach(entry.scene.approach)]
+                          # an object that looks the same from every side is approached from any direction
+                          or [s for s in strategies if s.value(1).value == Approach("any")])
+            for strategy in covering_strategies(approached):
+                values = tuple(step.value for step in strategy.steps)
+                terms = "|".join(map(str, values))
+                for number in range(1, physics["training"]["trials"] + 1):
+                    trial_seed = zlib.crc32(f"{seed}|delivery|{entry.id}|{receiver}|{terms}|{number}".encode())
+                    planned.append(PlannedDelivery(len(planned), entry.id, scene, values, number, trial_seed))
+    return planned
+
+
+def _run_delivery(state: dict, planned: PlannedDelivery) -> ExploredDelivery:
+    from .simulate import simulate
+
+    outcome = simulate(state["kb"], planned.scene, planned.steps, seed=planned.seed, noisy=True)
+    return ExploredDelivery(planned, outcome.final, outcome.detail, outcome.failed_step,
+                            tuple(step.detail for step in outcome.steps), outcome.simulated_seconds, outcome.wall_seconds)
+
+
+def explore_deliveries(kb, planned: list[PlannedDelivery], workers: int = 1, loader: Loader | None = None,
+                       progress=None) -> list[ExploredDelivery]:
+    """Run the planned deliveries (as :func:`explore` runs pick-ups); results in plan order."""
+    return _run_all(_run_delivery, kb, planned, workers, loader, progress, chunksize=2)
+
+
+def delivery_trials(results: list[ExploredDelivery], when: str | None = None) -> list[Trial]:
+    """The labelled delivery trials for the catalogue."""
+    when = when or datetime.now(timezone.utc).isoformat(timespec="seconds")
+    return [trial for result in results for trial in result.trials(when)]

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from engine.catalogue import derive_catalogue
-from engine.ranking import network_tables, rank, strategy_terms
+from engine.ranking import network_tables, probability_text, rank, strategy_terms
 from engine.strategies import plan as plan_scene
 from engine.trials import Attempt
 
@@ -172,7 +172,7 @@ def moved_strategies(reasoner, store, before_tables: dict, histories: dict, runs
                 counts = executions.get(terms, {})
                 tried = ", ".join(f"{counts[k]} {k.replace('_', ' ')}" for k in ("success", "poor_strategy", "sensor_error")
                                   if counts.get(k))
-                why = f"probability of success {then.probability:.3f} → {now.probability:.3f}" \
+                why = f"probability of success {probability_text(then.probability)} → {probability_text(now.probability)}" \
                       + (f"; executed here: {tried}" if tried else "") + ("; unfit for the scene" if now.unfit else "")
                 moved.append(Moved(run.id, terms, then.rank, now.rank, why))
     return moved

@@ -10,7 +10,7 @@ import pytest
 
 from engine.comparison import compare_rankings, kendall_tau
 from engine.ranking import network_tables
-from engine.training import dataset_path
+from engine.training import dataset_path, simulated_trials_shipped
 from engine.trials import UNTRIED, TrialStore, read_csv
 from engine.answers import parse_step
 from engine.scenes import Scene
@@ -34,8 +34,14 @@ def test_every_value_the_label_rules_try_is_tried_three_times(planned):
     tried = sorted(key(p.scene, p.step, str(p.value)) for p in planned)
     shipped = sorted((*t.scene.where(), n, v)
                      for t in authored for n, v in enumerate(t.steps, start=1) if v != UNTRIED)
-    assert tried == shipped and len(planned) == 1296
+    restating = sorted(key(p.scene, p.step, str(p.value)) for p in planned if p.rule.startswith("training(ruled_out)"))
+    # physics tries what the authored trials have and the values a criterion rejects (no trial authored for them)
+    assert tried == sorted(shipped + restating) and len(planned) == 1296 and len(restating) == 597
     assert len({p.seed for p in planned}) == len(planned)  # each trial its own noise
+    # every repertoire grasp is tried on each scene (close fingers ends a power grab)
+    repertoire = {"push_and_collect", "bimanual_power_grab", "unimanual_power_grab"}
+    for scene in {p.scene for p in planned}:
+        assert {str(p.value).split("(")[1].split(",")[0] for p in planned if p.scene == scene and p.step == 3} == repertoire
 
 
 def test_the_trained_value_is_executed_with_companions_of_the_same_hands(planned):
@@ -115,12 +121,21 @@ def test_manip_train_sim_catalogues_the_trials_and_learns_from_them(run, tmp_pat
     assert code == 0, err
     record = json.loads(out)
     sim = record["simulation"]
-    assert sim["scenes"] == 1 and sim["trials"] == 36 and sim["catalogued"] + sim["unstable"] == 36
-    assert sum(sim["by_score"].values()) == sim["catalogued"] and "self-exploration" in err  # the progress bar
+    assert sim["scenes"] == 1 and sim["trials"] == 36 and sum(sim["by_score"].values()) + sim["unstable"] == 36
+    delivery = sim["delivery"]
+    assert sim["catalogued"] == sum(sim["by_score"].values()) + delivery["trials"] and "self-exploration" in err  # progress
     assert record["by_source"] == {"simulation": sim["catalogued"]} and record["networks"] == 8
+    # the deliveries: scene 20 with each receiver that can take it, every value of steps 1, 5-8 tried
+    # (the bin takes no flat plate: it has no feasible strategy there)
+    assert {r["receiver"] for r in delivery["results"]} == {"human", "xylo"} and delivery["trials"] > 0
+    for result in delivery["results"]:
+        labelled = [int(step) for step in result["labels"]]
+        assert labelled == [n for n in (1, 5, 6, 7, 8) if result["failed_step"] is None or n <= result["failed_step"]] \
+            or result["final"] == "unstable"
+        assert all(score == (0 if int(step) == result["failed_step"] else 2) for step, score in result["labels"].items())
     # agreement with the label rules, by rule: every labelled trial counted once, under its rule
     by_rule = sim["by_label_rule"]
-    assert sum(c["trials"] for c in by_rule.values()) == sim["catalogued"]
+    assert sum(c["trials"] for c in by_rule.values()) == sum(sim["by_score"].values())
     assert sum(c["agree"] for c in by_rule.values()) == sim["agree_with_label_rules"]
     assert all(sum(c["physics_S"].values()) == c["trials"] for c in by_rule.values())
     ruled_out = {r["label_rule"] for r in sim["results"] if r["label_rules"] == 0}
@@ -132,6 +147,8 @@ def test_manip_train_sim_catalogues_the_trials_and_learns_from_them(run, tmp_pat
         store.close()
     assert len(trials) == sim["catalogued"] and {t.source for t in trials} == {"simulation"}
     assert all(sum(v != UNTRIED for v in t.steps) == 1 for t in trials)
+    delivered = [t for t in trials if t.scene.receiver is not None]
+    assert len(delivered) == delivery["trials"] and all(t.steps[1:4] == (UNTRIED,) * 3 for t in delivered)
     assert {(t.steps[3], t.score) for t in trials if t.steps[3] == "retract(bimanual_retract_downward)"} == \
         {("retract(bimanual_retract_downward)", 0)}
 
@@ -139,7 +156,8 @@ def test_manip_train_sim_catalogues_the_trials_and_learns_from_them(run, tmp_pat
 def test_manip_train_text_and_bad_input(run, tmp_path, catalogue):
     code, out, err = run("train", "--db", catalogue)
     assert code == 0, err
-    assert "networks learned from 1296 catalogued trials" in out and "training 1296" in out
+    # the shipped catalogue: authored and simulated trials
+    assert f"(simulation {len(simulated_trials_shipped(KB))}, training {len(read_csv(dataset_path(KB)))})" in out
     code, _, err = run("train", "--sim", "--simulation-only", "--db", catalogue)
     assert code == 2 and "--simulation-only makes a new catalogue" in err and "exists" in err
     code, _, err = run("train", "--sim", "--scenes", "999", "--db", tmp_path / "x.sqlite3")
@@ -148,6 +166,10 @@ def test_manip_train_text_and_bad_input(run, tmp_path, catalogue):
     assert code == 2 and "--workers must be at least 1" in err
     code, _, err = run("train", "--sim", "--scenes", "2O", "--db", tmp_path / "z.sqlite3")
     assert code == 2 and "--scenes must be catalogue ids" in err
+    code, _, err = run("train", "--ship", "--db", tmp_path / "w.sqlite3")
+    assert code == 2 and "give --sim too" in err
+    code, _, err = run("train", "--sim", "--ship", "--scenes", "20", "--db", tmp_path / "v.sqlite3")
+    assert code == 2 and "drop --scenes" in err
 
 
 def test_kendall_tau():

@@ -38,13 +38,17 @@ def test_a_bad_structure_is_refused(kb_copy):
 def test_scene_factors_come_from_the_asp_layer(reasoner):
     box = scene_factors(reasoner, Scene("box_with_handles", "flat", "table", receiver="human"))
     assert box == {"shape": "other", "round": "yes", "handles": "yes", "flexible": "no", "orientation": "flat",
-                   "support": "surface", "receiver": "human"}
+                   "posture": "lying", "support": "surface", "receiver": "human"}
+    standing = scene_factors(reasoner, Scene("cylinder", "upright", "floor", approach="front"))
+    assert standing["posture"] == "standing"  # 48 in tall on its 6 in end
     ball = scene_factors(reasoner, Scene("foam_ball", "flat", "post", approach="front"))  # a training scene: no receiver
     assert ball["shape"] == "sphere" and ball["support"] == "pedestal" and ball["receiver"] == "none"
 
 
 def _trial(steps, score, obj="box", support="floor"):
-    return Trial(Scene(obj, "flat", support, approach="front"), steps, "score", "training", score=score)
+    """A training trial: what a training scene tries of ``steps`` (the pick-up, steps 2-4)."""
+    tried = tuple(value if n in (2, 3, 4) else "-" for n, value in enumerate(steps, start=1))
+    return Trial(Scene(obj, "flat", support, approach="front"), tried, "score", "training", score=score)
 
 
 def test_learned_success_table_matches_hand_counted_bdeu_frequencies(reasoner, tmp_path):

@@ -5,6 +5,8 @@ from __future__ import annotations
 import csv
 import io
 import json
+import math
+import re
 import subprocess
 import sys
 from collections import Counter
@@ -14,7 +16,10 @@ import pytest
 from engine.protocol import retry_pending
 from engine.ranking import network_tables, rank_plan, strategy_terms
 from engine.strategies import plan, resolve_scene
-from engine.training import TRIALS_PER_SET, author_trials, dataset_path, open_catalogue
+from engine.answers import read_training_labels
+from engine.catalogue import derive_catalogue
+from engine.training import (TRIALS_PER_SET, author_trials, dataset_path, open_catalogue, physics_digest,
+                             shipped_trials, simulated_manifest, simulated_trials_shipped)
 from engine.trials import UNTRIED, TrialStore, read_csv, write_csv
 
 from conftest import KB, ROOT, read_csv as read_reference
@@ -49,28 +54,65 @@ def test_training_covers_every_appendix_a_scene_and_tried_value_three_times(auth
         label = trial.note.split(";")[0]
         assert reasoner.kb.label(label) is not None, label  # provenance: a labelled rule with its text
         assert trial.source == "training" and trial.outcome == "score"
-    # every repertoire grasp and retraction is tried on each scene (close fingers ends a power grab)
-    repertoire = {"push_and_collect", "bimanual_power_grab", "unimanual_power_grab"}
-    for scene in {t.scene for t in authored}:
-        grasps = {t.steps[2].split("(")[1].split(",")[0] for t in authored if t.scene == scene and t.steps[2] != UNTRIED}
-        assert grasps == repertoire, scene
+        assert label != "training(ruled_out)"               # no authored label only restates a rejection
 
 
-def test_figure_4_20_box_labels(authored):
+def _box_labels(reasoner) -> dict:
+    scene = next(e.scene for e in derive_catalogue(reasoner, "training").scenes
+                 if e.scene.object == "box" and e.scene.support == "table")
+    return {str(l.value): l for l in read_training_labels(reasoner.solve(scene.scope())) if l.step == 3}
+
+
+def test_figure_4_20_box_labels(authored, reasoner):
     box = {t.steps[2]: t.score for t in authored if t.scene.object == "box" and t.scene.support == "table" and t.steps[2] != UNTRIED}
-    assert box["grasp(unimanual_power_grab,part(body),1)"] == 0   # (a) one hand cannot pick it up
     assert box["grasp(bimanual_power_grab,top,2)"] == 1           # (b) two hands, few contact points
     assert box["grasp(bimanual_power_grab,lateral(any),2)"] == 2  # (c) two hands, more contact
+    # (a) one hand cannot pick it up: the label rules expect S = 0, as criterion(grasp_capacity)
+    # already says; no trial is authored with it (physics tries it, test_exploration.py)
+    one_hand = _box_labels(reasoner)["grasp(unimanual_power_grab,part(body),1)"]
+    assert (one_hand.score, one_hand.label, one_hand.authored) == (0, "training(ruled_out)", False)
+    assert "grasp(unimanual_power_grab,part(body),1)" not in box
+
+
+def test_the_shipped_simulated_trials_come_from_the_physics_as_it_is(kb_copy):
+    manifest = simulated_manifest(KB)
+    assert manifest is not None, "no shipped simulated trials: run `manip train --sim --ship`"
+    assert manifest["physics_sha256"] == physics_digest(KB), \
+        "kb/sim/physics.yaml changed since the shipped simulated trials: run `manip train --sim --ship`"
+    trials = simulated_trials_shipped(KB)
+    assert len(trials) == manifest["trials"] == manifest["pick_up_trials"] + manifest["delivery_trials"]
+    assert all(t.source == "simulation" and t.outcome == "score" and re.search(r"; seed \d+$", t.note) for t in trials)
+    assert {n for t in trials for n, v in enumerate(t.steps, start=1) if v != UNTRIED} == set(range(1, 9))  # every step
+    deliveries = [t for t in trials if t.scene.receiver is not None]
+    assert len(deliveries) == manifest["delivery_trials"] and {t.scene.receiver for t in deliveries} == {"human", "xylo", "bin"}
+    assert {t.scene.object for t in deliveries} <= {t.scene.object for t in read_csv(dataset_path(KB))}  # training objects
+    physics = kb_copy / "sim" / "physics.yaml"
+    physics.write_text(physics.read_text() + "\n# an edit\n")
+    assert physics_digest(kb_copy) != manifest["physics_sha256"]       # what this test then catches
+
+
+def test_no_experiment_rank_1_strategy_has_a_step_without_trials(reasoner, catalogue):
+    store = TrialStore(catalogue)
+    tables = network_tables(reasoner, store)
+    ranked_scenes = 0
+    for entry in derive_catalogue(reasoner, "experiment").scenes:
+        result = plan(reasoner, entry.scene)
+        if not result.strategies:
+            continue
+        best = rank_plan(reasoner, result, store, tables)[0]
+        assert best.untrained_steps == [] and min(best.step_trials) > 0, (entry.id, best.step_trials)
+        ranked_scenes += 1
+    assert ranked_scenes == 33
 
 
 def test_a_new_catalogue_starts_with_the_training_data_once(tmp_path):
     path = tmp_path / "trials.sqlite3"
     store = open_catalogue(KB, path)
-    assert store.created and store.count() == len(read_csv(dataset_path(KB)))
+    assert store.created and store.count() == len(shipped_trials(KB)) > len(read_csv(dataset_path(KB)))
     store.record_all([])
     store.close()
     again = open_catalogue(KB, path)
-    assert not again.created and again.count() == len(read_csv(dataset_path(KB)))
+    assert not again.created and again.count() == len(shipped_trials(KB))
     again.close()
     assert TrialStore(tmp_path / "plain.sqlite3").count() == 0  # the library's store is not seeded
 
@@ -253,11 +295,35 @@ def test_console_driven_through_standard_input(catalogue):
     assert len(recorded) == len(attempts) and all("console" in t.note for t in recorded)
 
 
+def test_plan_probability_is_over_the_steps_with_evidence_and_names_the_others(run, catalogue):
+    scene = ["--object", "box_with_handles", "--orientation", "flat", "--support", "table", "--receiver", "human"]
+    records = json.loads(run("plan", *scene, "--db", catalogue, "--json")[1])
+    for r in records:
+        assert len(r["step_trials"]) == len(r["step_probabilities"]) == 8
+        without = [n for n, count in enumerate(r["step_trials"], start=1) if count == 0]
+        assert r["untrained_steps"] == without
+        assert all((p is None) == (n in without) for n, p in enumerate(r["step_probabilities"], start=1))
+        informed = [p for p in r["step_probabilities"] if p is not None]
+        assert r["probability"] == pytest.approx(math.prod(informed), abs=1e-5)   # no 0.5 multiplied in
+        assert r["ranking_probability"] == pytest.approx(r["probability"] * 0.5 ** len(without), abs=1e-5)
+    code, out, err = run("plan", *scene, "--db", catalogue)
+    assert code == 0, err
+    header = next(line for line in out.splitlines() if line.startswith("rank "))
+    assert header.split() == ["rank", "P", "trials", "at", "steps", "1-8", "no", "evidence", "strategy", "why"]
+    rows = [line for line in out.splitlines() if re.match(r"^\d+ ", line)]
+    assert len(rows) == len(records) and "MANIPULATION SEQUENCE" not in out      # one line per strategy
+    first = rows[0].split()
+    assert first[:3] == ["1", f"{records[0]['probability']:.3f}", "/".join(map(str, records[0]["step_trials"]))]
+    assert records[0]["reason"][:40] in rows[0]
+    detail = run("plan", *scene, "--db", catalogue, "--detail")[1]
+    assert detail.count("MANIPULATION SEQUENCE") == len(records) and "trials behind steps 1-8" in detail
+
+
 def test_plan_shows_rank_probability_and_reason(run, catalogue):
     scene = ["--object", "ring_on_rope", "--orientation", "upright", "--support", "hang", "--receiver", "xylo"]
     code, out, err = run("plan", *scene, "--db", catalogue, "--top", "2")
     assert code == 0, err
-    assert "rank 1, probability of success" in out and "by tie(delivery_extension)" in out and "more (drop --top" in out
+    assert "rank 1, probability of success" in out and "by tie(front_approach)" in out and "more (drop --top" in out
     assert len(json.loads(run("plan", *scene, "--db", catalogue, "--top", "2", "--json")[1])) == 2   # --top limits --json too
     code, out, err = run("plan", *scene, "--db", catalogue, "--top", "0")
     assert code == 2 and "--top must be at least 1" in err and not out

@@ -123,7 +123,7 @@ def test_plan_cli_text_and_json(run):
     assert all(set(step) >= {"step", "value"} for s in strategies for step in s["steps"])
     assert strategies[0]["handoff"][0].startswith("Look toward the human's face")
     code, out, _ = run("plan", "--object", "box_with_handles", "--support", "table", "--orientation", "flat",
-                       "--receiver", "human", "--human-attentive", "no")
+                       "--receiver", "human", "--human-attentive", "no", "--detail")
     assert 'Say "Here you go!"' in out and "MANIPULATION SEQUENCE" in out
     code, out, _ = run("plan", "--object", "box_with_handles", "--support", "hang", "--orientation", "flat", "--receiver", "xylo")
     assert code == 0 and "impossible at step 7" in out

@@ -14,7 +14,7 @@ import pytest
 
 from engine.errors import KBError
 from engine.scenes import Scene
-from engine.trials import Trial, TrialStore, read_csv, write_csv
+from engine.trials import UNTRIED, Trial, TrialStore, read_csv, trains_without_receiver, write_csv
 
 ROOT = Path(__file__).resolve().parents[1]
 STEPS = ("approach(front)", "extend(forward,2)", "grasp(bimanual_power_grab,lateral(front),2)",
@@ -22,10 +22,16 @@ STEPS = ("approach(front)", "extend(forward,2)", "grasp(bimanual_power_grab,late
          "retract(bimanual_outward_retract)")
 
 
+#: What a training scene's trial tries: the pick-up (its approach is the scene's; no receiver).
+PICK_UP = (UNTRIED, *STEPS[1:4], *(UNTRIED,) * 4)
+
+
 def _trial(score: int | None = 2, factor: str = "front", **changes) -> Trial:
-    fields = dict(steps=STEPS, outcome="score", source="training", score=score, time="2011-06-01T10:00:00")
+    fields = dict(steps=PICK_UP if changes.get("outcome", "score") == "score" else STEPS, outcome="score",
+                  source="training", score=score, time="2011-06-01T10:00:00")
     fields.update(changes)
-    return Trial(Scene.keyed("box", "flat", "floor", factor, training=fields["outcome"] == "score"), **fields)
+    return Trial(Scene.keyed("box", "flat", "floor", factor, training=trains_without_receiver(fields["outcome"], fields["steps"])),
+                 **fields)
 
 
 def test_record_and_read_back(tmp_path):
@@ -53,7 +59,10 @@ def test_invalid_trials_are_refused_and_imports_are_all_or_nothing(tmp_path):
 
 
 def test_csv_round_trip_and_bad_rows(tmp_path, run):
-    trials = [_trial(0), _trial(None, outcome="success", source="simulation", factor="human", note="simulated")]
+    delivery = (UNTRIED,) * 5 + (STEPS[5], UNTRIED, UNTRIED)     # a scored delivery step: played with a receiver
+    trials = [_trial(0), _trial(None, outcome="success", source="simulation", factor="human", note="simulated"),
+              _trial(2, factor="bin", steps=delivery, source="simulation")]
+    assert [t.scene.training for t in trials] == [True, False, False]
     buffer = io.StringIO()
     write_csv(trials, buffer)
     path = tmp_path / "trials.csv"
@@ -62,7 +71,7 @@ def test_csv_round_trip_and_bad_rows(tmp_path, run):
     db = tmp_path / "t.sqlite3"
     TrialStore(db).close()  # an empty catalogue (a new one from the CLI starts with the training data)
     code, out, err = run("trials", "import", path, "--db", db)
-    assert code == 0 and "imported 2 trials" in out, err
+    assert code == 0 and "imported 3 trials" in out, err
     code, out, _ = run("trials", "export", "--db", db)
     assert out == buffer.getvalue()
     bad = tmp_path / "bad.csv"
@@ -73,7 +82,17 @@ def test_csv_round_trip_and_bad_rows(tmp_path, run):
     worded.write_text(buffer.getvalue().replace("grasp(bimanual_power_grab,lateral(front),2)", "Bimanual Smash", 2))
     code, _, err = run("trials", "import", worded, "--db", db)
     assert code == 2 and f"{worded}:2: field 'step3': a step value is a term" in err
-    assert TrialStore(db).count() == 2
+    assert TrialStore(db).count() == 3
+
+
+def test_a_trial_whose_steps_do_not_fit_its_scene_is_refused(tmp_path):
+    store = TrialStore(tmp_path / "t.sqlite3")
+    training = Scene("box", "flat", "floor", approach="front")
+    with pytest.raises(KBError, match=r"a training scene \(an approach, no receiver\) tries only the pick-up steps"):
+        store.record(Trial(training, STEPS, "score", "training", score=2))      # a delivery step without a receiver
+    with pytest.raises(KBError, match="a scene with a receiver is executed, or scored on step 1 or 5-8"):
+        store.record(Trial(Scene("box", "flat", "floor", receiver="bin"), PICK_UP, "score", "simulation", score=2))
+    assert store.count() == 0
 
 
 def _python(code: str) -> subprocess.Popen:
@@ -111,7 +130,7 @@ def test_two_processes_recording_at_once_both_land(tmp_path):
         from engine.scenes import Scene
         from engine.trials import Trial, TrialStore
         store = TrialStore({db!r})
-        steps = tuple("step %d" % n for n in range(1, 9))
+        steps = ("-", "step2", "step3", "step4", "-", "-", "-", "-")   # a training trial: the pick-up
         for index in range(40):
             store.record(Trial(Scene("box", "flat", "floor", approach="{who}"), steps, "score", "training", score=index % 3))
     """

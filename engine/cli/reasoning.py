@@ -12,7 +12,7 @@ from ..errors import KBError
 from ..kb import stderr_progress
 from ..pattern import find, parse_pattern
 from ..reasoner import Reasoner
-from ..ranking import RankedStrategy, network_tables, rank_plan
+from ..ranking import RankedStrategy, network_tables, probability_text, rank_plan
 from ..render import derivation_text, plan_table, rejection_dot, scene_words, target_words
 from ..strategies import check_strategy, derivations, plan as plan_scene, step_record, strategy_record
 from .common import impossible_summary, open_store, reason_record, reason_text, scene_from_args, step_names, table
@@ -163,28 +163,13 @@ def cmd_plan(reasoner: Reasoner, args) -> dict:
         lines.append(f"ranked by Constraint 5, the receiver's capabilities, one hand before two and the networks "
                      f"learned from {ranked.trials} catalogued trials (section 4.10.3), then the tie criteria (kb/ranking/ties.lp)")
     shown = ranked.strategies if ranked is not None else plan.strategies
-    for index, item in enumerate(shown[:args.top] if args.top else shown, start=1):
-        strategy = item.strategy if ranked is not None else item
-        head = f"rank {item.rank}" if ranked is not None else f"strategy {index}"
-        if ranked is not None:
-            informed = [n for n in range(1, 9) if n not in item.untrained_steps]
-            head += f", probability of success {item.probability:.3f}"
-            if item.untrained_steps and informed:
-                head += f" ({item.informed_probability:.3f} over the steps trials inform: {', '.join(map(str, informed))})"
-            head += f": {item.reason}"
-        if args.compact:
-            lines.append(f"{index:>3}. " + (f"[{head}] " if ranked is not None else "") + " | ".join(step.text for step in strategy.steps)
-                         + (f" (+{len(strategy.variants)} variant(s))" if strategy.variants else ""))
-            continue
-        lines.append(f"\n{head}")
-        lines.extend(plan_table(strategy, names))
-        for variant in strategy.variants:
-            differs = [f"step {mine.step}: {_step_detail(theirs)}" for mine, theirs in zip(strategy.steps, variant.steps)
-                       if mine.value != theirs.value]
-            lines.append(f"  (the same strategy, a symmetry apart: {'; '.join(differs)})")
-        if ranked is not None and item.untrained_steps:
-            lines.append(f"  (no trial informs steps {', '.join(map(str, item.untrained_steps))} for these values yet: "
-                         "an even chance is assumed there)")
+    listed = shown[:args.top] if args.top else shown
+    if args.compact:
+        lines.extend(_compact_lines(listed, ranked is not None))
+    elif ranked is not None and not (args.detail or args.top):
+        lines.extend(_ranked_summary(listed))
+    else:
+        lines.extend(_detailed_lines(listed, names, ranked is not None))
     if args.top and len(shown) > args.top:
         lines.append(f"\n... {len(shown) - args.top} more (drop --top to see them all)")
     if plan.handoff and plan.strategies:
@@ -197,10 +182,76 @@ def cmd_plan(reasoner: Reasoner, args) -> dict:
     return {"text": "\n".join(lines), "json": records[:args.top] if args.top else records}
 
 
+def _ranked_summary(listed: list[RankedStrategy]) -> list[str]:
+    """The ranked strategies as a short table: one line each with its probability over the
+    steps with evidence, the trials behind each step and why it ranks there."""
+    varying = [n for n in range(1, 9) if len({str(r.strategy.steps[n - 1].value) for r in listed}) > 1]
+    rows = [{"rank": r.rank, "P": probability_text(r.probability),
+             "trials at steps 1-8": "/".join(map(str, r.step_trials)),
+             "no evidence": _step_ranges(r.untrained_steps) or "-",
+             "strategy": " | ".join(f"{n}: {_step_detail(r.strategy.steps[n - 1])}" for n in varying) or "(the only one)",
+             "why": r.reason} for r in listed]
+    lines = ["", table(rows, ["rank", "P", "trials at steps 1-8", "no evidence", "strategy", "why"])]
+    lines.append("\nP: the probability of success over the steps with evidence (no even chance is assumed for a step "
+                 "no trial informs); strategy: the steps whose values differ between the strategies listed; "
+                 "--detail (or --top N) gives each strategy's 8 steps")
+    return lines
+
+
+def _compact_lines(listed: list, ranked: bool) -> list[str]:
+    """One line per strategy with its 8 steps' wording."""
+    lines = []
+    for index, item in enumerate(listed, start=1):
+        strategy = item.strategy if ranked else item
+        head = f"[{_ranked_head(item)}] " if ranked else ""
+        lines.append(f"{index:>3}. {head}" + " | ".join(step.text for step in strategy.steps)
+                     + (f" (+{len(strategy.variants)} variant(s))" if strategy.variants else ""))
+    return lines
+
+
+def _detailed_lines(listed: list, names: dict[int, str], ranked: bool) -> list[str]:
+    """Each strategy as Table 4.1 prints it, with its variants and the steps without evidence."""
+    lines = []
+    for index, item in enumerate(listed, start=1):
+        strategy = item.strategy if ranked else item
+        lines.append(f"\n{_ranked_head(item)}" if ranked else f"\nstrategy {index}")
+        lines.extend(plan_table(strategy, names))
+        for variant in strategy.variants:
+            differs = [f"step {mine.step}: {_step_detail(theirs)}" for mine, theirs in zip(strategy.steps, variant.steps)
+                       if mine.value != theirs.value]
+            lines.append(f"  (the same strategy, a symmetry apart: {'; '.join(differs)})")
+        if ranked:
+            lines.append("  trials behind steps 1-8: " + "/".join(map(str, item.step_trials))
+                         + (f"; no trial informs {_step_ranges(item.untrained_steps, 'step')} for these values yet"
+                            if item.untrained_steps else ""))
+    return lines
+
+
+def _ranked_head(item: RankedStrategy) -> str:
+    """A ranked strategy's heading: rank, probability over the steps with evidence, reason."""
+    over = (f" over steps {_step_ranges([n for n in range(1, 9) if n not in item.untrained_steps])}"
+            if item.untrained_steps and item.probability is not None else "")
+    return f"rank {item.rank}, probability of success {probability_text(item.probability)}{over}: {item.reason}"
+
+
+def _step_ranges(steps: list[int], noun: str = "") -> str:
+    """Steps as runs: [1, 5, 6, 7, 8] -> "1, 5-8" (with ``noun``: "steps 1, 5-8")."""
+    runs: list[list[int]] = []
+    for step in steps:
+        if runs and step == runs[-1][-1] + 1:
+            runs[-1].append(step)
+        else:
+            runs.append([step])
+    text = ", ".join(f"{r[0]}-{r[-1]}" if len(r) > 2 else ", ".join(map(str, r)) for r in runs)
+    if noun and text:
+        return f"{noun}{'s' if len(steps) > 1 else ''} {text}"
+    return text
+
+
 def _step_detail(step) -> str:
     """A step value's wording with its grasp target where it has one."""
     target = getattr(step.value, "target", None)
-    return f"{step.text} at {target}" if target is not None else step.text
+    return f"{step.text} at {target_words(target)}" if target is not None else step.text
 
 
 def _key_record(reasoner: Reasoner, key, texts: dict) -> dict:
@@ -214,11 +265,19 @@ def ranked_record(reasoner: Reasoner, ranked: RankedStrategy, handoff: list[str]
     """A ranked strategy as JSON: its steps, rank, probability and the keys that placed it."""
     texts = ranked.key_texts
     return {**strategy_record(ranked.strategy), "handoff": handoff, "rank": ranked.rank,
-            "probability": round(ranked.probability, 6), "step_probabilities": [round(p, 6) for p in ranked.step_probabilities],
-            "untrained_steps": ranked.untrained_steps, "informed_probability": round(ranked.informed_probability, 6), "reason": ranked.reason, "tied": ranked.tied,
+            "probability": _rounded(ranked.probability), "informed_probability": _rounded(ranked.probability),
+            "ranking_probability": round(ranked.ranking_probability, 6),
+            "step_probabilities": [None if n in ranked.untrained_steps else round(p, 6)
+                                   for n, p in enumerate(ranked.step_probabilities, start=1)],
+            "step_trials": ranked.step_trials, "untrained_steps": ranked.untrained_steps,
+            "reason": ranked.reason, "tied": ranked.tied,
             "keys": [_key_record(reasoner, k, texts) for k in ranked.keys],
             "tie_keys": [_key_record(reasoner, k, texts) for k in ranked.strategy.tie_keys],
             "executions": ranked.history, "unfit": ranked.unfit}
+
+
+def _rounded(probability: float | None) -> float | None:
+    return None if probability is None else round(probability, 6)
 
 
 @dataclass
@@ -255,7 +314,7 @@ def _plan_all(reasoner: Reasoner, args) -> dict:
             records.append({**scene_record(reasoner, catalogue, entry), "feasible": len(plan.strategies),
                             "impossible_step": step, "reasons": labels,
                             "rank1": {"steps": [step_record(st) for st in best.strategy.steps],
-                                      "probability": round(best.probability, 6), "reason": best.reason} if best else None})
+                                      "probability": _rounded(best.probability), "reason": best.reason} if best else None})
     finally:
         if store:
             store.close()
@@ -266,7 +325,7 @@ def _plan_all(reasoner: Reasoner, args) -> dict:
         if not r["rank1"]:
             return str(r["feasible"])
         grasp = r["rank1"]["steps"][2]
-        return f"{r['feasible']}; rank 1 grasps with {grasp['value']} at {target_words(grasp['grasp_target'])} (P {r['rank1']['probability']:.3f})"
+        return f"{r['feasible']}; rank 1 grasps with {grasp['value']} at {target_words(grasp['grasp_target'])} (P {probability_text(r['rank1']['probability'])})"
 
     rows = [{**r, "result": result(r)} for r in records]
     impossible = sum(1 for r in records if not r["feasible"])

@@ -15,7 +15,6 @@ from ..ranking import network_tables
 from ..render import scene_words
 from ..scenes import Scene
 from ..strategies import check_strategy, plan as plan_scene, resolve_scene, step_record
-from ..training import open_catalogue
 from ..trials import TrialStore
 from .common import open_store, scene_from_args, scene_ids, table
 
@@ -257,6 +256,8 @@ def _simcheck_all(reasoner: Reasoner, args) -> dict:
 
 def cmd_train(reasoner: Reasoner, args) -> dict:
     """Learn the networks from the catalogue; with --sim, first catalogue simulated trials."""
+    if args.ship and not args.sim:
+        raise KBError("--ship writes the trials of a self-exploration: give --sim too")
     store = _training_catalogue(reasoner, args)
     payload: dict[str, Any] = {"db": str(store.path), "simulation": None, "comparison": None}
     lines = []
@@ -288,20 +289,44 @@ def _training_catalogue(reasoner: Reasoner, args) -> TrialStore:
 
 
 def _explore(reasoner: Reasoner, args, store: TrialStore) -> tuple[dict, list[str]]:
-    """``--sim``: plan, run and catalogue the self-exploration trials."""
-    from engine.progress import ProgressBar
-    from sim_check.exploration import catalogue_trials, explore, plan_trials
+    """``--sim``: plan, run and catalogue the self-exploration trials: the pick-ups (steps 2-4)
+    and the deliveries of each Appendix A scene to each receiver (steps 1, 5-8); with
+    ``--ship``, also write them as the knowledge base's shipped simulated trials."""
     from sim_check.params import load_physics
 
     ids = scene_ids(args.scenes)
     workers = args.workers if args.workers is not None else load_physics(reasoner.kb.root)["training"]["workers"]
     if workers < 1:
         raise KBError(f"--workers must be at least 1, got {workers}")
+    if args.ship and (ids is not None or args.simulation_only):
+        raise KBError("--ship writes the whole self-exploration into the knowledge base: drop --scenes and --simulation-only")
+    pick_up, pick_up_trials, pick_up_lines = _explore_pick_ups(reasoner, args, ids, workers)
+    delivery, delivery_trials, delivery_lines = _explore_deliveries(reasoner, args, ids, workers)
+    trials = pick_up_trials + delivery_trials
+    added = store.record_all(trials)
+    record = {**pick_up, "catalogued": added, "delivery": delivery, "shipped": None}
+    lines = [*pick_up_lines, *delivery_lines, f"catalogued {added} trials (source simulation) in {store.path}"]
+    if args.ship:
+        from ..training import ship_simulated_trials
+
+        path = ship_simulated_trials(reasoner.kb.root, trials, args.seed, workers,
+                                     {"pick_up_trials": len(pick_up_trials), "delivery_trials": len(delivery_trials)})
+        record["shipped"] = str(path)
+        lines.append(f"wrote the {len(trials)} simulated trials to {display_path(path)} (with the seed and the digest of "
+                     "kb/sim/physics.yaml): new catalogues start with them")
+    return record, lines
+
+
+def _explore_pick_ups(reasoner: Reasoner, args, ids, workers: int) -> tuple[dict, list, list[str]]:
+    """The pick-up trials of the self-exploration (steps 2-4, on the training scenes)."""
+    from engine.progress import ProgressBar
+    from sim_check.exploration import catalogue_trials, explore, plan_trials
+
     planned = plan_trials(reasoner, args.seed, ids)
     if not planned:
         raise KBError(f"--scenes {args.scenes}: no training scene has these ids")
-    results = explore(reasoner.kb, planned, workers, _loader(reasoner, args), progress=ProgressBar("self-exploration"))
-    added = store.record_all(catalogue_trials(results))
+    results = explore(reasoner.kb, planned, workers, _loader(reasoner, args), progress=ProgressBar("self-exploration: pick-ups"))
+    trials = catalogue_trials(results)
     labelled = [r for r in results if r.label.score is not None]
     by_score = {score: sum(1 for r in labelled if r.label.score == score) for score in (0, 1, 2)}
     agree = sum(1 for r in labelled if r.label.score == r.plan.authored)
@@ -318,7 +343,7 @@ def _explore(reasoner: Reasoner, args, store: TrialStore) -> tuple[dict, list[st
         counts["trials"] += 1
         counts["agree"] += r.label.score == r.plan.authored
         counts["physics_S"][str(r.label.score)] += 1
-    record = {"trials": len(results), "catalogued": added, "unstable": len(results) - len(labelled),
+    record = {"trials": len(results), "unstable": len(results) - len(labelled),
               "scenes": len({r.plan.scene_id for r in results}), "by_score": by_score, "agree_with_label_rules": agree,
               "by_step": by_step, "by_label_rule": by_rule, "workers": workers, "seed": args.seed,
               "simulated_seconds": round(simulated, 1), "simulation_wall_seconds": round(wall, 1),
@@ -326,16 +351,52 @@ def _explore(reasoner: Reasoner, args, store: TrialStore) -> tuple[dict, list[st
                            "steps": [str(v) for v in r.plan.steps], "score": r.label.score, "label_rules": r.plan.authored,
                            "label_rule": r.plan.rule,
                            "why": r.label.why, "seed": r.plan.seed} for r in results]}
-    lines = [f"self-exploration: {len(results)} trials on {record['scenes']} training scenes ({workers} workers, seed "
-             f"{args.seed}, perception noise on); S = 0: {by_score[0]}, 1: {by_score[1]}, 2: {by_score[2]}"
+    lines = [f"self-exploration, pick-ups: {len(results)} trials on {record['scenes']} training scenes ({workers} workers, "
+             f"seed {args.seed}, perception noise on); S = 0: {by_score[0]}, 1: {by_score[1]}, 2: {by_score[2]}"
              + (f"; {record['unstable']} unstable simulations left out" if record["unstable"] else ""),
-             f"catalogued {added} trials (source simulation); physics gives the label rules' S in {agree} of "
+             f"physics gives the label rules' S in {agree} of "
              f"{len(labelled)} trials (" + ", ".join(f"step {n}: {v['agree']}/{v['trials']}" for n, v in by_step.items()) + ")",
              "by label rule (the label rules' S: physics's S = 0/1/2, agreeing):",
              *(f"  {rule} (S = {c['label_rules_S']}): {c['physics_S']['0']}/{c['physics_S']['1']}/{c['physics_S']['2']}, "
                f"{c['agree']} of {c['trials']}" for rule, c in by_rule.items()),
              f"simulated {simulated:.0f} s of physics in {wall:.0f} s of the workers' time"]
-    return record, lines
+    return record, trials, lines
+
+
+def _explore_deliveries(reasoner: Reasoner, args, ids, workers: int) -> tuple[dict, list, list[str]]:
+    """The delivery trials of the self-exploration: each Appendix A scene with each receiver,
+    whole strategies ordered by the networks of the authored training data."""
+    from engine.progress import ProgressBar
+    from sim_check.exploration import DELIVERY_STEPS, delivery_trials, explore_deliveries, plan_deliveries
+
+    from ..ranking import rank
+    from ..training import authored_tables
+
+    tables = authored_tables(reasoner)
+    planned = plan_deliveries(reasoner, args.seed, ids, order=lambda plan: [r.strategy for r in rank(reasoner, plan, tables, {})])
+    results = explore_deliveries(reasoner.kb, planned, workers, _loader(reasoner, args),
+                                 progress=ProgressBar("self-exploration: deliveries"))
+    trials = delivery_trials(results)
+    by_step = {step: {"0": 0, "2": 0} for step in DELIVERY_STEPS}
+    for result in results:
+        for step, label in result.labels().items():
+            by_step[step][str(label.score)] += 1
+    delivered = sum(1 for r in results if r.final == "delivered" and r.failed_step is None)
+    unstable = sum(1 for r in results if r.final == "unstable")
+    wall = sum(r.wall_seconds for r in results)
+    record = {"executions": len(results), "strategies": len({(r.plan.scene_id, r.plan.scene.receiver, r.plan.steps) for r in results}),
+              "scenes": len({(r.plan.scene_id, r.plan.scene.receiver) for r in results}), "delivered": delivered,
+              "unstable": unstable, "trials": len(trials), "by_step": {str(k): v for k, v in by_step.items()},
+              "simulation_wall_seconds": round(wall, 1),
+              "results": [{"scene": r.plan.scene_id, "receiver": r.plan.scene.receiver, "trial": r.plan.number,
+                           "steps": [str(v) for v in r.plan.steps], "final": r.final, "failed_step": r.failed_step,
+                           "labels": {str(k): v.score for k, v in r.labels().items()}, "seed": r.plan.seed} for r in results]}
+    lines = [f"self-exploration, deliveries: {len(results)} executions of {record['strategies']} whole strategies on "
+             f"{record['scenes']} Appendix A scenes played with each receiver; {delivered} delivered"
+             + (f", {unstable} unstable simulations left out" if unstable else ""),
+             "S = 0/2 by step: " + ", ".join(f"step {n}: {v['0']}/{v['2']}" for n, v in by_step.items()),
+             f"simulated in {wall:.0f} s of the workers' time"]
+    return record, trials, lines
 
 
 def _loader(reasoner: Reasoner, args):
@@ -347,23 +408,16 @@ def _loader(reasoner: Reasoner, args):
 
 
 def _compare(reasoner: Reasoner, tables) -> tuple[dict, list[str]]:
-    """``--compare``: this catalogue's networks against those of the shipped training data alone."""
-    import tempfile
-    from pathlib import Path
-
+    """``--compare``: this catalogue's networks against those of the authored training data alone."""
     from ..comparison import compare_rankings
+    from ..training import authored_tables
 
-    with tempfile.TemporaryDirectory() as folder:
-        authored = open_catalogue(reasoner.kb.root, Path(folder) / "authored.sqlite3")
-        try:
-            reference = network_tables(reasoner, authored)
-        finally:
-            authored.close()
+    reference = authored_tables(reasoner)
     compared = compare_rankings(reasoner, reference, tables)
     same = sum(1 for c in compared if c.same_rank_1)
     taus = [c.kendall_tau for c in compared if c.kendall_tau is not None]
     mean_tau = sum(taus) / len(taus) if taus else None
-    lines = [f"rankings of the {len(compared)} feasible experiment scenes, these networks against the shipped training "
+    lines = [f"rankings of the {len(compared)} feasible experiment scenes, these networks against the authored training "
              f"data's: rank-1 the same in {same}, mean Kendall tau "
              + (f"{mean_tau:.2f}" if mean_tau is not None else "-")]
     for c in compared:

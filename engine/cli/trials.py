@@ -13,7 +13,7 @@ from ..ranking import network_tables, rank_plan, strategy_terms
 from ..render import scene_words
 from ..strategies import plan as plan_scene
 from ..training import author_trials, dataset_path, shipped_trials
-from ..trials import read_csv as read_trials_csv, write_csv as write_trials_csv
+from ..trials import read_csv as read_trials_csv, write_csv as write_trials_csv, write_csv_file
 from .common import open_store, scene_from_args
 
 
@@ -92,8 +92,7 @@ def _author(reasoner: Reasoner, args) -> dict:
     """Write the training dataset the label rules give (``manip trials author``)."""
     trials = author_trials(reasoner)
     path = args.file or dataset_path(reasoner.kb.root)
-    with open(path, "w", newline="", encoding="utf-8") as handle:
-        write_trials_csv(trials, handle)
+    write_csv_file(path, trials)
     by_score = {score: sum(1 for t in trials if t.score == score) for score in (0, 1, 2)}
     scenes = len({t.scene for t in trials})
     return {"text": f"wrote {len(trials)} training trials ({scenes} scenes; S = 0: {by_score[0]}, 1: {by_score[1]}, "

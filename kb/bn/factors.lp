@@ -16,6 +16,11 @@ bn_factor(handles, no)  :- bn_config(O, _, _), not has_handles(O).
 bn_factor(flexible, yes) :- bn_config(O, _, _), flexible(O).
 bn_factor(flexible, no)  :- bn_config(O, _, _), rigid(O).
 bn_factor(orientation, Or) :- bn_config(_, Or, _).
+% Standing (taller than it is long and wide) or lying, from the geometry: what the approach and
+% the reach to the object meet, whatever the orientation is called (the experiment's upside-down
+% half cylinder lies as the flat one does; no training object is upside down).
+bn_factor(posture, standing) :- bn_config(O, Or, _), geom_dimensions(O, Or, X, Y, Z), Z > X, Z > Y.
+bn_factor(posture, lying) :- bn_config(O, Or, _), not bn_factor(posture, standing).
 support_kind(S, hanging)  :- hanging(S).
 support_kind(S, pedestal) :- pedestal(S).
 support_kind(S, surface)  :- surface(S), not pedestal(S).
@@ -26,6 +31,7 @@ bn_factor(receiver, none) :- bn_config(_, _, _), not scoped(receiver).
 bn_domain(shape, (sphere; box; polygon_2d; cylinder; other)).
 bn_domain((round; handles; flexible), (yes; no)).
 bn_domain(orientation, Or) :- orientation(Or).
+bn_domain(posture, (standing; lying)).
 bn_domain(support, (hanging; pedestal; surface)).
 bn_domain(receiver, (robot; human; receptacle; none)).
 

@@ -4,17 +4,20 @@
 # kb/bn/factors.lp. Edges are knowledge: what influences what. The grasp's `value` is its
 # maneuver and `target` the kind of feature the hands hold (kb/bn/factors.lp), so what is
 # learned on one object carries over to others with the same features (section 4.1). The
-# grasp network conditions on `round` rather than `shape`: the experiment objects' shapes
+# networks of the approach (1), the grasp (3) and the release (7) condition on `round` rather
+# than `shape`: the experiment objects' shapes
 # (half cylinder, box with handles, balls on rope) are none of the training ones, while their
 # roundness and the kinds of feature held are, so a full table over `shape` would leave every
-# experiment grasp with the uninformed prior (docs/decisions.md).
+# experiment grasp, approach and release with the uninformed prior; for the same reason the
+# approach and the reach to the object (1, 2) condition on the `posture` the geometry gives
+# (standing or lying), not on the orientation's name (docs/decisions.md).
 kind: networks
 networks:
-  - {step: 1, name: approach_object, edges: [[value, success], [shape, success], [orientation, success]]}
-  - {step: 2, name: extend_to_object, edges: [[value, success], [support, success], [orientation, success]]}
+  - {step: 1, name: approach_object, edges: [[value, success], [round, success], [posture, success]]}
+  - {step: 2, name: extend_to_object, edges: [[value, success], [support, success], [posture, success]]}
   - {step: 3, name: grasp, edges: [[value, success], [target, success], [round, success], [support, success]]}
   - {step: 4, name: retract_with_object, edges: [[value, success], [support, success], [flexible, success]]}
   - {step: 5, name: approach_receiver, edges: [[value, success], [receiver, success]]}
   - {step: 6, name: extend_to_receiver, edges: [[value, success], [receiver, success]]}
-  - {step: 7, name: release, edges: [[value, success], [receiver, success], [shape, success], [flexible, success]]}
+  - {step: 7, name: release, edges: [[value, success], [receiver, success], [round, success]]}
   - {step: 8, name: retract_after_delivery, edges: [[value, success], [receiver, success]]}

@@ -6,9 +6,10 @@
 %   training_label(Step, Value, S, Label)   the label of trying Value at Step in the scene
 %
 % Trained steps are those a training scene has: the extension (2), the grasp (3) and the
-% retraction with the object (4). The delivery steps need a receiver and are learned from
-% executions (`manip feedback`, the experiment, the simulation). `manip trials author`
-% regenerates the dataset from these rules; tests check the shipped file matches them.
+% retraction with the object (4). The approach and the delivery steps need a receiver and are
+% learned from the self-exploration's deliveries and from executions. `manip trials author`
+% regenerates the dataset from these rules (a label that only restates a rejection,
+% restates_rejection/1, gives no trial); tests check the shipped file matches them.
 
 trained_step(2; 3; 4).
 
@@ -22,8 +23,9 @@ training_value(3, V) :- training_scene(_, _, _, _), candidate(3, V), not lateral
 training_value(3, V) :- training_scene(_, _, _, _), lateral_grasp(V, X), training_approach(X).
 tried_ok(N, V) :- training_value(N, V), not rejected(N, V, _, _).
 
-%@ training(ruled_out): A step value that a criterion rejects in the scene fails when tried: S = 0 (Figure 4-20a: one hand cannot pick up the box, as criterion(grasp_capacity) also says).
+%@ training(ruled_out): A step value that a criterion rejects in the scene is expected to fail when tried: S = 0 (Figure 4-20a: one hand cannot pick up the box, as criterion(grasp_capacity) also says). No trial is authored with this label: it would only restate the rejection. The self-exploration tries the value in physics and compares what it finds with this S.
 training_label(N, V, 0, training(ruled_out)) :- training_value(N, V), rejected(N, V, _, _).
+restates_rejection(training(ruled_out)).
 
 %@ training(few_contact_points): Two palms pressing a member thinner than min_press_thickness touch it at few points: possible but likely to fail, S = 1 (Figure 4-20b).
 training_label(3, grasp(M, part(P), 2), 1, training(few_contact_points)) :-
