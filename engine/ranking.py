@@ -7,7 +7,7 @@ The order is lexicographic, most important first:
 2. the preferences of ``kb/ranking/keys.lp`` (the receiver's capabilities, one hand before
    two), each a labelled rule, by their priority;
 3. the probability of success from the eight networks (the success rate S), to the trials'
-   resolution (``ranking.probability_resolution``: closer than that fraction is equal);
+   resolution: a difference one more trial could undo is no difference (:func:`resolution`);
 4. the stated physical criteria of ``kb/ranking/ties.lp`` for strategies S cannot tell apart
    (more contact, the front approach, forward reach, the delivery extension's direction), then
    the probability's difference below the resolution;
@@ -229,7 +229,7 @@ def rank(reasoner: Reasoner, plan: Plan, tables: dict[int, SuccessTable],
         values = {k.priority: k.value for k in r.keys}
         return (r.unfit, r.failures - r.successes if r.unfit else 0, *(values.get(p, 0) for p in priorities))
 
-    level = _probability_levels(ranked, preference, settings["probability_resolution"])
+    level = _probability_levels(ranked, preference)
 
     def key(r: RankedStrategy) -> tuple:
         ties = {k.priority: k.value for k in r.strategy.tie_keys}
@@ -258,19 +258,28 @@ def rank(reasoner: Reasoner, plan: Plan, tables: dict[int, SuccessTable],
     return ranked
 
 
-def _probability_levels(ranked: list[RankedStrategy], preference, resolution: float) -> dict[int, int]:
+def resolution(a: RankedStrategy, b: RankedStrategy) -> float:
+    """The relative difference of probability the trials cannot resolve between two strategies:
+    what one trial more could change at the least-tried of the steps where their values differ,
+    1 / (n + 1) for a column of n trials (1 where one of them has no trial: nothing resolves it)."""
+    differing = [n for n in range(8) if a.strategy.steps[n].value != b.strategy.steps[n].value]
+    if not differing:
+        return 0.0
+    return 1 / (min(min(a.step_trials[n], b.step_trials[n]) for n in differing) + 1)
+
+
+def _probability_levels(ranked: list[RankedStrategy], preference) -> dict[int, int]:
     """Each strategy's level of probability among those equal on the preferences before it:
     from the most probable down, a strategy starts a new level when its probability is below
-    the level's first by more than ``resolution`` of it (differences the trials cannot resolve
-    are no difference)."""
+    the level's first by more than the trials resolve between the two (:func:`resolution`)."""
     levels: dict[int, int] = {}
     ordered = sorted(ranked, key=lambda r: (preference(r), -r.ranking_probability))
-    top, current, previous = 0.0, 0, None
+    first, current, previous = None, 0, None
     for r in ordered:
         if preference(r) != previous:
-            previous, top, current = preference(r), r.ranking_probability, 0
-        elif r.ranking_probability < top * (1 - resolution):
-            top, current = r.ranking_probability, current + 1
+            previous, first, current = preference(r), r, 0
+        elif r.ranking_probability < first.ranking_probability * (1 - resolution(first, r)):
+            first, current = r, current + 1
         levels[id(r)] = current
     return levels
 

@@ -342,7 +342,6 @@ PARAMETERS = {
     "ranking": Field("mapping", required=True, schema={
         "unfit_after_failures": Field("int", required=True),
         "equivalent_sample_size": Field("positive", required=True),
-        "probability_resolution": Field("number", required=True),
         "tie_seed": Field("int", required=True),
     }),
 }

@@ -41,8 +41,4 @@ reasoning:
 ranking:                       # engine/ranking.py (sections 4.10.3-4.10.4)
   unfit_after_failures: 1      # poor-strategy failures recorded in a scene that make a strategy unfit there
   equivalent_sample_size: 5    # BDeu prior strength of the eight networks
-  # Probabilities of success closer than this fraction of the better one are equal on S: the
-  # trials cannot resolve them (one more trial in a column of ~100 moves a step by about 1 %),
-  # and the tie criteria decide (docs/decisions.md, "Every step learned").
-  probability_resolution: 0.01
   tie_seed: 0                  # seed of the random choice between strategies still tied

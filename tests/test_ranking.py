@@ -237,6 +237,23 @@ def test_rank_1_is_the_thesis_strategy_for_every_tie_seed(reasoner, catalogue, m
             assert covered == ({"handle_left", "handle_right"} if THESIS_RANK_1[key] == "both" else set())
 
 
+def test_a_difference_one_trial_could_undo_is_no_difference(reasoner, catalogue):
+    from engine.ranking import resolution
+
+    store = TrialStore(catalogue)
+    ranked = rank_plan(reasoner, plan(reasoner, resolve_scene(reasoner, "cylinder", "upright", "floor", "bin")), store)
+    first, second = ranked[:2]                                        # Table 4.1: upwards, then outwards at step 6
+    differing = [n for n in range(1, 9) if first.strategy.value(n).value != second.strategy.value(n).value]
+    assert differing == [6]
+    thinnest = min(first.step_trials[5], second.step_trials[5])
+    assert resolution(first, second) == pytest.approx(1 / (thinnest + 1)) and thinnest > 0
+    assert abs(first.ranking_probability - second.ranking_probability) < resolution(first, second) * second.ranking_probability
+    assert "within the trials' resolution" in first.reason and "by tie(delivery_extension)" in first.reason
+    third = ranked[2]                                                  # Push and Collect: resolved by the networks
+    assert third.ranking_probability < first.ranking_probability * (1 - resolution(first, third))
+    assert third.reason.startswith("behind rank 2 by the networks")
+
+
 def test_a_strategy_that_keeps_failing_drops_in_rank(reasoner, catalogue, run):
     scene = ["--object", "box_with_handles", "--orientation", "flat", "--support", "table", "--receiver", "human"]
     before = json.loads(run("plan", *scene, "--db", catalogue, "--json")[1])
@@ -295,9 +312,14 @@ def test_console_driven_through_standard_input(catalogue):
     assert len(recorded) == len(attempts) and all("console" in t.note for t in recorded)
 
 
-def test_plan_probability_is_over_the_steps_with_evidence_and_names_the_others(run, catalogue):
+def test_plan_probability_is_over_the_steps_with_evidence_and_names_the_others(run, catalogue, tmp_path):
     scene = ["--object", "box_with_handles", "--orientation", "flat", "--support", "table", "--receiver", "human"]
-    records = json.loads(run("plan", *scene, "--db", catalogue, "--json")[1])
+    authored = tmp_path / "authored.sqlite3"           # the authored trials alone: steps 1 and 5-8 have none
+    TrialStore(authored, seed=lambda: read_csv(dataset_path(KB))).close()
+    records = json.loads(run("plan", *scene, "--db", authored, "--json")[1])
+    assert all(r["untrained_steps"] == [1, 5, 6, 7, 8] for r in records)
+    assert all(r["step_trials"][n - 1] > 0 for r in json.loads(run("plan", *scene, "--db", catalogue, "--json")[1])[:1]
+               for n in range(1, 9))                  # the shipped catalogue: every step of rank 1 has trials
     for r in records:
         assert len(r["step_trials"]) == len(r["step_probabilities"]) == 8
         without = [n for n, count in enumerate(r["step_trials"], start=1) if count == 0]
@@ -306,7 +328,7 @@ def test_plan_probability_is_over_the_steps_with_evidence_and_names_the_others(r
         informed = [p for p in r["step_probabilities"] if p is not None]
         assert r["probability"] == pytest.approx(math.prod(informed), abs=1e-5)   # no 0.5 multiplied in
         assert r["ranking_probability"] == pytest.approx(r["probability"] * 0.5 ** len(without), abs=1e-5)
-    code, out, err = run("plan", *scene, "--db", catalogue)
+    code, out, err = run("plan", *scene, "--db", authored)
     assert code == 0, err
     header = next(line for line in out.splitlines() if line.startswith("rank "))
     assert header.split() == ["rank", "P", "trials", "at", "steps", "1-8", "no", "evidence", "strategy", "why"]
@@ -314,8 +336,8 @@ def test_plan_probability_is_over_the_steps_with_evidence_and_names_the_others(r
     assert len(rows) == len(records) and "MANIPULATION SEQUENCE" not in out      # one line per strategy
     first = rows[0].split()
     assert first[:3] == ["1", f"{records[0]['probability']:.3f}", "/".join(map(str, records[0]["step_trials"]))]
-    assert records[0]["reason"][:40] in rows[0]
-    detail = run("plan", *scene, "--db", catalogue, "--detail")[1]
+    assert records[0]["reason"][:40] in rows[0] and " 1, 5-8 " in rows[0]      # the steps without evidence, named
+    detail = run("plan", *scene, "--db", authored, "--detail")[1]
     assert detail.count("MANIPULATION SEQUENCE") == len(records) and "trials behind steps 1-8" in detail
 
 
@@ -323,7 +345,9 @@ def test_plan_shows_rank_probability_and_reason(run, catalogue):
     scene = ["--object", "ring_on_rope", "--orientation", "upright", "--support", "hang", "--receiver", "xylo"]
     code, out, err = run("plan", *scene, "--db", catalogue, "--top", "2")
     assert code == 0, err
-    assert "rank 1, probability of success" in out and "by tie(front_approach)" in out and "more (drop --top" in out
+    first = json.loads(run("plan", *scene, "--db", catalogue, "--top", "1", "--json")[1])[0]
+    assert re.search(r"by tie\((\w+)\)", first["reason"])        # rank 1 over rank 2: a stated tie criterion
+    assert "rank 1, probability of success" in out and first["reason"] in out and "more (drop --top" in out
     assert len(json.loads(run("plan", *scene, "--db", catalogue, "--top", "2", "--json")[1])) == 2   # --top limits --json too
     code, out, err = run("plan", *scene, "--db", catalogue, "--top", "0")
     assert code == 2 and "--top must be at least 1" in err and not out
