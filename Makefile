@@ -18,6 +18,7 @@ demo: $(STAMP)
 	$(BIN)/manip scenes --set experiment
 	$(BIN)/manip repertoire --agent nexi --explain
 	$(BIN)/manip plan --all --set experiment
+	$(BIN)/manip plan --object cylinder --orientation upright --support floor --receiver bin
 	$(BIN)/manip plan --object ring_on_rope --orientation upright --support hang --receiver xylo --top 2
 	$(BIN)/manip explain --object box_with_handles --orientation flat --support hang --receiver xylo --step 7
 	$(BIN)/manip simcheck --object box_with_handles --orientation flat --support table --receiver human

@@ -481,13 +481,13 @@ class TrainingLabel:
     value: Any
     score: int
     label: str
-    authored: bool = True           # False: the label only restates a rejection (no trial is authored)
+    authored: bool = True           # False: unauthored/1 (it restates a rejection or was fitted: no trial)
 
 
 def read_training_labels(answer: Answer) -> list[TrainingLabel]:
     """The label of every step value a training scene tries, by step and value."""
-    restating = {str(label) for (label,) in answer.rows("restates_rejection", 1)}
-    labels = [TrainingLabel(step, step_value(value), score, str(label), str(label) not in restating)
+    unauthored = {str(label) for (label,) in answer.rows("unauthored", 1)}
+    labels = [TrainingLabel(step, step_value(value), score, str(label), str(label) not in unauthored)
               for step, value, score, label in answer.rows("training_label", 4)]
     return sorted(labels, key=lambda l: (l.step, str(l.value)))
 

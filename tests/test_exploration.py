@@ -34,9 +34,11 @@ def test_every_value_the_label_rules_try_is_tried_three_times(planned):
     tried = sorted(key(p.scene, p.step, str(p.value)) for p in planned)
     shipped = sorted((*t.scene.where(), n, v)
                      for t in authored for n, v in enumerate(t.steps, start=1) if v != UNTRIED)
-    restating = sorted(key(p.scene, p.step, str(p.value)) for p in planned if p.rule.startswith("training(ruled_out)"))
-    # physics tries what the authored trials have and the values a criterion rejects (no trial authored for them)
-    assert tried == sorted(shipped + restating) and len(planned) == 1296 and len(restating) == 597
+    unauthored = ("training(ruled_out)", "training(few_contact_points)", "training(lever_in_one_hand)")
+    restating = sorted(key(p.scene, p.step, str(p.value)) for p in planned if p.rule.startswith(unauthored))
+    # physics tries what the authored trials have and the values of the labels that author no trial
+    # (a rejection restated, a threshold fitted to a table)
+    assert tried == sorted(shipped + restating) and len(planned) == 1296 and len(restating) == 597 + 18 + 12
     assert len({p.seed for p in planned}) == len(planned)  # each trial its own noise
     # every repertoire grasp is tried on each scene (close fingers ends a power grab)
     repertoire = {"push_and_collect", "bimanual_power_grab", "unimanual_power_grab"}
@@ -188,3 +190,21 @@ def test_rankings_compared_with_themselves_are_the_same(reasoner, catalogue):
     compared = compare_rankings(reasoner, tables, tables)
     assert len(compared) == 33 and all(c.same_rank_1 and c.moved == 0 for c in compared)
     assert all(c.kendall_tau in (None, 1.0) for c in compared)
+
+
+def test_the_shipped_deliveries_are_the_ones_the_knowledge_base_plans(reasoner):
+    """The shipped simulated deliveries are what `manip train --sim --ship` plans from this
+    knowledge base (each execution's seed names its scene, receiver, strategy and trial): a
+    change to the rules, the descriptors or the authored trials that changes the plan fails here."""
+    import re
+
+    from engine.ranking import rank
+    from engine.training import authored_tables, simulated_manifest
+    from sim_check.exploration import plan_deliveries
+
+    manifest = simulated_manifest(KB)
+    tables = authored_tables(reasoner)
+    planned = plan_deliveries(reasoner, manifest["seed"], order=lambda p: [r.strategy for r in rank(reasoner, p, tables, {})])
+    shipped = [t for t in simulated_trials_shipped(KB) if t.scene.receiver is not None]
+    seeds = {int(re.search(r"; seed (\d+)$", t.note).group(1)) for t in shipped}
+    assert seeds == {p.seed for p in planned}, "the deliveries the knowledge base plans changed: run `manip train --sim --ship`"

@@ -10,7 +10,9 @@
 # roundness and the kinds of feature held are, so a full table over `shape` would leave every
 # experiment grasp, approach and release with the uninformed prior; for the same reason the
 # approach and the reach to the object (1, 2) condition on the `posture` the geometry gives
-# (standing or lying), not on the orientation's name (docs/decisions.md).
+# (standing or lying), not on the orientation's name; and the release (7) not on `flexible`,
+# since the only training object with a ring to hang on Xylo is the flexible ring on rope
+# (docs/decisions.md).
 kind: networks
 networks:
   - {step: 1, name: approach_object, edges: [[value, success], [round, success], [posture, success]]}
