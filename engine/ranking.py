@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 import os
 import random
 import shutil
@@ -185,10 +186,7 @@ class RankedStrategy:
         """The probability of success over the steps some trial has informed (None: no step
         has evidence). No assumed even chance is multiplied in."""
         informed = [p for step, p in enumerate(self.step_probabilities, start=1) if step not in self.untrained_steps]
-        product = 1.0
-        for p in informed:
-            product *= p
-        return product if informed else None
+        return math.prod(informed) if informed else None
 
 
 def strategy_terms(strategy: Strategy) -> tuple[str, ...]:
@@ -213,9 +211,7 @@ def rank(reasoner: Reasoner, plan: Plan, tables: dict[int, SuccessTable],
         steps = [tables[n].success(nodes[n]) if n in tables else 0.5 for n in range(1, 9)]
         untrained = [n for n in range(1, 9) if n not in tables or not tables[n].seen(nodes[n])]
         behind = [tables[n].trials_behind(nodes[n]) if n in tables else 0 for n in range(1, 9)]
-        probability = 1.0
-        for p in steps:
-            probability *= p
+        probability = math.prod(steps)
         history = executions.get(terms, {"success": 0, "poor_strategy": 0, "sensor_error": 0})
         unfit = history["poor_strategy"] >= settings["unfit_after_failures"] > 0 and history["poor_strategy"] > history["success"]
         ranked.append(RankedStrategy(0, strategy, probability, steps, untrained, behind, strategy.rank_keys,

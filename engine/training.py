@@ -45,7 +45,7 @@ def author_trials(reasoner: Reasoner) -> list[Trial]:
         scene = entry.scene
         for training in read_training_labels(reasoner.solve(scene.scope())):
             if not training.authored:
-                continue  # it would only restate a rejection: physics tries the value instead
+                continue  # unauthored: a restated rejection or a fitted threshold; physics tries the value
             step, score, label = training.step, training.score, training.label
             steps = [UNTRIED] * 8
             steps[step - 1] = str(training.value)

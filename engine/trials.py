@@ -201,9 +201,9 @@ class TrialStore:
 
     def _insert(self, db: sqlite3.Connection, trial: Trial) -> int:
         if trial.scene.training != trains_without_receiver(trial.outcome, trial.steps):
-            raise KBError(f"not a valid trial: {'a training scene (an approach, no receiver)' if trial.scene.training else 'a scene with a receiver'} "
-                          f"{'tries only the pick-up steps 2-4 and is scored' if trial.scene.training else 'is executed, or scored on step 1 or 5-8'}; "
-                          f"got outcome {trial.outcome!r} and steps {list(trial.steps)}")
+            rule = ("a training scene (an approach, no receiver) tries only the pick-up steps 2-4 and is scored"
+                    if trial.scene.training else "a scene with a receiver is executed, or scored on step 1 or 5-8")
+            raise KBError(f"not a valid trial: {rule}; got outcome {trial.outcome!r} and steps {list(trial.steps)}")
         strategy_id = self._strategy_id(db, trial)
         when = trial.time or datetime.now(timezone.utc).isoformat(timespec="seconds")
         try:

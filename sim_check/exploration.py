@@ -85,13 +85,17 @@ class ExploredTrial:
     def trial(self, when: str) -> Trial:
         """The catalogue's trial: only the trained step's value, as a training trial has it."""
         plan = self.plan
-        steps = [UNTRIED] * 8
-        steps[plan.step - 1] = str(plan.value)
-        companions = ", ".join(str(v) for n, v in enumerate(plan.steps, start=1) if n != plan.step)
-        return Trial(plan.scene, tuple(steps),
-                     "score", "simulation", score=self.label.score, time=when,
-                     note=f"simulation: {self.label.why}; with {companions}; Appendix A scene {plan.scene_id}; "
-                          f"trial {plan.number}; seed {plan.seed}")
+        return _scored_step(plan.scene, plan.steps, plan.step, self.label, when, "simulation",
+                            f"Appendix A scene {plan.scene_id}; trial {plan.number}; seed {plan.seed}")
+
+
+def _scored_step(scene: Scene, values: tuple, step: int, label: Label, when: str, kind: str, where: str) -> Trial:
+    """A simulated trial of one step: its value tried, the values it ran with in the note."""
+    steps = [UNTRIED] * 8
+    steps[step - 1] = str(values[step - 1])
+    companions = ", ".join(str(v) for n, v in enumerate(values, start=1) if n != step)
+    return Trial(scene, tuple(steps), "score", "simulation", score=label.score, time=when,
+                 note=f"{kind}: {label.why}; with {companions}; {where}")
 
 
 def _hands(value, hands_of: dict[str, int]) -> int:
@@ -239,15 +243,9 @@ class ExploredDelivery:
         """One catalogued trial per labelled step, as a training trial has it (the other values
         are in the note)."""
         plan = self.plan
-        trials = []
-        for step, label in self.labels().items():
-            steps = [UNTRIED] * 8
-            steps[step - 1] = str(plan.steps[step - 1])
-            companions = ", ".join(str(v) for n, v in enumerate(plan.steps, start=1) if n != step)
-            trials.append(Trial(plan.scene, tuple(steps), "score", "simulation", score=label.score, time=when,
-                                note=f"simulation, delivery: {label.why}; with {companions}; Appendix A scene "
-                                     f"{plan.scene_id} to {plan.scene.receiver}; trial {plan.number}; seed {plan.seed}"))
-        return trials
+        where = f"Appendix A scene {plan.scene_id} to {plan.scene.receiver}; trial {plan.number}; seed {plan.seed}"
+        return [_scored_step(plan.scene, plan.steps, step, label, when, "simulation, delivery", where)
+                for step, label in self.labels().items()]
 
 
 def covering_strategies(strategies: list) -> list:

@@ -187,7 +187,7 @@ def _ranked_summary(listed: list[RankedStrategy]) -> list[str]:
     steps with evidence, the trials behind each step and why it ranks there."""
     varying = [n for n in range(1, 9) if len({str(r.strategy.steps[n - 1].value) for r in listed}) > 1]
     rows = [{"rank": r.rank, "P": probability_text(r.probability),
-             "trials at steps 1-8": "/".join(map(str, r.step_trials)),
+             "trials at steps 1-8": _trials_text(r),
              "no evidence": _step_ranges(r.untrained_steps) or "-",
              "strategy": " | ".join(f"{n}: {_step_detail(r.strategy.steps[n - 1])}" for n in varying) or "(the only one)",
              "why": r.reason} for r in listed]
@@ -221,10 +221,15 @@ def _detailed_lines(listed: list, names: dict[int, str], ranked: bool) -> list[s
                        if mine.value != theirs.value]
             lines.append(f"  (the same strategy, a symmetry apart: {'; '.join(differs)})")
         if ranked:
-            lines.append("  trials behind steps 1-8: " + "/".join(map(str, item.step_trials))
+            lines.append("  trials behind steps 1-8: " + _trials_text(item)
                          + (f"; no trial informs {_step_ranges(item.untrained_steps, 'step')} for these values yet"
                             if item.untrained_steps else ""))
     return lines
+
+
+def _trials_text(item: RankedStrategy) -> str:
+    """The trials behind each of steps 1-8: "24/12/54/84/54/20/43/41"."""
+    return "/".join(map(str, item.step_trials))
 
 
 def _ranked_head(item: RankedStrategy) -> str:
