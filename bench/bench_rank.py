@@ -1,4 +1,4 @@
-"""Benchmarks of issue 4: ranking every experiment scene, a ranked plan from a cold CLI, and
+"""Benchmarks of issues 4 and 13: ranking every experiment scene, a ranked plan from a cold CLI, and
 learning the networks.
 
     .venv/bin/python bench/bench_rank.py [--runs N]
@@ -63,7 +63,7 @@ def main() -> None:
         begin = time.perf_counter()
         count = rank_all(reasoner, store)
         times.append(time.perf_counter() - begin)
-    report(f"plan and rank all 60 experiment scenes in process ({count} strategies, tables cached)", times, 2.0)
+    report(f"plan and rank all 60 experiment scenes in process ({count} strategies, tables cached)", times, 1.0)
 
     plan_args = ["plan", "--object", "box_with_handles", "--orientation", "flat", "--support", "table",
                  "--receiver", "human", "--db", str(db), "--top", "1"]
@@ -72,7 +72,7 @@ def main() -> None:
         begin = time.perf_counter()
         subprocess.run(_manip() + plan_args, check=True, stdout=subprocess.DEVNULL, cwd=ROOT)
         cold.append(time.perf_counter() - begin)
-    report("one ranked `manip plan` from a cold CLI (tables cached)", cold, 2.0)
+    report("one ranked `manip plan` from a cold CLI (tables cached)", cold, 0.5)
     print(f"(catalogue and cache in {folder}; median of {statistics.median(cold):.2f} s)")
 
 

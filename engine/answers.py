@@ -95,12 +95,14 @@ class Answer:
     """
 
     def __init__(self, atoms: list[clingo.Symbol], readable: frozenset[tuple[str, int]] | None = None,
-                 shown_only: bool = False):
+                 shown_only: bool = False, asked: frozenset[tuple[str, int]] | None = None):
         self.atoms = atoms
         self.readable = readable
         self.shown_only = shown_only
+        self.asked = asked  # an answer of these predicates only (Reasoner.solve's ``reading``)
         self._rows: dict[tuple[str, int], list[tuple]] = {}
-        self._by_signature: dict[tuple[str, int], list[clingo.Symbol]] | None = None
+        # each atom with its arguments, by signature: built on the first read, in one pass
+        self._by_signature: dict[tuple[str, int], list[tuple[clingo.Symbol, list[clingo.Symbol]]]] | None = None
 
     def symbols(self, name: str, arity: int) -> list[clingo.Symbol]:
         """The ``name/arity`` atoms themselves."""
@@ -110,18 +112,24 @@ class Answer:
                               "from the answer sets of shown atoms")
             raise KBError(f"the knowledge base never defines {name}/{arity} (in a rule head, #external, #defined or an "
                           "input fact), which the engine reads: a rule file that defined it is missing or misspells it")
-        if self._by_signature is None:  # one pass over the atoms, however many predicates are read
+        if self.asked is not None and (name, arity) not in self.asked:
+            raise ValueError(f"{name}/{arity} read from an answer that holds only {sorted(self.asked)}")
+        return [atom for atom, _ in self._atoms_of(name, arity)]
+
+    def _atoms_of(self, name: str, arity: int) -> list[tuple[clingo.Symbol, list[clingo.Symbol]]]:
+        if self._by_signature is None:  # one pass over the atoms (all functions), however many predicates are read
             self._by_signature = {}
             for atom in self.atoms:
-                if atom.type == clingo.SymbolType.Function:
-                    self._by_signature.setdefault((atom.name, len(atom.arguments)), []).append(atom)
+                arguments = atom.arguments
+                self._by_signature.setdefault((atom.name, len(arguments)), []).append((atom, arguments))
         return self._by_signature.get((name, arity), [])
 
     def rows(self, name: str, arity: int) -> list[tuple]:
         """The arguments of every ``name/arity`` atom, as Python values (converted on demand)."""
         key = (name, arity)
         if key not in self._rows:
-            self._rows[key] = [tuple(to_python(arg) for arg in atom.arguments) for atom in self.symbols(name, arity)]
+            self.symbols(name, arity)  # the check that the knowledge base can hold it
+            self._rows[key] = [tuple(map(to_python, arguments)) for _, arguments in self._atoms_of(name, arity)]
         return self._rows[key]
 
 
@@ -495,6 +503,10 @@ def read_training_labels(answer: Answer) -> list[TrainingLabel]:
 def read_maneuver_hands(answer: Answer) -> dict[str, int]:
     """How many hands each observed maneuver uses (the pilot study's observations)."""
     return {str(maneuver): hands for maneuver, hands in answer.rows("obs_hands", 2)}
+
+
+#: What a scene's network evidence and rank texts read: an answer of these alone is enough.
+SCENE_EVIDENCE = frozenset({("bn_factor", 2), ("bn_target", 2), ("rank_value_text", 3)})
 
 
 def read_network_factors(answer: Answer) -> dict[str, str]:

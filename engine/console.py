@@ -12,14 +12,13 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import TextIO
 
-from .answers import read_step_names
 from .catalogue import derive_catalogue, draw
 from .protocol import attempt_trial, run_protocol
 from .ranking import network_tables, rank_plan, strategy_terms
 from .reasoner import Reasoner
 from .render import plan_table
 from .scenes import Scene
-from .strategies import plan
+from .strategies import plan, step_names
 from .trials import TrialStore
 
 CHOICES = {"s": "success", "success": "success", "e": "sensor-error", "sensor-error": "sensor-error",
@@ -58,7 +57,7 @@ def run_console(reasoner: Reasoner, store: TrialStore, set_name: str, count: int
             say("  impossible: no strategy to try (manip explain says why)")
             continue
         ranked = rank_plan(reasoner, result, store, network_tables(reasoner, store))
-        names = read_step_names(reasoner.solve({"object": s.object}))
+        names = step_names(reasoner, scene)
         def observe(current, retried) -> str:
             say(f"  try rank {current.rank}" + (" again after recalibration" if retried else "") + ":")
             for line in plan_table(current.strategy, names):

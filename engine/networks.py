@@ -16,7 +16,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from .descriptors import read_yaml
-from .answers import Answer, Grasp, parse_step, read_grasp_targets, read_network_domains, read_network_factors
+from .answers import (SCENE_EVIDENCE, Answer, Grasp, parse_step, read_grasp_targets, read_network_domains,
+                      read_network_factors)
 from .reasoner import Reasoner
 from .scenes import Scene
 from .schema import Field, Validator
@@ -73,11 +74,9 @@ def load_structure(root: Path) -> list[NetworkSpec]:
 
 def scene_answer(reasoner: Reasoner, scene: Scene) -> Answer:
     """The answer set of a scene's configuration and receiver (a training scene has none),
-    from which its network evidence is read."""
-    scope = {"object": scene.object, "orientation": scene.orientation, "support": scene.support}
-    if scene.receiver is not None:
-        scope["receiver"] = scene.receiver
-    return reasoner.solve(scope)
+    holding only what its network evidence and rank texts read (``SCENE_EVIDENCE``). Solved on
+    the scene's own scope, so a scene just planned reuses its grounding."""
+    return reasoner.solve(scene.scope(), reading=SCENE_EVIDENCE)
 
 
 def scene_factors(reasoner: Reasoner, scene: Scene, answer: Answer | None = None) -> dict[str, str]:

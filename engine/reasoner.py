@@ -27,8 +27,9 @@ from .solver import Messages, add_statements, ground, interrupts_held, make_cont
 class Reasoner:
     """Solves a loaded knowledge base, optionally restricted to a scene."""
 
-    #: Grounded controls kept (the world's and the most recent objects').
-    CACHED_CONTROLS = 8
+    #: Grounded controls kept, the least recently used dropped first: the world's and enough
+    #: objects' for the built-in knowledge base's nine with room to spare (about 2.6 MB each).
+    CACHED_CONTROLS = 16
 
     def __init__(self, kb: KnowledgeBase, allow_scripts: bool = False):
         self.kb = kb
@@ -58,8 +59,10 @@ class Reasoner:
         with the rest of the scope and the generator switched on as external atoms."""
         self._check_scope(scope)
         key = self._key(scope)
-        control = self._controls.get(key)
-        if control is None:
+        control = self._controls.pop(key, None)
+        if control is not None:
+            self._controls[key] = control  # the most recently used last
+        else:
             if len(self._controls) >= self.CACHED_CONTROLS:
                 evicted = next(iter(self._controls))
                 for cache in (self._controls, self._facts, self._on, self._readable):
@@ -84,16 +87,22 @@ class Reasoner:
             f.symbol() for entry in self.kb.descriptors.objects for f in self.kb.object_facts(entry.name)]
         return self._world_facts + objects + fixed
 
-    def solve(self, scope: dict[str, str] | None = None, shown_only: bool = False) -> Answer:
+    def solve(self, scope: dict[str, str] | None = None, shown_only: bool = False,
+              reading: frozenset[tuple[str, int]] | None = None) -> Answer:
         """The answer set of the knowledge base for a scope (stratified: exactly one); with
-        ``shown_only``, only the atoms that kb/show.lp shows."""
+        ``shown_only``, only the atoms that kb/show.lp shows; with ``reading``, only the atoms
+        of those predicates (name, arity), taken from the grounding's candidates rather than
+        from the whole model, and reading any other predicate is an error."""
         control = self._switch(scope or {}, generating=False)
         control.configuration.solve.models = 1
+        readable = self._readable[self._key(scope or {})]
         with interrupts_held(), control.solve(yield_=True) as handle:
             for model in handle:
                 if shown_only:
                     return self._shown_answer(model)
-                return Answer(model.symbols(atoms=True), self._readable[self._key(scope or {})])
+                if reading is not None:
+                    return Answer(self._true_atoms(control, model, reading & readable), readable, asked=reading)
+                return Answer(model.symbols(atoms=True), readable)
         from .diagnosis import minimal_conflict, unsatisfiable_error
 
         user_files = [p for p in self.kb.rule_files if self.kb.root.resolve() not in p.resolve().parents]
@@ -136,6 +145,14 @@ class Reasoner:
                 assumptions.append((atom.symbol, False))
         with interrupts_held(), control.solve(yield_=True, assumptions=assumptions) as handle:
             return [self._shown_answer(model) for model in handle]
+
+    @staticmethod
+    def _true_atoms(control: clingo.Control, model: clingo.Model,
+                    signatures: frozenset[tuple[str, int]]) -> list[clingo.Symbol]:
+        """The model's atoms of these predicates: the grounding's few candidates of each tested,
+        instead of indexing every atom of the model."""
+        return [atom.symbol for name, arity in sorted(signatures)
+                for atom in control.symbolic_atoms.by_signature(name, arity) if model.is_true(atom.literal)]
 
     def _shown_answer(self, model: clingo.Model) -> Answer:
         return Answer(model.symbols(shown=True), self._shown, shown_only=True)

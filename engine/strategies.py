@@ -9,7 +9,7 @@ from typing import Any
 import clingo
 
 from .answers import (Approach, Extend, Grasp, Rejection, Release, Strategy, is_planning_scene, read_clashes, read_handoff, read_variants,
-                      read_step_analysis, read_strategy, read_suited_supports, read_wordings, rejection_atoms, step_value,
+                      read_step_analysis, read_step_names, read_strategy, read_suited_supports, read_wordings, rejection_atoms, step_value,
                       to_python)
 from .derivation import explain_atom, label_index
 from .errors import KBError
@@ -43,6 +43,11 @@ def resolve_scene(reasoner: Reasoner, obj: str, orientation: str, support: str, 
             raise KBError(f"no hanging support suits {obj!r}")
         support = suited[0]
     return Scene(obj, orientation, support, receiver=receiver, manipulator=manipulator, human_attentive=human_attentive)
+
+
+def step_names(reasoner: Reasoner, scene: Scene) -> dict[int, str]:
+    """The thesis's names of the 8 steps, from the scene's grounding (already there once it is planned)."""
+    return read_step_names(reasoner.solve(scene.scope(), reading=frozenset({("step_name", 2)})))
 
 
 def analyse(reasoner: Reasoner, scene: Scene):

@@ -64,3 +64,31 @@ def test_a_rule_file_that_no_longer_defines_what_the_engine_reads_is_one_message
     code, _, err = run("plan", "--kb", str(kb_copy), "--object", "cylinder", "--orientation", "upright",
                        "--support", "floor", "--receiver", "bin", "--no-rank")
     assert code == 2 and "never defines step_name/2" in err and "Traceback" not in err, err
+
+
+def test_an_answer_of_some_predicates_holds_exactly_their_atoms(reasoner):
+    scope = {"object": "ring_on_rope", "orientation": "flat", "support": "table", "receiver": "human"}
+    full = reasoner.solve(scope)
+    asked = frozenset({("bn_factor", 2), ("bn_target", 2)})
+    some = reasoner.solve(scope, reading=asked)
+    for name, arity in asked:
+        assert sorted(map(str, some.rows(name, arity))) == sorted(map(str, full.rows(name, arity))) != []
+    assert len(some.atoms) < len(full.atoms) / 10                   # the candidates, not the model
+    with pytest.raises(ValueError, match="holds only"):
+        some.rows("affords", 2)                                       # defined, but not asked for
+    with pytest.raises(KBError, match="never defines affordz/2"):
+        reasoner.solve(scope, reading=frozenset({("affordz", 2)})).rows("affordz", 2)
+
+
+def test_the_grounded_controls_kept_are_the_most_recently_used(kb, monkeypatch):
+    from engine import Reasoner
+
+    reasoner = Reasoner(kb)
+    monkeypatch.setattr(reasoner, "CACHED_CONTROLS", 2)
+    grounded = []
+    control = reasoner._control
+    monkeypatch.setattr(reasoner, "_control", lambda facts: grounded.append(1) or control(facts))
+    for obj in ("box", "cylinder", "box", "flat_plate", "box", "cylinder"):
+        reasoner.solve({"object": obj})
+    # box stays (used again before each new object); cylinder is dropped for flat_plate, then back
+    assert len(grounded) == 4

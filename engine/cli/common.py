@@ -3,7 +3,7 @@ the trial catalogue of ``--db``."""
 
 from __future__ import annotations
 
-from ..answers import Reason, read_step_names, words
+from ..answers import Reason, words
 from ..errors import KBError
 from ..kb import kb_root
 from ..reasoner import Reasoner
@@ -44,11 +44,6 @@ def scene_from_args(reasoner: Reasoner, args) -> Scene:
         raise KBError(f"a scene needs {', '.join(missing)} (or use --all)")
     return resolve_scene(reasoner, args.object, args.orientation, args.support, args.receiver,
                          args.manipulator, args.human_attentive == "yes")
-
-
-def step_names(reasoner: Reasoner, obj: str) -> dict[int, str]:
-    """The thesis's names of the 8 steps, from the object's grounding (already there)."""
-    return read_step_names(reasoner.solve({"object": obj}))
 
 
 def impossible_summary(plan) -> tuple[int | None, list[str]]:

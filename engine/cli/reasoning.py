@@ -14,8 +14,8 @@ from ..pattern import find, parse_pattern
 from ..reasoner import Reasoner
 from ..ranking import RankedStrategy, network_tables, probability_text, rank_plan
 from ..render import derivation_text, plan_table, rejection_dot, scene_words, target_words
-from ..strategies import check_strategy, derivations, plan as plan_scene, step_record, strategy_record
-from .common import impossible_summary, open_store, reason_record, reason_text, scene_from_args, step_names, table
+from ..strategies import check_strategy, derivations, plan as plan_scene, step_names, step_record, strategy_record
+from .common import impossible_summary, open_store, reason_record, reason_text, scene_from_args, table
 
 
 def cmd_scenes(reasoner: Reasoner, args) -> dict:
@@ -150,7 +150,7 @@ def cmd_plan(reasoner: Reasoner, args) -> dict:
     if args.top is not None and args.top < 1:
         raise KBError(f"--top must be at least 1, got {args.top}")
     plan = plan_scene(reasoner, scene_from_args(reasoner, args))
-    names = step_names(reasoner, plan.scene.object)
+    names = step_names(reasoner, plan.scene)
     ranked = _ranked(reasoner, plan, args)
     lines = [f"{scene_words(plan)}: " + (f"{len(plan.strategies)} feasible strategies" if plan.strategies else "impossible")]
     if plan.impossible:
@@ -342,7 +342,7 @@ def cmd_explain(reasoner: Reasoner, args) -> dict:
     if args.strategy:
         return _explain_strategy(reasoner, args)
     plan = plan_scene(reasoner, scene_from_args(reasoner, args))
-    names = step_names(reasoner, plan.scene.object)
+    names = step_names(reasoner, plan.scene)
     rejections = [r for r in plan.rejections
                   if (args.step is None or r.step == args.step)
                   and (args.value is None or args.value.lower() in (r.text or str(r.value)).lower())]

@@ -4,7 +4,6 @@ pybullet): navigate, simcheck, train and evaluate."""
 from __future__ import annotations
 
 import time
-from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
 from ..catalogue import derive_catalogue, draw
@@ -437,6 +436,8 @@ class Interrupted(KBError):
 
 def cmd_evaluate(reasoner: Reasoner, args) -> dict:
     """Run (or resume) the experiment in simulation and write the report."""
+    from concurrent.futures.process import BrokenProcessPool  # imported here: the other commands start faster
+
     from engine.progress import ProgressBar
     from sim_check.evaluation import RunFolder, load_run, run_scenes, stored_scenes
     from sim_check.params import load_evaluation
