@@ -286,17 +286,18 @@ class _Runner:
             return {hand: self._grab_pose(part, clearance)}
         spread = float(np.max((points - centre) @ left))
         spread_other = float(np.max((points - centre) @ -left))
-        # at the middle; on a surface, with the hand's lower edge clear of it
+        # at the middle; on a surface, with the hand's lower edge just clear of it
         height = centre[2]
         resting_on = float(self.perceived_points()[:, 2].min())   # the whole object's bottom
+        lowest = resting_on + hands["palm"][0] / 2 + hands["support_clearance"]
         resting = self.world.touching(self.world.support_bodies + [self.world.floor])
         if resting:
-            height = max(height, resting_on + hands["palm"][0] / 2 + 0.15)
+            height = max(height, lowest)
         finger = (hands["palm"][0] - hands["opening"]) / 2
         if value.target == TOP:   # the lower fingertip half over the top edge (Figure 4-20b)
             height = high[2] + hands["palm"][0] / 2 - finger / 2
-        elif value.target == ENDS:  # low on the ends, the hand's lower edge just clear of what it rests on
-            height = resting_on + hands["palm"][0] / 2 + 0.03
+        elif value.target == ENDS:  # low on the ends
+            height = lowest
         base = np.array([centre[0], centre[1], height])
         across = np.array([0.0, 0.0, 1.0])   # the U's closing axis: both fingertips on the face
         if not resting and value.target not in (TOP, ENDS) and high[2] - low[2] < hands["opening"]:

@@ -188,7 +188,7 @@ def test_rankings_compared_with_themselves_are_the_same(reasoner, catalogue):
     finally:
         store.close()
     compared = compare_rankings(reasoner, tables, tables)
-    assert len(compared) == 33 and all(c.same_rank_1 and c.moved == 0 for c in compared)
+    assert len(compared) == 31 and all(c.same_rank_1 and c.moved == 0 for c in compared)  # the feasible experiment scenes
     assert all(c.kendall_tau in (None, 1.0) for c in compared)
 
 

@@ -102,7 +102,7 @@ def test_no_experiment_rank_1_strategy_has_a_step_without_trials(reasoner, catal
         best = rank_plan(reasoner, result, store, tables)[0]
         assert best.untrained_steps == [] and min(best.step_trials) > 0, (entry.id, best.step_trials)
         ranked_scenes += 1
-    assert ranked_scenes == 33
+    assert ranked_scenes == 31   # the feasible experiment scenes (29 impossible)
 
 
 def test_a_new_catalogue_starts_with_the_training_data_once(tmp_path):

@@ -42,7 +42,7 @@ def test_figure_4_18a_the_upright_cylinder_is_not_laid_across_xylos_arms(kb, rea
     assert outcome.steps[3].ok  # it was picked up: the failure is the delivery's
 
 def test_the_same_seed_gives_the_same_outcome(kb, reasoner):
-    scene, terms, _ = _first_strategy(reasoner, "balls_on_rope", "flat", "table", "bin")
+    scene, terms, _ = _first_strategy(reasoner, "balls_on_rope", "upright", "hang", "bin")
     first = simulate(kb, scene, terms, seed=5, noisy=True)
     again = simulate(kb, scene, terms, seed=5, noisy=True)
     assert (first.final, first.position) == (again.final, again.position)
@@ -52,7 +52,7 @@ def test_an_unstable_simulation_is_reported_as_such(kb, reasoner, kb_copy, cache
 
     physics = kb_copy / "sim" / "physics.yaml"
     physics.write_text(physics.read_text().replace("unstable_speed: 400", "unstable_speed: 0.01"))
-    scene, terms, _ = _first_strategy(reasoner, "balls_on_rope", "flat", "table", "bin")
+    scene, terms, _ = _first_strategy(reasoner, "balls_on_rope", "upright", "hang", "bin")
     outcome = simulate(load_kb(kb_copy, cache_dir=cache_dir), scene, terms)
     assert outcome.final == "unstable" and "flew off" in outcome.detail
 

@@ -70,6 +70,36 @@ def test_criteria_forbid_what_the_thesis_forbids(reasoner):
     assert any(r.reason.label == "criterion(receptacle_clearance)" for r in table_4_1.rejections)
 
 
+def test_a_rope_lying_on_a_surface_is_too_thin_to_press_off_it(reasoner):
+    """criterion(press_height) (Constraint 3) for a member lying on a surface: the 0.5 in rope of
+    the balls on rope flat on the table cannot be pressed without touching the table, and nothing
+    else takes the object, so the scene is impossible at step 3."""
+    result = plan(reasoner, resolve_scene(reasoner, "balls_on_rope", "flat", "table", "bin"))
+    assert result.impossible and result.impossible_steps == [3]
+    rope = [r for r in result.rejections if str(r.value) == "grasp(bimanual_power_grab,part(rope),2)"]
+    assert [(r.reason.label, str(r.reason.detail[0])) for r in rope] == [("constraint(3)", "criterion(press_height)")]
+
+
+def test_two_hands_press_a_flexible_member_lying_on_a_surface_across_its_run(kb_copy):
+    """criterion(press_both_sides): with faces down to 0.4 in pressable, the rope may be pressed;
+    lying flat, the balls on rope runs along x (its longer side), so the palms close across it
+    only when approached from the side (lateral axis y); hung, it runs up and down."""
+    from engine import Reasoner, load_kb
+    from engine.strategies import check_strategy
+
+    parameters = kb_copy / "parameters.yaml"
+    parameters.write_text(parameters.read_text().replace("min_press_height: 1 ", "min_press_height: 0.4 "))
+    reasoner = Reasoner(load_kb(kb_copy))
+    scene = resolve_scene(reasoner, "balls_on_rope", "flat", "table", "bin")
+    rope_presses = [s for s in plan(reasoner, scene).strategies if str(s.value(3).value) == "grasp(bimanual_power_grab,part(rope),2)"]
+    assert rope_presses and {str(s.value(1).value) for s in rope_presses} == {"approach(side)"}
+    side = [str(v.value) for v in rope_presses[0].steps]
+    front = check_strategy(reasoner, scene, ["approach(front)"] + side[1:])
+    assert not front.feasible and [str(label) for label, _ in front.clashes] == ["criterion(press_both_sides)"]
+    hung = plan(reasoner, resolve_scene(reasoner, "balls_on_rope", "upright", "hang", "bin"))
+    assert {str(s.value(1).value) for s in hung.strategies if "part(rope),2" in str(s.value(3).value)} == {"approach(any)"}
+
+
 def test_scenario_d_is_impossible_at_step_7_for_both_reasons(reasoner):
     result = _plan(reasoner, "scenario_d")
     assert EXPECTED["scenario_d"]["result"] == "impossible"

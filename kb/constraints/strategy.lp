@@ -31,12 +31,15 @@ rejected(3, grasp(M, part(P), 1), criterion(grasp_capacity), (palm_area(Palm), g
     candidate(3, grasp(M, part(P), 1)), sc(O, _, _, _, A), hands_needed(A, O, P, 2),
     desc_palm_area(A, Palm), grasp_area(A, O, P, Area).
 
-%@ criterion(press_height): Pressing an object between the hands needs faces at least min_press_height tall; a thinner object resting on a surface can only be pressed by touching the surface (Constraint 3).
+%@ criterion(press_height): Pressing an object between the hands needs faces at least min_press_height tall; a thinner object resting on a surface, or a thinner member lying on it, can only be pressed by touching the surface (Constraint 3).
 press_target(lateral(X)) :- object_approach(X).
 press_target(top).
 rejected(3, grasp(M, T, 2), constraint(3), (criterion(press_height), vertical_dimension(D))) :-
     candidate(3, grasp(M, T, 2)), press_target(T), sc(O, Or, S, _, _), surface(S),
     geom_vertical_dimension(O, Or, D), param(min_press_height, Min), D < Min.
+rejected(3, grasp(M, part(P), 2), constraint(3), (criterion(press_height), thickness(D))) :-
+    candidate(3, grasp(M, part(P), 2)), sc(O, Or, S, _, _), member_on_support(O, Or, S, P),
+    geom_part_thickness(O, P, D), param(min_press_height, Min), D < Min.
 
 %@ criterion(press_across_a_flexible_member): Two hands pressing an object between them squeeze what lies between them; rigid parts joined by a flexible member move within its limits when pushed together (rule 5), so pressing an object made of two or more of them holds none.
 rigid_part(O, P) :- desc_part(O, P), not desc_part_flexible(O, P).
@@ -101,10 +104,15 @@ clash(criterion(same_hands), (step(N1), step(N2))) :- step_hands(N1, H1), step_h
 clash(criterion(grasp_follows_approach), (approach(X), grasp_faces(Y))) :-
     chosen(1, approach(X)), chosen(3, grasp(_, lateral(Y), _)), X != Y.
 
-%@ criterion(press_both_sides): Two hands press a thin member between them from its two sides; a member joined to the rest of a rigid object has the object's body on the side it sticks out from, where no hand fits, so the hands press it across that direction (Table 4.3 b, d press the ring on rope's free ring and rope; the box with handles, Scenarios A-C).
+%@ criterion(press_both_sides): Two hands press a thin member between them from its two sides; a member joined to the rest of a rigid object has the object's body on the side it sticks out from, where no hand fits, so the hands press it across that direction (Table 4.3 b, d press the ring on rope's free ring and rope; the box with handles, Scenarios A-C). A flexible member lying on a surface runs along the object's longer horizontal side: pressed along its run, the hands meet its ends and it buckles between them (rule 5), so they press it across its run.
 clash(criterion(press_both_sides), (approach(X), part(P))) :-
     chosen(1, approach(X)), chosen(3, grasp(_, part(P), 2)), sc(O, Or, _, _, _), rigid(O), thin_member(O, P),
     desc_part(O, Q), Q != P, lateral_axis(X, Axis), part_on_axis(O, Or, P, Axis).
+clash(criterion(press_both_sides), (approach(X), part(P))) :-
+    chosen(1, approach(X)), chosen(3, grasp(_, part(P), 2)), sc(O, Or, S, _, _), desc_part_flexible(O, P),
+    member_on_support(O, Or, S, P), lateral_axis(X, Axis), lying_along(O, Or, Axis).
+lying_along(O, Or, x) :- geom_dimensions(O, Or, X, Y, _), X > Y.
+lying_along(O, Or, y) :- geom_dimensions(O, Or, X, Y, _), Y > X.
 
 %@ criterion(hang_needs_a_free_ring): To be hung on an end effector the object keeps a ring whose hole the rod can pass: one the hands do not hold (Scenario B), or one wide enough for the rod beside the fingers (Table 4.3: the ring on rope held at its ring).
 ring_free_for_hanging(V) :- chosen(3, V), sc(O, Or, _, _, _), hang_ring(O, Or, P), not covers(V, P).

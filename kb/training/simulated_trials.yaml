@@ -4,8 +4,8 @@ kind: simulated_trials
 command: manip train --sim --ship --seed 0
 seed: 0
 physics: kb/sim/physics.yaml
-physics_sha256: d3fda0f322ec937b490b088b854504f01f9ace282519f29225bc025d30900c27
-trials: 2489
+physics_sha256: fdd83bd8d0ac625d664c14c671789aa691a60c1bc61b376a3823393eab856d7e
+trials: 2498
 workers: 2
 pick_up_trials: 1296
-delivery_trials: 1193
+delivery_trials: 1202
