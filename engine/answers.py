@@ -106,6 +106,11 @@ class Answer:
 
     def symbols(self, name: str, arity: int) -> list[clingo.Symbol]:
         """The ``name/arity`` atoms themselves."""
+        self._check_readable(name, arity)
+        return [atom for atom, _ in self._atoms_of(name, arity)]
+
+    def _check_readable(self, name: str, arity: int) -> None:
+        """Raise unless this answer can hold ``name/arity`` (a misspelt predicate is no empty answer)."""
         if self.readable is not None and (name, arity) not in self.readable:
             if self.shown_only:
                 raise KBError(f"the knowledge base never shows (kb/show.lp) {name}/{arity}, which the engine reads "
@@ -114,7 +119,6 @@ class Answer:
                           "input fact), which the engine reads: a rule file that defined it is missing or misspells it")
         if self.asked is not None and (name, arity) not in self.asked:
             raise ValueError(f"{name}/{arity} read from an answer that holds only {sorted(self.asked)}")
-        return [atom for atom, _ in self._atoms_of(name, arity)]
 
     def _atoms_of(self, name: str, arity: int) -> list[tuple[clingo.Symbol, list[clingo.Symbol]]]:
         if self._by_signature is None:  # one pass over the atoms (all functions), however many predicates are read
@@ -128,7 +132,7 @@ class Answer:
         """The arguments of every ``name/arity`` atom, as Python values (converted on demand)."""
         key = (name, arity)
         if key not in self._rows:
-            self.symbols(name, arity)  # the check that the knowledge base can hold it
+            self._check_readable(name, arity)
             self._rows[key] = [tuple(map(to_python, arguments)) for _, arguments in self._atoms_of(name, arity)]
         return self._rows[key]
 
@@ -469,6 +473,10 @@ def read_clashes(answer: Answer) -> list[tuple]:
 def rejection_atoms(answer: Answer) -> dict[tuple[int, str, str], clingo.Symbol]:
     """The ``rejected/4`` atoms themselves (what a derivation explains), by step, value and label."""
     return {(s.arguments[0].number, str(s.arguments[1]), str(s.arguments[2])): s for s in answer.symbols("rejected", 4)}
+
+
+#: What :func:`read_step_names` reads.
+STEP_NAMES = frozenset({("step_name", 2)})
 
 
 def read_step_names(answer: Answer) -> dict[int, str]:

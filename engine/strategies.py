@@ -8,7 +8,7 @@ from typing import Any
 
 import clingo
 
-from .answers import (Approach, Extend, Grasp, Rejection, Release, Strategy, is_planning_scene, read_clashes, read_handoff, read_variants,
+from .answers import (STEP_NAMES, Approach, Extend, Grasp, Rejection, Release, Strategy, is_planning_scene, read_clashes, read_handoff, read_variants,
                       read_step_analysis, read_step_names, read_strategy, read_suited_supports, read_wordings, rejection_atoms, step_value,
                       to_python)
 from .derivation import explain_atom, label_index
@@ -47,7 +47,7 @@ def resolve_scene(reasoner: Reasoner, obj: str, orientation: str, support: str, 
 
 def step_names(reasoner: Reasoner, scene: Scene) -> dict[int, str]:
     """The thesis's names of the 8 steps, from the scene's grounding (already there once it is planned)."""
-    return read_step_names(reasoner.solve(scene.scope(), reading=frozenset({("step_name", 2)})))
+    return read_step_names(reasoner.solve(scene.scope(), reading=STEP_NAMES))
 
 
 def analyse(reasoner: Reasoner, scene: Scene):

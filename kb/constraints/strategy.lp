@@ -34,12 +34,13 @@ rejected(3, grasp(M, part(P), 1), criterion(grasp_capacity), (palm_area(Palm), g
 %@ criterion(press_height): Pressing an object between the hands needs faces at least min_press_height tall; a thinner object resting on a surface, or a thinner member lying on it, can only be pressed by touching the surface (Constraint 3).
 press_target(lateral(X)) :- object_approach(X).
 press_target(top).
-rejected(3, grasp(M, T, 2), constraint(3), (criterion(press_height), vertical_dimension(D))) :-
-    candidate(3, grasp(M, T, 2)), press_target(T), sc(O, Or, S, _, _), surface(S),
-    geom_vertical_dimension(O, Or, D), param(min_press_height, Min), D < Min.
-rejected(3, grasp(M, part(P), 2), constraint(3), (criterion(press_height), thickness(D))) :-
-    candidate(3, grasp(M, part(P), 2)), sc(O, Or, S, _, _), member_on_support(O, Or, S, P),
-    geom_part_thickness(O, P, D), param(min_press_height, Min), D < Min.
+% the height of the faces two hands would press off a surface: the object's, or the member's
+pressed_height(grasp(M, T, 2), vertical_dimension(D), D) :-
+    candidate(3, grasp(M, T, 2)), press_target(T), sc(O, Or, S, _, _), surface(S), geom_vertical_dimension(O, Or, D).
+pressed_height(grasp(M, part(P), 2), thickness(D), D) :-
+    candidate(3, grasp(M, part(P), 2)), sc(O, Or, S, _, _), member_on_support(O, Or, S, P), geom_part_thickness(O, P, D).
+rejected(3, V, constraint(3), (criterion(press_height), Height)) :-
+    pressed_height(V, Height, D), param(min_press_height, Min), D < Min.
 
 %@ criterion(press_across_a_flexible_member): Two hands pressing an object between them squeeze what lies between them; rigid parts joined by a flexible member move within its limits when pushed together (rule 5), so pressing an object made of two or more of them holds none.
 rigid_part(O, P) :- desc_part(O, P), not desc_part_flexible(O, P).
