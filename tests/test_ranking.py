@@ -136,6 +136,19 @@ def test_table_4_3_rankings(reasoner, catalogue, receiver):
     assert order == sorted((l for l in expected if expected[l] != "invalid"), key=lambda l: int(expected[l]))
 
 
+def test_xylo_ranks_last_the_grasps_that_leave_no_part_of_the_ring_free(reasoner, catalogue):
+    """ranking(xylo_hookable)'s last value is the fact Constraint 5 rejects for a human (Table 4.3 d:
+    "it does not leave any part of the handle free"), applied to Xylo, who hooks the ring."""
+    human = plan(reasoner, resolve_scene(reasoner, "ring_on_rope", "upright", "hang", "human"))
+    no_part_free = {str(r.value) for r in human.rejections if r.step == 3 and r.reason.label == "constraint(5)"}
+    assert no_part_free == {TABLE_4_3["d"]}
+    ranked = rank_plan(reasoner, plan(reasoner, resolve_scene(reasoner, "ring_on_rope", "upright", "hang", "xylo")),
+                       TrialStore(catalogue))
+    hook = {r.rank: next(k.value for k in r.keys if k.label == "ranking(xylo_hookable)") for r in ranked}
+    last = {str(r.strategy.value(3).value) for r in ranked if hook[r.rank] == 2}
+    assert last == no_part_free and max(hook.values()) == 2
+
+
 def test_rank_reasons_name_their_rules(reasoner, catalogue):
     store = TrialStore(catalogue)
     ranked = rank_plan(reasoner, plan(reasoner, resolve_scene(reasoner, "ring_on_rope", "upright", "hang", "xylo")), store)

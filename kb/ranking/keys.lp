@@ -20,15 +20,16 @@ rank_key(1, 1, ranking(human_handle_free)) :- chosen(3, _), sc(O, _, _, R, _), h
 rank_value_text(ranking(human_handle_free), 0, "a whole handle stays free for the human").
 rank_value_text(ranking(human_handle_free), 1, "only part of a handle stays free for the human").
 
-%@ ranking(xylo_hookable): Hung on Xylo's end effector, a ring held by one hand is easy to hook; a ring left free while the hands hold elsewhere swings as a pendulum (rule 4); a ring covered by both hands is hard to hook (Table 4.3).
-hooked(V) :- chosen(7, release(hang, onto_end_effector)), chosen(3, V).
-hook_ease(0) :- hooked(grasp(_, part(P), 1)), sc(O, Or, _, _, _), hang_ring(O, Or, P).
-hook_ease(2) :- hooked(grasp(_, part(P), 2)), sc(O, Or, _, _, _), hang_ring(O, Or, P).
-hook_ease(1) :- hooked(_), not hook_ease(0), not hook_ease(2).
-rank_key(2, E, ranking(xylo_hookable)) :- hook_ease(E).
+%@ ranking(xylo_hookable): Xylo takes an object by looping its ring over the end effector, so what matters is how the ring is held (section 4.10.3: the capabilities of receiver agents): a ring one hand holds, part of it free, is guided onto the end effector; a ring left wholly free while the hands hold elsewhere swings as a pendulum (Table 4.3: c before a); a ring with no part left free, as both hands at the handle leave it (Table 4.3, d), gives the end effector nothing to pass through.
+hooked(V, P) :- chosen(7, release(hang, onto_end_effector)), chosen(3, V), sc(O, Or, _, _, _), hang_ring(O, Or, P).
+hook_ease(0) :- hooked(V, P), covers(V, P), part_left_free(V, P).
+hook_ease(1) :- hooked(V, P), not covers(V, P).
+hook_ease(2) :- hooked(V, P), not part_left_free(V, P).
+% An object with more than one ring to hang by is hooked by its best-held one.
+rank_key(2, E, ranking(xylo_hookable)) :- hook_ease(E), not hook_ease(F) : hook_ease(F), F < E.
 rank_value_text(ranking(xylo_hookable), 0, "the ring is guided onto the end effector by the hand holding it").
-rank_value_text(ranking(xylo_hookable), 1, "the free ring swings as a pendulum while it is hooked").
-rank_value_text(ranking(xylo_hookable), 2, "both hands cover the ring it is hooked by").
+rank_value_text(ranking(xylo_hookable), 1, "the ring, left wholly free, swings as a pendulum while it is hooked").
+rank_value_text(ranking(xylo_hookable), 2, "no part of the ring it is hooked by is left free").
 
 % --- the robot's ease --------------------------------------------------------------------------
 %@ ranking(least_arm_use): Maneuvers that use one arm rank before those that need both (section 4.10.3).

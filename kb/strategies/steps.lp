@@ -35,9 +35,12 @@ covers(grasp(M, lateral(X), H), P) :- candidate(3, grasp(M, lateral(X), H)), sc(
     grasp_handle(O, P), lateral_axis(X, Axis), part_on_axis(O, Or, P, Axis).
 covers(grasp(M, top, H), P) :- candidate(3, grasp(M, top, H)), sc(O, Or, _, _, _), grasp_handle(O, P), geom_part_at_top(O, Or, P).
 covers(grasp(M, part(P), H), P) :- candidate(3, grasp(M, part(P), H)).
-handle_left_free(V) :- candidate(3, V), sc(O, _, _, _, _), grasp_handle(O, P), not covers(V, P).
-% With a single handle held by one hand, part of it stays free (Table 4.3, strategy c).
-handle_left_free(grasp(M, part(P), 1)) :- candidate(3, grasp(M, part(P), 1)), grasp_handle(_, P).
+% Which handles a grasp leaves free, wholly or in part: one it does not cover, or one a single
+% hand holds (Table 4.3, strategy c: part of the handle stays free); a handle both hands hold
+% has no part free (strategy d: "it does not leave any part of the handle free to grab").
+part_left_free(V, P) :- candidate(3, V), sc(O, _, _, _, _), grasp_handle(O, P), not covers(V, P).
+part_left_free(grasp(M, part(P), 1), P) :- candidate(3, grasp(M, part(P), 1)), grasp_handle(_, P).
+handle_left_free(V) :- part_left_free(V, _).
 
 % --- step 4: retract the hands with the object ----------------------------------------------
 candidate(4, retract(M)) :- sc(_, _, _, _, A), valid(A, M), obs_kind(M, retract), obs_direction(M, (upward; downward)).
