@@ -536,9 +536,16 @@ class _Runner:
         ring_centre = ring_points.mean(axis=0)
         rod = min(receiver.rods, key=lambda r: float(np.linalg.norm(r.tip[:2] - ring_centre[:2])))
         _turn_held(world, self.hands_used, _ring_axis(ring_points), -front)
-        # in front of the tip, then onto the rod in 1 in moves, each corrected by where the ring
-        # is seen to be (the motion capture's closed loop): the hole clears the tip by little
-        path = [rod.tip + front * 4.0] + [rod.tip + front * (3.0 - inch) for inch in range(8)]
+        # Out in front of the tip at the height carried (over or under the rods, not through
+        # them), far enough that nothing held reaches past the tip's ball, then level with it;
+        # then onto the rod in 1 in moves, each corrected by where the ring is seen to be (the
+        # motion capture's closed loop): the hole clears the tip by little
+        centre = world.part_points(ring).mean(axis=0)
+        behind = float(np.max((centre - world.object_points()) @ front))  # how far it reaches toward the receiver
+        standoff = max(4.0, behind + rod.tip_radius + 1.0)
+        out = rod.tip + front * standoff
+        path = [np.array([out[0], out[1], centre[2]]), out]
+        path += [rod.tip + front * (standoff - 1.0 - inch) for inch in range(int(standoff) + 4)]
         for goal in path:
             for _ in range(3):
                 delta = goal - world.part_points(ring).mean(axis=0)

@@ -159,7 +159,8 @@ class Arms(Capability):
             root = self.root(sign * (gap / 2 + radius))
             self.bodies[name] = static_cylinder(client, radius, length, root + front * length / 2, front, material)
             self.bodies[name + "_tip"] = static_sphere(client, self.spec["tip_diameter"] / 2, root + front * length)
-            self.receiver.rods.append(Rod(name, self.bodies[name], self.bodies[name + "_tip"], root, root + front * length))
+            self.receiver.rods.append(Rod(name, self.bodies[name], self.bodies[name + "_tip"], root, root + front * length,
+                                           self.spec["tip_diameter"] / 2))
 
     def root(self, aside: float) -> np.ndarray:
         """Where an arm leaves the body's front face, ``aside`` inches to the left of its middle."""
@@ -198,7 +199,7 @@ class Rods(Capability):
         tip = root + place.front() * length
         self.bodies["rod"] = static_cylinder(client, receiving["rod_diameter"] / 2, length, (root + tip) / 2, place.front(), material)
         self.bodies["rod_tip"] = static_sphere(client, self.spec["tip_diameter"] / 2, tip)
-        self.receiver.rods.append(Rod("rod", self.bodies["rod"], self.bodies["rod_tip"], root, tip))
+        self.receiver.rods.append(Rod("rod", self.bodies["rod"], self.bodies["rod_tip"], root, tip, self.spec["tip_diameter"] / 2))
 
     def target(self) -> np.ndarray:
         return self.receiver.rods_target()
@@ -258,8 +259,16 @@ class Hands(Capability):
     def moving(self) -> list[int]:
         return list(self.bodies.values())
 
+    def _orientation(self) -> list[float]:
+        """The palms' orientation: flat, facing up and down, or, for a pinch, turned so they
+        face each other along the pinch's axis."""
+        place, pinch = self.receiver.place, self.pinch
+        roll = math.pi / 2 if pinch is not None and abs(float(pinch @ place.left())) > 0.9 else 0.0
+        pitch = math.pi / 2 if pinch is not None and abs(float(pinch @ place.front())) > 0.9 else 0.0
+        return pb.getQuaternionFromEuler([roll, pitch, math.radians(place.facing)])
+
     def _place(self, world, name: str, centre, force: float) -> None:
-        body, orientation = self.bodies[name], pb.getQuaternionFromEuler([0, 0, math.radians(self.receiver.place.facing)])
+        body, orientation = self.bodies[name], self._orientation()
         pb.resetBasePositionAndOrientation(body, metres(list(centre)), orientation, physicsClientId=world.client)
         pb.resetBaseVelocity(body, [0, 0, 0], [0, 0, 0], physicsClientId=world.client)
         pb.changeConstraint(self.drives[name], metres(list(centre)), jointChildFrameOrientation=orientation,
@@ -268,13 +277,17 @@ class Hands(Capability):
     def receive(self, world) -> None:
         """The palms come to the object where it is held (humans receive anywhere within their
         reach), at its lowest part: one under it and one over it where nothing else is above
-        it; where something is (a hand holding a hung object), the two close on the part from
-        two sides where nothing is in their way (a hand round a dangling object)."""
+        it and rigid with it; where something else is (a hand holding a hung object, or the
+        rest of a flexible one), the two close on the part from two sides where nothing is in
+        their way (a hand round a dangling object)."""
         spec = self.spec
         self.pinch = None
         low_part = min(world.obj.part_names(), key=lambda part: float(world.part_points(part)[:, 2].min()))
         points = world.part_points(low_part, surface=True)
         centre = (points.min(axis=0) + points.max(axis=0)) / 2
+        # a palm pressing from above holds the low part only through what is rigid with it: on
+        # a flexible object the rest above it would fold under the palm
+        low_bodies = {body for body, _ in world.obj.part_bodies(low_part)}
         for name in self.bodies:   # out of the rays' way (the floor is not in it: they start above it)
             self._place(world, name, [centre[0], centre[1], -40.0], spec["support"])
         place = self.receiver.place
@@ -288,11 +301,11 @@ class Hands(Capability):
             on_it = [hit[0] in world.obj.all_bodies() for hit in hits]
             if axis is vertical and on_it[0]:
                 self._place(world, "palm_under", self._off(hits[0], -axis), spec["support"])
-                if on_it[1]:
+                if hits[1][0] in low_bodies:
                     self._place(world, "palm_over", self._off(hits[1], axis), spec["support"])
                     return
                 continue  # nothing over it: try a pinch from the sides
-            if all(on_it):
+            if all(hit[0] in low_bodies for hit in hits):
                 self.pinch = axis
                 self._place(world, "palm_under", self._off(hits[0], -axis), spec["support"])
                 self._place(world, "palm_over", self._off(hits[1], axis), spec["support"])
@@ -307,7 +320,7 @@ class Hands(Capability):
         lbf, the upper one down with ``squeeze`` lbf (or the two press it from the sides with
         ``squeeze`` lbf each); the palms that touch it."""
         spec = self.spec
-        orientation = pb.getQuaternionFromEuler([0, 0, math.radians(self.receiver.place.facing)])
+        orientation = self._orientation()
         if self.pinch is None:
             moves = (("palm_under", np.array([0, 0, 0.35]), spec["support"]), ("palm_over", np.array([0, 0, -1.0]), spec["squeeze"]))
         else:
@@ -353,13 +366,15 @@ def capabilities_of(entry) -> list[type[Capability]]:
 
 @dataclass(frozen=True)
 class Rod:
-    """A horizontal rod a ring can be looped over: its body, its ball tip, its two ends (inches)."""
+    """A horizontal rod a ring can be looped over: its body, its ball tip, its two ends and the
+    tip's radius (inches)."""
 
     name: str
     body: int
     tip_body: int
     root: np.ndarray
     tip: np.ndarray
+    tip_radius: float
 
 
 @dataclass

@@ -106,9 +106,24 @@ def test_the_human_takes_what_rests_in_its_palms_and_what_dangles_from_nexis_han
              "approach(front)|extend(outward,2)|release(open_fingers,into_hands)|retract(bimanual_outward_retract)"),
             (("balls_on_rope", "upright", "hang_small", "human"),
              "approach(any)|extend(forward,1)|grasp(unimanual_power_grab,part(rope),1)|retract(unimanual_retract_downward)|"
-             "approach(front)|extend(outward,1)|release(open_fingers,into_hands)|retract(unimanual_retract_upward)")):
+             "approach(front)|extend(outward,1)|release(open_fingers,into_hands)|retract(unimanual_retract_upward)"),
+            # held at the rope's middle, both balls dangle side by side: the palms pinch the lower
+            # ball itself (not one ball against the other), turned to face each other (scene 35)
+            (("balls_on_rope", "flat", "hang_small", "human"),
+             "approach(front)|extend(forward,1)|grasp(unimanual_power_grab,part(rope),1)|retract(unimanual_retract_downward)|"
+             "approach(front)|extend(upward,1)|release(open_fingers,into_hands)|retract(unimanual_retract_upward)")):
         outcome = _executed(kb, reasoner, scene, steps)
         assert outcome.success and outcome.detail == "held at the human's hands", (scene, outcome.final, outcome.detail, outcome.steps)
+
+
+def test_a_ring_carried_over_the_rods_is_threaded_from_in_front_of_a_tip(kb, reasoner):
+    """Scenario B (Table 6.2): carried in above Xylo's arms, the box with handles hung upright is
+    taken out in front of a rod's tip and down to it before its upper handle slides on; straight
+    down from above the arms, its body met the rod and the hands were dragged out of reach."""
+    outcome = _executed(kb, reasoner, ("box_with_handles", "upright", "hang_small", "xylo"),
+                        "approach(front)|extend(forward,2)|grasp(bimanual_power_grab,lateral(front),2)|retract(bimanual_retract_downward)|"
+                        "approach(front)|extend(outward,2)|release(hang,onto_end_effector)|retract(bimanual_outward_retract)")
+    assert outcome.success and outcome.detail == "looped over Xylo's end effector", (outcome.final, outcome.detail, outcome.steps)
 
 
 def test_a_cavity_is_approached_from_a_side_the_object_fits_from(kb, reasoner):

@@ -5,7 +5,7 @@ command: manip train --sim --ship --seed 0
 seed: 0
 physics: kb/sim/physics.yaml
 physics_sha256: fdd83bd8d0ac625d664c14c671789aa691a60c1bc61b376a3823393eab856d7e
-trials: 2498
+trials: 2491
 workers: 2
 pick_up_trials: 1296
-delivery_trials: 1202
+delivery_trials: 1195
