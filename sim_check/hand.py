@@ -209,6 +209,8 @@ class Hand:
         few steps, while a free finger still moves at the finger speed. (And a velocity motor
         against the joint limit pushes through it: PyBullet's multibody joint limits give
         way under a few newtons.)"""
+        if not self.closing and self.targets == [0.0, 0.0] and self._sent == (0.0, 0.0, newtons(self.spec.finger_force)):
+            return  # fully open and told so: nothing moves the targets, nothing to send
         travel = self.spec.opening / 2
         closed = self._closed_by()
         step = self.spec.finger_speed / 2 * dt
@@ -256,7 +258,10 @@ class Hand:
         return self.opening() > self.spec.opening - 0.02
 
     def observe(self) -> None:
-        """Record the opening (call once a step while waiting for the fingers to stall)."""
+        """Record the opening while the fingers close (call once a step): what
+        :meth:`stalled` looks at, cleared by each closing."""
+        if not self.closing:
+            return
         self.history.append(self.opening())
         del self.history[:-12]
 

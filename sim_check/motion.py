@@ -95,11 +95,14 @@ class HandWorld:
         duration = max(motion_duration(distance, speed, acceleration), motion_duration(turn * 3.0, speed, acceleration), self.dt)
         steps = max(1, round(duration / self.dt))
         stopped: set[int] = set()
+        # an orientation that does not change is the same at every share (slerp gives q0 exactly)
+        turning = {hand.body: list(q0) != list(q1) for hand, _, _, q0, q1 in plans}
+        fixed = {hand.body: slerp(q0, q1, 0.0) for hand, _, _, q0, q1 in plans if not turning[hand.body]}
         for index in range(1, steps + 1):
             share = smooth_share(index / steps)
             for hand, start, end, q0, q1 in plans:
                 if hand.body not in stopped:
-                    hand.drive_to(start + (end - start) * share, slerp(q0, q1, share))
+                    hand.drive_to(start + (end - start) * share, slerp(q0, q1, share) if turning[hand.body] else fixed[hand.body])
             self._tick()
             if guard:
                 for hand, *_ in plans:
