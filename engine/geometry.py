@@ -316,7 +316,7 @@ def _genus(mesh: trimesh.Trimesh) -> int:
     return int(round((2 - mesh.euler_number) / 2.0))
 
 
-def _ring_metrics(mesh: trimesh.Trimesh) -> dict:
+def ring_metrics(mesh: trimesh.Trimesh) -> dict:
     """Diameters of a ring-shaped part, measured about its axis of largest inertia."""
     moments = mesh.principal_inertia_components
     axis = _unit(mesh.principal_inertia_vectors[int(np.argmax(moments))])
@@ -411,7 +411,7 @@ def part_metrics(part: dict, mesh: trimesh.Trimesh, params: dict) -> dict:
         "surface_area": _r(mesh.area),
         "extent": _r(mesh.extents),
         "genus": genus,
-        "ring": _ring_metrics(mesh) if genus >= 1 else None,
+        "ring": ring_metrics(mesh) if genus >= 1 else None,
         "round": bool(curved > 0.5),
         "curved_area_fraction": _r(curved),
         "flat_faces": flat_faces,

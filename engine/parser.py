@@ -189,6 +189,19 @@ def get_parser() -> argparse.ArgumentParser:
     _db(bn)
     bn.add_argument("--format", choices=("text", "json", "dot"), default="text", help="output format (default: text)")
 
+    intake = commands.add_parser("intake", help="an object descriptor derived from a mesh (.obj, .stl, .ply, .glb, or a .urdf)")
+    _common(intake)
+    intake.add_argument("mesh", type=Path, metavar="MESH", help="the mesh file, or a URDF whose mesh and scale are read")
+    intake.add_argument("--name", help="the object's name (default: from the file name)")
+    intake.add_argument("--units", help="the mesh's unit: m, cm, mm, in or ft (.obj, .stl and .ply have none; "
+                                        "URDF and glTF are metres)")
+    intake.add_argument("--scale", type=float, help="inches per mesh unit, times --units if both are given")
+    intake.add_argument("--material", help="the material of every part (kb/sim/physics.yaml materials); a mesh cannot tell")
+    intake.add_argument("--flexible", action="append", default=[], metavar="PART",
+                        help="a part (or role) that is flexible (repeatable); a mesh cannot tell, so all are rigid otherwise")
+    intake.add_argument("--out", type=Path, metavar="FILE",
+                        help="the descriptor YAML to write, its part meshes beside it (default: ./NAME.yaml)")
+
     query = commands.add_parser("query", help="atoms of the knowledge base matching a pattern")
     _common(query)
     query.add_argument("pattern", help="an atom pattern, e.g. 'affords(O,roll_when_tapped)'")

@@ -339,6 +339,9 @@ PARAMETERS = {
         "default_orientations": Field("dict", required=True, item=Field("vector")),
     }),
     "reasoning": Field("dict", required=True, item=Field("number")),
+    "intake": Field("mapping", schema={   # engine/intake.py: deriving a descriptor from a mesh
+        "attachment_tolerance": Field("positive", required=True),
+    }),
     "ranking": Field("mapping", required=True, schema={
         "unfit_after_failures": Field("int", required=True),
         "equivalent_sample_size": Field("positive", required=True),

@@ -42,3 +42,6 @@ ranking:                       # engine/ranking.py (sections 4.10.3-4.10.4)
   unfit_after_failures: 1      # poor-strategy failures recorded in a scene that make a strategy unfit there
   equivalent_sample_size: 5    # BDeu prior strength of the eight networks
   tie_seed: 0                  # seed of the random choice between strategies still tied
+
+intake:                        # engine/intake.py: an object descriptor from a mesh (manip intake)
+  attachment_tolerance: 0.1    # in (2.5 mm): a shell whose open end (or a cluster of vertices) comes this close to the body meets it there; a mug's handle ends 0.07-0.08 in off its cup (pybullet_data)

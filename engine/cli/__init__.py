@@ -2,7 +2,8 @@
 answer as text (default) or JSON (``--json``). Bad input exits with status 2 and one message.
 
 One module per kind of command: reasoning (scenes ... explain), simulation (navigate ...
-evaluate), trials (bn, trials, feedback, console); common has what they share."""
+evaluate), trials (bn, trials, feedback, console), intake (a mesh to a descriptor); common has
+what they share."""
 
 from __future__ import annotations
 
@@ -16,6 +17,7 @@ from ..reasoner import Reasoner
 from .reasoning import cmd_scenes, cmd_repertoire, cmd_affordances, cmd_query, cmd_plan, cmd_explain
 from .simulation import cmd_navigate, cmd_simcheck, cmd_train, cmd_evaluate
 from .trials import cmd_bn, cmd_trials, cmd_feedback, cmd_console
+from .intake import cmd_intake
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -25,6 +27,8 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "trials" and args.action != "author":  # the catalogue needs no knowledge base
             output = cmd_trials(args)
             return _print(output, args)
+        if args.command == "intake":  # writes a descriptor, then loads the knowledge base with it
+            return _print(cmd_intake(args), args)
         rules = list(args.rules) + [pack_file(args.kb, name) for name in args.pack]
         kb = load_kb(args.kb, args.descriptors, rules, cache_dir=args.cache_dir, progress=stderr_progress)
         reasoner = Reasoner(kb, allow_scripts=args.allow_scripts)

@@ -1,0 +1,386 @@
+"""Mesh intake: an object descriptor derived from a mesh file alone (issue 14, item 1).
+
+A user brings a mesh (``.obj``, ``.stl``, ``.ply``, ``.glb``/``.gltf``, or a ``.urdf`` whose
+mesh and scale are read); trimesh repairs what it can and the shells become the parts the
+rules reason about:
+
+* **repair**: vertices merged (texture and normal seams included), degenerate and duplicate
+  faces dropped, the mesh split into shells, holes filled where trimesh can;
+* **rings**: a closed shell of genus 1 or more (a hole through it);
+* **handles**: a ring attached to the body, or an open thin shell attached to the body at two
+  separate places (a mug's handle surface ending on the cup's wall) — a loop a hand could go
+  through, found from the mesh's topology, never from a name;
+* **body**: the largest closed shell of genus 0; several closed genus-0 shells (the convex
+  pieces of a VHACD decomposition, a brick's studs) are one body, their union remeshed from a
+  voxel grid so volumes and areas are not counted twice;
+* **orientations** by a stated rule: ``flat`` is the most probable resting pose (the model
+  frame of the written descriptor, z up), ``upside_down`` is flat turned over, ``upright`` the
+  stable pose with the largest vertical dimension, and the other stable poses ``pose_N``, most
+  probable first — a pose counts as stable when rule 28's tilt (``geometry.tilt_degrees``) does
+  not tip it over.
+
+What a mesh cannot tell is asked for with a flag or marked for review in the descriptor's
+header: units (a ``.obj``/``.stl``/``.ply`` has none; URDF and glTF are in metres by their
+specifications), the material and which parts are flexible.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+import xml.etree.ElementTree as ElementTree
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import trimesh
+import yaml
+from scipy.spatial import ConvexHull, cKDTree
+from scipy.spatial.transform import Rotation
+
+from .errors import KBError
+from .geometry import ring_metrics
+
+#: Inches per unit.
+UNITS = {"m": 39.37007874, "cm": 0.3937007874, "mm": 0.03937007874, "in": 1.0, "ft": 12.0}
+MESH_SUFFIXES = (".obj", ".stl", ".ply", ".glb", ".gltf", ".off")
+#: Formats whose specification fixes the unit (metres).
+METRES_BY_SPECIFICATION = (".urdf", ".glb", ".gltf")
+
+
+@dataclass
+class IntakePart:
+    """One part of the derived descriptor: its mesh (inches, model frame) and how it was found."""
+
+    name: str
+    role: str
+    mesh: trimesh.Trimesh
+    found: str                      # how intake derived it, in words
+    flexible: bool = False
+
+
+@dataclass
+class Intake:
+    """What intake derived from a mesh: the parts, the named orientations and what to review."""
+
+    name: str
+    source: Path
+    inches_per_unit: np.ndarray
+    parts: list[IntakePart]
+    orientations: dict[str, list[float]]
+    review: list[str] = field(default_factory=list)
+    material: str | None = None
+
+
+def intake_params(parameters: dict) -> dict:
+    """What intake reads of kb/parameters.yaml: its own section, and the values it shares with
+    the rules (a finger's thickness, rule 28's tilt and contact band)."""
+    if "intake" not in parameters:
+        raise KBError("kb/parameters.yaml: no 'intake' section (manip intake's parameters)")
+    return {**parameters["intake"], "finger_thickness": parameters["reasoning"]["finger_thickness"],
+            "tilt_degrees": parameters["geometry"]["tilt_degrees"], "contact_band": parameters["geometry"]["contact_band"]}
+
+
+def intake(path: Path, params: dict, name: str | None = None, units: str | None = None,
+           scale: float | None = None, material: str | None = None, flexible: tuple[str, ...] = ()) -> Intake:
+    """Derive an object from the mesh at ``path``. ``params``: :func:`intake_params`."""
+    path = Path(path)
+    mesh, per_unit, review = _read(path, units, scale)
+    mesh = _repair(mesh)
+    parts = _parts(_shells(mesh), params, review)
+    orientations = _orient(parts, params)
+    for part in parts:
+        part.flexible = part.name in flexible or part.role in flexible
+    unknown = set(flexible) - {p.name for p in parts} - {p.role for p in parts}
+    if unknown:
+        raise KBError(f"{path}: --flexible {sorted(unknown)[0]!r}: no such part (found: {', '.join(p.name for p in parts)})")
+    if not flexible:
+        review.append("flexibility: every part is taken as rigid (a mesh cannot tell); pass --flexible PART for one that is not")
+    if material is None:
+        review.append("material: not given (--material): no part has one, so the simulation cannot build the object")
+    object_name = name or _name_of(path)
+    return Intake(object_name, path, per_unit, parts, orientations, review, material)
+
+
+# --- reading -----------------------------------------------------------------------------------
+
+def _read(path: Path, units: str | None, scale: float | None) -> tuple[trimesh.Trimesh, np.ndarray, list[str]]:
+    """The mesh in inches and the inches per file unit along each axis."""
+    if not path.is_file():
+        raise KBError(f"{path}: no such mesh file")
+    suffix = path.suffix.lower()
+    if suffix not in MESH_SUFFIXES + (".urdf",):
+        raise KBError(f"{path}: not a mesh file this intake reads ({', '.join(MESH_SUFFIXES + ('.urdf',))})")
+    if units is not None and units not in UNITS:
+        raise KBError(f"--units {units!r}: not a unit (known: {', '.join(UNITS)})")
+    review: list[str] = []
+    file_scale = np.ones(3)
+    mesh_path = path
+    if suffix == ".urdf":
+        mesh_path, file_scale = _urdf_mesh(path)
+    if units is None and scale is None and suffix not in METRES_BY_SPECIFICATION:
+        raise KBError(f"{path}: a {suffix} file has no units: give --units ({', '.join(UNITS)}) or --scale (inches per unit)")
+    per_unit = file_scale * (UNITS[units] if units else UNITS["m"] if scale is None else 1.0) * (scale or 1.0)
+    try:
+        loaded = trimesh.load(str(mesh_path), force="mesh", process=False)
+    except Exception as error:  # trimesh raises many kinds for unreadable files
+        raise KBError(f"{mesh_path}: the mesh cannot be read ({error})") from None
+    if not isinstance(loaded, trimesh.Trimesh) or len(loaded.faces) == 0:
+        raise KBError(f"{mesh_path}: no triangles could be read from the mesh file")
+    loaded.apply_transform(np.diag([*per_unit, 1.0]))
+    if suffix in METRES_BY_SPECIFICATION and units is None and scale is None:
+        review.append(f"units: metres, as {suffix} files are by their specification")
+    return loaded, per_unit, review
+
+
+def _urdf_mesh(path: Path) -> tuple[Path, np.ndarray]:
+    """The first link's visual mesh (else its collision mesh) of a URDF and its scale."""
+    try:
+        root = ElementTree.parse(path).getroot()
+    except (ElementTree.ParseError, OSError) as error:
+        raise KBError(f"{path}: not a readable URDF ({error})") from None
+    for kind in ("visual", "collision"):
+        for element in root.iter(kind):
+            mesh = element.find(".//mesh")
+            if mesh is None:
+                continue
+            filename = mesh.get("filename", "")
+            if filename.startswith("package://"):
+                filename = filename.split("/", 3)[-1]
+            scale = [float(v) for v in (mesh.get("scale") or "1 1 1").split()]
+            if len(scale) == 1:
+                scale *= 3
+            if len(scale) != 3 or min(scale) <= 0:
+                raise KBError(f"{path}: mesh {filename!r}: field 'scale': three positive numbers expected")
+            return (path.parent / filename), np.array(scale)
+    raise KBError(f"{path}: no <mesh> in a <visual> or <collision> element")
+
+
+def _name_of(path: Path) -> str:
+    stem = "".join(c if c.isalnum() else "_" for c in path.stem.lower()).strip("_")
+    return stem if stem and stem[0].isalpha() else f"mesh_{stem}"
+
+
+# --- repair and shells -------------------------------------------------------------------------
+
+def _repair(mesh: trimesh.Trimesh) -> trimesh.Trimesh:
+    """Merge vertices across texture and normal seams; drop degenerate and duplicate faces."""
+    mesh.merge_vertices(merge_tex=True, merge_norm=True)
+    mesh.update_faces(mesh.nondegenerate_faces())
+    mesh.update_faces(mesh.unique_faces())
+    mesh.remove_unreferenced_vertices()
+    return mesh
+
+
+@dataclass
+class _Shell:
+    mesh: trimesh.Trimesh
+    closed: bool
+    genus: int
+
+
+def _shells(mesh: trimesh.Trimesh) -> list[_Shell]:
+    """The connected shells, holes filled where trimesh can, largest first."""
+    shells = []
+    for piece in mesh.split(only_watertight=False):
+        if len(piece.faces) < 4 or float(np.prod(piece.extents)) <= 0.0:
+            continue  # a stray sheet or sliver: no volume to hold
+        if not piece.is_watertight:
+            trimesh.repair.fill_holes(piece)
+        closed = bool(piece.is_watertight)
+        if closed:
+            trimesh.repair.fix_normals(piece)
+        genus = (2 - int(piece.euler_number)) // 2 if closed else 0
+        shells.append(_Shell(piece, closed, genus))
+    return sorted(shells, key=lambda s: (-float(np.prod(s.mesh.extents)), -float(s.mesh.area)))
+
+
+# --- parts ---------------------------------------------------------------------------------------
+
+def _parts(shells: list[_Shell], params: dict, review: list[str]) -> list[IntakePart]:
+    """Body, rings and handles from the shells (module docstring)."""
+    # a loop is a ring or handle only if a finger goes through it; a smaller hole is the body's
+    loops = [s for s in shells if s.closed and s.genus >= 1
+             and ring_metrics(s.mesh)["inner_diameter"] >= params["finger_thickness"]]
+    solids = [s for s in shells if s.closed and s not in loops]
+    open_shells = [s for s in shells if not s.closed]
+    if not solids and not loops:   # nothing closed: the whole surface's hull is the body
+        solids, open_shells = open_shells, []
+        review.append("body: no closed shell in the mesh; the body is the convex hull of its surface")
+    body = _body(solids, review) if solids else None
+    parts = [IntakePart("body", "body", body[0], body[1])] if body is not None else []
+    tolerance = params["attachment_tolerance"]
+    for shell in loops:
+        attached = body is not None and _attachments(shell.mesh, body[0], tolerance) >= 1
+        parts.append(IntakePart("handle" if attached else "ring", "handle" if attached else "ring", shell.mesh,
+                                f"a closed shell of genus {shell.genus}" + (", attached to the body" if attached else "")))
+    for shell in open_shells:
+        ends = _attachments(shell.mesh, body[0], tolerance) if body is not None else 0
+        if ends >= 2:
+            parts.append(IntakePart("handle", "handle", shell.mesh.convex_hull,
+                                    f"an open shell whose {ends} open ends meet the body (a loop a hand can go through); "
+                                    "closed by its convex hull, so its hole is not measured and no ring size is derived"))
+        else:
+            review.append(f"an open shell of {len(shell.mesh.faces)} faces meeting the body at {ends} place(s) was left "
+                          "out: not a loop, and not closed")
+    _number(parts)
+    return parts
+
+
+def _number(parts: list[IntakePart]) -> None:
+    """Parts of a role that occurs more than once are numbered: handle_1, handle_2."""
+    for role in {p.role for p in parts}:
+        same = [p for p in parts if p.role == role]
+        if len(same) > 1:
+            for number, part in enumerate(same, start=1):
+                part.name = f"{role}_{number}"
+
+
+def _body(shells: list[_Shell], review: list[str]) -> tuple[trimesh.Trimesh, str]:
+    """One body from its shells: the shell itself, or the union of several (voxel remesh)."""
+    if len(shells) == 1:
+        mesh = shells[0].mesh if shells[0].closed else shells[0].mesh.convex_hull
+        return mesh, "the largest closed shell of genus 0" if shells[0].closed else "the convex hull of an open surface"
+    try:
+        union = trimesh.boolean.union([s.mesh for s in shells], engine="manifold")
+    except Exception as error:  # manifold3d refuses inputs it cannot make manifold
+        raise KBError(f"the body's {len(shells)} shells cannot be joined into one solid ({error})") from None
+    review.append(f"body: the union of {len(shells)} closed shells (overlapping pieces counted once)")
+    return union, f"the union of {len(shells)} closed shells (manifold3d)"
+
+
+def _attachments(mesh: trimesh.Trimesh, body: trimesh.Trimesh, tolerance: float) -> int:
+    """At how many separate places ``mesh`` meets ``body``. An open shell meets it at its open
+    ends: the loops of its boundary edges that lie within ``tolerance`` inches of the body's
+    surface (a handle's surface ending on a cup's wall); a closed one, where clusters of its
+    vertices come that close."""
+    distance = _distance_to_surface(body, mesh.vertices, tolerance)
+    edges = mesh.edges_sorted
+    unique, counts = np.unique(edges, axis=0, return_counts=True)
+    boundary = unique[counts == 1]
+    if len(boundary):
+        loops = trimesh.graph.connected_components(boundary, min_len=1)
+        return sum(float(np.median(distance[loop])) <= tolerance for loop in loops)
+    near = np.flatnonzero(distance <= tolerance)
+    if len(near) == 0:
+        return 0
+    edges = mesh.edges_unique
+    keep = np.isin(edges[:, 0], near) & np.isin(edges[:, 1], near)
+    return len(trimesh.graph.connected_components(edges[keep], nodes=near, min_len=1))
+
+
+def _distance_to_surface(body: trimesh.Trimesh, points: np.ndarray, tolerance: float) -> np.ndarray:
+    """Each point's distance to the body's surface, sampled finely enough to tell ``tolerance``."""
+    spacing = tolerance / 2
+    count = int(min(400_000, max(2_000, body.area / spacing ** 2)))
+    samples, _ = trimesh.sample.sample_surface_even(body, count, radius=spacing / 2, seed=0)
+    distance, _ = cKDTree(np.vstack([samples, body.vertices])).query(points)
+    return distance
+
+
+# --- orientations ------------------------------------------------------------------------------
+
+def _orient(parts: list[IntakePart], params: dict) -> dict[str, list[float]]:
+    """Turn the parts into the most probable resting pose (the model frame: flat) and name the
+    other stable poses by the stated rule."""
+    whole = trimesh.util.concatenate([p.mesh for p in parts])
+    centre = whole.center_mass if whole.is_volume else whole.bounds.mean(axis=0)
+    transforms, probabilities = trimesh.poses.compute_stable_poses(whole.convex_hull, center_mass=centre)
+    flat = transforms[int(np.argmax(probabilities))][:3, :3]
+    for part in parts:
+        part.mesh.apply_transform(_homogeneous(flat))
+    turned = trimesh.util.concatenate([p.mesh for p in parts])
+    turned_centre = flat @ centre
+    low, high = turned.bounds
+    shift = -np.array([(low[0] + high[0]) / 2, (low[1] + high[1]) / 2, (low[2] + high[2]) / 2])
+    for part in parts:
+        part.mesh.apply_translation(shift)
+    orientations = {"flat": [0.0, 0.0, 0.0], "upside_down": [180.0, 0.0, 0.0]}
+    flat_inverse = flat.T
+    named = [np.eye(3), np.diag([1.0, -1.0, -1.0])]
+    candidates = []
+    for rotation, probability in zip(transforms, probabilities):
+        relative = rotation[:3, :3] @ flat_inverse
+        posed = (turned.vertices + shift) @ relative.T
+        if _tipping_angle(posed, relative @ (turned_centre + shift), params["contact_band"]) < params["tilt_degrees"] \
+                or any(_same_pose(relative, other) for other in named):
+            continue   # a pose that a tilt of rule 28's few degrees tips over is not one it rests in
+        height = float(np.ptp(posed[:, 2]))
+        candidates.append((height, probability, relative))
+    if candidates:
+        tallest = max(candidates, key=lambda c: c[0])
+        orientations["upright"] = _angles(tallest[2])
+        named.append(tallest[2])
+        number = 1
+        for _, probability, relative in sorted(candidates, key=lambda c: -c[1]):
+            if not any(_same_pose(relative, other) for other in named):
+                orientations[f"pose_{number}"] = _angles(relative)
+                named.append(relative)
+                number += 1
+    return orientations
+
+
+def _tipping_angle(vertices: np.ndarray, centre: np.ndarray, band: float) -> float:
+    """How far (degrees) the object resting on its lowest points can tilt before its centre
+    of mass passes the edge of their convex hull."""
+    low = vertices[:, 2].min()
+    contact = vertices[vertices[:, 2] <= low + band][:, :2]
+    try:
+        hull = ConvexHull(contact)
+    except Exception:   # fewer than three contacts not on one line: it balances on an edge
+        return 0.0
+    margin = float(np.min(-(hull.equations[:, :2] @ centre[:2] + hull.equations[:, 2])))
+    return math.degrees(math.atan2(max(margin, 0.0), max(float(centre[2] - low), 1e-9)))
+
+
+def _homogeneous(rotation: np.ndarray) -> np.ndarray:
+    matrix = np.eye(4)
+    matrix[:3, :3] = rotation
+    return matrix
+
+
+def _same_pose(a: np.ndarray, b: np.ndarray) -> bool:
+    """Two rotations rest the object the same way up to a turn about the vertical."""
+    return float(np.dot(a[2], b[2])) > math.cos(math.radians(1.0))
+
+
+def _angles(rotation: np.ndarray) -> list[float]:
+    """Extrinsic x-y-z Euler angles in degrees (engine.geometry.orientation_matrix's)."""
+    with warnings.catch_warnings():   # a pose a quarter turn about y has no unique x and z angles
+        warnings.simplefilter("ignore", UserWarning)
+        angles = Rotation.from_matrix(rotation).as_euler("xyz", degrees=True)
+    return [round(float(a), 3) + 0.0 for a in angles]
+
+
+# --- writing -------------------------------------------------------------------------------------
+
+def write_descriptor(result: Intake, out: Path) -> list[Path]:
+    """Write the descriptor YAML at ``out`` and each part's mesh (STL, inches) beside it; the
+    files written."""
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    written = []
+    parts = []
+    for part in result.parts:
+        mesh_file = out.with_name(f"{out.stem}_{part.name}.stl")
+        part.mesh.export(mesh_file)
+        written.append(mesh_file)
+        entry = {"name": part.name, "shape": "mesh", "path": mesh_file.name, "role": part.role}
+        if result.material:
+            entry["material"] = result.material
+        if part.flexible:
+            entry["flexible"] = True
+        parts.append(entry)
+    rigid = not any(p.flexible for p in result.parts)
+    data = {"kind": "object", "name": result.name, "label": result.name.replace("_", " "), "set": "intake",
+            "parts": parts, "orientations": {k: v for k, v in result.orientations.items() if k not in ("flat", "upside_down")},
+            "properties": {"is_rigid": rigid, "is_flexible": not rigid, "is_solid": True,
+                           "has_handles": any(p.role == "handle" for p in result.parts)}}
+    header = [f"# Derived by `manip intake` from {result.source.name} (inches per file unit: "
+              f"{', '.join(f'{v:g}' for v in result.inches_per_unit)}).",
+              "# Parts, roles and orientations come from the mesh alone (engine/intake.py); review:"]
+    header += [f"#  - {note}" for note in result.review] or ["#  - nothing"]
+    for part in result.parts:
+        header.append(f"# {part.name}: {part.found}")
+    out.write_text("\n".join(header) + "\n" + yaml.safe_dump(data, sort_keys=False), encoding="utf-8")
+    return [out] + written

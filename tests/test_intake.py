@@ -1,0 +1,125 @@
+"""`manip intake` (issue 14, item 1): descriptors derived from meshes nobody here wrote
+(pybullet_data's) and from generated ones whose answers are known."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pybullet_data
+import pytest
+import trimesh
+
+from engine.intake import UNITS, intake, intake_params
+from engine.kb import load_parameters
+
+from conftest import KB
+
+DATA = Path(pybullet_data.getDataPath())
+
+
+@pytest.fixture(scope="module")
+def params():
+    return intake_params(load_parameters(KB / "parameters.yaml"))
+
+
+def _roles(result) -> dict[str, str]:
+    return {part.name: part.role for part in result.parts}
+
+
+def test_the_mugs_open_handle_shell_is_a_handle_on_its_body(params):
+    """Merged, the mug is a closed cup and an open handle shell whose two ends meet the cup."""
+    result = intake(DATA / "objects" / "mug.urdf", params)
+    assert _roles(result) == {"body": "body", "handle": "handle"}
+    handle = next(p for p in result.parts if p.role == "handle")
+    assert "2 open ends meet the body" in handle.found
+    assert any("units: metres" in note for note in result.review)        # from the URDF, said so
+
+
+def test_the_torus_is_one_ring_with_its_hole_measured(params, tmp_path, run):
+    code, out, err = run("intake", str(DATA / "torus" / "torus_textured.obj"), "--units", "in", "--scale", "4",
+                         "--material", "foam", "--out", str(tmp_path / "torus.yaml"), "--json")
+    assert code == 0, err
+    report = json.loads(out)
+    assert [(p["name"], p["role"], p["genus"]) for p in report["parts"]] == [("ring", "ring", 1)]
+    ring = report["parts"][0]["ring"]
+    assert 0 < ring["inner_diameter"] < ring["outer_diameter"]
+    assert set(report) >= {"object", "descriptor", "files", "parts", "orientations", "review"}
+    assert all(Path(f).is_file() for f in report["files"])
+
+
+def test_the_block_has_no_hole_and_its_poses_follow_the_stated_rule(params):
+    """jenga.urdf: a unit cube scaled 0.15 x 0.05 x 0.03 m. Flat is its most probable rest (on
+    its largest face), upright the stable pose with the largest vertical dimension (on its end)."""
+    result = intake(DATA / "jenga" / "jenga.urdf", params)
+    assert _roles(result) == {"body": "body"}
+    mesh = result.parts[0].mesh
+    assert mesh.is_volume and int(round((2 - mesh.euler_number) / 2)) == 0
+    inches = np.array([0.15, 0.05, 0.03]) * UNITS["m"]
+    assert np.allclose(sorted(mesh.extents), sorted(inches), atol=1e-6)
+    assert mesh.extents[2] == pytest.approx(inches.min())              # flat: the thinnest side vertical
+    from engine.geometry import orientation_matrix
+    upright = mesh.vertices @ orientation_matrix(result.orientations["upright"]).T
+    assert np.ptp(upright[:, 2]) == pytest.approx(inches.max())        # upright: stands on its end
+
+
+@pytest.mark.parametrize("urdf", ["lego/lego.urdf", "teddy_vhacd.urdf"])
+def test_many_shelled_meshes_go_through_intake_as_one_body(params, urdf):
+    """The lego brick (its studs and tubes separate shells) and the teddy (15 VHACD hulls): their
+    closed pieces become one body, the union counted once."""
+    result = intake(DATA / urdf, params)
+    body = next(p for p in result.parts if p.role == "body")
+    assert body.mesh.is_volume
+    pieces = trimesh.load(str(DATA / urdf.replace("lego.urdf", "lego.obj").replace("teddy_vhacd.urdf", "teddy2_VHACD_CHs.obj")),
+                          force="mesh")
+    assert len(pieces.split(only_watertight=False)) > 10
+    assert any("union of" in note for note in result.review)
+
+
+def test_a_generated_box_with_a_ring_handle_has_known_parts(params, tmp_path):
+    """A 6 x 4 x 3 in box with a torus (1.5 in major, 0.4 in minor radius) sunk into one end:
+    a body and a handle with a 2.2 in hole; a small 0.3 in ring elsewhere is too small for a
+    finger and joins the body."""
+    box = trimesh.creation.box([6, 4, 3])
+    handle = trimesh.creation.torus(1.5, 0.4, major_sections=48, minor_sections=16)
+    handle.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, [1, 0, 0]))
+    handle.apply_translation([3 + 1.5 - 0.3, 0, 0])
+    small = trimesh.creation.torus(0.3, 0.1)
+    small.apply_translation([0, 0, 1.5 + 0.05])
+    path = tmp_path / "box_with_ring.stl"
+    trimesh.util.concatenate([box, handle, small]).export(path)
+    result = intake(path, params, units="in")
+    assert sorted(_roles(result).values()) == ["body", "handle"]
+    from engine.geometry import ring_metrics
+    hole = ring_metrics(next(p for p in result.parts if p.role == "handle").mesh)["inner_diameter"]
+    assert hole == pytest.approx(2 * (1.5 - 0.4), abs=0.05)
+
+
+def test_an_intake_descriptor_is_planned_by_the_reasoner(tmp_path, run):
+    code, out, err = run("intake", str(DATA / "objects" / "mug.urdf"), "--material", "cardboard",
+                         "--out", str(tmp_path / "mug.yaml"))
+    assert code == 0, err
+    assert "handle     handle" in out and "review:" in out
+    code, out, err = run("plan", "--descriptors", str(tmp_path / "mug.yaml"), "--object", "mug", "--orientation", "flat",
+                         "--support", "table", "--receiver", "human", "--no-rank", "--json")
+    assert code == 0, err
+    strategies = json.loads(out)
+    assert strategies and all(len(s["steps"]) == 8 for s in strategies)
+    # the handle intake found is a part the reasoner grasps by
+    grasps = {str(s["steps"][2]) for s in strategies}
+    assert any("handle" in g for g in grasps)
+
+
+def test_what_a_mesh_cannot_tell_is_asked_for(tmp_path, run):
+    """An .obj has no units: refused, naming the file and the flag; an existing --out is never
+    overwritten; an unknown material is refused; nothing is written by a refused intake."""
+    code, _, err = run("intake", str(DATA / "torus" / "torus_textured.obj"), "--out", str(tmp_path / "t.yaml"))
+    assert code == 2 and "torus_textured.obj" in err and "--units" in err and "Traceback" not in err
+    assert not list(tmp_path.iterdir())
+    kept = tmp_path / "t.yaml"
+    kept.write_text("mine\n")
+    code, _, err = run("intake", str(DATA / "torus" / "torus_textured.obj"), "--units", "in", "--out", str(kept))
+    assert code == 2 and "already exists" in err and kept.read_text() == "mine\n"
+    code, _, err = run("intake", str(DATA / "jenga" / "jenga.urdf"), "--material", "cheese", "--out", str(tmp_path / "j.yaml"))
+    assert code == 2 and "cheese" in err and not (tmp_path / "j.yaml").exists()
