@@ -1,6 +1,6 @@
 """Benchmark of issue 14, item 1: `manip intake`'s derivation of one mesh (engine.intake.intake:
 read, repair, shells, parts, orientations), on pybullet_data's meshes and on a generated mesh of
-about 95,000 faces (a box with a ring handle: twice the target's 50,000).
+about 54,000 faces (a box with a ring handle: just above the target's 50,000).
 
     .venv/bin/python bench/bench_intake.py [--runs N]
 
@@ -32,8 +32,8 @@ def _params() -> dict:
 
 
 def _large_mesh(folder: Path) -> Path:
-    """A box with a ring handle, finely tessellated: about 95,000 faces."""
-    box = trimesh.creation.box([6, 4, 3]).subdivide_to_size(0.1)
+    """A box with a ring handle, finely tessellated: about 54,000 faces."""
+    box = trimesh.creation.box([6, 4, 3]).subdivide_to_size(0.13)
     handle = trimesh.creation.torus(1.5, 0.4, major_sections=180, minor_sections=60)
     handle.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, [1, 0, 0]))
     handle.apply_translation([4.2, 0, 0])

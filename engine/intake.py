@@ -217,14 +217,79 @@ def _parts(shells: list[_Shell], params: dict, review: list[str]) -> list[Intake
     for shell in open_shells:
         ends = _attachments(shell.mesh, body[0], tolerance) if body is not None else 0
         if ends >= 2:
-            parts.append(IntakePart("handle", "handle", shell.mesh.convex_hull,
-                                    f"an open shell whose {ends} open ends meet the body (a loop a hand can go through); "
-                                    "closed by its convex hull, so its hole is not measured and no ring size is derived"))
+            loop = _closed_loop(shell.mesh, body[0])
+            if loop is not None:
+                parts.append(IntakePart("handle", "handle", loop,
+                                        f"an open shell whose {ends} open ends meet the body (a loop a hand can go through); "
+                                        "its ends capped and bridged into the body, a loop of genus 1 whose hole is measured"))
+            else:
+                parts.append(IntakePart("handle", "handle", shell.mesh.convex_hull,
+                                        f"an open shell whose {ends} open ends meet the body (a loop a hand can go through); "
+                                        "closed by its convex hull, so its hole is not measured and no ring size is derived"))
         else:
             review.append(f"an open shell of {len(shell.mesh.faces)} faces meeting the body at {ends} place(s) was left "
                           "out: not a loop, and not closed")
     _number(parts)
     return parts
+
+
+def _closed_loop(shell: trimesh.Trimesh, body: trimesh.Trimesh) -> trimesh.Trimesh | None:
+    """The closed loop an open handle shell makes with the body: its open ends capped, joined
+    by a bridge from one end to the other sunk into the body as deep as the handle is thick
+    (the body's material the hand's loop closes on). None when that is not a genus-1 solid."""
+    loops = _boundary_loops(shell)
+    try:
+        capped = _capped(shell, loops)
+        ends = np.vstack([shell.vertices[loop] for loop in loops])
+        centre = ends.mean(axis=0)
+        normal = np.linalg.svd(ends - centre, full_matrices=False)[2][-1]
+        if float(np.dot(body.center_mass - centre, normal)) < 0:
+            normal = -normal
+        bridge = trimesh.convex.convex_hull(np.vstack([ends, ends + normal * float(min(shell.extents))]))
+        loop = trimesh.boolean.union([capped, bridge], engine="manifold")
+    except Exception:  # a boundary that is not a simple loop, or a union manifold3d refuses
+        return None
+    if not loop.is_volume or (2 - int(loop.euler_number)) // 2 != 1:
+        return None
+    return loop
+
+
+def _boundary_loops(mesh: trimesh.Trimesh) -> list[list[int]]:
+    """Each loop of an open mesh's boundary edges, its vertices in order round it."""
+    unique, counts = np.unique(mesh.edges_sorted, axis=0, return_counts=True)
+    neighbours: dict[int, list[int]] = {}
+    for a, b in unique[counts == 1]:
+        neighbours.setdefault(int(a), []).append(int(b))
+        neighbours.setdefault(int(b), []).append(int(a))
+    loops, seen = [], set()
+    for start in neighbours:
+        if start in seen:
+            continue
+        order, previous, current = [start], None, start
+        while True:
+            following = [n for n in neighbours[current] if n != previous]
+            if len(neighbours[current]) != 2 or not following:
+                raise ValueError("the boundary is not a set of simple loops")
+            previous, current = current, following[0]
+            if current == start:
+                break
+            order.append(current)
+        seen.update(order)
+        loops.append(order)
+    return loops
+
+
+def _capped(mesh: trimesh.Trimesh, loops: list[list[int]]) -> trimesh.Trimesh:
+    """``mesh`` with each boundary loop closed by a fan of triangles from its centroid."""
+    vertices, faces = list(mesh.vertices), list(mesh.faces)
+    for loop in loops:
+        vertices.append(mesh.vertices[loop].mean(axis=0))
+        faces.extend([loop[i], loop[(i + 1) % len(loop)], len(vertices) - 1] for i in range(len(loop)))
+    capped = trimesh.Trimesh(np.array(vertices), np.array(faces), process=True)
+    trimesh.repair.fix_normals(capped)
+    if not capped.is_volume:
+        raise ValueError("the capped shell is not a closed solid")
+    return capped
 
 
 def _number(parts: list[IntakePart]) -> None:

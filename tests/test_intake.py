@@ -29,11 +29,16 @@ def _roles(result) -> dict[str, str]:
 
 
 def test_the_mugs_open_handle_shell_is_a_handle_on_its_body(params):
-    """Merged, the mug is a closed cup and an open handle shell whose two ends meet the cup."""
+    """Merged, the mug is a closed cup and an open handle shell whose two ends meet the cup:
+    capped and bridged into the cup, the handle is a loop of genus 1 whose hole is measured."""
     result = intake(DATA / "objects" / "mug.urdf", params)
     assert _roles(result) == {"body": "body", "handle": "handle"}
     handle = next(p for p in result.parts if p.role == "handle")
     assert "2 open ends meet the body" in handle.found
+    assert handle.mesh.is_volume and (2 - handle.mesh.euler_number) // 2 == 1
+    from engine.geometry import ring_metrics
+    hole = ring_metrics(handle.mesh)["inner_diameter"]
+    assert params["finger_thickness"] <= hole < max(handle.mesh.extents)   # a finger goes through; inside the handle
     assert any("units: metres" in note for note in result.review)        # from the URDF, said so
 
 
@@ -106,9 +111,14 @@ def test_an_intake_descriptor_is_planned_by_the_reasoner(tmp_path, run):
     assert code == 0, err
     strategies = json.loads(out)
     assert strategies and all(len(s["steps"]) == 8 for s in strategies)
-    # the handle intake found is a part the reasoner grasps by
-    grasps = {str(s["steps"][2]) for s in strategies}
-    assert any("handle" in g for g in grasps)
+    # the reasoner treats the handle intake found as a handle: two hands on it leave a human none
+    # (Constraint 5), and one hand on a rigid object's member is measured by its whole surface
+    code, out, err = run("explain", "--descriptors", str(tmp_path / "mug.yaml"), "--object", "mug", "--orientation", "flat",
+                         "--support", "table", "--receiver", "human", "--step", "3", "--json")
+    assert code == 0, err
+    rejected = {(r["term"], r["label"]) for r in json.loads(out)["rejected"]}
+    assert ("grasp(bimanual_power_grab,part(handle),2)", "constraint(5)") in rejected
+    assert ("grasp(unimanual_power_grab,part(handle),1)", "criterion(grasp_capacity)") in rejected
 
 
 def test_what_a_mesh_cannot_tell_is_asked_for(tmp_path, run):
