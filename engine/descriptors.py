@@ -38,6 +38,14 @@ class Entry:
         value = self.data.get(key, default)
         return default if value is None else value
 
+    def resolved(self) -> dict:
+        """The descriptor with its mesh parts' paths made absolute (they are relative to its file)."""
+        parts = self.data.get("parts") or []
+        if not any(part.get("shape") == "mesh" for part in parts):
+            return dict(self.data)
+        return {**self.data, "parts": [{**part, "path": str((self.path.parent / part["path"]).resolve())}
+                                       if part.get("shape") == "mesh" else part for part in parts]}
+
 
 @dataclass(frozen=True)
 class Maneuver:

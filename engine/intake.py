@@ -97,7 +97,7 @@ def intake(path: Path, params: dict, name: str | None = None, units: str | None 
     if not flexible:
         review.append("flexibility: every part is taken as rigid (a mesh cannot tell); pass --flexible PART for one that is not")
     if material is None:
-        review.append("material: not given (--material): no part has one, so the simulation cannot build the object")
+        review.append("material: not given (--material): no part has one, so the simulation builds it of foam, its default")
     object_name = name or _name_of(path)
     return Intake(object_name, path, per_unit, parts, orientations, review, material)
 

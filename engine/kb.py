@@ -177,31 +177,20 @@ def _compute_geometry(kb: KnowledgeBase, cache_dir: Path | None, progress) -> No
 
     geometry = kb.parameters["geometry"]
     reasoning = kb.parameters["reasoning"]
-    surfaces = [_resolved(entry) for entry in kb.descriptors.supports if entry.get("type") == "surface"]
+    surfaces = [entry.resolved() for entry in kb.descriptors.supports if entry.get("type") == "surface"]
     for support in surfaces:
         kb.support_tops[support["name"]] = cached_support_top(support, geometry, cache_dir=cache_dir)
     on_compute = (lambda name: progress(f"computing the geometry of {name}")) if progress else None
     for entry in kb.descriptors.objects:
         try:
             kb.metrics[entry.name] = cached_object_metrics(
-                _resolved(entry), surfaces, geometry, reasoning, cache_dir=cache_dir, on_compute=on_compute
+                entry.resolved(), surfaces, geometry, reasoning, cache_dir=cache_dir, on_compute=on_compute
             )
         except KBError:
             raise
         except Exception as error:  # a mesh trimesh cannot read, a shape with no volume, ...
             raise KBError(f"{entry.path}: object '{entry.name}', field 'parts': cannot compute its geometry: "
                           f"{type(error).__name__}: {error}") from None
-
-
-def _resolved(entry) -> dict:
-    """The descriptor with mesh paths made absolute (relative to its YAML file)."""
-    data = dict(entry.data)
-    if any(part.get("shape") == "mesh" for part in data.get("parts") or []):
-        data["parts"] = [
-            {**part, "path": str((entry.path.parent / part["path"]).resolve())} if part.get("shape") == "mesh" else part
-            for part in data["parts"]
-        ]
-    return data
 
 
 def display_path(path) -> str:

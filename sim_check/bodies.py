@@ -90,9 +90,10 @@ class ObjectModel:
 
 def object_model(entry, orientation: str, geometry_params: dict) -> ObjectModel:
     """The object of a descriptor entry in an orientation: convex pieces and ropes."""
-    rotation = orientation_matrix(orientations_of(entry.data, geometry_params)[orientation])
+    data = entry.resolved()   # mesh parts' paths are relative to their descriptor file
+    rotation = orientation_matrix(orientations_of(data, geometry_params)[orientation])
     pieces, ropes = [], []
-    for part in entry.data["parts"]:
+    for part in data["parts"]:
         material = part.get("material", "foam")
         if part.get("flexible"):
             axis = np.array(part.get("axis", [0, 0, 1]), float)

@@ -119,6 +119,12 @@ def test_an_intake_descriptor_is_planned_by_the_reasoner(tmp_path, run):
     rejected = {(r["term"], r["label"]) for r in json.loads(out)["rejected"]}
     assert ("grasp(bimanual_power_grab,part(handle),2)", "constraint(5)") in rejected
     assert ("grasp(unimanual_power_grab,part(handle),1)", "criterion(grasp_capacity)") in rejected
+    # and physics executes the rank-1 strategy on the mesh's own parts: two hands carry it into the bin
+    code, out, err = run("simcheck", "--descriptors", str(tmp_path / "mug.yaml"), "--object", "mug", "--orientation", "flat",
+                         "--support", "table", "--receiver", "bin", "--db", str(tmp_path / "trials.sqlite3"), "--json")
+    assert code == 0, err
+    record = json.loads(out)
+    assert record["symbolic"] == "feasible" and record["physics"]["verdict"] == "delivered" and record["agrees"]
 
 
 def test_what_a_mesh_cannot_tell_is_asked_for(tmp_path, run):
