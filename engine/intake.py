@@ -113,6 +113,8 @@ def _read(path: Path, units: str | None, scale: float | None) -> tuple[trimesh.T
         raise KBError(f"{path}: not a mesh file this intake reads ({', '.join(MESH_SUFFIXES + ('.urdf',))})")
     if units is not None and units not in UNITS:
         raise KBError(f"--units {units!r}: not a unit (known: {', '.join(UNITS)})")
+    if scale is not None and not (scale > 0 and math.isfinite(scale)):
+        raise KBError(f"--scale {scale:g}: must be a positive number of inches per unit (a mirror image is another object)")
     review: list[str] = []
     file_scale = np.ones(3)
     mesh_path = path
@@ -124,7 +126,9 @@ def _read(path: Path, units: str | None, scale: float | None) -> tuple[trimesh.T
     try:
         loaded = trimesh.load(str(mesh_path), force="mesh", process=False)
     except Exception as error:  # trimesh raises many kinds for unreadable files
-        raise KBError(f"{mesh_path}: the mesh cannot be read ({error})") from None
+        # (an ImportError names the optional parser trimesh tried, not what is wrong with the file)
+        why = f"not a {mesh_path.suffix} mesh trimesh can parse" if isinstance(error, ImportError) else str(error)
+        raise KBError(f"{mesh_path}: the mesh cannot be read ({why})") from None
     if not isinstance(loaded, trimesh.Trimesh) or len(loaded.faces) == 0:
         raise KBError(f"{mesh_path}: no triangles could be read from the mesh file")
     loaded.apply_transform(np.diag([*per_unit, 1.0]))
@@ -152,7 +156,10 @@ def _urdf_mesh(path: Path) -> tuple[Path, np.ndarray]:
                 scale *= 3
             if len(scale) != 3 or min(scale) <= 0:
                 raise KBError(f"{path}: mesh {filename!r}: field 'scale': three positive numbers expected")
-            return (path.parent / filename), np.array(scale)
+            mesh_path = path.parent / filename
+            if not mesh_path.is_file():
+                raise KBError(f"{path}: mesh {filename!r}: no such file ({mesh_path})")
+            return mesh_path, np.array(scale)
     raise KBError(f"{path}: no <mesh> in a <visual> or <collision> element")
 
 

@@ -139,3 +139,25 @@ def test_what_a_mesh_cannot_tell_is_asked_for(tmp_path, run):
     assert code == 2 and "already exists" in err and kept.read_text() == "mine\n"
     code, _, err = run("intake", str(DATA / "jenga" / "jenga.urdf"), "--material", "cheese", "--out", str(tmp_path / "j.yaml"))
     assert code == 2 and "cheese" in err and not (tmp_path / "j.yaml").exists()
+
+
+@pytest.mark.parametrize("case", ["negative scale", "missing mesh", "taken name", "unwritable out", "corrupt mesh"])
+def test_bad_intake_input_is_one_message_and_writes_nothing(tmp_path, run, case):
+    jenga = str(DATA / "jenga" / "jenga.urdf")
+    blocker = tmp_path / "a_file"
+    blocker.write_text("")
+    (tmp_path / "lost.urdf").write_text("<robot><link><visual><geometry><mesh filename='gone.obj'/></geometry></visual></link></robot>")
+    (tmp_path / "junk.stl").write_bytes(bytes(range(256)) * 4)
+    args, expected = {
+        "negative scale": ([jenga, "--scale", "-1"], "--scale"),
+        "missing mesh": ([str(tmp_path / "lost.urdf")], "gone.obj"),
+        "taken name": ([jenga, "--name", "cylinder"], "duplicate name"),
+        "unwritable out": ([jenga, "--out", str(blocker / "j.yaml")], "cannot be written"),
+        "corrupt mesh": ([str(tmp_path / "junk.stl"), "--units", "in"], "junk.stl"),
+    }[case]
+    if "--out" not in args:
+        args = args + ["--out", str(tmp_path / "out" / "x.yaml")]
+    before = sorted(p.name for p in tmp_path.rglob("*"))
+    code, _, err = run("intake", *args)
+    assert code == 2 and expected in err and "Traceback" not in err and len(err.strip().splitlines()) == 1, err
+    assert sorted(p.name for p in tmp_path.rglob("*")) == before

@@ -26,12 +26,14 @@ def cmd_intake(args) -> dict:
         raise KBError(f"{out}: already exists; remove it or give another --out (intake never overwrites a file)")
     with tempfile.TemporaryDirectory(prefix="manip-intake-") as folder:
         staged = write_descriptor(result, Path(folder) / out.name)
-        kb = load_kb(args.kb, [staged[0]], cache_dir=args.cache_dir)   # raises on a bad descriptor or a taken name
+        try:   # the schema, the geometry, a name not taken: checked on the staged copy
+            kb = load_kb(args.kb, [staged[0]], cache_dir=args.cache_dir)
+        except KBError as error:   # said of the file the user asked for, not of the staged copy
+            raise KBError(str(error).replace(str(staged[0]), str(out))) from None
         taken = [p for p in staged[1:] if (out.parent / p.name).exists()]
         if taken:
             raise KBError(f"{out.parent / taken[0].name}: already exists; remove it or give another --out")
-        out.parent.mkdir(parents=True, exist_ok=True)
-        written = [Path(shutil.move(str(p), str(out.parent / p.name))) for p in staged]
+        written = _move(staged, out.parent)
     metrics = kb.metrics[result.name]
     report = {
         "object": result.name,
@@ -45,6 +47,20 @@ def cmd_intake(args) -> dict:
         "review": result.review,
     }
     return {"json": report, "text": _text(report)}
+
+
+def _move(staged: list[Path], folder: Path) -> list[Path]:
+    """Move the staged files into ``folder``; on failure, none of them stays there."""
+    moved: list[Path] = []
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        for path in staged:
+            moved.append(Path(shutil.move(str(path), str(folder / path.name))))
+    except OSError as error:
+        for path in moved:
+            path.unlink(missing_ok=True)
+        raise KBError(f"{folder / staged[len(moved)].name}: cannot be written ({error.strerror or error})") from None
+    return moved
 
 
 def _check_material(root: Path, material: str) -> None:
