@@ -426,9 +426,9 @@ def _angles(rotation: np.ndarray) -> list[float]:
 
 # --- writing -------------------------------------------------------------------------------------
 
-def write_descriptor(result: Intake, out: Path) -> list[Path]:
-    """Write the descriptor YAML at ``out`` and each part's mesh (STL, inches) beside it; the
-    files written."""
+def write_descriptor(result: Intake, out: Path, set_name: str = "intake") -> list[Path]:
+    """Write the descriptor YAML at ``out`` (of the scene set ``set_name``) and each part's mesh
+    (STL, inches) beside it; the files written."""
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     written = []
@@ -444,7 +444,7 @@ def write_descriptor(result: Intake, out: Path) -> list[Path]:
             entry["flexible"] = True
         parts.append(entry)
     rigid = not any(p.flexible for p in result.parts)
-    data = {"kind": "object", "name": result.name, "label": result.name.replace("_", " "), "set": "intake",
+    data = {"kind": "object", "name": result.name, "label": result.name.replace("_", " "), "set": set_name,
             "parts": parts, "orientations": {k: v for k, v in result.orientations.items() if k not in ("flat", "upside_down")},
             "properties": {"is_rigid": rigid, "is_flexible": not rigid, "is_solid": True,
                            "has_handles": any(p.role == "handle" for p in result.parts)}}

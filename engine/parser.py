@@ -202,6 +202,14 @@ def get_parser() -> argparse.ArgumentParser:
     intake.add_argument("--out", type=Path, metavar="FILE",
                         help="the descriptor YAML to write, its part meshes beside it (default: ./NAME.yaml)")
 
+    generalise = commands.add_parser("generalise", help="the generalisation benchmark: reasoner against physics on objects "
+                                                        "that are not the thesis's (kb/generalise/families.yaml)")
+    _common(generalise)
+    generalise.add_argument("--limit", type=int, metavar="N", help="a seeded sample of N objects (default: all)")
+    generalise.add_argument("--seed", type=int, default=0, help="seed of the sample and of the rejected candidates (default: 0)")
+    generalise.add_argument("--workers", type=int, default=1, metavar="N", help="processes the checks run in (default: 1)")
+    _db(generalise)
+
     query = commands.add_parser("query", help="atoms of the knowledge base matching a pattern")
     _common(query)
     query.add_argument("pattern", help="an atom pattern, e.g. 'affords(O,roll_when_tapped)'")

@@ -11,6 +11,7 @@ Rejections physics cannot judge — social criteria and the thesis's wording con
 
 from __future__ import annotations
 
+import random
 from collections import defaultdict
 from dataclasses import dataclass, field
 
@@ -169,10 +170,11 @@ def rejected_values(plan: Plan) -> dict[tuple[int, object], list]:
 
 
 def plan_checks(kb, reasoner, set_name: str, store, tables, scene_ids: set[int] | None = None,
-                progress=None) -> tuple[list[PlannedCheck], AgreementReport]:
+                progress=None, max_rejected: int | None = None, sample_seed: int = 0) -> tuple[list[PlannedCheck], AgreementReport]:
     """Every check of the catalogue ``set_name`` (or of the scenes ``scene_ids``), in catalogue
     order, and the report they will fill (its impossible scenes and unchecked rejections
-    already in). ``progress(done, total, what)`` is told of each scene."""
+    already in). ``progress(done, total, what)`` is told of each scene. With ``max_rejected``,
+    each scene's rejected candidates are a seeded sample of at most that many."""
     physics = load_physics(kb.root)
     supports = {entry.name: entry.get("type") for entry in kb.descriptors.supports}
     catalogue = derive_catalogue(reasoner, set_name)
@@ -181,6 +183,7 @@ def plan_checks(kb, reasoner, set_name: str, store, tables, scene_ids: set[int] 
     planned: list[PlannedCheck] = []
     for index, entry in enumerate(entries, start=1):
         plan = plan_scene(reasoner, entry.scene)
+        scene_start = len(planned)
         scene = plan.scene
         if plan.impossible:
             report.impossible_scenes.append(entry.id)
@@ -204,6 +207,11 @@ def plan_checks(kb, reasoner, set_name: str, store, tables, scene_ids: set[int] 
             best = rank(reasoner, lifted, tables, executions)[0]
             reasons = tuple(dict.fromkeys(judged + [str(label) for label, _ in clashes]))
             planned.append(PlannedCheck(entry.id, scene, best.strategy.values(), "rejected", None, reasons, step))
+        if max_rejected is not None:
+            rejected = [c for c in planned[scene_start:] if c.symbolic == "rejected"]
+            if len(rejected) > max_rejected:
+                keep = set(map(id, random.Random(f"{sample_seed}:{entry.id}").sample(rejected, max_rejected)))
+                planned[scene_start:] = [c for c in planned[scene_start:] if c.symbolic == "feasible" or id(c) in keep]
         if progress:
             progress(index, len(entries), f"scene {entry.id}: {'impossible' if plan.impossible else 'planned'}")
     return planned, report
@@ -226,11 +234,12 @@ def _slug(value) -> str:
 
 def run_agreement(kb, reasoner, set_name: str, store, tables, seed: int = 0, noisy: bool = False,
                   scene_ids: set[int] | None = None, workers: int = 1, loader: Loader | None = None,
-                  plan_progress=None, progress=None, render=None) -> AgreementReport:
+                  plan_progress=None, progress=None, render=None, max_rejected: int | None = None) -> AgreementReport:
     """Every check of the catalogue ``set_name`` (or of ``scene_ids``) executed, in
     ``workers`` processes when more than one; ``progress(done, total, what)`` is told of each
-    check; ``render`` (a directory) gives each check a folder of pictures."""
-    planned, report = plan_checks(kb, reasoner, set_name, store, tables, scene_ids, plan_progress)
+    check; ``render`` (a directory) gives each check a folder of pictures; ``max_rejected``:
+    a seeded sample (``seed``) of at most that many rejected candidates per scene."""
+    planned, report = plan_checks(kb, reasoner, set_name, store, tables, scene_ids, plan_progress, max_rejected, seed)
     report.seed, report.noisy = seed, noisy
     done = []
 

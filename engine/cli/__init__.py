@@ -17,7 +17,7 @@ from ..reasoner import Reasoner
 from .reasoning import cmd_scenes, cmd_repertoire, cmd_affordances, cmd_query, cmd_plan, cmd_explain
 from .simulation import cmd_navigate, cmd_simcheck, cmd_train, cmd_evaluate
 from .trials import cmd_bn, cmd_trials, cmd_feedback, cmd_console
-from .intake import cmd_intake
+from .intake import cmd_generalise, cmd_intake
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -29,6 +29,8 @@ def main(argv: list[str] | None = None) -> int:
             return _print(output, args)
         if args.command == "intake":  # writes a descriptor, then loads the knowledge base with it
             return _print(cmd_intake(args), args)
+        if args.command == "generalise":  # generates its objects, then loads the knowledge base with them
+            return _print(cmd_generalise(args), args)
         rules = list(args.rules) + [pack_file(args.kb, name) for name in args.pack]
         kb = load_kb(args.kb, args.descriptors, rules, cache_dir=args.cache_dir, progress=stderr_progress)
         reasoner = Reasoner(kb, allow_scripts=args.allow_scripts)

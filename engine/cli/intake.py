@@ -96,3 +96,86 @@ def _text(report: dict) -> str:
     lines.append("review:")
     lines.extend(f"  - {note}" for note in report["review"] or ["nothing"])
     return "\n".join(lines)
+
+
+def cmd_generalise(args) -> dict:
+    """The generalisation benchmark: every object of kb/generalise/families.yaml (or a seeded
+    sample of ``--limit``), each scene's rank-1 strategy and up to two rejected candidates
+    executed in PyBullet; agreement for procedural and intake objects apart."""
+    import pybullet_data
+
+    from ..progress import ProgressBar
+    from ..ranking import network_tables
+    from ..reasoner import Reasoner
+    from ..generalise import SET, generate
+    from .common import open_store
+    from sim_check.agreement import run_agreement
+    from sim_check.workers import Loader
+
+    if args.workers < 1:
+        raise KBError(f"--workers must be at least 1, got {args.workers}")
+    root = kb_root(args.kb)
+    params = intake_params(load_parameters(root / "parameters.yaml"))
+    with tempfile.TemporaryDirectory(prefix="manip-generalise-") as folder:
+        objects = generate(root, Path(folder), params, Path(pybullet_data.getDataPath()), args.seed, args.limit)
+        descriptors = [o.descriptor for o in objects]
+        kb = load_kb(args.kb, descriptors, cache_dir=args.cache_dir)
+        reasoner = Reasoner(kb)
+        store = open_store(args, reasoner)
+        try:
+            tables = network_tables(reasoner, store)
+            report = run_agreement(kb, reasoner, SET, store, tables, seed=args.seed, workers=args.workers,
+                                   loader=Loader.of(kb, descriptors, cache_dir=args.cache_dir),
+                                   plan_progress=ProgressBar("planning the checks"), progress=ProgressBar("checks"),
+                                   max_rejected=2)
+        finally:
+            store.close()
+    summary = _generalisation_summary(objects, report)
+    return {"json": summary, "text": _generalisation_text(summary), "status": 0}
+
+
+def _generalisation_summary(objects, report) -> dict:
+    """Agreement on rank 1, on rejections and on whole scenes' feasibility, overall, by source
+    (procedural, intake) and by family."""
+    family = {o.name: o.family for o in objects}
+    source = {o.name: o.source for o in objects}
+    checks = report.feasible + report.rejected
+    impossible = set(report.impossible_scenes)
+    scenes: dict[int, dict] = {}
+    for check in checks:
+        entry = scenes.setdefault(check.planned.catalogue_id, {"object": check.planned.scene.object, "delivered": False})
+        entry["delivered"] |= check.outcome.success
+    scene_verdicts = {sid: (sid not in impossible) == entry["delivered"] for sid, entry in scenes.items()}
+
+    def shares(keep) -> dict:
+        def share(items):
+            return {"checked": len(items), "agree": sum(items), "share": sum(items) / len(items) if items else None}
+        return {"rank1": share([c.agrees for c in report.feasible if keep(c.planned.scene.object)]),
+                "rejections": share([c.agrees for c in report.rejected if keep(c.planned.scene.object)]),
+                "scenes": share([ok for sid, ok in scene_verdicts.items() if keep(scenes[sid]["object"])])}
+
+    overall = shares(lambda name: True)
+    return {
+        "objects": len(objects), "scenes": len(scenes), "seed": report.seed,
+        "rank1_agreement": overall["rank1"]["share"], "rejection_agreement": overall["rejections"]["share"],
+        "scene_agreement": overall["scenes"]["share"],
+        "overall": overall,
+        "by_source": {kind: shares(lambda name, kind=kind: source.get(name) == kind) for kind in ("procedural", "intake")},
+        "by_family": {name: shares(lambda o, name=name: family.get(o) == name) for name in dict.fromkeys(family.values())},
+        "by_label": report.record()["by_label"],
+        "disagreements": [c.record() for c in report.disagreements()],
+    }
+
+
+def _generalisation_text(summary: dict) -> str:
+    def cell(entry) -> str:
+        return f"{entry['agree']} of {entry['checked']}" + (f" ({100 * entry['share']:.1f} %)" if entry["checked"] else "")
+
+    lines = [f"generalisation: {summary['objects']} objects, {summary['scenes']} scenes checked (seed {summary['seed']})",
+             f"{'':<24} {'rank 1':<20} {'rejections':<20} {'whole scenes':<20}"]
+    rows = [("all", summary["overall"])] + list(summary["by_source"].items()) + \
+        [(f"  {name}", entry) for name, entry in summary["by_family"].items()]
+    lines.extend(f"{name:<24} {cell(e['rank1']):<20} {cell(e['rejections']):<20} {cell(e['scenes']):<20}" for name, e in rows)
+    lines.append("by label (rejected candidates):")
+    lines.extend(f"  {label:<40} {e['agree']} of {e['checked']}" for label, e in summary["by_label"].items())
+    return "\n".join(lines)

@@ -1,0 +1,135 @@
+"""The generalisation benchmark's objects (issue 14, item 3): descriptors drawn from the seeded
+procedural families of kb/generalise/families.yaml, and meshes taken in through
+:mod:`engine.intake`. Every object is written as a descriptor of the scene set ``generalise``,
+so the catalogue rules give its scenes and the physics issue's agreement check runs on them.
+"""
+
+from __future__ import annotations
+
+import random
+from dataclasses import dataclass
+from pathlib import Path
+
+import yaml
+
+from .descriptors import read_yaml
+from .errors import KBError
+from .intake import intake, write_descriptor
+
+SET = "generalise"
+FAMILIES = Path("generalise") / "families.yaml"
+
+
+@dataclass(frozen=True)
+class BenchmarkObject:
+    """One object of the benchmark: its name, family, where it came from and its descriptor."""
+
+    name: str
+    family: str
+    source: str          # "procedural" or "intake"
+    descriptor: Path
+
+
+def generate(kb_root: Path, folder: Path, intake_params: dict, mesh_root: Path, seed: int | None = None,
+             limit: int | None = None) -> list[BenchmarkObject]:
+    """Write every benchmark object's descriptor into ``folder``; with ``limit``, a seeded
+    sample of that many (procedural and intake objects in proportion)."""
+    path = kb_root / FAMILIES
+    data = read_yaml(path)
+    if not isinstance(data, dict) or data.get("kind") != "generalise":
+        raise KBError(f"{path}: not a generalisation families file (kind: generalise)")
+    seed = data.get("seed", 0) if seed is None else seed
+    folder.mkdir(parents=True, exist_ok=True)
+    planned = [("procedural", family["name"], index, family) for family in data.get("families") or []
+               for index in range(int(family.get("count", 1)))]
+    planned += [("intake", _mesh_family(entry), index, entry) for entry in data.get("meshes") or []
+                for index in range(_mesh_count(entry, mesh_root))]
+    if limit is not None:
+        if limit < 1:
+            raise KBError(f"--limit must be at least 1, got {limit}")
+        planned = sorted(random.Random(seed).sample(planned, min(limit, len(planned))), key=planned.index)
+    objects = []
+    for source, family, index, entry in planned:
+        name = f"{family}_{index + 1:03d}"
+        if source == "procedural":
+            descriptor = _procedural(path, entry, name, random.Random(f"{seed}:{family}:{index}"))
+            target = folder / f"{name}.yaml"
+            target.write_text(yaml.safe_dump(descriptor, sort_keys=False), encoding="utf-8")
+        else:
+            result = intake(_mesh_path(entry, mesh_root, index), intake_params, name=name, units=entry.get("units"),
+                            scale=entry.get("scale"), material=entry.get("material"))
+            target = write_descriptor(result, folder / f"{name}.yaml", set_name=SET)[0]
+        objects.append(BenchmarkObject(name, family, source, target))
+    return objects
+
+
+def _procedural(path: Path, family: dict, name: str, rng: random.Random) -> dict:
+    parts, drawn = [], {}
+    for index, spec in enumerate(family.get("parts") or []):
+        where = f"{path}: family {family.get('name')!r}, part {index + 1}"
+        if "same_as" in spec:
+            if spec["same_as"] not in drawn:
+                raise KBError(f"{where}: field 'same_as': no earlier part {spec['same_as']!r}")
+            part = {**drawn[spec["same_as"]], "name": spec.get("name", spec["same_as"])}
+        else:
+            part = {key: _draw(value, rng, where, key) for key, value in spec.items() if key != "at"}
+        part.pop("same_as", None)
+        if "at" in spec:
+            part["center"] = _placed(spec["at"], part, parts, where)
+        drawn[part["name"]] = {k: v for k, v in part.items() if k != "center"}
+        parts.append(part)
+    flexible = any(p.get("flexible") for p in parts)
+    return {"kind": "object", "name": name, "label": name.replace("_", " "), "set": SET, "parts": parts,
+            "properties": {"is_rigid": not flexible, "is_flexible": flexible, "is_solid": True,
+                           "has_handles": any(p.get("role") == "handle" for p in parts)}}
+
+
+def _draw(value, rng: random.Random, where: str, key: str):
+    """A part field: a [low, high] range drawn uniformly (rounded to 0.01 in), or a list of
+    them (a box's size), or the value itself."""
+    if isinstance(value, list) and len(value) == 2 and all(isinstance(v, (int, float)) for v in value) \
+            and key not in ("axis", "center"):
+        low, high = sorted(float(v) for v in value)
+        return round(rng.uniform(low, high), 2)
+    if isinstance(value, list) and key == "size":
+        if len(value) != 3:
+            raise KBError(f"{where}: field 'size': three numbers or ranges expected")
+        return [_draw(v, rng, where, "size_side") if isinstance(v, list) else v for v in value]
+    return value
+
+
+def _placed(at: str, part: dict, earlier: list[dict], where: str) -> list[float]:
+    """Where a part sits against the body (the family file's ``at``)."""
+    body = next((p for p in earlier if p.get("role", "body") == "body" or p["shape"] == "torus"), None)
+    if body is None:
+        raise KBError(f"{where}: field 'at': no body before it to place it against")
+    if at in ("end_x", "-end_x"):
+        sign = 1.0 if at == "end_x" else -1.0
+        half = float(body["size"][0]) / 2 if body["shape"] == "box" else float(body.get("radius", 0))
+        sunk = 0.3 * float(part["minor_radius"])
+        return [round(sign * (half + float(part["major_radius"]) - sunk), 3), 0.0, 0.0]
+    if at == "end_of_ring":
+        outer = float(body["major_radius"]) + float(body["minor_radius"])
+        return [round(outer + float(part["length"]) / 2 - float(part["radius"]), 3), 0.0, 0.0]
+    raise KBError(f"{where}: field 'at': {at!r} is not end_x, -end_x or end_of_ring")
+
+
+def _mesh_family(entry: dict) -> str:
+    stem = Path(str(entry["path"])).stem
+    return "".join(c if c.isalnum() else "_" for c in stem.lower()).strip("_") or "mesh"
+
+
+def _mesh_count(entry: dict, mesh_root: Path) -> int:
+    folder = mesh_root / str(entry["path"])
+    if folder.is_dir():
+        return min(int(entry.get("count", 1)), len(_urdfs(folder)))
+    return 1
+
+
+def _urdfs(folder: Path) -> list[Path]:
+    return sorted(p for p in folder.rglob("*.urdf"))
+
+
+def _mesh_path(entry: dict, mesh_root: Path, index: int) -> Path:
+    path = mesh_root / str(entry["path"])
+    return _urdfs(path)[index] if path.is_dir() else path

@@ -1,0 +1,74 @@
+"""The generalisation benchmark (issue 14, item 3, first increment): seeded procedural families
+and intake meshes as scene-set `generalise`, checked against physics by `manip generalise`."""
+
+from __future__ import annotations
+
+import json
+from collections import Counter
+from pathlib import Path
+
+import pybullet_data
+import pytest
+import yaml
+
+from engine.generalise import SET, generate
+from engine.intake import intake_params
+from engine.kb import load_kb, load_parameters
+
+from conftest import KB
+
+MESHES = Path(pybullet_data.getDataPath())
+
+
+@pytest.fixture(scope="module")
+def params():
+    return intake_params(load_parameters(KB / "parameters.yaml"))
+
+
+def test_the_families_are_seeded_data_and_load_as_descriptors(params, tmp_path):
+    first = generate(KB, tmp_path / "a", params, MESHES, seed=3, limit=12)
+    again = generate(KB, tmp_path / "b", params, MESHES, seed=3, limit=12)
+    assert [o.name for o in first] == [o.name for o in again] and len(first) == 12
+    assert all(a.descriptor.read_text() == b.descriptor.read_text() for a, b in zip(first, again))
+    other = generate(KB, tmp_path / "c", params, MESHES, seed=4, limit=12)
+    assert [o.name for o in other] != [o.name for o in first]
+    kb = load_kb(None, [o.descriptor for o in first])          # schema and geometry of every one
+    assert {e.name for e in kb.descriptors.objects if e.get("set") == SET} == {o.name for o in first}
+
+
+@pytest.mark.slow
+def test_handles_and_ropes_are_placed_against_their_body(params, tmp_path):
+    objects = generate(KB, tmp_path, params, MESHES)
+    families = Counter(o.family for o in objects)
+    assert families["box"] == 30 and families["random_urdfs"] == 100 and sum(families.values()) >= 200
+    assert sum(1 for o in objects if o.source == "intake") >= 100
+    two = yaml.safe_load(next(o for o in objects if o.family == "box_with_two_handles").descriptor.read_text())
+    body, left, right = two["parts"]
+    half, major, minor = body["size"][0] / 2, left["major_radius"], left["minor_radius"]
+    assert right["major_radius"] == major and left["center"][0] == pytest.approx(-(half + major - 0.3 * minor), abs=1e-3)
+    assert right["center"][0] == pytest.approx(half + major - 0.3 * minor, abs=1e-3)
+    rope = yaml.safe_load(next(o for o in objects if o.family == "ring_on_rope").descriptor.read_text())
+    ring, cord = rope["parts"]
+    assert cord["flexible"] and cord["center"][0] - cord["length"] / 2 < ring["major_radius"] + ring["minor_radius"]
+
+
+@pytest.mark.slow
+def test_manip_generalise_reports_agreement_by_source(kb_copy, tmp_path, run):
+    """A one-object benchmark (a foam ball) through the whole pipeline: its scenes' rank-1
+    strategies and at most two rejected candidates each executed in physics."""
+    (kb_copy / "generalise" / "families.yaml").write_text(yaml.safe_dump({
+        "kind": "generalise", "seed": 0, "meshes": [],
+        "families": [{"name": "ball", "count": 1, "parts": [{"name": "body", "shape": "sphere", "radius": 2, "material": "foam"}]}],
+    }))
+    code, out, err = run("generalise", "--kb", str(kb_copy), "--db", str(tmp_path / "trials.sqlite3"), "--json")
+    assert code == 0, err
+    report = json.loads(out)
+    assert set(report) >= {"objects", "scenes", "rank1_agreement", "rejection_agreement", "scene_agreement", "disagreements"}
+    assert report["objects"] == 1 and report["scenes"] > 0
+    assert report["by_source"]["procedural"]["scenes"]["checked"] == report["scenes"]
+    assert report["by_source"]["intake"]["scenes"]["checked"] == 0
+    for value in (report["rank1_agreement"], report["scene_agreement"]):
+        assert value is None or 0.0 <= value <= 1.0
+    assert report["overall"]["rejections"]["checked"] <= 2 * report["scenes"]    # at most two per scene
+    rejected = Counter(d["id"] for d in report["disagreements"] if d["symbolic"] == "rejected")
+    assert all(count <= 2 for count in rejected.values())
