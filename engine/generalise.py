@@ -85,17 +85,24 @@ def _procedural(path: Path, family: dict, name: str, rng: random.Random) -> dict
 
 
 def _draw(value, rng: random.Random, where: str, key: str):
-    """A part field: a [low, high] range drawn uniformly (rounded to 0.01 in), or a list of
-    them (a box's size), or the value itself."""
-    if isinstance(value, list) and len(value) == 2 and all(isinstance(v, (int, float)) for v in value) \
-            and key not in ("axis", "center"):
-        low, high = sorted(float(v) for v in value)
-        return round(rng.uniform(low, high), 2)
-    if isinstance(value, list) and key == "size":
-        if len(value) != 3:
+    """A part field: a [low, high] range drawn uniformly (rounded to 0.01 in), a box's size of
+    three numbers or ranges, or the value itself (an axis, a name)."""
+    if key == "size":
+        if not isinstance(value, list) or len(value) != 3:
             raise KBError(f"{where}: field 'size': three numbers or ranges expected")
-        return [_draw(v, rng, where, "size_side") if isinstance(v, list) else v for v in value]
+        return [_uniform(side, rng) if _is_range(side) else side for side in value]
+    if key not in ("axis", "center") and _is_range(value):
+        return _uniform(value, rng)
     return value
+
+
+def _is_range(value) -> bool:
+    return isinstance(value, list) and len(value) == 2 and all(isinstance(v, (int, float)) for v in value)
+
+
+def _uniform(bounds: list, rng: random.Random) -> float:
+    low, high = sorted(float(v) for v in bounds)
+    return round(rng.uniform(low, high), 2)
 
 
 def _placed(at: str, part: dict, earlier: list[dict], where: str) -> list[float]:

@@ -11,8 +11,8 @@ rules reason about:
   separate places (a mug's handle surface ending on the cup's wall) — a loop a hand could go
   through, found from the mesh's topology, never from a name;
 * **body**: the largest closed shell of genus 0; several closed genus-0 shells (the convex
-  pieces of a VHACD decomposition, a brick's studs) are one body, their union remeshed from a
-  voxel grid so volumes and areas are not counted twice;
+  pieces of a VHACD decomposition, a brick's studs) are one body, their exact union
+  (manifold3d) so volumes and areas are not counted twice;
 * **orientations** by a stated rule: ``flat`` is the most probable resting pose (the model
   frame of the written descriptor, z up), ``upside_down`` is flat turned over, ``upright`` the
   stable pose with the largest vertical dimension, and the other stable poses ``pose_N``, most
@@ -217,12 +217,13 @@ def _parts(shells: list[_Shell], params: dict, review: list[str]) -> list[Intake
     body = _body(solids, review) if solids else None
     parts = [IntakePart("body", "body", body[0], body[1])] if body is not None else []
     tolerance = params["attachment_tolerance"]
+    surface = _surface_of(body[0], tolerance) if body is not None and (loops or open_shells) else None
     for shell in loops:
-        attached = body is not None and _attachments(shell.mesh, body[0], tolerance) >= 1
+        attached = surface is not None and _attachments(shell.mesh, surface, tolerance) >= 1
         parts.append(IntakePart("handle" if attached else "ring", "handle" if attached else "ring", shell.mesh,
                                 f"a closed shell of genus {shell.genus}" + (", attached to the body" if attached else "")))
     for shell in open_shells:
-        ends = _attachments(shell.mesh, body[0], tolerance) if body is not None else 0
+        ends = _attachments(shell.mesh, surface, tolerance) if surface is not None else 0
         if ends >= 2:
             loop = _closed_loop(shell.mesh, body[0])
             if loop is not None:
@@ -263,9 +264,8 @@ def _closed_loop(shell: trimesh.Trimesh, body: trimesh.Trimesh) -> trimesh.Trime
 
 def _boundary_loops(mesh: trimesh.Trimesh) -> list[list[int]]:
     """Each loop of an open mesh's boundary edges, its vertices in order round it."""
-    unique, counts = np.unique(mesh.edges_sorted, axis=0, return_counts=True)
     neighbours: dict[int, list[int]] = {}
-    for a, b in unique[counts == 1]:
+    for a, b in _boundary_edges(mesh):
         neighbours.setdefault(int(a), []).append(int(b))
         neighbours.setdefault(int(b), []).append(int(a))
     loops, seen = [], set()
@@ -309,10 +309,12 @@ def _number(parts: list[IntakePart]) -> None:
 
 
 def _body(shells: list[_Shell], review: list[str]) -> tuple[trimesh.Trimesh, str]:
-    """One body from its shells: the shell itself, or the union of several (voxel remesh)."""
+    """One body from its shells: the closed shell itself, the exact union of several closed
+    ones, or the convex hull of open ones (a surface with no inside to join)."""
+    if not all(s.closed for s in shells):
+        return trimesh.util.concatenate([s.mesh for s in shells]).convex_hull, "the convex hull of an open surface"
     if len(shells) == 1:
-        mesh = shells[0].mesh if shells[0].closed else shells[0].mesh.convex_hull
-        return mesh, "the largest closed shell of genus 0" if shells[0].closed else "the convex hull of an open surface"
+        return shells[0].mesh, "the largest closed shell of genus 0"
     try:
         union = trimesh.boolean.union([s.mesh for s in shells], engine="manifold")
     except Exception as error:  # manifold3d refuses inputs it cannot make manifold
@@ -321,15 +323,13 @@ def _body(shells: list[_Shell], review: list[str]) -> tuple[trimesh.Trimesh, str
     return union, f"the union of {len(shells)} closed shells (manifold3d)"
 
 
-def _attachments(mesh: trimesh.Trimesh, body: trimesh.Trimesh, tolerance: float) -> int:
-    """At how many separate places ``mesh`` meets ``body``. An open shell meets it at its open
-    ends: the loops of its boundary edges that lie within ``tolerance`` inches of the body's
-    surface (a handle's surface ending on a cup's wall); a closed one, where clusters of its
-    vertices come that close."""
-    distance = _distance_to_surface(body, mesh.vertices, tolerance)
-    edges = mesh.edges_sorted
-    unique, counts = np.unique(edges, axis=0, return_counts=True)
-    boundary = unique[counts == 1]
+def _attachments(mesh: trimesh.Trimesh, surface: cKDTree, tolerance: float) -> int:
+    """At how many separate places ``mesh`` meets the body (``surface``: :func:`_surface_of`). An
+    open shell meets it at its open ends: the loops of its boundary edges that lie within
+    ``tolerance`` inches of the body's surface (a handle's surface ending on a cup's wall); a
+    closed one, where clusters of its vertices come that close."""
+    distance, _ = surface.query(mesh.vertices)
+    boundary = _boundary_edges(mesh)
     if len(boundary):
         loops = trimesh.graph.connected_components(boundary, min_len=1)
         return sum(float(np.median(distance[loop])) <= tolerance for loop in loops)
@@ -341,13 +341,18 @@ def _attachments(mesh: trimesh.Trimesh, body: trimesh.Trimesh, tolerance: float)
     return len(trimesh.graph.connected_components(edges[keep], nodes=near, min_len=1))
 
 
-def _distance_to_surface(body: trimesh.Trimesh, points: np.ndarray, tolerance: float) -> np.ndarray:
-    """Each point's distance to the body's surface, sampled finely enough to tell ``tolerance``."""
+def _surface_of(body: trimesh.Trimesh, tolerance: float) -> cKDTree:
+    """Points all over the body's surface, finely enough to tell ``tolerance``, for distances to it."""
     spacing = tolerance / 2
     count = int(min(400_000, max(2_000, body.area / spacing ** 2)))
     samples, _ = trimesh.sample.sample_surface_even(body, count, radius=spacing / 2, seed=0)
-    distance, _ = cKDTree(np.vstack([samples, body.vertices])).query(points)
-    return distance
+    return cKDTree(np.vstack([samples, body.vertices]))
+
+
+def _boundary_edges(mesh: trimesh.Trimesh) -> np.ndarray:
+    """The edges only one face has: where an open mesh ends."""
+    unique, counts = np.unique(mesh.edges_sorted, axis=0, return_counts=True)
+    return unique[counts == 1]
 
 
 # --- orientations ------------------------------------------------------------------------------

@@ -208,10 +208,11 @@ def plan_checks(kb, reasoner, set_name: str, store, tables, scene_ids: set[int] 
             reasons = tuple(dict.fromkeys(judged + [str(label) for label, _ in clashes]))
             planned.append(PlannedCheck(entry.id, scene, best.strategy.values(), "rejected", None, reasons, step))
         if max_rejected is not None:
-            rejected = [c for c in planned[scene_start:] if c.symbolic == "rejected"]
+            rejected = [i for i in range(scene_start, len(planned)) if planned[i].symbolic == "rejected"]
             if len(rejected) > max_rejected:
-                keep = set(map(id, random.Random(f"{sample_seed}:{entry.id}").sample(rejected, max_rejected)))
-                planned[scene_start:] = [c for c in planned[scene_start:] if c.symbolic == "feasible" or id(c) in keep]
+                keep = set(random.Random(f"{sample_seed}:{entry.id}").sample(rejected, max_rejected))
+                planned[scene_start:] = [c for i, c in enumerate(planned[scene_start:], start=scene_start)
+                                         if c.symbolic == "feasible" or i in keep]
         if progress:
             progress(index, len(entries), f"scene {entry.id}: {'impossible' if plan.impossible else 'planned'}")
     return planned, report

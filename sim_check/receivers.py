@@ -298,8 +298,7 @@ class Hands(Capability):
             starts = [centre - axis * (centre[2] - 0.5), centre + axis * reach] if axis is vertical else \
                 [centre - axis * reach, centre + axis * reach]
             hits = pb.rayTestBatch([metres(list(p)) for p in starts], [metres(list(centre))] * 2, physicsClientId=world.client)
-            on_it = [hit[0] in world.obj.all_bodies() for hit in hits]
-            if axis is vertical and on_it[0]:
+            if axis is vertical and hits[0][0] in world.obj.all_bodies():
                 self._place(world, "palm_under", self._off(hits[0], -axis), spec["support"])
                 if hits[1][0] in low_bodies:
                     self._place(world, "palm_over", self._off(hits[1], axis), spec["support"])

@@ -7,13 +7,14 @@ import tempfile
 from pathlib import Path
 
 from ..errors import KBError
-from ..intake import intake, intake_params, write_descriptor
-from ..kb import kb_root, load_kb, load_parameters, read_yaml
+from ..kb import kb_root, load_kb, load_parameters
 
 
 def cmd_intake(args) -> dict:
     """Write the descriptor (and its part meshes) only once the knowledge base loads with it:
     its schema, its geometry and its name are checked first, so a bad intake leaves nothing."""
+    from ..intake import intake, intake_params, write_descriptor   # trimesh and scipy: not at every CLI start
+
     root = kb_root(args.kb)
     parameters = load_parameters(root / "parameters.yaml")
     params = intake_params(parameters)
@@ -64,10 +65,11 @@ def _move(staged: list[Path], folder: Path) -> list[Path]:
 
 
 def _check_material(root: Path, material: str) -> None:
-    physics = root / "sim" / "physics.yaml"
-    known = sorted((read_yaml(physics).get("materials") or {}).keys()) if physics.is_file() else []
-    if known and material not in known:
-        raise KBError(f"--material {material!r}: not a material of {physics} (known: {', '.join(known)})")
+    from sim_check.params import load_physics
+
+    known = sorted(load_physics(root)["materials"])
+    if material not in known:
+        raise KBError(f"--material {material!r}: not a material of {root / 'sim' / 'physics.yaml'} (known: {', '.join(known)})")
 
 
 def _part(part, metrics: dict) -> dict:
@@ -108,6 +110,7 @@ def cmd_generalise(args) -> dict:
     from ..ranking import network_tables
     from ..reasoner import Reasoner
     from ..generalise import SET, generate
+    from ..intake import intake_params
     from .common import open_store
     from sim_check.agreement import run_agreement
     from sim_check.workers import Loader
