@@ -37,6 +37,12 @@ def _db(parser: argparse.ArgumentParser) -> None:
                              "a new one starts with the shipped training data")
 
 
+def _cluster(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--cluster", metavar="ADDRESS",
+                        help="run the simulations on the existing Dask cluster whose scheduler is ADDRESS "
+                             "(e.g. tcp://head:8786; --workers is then the cluster's own): docs/scaling.md")
+
+
 def get_parser() -> argparse.ArgumentParser:
     """The argument parser of ``manip``."""
     parser = argparse.ArgumentParser(
@@ -112,7 +118,9 @@ def get_parser() -> argparse.ArgumentParser:
                           help="tap every surface configuration (of --object) and compare with rules 9 and 30 (Figure 4-7)")
     simcheck.add_argument("--set", default="experiment", help="catalogue for --all (default: experiment)")
     simcheck.add_argument("--scenes", metavar="IDS", help="with --all: only these catalogue ids, e.g. 4,10,31")
-    simcheck.add_argument("--workers", type=int, default=1, metavar="N", help="with --all: processes the checks run in (default: 1)")
+    simcheck.add_argument("--workers", type=int, default=1, metavar="N",
+                          help="with --all: the checks run on a local Dask cluster of N processes (default: 1, here)")
+    _cluster(simcheck)
     simcheck.add_argument("--seed", type=int, default=0, help="seed of the perception noise (default: 0)")
     simcheck.add_argument("--noisy", action="store_true", help="perception noise on (kb/sim/physics.yaml noise)")
     simcheck.add_argument("--render", type=Path, metavar="DIR", help="save PNG snapshots of the run's key moments to DIR")
@@ -132,7 +140,9 @@ def get_parser() -> argparse.ArgumentParser:
                             "which new catalogues start with")
     train.add_argument("--scenes", metavar="IDS", help="with --sim: only these training scene ids, e.g. 1,20,28")
     train.add_argument("--seed", type=int, default=0, help="seed of the trials' perception noise (default: 0)")
-    train.add_argument("--workers", type=int, metavar="N", help="processes --sim runs in (default: training.workers)")
+    train.add_argument("--workers", type=int, metavar="N",
+                       help="--sim runs on a local Dask cluster of N processes (default: training.workers)")
+    _cluster(train)
     train.add_argument("--simulation-only", action="store_true",
                        help="the catalogue (--db, which must not exist yet) starts empty, not with the shipped "
                             "training data: the networks learn from the simulated trials alone")
@@ -154,7 +164,9 @@ def get_parser() -> argparse.ArgumentParser:
     evaluate.add_argument("--out", type=Path, default=Path("report"), metavar="DIR",
                           help="where the report goes, and the run's state for --resume (default: ./report)")
     evaluate.add_argument("--workers", type=int, default=1, metavar="N",
-                          help="scenes run in N processes (default: 1); the results are the same for any N")
+                          help="scenes run on a local Dask cluster of N processes (default: 1, here); "
+                               "the results are the same for any N")
+    _cluster(evaluate)
     evaluate.add_argument("--resume", action="store_true", help="continue the interrupted run of --out")
     _db(evaluate)
 
@@ -207,7 +219,9 @@ def get_parser() -> argparse.ArgumentParser:
     _common(generalise)
     generalise.add_argument("--limit", type=int, metavar="N", help="a seeded sample of N objects (default: all)")
     generalise.add_argument("--seed", type=int, default=0, help="seed of the sample and of the rejected candidates (default: 0)")
-    generalise.add_argument("--workers", type=int, default=1, metavar="N", help="processes the checks run in (default: 1)")
+    generalise.add_argument("--workers", type=int, default=1, metavar="N",
+                            help="the checks run on a local Dask cluster of N processes (default: 1, here)")
+    _cluster(generalise)
     _db(generalise)
 
     query = commands.add_parser("query", help="atoms of the knowledge base matching a pattern")

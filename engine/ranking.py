@@ -34,7 +34,7 @@ from pathlib import Path
 from .answers import RankKey, Strategy, read_rank_value_texts
 from .networks import SUCCESS_STATES, NetworkSpec, grasp_targets, load_structure, scene_answer, scene_factors, step_nodes
 from .reasoner import Reasoner
-from .strategies import Plan
+from .strategies import Plan, terms as strategy_terms  # the terms the catalogue stores
 from .trials import TrialStore
 
 #: Version of the cached tables' format; a change makes old caches stale.
@@ -187,11 +187,6 @@ class RankedStrategy:
         has evidence). No assumed even chance is multiplied in."""
         informed = [p for step, p in enumerate(self.step_probabilities, start=1) if step not in self.untrained_steps]
         return math.prod(informed) if informed else None
-
-
-def strategy_terms(strategy: Strategy) -> tuple[str, ...]:
-    """A strategy's 8 step values as the catalogue stores them (terms)."""
-    return tuple(str(step.value) for step in strategy.steps)
 
 
 def rank(reasoner: Reasoner, plan: Plan, tables: dict[int, SuccessTable],

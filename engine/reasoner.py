@@ -111,14 +111,17 @@ class Reasoner:
                                                    self._on.get(key, []), user_files))
 
     def enumerate(self, scope: dict[str, str], lifted: tuple[int, clingo.Symbol] | None = None,
-                  allow_clashes: bool = False, limit: int = 0) -> list[Answer]:
+                  allow_clashes: bool = False, limit: int = 0, fewest_clashes: bool = False) -> list[Answer]:
         """Every answer set with the strategy generator on: one per feasible strategy, each
         holding only the atoms that kb/show.lp shows (its steps). With ``lifted`` (a step and
         a value the criteria reject), the strategies that use that value as if nothing
         rejected it (kb/strategies/steps.lp, ``lifted/2``); with ``allow_clashes``, the
-        cross-step clashes derived instead of forbidden. At most ``limit`` (0: all)."""
-        control = self._switch(scope, generating=True, allow_clashes=allow_clashes)
-        control.configuration.solve.models = limit
+        cross-step clashes derived instead of forbidden; with ``fewest_clashes`` (which implies
+        it), only the strategies with the fewest clashes, all of them (the weak constraint of
+        kb/strategies/generate.lp, solved to proven optimality). At most ``limit`` (0: all)."""
+        control = self._switch(scope, generating=True, allow_clashes=allow_clashes or fewest_clashes)
+        control.configuration.solve.models = 0 if fewest_clashes else limit
+        control.configuration.solve.opt_mode = "optN" if fewest_clashes else "ignore"
         assumptions = []
         if lifted is not None:
             step, value = lifted
@@ -127,8 +130,9 @@ class Reasoner:
             assumptions = [(clingo.Function("chosen", [clingo.Number(step), value]), True)]
         try:
             with interrupts_held(), control.solve(yield_=True, assumptions=assumptions) as handle:
-                return [self._shown_answer(model) for model in handle]
+                return [self._shown_answer(model) for model in handle if not fewest_clashes or model.optimality_proven]
         finally:
+            control.configuration.solve.opt_mode = "ignore"
             if lifted is not None:
                 control.assign_external(atom, False)
 

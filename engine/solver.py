@@ -64,9 +64,10 @@ def interrupts_held():
 
 
 def make_control(arguments: Iterable[str] = ()) -> tuple[clingo.Control, Messages]:
-    """A Control whose messages are collected rather than printed."""
+    """A Control whose messages are collected rather than printed. Weak constraints are ignored
+    unless a solve asks for optimal models (``Reasoner.enumerate(fewest_clashes=True)``)."""
     messages = Messages()
-    control = clingo.Control(list(arguments), logger=messages, message_limit=100)
+    control = clingo.Control(["--opt-mode=ignore", *arguments], logger=messages, message_limit=100)
     return control, messages
 
 

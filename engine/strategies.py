@@ -70,13 +70,15 @@ def plan(reasoner: Reasoner, scene: Scene) -> Plan:
     return Plan(scene, _with_variants(strategies, variants), options, rejections, impossible, handoff)
 
 
+def terms(strategy: Strategy) -> tuple[str, ...]:
+    """A strategy's 8 step values as terms (text)."""
+    return tuple(str(value) for value in strategy.values())
+
+
 def _with_variants(strategies: list[Strategy], variants: dict[tuple[int, str], Any]) -> list[Strategy]:
     """One strategy per group of strategies that differ only by known symmetries: the one with
     the canonical values, carrying the others as its variants. A strategy whose canonical
     counterpart is not feasible stays on its own."""
-    def terms(strategy: Strategy) -> tuple[str, ...]:
-        return tuple(str(value) for value in strategy.values())
-
     def canonical(strategy: Strategy) -> tuple[str, ...]:
         return tuple(str(variants.get((step, term), term)) for step, term in enumerate(terms(strategy), start=1))
 
@@ -170,20 +172,20 @@ def check_strategy(reasoner: Reasoner, scene: Scene, given: list[str], option: s
     return StrategyCheck(steps, unknown, feasible, clashes)
 
 
-def lifted_plan(reasoner: Reasoner, scene: Scene, step: int, value, clash_limit: int = 50) -> tuple[Plan, list]:
+def lifted_plan(reasoner: Reasoner, scene: Scene, step: int, value) -> tuple[Plan, dict[tuple[str, ...], list]]:
     """The strategies of a scene that use ``value`` at ``step`` with its rejection lifted (and
     no other): what physics checks a rejection by. Every other step is consistent with it
-    where it can be; where no strategy is, those with the fewest clashes (among the first
-    ``clash_limit`` found), and the clashes they have."""
+    where it can be; where no strategy is, all those with the fewest clashes, and by each
+    strategy's terms the clashes it has (none where the others fit)."""
     options, rejections, impossible, handoff, _ = analyse(reasoner, scene)
     lifted = (step, clingo.parse_term(str(value)))
-    models = reasoner.enumerate(scene.scope(), lifted=lifted)
-    clashes: list = []
-    if not models:
-        found = [(sorted(set(read_clashes(m)), key=str), m) for m in reasoner.enumerate(scene.scope(), lifted=lifted,
-                                                                                        allow_clashes=True, limit=clash_limit)]
-        fewest = min((len(c) for c, _ in found), default=0)
-        models = [m for c, m in found if len(c) == fewest]
-        clashes = next((c for c, _ in found if len(c) == fewest), [])
-    strategies = sorted((read_strategy(m) for m in models), key=_strategy_key)
+    models = reasoner.enumerate(scene.scope(), lifted=lifted) or reasoner.enumerate(scene.scope(), lifted=lifted,
+                                                                                    fewest_clashes=True)
+    clashes: dict[tuple[str, ...], list] = {}
+    strategies = []
+    for model in models:
+        strategy = read_strategy(model)
+        strategies.append(strategy)
+        clashes[terms(strategy)] = sorted(set(read_clashes(model)), key=str)
+    strategies.sort(key=_strategy_key)
     return Plan(scene, strategies, options, rejections, impossible, handoff), clashes

@@ -18,12 +18,12 @@ from dataclasses import dataclass, field
 from engine.catalogue import derive_catalogue
 from engine.ranking import rank, rank_plan
 from engine.scenes import Scene
-from engine.strategies import Plan, lifted_plan, plan as plan_scene
+from engine.strategies import Plan, lifted_plan, plan as plan_scene, terms
 
 from .execute import Outcome
 from .params import load_physics
 from .simulate import simulate
-from .workers import Loader, run_jobs
+from .workers import HERE, Pool, Workers
 
 
 @dataclass(frozen=True)
@@ -170,52 +170,79 @@ def rejected_values(plan: Plan) -> dict[tuple[int, object], list]:
 
 
 def plan_checks(kb, reasoner, set_name: str, store, tables, scene_ids: set[int] | None = None,
-                progress=None, max_rejected: int | None = None, sample_seed: int = 0) -> tuple[list[PlannedCheck], AgreementReport]:
+                progress=None, max_rejected: int | None = None, sample_seed: int = 0,
+                pool: Pool | None = None) -> tuple[list[PlannedCheck], AgreementReport]:
     """Every check of the catalogue ``set_name`` (or of the scenes ``scene_ids``), in catalogue
     order, and the report they will fill (its impossible scenes and unchecked rejections
-    already in). ``progress(done, total, what)`` is told of each scene. With ``max_rejected``,
-    each scene's rejected candidates are a seeded sample of at most that many."""
-    physics = load_physics(kb.root)
-    supports = {entry.name: entry.get("type") for entry in kb.descriptors.supports}
+    already in); the scenes are planned here or in ``pool``. ``progress(done, total, what)`` is
+    told of each scene. With ``max_rejected``, each scene's rejected candidates are a seeded
+    sample of at most that many."""
     catalogue = derive_catalogue(reasoner, set_name)
     report = AgreementReport(set_name, 0, False)
     entries = [e for e in catalogue.scenes if scene_ids is None or e.id in scene_ids]
+    jobs = [(e.id, e.scene, tables, store.executions(e.scene) if store is not None else {}, max_rejected, sample_seed)
+            for e in entries]
     planned: list[PlannedCheck] = []
-    for index, entry in enumerate(entries, start=1):
-        plan = plan_scene(reasoner, entry.scene)
-        scene_start = len(planned)
-        scene = plan.scene
-        if plan.impossible:
-            report.impossible_scenes.append(entry.id)
-        else:
-            best = rank_plan(reasoner, plan, store, tables)[0]
-            planned.append(PlannedCheck(entry.id, scene, best.strategy.values(), "feasible", best.rank))
-        executions = store.executions(scene) if store is not None else {}
-        for (step, value), rejections in rejected_values(plan).items():
-            labels = tuple(dict.fromkeys(r.reason.label for r in rejections))
-            judged = [r.reason.label for r in rejections
-                      if unjudged_reason(physics, supports.get(scene.support), r.reason.label, r.reason.detail) is None]
-            if not judged:
-                why = unjudged_reason(physics, supports.get(scene.support), labels[0], rejections[0].reason.detail)
-                report.unjudged.append(NotChecked(entry.id, scene, step, str(value), labels, why))
-                continue
-            lifted, clashes = lifted_plan(reasoner, scene, step, value)
-            if not lifted.strategies:
-                report.unusable.append(NotChecked(entry.id, scene, step, str(value), labels,
-                                                  "no strategy can use it: another step has no option"))
-                continue
-            best = rank(reasoner, lifted, tables, executions)[0]
-            reasons = tuple(dict.fromkeys(judged + [str(label) for label, _ in clashes]))
-            planned.append(PlannedCheck(entry.id, scene, best.strategy.values(), "rejected", None, reasons, step))
-        if max_rejected is not None:
-            rejected = [i for i in range(scene_start, len(planned)) if planned[i].symbolic == "rejected"]
-            if len(rejected) > max_rejected:
-                keep = set(random.Random(f"{sample_seed}:{entry.id}").sample(rejected, max_rejected))
-                planned[scene_start:] = [c for i, c in enumerate(planned[scene_start:], start=scene_start)
-                                         if c.symbolic == "feasible" or i in keep]
+    done = [0]
+
+    def finished(scene: _ScenePlan) -> None:
+        planned.extend(scene.checks)
+        report.unjudged.extend(scene.unjudged)
+        report.unusable.extend(scene.unusable)
+        if scene.impossible:
+            report.impossible_scenes.append(scene.catalogue_id)
+        done[0] += 1
         if progress:
-            progress(index, len(entries), f"scene {entry.id}: {'impossible' if plan.impossible else 'planned'}")
+            progress(done[0], len(entries), f"scene {scene.catalogue_id}: {'impossible' if scene.impossible else 'planned'}")
+
+    (pool or Pool()).run(_plan_job, jobs, {"kb": kb, "reasoner": reasoner}, finished, with_reasoner=True)
     return planned, report
+
+
+@dataclass(frozen=True)
+class _ScenePlan:
+    """One scene's checks and the rejections it leaves unchecked."""
+
+    catalogue_id: int
+    impossible: bool
+    checks: tuple[PlannedCheck, ...]
+    unjudged: tuple[NotChecked, ...]
+    unusable: tuple[NotChecked, ...]
+
+
+def _plan_job(state: dict, job: tuple) -> _ScenePlan:
+    kb, reasoner = state["kb"], state["reasoner"]
+    catalogue_id, scene, tables, executions, max_rejected, sample_seed = job
+    physics = state.setdefault("physics", load_physics(kb.root))  # read once per process
+    support = {entry.name: entry.get("type") for entry in kb.descriptors.supports}.get(scene.support)
+    plan = plan_scene(reasoner, scene)
+    checks: list[PlannedCheck] = []
+    unjudged: list[NotChecked] = []
+    unusable: list[NotChecked] = []
+    if not plan.impossible:
+        best = rank(reasoner, plan, tables, executions)[0]
+        checks.append(PlannedCheck(catalogue_id, scene, best.strategy.values(), "feasible", best.rank))
+    for (step, value), rejections in rejected_values(plan).items():
+        labels = tuple(dict.fromkeys(r.reason.label for r in rejections))
+        judged = [r.reason.label for r in rejections
+                  if unjudged_reason(physics, support, r.reason.label, r.reason.detail) is None]
+        if not judged:
+            why = unjudged_reason(physics, support, labels[0], rejections[0].reason.detail)
+            unjudged.append(NotChecked(catalogue_id, scene, step, str(value), labels, why))
+            continue
+        lifted, clashes = lifted_plan(reasoner, scene, step, value)
+        if not lifted.strategies:
+            unusable.append(NotChecked(catalogue_id, scene, step, str(value), labels,
+                                       "no strategy can use it: another step has no option"))
+            continue
+        best = rank(reasoner, lifted, tables, executions)[0]
+        reasons = tuple(dict.fromkeys(judged + [str(label) for label, _ in clashes[terms(best.strategy)]]))
+        checks.append(PlannedCheck(catalogue_id, scene, best.strategy.values(), "rejected", None, reasons, step))
+    rejected = [i for i, c in enumerate(checks) if c.symbolic == "rejected"]
+    if max_rejected is not None and len(rejected) > max_rejected:
+        keep = set(random.Random(f"{sample_seed}:{catalogue_id}").sample(rejected, max_rejected))
+        checks = [c for i, c in enumerate(checks) if c.symbolic == "feasible" or i in keep]
+    return _ScenePlan(catalogue_id, plan.impossible, tuple(checks), tuple(unjudged), tuple(unusable))
 
 
 def _execute(state: dict, job: tuple) -> SimCheck:
@@ -234,13 +261,20 @@ def _slug(value) -> str:
 
 
 def run_agreement(kb, reasoner, set_name: str, store, tables, seed: int = 0, noisy: bool = False,
-                  scene_ids: set[int] | None = None, workers: int = 1, loader: Loader | None = None,
+                  scene_ids: set[int] | None = None, workers: Workers = HERE,
                   plan_progress=None, progress=None, render=None, max_rejected: int | None = None) -> AgreementReport:
-    """Every check of the catalogue ``set_name`` (or of ``scene_ids``) executed, in
-    ``workers`` processes when more than one; ``progress(done, total, what)`` is told of each
-    check; ``render`` (a directory) gives each check a folder of pictures; ``max_rejected``:
+    """Every check of the catalogue ``set_name`` (or of ``scene_ids``) planned and executed,
+    here or on ``workers``; ``progress(done, total, what)`` is told of each check; ``render`` (a directory) gives each check a folder of pictures; ``max_rejected``:
     a seeded sample (``seed``) of at most that many rejected candidates per scene."""
-    planned, report = plan_checks(kb, reasoner, set_name, store, tables, scene_ids, plan_progress, max_rejected, seed)
+    with Pool(workers) as pool:  # one cluster plans the scenes and runs their checks
+        planned, report = plan_checks(kb, reasoner, set_name, store, tables, scene_ids, plan_progress, max_rejected,
+                                      seed, pool)
+        _run_checks(pool, kb, planned, report, seed, noisy, progress, render)
+    return report
+
+
+def _run_checks(pool: Pool, kb, planned: list[PlannedCheck], report: AgreementReport, seed: int, noisy: bool,
+                progress, render) -> None:
     report.seed, report.noisy = seed, noisy
     done = []
 
@@ -252,5 +286,4 @@ def run_agreement(kb, reasoner, set_name: str, store, tables, seed: int = 0, noi
             which = "rank 1" if planned_check.symbolic == "feasible" else f"step {planned_check.changed_step} rejected"
             progress(len(done), len(planned), f"scene {planned_check.catalogue_id}, {which}: {check.outcome.final}")
 
-    run_jobs(_execute, [(p, seed, noisy, render) for p in planned], {"kb": kb}, workers, loader, finished)
-    return report
+    pool.run(_execute, [(p, seed, noisy, render) for p in planned], {"kb": kb}, finished)

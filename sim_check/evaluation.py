@@ -30,7 +30,7 @@ from engine.strategies import Plan, plan as plan_scene
 from engine.trials import Attempt, TrialStore
 
 from .params import load_evaluation
-from .workers import Loader, run_jobs
+from .workers import HERE, Workers, run_jobs
 
 
 @dataclass(frozen=True)
@@ -186,11 +186,9 @@ def _run_job(state: dict, job: tuple) -> SceneRun:
 
 
 def run_scenes(kb, reasoner, store: TrialStore, settings: RunSettings, tables: dict, histories: dict,
-               scenes: list[tuple[int, Scene]], workers: int = 1, loader: Loader | None = None,
-               progress=None) -> list[SceneRun]:
-    """Run the scenes (in ``workers`` processes when more than one; ``loader``: how each worker
-    loads the knowledge base) and store each scene's attempts as it finishes, in scene order;
-    ``progress(done, total, what)`` is told of each."""
+               scenes: list[tuple[int, Scene]], workers: Workers = HERE, progress=None) -> list[SceneRun]:
+    """Run the scenes (here or on ``workers``) and store each scene's attempts as it finishes,
+    in scene order; ``progress(done, total, what)`` is told of each."""
     jobs = [(settings, i, scene, tables, histories.get(i, {})) for i, scene in scenes]
     done: list[SceneRun] = []
 
@@ -201,7 +199,7 @@ def run_scenes(kb, reasoner, store: TrialStore, settings: RunSettings, tables: d
         if progress:
             progress(len(done), len(jobs), f"scene {run.id}: {run.result}")
 
-    return run_jobs(_run_job, jobs, {"kb": kb, "reasoner": reasoner}, workers, loader, finished, with_reasoner=True)
+    return run_jobs(_run_job, jobs, {"kb": kb, "reasoner": reasoner}, workers, finished, with_reasoner=True)
 
 
 def stored_scenes(store: TrialStore, run_id: str) -> set[int]:

@@ -37,7 +37,7 @@ from engine.scenes import Scene
 from engine.trials import UNTRIED, Trial
 
 from .params import load_physics
-from .workers import Loader, run_jobs
+from .workers import HERE, Workers, run_jobs
 
 #: The steps a training trial executes: approach, extend, grasp, retract.
 PICK_UP_STEPS = 4
@@ -174,14 +174,13 @@ def _run(state: dict, planned: PlannedTrial) -> ExploredTrial:
                          outcome.simulated_seconds, outcome.wall_seconds)
 
 
-def explore(kb, planned: list[PlannedTrial], workers: int = 1, loader: Loader | None = None, progress=None) -> list[ExploredTrial]:
-    """Run the planned trials, in ``workers`` processes when more than one (``loader``: how each
-    worker loads the knowledge base); results in plan order. ``progress(done, total)`` is
-    called as trials finish."""
-    return _run_all(_run, kb, planned, workers, loader, progress, chunksize=4)
+def explore(kb, planned: list[PlannedTrial], workers: Workers = HERE, progress=None) -> list[ExploredTrial]:
+    """Run the planned trials, here or on ``workers``; results in plan order.
+    ``progress(done, total)`` is called as trials finish."""
+    return _run_all(_run, kb, planned, workers, progress)
 
 
-def _run_all(function, kb, planned: list, workers: int, loader: Loader | None, progress, chunksize: int) -> list:
+def _run_all(function, kb, planned: list, workers: Workers, progress) -> list:
     done = [0]
 
     def finished(_result) -> None:
@@ -189,7 +188,7 @@ def _run_all(function, kb, planned: list, workers: int, loader: Loader | None, p
         if progress:
             progress(done[0], len(planned))
 
-    return run_jobs(function, planned, {"kb": kb}, workers, loader, finished, chunksize=chunksize)
+    return run_jobs(function, planned, {"kb": kb}, workers, finished)
 
 
 def catalogue_trials(results: list[ExploredTrial], when: str | None = None) -> list[Trial]:
@@ -294,10 +293,10 @@ def _run_delivery(state: dict, planned: PlannedDelivery) -> ExploredDelivery:
                             tuple(step.detail for step in outcome.steps), outcome.simulated_seconds, outcome.wall_seconds)
 
 
-def explore_deliveries(kb, planned: list[PlannedDelivery], workers: int = 1, loader: Loader | None = None,
+def explore_deliveries(kb, planned: list[PlannedDelivery], workers: Workers = HERE,
                        progress=None) -> list[ExploredDelivery]:
     """Run the planned deliveries (as :func:`explore` runs pick-ups); results in plan order."""
-    return _run_all(_run_delivery, kb, planned, workers, loader, progress, chunksize=2)
+    return _run_all(_run_delivery, kb, planned, workers, progress)
 
 
 def delivery_trials(results: list[ExploredDelivery], when: str | None = None) -> list[Trial]:

@@ -1,25 +1,55 @@
-"""Independent simulation jobs in this process or in worker processes, results in job order.
+"""Independent simulation jobs, here or on a Dask.distributed cluster, results in job order.
 
-A worker loads the knowledge base once (and a reasoner, if its jobs plan), so a job carries
-only its own data; results come back in the order the jobs were given, so a run gives the same
-results whatever the number of workers.
+Three places a run can go, chosen by :class:`Workers`:
+
+- here, in this process (one worker, the default);
+- a local Dask cluster of ``count`` worker processes, started for the run and closed after it;
+- an existing Dask cluster, by its scheduler's ``address`` (``--cluster tcp://host:8786``).
+
+A worker process loads the knowledge base once (and a reasoner, if its jobs plan) from the
+:class:`Loader` each job carries, so a job carries only its own data and the loader. Results
+come back in the order the jobs were given, and every job's randomness comes from its own seed,
+so a run gives the same results wherever it runs (``tests/test_workers.py``). Why Dask and not
+Ray: docs/decisions.md, "Distributed engine".
 """
 
 from __future__ import annotations
 
+import logging
 import os
-from concurrent.futures import ProcessPoolExecutor
+import signal
+import socket
+import threading
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Iterable
 
-#: What a worker process works with: ``kb`` and, when asked for, ``reasoner``.
+from engine.errors import KBError
+
+#: Each worker process's loaded state, by the loader (and whether a reasoner was asked for).
 _STATE: dict = {}
+#: One job at a time per process: clingo and PyBullet sessions are not shared between threads,
+#: so a cluster whose workers run several threads still runs this project's jobs one by one.
+_LOCK = threading.Lock()
+#: How long to wait for an existing cluster's scheduler before refusing ``--cluster``.
+CONNECT_TIMEOUT_SECONDS = 10
+CONNECT_TIMEOUT = f"{CONNECT_TIMEOUT_SECONDS}s"
+
+#: Dask settings for this project's workers: no statistical profiler (it samples the working
+#: thread every 10 ms and cost 8 % of a simcheck run here: docs/performance.md).
+WORKER_CONFIG = {"distributed.worker.profile.enabled": False}
+
+
+class WorkerLost(KBError):
+    """A worker process died (killed, or out of memory) and its job could not be finished."""
+
+    exit_code = 1
 
 
 @dataclass(frozen=True)
 class Loader:
-    """How a worker loads the knowledge base the command was given."""
+    """How a worker loads the knowledge base the command was given (paths a remote worker
+    must see at the same place: docs/scaling.md)."""
 
     root: Path
     descriptors: tuple = ()
@@ -32,47 +62,159 @@ class Loader:
            allow_scripts: bool = False) -> "Loader":
         return cls(kb.root, tuple(descriptors), tuple(rules), cache_dir, allow_scripts)
 
+    def state(self, with_reasoner: bool) -> dict:
+        """This process's ``kb`` (and ``reasoner``), loaded on first use."""
+        key = (self, with_reasoner)
+        if key not in _STATE:
+            from engine.kb import load_kb
 
-def _start(loader: Loader, with_reasoner: bool) -> None:
-    from engine.kb import load_kb
+            kb = load_kb(self.root, list(self.descriptors), list(self.rules), cache_dir=self.cache_dir)
+            state = {"kb": kb}
+            if with_reasoner:
+                from engine.reasoner import Reasoner
 
-    kb = load_kb(loader.root, list(loader.descriptors), list(loader.rules), cache_dir=loader.cache_dir)
-    _STATE.update(kb=kb)
-    if with_reasoner:
-        from engine.reasoner import Reasoner
-
-        _STATE.update(reasoner=Reasoner(kb, allow_scripts=loader.allow_scripts))
-
-
-def _call(task: tuple):
-    function, job = task
-    return function(_STATE, job)
+                state["reasoner"] = Reasoner(kb, allow_scripts=self.allow_scripts)
+            _STATE[key] = state
+        return _STATE[key]
 
 
-def run_jobs(function: Callable, jobs: list, state: dict, workers: int = 1, loader: Loader | None = None,
-             on_result: Callable | None = None, with_reasoner: bool = False, chunksize: int = 1) -> list:
-    """``function(state, job)`` for every job, in job order: here with ``state`` (``kb`` and
-    ``reasoner``), or in ``workers`` processes that load their own with ``loader``.
-    ``on_result(result)`` is told of each as it comes. On Ctrl-C or a failure the jobs not yet
-    started are dropped at once and the exception goes on."""
-    results = []
+@dataclass(frozen=True)
+class Workers:
+    """Where a command's simulations run: ``count`` local worker processes (1: here), or the
+    Dask cluster at ``address``. Running elsewhere needs a ``loader``."""
 
-    def finished(result) -> None:
-        results.append(result)
-        if on_result:
-            on_result(result)
+    count: int = 1
+    loader: Loader | None = None
+    address: str | None = None
 
-    if workers <= 1 or len(jobs) < 2 or loader is None:
-        for job in jobs:
-            finished(function(state, job))
+    @property
+    def here(self) -> bool:
+        return self.loader is None or (self.address is None and self.count <= 1)
+
+    def describe(self) -> str:
+        if self.here:
+            return "in this process"
+        return f"on the Dask cluster at {self.address}" if self.address else f"on a local Dask cluster of {self.count} processes"
+
+
+#: Everything in this process.
+HERE = Workers()
+
+
+def _call(function: Callable, job, loader: Loader, with_reasoner: bool):
+    with _LOCK:
+        return function(loader.state(with_reasoner), job)
+
+
+def run_jobs(function: Callable, jobs: list, state: dict, workers: Workers = HERE,
+             on_result: Callable | None = None, with_reasoner: bool = False) -> list:
+    """``function(state, job)`` for every job, in job order (:meth:`Pool.run`), on workers
+    opened for these jobs and closed after them."""
+    with Pool(workers) as pool:
+        return pool.run(function, jobs, state, on_result, with_reasoner)
+
+
+class Pool:
+    """Workers opened once for several batches of jobs: this process, or a Dask client (and
+    the local cluster it started, on first need). Closing it closes what it started."""
+
+    def __init__(self, workers: Workers = HERE):
+        self.workers = workers
+        self._client = None
+        self._cluster = None
+
+    def __enter__(self) -> "Pool":
+        return self
+
+    def __exit__(self, *_exc) -> None:
+        self.close()
+
+    def run(self, function: Callable, jobs: list, state: dict, on_result: Callable | None = None,
+            with_reasoner: bool = False) -> list:
+        """``function(state, job)`` for every job, in job order: here with ``state`` (``kb`` and
+        ``reasoner``), or on the Dask workers, which load their own. ``on_result`` is told of each
+        result, in job order. On Ctrl-C or a failure the jobs not yet done are cancelled and the
+        exception goes on; a worker that dies raises :class:`WorkerLost`."""
+        results = []
+
+        def finished(result) -> None:
+            results.append(result)
+            if on_result:
+                on_result(result)
+
+        workers = self.workers
+        if workers.here or (len(jobs) < 2 and workers.address is None and self._client is None):
+            for job in jobs:
+                finished(function(state, job))
+            return results
+        from distributed import KilledWorker  # imported here: most commands never need it
+
+        futures = self._connected().map(_call, [function] * len(jobs), jobs, loader=workers.loader,
+                                        with_reasoner=with_reasoner, pure=False)
+        try:
+            for future in futures:
+                finished(future.result())
+        except KilledWorker as error:
+            raise WorkerLost(f"a worker process died {workers.describe()} and its job could not be finished: "
+                             f"{error}") from None
+        finally:
+            self._client.cancel(futures)
         return results
-    pool = ProcessPoolExecutor(max_workers=min(workers, os.cpu_count() or 1, len(jobs)), initializer=_start,
-                               initargs=(loader, with_reasoner))
+
+    def _connected(self):
+        if self._client is None:
+            from distributed import Client, LocalCluster
+
+            if self.workers.address:
+                _reachable(self.workers.address)
+                self._client = Client(self.workers.address, timeout=CONNECT_TIMEOUT, set_as_default=False)
+            else:
+                self._cluster = _local_cluster(LocalCluster, min(self.workers.count, os.cpu_count() or 1))
+                self._client = Client(self._cluster, set_as_default=False)
+        return self._client
+
+    def close(self) -> None:
+        if self._client is not None:
+            self._client.close()
+        if self._cluster is not None:
+            self._cluster.close()
+        self._client = self._cluster = None
+
+
+def _reachable(address: str) -> None:
+    """Refuse a scheduler address that is malformed or, over TCP, that nothing answers at,
+    before a client is made (a client that fails to connect complains again when collected)."""
+    from distributed.comm import parse_address
+    from distributed.comm.addressing import parse_host_port
+    from distributed.comm.registry import backends
+
     try:
-        for result in pool.map(_call, [(function, job) for job in jobs], chunksize=chunksize):
-            finished(result)
-    except BaseException:
-        pool.shutdown(wait=False, cancel_futures=True)
-        raise
-    pool.shutdown()
-    return results
+        scheme, location = parse_address(address, strict=True)
+        host, port = parse_host_port(location)
+        if scheme not in backends:
+            raise ValueError(f"unknown scheme {scheme!r} (known: {', '.join(sorted(backends))})")
+    except ValueError as error:
+        raise KBError(f"--cluster {address}: not a Dask scheduler address (tcp://HOST:PORT): {error}") from None
+    if scheme != "tcp":
+        return
+    try:
+        socket.create_connection((host, port), timeout=CONNECT_TIMEOUT_SECONDS).close()
+    except OSError as error:
+        raise KBError(f"--cluster {address}: no Dask scheduler answers there: {error.strerror or error}") from None
+
+
+def _local_cluster(LocalCluster, count: int):
+    """A cluster of ``count`` single-threaded worker processes on this machine. The processes
+    are started ignoring SIGINT: Ctrl-C reaches a terminal's whole process group, and the
+    command, not its workers, answers it (it closes the cluster and says what is stored)."""
+    import dask
+
+    in_main_thread = threading.current_thread() is threading.main_thread()  # signals are set there only
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN) if in_main_thread else None
+    try:
+        with dask.config.set(WORKER_CONFIG):
+            return LocalCluster(n_workers=count, threads_per_worker=1, processes=True, scheduler_port=0,
+                                dashboard_address=":0", silence_logs=logging.ERROR)
+    finally:
+        if in_main_thread:
+            signal.signal(signal.SIGINT, signal.default_int_handler if previous is None else previous)

@@ -14,7 +14,7 @@ from engine.training import dataset_path, simulated_trials_shipped
 from engine.trials import UNTRIED, TrialStore, read_csv
 from engine.answers import parse_step
 from engine.scenes import Scene
-from sim_check.workers import Loader
+from sim_check.workers import Loader, Workers
 from sim_check.exploration import PlannedTrial, catalogue_trials, explore, label, plan_trials
 from sim_check.execute import PickUp, StepResult
 
@@ -98,7 +98,7 @@ def test_same_seed_same_labels_in_one_process_or_two(kb, planned):
     sample = _chosen(planned, "flat_plate", "table", 3, "grasp(push_and_collect,ends,2)") + \
         _chosen(planned, "box", "table", 3, "grasp(bimanual_power_grab,lateral(any),2)")
     serial = explore(kb, sample)
-    parallel = explore(kb, sample, workers=2, loader=Loader(KB))
+    parallel = explore(kb, sample, Workers(2, Loader(KB)))
     assert [(r.label, r.slip, r.turn) for r in serial] == [(r.label, r.slip, r.turn) for r in parallel]
 
 

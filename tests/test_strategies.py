@@ -259,3 +259,31 @@ def test_plan_compact_lists_one_line_per_strategy(run):
     rows = [line for line in out.splitlines() if re.match(r"^\s*\d+\. ", line)]
     assert code == 0 and len(rows) == len(json.loads(run("plan", *scene, "--json")[1]))
     assert all(row.count(" | ") == 7 for row in rows)
+
+
+def test_a_value_no_strategy_carries_cleanly_gets_all_fewest_clash_strategies_whatever_was_solved_before(kb):
+    """The half cylinder hung flat: a one-hand upward retraction clashes with every two-hand
+    grasp. The strategies that check it are exactly those with the fewest clashes among all
+    (counted by enumerating every strategy with clashes allowed), and the same from a fresh
+    reasoner as from one that solved other values of the same object first."""
+    import clingo
+
+    from engine import Reasoner
+    from engine.answers import read_clashes, read_strategy
+    from engine.strategies import lifted_plan, terms
+
+    value = clingo.parse_term("retract(unimanual_retract_upward)")
+    fresh = Reasoner(kb)
+    scene = resolve_scene(fresh, "half_cylinder", "flat", "hang", "bin")
+    checked, clashes = lifted_plan(fresh, scene, 4, value)
+    every = fresh.enumerate(scene.scope(), lifted=(4, value), allow_clashes=True)
+    counts = {terms(read_strategy(m)): len(set(read_clashes(m))) for m in every}
+    fewest = min(counts.values())
+    assert fewest > 0 and len(checked.strategies) == sum(1 for c in counts.values() if c == fewest) < len(every)
+    assert {len(c) for c in clashes.values()} == {fewest} and set(clashes) == {terms(s) for s in checked.strategies}
+
+    used = Reasoner(kb)
+    for other in ("retract(unimanual_retract_downward)", "retract(bimanual_retract_upward)"):
+        lifted_plan(used, resolve_scene(used, "half_cylinder", "upside_down", "hang", "human"), 4, clingo.parse_term(other))
+    again, again_clashes = lifted_plan(used, resolve_scene(used, "half_cylinder", "flat", "hang", "bin"), 4, value)
+    assert [terms(s) for s in again.strategies] == [terms(s) for s in checked.strategies] and again_clashes == clashes

@@ -38,6 +38,16 @@ def table(records: list[dict], columns: list[str]) -> str:
     return "\n".join(row.rstrip() for row in rows)
 
 
+def workers_from_args(args, loader, count: int):
+    """Where a command's simulations run: ``--workers N`` (``count``) local processes, or the
+    Dask cluster of ``--cluster``; ``loader`` says how each worker loads the knowledge base."""
+    from sim_check.workers import Workers
+
+    if count < 1:
+        raise KBError(f"--workers must be at least 1, got {count}")
+    return Workers(count, loader, args.cluster)
+
+
 def scene_from_args(reasoner: Reasoner, args) -> Scene:
     missing = [f"--{key}" for key in ("object", "orientation", "support", "receiver") if not getattr(args, key)]
     if missing:

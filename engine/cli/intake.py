@@ -111,12 +111,11 @@ def cmd_generalise(args) -> dict:
     from ..reasoner import Reasoner
     from ..generalise import SET, generate
     from ..intake import intake_params
-    from .common import open_store
+    from .common import open_store, workers_from_args
     from sim_check.agreement import run_agreement
     from sim_check.workers import Loader
 
-    if args.workers < 1:
-        raise KBError(f"--workers must be at least 1, got {args.workers}")
+    workers_from_args(args, None, args.workers)  # a bad --workers is refused before the objects are made
     root = kb_root(args.kb)
     params = intake_params(load_parameters(root / "parameters.yaml"))
     with tempfile.TemporaryDirectory(prefix="manip-generalise-") as folder:
@@ -127,8 +126,9 @@ def cmd_generalise(args) -> dict:
         store = open_store(args, reasoner)
         try:
             tables = network_tables(reasoner, store)
-            report = run_agreement(kb, reasoner, SET, store, tables, seed=args.seed, workers=args.workers,
-                                   loader=Loader.of(kb, descriptors, cache_dir=args.cache_dir),
+            report = run_agreement(kb, reasoner, SET, store, tables, seed=args.seed,
+                                   workers=workers_from_args(args, Loader.of(kb, descriptors, cache_dir=args.cache_dir),
+                                                             args.workers),
                                    plan_progress=ProgressBar("planning the checks"), progress=ProgressBar("checks"),
                                    max_rejected=2)
         finally:

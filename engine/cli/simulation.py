@@ -15,7 +15,7 @@ from ..render import scene_words
 from ..scenes import Scene
 from ..strategies import check_strategy, plan as plan_scene, resolve_scene, step_record
 from ..trials import TrialStore
-from .common import open_store, scene_from_args, scene_ids, table
+from .common import open_store, scene_from_args, scene_ids, table, workers_from_args
 
 
 def cmd_navigate(reasoner: Reasoner, args) -> dict:
@@ -206,16 +206,15 @@ def _simcheck_all(reasoner: Reasoner, args) -> dict:
     from engine.progress import ProgressBar
     from sim_check.agreement import run_agreement
 
-    if args.workers < 1:
-        raise KBError(f"--workers must be at least 1, got {args.workers}")
+    workers = _workers(reasoner, args, args.workers)
     if args.render is not None:
         _snapshots(args.render)  # a directory that cannot be written is refused before anything runs
     ids = scene_ids(args.scenes)
     store = open_store(args, reasoner)
     try:
         tables = network_tables(reasoner, store, stderr_progress)
-        report = run_agreement(reasoner.kb, reasoner, args.set, store, tables, args.seed, args.noisy, ids, args.workers,
-                               _loader(reasoner, args), plan_progress=ProgressBar("planning the checks"),
+        report = run_agreement(reasoner.kb, reasoner, args.set, store, tables, args.seed, args.noisy, ids, workers,
+                               plan_progress=ProgressBar("planning the checks"),
                                progress=ProgressBar("checks"), render=args.render)
     finally:
         store.close()
@@ -294,9 +293,8 @@ def _explore(reasoner: Reasoner, args, store: TrialStore) -> tuple[dict, list[st
     from sim_check.params import load_physics
 
     ids = scene_ids(args.scenes)
-    workers = args.workers if args.workers is not None else load_physics(reasoner.kb.root)["training"]["workers"]
-    if workers < 1:
-        raise KBError(f"--workers must be at least 1, got {workers}")
+    count = args.workers if args.workers is not None else load_physics(reasoner.kb.root)["training"]["workers"]
+    workers = _workers(reasoner, args, count)
     if args.ship and (ids is not None or args.simulation_only):
         raise KBError("--ship writes the whole self-exploration into the knowledge base: drop --scenes and --simulation-only")
     pick_up, pick_up_trials, pick_up_lines = _explore_pick_ups(reasoner, args, ids, workers)
@@ -308,7 +306,7 @@ def _explore(reasoner: Reasoner, args, store: TrialStore) -> tuple[dict, list[st
     if args.ship:
         from ..training import ship_simulated_trials
 
-        path = ship_simulated_trials(reasoner.kb.root, trials, args.seed, workers,
+        path = ship_simulated_trials(reasoner.kb.root, trials, args.seed, count,
                                      {"pick_up_trials": len(pick_up_trials), "delivery_trials": len(delivery_trials)})
         record["shipped"] = str(path)
         lines.append(f"wrote the {len(trials)} simulated trials to {display_path(path)} (with the seed and the digest of "
@@ -316,7 +314,7 @@ def _explore(reasoner: Reasoner, args, store: TrialStore) -> tuple[dict, list[st
     return record, lines
 
 
-def _explore_pick_ups(reasoner: Reasoner, args, ids, workers: int) -> tuple[dict, list, list[str]]:
+def _explore_pick_ups(reasoner: Reasoner, args, ids, workers) -> tuple[dict, list, list[str]]:
     """The pick-up trials of the self-exploration (steps 2-4, on the training scenes)."""
     from engine.progress import ProgressBar
     from sim_check.exploration import catalogue_trials, explore, plan_trials
@@ -324,7 +322,7 @@ def _explore_pick_ups(reasoner: Reasoner, args, ids, workers: int) -> tuple[dict
     planned = plan_trials(reasoner, args.seed, ids)
     if not planned:
         raise KBError(f"--scenes {args.scenes}: no training scene has these ids")
-    results = explore(reasoner.kb, planned, workers, _loader(reasoner, args), progress=ProgressBar("self-exploration: pick-ups"))
+    results = explore(reasoner.kb, planned, workers, progress=ProgressBar("self-exploration: pick-ups"))
     trials = catalogue_trials(results)
     labelled = [r for r in results if r.label.score is not None]
     by_score = {score: sum(1 for r in labelled if r.label.score == score) for score in (0, 1, 2)}
@@ -344,13 +342,13 @@ def _explore_pick_ups(reasoner: Reasoner, args, ids, workers: int) -> tuple[dict
         counts["physics_S"][str(r.label.score)] += 1
     record = {"trials": len(results), "unstable": len(results) - len(labelled),
               "scenes": len({r.plan.scene_id for r in results}), "by_score": by_score, "agree_with_label_rules": agree,
-              "by_step": by_step, "by_label_rule": by_rule, "workers": workers, "seed": args.seed,
+              "by_step": by_step, "by_label_rule": by_rule, "workers": workers.count, "cluster": workers.address, "seed": args.seed,
               "simulated_seconds": round(simulated, 1), "simulation_wall_seconds": round(wall, 1),
               "results": [{"scene": r.plan.scene_id, "step": r.plan.step, "value": str(r.plan.value), "trial": r.plan.number,
                            "steps": [str(v) for v in r.plan.steps], "score": r.label.score, "label_rules": r.plan.authored,
                            "label_rule": r.plan.rule,
                            "why": r.label.why, "seed": r.plan.seed} for r in results]}
-    lines = [f"self-exploration, pick-ups: {len(results)} trials on {record['scenes']} training scenes ({workers} workers, "
+    lines = [f"self-exploration, pick-ups: {len(results)} trials on {record['scenes']} training scenes (run {workers.describe()}, "
              f"seed {args.seed}, perception noise on); S = 0: {by_score[0]}, 1: {by_score[1]}, 2: {by_score[2]}"
              + (f"; {record['unstable']} unstable simulations left out" if record["unstable"] else ""),
              f"physics gives the label rules' S in {agree} of "
@@ -362,7 +360,7 @@ def _explore_pick_ups(reasoner: Reasoner, args, ids, workers: int) -> tuple[dict
     return record, trials, lines
 
 
-def _explore_deliveries(reasoner: Reasoner, args, ids, workers: int) -> tuple[dict, list, list[str]]:
+def _explore_deliveries(reasoner: Reasoner, args, ids, workers) -> tuple[dict, list, list[str]]:
     """The delivery trials of the self-exploration: each Appendix A scene with each receiver,
     whole strategies ordered by the networks of the authored training data."""
     from engine.progress import ProgressBar
@@ -373,7 +371,7 @@ def _explore_deliveries(reasoner: Reasoner, args, ids, workers: int) -> tuple[di
 
     tables = authored_tables(reasoner)
     planned = plan_deliveries(reasoner, args.seed, ids, order=lambda plan: [r.strategy for r in rank(reasoner, plan, tables, {})])
-    results = explore_deliveries(reasoner.kb, planned, workers, _loader(reasoner, args),
+    results = explore_deliveries(reasoner.kb, planned, workers,
                                  progress=ProgressBar("self-exploration: deliveries"))
     trials = delivery_trials(results)
     by_step = {step: {"0": 0, "2": 0} for step in DELIVERY_STEPS}
@@ -398,12 +396,12 @@ def _explore_deliveries(reasoner: Reasoner, args, ids, workers: int) -> tuple[di
     return record, trials, lines
 
 
-def _loader(reasoner: Reasoner, args):
-    """How a worker process loads the knowledge base this command was given."""
+def _workers(reasoner: Reasoner, args, count: int):
+    """Where this command's simulations run; each worker loads the knowledge base it was given."""
     from sim_check.workers import Loader
 
     rules = list(args.rules) + [pack_file(args.kb, name) for name in args.pack]
-    return Loader.of(reasoner.kb, args.descriptors, rules, args.cache_dir, args.allow_scripts)
+    return workers_from_args(args, Loader.of(reasoner.kb, args.descriptors, rules, args.cache_dir, args.allow_scripts), count)
 
 
 def _compare(reasoner: Reasoner, tables) -> tuple[dict, list[str]]:
@@ -436,15 +434,14 @@ class Interrupted(KBError):
 
 def cmd_evaluate(reasoner: Reasoner, args) -> dict:
     """Run (or resume) the experiment in simulation and write the report."""
-    from concurrent.futures.process import BrokenProcessPool  # imported here: the other commands start faster
-
     from engine.progress import ProgressBar
     from sim_check.evaluation import RunFolder, load_run, run_scenes, stored_scenes
     from sim_check.params import load_evaluation
     from sim_check.report import build_report, write_report
 
-    if args.workers < 1:
-        raise KBError(f"--workers must be at least 1, got {args.workers}")
+    from sim_check.workers import WorkerLost
+
+    workers = _workers(reasoner, args, args.workers)
     folder = RunFolder(args.out)
     store = open_store(args, reasoner)
     try:
@@ -455,9 +452,9 @@ def cmd_evaluate(reasoner: Reasoner, args) -> dict:
         remaining = [(i, entries[i]) for i in settings.scenes if i not in done]
         started = time.perf_counter()
         try:
-            run_scenes(reasoner.kb, reasoner, store, settings, tables, histories, remaining, args.workers, _loader(reasoner, args),
+            run_scenes(reasoner.kb, reasoner, store, settings, tables, histories, remaining, workers,
                        progress=ProgressBar(f"run {run_id}" + (f" (resumed, {len(done)} scenes stored)" if done else "")))
-        except (KeyboardInterrupt, BrokenProcessPool) as error:  # Ctrl-C, or a worker process killed
+        except (KeyboardInterrupt, WorkerLost) as error:  # Ctrl-C, or a worker process killed
             stored = len(stored_scenes(store, run_id))
             why = "interrupted" if isinstance(error, KeyboardInterrupt) else "a worker process died"
             raise Interrupted(f"{why}: run {run_id} has the attempts of {stored} scenes stored in {store.path}; "
@@ -491,7 +488,7 @@ def cmd_evaluate(reasoner: Reasoner, args) -> dict:
                  f"(`manip trials reset --db {store.path}` restores the shipped training data)")
     record["files"] = [str(p) for p in paths]
     record["db"] = str(store.path)
-    record["timing"] = {"scenes_run": len(remaining), "workers": args.workers, "scenes_wall_seconds": round(scenes_seconds, 2)}
+    record["timing"] = {"scenes_run": len(remaining), "workers": args.workers, "cluster": args.cluster, "scenes_wall_seconds": round(scenes_seconds, 2)}
     return {"text": "\n".join(lines), "json": record}
 
 

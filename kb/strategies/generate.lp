@@ -17,6 +17,10 @@ step_hands(8, H) :- chosen(8, retract(M)), obs_hands(M, H).
 
 % The clashes (cross-step criteria) are in kb/constraints/strategy.lp.
 :- clash(_, _), not allow_clashes.
+% When no strategy can use a lifted value cleanly, the simulation check executes the strategies
+% with the fewest clashes: each distinct clash costs one. Only solves that ask for optimal
+% models weigh it (the engine's controls ignore weak constraints otherwise).
+:~ clash(Label, Detail), allow_clashes. [1@1, Label, Detail]
 
 % Output of a plan: the chosen value and its wording for every step.
 plan_step(N, V, Text) :- chosen(N, V), wording(N, V, Text).

@@ -1,0 +1,127 @@
+"""Simulations on Dask.distributed: an existing cluster (``--cluster``) and a local one
+(``--workers``) give exactly the serial results; a worker that dies is replaced; bad
+addresses are refused."""
+
+from __future__ import annotations
+
+import json
+import logging
+import os
+import socket
+import sys
+
+import cloudpickle
+import pytest
+
+from conftest import KB
+from sim_check.workers import HERE, Loader, WorkerLost, Workers, run_jobs
+
+pytestmark = pytest.mark.slow
+
+# This module's job functions travel to the workers by value: tests/ is not importable there.
+cloudpickle.register_pickle_by_value(sys.modules[__name__])
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    """An existing cluster, as a user's would be: two single-threaded worker processes."""
+    from distributed import LocalCluster
+
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, scheduler_port=0, dashboard_address=":0",
+                      silence_logs=logging.ERROR) as local:
+        yield local.scheduler_address
+
+
+def _checks(out: str) -> list:
+    """Each check's verdicts and every number physics gave, but its wall-clock time."""
+    checks = json.loads(out)["checks"]
+    for check in checks:
+        check["physics"].pop("wall_seconds")
+    return checks
+
+
+def test_simcheck_on_an_existing_cluster_gives_the_serial_results(run, catalogue, cluster):
+    args = ("simcheck", "--all", "--scenes", "10,44", "--db", catalogue, "--json")
+    code, serial, err = run(*args)
+    assert code == 0, err
+    code, distributed, err = run(*args, "--cluster", cluster)
+    assert code == 0, err
+    assert _checks(distributed) == _checks(serial) and len(_checks(serial)) >= 8
+
+
+def test_evaluate_and_train_on_an_existing_cluster_give_the_serial_results(run, catalogue, cluster, tmp_path):
+    """Evaluation's workers plan as well as simulate (a reasoner on each worker); self-exploration
+    runs seeded noisy pick-ups: both identical to the serial run."""
+    def evaluated(*extra):
+        code, out, err = run("evaluate", "--scenes", "4,10,31", "--seed", "3", "--out", tmp_path / f"r{len(extra)}",
+                             "--db", tmp_path / f"e{len(extra)}.sqlite3", "--json", *extra)
+        assert code == 0, err
+        record = json.loads(out)
+        return record["scenes"], record["figures"]
+
+    assert evaluated("--cluster", cluster) == evaluated()
+
+    def explored(*extra):
+        code, out, err = run("train", "--sim", "--scenes", "1", "--db", tmp_path / f"t{len(extra)}.sqlite3", "--json", *extra)
+        assert code == 0, err
+        return json.loads(out)["simulation"]["results"]
+
+    serial = explored("--workers", "1")
+    assert serial and explored("--cluster", cluster) == serial
+
+
+# --- a worker that dies ------------------------------------------------------------------------
+
+def _die_once(state: dict, job: tuple):
+    """Kill this worker process the first time a job of ``marker`` runs; answer otherwise."""
+    number, marker = job
+    if number == 3 and not os.path.exists(marker):
+        open(marker, "w").close()
+        os._exit(1)
+    return number * number, state["kb"].root.name
+
+
+def _always_die(state: dict, job):
+    os._exit(1)
+
+
+def test_a_worker_that_dies_is_replaced_and_the_results_are_unchanged(tmp_path):
+    jobs = [(n, str(tmp_path / "died")) for n in range(6)]
+    serial = [(n * n, "kb") for n in range(6)]
+    assert run_jobs(_die_once, jobs, {}, Workers(2, Loader(KB))) == serial
+    assert (tmp_path / "died").exists()  # the job did kill its worker once
+
+
+def test_a_job_that_kills_every_worker_is_reported_not_retried_for_ever():
+    with pytest.raises(WorkerLost, match="a worker process died on a local Dask cluster of 2 processes"):
+        run_jobs(_always_die, [1, 2], {}, Workers(2, Loader(KB)))
+
+
+def test_one_worker_runs_here_without_a_cluster(kb):
+    assert HERE.here and Workers(4).here and not Workers(1, Loader(KB), "tcp://x:1").here
+    assert run_jobs(lambda state, job: (job, state["kb"].root.name), [1, 2], {"kb": kb}) == [(1, "kb"), (2, "kb")]
+
+
+# --- bad input ---------------------------------------------------------------------------------
+
+def _free_port() -> int:
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return probe.getsockname()[1]
+
+
+@pytest.mark.parametrize("address, message", [
+    ("nonsense", "not a Dask scheduler address"),
+    ("foo://host:1", "unknown scheme 'foo'"),
+    ("tcp://127.0.0.1", "missing port"),
+    (None, "no Dask scheduler answers there"),
+])
+def test_a_bad_cluster_address_is_refused_with_exit_2(run, catalogue, address, message):
+    address = address or f"tcp://127.0.0.1:{_free_port()}"
+    code, _, err = run("simcheck", "--all", "--scenes", "10", "--db", catalogue, "--cluster", address)
+    assert code == 2 and f"--cluster {address}:" in err and message in err and "Traceback" not in err
+
+
+def test_a_bad_worker_count_is_refused_before_anything_runs(run, tmp_path):
+    code, _, err = run("generalise", "--workers", "0", "--db", tmp_path / "g.sqlite3")
+    assert code == 2 and "--workers must be at least 1, got 0" in err
