@@ -84,11 +84,14 @@ def load_kb(
     extra_rules: list[Path] = (),
     cache_dir: Path | None = None,
     progress=None,
+    map_jobs=None,
 ) -> KnowledgeBase:
     """Load a knowledge base: validate its YAML, list its rule files, compute its geometry.
 
     ``progress`` (a callable taking a message) is told when geometry is being computed
-    rather than read from the cache.
+    rather than read from the cache. ``map_jobs(function, jobs)`` (results in job order), when
+    given, computes the objects' geometry, e.g. on a cluster's workers
+    (``sim_check.workers.Pool.map``); the cache then holds it for everyone.
     """
     root = kb_root(root)
     if not root.is_dir():
@@ -99,7 +102,7 @@ def load_kb(
     rule_files = _rule_files(root) + [Path(p) for p in extra_rules]
     kb = KnowledgeBase(root, parameters, descriptors, rule_files)
     kb.labels = read_labels(rule_files)
-    _compute_geometry(kb, cache_dir, progress)
+    _compute_geometry(kb, cache_dir, progress, map_jobs)
     return kb
 
 
@@ -172,25 +175,38 @@ def _covered_rules(lines: list[str], number: int) -> tuple[int, ...]:
     return tuple(starts)
 
 
-def _compute_geometry(kb: KnowledgeBase, cache_dir: Path | None, progress) -> None:
-    from .geometry_cache import cached_object_metrics, cached_support_top
+def _compute_geometry(kb: KnowledgeBase, cache_dir: Path | None, progress, map_jobs=None) -> None:
+    from .geometry_cache import cached_support_top, default_cache_dir
 
     geometry = kb.parameters["geometry"]
     reasoning = kb.parameters["reasoning"]
     surfaces = [entry.resolved() for entry in kb.descriptors.supports if entry.get("type") == "surface"]
     for support in surfaces:
         kb.support_tops[support["name"]] = cached_support_top(support, geometry, cache_dir=cache_dir)
-    on_compute = (lambda name: progress(f"computing the geometry of {name}")) if progress else None
-    for entry in kb.descriptors.objects:
-        try:
-            kb.metrics[entry.name] = cached_object_metrics(
-                entry.resolved(), surfaces, geometry, reasoning, cache_dir=cache_dir, on_compute=on_compute
-            )
-        except KBError:
-            raise
-        except Exception as error:  # a mesh trimesh cannot read, a shape with no volume, ...
-            raise KBError(f"{entry.path}: object '{entry.name}', field 'parts': cannot compute its geometry: "
-                          f"{type(error).__name__}: {error}") from None
+    objects = kb.descriptors.objects
+    if map_jobs is None:
+        on_compute = (lambda name: progress(f"computing the geometry of {name}")) if progress else None
+        metrics = [object_geometry((entry, surfaces, geometry, reasoning, cache_dir), on_compute) for entry in objects]
+    else:  # the workers share this cache folder, named in full (they may not share the environment)
+        root = Path(cache_dir) if cache_dir is not None else default_cache_dir()
+        metrics = map_jobs(object_geometry, [(entry, surfaces, geometry, reasoning, root) for entry in objects])
+    kb.metrics.update((entry.name, m) for entry, m in zip(objects, metrics))
+
+
+def object_geometry(job: tuple, on_compute=None) -> dict:
+    """One object's geometric metrics, from the cache or computed (and cached); an object whose
+    geometry cannot be computed is bad input naming its file and entry."""
+    from .geometry_cache import cached_object_metrics
+
+    entry, surfaces, geometry, reasoning, cache_dir = job
+    try:
+        return cached_object_metrics(entry.resolved(), surfaces, geometry, reasoning, cache_dir=cache_dir,
+                                     on_compute=on_compute)
+    except KBError:
+        raise
+    except Exception as error:  # a mesh trimesh cannot read, a shape with no volume, ...
+        raise KBError(f"{entry.path}: object '{entry.name}', field 'parts': cannot compute its geometry: "
+                      f"{type(error).__name__}: {error}") from None
 
 
 def display_path(path) -> str:

@@ -12,6 +12,7 @@ Rejections physics cannot judge — social criteria and the thesis's wording con
 from __future__ import annotations
 
 import random
+from contextlib import nullcontext
 from collections import defaultdict
 from dataclasses import dataclass, field
 
@@ -262,11 +263,13 @@ def _slug(value) -> str:
 
 def run_agreement(kb, reasoner, set_name: str, store, tables, seed: int = 0, noisy: bool = False,
                   scene_ids: set[int] | None = None, workers: Workers = HERE,
-                  plan_progress=None, progress=None, render=None, max_rejected: int | None = None) -> AgreementReport:
+                  plan_progress=None, progress=None, render=None, max_rejected: int | None = None,
+                  pool: Pool | None = None) -> AgreementReport:
     """Every check of the catalogue ``set_name`` (or of ``scene_ids``) planned and executed,
     here or on ``workers``; ``progress(done, total, what)`` is told of each check; ``render`` (a directory) gives each check a folder of pictures; ``max_rejected``:
-    a seeded sample (``seed``) of at most that many rejected candidates per scene."""
-    with Pool(workers) as pool:  # one cluster plans the scenes and runs their checks
+    a seeded sample (``seed``) of at most that many rejected candidates per scene. ``pool``: an
+    open :class:`Pool` to use instead of opening one on ``workers``."""
+    with (nullcontext(pool) if pool is not None else Pool(workers)) as pool:  # one cluster plans and runs the checks
         planned, report = plan_checks(kb, reasoner, set_name, store, tables, scene_ids, plan_progress, max_rejected,
                                       seed, pool)
         _run_checks(pool, kb, planned, report, seed, noisy, progress, render)

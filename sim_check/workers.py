@@ -142,24 +142,47 @@ class Pool:
             if on_result:
                 on_result(result)
 
-        workers = self.workers
-        if workers.here or (len(jobs) < 2 and workers.address is None and self._client is None):
+        if self._runs_here(jobs):
             for job in jobs:
                 finished(function(state, job))
             return results
+        self._gather(self._connected().map(_call, [function] * len(jobs), jobs, loader=self.workers.loader,
+                                           with_reasoner=with_reasoner, pure=False), finished)
+        return results
+
+    def map(self, function: Callable, jobs: list, on_result: Callable | None = None) -> list:
+        """``function(job)`` for every job, in job order, with no state: work that needs no
+        knowledge base loaded (an object's geometry, before the knowledge base that holds it
+        can load). ``on_result`` is told of each result, in job order."""
+        results: list = []
+
+        def finished(result) -> None:
+            results.append(result)
+            if on_result:
+                on_result(result)
+
+        if self._runs_here(jobs):
+            for job in jobs:
+                finished(function(job))
+        else:
+            self._gather(self._connected().map(function, jobs, pure=False), finished)
+        return results
+
+    def _runs_here(self, jobs: list) -> bool:
+        """Here when there are no workers, or a single job and no cluster open or named."""
+        return self.workers.here or (len(jobs) < 2 and self.workers.address is None and self._client is None)
+
+    def _gather(self, futures: list, finished: Callable) -> None:
         from distributed import KilledWorker  # imported here: most commands never need it
 
-        futures = self._connected().map(_call, [function] * len(jobs), jobs, loader=workers.loader,
-                                        with_reasoner=with_reasoner, pure=False)
         try:
             for future in futures:
                 finished(future.result())
         except KilledWorker as error:
-            raise WorkerLost(f"a worker process died {workers.describe()} and its job could not be finished: "
+            raise WorkerLost(f"a worker process died {self.workers.describe()} and its job could not be finished: "
                              f"{error}") from None
         finally:
             self._client.cancel(futures)
-        return results
 
     def _connected(self):
         if self._client is None:

@@ -72,3 +72,14 @@ def test_manip_generalise_reports_agreement_by_source(kb_copy, tmp_path, run):
     assert report["overall"]["rejections"]["checked"] <= 2 * report["scenes"]    # at most two per scene
     rejected = Counter(d["id"] for d in report["disagreements"] if d["symbolic"] == "rejected")
     assert all(count <= 2 for count in rejected.values())
+    # on a local Dask cluster (the geometry, the planning and the checks on its workers): the same report
+    code, out, err = run("generalise", "--kb", str(kb_copy), "--db", str(tmp_path / "other.sqlite3"), "--json",
+                         "--workers", "2")
+    assert code == 0, err
+    assert _without_wall_clock(json.loads(out)) == _without_wall_clock(report) and "geometry [" in err
+
+
+def _without_wall_clock(report: dict) -> dict:
+    for check in report["disagreements"]:
+        check["physics"].pop("wall_seconds")
+    return report

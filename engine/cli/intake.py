@@ -111,28 +111,39 @@ def cmd_generalise(args) -> dict:
     from ..reasoner import Reasoner
     from ..generalise import SET, generate
     from ..intake import intake_params
+    from ..geometry_cache import default_cache_dir
     from .common import open_store, workers_from_args
     from sim_check.agreement import run_agreement
-    from sim_check.workers import Loader
+    from sim_check.workers import Loader, Pool
 
     workers_from_args(args, None, args.workers)  # a bad --workers is refused before the objects are made
     root = kb_root(args.kb)
     params = intake_params(load_parameters(root / "parameters.yaml"))
+    cache = Path(args.cache_dir) if args.cache_dir is not None else default_cache_dir()  # the workers' too
     with tempfile.TemporaryDirectory(prefix="manip-generalise-") as folder:
         objects = generate(root, Path(folder), params, Path(pybullet_data.getDataPath()), args.seed, args.limit)
         descriptors = [o.descriptor for o in objects]
-        kb = load_kb(args.kb, descriptors, cache_dir=args.cache_dir)
-        reasoner = Reasoner(kb)
-        store = open_store(args, reasoner)
-        try:
-            tables = network_tables(reasoner, store)
-            report = run_agreement(kb, reasoner, SET, store, tables, seed=args.seed,
-                                   workers=workers_from_args(args, Loader.of(kb, descriptors, cache_dir=args.cache_dir),
-                                                             args.workers),
-                                   plan_progress=ProgressBar("planning the checks"), progress=ProgressBar("checks"),
-                                   max_rejected=2)
-        finally:
-            store.close()
+        workers = workers_from_args(args, Loader(root, tuple(descriptors), (), cache), args.workers)
+        with Pool(workers) as pool:  # one cluster computes the geometry, plans and runs the checks
+            def geometry_on_workers(function, jobs: list) -> list:
+                bar, done = ProgressBar("geometry"), [0]
+
+                def counted(_result) -> None:
+                    done[0] += 1
+                    bar(done[0], len(jobs))
+
+                return pool.map(function, jobs, counted)
+
+            kb = load_kb(root, descriptors, cache_dir=cache, map_jobs=geometry_on_workers)
+            reasoner = Reasoner(kb)
+            store = open_store(args, reasoner)
+            try:
+                tables = network_tables(reasoner, store)
+                report = run_agreement(kb, reasoner, SET, store, tables, seed=args.seed, pool=pool,
+                                       plan_progress=ProgressBar("planning the checks"), progress=ProgressBar("checks"),
+                                       max_rejected=2)
+            finally:
+                store.close()
     summary = _generalisation_summary(objects, report)
     return {"json": summary, "text": _generalisation_text(summary), "status": 0}
 
