@@ -22,7 +22,7 @@ import socket
 import threading
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable, Iterable
+from typing import Callable, Iterable, Iterator
 
 from engine.errors import KBError
 
@@ -135,49 +135,31 @@ class Pool:
         ``reasoner``), or on the Dask workers, which load their own. ``on_result`` is told of each
         result, in job order. On Ctrl-C or a failure the jobs not yet done are cancelled and the
         exception goes on; a worker that dies raises :class:`WorkerLost`."""
-        results = []
-
-        def finished(result) -> None:
-            results.append(result)
-            if on_result:
-                on_result(result)
-
         if self._runs_here(jobs):
-            for job in jobs:
-                finished(function(state, job))
-            return results
-        self._gather(self._connected().map(_call, [function] * len(jobs), jobs, loader=self.workers.loader,
-                                           with_reasoner=with_reasoner, pure=False), finished)
-        return results
+            return _collect((function(state, job) for job in jobs), on_result)
+        return _collect(self._results(self._connected().map(
+            _call, [function] * len(jobs), jobs, loader=self.workers.loader, with_reasoner=with_reasoner, pure=False)),
+            on_result)
 
     def map(self, function: Callable, jobs: list, on_result: Callable | None = None) -> list:
-        """``function(job)`` for every job, in job order, with no state: work that needs no
+        """``function(job)`` for every job, as :meth:`run` but with no state: work that needs no
         knowledge base loaded (an object's geometry, before the knowledge base that holds it
-        can load). ``on_result`` is told of each result, in job order."""
-        results: list = []
-
-        def finished(result) -> None:
-            results.append(result)
-            if on_result:
-                on_result(result)
-
+        can load)."""
         if self._runs_here(jobs):
-            for job in jobs:
-                finished(function(job))
-        else:
-            self._gather(self._connected().map(function, jobs, pure=False), finished)
-        return results
+            return _collect((function(job) for job in jobs), on_result)
+        return _collect(self._results(self._connected().map(function, jobs, pure=False)), on_result)
 
     def _runs_here(self, jobs: list) -> bool:
         """Here when there are no workers, or a single job and no cluster open or named."""
         return self.workers.here or (len(jobs) < 2 and self.workers.address is None and self._client is None)
 
-    def _gather(self, futures: list, finished: Callable) -> None:
+    def _results(self, futures: list) -> Iterator:
+        """The futures' results in order; the rest cancelled when the reader stops or fails."""
         from distributed import KilledWorker  # imported here: most commands never need it
 
         try:
             for future in futures:
-                finished(future.result())
+                yield future.result()
         except KilledWorker as error:
             raise WorkerLost(f"a worker process died {self.workers.describe()} and its job could not be finished: "
                              f"{error}") from None
@@ -202,6 +184,16 @@ class Pool:
         if self._cluster is not None:
             self._cluster.close()
         self._client = self._cluster = None
+
+
+def _collect(results: Iterable, on_result: Callable | None) -> list:
+    """The results as a list, ``on_result`` told of each as it comes."""
+    collected = []
+    for result in results:
+        collected.append(result)
+        if on_result:
+            on_result(result)
+    return collected
 
 
 def _reachable(address: str) -> None:
