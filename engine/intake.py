@@ -10,6 +10,12 @@ rules reason about:
 * **handles**: a ring attached to the body, or an open thin shell attached to the body at two
   separate places (a mug's handle surface ending on the cup's wall) — a loop a hand could go
   through, found from the mesh's topology, never from a name;
+* **rods**: a closed genus-0 shell other than the largest that is long and thin — a hand closes
+  round it (both small sides of its oriented box at most ``intake.rod_max_thickness``) and it
+  is at least ``intake.rod_min_aspect`` times as long as thick, and ``intake.rod_min_length``
+  long (about a palm's width): a part of its own (role
+  ``rod``, a thin member to the rules), attached to the body or not. A rod moulded into the
+  body's own shell is not split off (docs/intake.md);
 * **body**: the largest closed shell of genus 0; several closed genus-0 shells (the convex
   pieces of a VHACD decomposition, a brick's studs) are one body, their exact union
   (manifold3d) so volumes and areas are not counted twice;
@@ -210,6 +216,8 @@ def _parts(shells: list[_Shell], params: dict, review: list[str]) -> list[Intake
     loops = [s for s in shells if s.closed and s.genus >= 1
              and ring_metrics(s.mesh)["inner_diameter"] >= params["finger_thickness"]]
     solids = [s for s in shells if s.closed and s not in loops]
+    rods = [s for s in solids[1:] if _rod_sides(s.mesh, params) is not None]  # the largest is the body
+    solids = [s for s in solids if s not in rods]
     open_shells = [s for s in shells if not s.closed]
     if not solids and not loops:   # nothing closed: the whole surface's hull is the body
         solids, open_shells = open_shells, []
@@ -217,11 +225,21 @@ def _parts(shells: list[_Shell], params: dict, review: list[str]) -> list[Intake
     body = _body(solids, review) if solids else None
     parts = [IntakePart("body", "body", body[0], body[1])] if body is not None else []
     tolerance = params["attachment_tolerance"]
-    surface = _surface_of(body[0], tolerance) if body is not None and (loops or open_shells) else None
+    surface = _surface_of(body[0], tolerance) if body is not None and (loops or open_shells or rods) else None
     for shell in loops:
         attached = surface is not None and _attachments(shell.mesh, surface, tolerance) >= 1
         parts.append(IntakePart("handle" if attached else "ring", "handle" if attached else "ring", shell.mesh,
                                 f"a closed shell of genus {shell.genus}" + (", attached to the body" if attached else "")))
+    for shell in rods:
+        thickness, length = _rod_sides(shell.mesh, params)
+        attached = surface is not None and (_attachments(shell.mesh, surface, tolerance) >= 1
+                                            or _overlap(shell.mesh, body[0]) > 0.0)  # runs into it
+        parts.append(IntakePart("rod", "rod", shell.mesh,
+                                f"a closed shell {length:.2f} in long and {thickness:.2f} in thick (a rod)"
+                                + (", attached to the body" if attached else ", apart from the body")))
+    if rods:
+        review.append(f"rods: {len(rods)} separate shell(s) kept as parts of their own; where one runs into the body, "
+                      "the overlap is counted in both (areas, volume)")
     for shell in open_shells:
         ends = _attachments(shell.mesh, surface, tolerance) if surface is not None else 0
         if ends >= 2:
@@ -239,6 +257,26 @@ def _parts(shells: list[_Shell], params: dict, review: list[str]) -> list[Intake
                           "out: not a loop, and not closed")
     _number(parts)
     return parts
+
+
+def _overlap(mesh: trimesh.Trimesh, body: trimesh.Trimesh) -> float:
+    """The volume (in^3) two closed shells share (an exact intersection, manifold3d)."""
+    try:
+        return float(trimesh.boolean.intersection([mesh, body], engine="manifold").volume)
+    except Exception:  # manifold3d refuses inputs it cannot make manifold: no overlap measured
+        return 0.0
+
+
+def _rod_sides(mesh: trimesh.Trimesh, params: dict) -> tuple[float, float] | None:
+    """(thickness, length) of a shell that is long and thin enough to be a rod, else None:
+    its oriented box's two smaller sides at most ``rod_max_thickness``, its longest at least
+    ``rod_min_aspect`` times the larger of them and at least ``rod_min_length``."""
+    sides = np.sort(mesh.bounding_box_oriented.primitive.extents)
+    thickness, length = float(sides[1]), float(sides[2])
+    if (thickness <= params["rod_max_thickness"] and length >= params["rod_min_aspect"] * thickness
+            and length >= params["rod_min_length"]):
+        return thickness, length
+    return None
 
 
 def _closed_loop(shell: trimesh.Trimesh, body: trimesh.Trimesh) -> trimesh.Trimesh | None:

@@ -181,7 +181,7 @@ PART_COMMON = {
     "shape": Field("enum", required=True, choices=("box", "sphere", "cylinder", "rope", "torus", "half_cylinder", "mesh")),
     "center": Field("vector"),
     "material": Field("name"),
-    "role": Field("enum", choices=("body", "handle", "ring", "grip", "lever", "knob")),
+    "role": Field("enum", choices=("body", "handle", "ring", "grip", "lever", "knob", "rod")),
     "flexible": BOOL,
 }
 
@@ -341,6 +341,9 @@ PARAMETERS = {
     "reasoning": Field("dict", required=True, item=Field("number")),
     "intake": Field("mapping", schema={   # engine/intake.py: deriving a descriptor from a mesh
         "attachment_tolerance": Field("positive", required=True),
+        "rod_max_thickness": Field("positive", required=True),
+        "rod_min_aspect": Field("positive", required=True),
+        "rod_min_length": Field("positive", required=True),
     }),
     "ranking": Field("mapping", required=True, schema={
         "unfit_after_failures": Field("int", required=True),

@@ -45,3 +45,6 @@ ranking:                       # engine/ranking.py (sections 4.10.3-4.10.4)
 
 intake:                        # engine/intake.py: an object descriptor from a mesh (manip intake)
   attachment_tolerance: 0.1    # in (2.5 mm): a shell whose open end (or a cluster of vertices) comes this close to the body meets it there; a mug's handle ends 0.07-0.08 in off its cup (pybullet_data)
+  rod_max_thickness: 2.0       # in: a closed shell no thicker than this across (both small sides of its oriented box) is one a hand closes round in a power grasp (ergonomic handle diameters run 1.2-2 in) ...
+  rod_min_aspect: 4.0          # ... and, at least this many times as long as it is thick ...
+  rod_min_length: 3.0          # ... and at least this long (in: about a palm's width, what a power grasp closes along), a rod: a separate part, not merged into the body (a brick's 1.1 in inner ribs are not)

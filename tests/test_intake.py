@@ -80,6 +80,7 @@ def test_many_shelled_meshes_go_through_intake_as_one_body(params, urdf):
                           force="mesh")
     assert len(pieces.split(only_watertight=False)) > 10
     assert any("union of" in note for note in result.review)
+    assert "rod" not in _roles(result).values()  # the brick's 1.1 in inner ribs are shorter than a palm
 
 
 def test_a_generated_box_with_a_ring_handle_has_known_parts(params, tmp_path):
@@ -99,6 +100,57 @@ def test_a_generated_box_with_a_ring_handle_has_known_parts(params, tmp_path):
     from engine.geometry import ring_metrics
     hole = ring_metrics(next(p for p in result.parts if p.role == "handle").mesh)["inner_diameter"]
     assert hole == pytest.approx(2 * (1.5 - 0.4), abs=0.05)
+
+
+def _box_with_rod(tmp_path, gap: float) -> Path:
+    """A 6 x 4 x 3 in box and a 0.8 in thick rod 6 in long along x, running 0.5 in into the box's
+    end (``gap`` < 0) or standing ``gap`` in clear of it."""
+    box = trimesh.creation.box([6, 4, 3])
+    rod = trimesh.creation.cylinder(radius=0.4, height=6.0)
+    rod.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, [0, 1, 0]))
+    rod.apply_translation([3 + 3 + gap, 0, 0])
+    path = tmp_path / f"box_with_rod_{gap:g}.stl"
+    trimesh.util.concatenate([box, rod]).export(path)
+    return path
+
+
+@pytest.mark.parametrize("gap, where", [(-0.5, "attached to the body"), (1.0, "apart from the body")])
+def test_a_separate_long_thin_shell_is_a_rod(params, tmp_path, gap, where):
+    result = intake(_box_with_rod(tmp_path, gap), params, units="in")
+    assert _roles(result) == {"body": "body", "rod": "rod"}
+    rod = next(p for p in result.parts if p.role == "rod")
+    assert "6.00 in long and 0.80 in thick (a rod)" in rod.found and rod.found.endswith(where)
+
+
+@pytest.mark.parametrize("shape", ["plate", "lone rod", "short peg"])
+def test_shells_that_are_not_rods_stay_in_the_body(params, tmp_path, shape):
+    """A plate is thin but wide; a rod alone is the whole object (its body); a peg 2 in long is
+    shorter than a palm is wide, as a brick's inner ribs are: none is split off."""
+    if shape == "plate":
+        mesh = trimesh.creation.box([8, 8, 0.3])
+    elif shape == "lone rod":
+        mesh = trimesh.creation.cylinder(radius=0.4, height=10.0)
+    else:
+        peg = trimesh.creation.cylinder(radius=0.2, height=2.0)
+        peg.apply_translation([0, 0, 1.5 + 0.9])
+        mesh = trimesh.util.concatenate([trimesh.creation.box([6, 4, 3]), peg])
+    path = tmp_path / "shape.stl"
+    mesh.export(path)
+    assert set(_roles(intake(path, params, units="in")).values()) == {"body"}
+
+
+def test_the_reasoner_takes_a_rod_as_a_thin_member(tmp_path, run):
+    """Held by one hand at the rod, the hand carries the whole rigid object: the grasp is measured
+    by the object's surface (about 120 in^2 against Nexi's 16.92 in^2 palm), not the rod's own
+    (15 in^2, which one hand would hold) — as for the box with handles and the mug."""
+    code, _, err = run("intake", str(_box_with_rod(tmp_path, -0.5)), "--units", "in", "--material", "cardboard",
+                       "--name", "box_with_rod", "--out", str(tmp_path / "box_with_rod.yaml"))
+    assert code == 0, err
+    code, out, err = run("explain", "--descriptors", str(tmp_path / "box_with_rod.yaml"), "--object", "box_with_rod",
+                         "--orientation", "flat", "--support", "table", "--receiver", "bin", "--step", "3", "--json")
+    assert code == 0, err
+    rejected = {(r["term"], r["label"]) for r in json.loads(out)["rejected"]}
+    assert ("grasp(unimanual_power_grab,part(rod),1)", "criterion(grasp_capacity)") in rejected
 
 
 def test_an_intake_descriptor_is_planned_by_the_reasoner(tmp_path, run):

@@ -10,8 +10,12 @@
 % and it is the object's whole surface (section 4.9.2, "the surface area of each object";
 % Scenarios A-C take the box with handles with two hands). Areas in thousandths of in^2;
 % P * 1000 / area > ratio (in thousandths).
+% A rod (a part a hand closes round, several times as long as thick: manip intake's role, or a
+% descriptor's) is a thin member as a ring's tube is: the hand wraps it, and held by it alone
+% the hand carries what the rod is joined to.
 thin_member(O, P) :- geom_ring(O, P, _, _, _).
 thin_member(O, P) :- desc_part_flexible(O, P).
+thin_member(O, P) :- desc_part_role(O, P, rod).
 member_thickness(O, P, T) :- geom_ring(O, P, _, _, T).
 member_thickness(O, P, T) :- desc_part_flexible(O, P), geom_part_thickness(O, P, T), not geom_ring(O, P, _, _, _).
 grasp_area(A, O, P, Area) :- manipulator(A), geom_part_area(O, P, Area), not thin_member(O, P).
