@@ -54,15 +54,11 @@ BOUNDARY_SAMPLES = 360
 # A planar facet that meets its neighbours at less than this many times the coarsest
 # tessellation step is part of a tessellated curved surface, not a flat face.
 SMOOTH_STEP_FACTOR = 1.5
-# A planar facet is a flat face only if this share of its perimeter is a sharp edge.
-SHARP_PERIMETER_SHARE = 0.75
 # The smallest moment of inertia must be below this share of the middle one for a part
 # to have a principal axis (spheres, tori and cubes have none).
 AXIS_MOMENT_RATIO = 0.95
 # Parts whose role is this are left out of the "body" dimensions (Scenario D).
 HANDLE_ROLE = "handle"
-# A flexible member within this angle of the vertical counts as hanging vertically.
-VERTICAL_MEMBER_DEGREES = 30.0
 # Relative tolerance on footprint areas for the quarter-turn symmetry test.
 FOOTPRINT_AREA_TOLERANCE = 0.01
 # Tipping angles are searched in steps of this many degrees, then bisected to the resolution.
@@ -380,7 +376,7 @@ def _flat_faces(mesh: trimesh.Trimesh, params: dict) -> tuple[list[dict], float]
     """
     labels, areas, normals = _planar_groups(mesh)
     share = _sharp_perimeter_share(mesh, labels, len(areas), _smooth_angle(params))
-    flat = (areas >= float(params["min_flat_face_area"])) & (share >= SHARP_PERIMETER_SHARE)
+    flat = (areas >= float(params["min_flat_face_area"])) & (share >= float(params["flat_face_sharp_share"]))
     order = [int(i) for i in np.argsort(-areas) if flat[i]]
     faces = [{"area": _r(areas[i]), "normal": _r(normals[i])} for i in order]
     curved = 1.0 - areas[flat].sum() / mesh.area if mesh.area > 0 else 0.0
@@ -881,9 +877,9 @@ def _footprint_symmetric_90(points: np.ndarray, center: np.ndarray) -> bool:
     return bool(both <= area * (1.0 + FOOTPRINT_AREA_TOLERANCE) + _EPS)
 
 
-def _flexible_member_vertical(axes: list[np.ndarray], rotation: np.ndarray) -> bool:
-    """True if some flexible member's axis, rotated, is near the vertical."""
-    threshold = math.cos(math.radians(VERTICAL_MEMBER_DEGREES))
+def _flexible_member_vertical(axes: list[np.ndarray], rotation: np.ndarray, degrees: float) -> bool:
+    """True if some flexible member's axis, rotated, is within ``degrees`` of the vertical."""
+    threshold = math.cos(math.radians(degrees))
     return any(abs((rotation @ a)[2]) >= threshold - _EPS for a in axes)
 
 
@@ -957,23 +953,27 @@ def orientation_metrics(geo: _ObjectGeometry, rotation: np.ndarray, regions: lis
         "largest_horizontal_dimension": _r(max(extent[0], extent[1])),
         "body_largest_horizontal_dimension": _r(_horizontal_extent(body)),
         "footprint_symmetric_90": _footprint_symmetric_90(hull.vertices, com),
-        "flexible_member_vertical": _flexible_member_vertical(geo.flexible_axes, rotation),
-        "rests_on_flat_face": _rests_on_flat_face(geo.flat_face_normals, rotation),
-        "part_positions": _part_positions(geo.part_points, rotation, com, hull.vertices),
+        "flexible_member_vertical": _flexible_member_vertical(geo.flexible_axes, rotation,
+                                                              params["vertical_member_degrees"]),
+        "rests_on_flat_face": _rests_on_flat_face(geo.flat_face_normals, rotation, params["face_down_degrees"]),
+        "part_positions": _part_positions(geo.part_points, rotation, com, hull.vertices, params),
         "supports": supports,
     }
 
 
 def _part_positions(part_points: dict, rotation: np.ndarray, com: np.ndarray, hull_points: np.ndarray,
-                    tolerance: float = 0.05) -> dict:
+                    params: dict) -> dict:
     """Where each part sits in an orientation, relative to the object's centre of mass.
 
     ``side``: the axis (``x``, ``y`` or ``z``) and sign along which the part's centre lies
-    farthest from the centre of mass, or ``centre`` when it is within 1 in of it;
-    ``at_top``: the part reaches the object's top; ``at_bottom``: its bottom (what it rests
-    on); ``above_center_of_mass``: hung from this part, the object would stay as it is (the
-    part's centre is over the centre of mass).
+    farthest from the centre of mass, or ``centre`` when it is within ``part_centre_offset``
+    of it; ``at_top``: the part reaches the object's top, ``at_bottom`` its bottom (what it
+    rests on), within ``part_end_tolerance``; ``above_center_of_mass``: hung from this part, the
+    object would stay as it is (the part's centre within ``hang_over_com_horizontal`` of the
+    vertical through the centre of mass and at least ``hang_over_com_height`` above it).
     """
+    tolerance, off_centre = params["part_end_tolerance"], params["part_centre_offset"]
+    over, above = params["hang_over_com_horizontal"], params["hang_over_com_height"]
     top, bottom = hull_points[:, 2].max(), hull_points[:, 2].min()
     result = {}
     for name, points in part_points.items():
@@ -981,19 +981,20 @@ def _part_positions(part_points: dict, rotation: np.ndarray, com: np.ndarray, hu
         centre = (posed.max(axis=0) + posed.min(axis=0)) / 2
         offset = centre - com
         axis = int(np.argmax(np.abs(offset)))
-        side = "centre" if np.abs(offset).max() < 1.0 else f"{'+' if offset[axis] > 0 else '-'}{'xyz'[axis]}"
+        side = "centre" if np.abs(offset).max() < off_centre else f"{'+' if offset[axis] > 0 else '-'}{'xyz'[axis]}"
         result[name] = {
             "side": side,
             "at_top": bool(posed[:, 2].max() >= top - tolerance),
             "at_bottom": bool(posed[:, 2].min() <= bottom + tolerance),
-            "above_center_of_mass": bool(np.hypot(*offset[:2]) <= 0.5 and offset[2] >= 1.0),
+            "above_center_of_mass": bool(np.hypot(*offset[:2]) <= over and offset[2] >= above),
         }
     return result
 
 
-def _rests_on_flat_face(normals: np.ndarray, rotation: np.ndarray, degrees: float = 2.0) -> bool:
-    """True if some flat face of a part faces straight down in this orientation (rule 6's
-    flat-on-flat contact); a round side resting on the support is not a flat face."""
+def _rests_on_flat_face(normals: np.ndarray, rotation: np.ndarray, degrees: float) -> bool:
+    """True if some flat face of a part faces straight down (within ``degrees``) in this
+    orientation (rule 6's flat-on-flat contact); a round side resting on the support is not a
+    flat face."""
     if not len(normals):
         return False
     down = (normals @ rotation.T)[:, 2]

@@ -13,6 +13,13 @@ geometry:
   roll_tilt_degrees: 20        # tilt used to tell rolling (neutral) from rocking
   contact_band: 0.02           # points this close to the lowest point are in contact
   min_flat_face_area: 1.0      # smaller planar facets are not "flat faces"
+  flat_face_sharp_share: 0.75  # ... and a planar facet is a flat face only if this share of its perimeter is a sharp edge
+  face_down_degrees: 2.0       # a flat face within this angle of straight down rests flat on a surface (rule 6)
+  vertical_member_degrees: 30.0  # a flexible member within this angle of the vertical hangs vertically
+  part_centre_offset: 1.0      # in: a part whose centre is within this of the centre of mass on every axis sits at the centre, not on a side
+  part_end_tolerance: 0.05     # in: a part reaching within this of the object's top (bottom) is at its top (bottom)
+  hang_over_com_horizontal: 0.5  # in: hung from a part whose centre is within this of the vertical through the centre of mass ...
+  hang_over_com_height: 1.0    # in: ... and at least this far above it, the object stays as it is
   default_orientations:        # extrinsic x-y-z rotations (degrees) from the model frame,
     flat: [0, 0, 0]            # which is the flat orientation, z up
     upright: [0, 90, 0]
