@@ -188,7 +188,7 @@ def _compute_geometry(kb: KnowledgeBase, cache_dir: Path | None, progress, map_j
         on_compute = (lambda name: progress(f"computing the geometry of {name}")) if progress else None
         metrics = [object_geometry((entry, surfaces, geometry, reasoning, cache_dir), on_compute) for entry in objects]
     else:  # the workers share this cache folder, named in full (they may not share the environment)
-        root = Path(cache_dir) if cache_dir is not None else default_cache_dir()
+        root = (Path(cache_dir) if cache_dir is not None else default_cache_dir()).resolve()
         metrics = map_jobs(object_geometry, [(entry, surfaces, geometry, reasoning, root) for entry in objects])
     kb.metrics.update((entry.name, m) for entry, m in zip(objects, metrics))
 

@@ -58,9 +58,15 @@ class Loader:
     allow_scripts: bool = False
 
     @classmethod
-    def of(cls, kb, descriptors: Iterable = (), rules: Iterable = (), cache_dir: Path | None = None,
+    def of(cls, root: Path, descriptors: Iterable = (), rules: Iterable = (), cache_dir: Path | None = None,
            allow_scripts: bool = False) -> "Loader":
-        return cls(kb.root, tuple(descriptors), tuple(rules), cache_dir, allow_scripts)
+        """The loader of the knowledge base at ``root`` with these extra files, every path made
+        absolute (a worker's working directory is not the command's)."""
+        def absolute(paths: Iterable) -> tuple:
+            return tuple(Path(p).resolve() for p in paths)
+
+        return cls(Path(root).resolve(), absolute(descriptors), absolute(rules),
+                   None if cache_dir is None else Path(cache_dir).resolve(), allow_scripts)
 
     def state(self, with_reasoner: bool) -> dict:
         """This process's ``kb`` (and ``reasoner``), loaded on first use."""

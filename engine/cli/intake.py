@@ -123,7 +123,7 @@ def cmd_generalise(args) -> dict:
     with tempfile.TemporaryDirectory(prefix="manip-generalise-") as folder:
         objects = generate(root, Path(folder), params, Path(pybullet_data.getDataPath()), args.seed, args.limit)
         descriptors = [o.descriptor for o in objects]
-        workers = workers_from_args(args, Loader(root, tuple(descriptors), (), cache), args.workers)
+        workers = workers_from_args(args, Loader.of(root, descriptors, cache_dir=cache), args.workers)
         with Pool(workers) as pool:  # one cluster computes the geometry, plans and runs the checks
             def geometry_on_workers(function, jobs: list) -> list:
                 bar, done = ProgressBar("geometry"), [0]

@@ -401,7 +401,7 @@ def _workers(reasoner: Reasoner, args, count: int):
     from sim_check.workers import Loader
 
     rules = list(args.rules) + [pack_file(args.kb, name) for name in args.pack]
-    return workers_from_args(args, Loader.of(reasoner.kb, args.descriptors, rules, args.cache_dir, args.allow_scripts), count)
+    return workers_from_args(args, Loader.of(reasoner.kb.root, args.descriptors, rules, args.cache_dir, args.allow_scripts), count)
 
 
 def _compare(reasoner: Reasoner, tables) -> tuple[dict, list[str]]:
