@@ -207,3 +207,29 @@ def test_feedback_names_its_catalogue_and_reset_restores_the_shipped_data(tmp_pa
         kept.close()
     plans = [run("plan", *scene, "--db", path, "--json")[1] for path in (db, tmp_path / "fresh.sqlite3")]
     assert plans[0] == plans[1]                                         # it ranks as a new catalogue does
+
+
+def test_ctrl_c_while_the_networks_are_learned_is_one_message_status_130_and_nothing_lost(tmp_path):
+    """Ctrl-C (SIGINT to the process group, as a terminal sends it) on a command learning a new
+    catalogue's networks: "manip: interrupted", status 130, no traceback; the catalogue is whole
+    and the next command learns the networks and plans."""
+    import json
+    import os
+    import signal
+    import time
+
+    db, errors = tmp_path / "trials.sqlite3", tmp_path / "stderr.txt"
+    command = [sys.executable, "-m", "engine", "plan", "--all", "--set", "experiment", "--db", str(db)]
+    with open(errors, "w", encoding="utf-8") as err:
+        process = subprocess.Popen(command, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=err, start_new_session=True)
+        deadline = time.monotonic() + 60
+        while "learning the eight networks" not in errors.read_text() and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert process.poll() is None, "the command ended before it could be interrupted"
+        os.killpg(process.pid, signal.SIGINT)
+        process.wait(timeout=60)
+    said = errors.read_text()
+    assert process.returncode == 130 and said.rstrip().endswith("manip: interrupted") and "Traceback" not in said
+    done = subprocess.run(command + ["--json"], cwd=ROOT, capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert len(json.loads(done.stdout)) == 60  # every experiment scene planned

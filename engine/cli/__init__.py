@@ -38,6 +38,9 @@ def main(argv: list[str] | None = None) -> int:
     except KBError as error:
         print(f"manip: error: {error}", file=sys.stderr)
         return error.exit_code
+    except KeyboardInterrupt:  # Ctrl-C anywhere else: what is stored was written whole (transactions)
+        print("manip: interrupted", file=sys.stderr)
+        return 130
     return _print(output, args)
 
 
