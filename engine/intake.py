@@ -216,8 +216,8 @@ def _parts(shells: list[_Shell], params: dict, review: list[str]) -> list[Intake
     loops = [s for s in shells if s.closed and s.genus >= 1
              and ring_metrics(s.mesh)["inner_diameter"] >= params["finger_thickness"]]
     solids = [s for s in shells if s.closed and s not in loops]
-    rods = [s for s in solids[1:] if _rod_sides(s.mesh, params) is not None]  # the largest is the body
-    solids = [s for s in solids if s not in rods]
+    rods = {id(s): (s, sides) for s in solids[1:] if (sides := _rod_sides(s.mesh, params))}  # the largest is the body
+    solids = [s for s in solids if id(s) not in rods]
     open_shells = [s for s in shells if not s.closed]
     if not solids and not loops:   # nothing closed: the whole surface's hull is the body
         solids, open_shells = open_shells, []
@@ -230,8 +230,7 @@ def _parts(shells: list[_Shell], params: dict, review: list[str]) -> list[Intake
         attached = surface is not None and _attachments(shell.mesh, surface, tolerance) >= 1
         parts.append(IntakePart("handle" if attached else "ring", "handle" if attached else "ring", shell.mesh,
                                 f"a closed shell of genus {shell.genus}" + (", attached to the body" if attached else "")))
-    for shell in rods:
-        thickness, length = _rod_sides(shell.mesh, params)
+    for shell, (thickness, length) in rods.values():
         attached = surface is not None and (_attachments(shell.mesh, surface, tolerance) >= 1
                                             or _overlap(shell.mesh, body[0]) > 0.0)  # runs into it
         parts.append(IntakePart("rod", "rod", shell.mesh,

@@ -12,8 +12,8 @@ Rejections physics cannot judge — social criteria and the thesis's wording con
 from __future__ import annotations
 
 import random
-from contextlib import nullcontext
 from collections import defaultdict
+from contextlib import nullcontext
 from dataclasses import dataclass, field
 
 from engine.catalogue import derive_catalogue
@@ -24,7 +24,7 @@ from engine.strategies import Plan, lifted_plan, plan as plan_scene, terms
 from .execute import Outcome
 from .params import load_physics
 from .simulate import simulate
-from .workers import HERE, Pool, Workers
+from .workers import HERE, Pool, Workers, once
 
 
 @dataclass(frozen=True)
@@ -214,8 +214,8 @@ class _ScenePlan:
 def _plan_job(state: dict, job: tuple) -> _ScenePlan:
     kb, reasoner = state["kb"], state["reasoner"]
     catalogue_id, scene, tables, executions, max_rejected, sample_seed = job
-    physics = state.setdefault("physics", load_physics(kb.root))  # read once per process
-    support = {entry.name: entry.get("type") for entry in kb.descriptors.supports}.get(scene.support)
+    physics = once(state, "physics", lambda: load_physics(kb.root))
+    support = once(state, "support_types", lambda: {e.name: e.get("type") for e in kb.descriptors.supports}).get(scene.support)
     plan = plan_scene(reasoner, scene)
     checks: list[PlannedCheck] = []
     unjudged: list[NotChecked] = []
@@ -266,9 +266,10 @@ def run_agreement(kb, reasoner, set_name: str, store, tables, seed: int = 0, noi
                   plan_progress=None, progress=None, render=None, max_rejected: int | None = None,
                   pool: Pool | None = None) -> AgreementReport:
     """Every check of the catalogue ``set_name`` (or of ``scene_ids``) planned and executed,
-    here or on ``workers``; ``progress(done, total, what)`` is told of each check; ``render`` (a directory) gives each check a folder of pictures; ``max_rejected``:
-    a seeded sample (``seed``) of at most that many rejected candidates per scene. ``pool``: an
-    open :class:`Pool` to use instead of opening one on ``workers``."""
+    here or on ``workers`` (or in ``pool``, an open :class:`Pool`); ``progress(done, total,
+    what)`` is told of each check; ``render`` (a directory) gives each check a folder of
+    pictures; ``max_rejected``: a seeded sample (``seed``) of at most that many rejected
+    candidates per scene."""
     with (nullcontext(pool) if pool is not None else Pool(workers)) as pool:  # one cluster plans and runs the checks
         planned, report = plan_checks(kb, reasoner, set_name, store, tables, scene_ids, plan_progress, max_rejected,
                                       seed, pool)

@@ -37,7 +37,7 @@ from engine.scenes import Scene
 from engine.trials import UNTRIED, Trial
 
 from .params import load_physics
-from .workers import HERE, Workers, run_jobs
+from .workers import HERE, Workers, once, run_jobs
 
 #: The steps a training trial executes: approach, extend, grasp, retract.
 PICK_UP_STEPS = 4
@@ -168,7 +168,7 @@ def _run(state: dict, planned: PlannedTrial) -> ExploredTrial:
     from .simulate import simulate_pick_up
 
     kb = state["kb"]
-    training = state.setdefault("training", load_physics(kb.root)["training"])  # read once per process
+    training = once(state, "training", lambda: load_physics(kb.root)["training"])
     outcome = simulate_pick_up(kb, planned.scene, planned.steps, seed=planned.seed, noisy=True)
     return ExploredTrial(planned, label(outcome, training), outcome.failed_step, outcome.slip, outcome.turn,
                          outcome.simulated_seconds, outcome.wall_seconds)

@@ -107,6 +107,13 @@ class Workers:
 HERE = Workers()
 
 
+def once(state: dict, key: str, compute: Callable[[], object]):
+    """``state[key]``, computed on first use: what a process reads once for all its jobs."""
+    if key not in state:
+        state[key] = compute()
+    return state[key]
+
+
 def _call(function: Callable, job, loader: Loader, with_reasoner: bool):
     with _LOCK:
         return function(loader.state(with_reasoner), job)
