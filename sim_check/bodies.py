@@ -82,6 +82,10 @@ class ObjectModel:
         extra = [p for r in self.ropes for p in (r.start, r.end)]
         return np.vstack([p.vertices for p in self.pieces] + ([np.array(extra)] if extra else []))
 
+    def ring_parts(self) -> list[str]:
+        """The parts a hook or a hand goes through or round as rings: role ring or handle."""
+        return list(dict.fromkeys(p.part for p in self.pieces if p.role in ("ring", "handle")))
+
     def part_points(self, part: str) -> np.ndarray:
         """One part's vertices (a rope's end points; inches, object frame)."""
         rope = [p for r in self.ropes if r.part == part for p in (r.start, r.end)]

@@ -307,6 +307,17 @@ class _Runner:
         return {"left": (base + left * (spread + reach_out + clearance), orientation_from(-left, across)),
                 "right": (base - left * (spread_other + reach_out + clearance), orientation_from(left, across))}
 
+    def _enters_the_u(self, value) -> bool:
+        """Whether two hands' press takes a hung member narrower than the U's opening both
+        across the press and up and down (the fingers would straddle it, not press it)."""
+        if value.target in (TOP, ENDS) or self.world.touching(self.world.support_bodies + [self.world.floor]):
+            return False
+        points = self.perceived_points(value.part) if value.part else self.perceived_points()
+        left = self._press_axis(points) if value.part else self._grasp_axis()
+        side_by_side = np.cross(left, [0.0, 0.0, 1.0])
+        opening = self.world.physics["hands"]["opening"]
+        return float(np.ptp(points[:, 2])) < opening and float(np.ptp(points @ side_by_side)) < opening
+
     def _press_axis(self, points: np.ndarray) -> np.ndarray:
         """The direction two hands press a member along (from the right hand to the left):
         across the member's run when it runs level (pressed along its run the palms would meet
@@ -356,24 +367,67 @@ class _Runner:
                 across[2] = 0.0
                 approach = across / np.linalg.norm(across) if np.linalg.norm(across) > 0.3 else -side
             if chosen is not None:
-                approach, axis = chosen
+                approach, axis, _ = chosen
         elif chosen is not None:
-            approach, axis = chosen
+            approach, axis, standoff = chosen
             centre_part = points.mean(axis=0)
             point = centre_part - approach * float(np.max((points - centre_part) @ -approach))
-            radius = 0.0
+            radius = standoff
         else:
             others = [world.part_points(name, surface=True) + self.perception.object_offset
                       for name in world.obj.part_names() if name != part]
+            others = np.vstack(others) if others else np.zeros((0, 3))
             rising = isinstance(self.values[1], Extend) and self.values[1].direction == "upward"
             sides = [-forward] + ([] if rising else [np.array([0.0, 0.0, 1.0])]) + [side, np.array([0.0, 0.0, -1.0])]
-            point, approach, axis = _ring_grab(points, np.vstack(others) if others else np.zeros((0, 3)), sides,
-                                               world.physics["hands"]["palm"][0] / 2 + 0.5)
-            radius = 0.0  # the point is on the rim's surface
-        self._grab_sides[part] = (approach, axis)
+            room = world.physics["hands"]["palm"][0] / 2 + 0.5
+            radius = 0.0  # the point is on the member's surface
+            member = None if part in world.obj.model.ring_parts() else self._member_grab(points, others, sides, room)
+            if member is not None:
+                point, approach, axis, radius = member
+            else:
+                point, approach, axis = _ring_grab(points, others, sides, room)
+        self._grab_sides[part] = (approach, axis, radius)
         palm_half = world.physics["hands"]["palm"][2] / 2
         position = point - approach * (palm_half + radius + clearance)
         return position, _orientation(approach, axis)
+
+    def _member_grab(self, points: np.ndarray, others: np.ndarray, sides: list[np.ndarray], room: float):
+        """Where a hand takes a member that is not a ring (a body, a rod): (the point of its
+        surface the palm faces, the approach direction, the hand's z axis, how far the palm
+        stays off that point), at the first of ``sides`` where the U can close on it — the
+        member fits between the fingers (its least width across the approach within the
+        opening), the hand's 6 in in front of it are ``room`` clear of the object's other parts,
+        and the fingers stay above the surface it rests on (from above, the palm stops short so
+        that they do, if they still reach ``grip_depth`` down the member) — or None."""
+        world, hands = self.world, self.world.physics["hands"]
+        spec = world.hands["left"].spec
+        centre = points.mean(axis=0)
+        resting = world.touching(world.support_bodies + [world.floor])
+        floor = float(self.perceived_points()[:, 2].min()) + hands["support_clearance"] if resting else -math.inf
+        for wanted in sides:
+            outward = wanted / np.linalg.norm(wanted)
+            approach = -outward
+            closing, width = _thinnest_across(points, approach)
+            if width > spec.opening - hands["support_clearance"]:
+                continue
+            reach = float(np.max((points - centre) @ outward))
+            point = centre + outward * reach
+            gap = _distance_to_segment(others, point, point + outward * 6.0) if len(others) else math.inf
+            if gap < room:
+                continue
+            up = np.cross(approach, closing)
+            orientation = _orientation(approach, up)
+            palm = point - approach * (spec.palm_thickness / 2)
+            low = world.hands["left"].vertical_extent(palm, orientation)[0]
+            standoff = 0.0
+            if low < floor:
+                if approach[2] > -0.5:
+                    continue   # from the side the lower finger would go into the support
+                standoff = (floor - low) / -approach[2]
+                if spec.finger_length - standoff < min(hands["grip_depth"], reach):
+                    continue
+            return point, approach, up, standoff
+        return None
 
     def extend_to_object(self, value) -> tuple[bool, str]:
         if not isinstance(self.grasp, Grasp):
@@ -437,6 +491,11 @@ class _Runner:
                 return False, detail
         # both hands close on the object along their palms' normals until each touches it (a
         # guarded move), then press it with the press force: friction holds it between them
+        if self._enters_the_u(value):
+            # a hung member narrower than the U both ways would pass between the fingers (and the
+            # two hands' fingertips meet before the palms reach its ends): the fingers close
+            # first, and their tips press it
+            world.close_fingers([world.hands[side] for side in ("left", "right")])
         goals = self._with_bias(self._grasp_poses(value, clearance=-1.0))
         reachable = world.move_hands(goals, speed=slow, guard=world.obj.all_bodies(), guard_force=0.02)
         for side in ("left", "right"):
@@ -695,6 +754,21 @@ def _ring_grab(points: np.ndarray, others: np.ndarray, sides: list[np.ndarray], 
     return best[1:]
 
 
+def _thinnest_across(points: np.ndarray, approach: np.ndarray, steps: int = 36) -> tuple[np.ndarray, float]:
+    """The direction across ``approach`` along which ``points`` are narrowest, and that width."""
+    first = np.cross(approach, [0.0, 0.0, 1.0] if abs(approach[2]) < 0.9 else [1.0, 0.0, 0.0])
+    first /= np.linalg.norm(first)
+    second = np.cross(approach, first)
+    best = None
+    for angle in np.linspace(0.0, math.pi, steps, endpoint=False):
+        direction = math.cos(angle) * first + math.sin(angle) * second
+        along = points @ direction
+        width = float(along.max() - along.min())
+        if best is None or width < best[1] - 1e-9:
+            best = (direction, width)
+    return best
+
+
 def _distance_to_segment(points: np.ndarray, start: np.ndarray, end: np.ndarray) -> float:
     """The least distance from ``points`` to the segment from ``start`` to ``end``."""
     along = end - start
@@ -712,8 +786,8 @@ def _ring_axis(points: np.ndarray) -> np.ndarray:
 def _free_ring(world: World, grasp) -> str | None:
     """The ring (or handle) the hands do not hold: the hook goes through it."""
     held = grasp.part if isinstance(grasp, Grasp) else None
-    rings = [p.part for p in world.obj.model.pieces if p.role in ("ring", "handle")]
-    free = [r for r in dict.fromkeys(rings) if r != held]
+    rings = world.obj.model.ring_parts()
+    free = [r for r in rings if r != held]
     return free[0] if free else (held if held in rings else None)
 
 

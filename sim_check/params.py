@@ -41,6 +41,7 @@ PHYSICS = {
         "speed": Field("positive", required=True), "reach": Field("positive", required=True),
         "push_distance": Field("positive", required=True), "push_tilt": Field("positive", required=True),
         "support_clearance": Field("positive", required=True),
+        "grip_depth": Field("positive", required=True),
         "rise": Field("positive", required=True),
         # the contact-only hand (sim_check/hand.py)
         "opening": Field("positive", required=True), "finger_height": Field("positive", required=True), "finger_force": Field("positive", required=True),

@@ -218,6 +218,11 @@ class Rods(Capability):
         return f"looped over {self.receiver.label}'s end effector"
 
 
+#: How far above the object (inches) a human's palm waits that takes no part in a hand-over:
+#: above where the palms' rays start (120 in over it).
+PARKED_ABOVE = 200.0
+
+
 @dataclass
 class Hands(Capability):
     """Two palms, waiting ``reach`` in front of the body at ``height``, ``gap`` apart: at the
@@ -288,10 +293,14 @@ class Hands(Capability):
         # a palm pressing from above holds the low part only through what is rigid with it: on
         # a flexible object the rest above it would fold under the palm
         low_bodies = {body for body, _ in world.obj.part_bodies(low_part)}
-        for name in self.bodies:   # out of the rays' way (the floor is not in it: they start above it)
-            self._place(world, name, [centre[0], centre[1], -40.0], spec["support"])
+        # out of the rays' way: high above where they start (under the floor, the floor's
+        # half-space would throw a palm up into the scene)
+        parked = [centre[0], centre[1], centre[2] + PARKED_ABOVE]
+        for name in self.bodies:
+            self._place(world, name, parked, spec["support"])
         place = self.receiver.place
         vertical = np.array([0.0, 0.0, 1.0])
+        under = None    # where the lower palm comes under the object, if it can
         for axis in (vertical, place.left(), place.front()):
             # where a palm coming along ``axis`` (and against it) first meets something
             reach = 120.0 if axis is vertical else spec["max_reach"]
@@ -299,16 +308,38 @@ class Hands(Capability):
                 [centre - axis * reach, centre + axis * reach]
             hits = pb.rayTestBatch([metres(list(p)) for p in starts], [metres(list(centre))] * 2, physicsClientId=world.client)
             if axis is vertical and hits[0][0] in world.obj.all_bodies():
-                self._place(world, "palm_under", self._off(hits[0], -axis), spec["support"])
+                under = self._off(hits[0], -axis)
+                self._place(world, "palm_under", under, spec["support"])
                 if hits[1][0] in low_bodies:
                     self._place(world, "palm_over", self._off(hits[1], axis), spec["support"])
                     return
                 continue  # nothing over it: try a pinch from the sides
-            if all(hit[0] in low_bodies for hit in hits):
+            if all(hit[0] in low_bodies for hit in hits) and self._clear_pinch(world, hits, axis):
                 self.pinch = axis
                 self._place(world, "palm_under", self._off(hits[0], -axis), spec["support"])
                 self._place(world, "palm_over", self._off(hits[1], axis), spec["support"])
                 return
+        # no pinch: the lower palm alone, under it (the object rests on it), the other out of the way
+        self._place(world, "palm_over", parked, spec["support"])
+        self._place(world, "palm_under", under if under is not None else parked, spec["support"])
+
+    def _clear_pinch(self, world, hits, axis: np.ndarray) -> bool:
+        """Whether the two palms, pressing the object along ``axis`` where the rays ``hits``
+        met it, would overlap nothing but the object (a robot hand that holds it from above can
+        stand in their way though its middle is clear): their boxes at that pose, checked
+        against every other body."""
+        self.pinch = axis
+        mine = set(self.bodies.values()) | set(world.obj.all_bodies())
+        others = [b for b in range(pb.getNumBodies(physicsClientId=world.client))
+                  if pb.getBodyUniqueId(b, physicsClientId=world.client) not in mine]
+        clear = True
+        for name, hit, outward in (("palm_under", hits[0], -axis), ("palm_over", hits[1], axis)):
+            touching = self._off(hit, outward) - outward * 0.3
+            self._place(world, name, touching, self.spec["support"])
+            clear = clear and not any(pb.getClosestPoints(self.bodies[name], other, 0.0, physicsClientId=world.client)
+                                      for other in others)
+        self.pinch = None
+        return clear
 
     def _off(self, hit, outward: np.ndarray) -> np.ndarray:
         """A palm's centre just off a ray's hit point, on the side ``outward`` points to."""
