@@ -4,7 +4,7 @@ kind: simulated_trials
 command: manip train --sim --ship --seed 0
 seed: 0
 physics: kb/sim/physics.yaml
-physics_sha256: fdd83bd8d0ac625d664c14c671789aa691a60c1bc61b376a3823393eab856d7e
+physics_sha256: 408b4cd634949415b2afbf10287762f4f8b2bee0866fb55bbaec4595c604dfcf
 trials: 2491
 workers: 2
 pick_up_trials: 1296
