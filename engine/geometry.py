@@ -898,6 +898,7 @@ class _ObjectGeometry:
     flexible_axes: list[np.ndarray]
     flat_face_normals: np.ndarray    # outward normals of the parts' flat faces (model frame)
     part_points: dict[str, np.ndarray]  # each part's vertices (model frame)
+    part_centres: dict[str, np.ndarray]  # where each part's material is: its centre of mass (model frame)
 
 
 def mirror_parts(names: list[str], points: list[np.ndarray], com: np.ndarray, tol: float = 1e-6) -> list[tuple[str, str]]:
@@ -956,15 +957,17 @@ def orientation_metrics(geo: _ObjectGeometry, rotation: np.ndarray, regions: lis
         "flexible_member_vertical": _flexible_member_vertical(geo.flexible_axes, rotation,
                                                               params["vertical_member_degrees"]),
         "rests_on_flat_face": _rests_on_flat_face(geo.flat_face_normals, rotation, params["face_down_degrees"]),
-        "part_positions": _part_positions(geo.part_points, rotation, com, hull.vertices, params),
+        "part_positions": _part_positions(geo.part_points, geo.part_centres, rotation, com, hull.vertices, params),
         "supports": supports,
     }
 
 
-def _part_positions(part_points: dict, rotation: np.ndarray, com: np.ndarray, hull_points: np.ndarray,
-                    params: dict) -> dict:
+def _part_positions(part_points: dict, part_centres: dict, rotation: np.ndarray, com: np.ndarray,
+                    hull_points: np.ndarray, params: dict) -> dict:
     """Where each part sits in an orientation, relative to the object's centre of mass.
 
+    A part is where its material is: its centre of mass, not the middle of its bounding box (the
+    two differ for a shape that is not symmetric, a C-shaped handle shell, an L-shaped bracket).
     ``side``: the axis (``x``, ``y`` or ``z``) and sign along which the part's centre lies
     farthest from the centre of mass, or ``centre`` when it is within ``part_centre_offset``
     of it; ``at_top``: the part reaches the object's top, ``at_bottom`` its bottom (what it
@@ -978,8 +981,7 @@ def _part_positions(part_points: dict, rotation: np.ndarray, com: np.ndarray, hu
     result = {}
     for name, points in part_points.items():
         posed = points @ rotation.T
-        centre = (posed.max(axis=0) + posed.min(axis=0)) / 2
-        offset = centre - com
+        offset = rotation @ part_centres[name] - com
         axis = int(np.argmax(np.abs(offset)))
         side = "centre" if np.abs(offset).max() < off_centre else f"{'+' if offset[axis] > 0 else '-'}{'xyz'[axis]}"
         result[name] = {
@@ -989,6 +991,12 @@ def _part_positions(part_points: dict, rotation: np.ndarray, com: np.ndarray, hu
             "above_center_of_mass": bool(np.hypot(*offset[:2]) <= over and offset[2] >= above),
         }
     return result
+
+
+def _material_centre(mesh: trimesh.Trimesh) -> np.ndarray:
+    """A part's centre of mass (uniform density); for a mesh that encloses no volume, the
+    centroid of its surface."""
+    return np.array(mesh.center_mass if mesh.is_volume else mesh.centroid, dtype=float)
 
 
 def _rests_on_flat_face(normals: np.ndarray, rotation: np.ndarray, degrees: float) -> bool:
@@ -1031,6 +1039,7 @@ def object_metrics(descriptor: dict, supports: list[dict], params: dict, reasoni
         body_points=np.vstack(body) if body else np.zeros((0, 3)),
         flexible_axes=[_flexible_axis(p, m) for p, m in zip(parts, meshes) if p.get("flexible")],
         part_points={p["name"]: np.array(m.vertices) for p, m in zip(parts, meshes)},
+        part_centres={p["name"]: _material_centre(m) for p, m in zip(parts, meshes)},
         flat_face_normals=np.array(
             [face["normal"] for part in part_results.values() for face in part["flat_faces"]], dtype=float
         ).reshape(-1, 3),

@@ -476,3 +476,26 @@ def test_support_top_is_cached(tmp_path, supports, params):
     hanging = next(s for s in supports if s["type"] == "hanging")
     assert geometry_cache.cached_support_top(hanging, params, cache_dir=tmp_path) is None
     assert len(list((tmp_path / "geometry").glob("*.json"))) == 1
+
+
+def test_a_part_is_where_its_material_is_not_where_its_bounding_box_is(tmp_path, params, reasoning):
+    """A 9 in wedge (a right-triangle prism, thick at -x) as the only part: its bounding box's
+    middle lies 1.5 in from its centre of mass (a sixth of its length), beyond the 1 in
+    part_centre_offset, but a single part is the whole object and sits at its centre; a block set
+    on its thin end sits on that side."""
+    import trimesh
+
+    wedge = trimesh.Trimesh(vertices=[[0, 0, 0], [9, 0, 0], [0, 0, 3], [0, 2, 0], [9, 2, 0], [0, 2, 3]],
+                            faces=[[0, 2, 1], [3, 4, 5], [0, 1, 4], [0, 4, 3], [0, 3, 5], [0, 5, 2], [1, 2, 5], [1, 5, 4]])
+    wedge.fix_normals()
+    assert wedge.is_volume
+    path = tmp_path / "wedge.stl"
+    wedge.export(path)
+    alone = {"name": "wedge", "parts": [{"name": "body", "shape": "mesh", "path": str(path)}]}
+    positions = geometry.object_metrics(alone, [], params, reasoning)["orientations"]["flat"]["part_positions"]
+    assert positions["body"]["side"] == "centre"
+    with_box = {"name": "wedge_and_box", "parts": [
+        {"name": "body", "shape": "mesh", "path": str(path)},
+        {"name": "block", "shape": "box", "size": [2, 2, 1], "center": [8, 1, 0.5]}]}
+    positions = geometry.object_metrics(with_box, [], params, reasoning)["orientations"]["flat"]["part_positions"]
+    assert positions["block"]["side"] == "+x"
