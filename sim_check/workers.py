@@ -231,6 +231,12 @@ def _reachable(address: str) -> None:
         raise KBError(f"--cluster {address}: no Dask scheduler answers there: {error.strerror or error}") from None
 
 
+#: The local cluster's own log level: a job's error reaches the command as its exception (a lost
+#: worker as WorkerLost), so the processes' logs add only noise — such as a worker's heartbeat
+#: failing, traceback and all, when the scheduler closes a moment before it at the end of a run.
+SILENCED = logging.CRITICAL
+
+
 def _local_cluster(LocalCluster, count: int):
     """A cluster of ``count`` single-threaded worker processes on this machine. The processes
     are started ignoring SIGINT: Ctrl-C reaches a terminal's whole process group, and the
@@ -242,7 +248,7 @@ def _local_cluster(LocalCluster, count: int):
     try:
         with dask.config.set(WORKER_CONFIG):
             return LocalCluster(n_workers=count, threads_per_worker=1, processes=True, scheduler_port=0,
-                                dashboard_address=":0", silence_logs=logging.ERROR)
+                                dashboard_address=":0", silence_logs=SILENCED)
     finally:
         if in_main_thread:
             signal.signal(signal.SIGINT, signal.default_int_handler if previous is None else previous)
