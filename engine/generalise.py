@@ -18,6 +18,7 @@ from .intake import intake, write_descriptor
 
 SET = "generalise"
 FAMILIES = Path("generalise") / "families.yaml"
+TARGETS = ("rank1", "rejections", "scenes")   # the measures, as the summary names them
 
 
 @dataclass(frozen=True)
@@ -35,9 +36,7 @@ def generate(kb_root: Path, folder: Path, intake_params: dict, mesh_root: Path, 
     """Write every benchmark object's descriptor into ``folder``; with ``limit``, a seeded
     sample of that many (procedural and intake objects in proportion)."""
     path = kb_root / FAMILIES
-    data = read_yaml(path)
-    if not isinstance(data, dict) or data.get("kind") != "generalise":
-        raise KBError(f"{path}: not a generalisation families file (kind: generalise)")
+    data = _families(path)
     seed = data.get("seed", 0) if seed is None else seed
     folder.mkdir(parents=True, exist_ok=True)
     planned = [("procedural", family["name"], index, family) for family in data.get("families") or []
@@ -61,6 +60,34 @@ def generate(kb_root: Path, folder: Path, intake_params: dict, mesh_root: Path, 
             target = write_descriptor(result, folder / f"{name}.yaml", set_name=SET)[0]
         objects.append(BenchmarkObject(name, family, source, target))
     return objects
+
+
+def targets(kb_root: Path) -> dict[str, float]:
+    """The least agreement the benchmark asks for, by measure (``targets`` of families.yaml;
+    none if it gives none)."""
+    path = kb_root / FAMILIES
+    given = _families(path).get("targets")
+    if given is None:
+        return {}
+    if not isinstance(given, dict):
+        raise KBError(f"{path}: field 'targets': a mapping of {', '.join(TARGETS)} to fractions expected")
+    unknown = sorted(set(given) - set(TARGETS))
+    if unknown:
+        raise KBError(f"{path}: targets: unknown field {unknown[0]!r} (known: {', '.join(TARGETS)})")
+    found = {}
+    for key in (k for k in TARGETS if k in given):
+        value = given[key]
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 <= value <= 1:
+            raise KBError(f"{path}: targets, field {key!r}: a fraction from 0 to 1 expected, got {value!r}")
+        found[key] = float(value)
+    return found
+
+
+def _families(path: Path) -> dict:
+    data = read_yaml(path)
+    if not isinstance(data, dict) or data.get("kind") != "generalise":
+        raise KBError(f"{path}: not a generalisation families file (kind: generalise)")
+    return data
 
 
 def _procedural(path: Path, family: dict, name: str, rng: random.Random) -> dict:

@@ -221,6 +221,8 @@ def get_parser() -> argparse.ArgumentParser:
     generalise.add_argument("--seed", type=int, default=0, help="seed of the sample and of the rejected candidates (default: 0)")
     generalise.add_argument("--workers", type=int, default=1, metavar="N",
                             help="the checks run on a local Dask cluster of N processes (default: 1, here)")
+    generalise.add_argument("--plot", type=Path, metavar="FILE",
+                            help="also draw the agreement, by source and family against the targets, as a PNG")
     _cluster(generalise)
     _db(generalise)
 

@@ -381,3 +381,37 @@ def _runs(path: Path, runs: list[dict]) -> Path:
     figure.tight_layout()
     figure.savefig(path)
     return path
+
+
+def plot_generalisation(summary: dict, path: Path) -> Path:
+    """The generalisation benchmark's agreement (``manip generalise`` summary) as three panels
+    — rank 1, rejections, whole scenes — of bars for each source and family, each labelled with
+    its counts, and the target as a dashed line."""
+    rows = [(name, entry) for name, entry in summary["by_source"].items()] + list(summary["by_family"].items())
+    colours = {"procedural": "#3c78d8", "intake": "#e8a33d"}
+    figure = _figure(12, 4.5)
+    figure.suptitle(f"Reasoner against physics: {summary['objects']} objects, {summary['scenes']} scenes "
+                    f"(seed {summary['seed']})")
+    for index, (key, title) in enumerate((("rank1", "rank-1 strategy delivers"), ("rejections", "rejected candidate fails"),
+                                          ("scenes", "whole scene: impossible ⇔ none delivers"))):
+        axes = figure.add_subplot(1, 3, index + 1)
+        shown = [(name, entry[key]) for name, entry in rows if entry[key]["checked"]]
+        values = [100 * cell["share"] for _, cell in shown]
+        axes.bar(range(len(shown)), values, color=[colours[dict(rows)[name].get("source", name)] for name, _ in shown],
+                 alpha=1.0)
+        for position, (_, cell) in enumerate(shown):
+            axes.text(position, 100 * cell["share"] + 2, f"{cell['agree']}/{cell['checked']}", ha="center", fontsize=7)
+        axes.axvline(len(summary["by_source"]) - 0.5, color="#666666", linestyle=":", linewidth=1)  # sources | families
+        if key in summary["targets"]:
+            target = summary["targets"][key]["target"]
+            axes.axhline(100 * target, color="#c0392b", linestyle="--", linewidth=1)
+            axes.text(len(shown) - 0.5, 100 * target + 1, f"target {100 * target:.0f} %", color="#c0392b", ha="right", fontsize=8)
+        axes.set_xticks(range(len(shown)), [name.replace("_", " ") for name, _ in shown], rotation=45, ha="right", fontsize=8)
+        axes.set_ylim(0, 112)
+        axes.set_yticks(range(0, 101, 20))
+        axes.set_title(title, fontsize=10)
+        if index == 0:
+            axes.set_ylabel("% agreement (blue: procedural, orange: intake)")
+    figure.tight_layout()
+    figure.savefig(path)
+    return path

@@ -57,12 +57,19 @@ def test_manip_generalise_reports_agreement_by_source(kb_copy, tmp_path, run):
     """A one-object benchmark (a foam ball) through the whole pipeline: its scenes' rank-1
     strategies and at most two rejected candidates each executed in physics."""
     (kb_copy / "generalise" / "families.yaml").write_text(yaml.safe_dump({
-        "kind": "generalise", "seed": 0, "meshes": [],
+        "kind": "generalise", "seed": 0, "meshes": [], "targets": {"rank1": 0.9, "rejections": 0.8, "scenes": 0.85},
         "families": [{"name": "ball", "count": 1, "parts": [{"name": "body", "shape": "sphere", "radius": 2, "material": "foam"}]}],
     }))
-    code, out, err = run("generalise", "--kb", str(kb_copy), "--db", str(tmp_path / "trials.sqlite3"), "--json")
+    plot = tmp_path / "agreement.png"
+    code, out, err = run("generalise", "--kb", str(kb_copy), "--db", str(tmp_path / "trials.sqlite3"), "--json",
+                         "--plot", str(plot))
     assert code == 0, err
     report = json.loads(out)
+    assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    for key, target in (("rank1", 0.9), ("rejections", 0.8), ("scenes", 0.85)):
+        share = report["overall"][key]["share"]
+        assert report["targets"][key] == {"target": target, "met": share is not None and share >= target}
+    assert report["by_family"]["ball"]["source"] == "procedural"
     assert set(report) >= {"objects", "scenes", "rank1_agreement", "rejection_agreement", "scene_agreement", "disagreements"}
     assert report["objects"] == 1 and report["scenes"] > 0
     assert report["by_source"]["procedural"]["scenes"]["checked"] == report["scenes"]
@@ -83,3 +90,19 @@ def _without_wall_clock(report: dict) -> dict:
     for check in report["disagreements"]:
         check["physics"].pop("wall_seconds")
     return report
+
+
+@pytest.mark.parametrize("targets, field", [({"rank1": 1.5}, "'rank1'"), ({"rank_one": 0.9}, "'rank_one'"),
+                                            ("high", "'targets'")])
+def test_bad_targets_are_refused_naming_the_file_and_the_field(kb_copy, tmp_path, run, targets, field):
+    families = kb_copy / "generalise" / "families.yaml"
+    data = yaml.safe_load(families.read_text())
+    families.write_text(yaml.safe_dump({**data, "targets": targets}))
+    code, out, err = run("generalise", "--kb", str(kb_copy), "--db", str(tmp_path / "t.sqlite3"), "--limit", "1")
+    assert code == 2 and str(families) in err and field in err and "Traceback" not in err, err
+
+
+def test_an_unwritable_plot_is_refused_before_any_work(tmp_path, run):
+    for plot, words in ((tmp_path, "is a folder"), (tmp_path / "missing" / "p.png", "no such folder")):
+        code, out, err = run("generalise", "--db", str(tmp_path / "t.sqlite3"), "--limit", "1", "--plot", str(plot))
+        assert code == 2 and words in err and "Traceback" not in err and "geometry" not in err, err

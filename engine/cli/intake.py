@@ -2,12 +2,16 @@
 
 from __future__ import annotations
 
+import os
 import shutil
 import tempfile
 from pathlib import Path
 
 from ..errors import KBError
 from ..kb import kb_root, load_kb, load_parameters
+
+#: The benchmark's measures as a person reads them.
+MEASURES = {"rank1": "rank 1", "rejections": "rejections", "scenes": "whole scenes"}
 
 
 def cmd_intake(args) -> dict:
@@ -109,7 +113,7 @@ def cmd_generalise(args) -> dict:
     from ..progress import ProgressBar
     from ..ranking import network_tables
     from ..reasoner import Reasoner
-    from ..generalise import SET, generate
+    from ..generalise import SET, generate, targets
     from ..intake import intake_params
     from ..geometry_cache import default_cache_dir
     from .common import open_store, workers_from_args
@@ -118,6 +122,9 @@ def cmd_generalise(args) -> dict:
 
     workers_from_args(args, None, args.workers)  # a bad --workers is refused before the objects are made
     root = kb_root(args.kb)
+    goals = targets(root)
+    if args.plot is not None:
+        _refuse_unwritable(args.plot, "--plot")
     params = intake_params(load_parameters(root / "parameters.yaml"))
     cache = Path(args.cache_dir) if args.cache_dir is not None else default_cache_dir()  # the workers' too
     with tempfile.TemporaryDirectory(prefix="manip-generalise-") as folder:
@@ -144,13 +151,31 @@ def cmd_generalise(args) -> dict:
                                        max_rejected=2)
             finally:
                 store.close()
-    summary = _generalisation_summary(objects, report)
-    return {"json": summary, "text": _generalisation_text(summary), "status": 0}
+    summary = _generalisation_summary(objects, report, goals)
+    text = _generalisation_text(summary)
+    if args.plot is not None:
+        from sim_check.report import plot_generalisation
+
+        plot_generalisation(summary, args.plot)
+        text += f"\nplot: {args.plot}"
+    return {"json": summary, "text": text, "status": 0}
 
 
-def _generalisation_summary(objects, report) -> dict:
+def _refuse_unwritable(path: Path, flag: str) -> None:
+    """Refuse, before any work, an output file that cannot be written (a folder, a missing or
+    read-only folder)."""
+    if path.is_dir():
+        raise KBError(f"{flag} {path}: is a folder; give a file name")
+    folder = path.parent if str(path.parent) else Path(".")
+    if not folder.is_dir():
+        raise KBError(f"{flag} {path}: no such folder {folder}")
+    if not os.access(folder, os.W_OK) or (path.exists() and not os.access(path, os.W_OK)):
+        raise KBError(f"{flag} {path}: not writable")
+
+
+def _generalisation_summary(objects, report, goals: dict[str, float]) -> dict:
     """Agreement on rank 1, on rejections and on whole scenes' feasibility, overall, by source
-    (procedural, intake) and by family."""
+    (procedural, intake) and by family, and overall against the targets ``goals``."""
     family = {o.name: o.family for o in objects}
     source = {o.name: o.source for o in objects}
     checks = report.feasible + report.rejected
@@ -174,8 +199,12 @@ def _generalisation_summary(objects, report) -> dict:
         "rank1_agreement": overall["rank1"]["share"], "rejection_agreement": overall["rejections"]["share"],
         "scene_agreement": overall["scenes"]["share"],
         "overall": overall,
+        "targets": {key: {"target": goal, "met": overall[key]["share"] is not None and overall[key]["share"] >= goal}
+                    for key, goal in goals.items()},
         "by_source": {kind: shares(lambda name, kind=kind: source.get(name) == kind) for kind in ("procedural", "intake")},
-        "by_family": {name: shares(lambda o, name=name: family.get(o) == name) for name in dict.fromkeys(family.values())},
+        "by_family": {name: {"source": next(o.source for o in objects if o.family == name),
+                             **shares(lambda o, name=name: family.get(o) == name)}
+                      for name in dict.fromkeys(family.values())},
         "by_label": report.record()["by_label"],
         "disagreements": [c.record() for c in report.disagreements()],
     }
@@ -190,6 +219,10 @@ def _generalisation_text(summary: dict) -> str:
     rows = [("all", summary["overall"])] + list(summary["by_source"].items()) + \
         [(f"  {name}", entry) for name, entry in summary["by_family"].items()]
     lines.extend(f"{name:<24} {cell(e['rank1']):<20} {cell(e['rejections']):<20} {cell(e['scenes']):<20}" for name, e in rows)
+    if summary["targets"]:
+        lines.append("targets (all objects): " + ", ".join(
+            f"{MEASURES[key]} at least {100 * t['target']:.0f} % {'met' if t['met'] else 'NOT met'}"
+            for key, t in summary["targets"].items()))
     lines.append("by label (rejected candidates):")
     lines.extend(f"  {label:<40} {e['agree']} of {e['checked']}" for label, e in summary["by_label"].items())
     return "\n".join(lines)

@@ -5,6 +5,10 @@
 # its tube; `-end_x` the -x end; `end_of_ring` hangs a rope from the ring's outer edge.
 kind: generalise
 seed: 0
+targets:                   # the issue's targets (issue 14, item 3): the least agreement the benchmark asks for
+  rank1: 0.90              # the rank-1 strategy delivers in physics
+  rejections: 0.80         # a rejected candidate does not deliver
+  scenes: 0.85             # "impossible" <=> no executed candidate of the scene delivers
 families:
   - name: box              # boxes across the L = 23 in line of Xylo's arms
     count: 30
