@@ -14,8 +14,8 @@ rules reason about:
   round it (both small sides of its oriented box at most ``intake.rod_max_thickness``) and it
   is at least ``intake.rod_min_aspect`` times as long as thick, and ``intake.rod_min_length``
   long (about a palm's width): a part of its own (role
-  ``rod``, a thin member to the rules), attached to the body or not. A rod moulded into the
-  body's own shell is not split off (docs/intake.md);
+  ``rod``, a thin member to the rules), attached to the body or not. A rod moulded into one end
+  of the body's own shell is cut off where its cross-section widens (``_moulded_rod``);
 * **body**: the largest closed shell of genus 0; several closed genus-0 shells (the convex
   pieces of a VHACD decomposition, a brick's studs) are one body, their exact union
   (manifold3d) so volumes and areas are not counted twice;
@@ -38,6 +38,7 @@ import xml.etree.ElementTree as ElementTree
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import networkx as nx
 import numpy as np
 import trimesh
 import yaml
@@ -224,6 +225,14 @@ def _parts(shells: list[_Shell], params: dict, review: list[str]) -> list[Intake
         review.append("body: no closed shell in the mesh; the body is the convex hull of its surface")
     body = _body(solids, review) if solids else None
     parts = [IntakePart("body", "body", body[0], body[1])] if body is not None else []
+    moulded = _moulded_rod(body[0], params) if body is not None and body[0].is_watertight and not rods else None
+    if moulded is not None:
+        rest, rod, thickness, length = moulded
+        body = (rest, body[1])
+        parts = [IntakePart("body", "body", rest, body[1] + ", its moulded rod cut off")]
+        parts.append(IntakePart("rod", "rod", rod, f"moulded into the body's shell, {length:.2f} in long and "
+                                                   f"{thickness:.2f} in thick: cut off where its cross-section widens (a rod)"))
+        review.append("rod: cut off the body where its cross-section grows wider than rod_max_thickness; check the cut")
     tolerance = params["attachment_tolerance"]
     surface = _surface_of(body[0], tolerance) if body is not None and (loops or open_shells or rods) else None
     for shell in loops:
@@ -256,6 +265,90 @@ def _parts(shells: list[_Shell], params: dict, review: list[str]) -> list[Intake
                           "out: not a loop, and not closed")
     _number(parts)
     return parts
+
+
+def _moulded_rod(body: trimesh.Trimesh, params: dict) -> tuple[trimesh.Trimesh, trimesh.Trimesh, float, float] | None:
+    """(the body without it, the rod, its thickness, its length) when a rod is moulded into one
+    end of a closed body (a pan's handle, a hammer's shaft): along one axis of the body's oriented
+    box, a run of cross-sections from that end, every ``rod_slice_step`` inches, each one closed
+    curve no wider either way than ``rod_max_thickness``, long enough to be a rod (``_rod_sides``'
+    aspect and length), and ending where the body widens. The cut is exact (manifold3d), both
+    halves closed; else None."""
+    if not body.is_watertight:
+        return None
+    step, widest = params["rod_slice_step"], params["rod_max_thickness"]
+    axes = np.asarray(body.bounding_box_oriented.primitive.transform)[:3, :3].T
+    for axis in sorted(axes, key=lambda a: -float(np.ptp(body.vertices @ a))):
+        along = body.vertices @ axis
+        others = [a for a in axes if a is not axis]
+        ends = [end for end in (along.max(), along.min())       # a quick look first: is an end thin?
+                if _spread(body.vertices[np.abs(along - end) <= params["rod_min_length"]], others) <= widest * math.sqrt(2)]
+        heights = np.arange(along.min() + step / 2, along.max(), step)
+        if not ends or len(heights) < 3:
+            continue
+        sections, _, _ = trimesh.intersections.mesh_multiplane(body, np.zeros(3), axis, heights)
+        widths = [_section_width(segments) for segments in sections]   # None: not one thin closed curve
+        for sign, order in ((1.0, range(len(heights) - 1, -1, -1)), (-1.0, range(len(heights)))):
+            run = []
+            for index in order:
+                if widths[index] is None or widths[index] > widest:
+                    break
+                run.append(index)
+            if not run or len(run) == len(heights):
+                continue   # no thin end, or the whole body is thin (a rod-shaped object: not cut)
+            thickness = max(widths[i] for i in run)
+            cut = float(heights[run[-1]] - sign * step / 2)    # between the last thin section and the first wide one
+            length = float(sign * ((along.max() if sign > 0 else along.min()) - cut))
+            if length < params["rod_min_length"] or length < params["rod_min_aspect"] * thickness:
+                continue
+            rest, rod = _split(body, sign * axis, sign * cut)
+            if rest is not None:
+                return rest, rod, thickness, length
+    return None
+
+
+def _spread(points: np.ndarray, axes: list[np.ndarray]) -> float:
+    """How far ``points`` spread along the widest of ``axes``."""
+    return max(float(np.ptp(points @ a)) for a in axes) if len(points) else math.inf
+
+
+def _section_width(segments: np.ndarray) -> float | None:
+    """The larger side of a cross-section's narrowest bounding rectangle (inches, angles sampled
+    every 5 degrees), when the section is one closed curve; else None."""
+    if not len(segments):
+        return None
+    ends = np.round(segments.reshape(-1, 2), 6)
+    _, labels = np.unique(ends, axis=0, return_inverse=True)
+    graph = nx.Graph()
+    graph.add_edges_from(labels.reshape(-1, 2).tolist())
+    if nx.number_connected_components(graph) != 1:
+        return None
+    best = None
+    for angle in np.radians(np.arange(0, 90, 5)):
+        direction = np.array([np.cos(angle), np.sin(angle)])
+        across = np.array([-direction[1], direction[0]])
+        sides = (float(np.ptp(ends @ direction)), float(np.ptp(ends @ across)))
+        if best is None or min(sides) < min(best):
+            best = sides
+    return max(best)
+
+
+def _split(mesh: trimesh.Trimesh, normal: np.ndarray, offset: float) -> tuple[trimesh.Trimesh | None, trimesh.Trimesh | None]:
+    """``mesh`` cut by the plane ``normal . x = offset``: (the part behind it, the part beyond
+    it), both closed (manifold3d); (None, None) if either is empty or not closed."""
+    import manifold3d
+
+    solid = manifold3d.Manifold(manifold3d.Mesh(vert_properties=np.asarray(mesh.vertices, np.float32),
+                                                tri_verts=np.asarray(mesh.faces, np.uint32)))
+    beyond, behind = solid.split_by_plane(tuple(float(v) for v in normal), float(offset))
+    halves = []
+    for half in (behind, beyond):
+        out = half.to_mesh()
+        part = trimesh.Trimesh(np.asarray(out.vert_properties)[:, :3], np.asarray(out.tri_verts))
+        if not len(part.faces) or not part.is_watertight:
+            return None, None
+        halves.append(part)
+    return halves[0], halves[1]
 
 
 def _overlap(mesh: trimesh.Trimesh, body: trimesh.Trimesh) -> float:

@@ -351,6 +351,7 @@ PARAMETERS = {
         "rod_max_thickness": Field("positive", required=True),
         "rod_min_aspect": Field("positive", required=True),
         "rod_min_length": Field("positive", required=True),
+        "rod_slice_step": Field("positive", required=True),
     }),
     "ranking": Field("mapping", required=True, schema={
         "unfit_after_failures": Field("int", required=True),

@@ -122,10 +122,26 @@ def test_a_separate_long_thin_shell_is_a_rod(params, tmp_path, gap, where):
     assert "6.00 in long and 0.80 in thick (a rod)" in rod.found and rod.found.endswith(where)
 
 
-@pytest.mark.parametrize("shape", ["plate", "lone rod", "short peg"])
+def test_a_rod_moulded_into_the_bodys_shell_is_cut_off_where_it_widens(params, tmp_path):
+    """The box and rod of the test above fused into one closed shell (a pan's handle): the cross-
+    sections from the rod's end stay one 0.8 in curve for 5.5 in and widen at the box's face,
+    where the cut is; both halves closed, their volumes adding up to the shell's."""
+    box, rod = trimesh.load(_box_with_rod(tmp_path, -0.5)).split(only_watertight=True)[:2]
+    fused = trimesh.boolean.union([box, rod], engine="manifold")
+    path = tmp_path / "pan.stl"
+    fused.export(path)
+    result = intake(path, params, units="in")
+    assert _roles(result) == {"body": "body", "rod": "rod"}
+    body, rod = (next(p for p in result.parts if p.role == role) for role in ("body", "rod"))
+    assert "5.50 in long and 0.80 in thick" in rod.found
+    assert body.mesh.extents == pytest.approx([6, 4, 3], abs=0.01) and rod.mesh.is_watertight and body.mesh.is_watertight
+    assert body.mesh.volume + rod.mesh.volume == pytest.approx(fused.volume, rel=1e-4)
+
+
+@pytest.mark.parametrize("shape", ["plate", "lone rod", "short peg", "moulded short peg"])
 def test_shells_that_are_not_rods_stay_in_the_body(params, tmp_path, shape):
     """A plate is thin but wide; a rod alone is the whole object (its body); a peg 2 in long is
-    shorter than a palm is wide, as a brick's inner ribs are: none is split off."""
+    shorter than a palm is wide, as a brick's inner ribs are, apart or moulded in: none is split off."""
     if shape == "plate":
         mesh = trimesh.creation.box([8, 8, 0.3])
     elif shape == "lone rod":
@@ -133,7 +149,8 @@ def test_shells_that_are_not_rods_stay_in_the_body(params, tmp_path, shape):
     else:
         peg = trimesh.creation.cylinder(radius=0.2, height=2.0)
         peg.apply_translation([0, 0, 1.5 + 0.9])
-        mesh = trimesh.util.concatenate([trimesh.creation.box([6, 4, 3]), peg])
+        parts = [trimesh.creation.box([6, 4, 3]), peg]
+        mesh = trimesh.util.concatenate(parts) if shape == "short peg" else trimesh.boolean.union(parts, engine="manifold")
     path = tmp_path / "shape.stl"
     mesh.export(path)
     assert set(_roles(intake(path, params, units="in")).values()) == {"body"}
