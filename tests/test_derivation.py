@@ -10,6 +10,7 @@ import clingo.ast
 import pytest
 
 from engine.derivation import Derivation, explain_atom, label_index, to_dict, to_dot, to_text, unsupported_rules
+from conftest import KB
 
 
 def solve(rules: str, facts: tuple[str, ...] = ()) -> tuple[list, set[clingo.Symbol]]:
@@ -299,7 +300,8 @@ def test_unstable_is_rule_28(reasoner, statements, labels):
     atoms = set(reasoner.solve({"object": "box_with_handles"}).atoms)
     d = explain_atom(clingo.parse_term("unstable(box_with_handles,upright,floor)"), statements, atoms, labels)
     assert d.kind == "rule" and d.label == "rule(28)"
-    assert d.location.replace("\\", "/").endswith("kb/rules.lp:103")
+    line = next(n for n, text in enumerate((KB / "rules.lp").read_text().splitlines(), 1) if text.startswith("unstable(O, Or, S) :-"))
+    assert d.location.replace("\\", "/").endswith(f"kb/rules.lp:{line}")
     assert {str(c.atom) for c in d.children} >= {"param(stability_tolerance,10)"}
     assert any(c.atom.name == "geom_stability_margin" and c.kind == "fact" for c in d.children)
 
