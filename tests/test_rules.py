@@ -142,3 +142,29 @@ def test_an_object_from_a_mesh_file(run, tmp_path):
     code, out, _ = run("plan", "--object", "crate", "--orientation", "flat", "--support", "table", "--receiver", "bin",
                        "--descriptors", crate, "--json")
     assert code == 0 and json.loads(out)
+
+
+LUMPS = """kind: object
+name: {name}
+label: {label}
+set: intake
+parts:
+- {part}
+properties: {{is_rigid: true, is_flexible: false, is_solid: true, has_handles: false}}
+"""
+
+
+@pytest.mark.parametrize("name, part, slides", [
+    # a torus lying flat: no face the mesh calls flat, rests on its rim's circle and does not roll
+    ("lying_ring", "{name: ring, shape: torus, major_radius: 3, minor_radius: 0.5, axis: [0, 0, 1], material: foam}", True),
+    # a ball rolls: no slide
+    ("small_ball", "{name: body, shape: sphere, radius: 3, material: foam}", False),
+])
+def test_rule_6_slides_what_rests_without_rolling_not_only_flat_faces(tmp_path, run, name, part, slides):
+    path = tmp_path / f"{name}.yaml"
+    path.write_text(LUMPS.format(name=name, label=name.replace("_", " "), part=part))
+    code, out, err = run("query", f"affordance({name},slide_when_pushed,flat,table,L)", "--descriptors", str(path),
+                         "--json")
+    assert code == 0, err
+    labels = {r["bindings"]["L"] for r in json.loads(out)}
+    assert labels == ({"(rule(6),rule(28))"} if slides else set())
