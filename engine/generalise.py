@@ -32,9 +32,10 @@ class BenchmarkObject:
 
 
 def generate(kb_root: Path, folder: Path, intake_params: dict, mesh_root: Path, seed: int | None = None,
-             limit: int | None = None) -> list[BenchmarkObject]:
+             limit: int | None = None, shard: tuple[int, int] | None = None) -> list[BenchmarkObject]:
     """Write every benchmark object's descriptor into ``folder``; with ``limit``, a seeded
-    sample of that many (procedural and intake objects in proportion)."""
+    sample of that many (procedural and intake objects in proportion); with ``shard`` (K, N),
+    only every N-th of them from the K-th (the shares of N runs, disjoint, together all)."""
     path = kb_root / FAMILIES
     data = _families(path)
     seed = data.get("seed", 0) if seed is None else seed
@@ -47,6 +48,8 @@ def generate(kb_root: Path, folder: Path, intake_params: dict, mesh_root: Path, 
         if limit < 1:
             raise KBError(f"--limit must be at least 1, got {limit}")
         planned = sorted(random.Random(seed).sample(planned, min(limit, len(planned))), key=planned.index)
+    if shard is not None:
+        planned = planned[shard[0] - 1::shard[1]]
     objects = []
     for source, family, index, entry in planned:
         name = f"{family}_{index + 1:03d}"
@@ -60,6 +63,14 @@ def generate(kb_root: Path, folder: Path, intake_params: dict, mesh_root: Path, 
             target = write_descriptor(result, folder / f"{name}.yaml", set_name=SET)[0]
         objects.append(BenchmarkObject(name, family, source, target))
     return objects
+
+
+def parse_shard(text: str) -> tuple[int, int]:
+    """``K/N`` (1 <= K <= N) as (K, N), or one message."""
+    head, _, tail = text.partition("/")
+    if not (head.isdigit() and tail.isdigit()) or not 1 <= int(head) <= int(tail):
+        raise KBError(f"--shard {text}: K/N expected, with 1 <= K <= N (e.g. 1/2)")
+    return int(head), int(tail)
 
 
 def targets(kb_root: Path) -> dict[str, float]:

@@ -221,6 +221,12 @@ def get_parser() -> argparse.ArgumentParser:
     generalise.add_argument("--seed", type=int, default=0, help="seed of the sample and of the rejected candidates (default: 0)")
     generalise.add_argument("--workers", type=int, default=1, metavar="N",
                             help="the checks run on a local Dask cluster of N processes (default: 1, here)")
+    generalise.add_argument("--shard", metavar="K/N",
+                            help="only the K-th of N shares of the objects (every N-th, from the K-th): run the "
+                                 "shares apart, then --merge their --json reports")
+    generalise.add_argument("--merge", type=Path, nargs="+", metavar="REPORT",
+                            help="add up the --json reports of shards (or of any runs of disjoint objects) "
+                                 "instead of running anything")
     generalise.add_argument("--plot", type=Path, metavar="FILE",
                             help="also draw the agreement, by source and family against the targets, as a PNG")
     _cluster(generalise)

@@ -241,7 +241,9 @@ def _plan_job(state: dict, job: tuple) -> _ScenePlan:
         checks.append(PlannedCheck(catalogue_id, scene, best.strategy.values(), "rejected", None, reasons, step))
     rejected = [i for i, c in enumerate(checks) if c.symbolic == "rejected"]
     if max_rejected is not None and len(rejected) > max_rejected:
-        keep = set(random.Random(f"{sample_seed}:{catalogue_id}").sample(rejected, max_rejected))
+        # keyed by the scene itself, not its catalogue id: the same scene gets the same sample in
+        # any catalogue it is part of (a shard of the benchmark, a family added to it)
+        keep = set(random.Random(f"{sample_seed}:{sorted(scene.scope().items())}").sample(rejected, max_rejected))
         checks = [c for i, c in enumerate(checks) if c.symbolic == "feasible" or i in keep]
     return _ScenePlan(catalogue_id, plan.impossible, tuple(checks), tuple(unjudged), tuple(unusable))
 

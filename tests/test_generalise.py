@@ -106,3 +106,43 @@ def test_an_unwritable_plot_is_refused_before_any_work(tmp_path, run):
     for plot, words in ((tmp_path, "is a folder"), (tmp_path / "missing" / "p.png", "no such folder")):
         code, out, err = run("generalise", "--db", str(tmp_path / "t.sqlite3"), "--limit", "1", "--plot", str(plot))
         assert code == 2 and words in err and "Traceback" not in err and "geometry" not in err, err
+
+
+def test_shards_merged_give_the_whole_runs_report(kb_copy, tmp_path, run):
+    """Two objects run whole, and as shards 1/2 and 2/2 merged: the same counts, fractions and
+    disagreements (each scene's rejected candidates are sampled by the scene, not its catalogue
+    id, so a shard samples what the whole run does)."""
+    (kb_copy / "generalise" / "families.yaml").write_text(yaml.safe_dump({
+        "kind": "generalise", "seed": 0, "meshes": [], "targets": {"rank1": 0.9},
+        "families": [{"name": "ball", "count": 1, "parts": [{"name": "body", "shape": "sphere", "radius": 2, "material": "foam"}]},
+                     {"name": "block", "count": 1, "parts": [{"name": "body", "shape": "box", "size": [6, 4, 3], "material": "cardboard"}]}],
+    }))
+    reports = {}
+    for shard in (None, "1/2", "2/2"):
+        extra = ["--shard", shard] if shard else []
+        code, out, err = run("generalise", "--kb", str(kb_copy), "--db", str(tmp_path / f"{shard or 'all'}.sqlite3".replace("/", "-")),
+                             "--json", "--workers", "2", *extra)
+        assert code == 0, err
+        reports[shard] = json.loads(out)
+        (tmp_path / f"{(shard or 'all').replace('/', '-')}.json").write_text(out)
+    assert reports["1/2"]["object_names"] == ["ball_001"] and reports["2/2"]["object_names"] == ["block_001"]
+    code, out, err = run("generalise", "--kb", str(kb_copy), "--json", "--merge", str(tmp_path / "1-2.json"), str(tmp_path / "2-2.json"))
+    assert code == 0, err
+    merged, whole = json.loads(out), reports[None]
+    for key in ("objects", "object_names", "scenes", "overall", "by_source", "by_family", "by_label", "targets",
+                "rank1_agreement", "rejection_agreement", "scene_agreement"):
+        assert merged[key] == whole[key], key
+    key = lambda d: (d["scene"]["object"], d["scene"]["orientation"], d["scene"]["support"], d["scene"]["receiver"], d["steps"])
+    assert sorted(map(key, merged["disagreements"])) == sorted(map(key, whole["disagreements"]))
+    # a shard merged twice, another seed, and bad arguments: one message each, exit status 2
+    code, _, err = run("generalise", "--kb", str(kb_copy), "--merge", str(tmp_path / "1-2.json"), str(tmp_path / "1-2.json"))
+    assert code == 2 and "'ball_001' is in both" in err
+    other = dict(reports["2/2"], seed=5)
+    (tmp_path / "seed5.json").write_text(json.dumps(other))
+    code, _, err = run("generalise", "--kb", str(kb_copy), "--merge", str(tmp_path / "1-2.json"), str(tmp_path / "seed5.json"))
+    assert code == 2 and "different seeds" in err
+    (tmp_path / "junk.json").write_text("{not json")
+    for args, words in ((["--merge", str(tmp_path / "junk.json")], "not JSON"), (["--shard", "3/2"], "K/N expected"),
+                        (["--shard", "1/2", "--merge", str(tmp_path / "1-2.json")], "takes no --shard")):
+        code, _, err = run("generalise", "--kb", str(kb_copy), *args)
+        assert code == 2 and words in err and "Traceback" not in err, err

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 import shutil
 import tempfile
@@ -12,6 +13,8 @@ from ..kb import kb_root, load_kb, load_parameters
 
 #: The benchmark's measures as a person reads them.
 MEASURES = {"rank1": "rank 1", "rejections": "rejections", "scenes": "whole scenes"}
+#: What --merge needs of a report.
+REPORT_KEYS = ("objects", "object_names", "scenes", "seed", "overall", "by_source", "by_family", "by_label", "disagreements")
 
 
 def cmd_intake(args) -> dict:
@@ -113,7 +116,7 @@ def cmd_generalise(args) -> dict:
     from ..progress import ProgressBar
     from ..ranking import network_tables
     from ..reasoner import Reasoner
-    from ..generalise import SET, generate, targets
+    from ..generalise import SET, generate, parse_shard, targets
     from ..intake import intake_params
     from ..geometry_cache import default_cache_dir
     from .common import open_store, workers_from_args
@@ -123,12 +126,17 @@ def cmd_generalise(args) -> dict:
     workers_from_args(args, None, args.workers)  # a bad --workers is refused before the objects are made
     root = kb_root(args.kb)
     goals = targets(root)
+    shard = parse_shard(args.shard) if args.shard is not None else None
     if args.plot is not None:
         _refuse_unwritable(args.plot, "--plot")
+    if args.merge:
+        if args.shard is not None or args.limit is not None:
+            raise KBError("--merge adds up reports already run: it takes no --shard or --limit")
+        return _shown(merge_reports([_read_report(path) for path in args.merge], goals, args.merge), args.plot)
     params = intake_params(load_parameters(root / "parameters.yaml"))
     cache = Path(args.cache_dir) if args.cache_dir is not None else default_cache_dir()  # the workers' too
     with tempfile.TemporaryDirectory(prefix="manip-generalise-") as folder:
-        objects = generate(root, Path(folder), params, Path(pybullet_data.getDataPath()), args.seed, args.limit)
+        objects = generate(root, Path(folder), params, Path(pybullet_data.getDataPath()), args.seed, args.limit, shard)
         descriptors = [o.descriptor for o in objects]
         workers = workers_from_args(args, Loader.of(root, descriptors, cache_dir=cache), args.workers)
         with Pool(workers) as pool:  # one cluster computes the geometry, plans and runs the checks
@@ -152,13 +160,34 @@ def cmd_generalise(args) -> dict:
             finally:
                 store.close()
     summary = _generalisation_summary(objects, report, goals)
+    summary["shard"] = args.shard
+    return _shown(summary, args.plot)
+
+
+def _shown(summary: dict, plot: Path | None) -> dict:
+    """The command's result for a summary: its text, and its plot drawn if asked for."""
     text = _generalisation_text(summary)
-    if args.plot is not None:
+    if plot is not None:
         from sim_check.report import plot_generalisation
 
-        plot_generalisation(summary, args.plot)
-        text += f"\nplot: {args.plot}"
+        plot_generalisation(summary, plot)
+        text += f"\nplot: {plot}"
     return {"json": summary, "text": text, "status": 0}
+
+
+def _read_report(path: Path) -> dict:
+    """A ``manip generalise --json`` report read back for --merge: one message naming the file
+    if it is not one."""
+    try:
+        report = json.loads(path.read_text(encoding="utf-8"))
+    except OSError as error:
+        raise KBError(f"--merge {path}: cannot read it: {error.strerror or error}") from None
+    except (UnicodeDecodeError, json.JSONDecodeError) as error:
+        raise KBError(f"--merge {path}: not JSON ({error})") from None
+    missing = [key for key in REPORT_KEYS if not isinstance(report, dict) or key not in report]
+    if missing:
+        raise KBError(f"--merge {path}: not a manip generalise --json report (no field {missing[0]!r})")
+    return report
 
 
 def _refuse_unwritable(path: Path, flag: str) -> None:
@@ -193,21 +222,68 @@ def _generalisation_summary(objects, report, goals: dict[str, float]) -> dict:
                 "rejections": share([c.agrees for c in report.rejected if keep(c.planned.scene.object)]),
                 "scenes": share([ok for sid, ok in scene_verdicts.items() if keep(scenes[sid]["object"])])}
 
-    overall = shares(lambda name: True)
+    return _summary(
+        objects=[o.name for o in objects], scenes=len(scenes), seed=report.seed, goals=goals, overall=shares(lambda name: True),
+        by_source={kind: shares(lambda name, kind=kind: source.get(name) == kind) for kind in ("procedural", "intake")},
+        by_family={name: {"source": next(o.source for o in objects if o.family == name),
+                          **shares(lambda o, name=name: family.get(o) == name)}
+                   for name in dict.fromkeys(family.values())},
+        by_label=report.record()["by_label"], disagreements=[c.record() for c in report.disagreements()])
+
+
+def _summary(objects: list[str], scenes: int, seed, goals: dict, overall: dict, by_source: dict, by_family: dict,
+             by_label: dict, disagreements: list) -> dict:
+    """The report's stable shape (docs/cli.md), from the objects' names and the counts; the
+    fractions and the targets' verdicts follow from them."""
     return {
-        "objects": len(objects), "scenes": len(scenes), "seed": report.seed,
+        "objects": len(objects), "object_names": objects, "scenes": scenes, "seed": seed,
         "rank1_agreement": overall["rank1"]["share"], "rejection_agreement": overall["rejections"]["share"],
         "scene_agreement": overall["scenes"]["share"],
         "overall": overall,
         "targets": {key: {"target": goal, "met": overall[key]["share"] is not None and overall[key]["share"] >= goal}
                     for key, goal in goals.items()},
-        "by_source": {kind: shares(lambda name, kind=kind: source.get(name) == kind) for kind in ("procedural", "intake")},
-        "by_family": {name: {"source": next(o.source for o in objects if o.family == name),
-                             **shares(lambda o, name=name: family.get(o) == name)}
-                      for name in dict.fromkeys(family.values())},
-        "by_label": report.record()["by_label"],
-        "disagreements": [c.record() for c in report.disagreements()],
+        "by_source": by_source, "by_family": by_family, "by_label": by_label, "disagreements": disagreements,
     }
+
+
+def merge_reports(reports: list[dict], goals: dict, paths: list[Path]) -> dict:
+    """Reports of disjoint objects (the shards of one run) added up: counts summed, fractions
+    recomputed, disagreements side by side. They must share a seed (the rejected candidates'
+    sample); an object in two of them is refused (it would be counted twice)."""
+    seeds = {r["seed"] for r in reports}
+    if len(seeds) > 1:
+        raise KBError(f"--merge: the reports were run with different seeds ({', '.join(map(str, sorted(seeds)))})")
+    seen: dict[str, Path] = {}
+    for report, path in zip(reports, paths):
+        for name in report["object_names"]:
+            if name in seen:
+                raise KBError(f"--merge: object {name!r} is in both {seen[name]} and {path}: shards must not overlap")
+            seen[name] = path
+
+    def added(cells: list[dict]) -> dict:
+        checked, agree = sum(c["checked"] for c in cells), sum(c["agree"] for c in cells)
+        return {"checked": checked, "agree": agree, "share": agree / checked if checked else None}
+
+    def measures(entries: list[dict]) -> dict:
+        return {key: added([e[key] for e in entries]) for key in MEASURES}
+
+    families: dict[str, list[dict]] = {}
+    labels: dict[str, list[dict]] = {}
+    for report in reports:
+        for name, entry in report["by_family"].items():
+            families.setdefault(name, []).append(entry)
+        for label, cell in report["by_label"].items():
+            labels.setdefault(label, []).append(cell)
+    summary = _summary(
+        objects=list(seen), scenes=sum(r["scenes"] for r in reports), seed=seeds.pop(),
+        goals=goals, overall=measures([r["overall"] for r in reports]),
+        by_source={kind: measures([r["by_source"][kind] for r in reports]) for kind in ("procedural", "intake")},
+        by_family={name: {"source": entries[0]["source"], **measures(entries)} for name, entries in families.items()},
+        by_label={label: added(cells) for label, cells in labels.items()},
+        disagreements=[d for r in reports for d in r["disagreements"]])
+    summary["shard"] = None
+    summary["merged"] = [str(p) for p in paths]
+    return summary
 
 
 def _generalisation_text(summary: dict) -> str:
