@@ -27,11 +27,13 @@ affordance(O, slide_when_pushed, Or, S, (rule(6),)) :-
     config(O, Or, S), surface(S), at_rest(O, Or, S), geom_rests_on_flat_face(O, Or),
     geom_contact_area(O, Or, S, A), param(min_slide_area, T), A >= T.
 % What rule 6 is about is the static friction of a resting contact, not the flatness itself: a
-% body resting on a support polygon of facets or points (a shape with no face the mesh calls
-% flat, a lump) that does not roll on it (rule 9's test) slides when pushed just as a flat face
-% does. A round body that rolls (a ball, a cylinder on its side) is not one.
+% rigid body resting on a support polygon of facets or points (a shape with no face the mesh
+% calls flat, a lump) that does not roll on it (rule 9's test) slides when pushed just as a flat
+% face does. A round body that rolls (a ball, a cylinder on its side) is not one; nor is a
+% flexible object, whose parts move within the member's limits when pushed (rule 5) rather than
+% slide as one body.
 affordance(O, slide_when_pushed, Or, S, (rule(6), rule(28))) :-
-    config(O, Or, S), surface(S), at_rest(O, Or, S), not geom_rests_on_flat_face(O, Or),
+    config(O, Or, S), surface(S), at_rest(O, Or, S), not geom_rests_on_flat_face(O, Or), rigid(O),
     not geom_rolls(O, Or, S), geom_contact_area(O, Or, S, A), param(min_slide_area, T), A >= T.
 
 %@ rule(7): An object has 6 degrees of freedom (translations and rotations about the x, y, and z axes) unless it is constrained by a support.

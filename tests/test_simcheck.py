@@ -79,10 +79,10 @@ def test_simcheck_all_checks_every_rejected_value_and_reports_by_label(run, cata
 
 
 def test_simcheck_exits_1_when_physics_disagrees(run, catalogue):
-    """Scene 16, the half cylinder upside down on the table: Push and Collect, rejected by
-    criterion(push_needs_a_surface) (rule 6: it rests on its round side, no flat face), slides
-    across the table in simulation when pushed along its length."""
-    code, out, _ = run("simcheck", "--all", "--scenes", "16", "--db", catalogue, "--json")
+    """Scene 31, the balls on rope flat on the table: one hand wrapping the rope, rejected by
+    constraint(3) (the fingers would pass under it, touching the table), is picked up in
+    simulation, the pads pinching the rope clear of the table (docs/sim-check.md)."""
+    code, out, _ = run("simcheck", "--all", "--scenes", "31", "--db", catalogue, "--json")
     report = json.loads(out)
     disagree = [c for c in report["checks"] if not c["agrees"]]
     assert code == 1 and disagree and report["rejected"]["share"] < 1.0
