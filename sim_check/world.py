@@ -432,9 +432,19 @@ def _hang(client: int, obj: BuiltObject, origin: np.ndarray) -> list[int]:
         centre = body_position(client, body)
         return [_clip(client, body, centre + [0, 0, 1])]
     body = obj.bodies[0]
-    centre = body_position(client, body)
+    centre = _centre_of_mass(client, body)   # of all its links: the base link is only its first piece
     top = (obj.model.points() + origin)[:, 2].max()
     return [_clip(client, body, np.array([centre[0], centre[1], top]))]
+
+
+def _centre_of_mass(client: int, body: int) -> np.ndarray:
+    """Where a multibody's centre of mass is (inches): its links' centres weighted by their masses
+    (a ring is built of convex segments, its base link one of them)."""
+    links = range(-1, pb.getNumJoints(body, physicsClientId=client))
+    masses = np.array([pb.getDynamicsInfo(body, link, physicsClientId=client)[0] for link in links])
+    centres = np.array([body_position(client, body) if link == -1 else
+                        np.array(inches(list(pb.getLinkState(body, link, physicsClientId=client)[0]))) for link in links])
+    return (centres * masses[:, None]).sum(axis=0) / masses.sum() if masses.sum() > 0 else centres[0]
 
 
 def _clip(client: int, body: int, point: np.ndarray) -> int:
