@@ -225,7 +225,7 @@ def _parts(shells: list[_Shell], params: dict, review: list[str]) -> list[Intake
         review.append("body: no closed shell in the mesh; the body is the convex hull of its surface")
     body = _body(solids, review) if solids else None
     parts = [IntakePart("body", "body", body[0], body[1])] if body is not None else []
-    moulded = _moulded_rod(body[0], params) if body is not None and body[0].is_watertight and not rods else None
+    moulded = _moulded_rod(body[0], params) if body is not None and not rods else None   # it takes closed bodies only
     if moulded is not None:
         rest, rod, thickness, length = moulded
         body = (rest, body[1])
