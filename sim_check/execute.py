@@ -540,14 +540,20 @@ class _Runner:
         direction = -1 if world.maneuver_direction(value.maneuver) == "downward" else 1
         # the hands the maneuver moves: a one-hand retraction moves one, whatever holds the object
         moving = self.hands_used[:world.maneuver_hands(value.maneuver) or len(self.hands_used)]
-        # lift (or lower) by `lift`, then on until the object clears its support, within H
+        # lift (or lower) by `lift`, then on until the object clears its support, within H; a lift
+        # that no point of the object followed (the table under it, a clip above it, the hands
+        # sliding along it) is the last: the robot sees the object stay (motion capture), and going
+        # on would only drive the hands harder against what holds it
+        follows = world.physics["robot"]["retract_follow"] * lift
         clear = False
         for _ in range(8):
+            start = world.object_points()[:, 2]
             goals = {side: (world.hands[side].target + [0, 0, direction * lift], None) for side in moving}
             within = world.move_hands(goals, speed=world.physics["hands"]["speed"] / 2)
             world.step(0.3)
             clear = not world.touching(world.support_bodies + [world.floor]) and not world.hanging
-            if clear or not within or not world.holding(self.hands_used):
+            followed = float(np.max((world.object_points()[:, 2] - start) * direction)) >= follows
+            if clear or not within or not followed or not world.holding(self.hands_used):
                 break
         moved = world.object_position() - before
         if not world.holding(self.hands_used) or not clear:

@@ -63,7 +63,7 @@ PHYSICS = {
         "base_radius": Field("positive", required=True), "base_height": Field("positive", required=True),
         "shoulder_height": Field("positive", required=True), "shoulder_width": Field("positive", required=True),
         "approach_distance": Field("positive", required=True), "delivery_distance": Field("positive", required=True),
-        "lift": Field("positive", required=True)}),
+        "lift": Field("positive", required=True), "retract_follow": Field("positive", required=True)}),
     "agreement": Field("mapping", required=True, schema={"unjudged": Field("list", required=True, item=Field("mapping", schema={
         "label": Field("text", required=True), "why": Field("text", required=True), "detail": Field("text"),
         "support_type": Field("enum", choices=("surface", "hanging"))}))}),
@@ -108,6 +108,8 @@ def load_physics(kb_root: Path) -> dict:
         raise validator.fail("hands.opening", "must be less than the palm's width (the fingers lie within it)")
     if data["tap"]["height_fraction"] > 1:
         raise validator.fail("tap.height_fraction", "must be a fraction of the object's height (at most 1)")
+    if data["robot"]["retract_follow"] > 1:
+        raise validator.fail("robot.retract_follow", "must be a share of a lift (at most 1)")
     return data
 
 

@@ -8,7 +8,9 @@ import sys
 import pytest
 
 from engine.answers import parse_step
+from engine.errors import KBError
 from engine.strategies import plan, resolve_scene
+from sim_check.params import load_physics
 from sim_check.simulate import simulate
 
 from conftest import ROOT
@@ -91,3 +93,47 @@ def test_no_constraint_ever_joins_a_hand_to_the_object(kb, reasoner, monkeypatch
     outcome = simulate(kb, result.scene, strategy.values())
     assert outcome.success, outcome.steps
     assert looked and not joined, joined
+
+
+@pytest.mark.parametrize("direction, lifts", [("upward", None), ("downward", 1)])
+def test_a_retraction_stops_once_the_object_no_longer_follows(kb, reasoner, monkeypatch, direction, lifts):
+    """Step 4 lifts (or lowers) lift after lift while the object follows the hands. Lowering a
+    box that stands on the table moves it by nothing: the retraction ends after that one lift
+    (it fails, as constraint 8 says) instead of pressing the hands on into the table."""
+    from sim_check.execute import _Runner
+    from sim_check.world import World
+
+    moves, inside = [], []
+    original_move, original_retract = World.move_hands, _Runner.retract_with_object
+
+    def counting_move(world, *args, **kwargs):
+        if inside:
+            moves.append(args)
+        return original_move(world, *args, **kwargs)
+
+    def watched_retract(runner, value):
+        inside.append(True)
+        try:
+            return original_retract(runner, value)
+        finally:
+            inside.clear()
+
+    monkeypatch.setattr(World, "move_hands", counting_move)
+    monkeypatch.setattr(_Runner, "retract_with_object", watched_retract)
+    scene = resolve_scene(reasoner, "box_with_handles", "flat", "table", "human")
+    steps = tuple(parse_step(term) for term in (
+        "approach(side)", "extend(forward,2)", "grasp(bimanual_power_grab,lateral(side),2)",
+        f"retract(bimanual_retract_{direction})", "approach(front)", "extend(outward,2)",
+        "release(open_fingers,into_hands)", "retract(bimanual_outward_retract)"))
+    outcome = simulate(kb, scene, steps)
+    if lifts is None:  # lifted clear: the object followed every lift
+        assert outcome.steps[3].ok and len(moves) >= 1, (outcome.steps[3], len(moves))
+    else:
+        assert not outcome.steps[3].ok and len(moves) == lifts, (outcome.steps[3], len(moves))
+
+
+def test_the_retraction_share_is_validated(kb_copy):
+    physics = kb_copy / "sim" / "physics.yaml"
+    physics.write_text(physics.read_text().replace("retract_follow: 0.1", "retract_follow: 1.5"))
+    with pytest.raises(KBError, match="robot.retract_follow"):
+        load_physics(kb_copy)

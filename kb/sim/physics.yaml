@@ -91,6 +91,7 @@ robot:                         # a simplified Nexi: a mobile base and two hands
   approach_distance: 22        # from the object's centre to the base's centre when grasping
   delivery_distance: 18        # the least distance from the receiver's target to the base's centre
   lift: 5                      # how far a retraction lifts (or lowers) the object
+  retract_follow: 0.1          # a retraction goes on (lift after lift) only while some point of the object follows the hands by at least this share of a lift (our choice; the held part follows, a ring turning on its clip included)
 
 tap:                           # Figure 4-7's tap (sim_check/tap.py). The thesis describes the tap only by what it does
                                # (an upright cylinder knocked over, a flat one rolled): these are our estimates.

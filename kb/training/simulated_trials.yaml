@@ -4,7 +4,7 @@ kind: simulated_trials
 command: manip train --sim --ship --seed 0
 seed: 0
 physics: kb/sim/physics.yaml
-physics_sha256: 408b4cd634949415b2afbf10287762f4f8b2bee0866fb55bbaec4595c604dfcf
+physics_sha256: 892194d18890a3bbc1f33b9f656e4224fdea2073f87bc795e1e545757a110d75
 trials: 2491
 workers: 2
 pick_up_trials: 1296
