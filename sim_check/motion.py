@@ -55,16 +55,18 @@ class HandWorld:
     # --- stepping -----------------------------------------------------------------------------
     def step(self, seconds: float = 0.0, steps: int | None = None) -> None:
         """Advance the physics by ``seconds`` (or ``steps`` time steps)."""
-        for _ in range(steps if steps is not None else max(1, round(seconds / self.dt))):
-            self._tick()
+        hands, dt = self.hand_list(), self.dt
+        for _ in range(steps if steps is not None else max(1, round(seconds / dt))):
+            self._tick(hands, dt)
         self.after_step()
 
-    def _tick(self) -> None:
-        hands = self.hand_list()
+    def _tick(self, hands: list[Hand], dt: float) -> None:
+        """One time step of ``dt`` seconds with ``hands`` (looked up once per motion: a tick
+        is the simulation's inner loop)."""
         for hand in hands:
-            hand.update(self.dt)
+            hand.update(dt)
         pb.stepSimulation(physicsClientId=self.client)
-        self.time += self.dt
+        self.time += dt
         for hand in hands:
             hand.stepped()
             hand.observe()
@@ -93,17 +95,18 @@ class HandWorld:
         distance = max(float(np.linalg.norm(end - start)) for _, start, end, _, _ in plans)
         turn = max(angle_between(q0, q1) for _, _, _, q0, q1 in plans)
         duration = max(motion_duration(distance, speed, acceleration), motion_duration(turn * 3.0, speed, acceleration), self.dt)
-        steps = max(1, round(duration / self.dt))
+        hands, dt = self.hand_list(), self.dt
+        steps = max(1, round(duration / dt))
         stopped: set[int] = set()
         # an orientation that does not change is the same at every share (slerp gives q0 exactly)
-        turning = {hand.body: list(q0) != list(q1) for hand, _, _, q0, q1 in plans}
-        fixed = {hand.body: slerp(q0, q1, 0.0) for hand, _, _, q0, q1 in plans if not turning[hand.body]}
+        paths = [(hand, start, end - start, q0, q1, None if list(q0) != list(q1) else slerp(q0, q1, 0.0))
+                 for hand, start, end, q0, q1 in plans]
         for index in range(1, steps + 1):
             share = smooth_share(index / steps)
-            for hand, start, end, q0, q1 in plans:
+            for hand, start, delta, q0, q1, fixed in paths:
                 if hand.body not in stopped:
-                    hand.drive_to(start + (end - start) * share, slerp(q0, q1, share) if turning[hand.body] else fixed[hand.body])
-            self._tick()
+                    hand.drive_to(start + delta * share, slerp(q0, q1, share) if fixed is None else fixed)
+            self._tick(hands, dt)
             if guard:
                 for hand, *_ in plans:
                     pressed = sum(c.normal_force for c in hand.contacts(guard) if guard_links is None or c.hand_link in guard_links)
