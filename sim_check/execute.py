@@ -546,13 +546,14 @@ class _Runner:
         # on would only drive the hands harder against what holds it
         follows = world.physics["robot"]["retract_follow"] * lift
         clear = False
+        heights = world.object_points()[:, 2]
         for _ in range(8):
-            start = world.object_points()[:, 2]
             goals = {side: (world.hands[side].target + [0, 0, direction * lift], None) for side in moving}
             within = world.move_hands(goals, speed=world.physics["hands"]["speed"] / 2)
             world.step(0.3)
             clear = not world.touching(world.support_bodies + [world.floor]) and not world.hanging
-            followed = float(np.max((world.object_points()[:, 2] - start) * direction)) >= follows
+            heights, before_lift = world.object_points()[:, 2], heights
+            followed = float(np.max((heights - before_lift) * direction)) >= follows
             if clear or not within or not followed or not world.holding(self.hands_used):
                 break
         moved = world.object_position() - before

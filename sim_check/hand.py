@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ._pybullet import pb
-from .units import METRES_PER_INCH, inches, metres, newtons
+from .units import inches, metres, newtons
 
 #: The hand's links: the palm (the multibody's base) and the two fingers.
 PALM, FINGER_LEFT, FINGER_RIGHT = -1, 0, 1
@@ -157,7 +157,7 @@ class Hand:
         if force is not None:
             self.drive_force = force
         goal = self.target if self.pressing is None else self.target + self.pressing * PRESS_DEPTH
-        pb.changeConstraint(self.drive, (goal * METRES_PER_INCH).tolist(), jointChildFrameOrientation=self.orientation,
+        pb.changeConstraint(self.drive, metres(goal), jointChildFrameOrientation=self.orientation,
                             maxForce=newtons(self.drive_force), physicsClientId=self.client)
 
     def press(self, force: float | None = None, normal=None) -> None:

@@ -94,8 +94,8 @@ class HandWorld:
             return within
         distance = max(float(np.linalg.norm(end - start)) for _, start, end, _, _ in plans)
         turn = max(angle_between(q0, q1) for _, _, _, q0, q1 in plans)
-        duration = max(motion_duration(distance, speed, acceleration), motion_duration(turn * 3.0, speed, acceleration), self.dt)
         hands, dt = self.hand_list(), self.dt
+        duration = max(motion_duration(distance, speed, acceleration), motion_duration(turn * 3.0, speed, acceleration), dt)
         steps = max(1, round(duration / dt))
         stopped: set[int] = set()
         # an orientation that does not change is the same at every share (slerp gives q0 exactly)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import numpy as np
+
 METRES_PER_INCH = 0.0254
 KG_PER_POUND = 0.45359237
 NEWTONS_PER_POUND_FORCE = 4.4482216
@@ -9,9 +11,11 @@ KG_PER_M3_PER_LB_PER_IN3 = KG_PER_POUND / METRES_PER_INCH ** 3
 
 
 def metres(inches):
-    """Inches (a number or a sequence of numbers) in metres."""
+    """Inches (a number, a sequence of numbers or a numpy array) in metres (a number or a list)."""
     if isinstance(inches, (int, float)):
         return inches * METRES_PER_INCH
+    if isinstance(inches, np.ndarray):   # one product: the hands' drives convert a goal every tick
+        return (inches * METRES_PER_INCH).tolist()
     return [value * METRES_PER_INCH for value in inches]
 
 

@@ -10,8 +10,10 @@ import pytest
 from engine.answers import parse_step
 from engine.errors import KBError
 from engine.strategies import plan, resolve_scene
+from sim_check.execute import _Runner
 from sim_check.params import load_physics
 from sim_check.simulate import simulate
+from sim_check.world import World
 
 from conftest import ROOT
 
@@ -71,7 +73,6 @@ def test_no_constraint_ever_joins_a_hand_to_the_object(kb, reasoner, monkeypatch
     every motion and wait, no constraint of any kind joins Nexi's hands or the receiver to the
     object. The object is held by contact and friction alone."""
     from sim_check._pybullet import pb
-    from sim_check.world import World
 
     joined, looked = [], []
     original = World.after_step
@@ -100,9 +101,6 @@ def test_a_retraction_stops_once_the_object_no_longer_follows(kb, reasoner, monk
     """Step 4 lifts (or lowers) lift after lift while the object follows the hands. Lowering a
     box that stands on the table moves it by nothing: the retraction ends after that one lift
     (it fails, as constraint 8 says) instead of pressing the hands on into the table."""
-    from sim_check.execute import _Runner
-    from sim_check.world import World
-
     moves, inside = [], []
     original_move, original_retract = World.move_hands, _Runner.retract_with_object
 
