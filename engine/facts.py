@@ -236,6 +236,8 @@ def geometry_facts(metrics: dict) -> Iterator[Fact]:
             yield fact("geom_flexible_member_vertical", name, orientation)
         if values["rests_on_flat_face"]:
             yield fact("geom_rests_on_flat_face", name, orientation)
+        for axis, offset in values["press_offsets"].items():
+            yield fact("geom_press_offset", name, orientation, axis, milli(offset))
         for part_name, position in values["part_positions"].items():
             yield fact("geom_part_side", name, orientation, part_name, position["side"].replace("+", "pos_").replace("-", "neg_"))
             if position["at_top"]:

@@ -46,7 +46,7 @@ from typing import Callable
 
 import numpy as np
 import trimesh
-from scipy.spatial import ConvexHull, cKDTree
+from scipy.spatial import ConvexHull, QhullError, cKDTree
 from scipy.spatial.transform import Rotation
 
 # Number of points sampled along the boundary of a support's top region.
@@ -957,6 +957,8 @@ def orientation_metrics(geo: _ObjectGeometry, rotation: np.ndarray, regions: lis
         "flexible_member_vertical": _flexible_member_vertical(geo.flexible_axes, rotation,
                                                               params["vertical_member_degrees"]),
         "rests_on_flat_face": _rests_on_flat_face(geo.flat_face_normals, rotation, params["face_down_degrees"]),
+        "press_offsets": {axis: _r(press_offset(hull.vertices, index, params["press_contact_depth"]))
+                          for index, axis in enumerate("xy")},
         "part_positions": _part_positions(geo.part_points, geo.part_centres, rotation, com, hull.vertices, params),
         "supports": supports,
     }
@@ -997,6 +999,46 @@ def _material_centre(mesh: trimesh.Trimesh) -> np.ndarray:
     """A part's centre of mass (uniform density); for a mesh that encloses no volume, the
     centroid of its surface."""
     return np.array(mesh.center_mass if mesh.is_volume else mesh.centroid, dtype=float)
+
+
+def press_offset(points: np.ndarray, axis: int, depth: float) -> float:
+    """How far off the press two hands pressing ``points`` along ``axis`` meet it, as the
+    tangent of the angle to the press of the straightest line between the two places they meet
+    (its points within ``depth`` of its extent toward each hand; for flat palms, the hull's):
+    0 when the two places face each other, as a box's faces or a ball's sides do. A press holds
+    by friction only if this is within the friction cone (the antipodal grasp condition)."""
+    along = points[:, axis]
+    width = float(along.max() - along.min())
+    if width <= 0:
+        return 0.0
+    across = [i for i in range(3) if i != axis]
+    near = points[along >= along.max() - depth][:, across]
+    far = points[along <= along.min() + depth][:, across]
+    return _planar_gap(near, far) / width
+
+
+def _planar_gap(a: np.ndarray, b: np.ndarray) -> float:
+    """The distance between the convex hulls of two sets of plane points: the distance from the
+    origin to the hull of their differences (0 when the hulls overlap)."""
+    differences = np.unique(np.round((a[:, None, :] - b[None, :, :]).reshape(-1, 2), 9), axis=0)
+    if len(differences) == 1:
+        return float(np.linalg.norm(differences[0]))
+    try:
+        hull = ConvexHull(differences)
+    except QhullError:   # the differences lie on a line: the segment between its ends
+        direction = np.linalg.svd(differences - differences.mean(axis=0))[2][0]
+        order = differences @ direction
+        return _segment_distance(differences[np.argmin(order)], differences[np.argmax(order)])
+    if np.all(hull.equations[:, 2] <= 1e-9):   # the origin is inside
+        return 0.0
+    return min(_segment_distance(differences[i], differences[j]) for i, j in hull.simplices)
+
+
+def _segment_distance(p: np.ndarray, q: np.ndarray) -> float:
+    """The distance from the origin to the segment from ``p`` to ``q``."""
+    d = q - p
+    t = float(np.clip(-(p @ d) / max(float(d @ d), 1e-18), 0.0, 1.0))
+    return float(np.linalg.norm(p + t * d))
 
 
 def _rests_on_flat_face(normals: np.ndarray, rotation: np.ndarray, degrees: float) -> bool:

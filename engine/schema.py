@@ -338,6 +338,7 @@ PARAMETERS = {
         "min_flat_face_area": Field("positive", required=True),
         "flat_face_sharp_share": Field("positive", required=True),
         "face_down_degrees": Field("positive", required=True),
+        "press_contact_depth": Field("positive", required=True),
         "vertical_member_degrees": Field("positive", required=True),
         "part_centre_offset": Field("positive", required=True),
         "part_end_tolerance": Field("positive", required=True),

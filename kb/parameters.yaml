@@ -14,6 +14,7 @@ geometry:
   contact_band: 0.02           # points this close to the lowest point are in contact
   min_flat_face_area: 1.0      # smaller planar facets are not "flat faces"
   flat_face_sharp_share: 0.75  # ... and a planar facet is a flat face only if this share of its perimeter is a sharp edge
+  press_contact_depth: 0.25   # in: two hands pressing an object meet its points this close to its extent toward each (rubber pads give; a vertex alone is not where a pad rests)
   face_down_degrees: 2.0       # a flat face within this angle of straight down rests flat on a surface (rule 6)
   vertical_member_degrees: 30.0  # a flexible member within this angle of the vertical hangs vertically
   part_centre_offset: 1.0      # in: a part whose centre is within this of the centre of mass on every axis sits at the centre, not on a side
@@ -35,6 +36,7 @@ reasoning:
   xylo_lay_margin: 1           # L must exceed Xylo's arm gap by this (section 4.9.3)
   reach_fraction: 0.31         # share of D that must lie inside H (section 4.9.1)
   finger_thickness: 1         # a finger in a ring's hole leaves the hole this much narrower
+  press_friction: 0.33        # friction of the hands' rubber on the object (cardboard, the least of the shipped materials): the cone a press must meet the object within
   min_press_height: 1         # faces thinner than this cannot be pressed off a surface
   retract_lift: 5             # how far a retraction lifts (or lowers) the object off its support (as the simulation's robot.lift)
   grasp_margin: 0.5            # the object's mid-height must be this far inside H (Figure 4-16)

@@ -1,7 +1,9 @@
 """Where the simulated hands close on shapes the thesis never had (issue 14, item 2: "where the
 hands can close"): a one-hand grab takes a member from a side where the U fits round it and the
 fingers stay out of the surface it rests on; a human's palms close only where nothing else stands
-in their way."""
+in their way; two hands pressing meet the object where it stands out toward them, and the
+reasoner lets them press only where those two places face each other
+(criterion(press_opposite_contacts))."""
 
 from __future__ import annotations
 
@@ -9,7 +11,9 @@ import numpy as np
 import pytest
 
 from engine import Reasoner, load_kb
-from engine.strategies import plan, resolve_scene
+from engine.answers import parse_step
+from engine.geometry import press_offset
+from engine.strategies import check_strategy, plan, resolve_scene
 from sim_check.execute import _thinnest_across
 from sim_check.simulate import simulate
 
@@ -27,6 +31,23 @@ properties: {is_rigid: true, is_flexible: false, is_solid: true, has_handles: fa
 """
 
 
+#: Three 3 x 4 in slabs stacked, each 1 in further along +x than the one below (the middle one
+#: 2 in tall): 5 in long, 4 tall. Pressed along x the hands meet its +x end on the top slab
+#: (z 3-4 in) and its -x end on the bottom one (z 0-1): the straightest line between them rises
+#: 2 in over 5, a tangent of 0.4, outside rubber-on-cardboard's friction cone (0.33); along y its
+#: faces are whole sides that face each other.
+STEPPED_BLOCK = """kind: object
+name: stepped_block
+label: stepped block
+set: intake
+parts:
+- {name: low_step, shape: box, size: [3, 4, 1], center: [1.5, 0, 0.5], material: cardboard}
+- {name: body, shape: box, size: [3, 4, 2], center: [2.5, 0, 2], material: cardboard}
+- {name: high_step, shape: box, size: [3, 4, 1], center: [3.5, 0, 3.5], material: cardboard}
+properties: {is_rigid: true, is_flexible: false, is_solid: true, has_handles: false}
+"""
+
+
 @pytest.fixture(scope="module")
 def bar_kb(tmp_path_factory, cache_dir):
     import shutil
@@ -36,6 +57,7 @@ def bar_kb(tmp_path_factory, cache_dir):
     root = tmp_path_factory.mktemp("bar") / "kb"
     shutil.copytree(DEFAULT_KB, root)
     (root / "descriptors" / "objects" / "small_bar.yaml").write_text(SMALL_BAR)
+    (root / "descriptors" / "objects" / "stepped_block.yaml").write_text(STEPPED_BLOCK)
     return load_kb(root, cache_dir=cache_dir)
 
 
@@ -59,3 +81,39 @@ def test_the_u_closes_across_a_members_least_width():
     assert width == pytest.approx(1.2) and abs(direction[1]) == pytest.approx(1.0)
     direction, width = _thinnest_across(corners, np.array([1.0, 0.0, 0.0]))    # from the side
     assert width == pytest.approx(1.2) and abs(direction @ [0, 1, 0]) + abs(direction @ [0, 0, 1]) == pytest.approx(1.0)
+
+
+def _box(low, high):
+    return np.array([[x, y, z] for x in (low[0], high[0]) for y in (low[1], high[1]) for z in (low[2], high[2])])
+
+
+def test_a_press_offset_is_the_tangent_off_the_press_of_where_the_hands_meet_the_object():
+    box = _box((0, 0, 0), (5, 4, 4))
+    assert press_offset(box, 0, 0.25) == 0.0 and press_offset(box, 1, 0.25) == 0.0
+    ball = np.array([[np.cos(a) * np.cos(b), np.sin(a) * np.cos(b), np.sin(b)]
+                     for a in np.linspace(0, 2 * np.pi, 24, endpoint=False) for b in np.linspace(-1.5, 1.5, 13)])
+    assert press_offset(ball, 0, 0.25) == 0.0          # its two sides face each other
+    steps = np.vstack([_box((0, -2, 0), (3, 2, 1)), _box((1, -2, 1), (4, 2, 3)), _box((2, -2, 3), (5, 2, 4))])
+    assert press_offset(steps, 0, 0.25) == pytest.approx(2 / 5)   # from z 1 down to z 3 up, over 5 in
+    assert press_offset(steps, 1, 0.25) == 0.0
+    diagonal = np.array([[0, 0, 0], [0, 1, 0], [5, 0, 3], [5, 1, 3], [2, 0, 1.5], [3, 1, 1.5]], dtype=float)
+    assert press_offset(diagonal, 0, 0.25) == pytest.approx(3 / 5)   # one point each side, 3 in apart
+
+
+def test_a_press_whose_contacts_do_not_face_each_other_is_rejected_and_fails_in_physics(bar_kb):
+    reasoner = Reasoner(bar_kb)
+    result = plan(reasoner, resolve_scene(reasoner, "stepped_block", "flat", "table", "bin"))
+    presses = {str(s.value(3).value) for s in result.strategies if "lateral" in str(s.value(3).value)}
+    assert presses == {"grasp(bimanual_power_grab,lateral(side),2)"}
+    front = ["approach(front)", "extend(forward,2)", "grasp(bimanual_power_grab,lateral(front),2)",
+             "retract(bimanual_retract_upward)", "approach(any)", "extend(outward,2)",
+             "release(open_fingers,into_receptacle)", "retract(bimanual_outward_retract)"]
+    checked = check_strategy(reasoner, result.scene, front)
+    assert not checked.feasible
+    labels = {str(r.reason.label): [str(d) for d in r.reason.detail] for r in checked.steps[2][3]}
+    assert labels["criterion(press_opposite_contacts)"] == ["press_along(x)", "offset(400)", "friction(330)"]
+    # physics, from the bodies alone: pressed from the front the block is not taken up; from the side it is delivered
+    assert not simulate(bar_kb, result.scene, [parse_step(t) for t in front]).success
+    side = [t.replace("front", "side") for t in front]
+    outcome = simulate(bar_kb, result.scene, [parse_step(t) for t in side])
+    assert outcome.success and outcome.detail == "inside the bin", outcome.steps

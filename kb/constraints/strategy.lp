@@ -48,6 +48,11 @@ joined_parts(O) :- flexible(O), rigid_part(O, P), rigid_part(O, Q), P < Q.
 rejected(3, grasp(M, T, 2), rule(5), (criterion(press_across_a_flexible_member),)) :-
     candidate(3, grasp(M, T, 2)), press_target(T), sc(O, _, _, _, _), joined_parts(O).
 
+%@ criterion(press_opposite_contacts): Two hands pressing an object meet it where it stands out most toward each of them; friction holds it between them only if those two places face each other, the line between them within the friction cone of the press (the antipodal grasp condition); else the two pushes turn it or squeeze it out from between the hands (Figure 4-20: how the hands meet the faces decides whether the object slips or turns).
+rejected(3, grasp(M, lateral(X), 2), criterion(press_opposite_contacts), (press_along(Axis), offset(R), friction(F))) :-
+    candidate(3, grasp(M, lateral(X), 2)), sc(O, Or, _, _, _), lateral_axis(X, Axis),
+    geom_press_offset(O, Or, Axis, R), param(press_friction, F), R > F.
+
 %@ criterion(wrap_on_support): A power grab wraps the fingers round a thin member; round one that lies on a surface support they would pass under it, touching the support (Constraint 3). A flexible member of an object on a surface lies on it (it cannot hold itself up, rule 3); so does a ring lying at the object's bottom.
 member_on_support(O, Or, S, P) :- sc(O, Or, S, _, _), surface(S), desc_part_flexible(O, P).
 member_on_support(O, Or, S, P) :- sc(O, Or, S, _, _), surface(S), thin_member(O, P), geom_part_at_bottom(O, Or, P).
