@@ -504,7 +504,7 @@ class _Runner:
         touched = [side for side in ("left", "right") if world.hands[side].touching(world.obj.all_bodies())]
         if len(touched) < 2:
             where = "" if reachable else " (a hand's goal lies outside the safe range H or the arm's reach)"
-            return False, f"only {', '.join(touched) or 'no'} hand touches the object{where}"
+            return False, (f"only the {touched[0]} hand touches the object" if touched else "neither hand touches the object") + where
         return True, "both hands press the object"
 
     def _push_across(self, value) -> tuple[bool, str]:
@@ -558,8 +558,9 @@ class _Runner:
                 break
         moved = world.object_position() - before
         if not world.holding(self.hands_used) or not clear:
-            return False, "the object stayed behind or slipped out of the hands" + (
-                "" if clear else " (its support still holds it)")
+            where = (" (its support still holds it)" if world.hanging or world.touching(world.support_bodies) else
+                     " (it lies on the floor)" if world.touching([world.floor]) else "")
+            return False, "the object stayed behind or slipped out of the hands" + where
         if moved[2] * direction < 1.0:
             return False, f"the hands did not take the object {'down' if direction < 0 else 'up'} ({moved[2]:+.1f} in)"
         return True, f"the object came away with the hands ({moved[2]:+.1f} in)"

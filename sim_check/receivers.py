@@ -301,12 +301,14 @@ class Hands(Capability):
         place = self.receiver.place
         vertical = np.array([0.0, 0.0, 1.0])
         under = None    # where the lower palm comes under the object, if it can
+        column = self._column(world, points, centre, place)
         for axis in (vertical, place.left(), place.front()):
             # where a palm coming along ``axis`` (and against it) first meets something
             reach = 120.0 if axis is vertical else spec["max_reach"]
-            starts = [centre - axis * (centre[2] - 0.5), centre + axis * reach] if axis is vertical else \
-                [centre - axis * reach, centre + axis * reach]
-            hits = pb.rayTestBatch([metres(list(p)) for p in starts], [metres(list(centre))] * 2, physicsClientId=world.client)
+            middle = column if axis is vertical else centre
+            starts = [middle - axis * (middle[2] - 0.5), middle + axis * reach] if axis is vertical else \
+                [middle - axis * reach, middle + axis * reach]
+            hits = pb.rayTestBatch([metres(list(p)) for p in starts], [metres(list(middle))] * 2, physicsClientId=world.client)
             if axis is vertical and hits[0][0] in world.obj.all_bodies():
                 under = self._off(hits[0], -axis)
                 self._place(world, "palm_under", under, spec["support"])
@@ -322,6 +324,27 @@ class Hands(Capability):
         # no pinch: the lower palm alone, under it (the object rests on it), the other out of the way
         self._place(world, "palm_over", parked, spec["support"])
         self._place(world, "palm_under", under if under is not None else parked, spec["support"])
+
+    @staticmethod
+    def _column(world, points: np.ndarray, centre: np.ndarray, place) -> np.ndarray:
+        """Where a palm coming up from below takes the object's lowest part: under its middle,
+        or, where nothing of it is there (a ring's hole), under its material nearest the middle,
+        on the side nearest the receiver (a person takes a ring by its near rim)."""
+        def meets(column: np.ndarray) -> bool:
+            hit = pb.rayTest(metres([column[0], column[1], 0.5]), metres(list(column)), physicsClientId=world.client)[0]
+            return hit[0] in world.obj.all_bodies()
+
+        if meets(centre):
+            return centre
+        off_middle = np.hypot(*(points[:, :2] - centre[:2]).T)
+        nearest = points[off_middle <= off_middle.min() + 0.25]
+        chosen = nearest[np.argmin(np.hypot(*(nearest[:, :2] - place.centre()[:2]).T))]
+        outward = (chosen - centre) * [1, 1, 0] / max(float(np.hypot(*(chosen - centre)[:2])), 1e-9)
+        for step in np.arange(1, 21) * 0.1:   # from the material's edge into it, a tenth of an inch at a time
+            column = np.array([chosen[0], chosen[1], centre[2]]) + outward * step
+            if meets(column):
+                return column
+        return centre
 
     def _clear_pinch(self, world, hits, axis: np.ndarray) -> bool:
         """Whether the two palms, pressing the object along ``axis`` where the rays ``hits``

@@ -1,9 +1,9 @@
 """Where the simulated hands close on shapes the thesis never had (issue 14, item 2: "where the
 hands can close"): a one-hand grab takes a member from a side where the U fits round it and the
 fingers stay out of the surface it rests on; a human's palms close only where nothing else stands
-in their way; two hands pressing meet the object where it stands out toward them, and the
-reasoner lets them press only where those two places face each other
-(criterion(press_opposite_contacts))."""
+in their way, and under a ring's rim rather than its hole; two hands pressing meet the object
+where it stands out toward them, and the reasoner lets them press only where those two places
+face each other (criterion(press_opposite_contacts))."""
 
 from __future__ import annotations
 
@@ -48,6 +48,17 @@ properties: {is_rigid: true, is_flexible: false, is_solid: true, has_handles: fa
 """
 
 
+#: A foam ring 13 in across lying flat: its middle is its hole.
+FLAT_RING = """kind: object
+name: wide_ring
+label: wide ring
+set: intake
+parts:
+- {name: ring, shape: torus, major_radius: 5.62, minor_radius: 0.88, axis: [0, 0, 1], material: foam, role: ring}
+properties: {is_rigid: true, is_flexible: false, is_solid: true, has_handles: false}
+"""
+
+
 @pytest.fixture(scope="module")
 def bar_kb(tmp_path_factory, cache_dir):
     import shutil
@@ -58,6 +69,7 @@ def bar_kb(tmp_path_factory, cache_dir):
     shutil.copytree(DEFAULT_KB, root)
     (root / "descriptors" / "objects" / "small_bar.yaml").write_text(SMALL_BAR)
     (root / "descriptors" / "objects" / "stepped_block.yaml").write_text(STEPPED_BLOCK)
+    (root / "descriptors" / "objects" / "wide_ring.yaml").write_text(FLAT_RING)
     return load_kb(root, cache_dir=cache_dir)
 
 
@@ -117,3 +129,13 @@ def test_a_press_whose_contacts_do_not_face_each_other_is_rejected_and_fails_in_
     side = [t.replace("front", "side") for t in front]
     outcome = simulate(bar_kb, result.scene, [parse_step(t) for t in side])
     assert outcome.success and outcome.detail == "inside the bin", outcome.steps
+
+
+def test_a_person_takes_a_ring_by_its_near_rim(bar_kb):
+    """The human's palms come under the object's middle; a ring lying flat has nothing there,
+    so they close on its rim, on the side nearest the person, and hold it."""
+    reasoner = Reasoner(bar_kb)
+    result = plan(reasoner, resolve_scene(reasoner, "wide_ring", "flat", "table", "human"))
+    assert result.strategies
+    outcome = simulate(bar_kb, result.scene, result.strategies[0].values())
+    assert outcome.success and outcome.detail == "held at the human's hands", (outcome.final, outcome.detail, outcome.steps)
