@@ -330,21 +330,15 @@ class Hands(Capability):
         """Where a palm coming up from below takes the object's lowest part: under its middle,
         or, where nothing of it is there (a ring's hole), under its material nearest the middle,
         on the side nearest the receiver (a person takes a ring by its near rim)."""
-        def meets(column: np.ndarray) -> bool:
-            hit = pb.rayTest(metres([column[0], column[1], 0.5]), metres(list(column)), physicsClientId=world.client)[0]
-            return hit[0] in world.obj.all_bodies()
-
-        if meets(centre):
-            return centre
         off_middle = np.hypot(*(points[:, :2] - centre[:2]).T)
         nearest = points[off_middle <= off_middle.min() + 0.25]
         chosen = nearest[np.argmin(np.hypot(*(nearest[:, :2] - place.centre()[:2]).T))]
         outward = (chosen - centre) * [1, 1, 0] / max(float(np.hypot(*(chosen - centre)[:2])), 1e-9)
-        for step in np.arange(1, 21) * 0.1:   # from the material's edge into it, a tenth of an inch at a time
-            column = np.array([chosen[0], chosen[1], centre[2]]) + outward * step
-            if meets(column):
-                return column
-        return centre
+        # the middle first, then from the material's edge into it, a tenth of an inch at a time
+        columns = [centre] + [np.array([chosen[0], chosen[1], centre[2]]) + outward * step for step in np.arange(1, 21) * 0.1]
+        hits = pb.rayTestBatch([metres([c[0], c[1], 0.5]) for c in columns], [metres(list(c)) for c in columns],
+                               physicsClientId=world.client)
+        return next((c for c, hit in zip(columns, hits) if hit[0] in world.obj.all_bodies()), centre)
 
     def _clear_pinch(self, world, hits, axis: np.ndarray) -> bool:
         """Whether the two palms, pressing the object along ``axis`` where the rays ``hits``
