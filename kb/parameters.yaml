@@ -39,7 +39,7 @@ reasoning:
   press_friction: 0.33        # friction of the hands' rubber on the object (cardboard, the least of the shipped materials): the cone a press must meet the object within
   min_press_height: 1         # faces thinner than this cannot be pressed off a surface
   retract_lift: 5             # how far a retraction lifts (or lowers) the object off its support (as the simulation's robot.lift)
-  grasp_margin: 0.5            # the object's mid-height must be this far inside H (Figure 4-16)
+  grasp_margin: 0.5            # the hands close at most this far off the object's mid-height (Figure 4-16b), the whole hand inside H (as the simulation's hands.press_shift)
   min_press_thickness: 1      # two palms pressing a thinner member touch it at few points (training labels)
   max_hand_lever: 3           # a rigid ring held at its rim by one hand twists beyond this mean radius (training labels)
   grasp_ratio: 0.84            # palm area / grasped area above this: one hand (section 4.10.2)

@@ -20,7 +20,7 @@ from engine.answers import ENDS, TOP, Extend, Grasp, Release
 from ._pybullet import pb
 from .units import inches, metres
 from .receivers import Rods
-from .hand import PALM, orientation_from
+from .hand import PALM, confine, orientation_from
 from .world import World
 
 
@@ -304,8 +304,20 @@ class _Runner:
             # a hung member thinner than the U's opening would pass between the fingertips:
             # side by side instead, both on its edge
             across = np.cross(left, across)
-        return {"left": (base + left * (spread + reach_out + clearance), orientation_from(-left, across)),
-                "right": (base - left * (spread_other + reach_out + clearance), orientation_from(left, across))}
+        poses = {"left": (base + left * (spread + reach_out + clearance), orientation_from(-left, across)),
+                 "right": (base - left * (spread_other + reach_out + clearance), orientation_from(left, across))}
+        return poses if value.target in (TOP, ENDS) else self._within_h(poses)
+
+    def _within_h(self, poses: dict[str, tuple[np.ndarray, list[float]]]) -> dict[str, tuple[np.ndarray, list[float]]]:
+        """Two hands' press moved up or down, both alike, as little as the whole hands need to lie
+        inside the safe range H, if that is at most ``hands.press_shift`` (else unchanged: out of
+        reach); whether a press off the middle holds is left to the physics."""
+        spec, reach = self.world.hands["left"].spec, self.world.reach
+        shift = max((confine(spec, position, orientation, reach)[2] - position[2] for position, orientation in poses.values()),
+                    key=abs)
+        if abs(shift) > self.world.physics["hands"]["press_shift"]:
+            return poses
+        return {side: (position + [0.0, 0.0, shift], orientation) for side, (position, orientation) in poses.items()}
 
     def _enters_the_u(self, value) -> bool:
         """Whether two hands' press takes a hung member narrower than the U's opening both

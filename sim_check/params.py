@@ -40,7 +40,7 @@ PHYSICS = {
         "press_force": Field("positive", required=True),
         "speed": Field("positive", required=True), "reach": Field("positive", required=True),
         "push_distance": Field("positive", required=True), "push_tilt": Field("positive", required=True),
-        "support_clearance": Field("positive", required=True),
+        "support_clearance": Field("positive", required=True), "press_shift": Field("nonnegative", required=True),
         "grip_depth": Field("positive", required=True),
         "rise": Field("positive", required=True),
         # the contact-only hand (sim_check/hand.py)

@@ -100,3 +100,10 @@ def read_csv(name: str) -> list[dict]:
     """A reference table of tests/data as a list of rows."""
     with open(DATA / name, newline="", encoding="utf-8") as handle:
         return list(csv.DictReader(handle))
+
+
+def rigid_object(name: str, *parts: str) -> str:
+    """The descriptor of a rigid object of the given parts (YAML flow mappings)."""
+    return "\n".join([f"kind: object\nname: {name}\nlabel: {name.replace('_', ' ')}\nset: intake\nparts:",
+                      *(f"- {part}" for part in parts),
+                      "properties: {is_rigid: true, is_flexible: false, is_solid: true, has_handles: false}\n"])

@@ -17,19 +17,14 @@ from engine.strategies import check_strategy, plan, resolve_scene
 from sim_check.execute import _thinnest_across
 from sim_check.simulate import simulate
 
-
-def _rigid_object(name: str, *parts: str) -> str:
-    """The descriptor of a rigid object of the given parts (YAML flow mappings)."""
-    return "\n".join([f"kind: object\nname: {name}\nlabel: {name.replace('_', ' ')}\nset: intake\nparts:",
-                      *(f"- {part}" for part in parts),
-                      "properties: {is_rigid: true, is_flexible: false, is_solid: true, has_handles: false}\n"])
+from conftest import rigid_object
 
 
 #: A bar lying on the table, lower than the U's 2.2 in opening is wide and smaller than one palm
 #: (its surface 19.7 in^2 < P / 0.84 = 20.1 in^2): one hand. From the robot's side the U's lower
 #: finger would have to go into the table; from above its fingers straddle the bar's 1.2 in width
 #: with the palm stopped short of the top, so that they stay above the table.
-SMALL_BAR = _rigid_object("small_bar", "{name: body, shape: box, size: [3.5, 1.2, 1.2], material: cardboard}")
+SMALL_BAR = rigid_object("small_bar", "{name: body, shape: box, size: [3.5, 1.2, 1.2], material: cardboard}")
 
 
 #: Three 3 x 4 in slabs stacked, each 1 in further along +x than the one below (the middle one
@@ -37,14 +32,14 @@ SMALL_BAR = _rigid_object("small_bar", "{name: body, shape: box, size: [3.5, 1.2
 #: (z 3-4 in) and its -x end on the bottom one (z 0-1): the straightest line between them rises
 #: 2 in over 5, a tangent of 0.4, outside rubber-on-cardboard's friction cone (0.33); along y its
 #: faces are whole sides that face each other.
-STEPPED_BLOCK = _rigid_object("stepped_block",
+STEPPED_BLOCK = rigid_object("stepped_block",
                               "{name: low_step, shape: box, size: [3, 4, 1], center: [1.5, 0, 0.5], material: cardboard}",
                               "{name: body, shape: box, size: [3, 4, 2], center: [2.5, 0, 2], material: cardboard}",
                               "{name: high_step, shape: box, size: [3, 4, 1], center: [3.5, 0, 3.5], material: cardboard}")
 
 
 #: A foam ring 13 in across lying flat: its middle is its hole.
-FLAT_RING = _rigid_object("wide_ring", "{name: ring, shape: torus, major_radius: 5.62, minor_radius: 0.88, axis: [0, 0, 1], "
+FLAT_RING = rigid_object("wide_ring", "{name: ring, shape: torus, major_radius: 5.62, minor_radius: 0.88, axis: [0, 0, 1], "
                                         "material: foam, role: ring}")
 
 

@@ -46,9 +46,13 @@ inside_range(A, O, Or, S, In, D) :- safe_range(A, Low, High), object_span(O, Or,
 %@ criterion(reach): The robot grasps only objects within its safe vertical range H, with at least 31 % of the object's vertical dimension D inside H (section 4.9.1).
 reach_share_ok(A, O, Or, S) :- inside_range(A, O, Or, S, In, D), param(reach_fraction, F), In * 1000 >= F * D.
 
-%@ criterion(grasp_height): Nexi's hands close around an object at its mid-height (Figure 4-16b), which must lie inside H by at least grasp_margin; so the 6 in cylinder lying on the floor, centred at H's lower limit, is out of reach however close the robot drives (Figure 4-16a; docs/decisions.md).
+%@ criterion(grasp_height): Nexi's hands close around an object at its mid-height (Figure 4-16b), within grasp_margin of it, and H confines the whole hand (section 4.9.1; Figure 4-15's arc "extends to the ends of her end effectors"): a hand as tall as the palm is wide must fit inside H there; so the 6 in cylinder lying on the floor, centred at H's lower limit, is out of reach however close the robot drives (Figure 4-16a; docs/decisions.md).
+% A hand of palm width W centred at C spans C - W/2 to C + W/2; some C within M of the mid-height
+% fits inside H when the mid-height lies between Low + W/2 - M and High - W/2 + M.
+hand_height(A, W) :- manipulator(A), desc_palm_width(A, W).
+hand_height(A, 0) :- manipulator(A), not desc_palm_width(A, _).
 grasp_height_ok(A, O, Or, S) :- safe_range(A, Low, High), object_span(O, Or, S, B, T), param(grasp_margin, M),
-    (B + T) / 2 >= Low + M, (B + T) / 2 <= High - M.
+    hand_height(A, W), (B + T) / 2 >= Low + W / 2 - M, (B + T) / 2 <= High - W / 2 + M.
 
 reachable(A, O, Or, S) :- reach_share_ok(A, O, Or, S), grasp_height_ok(A, O, Or, S).
 out_of_reach(A, O, Or, S, criterion(reach), (inside_h(In), vertical_dimension(D))) :-

@@ -38,6 +38,7 @@ hands:                         # Nexi's U-shaped hands (section 2.2.1, Figure 4-
   push_distance: 2             # in: Push and Collect's push across the support (Table 4.2, maneuver 1)
   push_tilt: 15                # degrees: a pushed object turned further than this tipped instead of sliding
   support_clearance: 0.03      # in: a hand that presses (or pushes) an object resting on a surface keeps its lower edge this far above it, as low as it can without dragging on it: a thin member lying on the table (a 0.5 in rope) is then pressed across its middle, not above it
+  press_shift: 0.5            # in: two hands may press this far above or below the height they aim at, to lie whole inside H (Figure 4-16b's mid-height; the reasoner's grasp_margin); farther, the press is out of reach
   grip_depth: 1.0              # in: a one-hand grab from above whose palm stops short of the member (so that the fingers stay above the surface it rests on) still needs the fingers this far down its sides (or down half its depth, if thinner); a guess of ours: the pads' middle reaches the member
   reach: 32                    # in from the shoulder the hands can reach horizontally
   # the contact-only hand of sim_check/hand.py (docs/sim-check.md, "The hand")

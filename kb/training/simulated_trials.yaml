@@ -4,7 +4,7 @@ kind: simulated_trials
 command: manip train --sim --ship --seed 0
 seed: 0
 physics: kb/sim/physics.yaml
-physics_sha256: 892194d18890a3bbc1f33b9f656e4224fdea2073f87bc795e1e545757a110d75
+physics_sha256: aacf544d058ab1780d7913ee74cc8e5d587970571886e689e747a72906a9712b
 trials: 2494
 workers: 2
 pick_up_trials: 1296
