@@ -301,9 +301,13 @@ class _Runner:
         base = np.array([centre[0], centre[1], height])
         across = np.array([0.0, 0.0, 1.0])   # the U's closing axis: both fingertips on the face
         if not resting and value.target not in (TOP, ENDS) and high[2] - low[2] < hands["opening"]:
-            # a hung member thinner than the U's opening would pass between the fingertips:
-            # side by side instead, both on its edge
-            across = np.cross(left, across)
+            # a hung member thinner than the U's opening passes between the fingertips: where the
+            # palms reach its ends before the two hands' fingertips meet, the palms press them;
+            # else the fingertips go side by side, both on its edge
+            if spread + spread_other > 2 * hands["finger_length"]:
+                reach_out = hands["palm"][2] / 2
+            else:
+                across = np.cross(left, across)
         poses = {"left": (base + left * (spread + reach_out + clearance), orientation_from(-left, across)),
                  "right": (base - left * (spread_other + reach_out + clearance), orientation_from(left, across))}
         return poses if value.target in (TOP, ENDS) else self._within_h(poses)

@@ -7,6 +7,8 @@ face each other (criterion(press_opposite_contacts))."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -121,4 +123,24 @@ def test_a_person_takes_a_ring_by_its_near_rim(bar_kb):
     result = plan(reasoner, resolve_scene(reasoner, "wide_ring", "flat", "table", "human"))
     assert result.strategies
     outcome = simulate(bar_kb, result.scene, result.strategies[0].values())
+    assert outcome.success and outcome.detail == "held at the human's hands", (outcome.final, outcome.detail, outcome.steps)
+
+
+def test_the_palms_press_the_ends_of_a_thin_hung_lump_that_passes_between_the_fingertips(run, tmp_path, cache_dir):
+    """random_urdfs/006, a wedge 5.9 in long and 1.2 in high, hung from the small clip: thinner
+    than the U's opening, it passes between each hand's fingertips; longer than the two hands'
+    fingers, its ends meet the palms before the fingertips meet, so the palms press them flat.
+    (Side by side, the fingertips met its ends on a line, and it turned out of them on its clip.)"""
+    import pybullet_data
+
+    mesh = Path(pybullet_data.getDataPath()) / "random_urdfs" / "006" / "006.urdf"
+    descriptor = tmp_path / "hung_wedge.yaml"
+    code, _, err = run("intake", str(mesh), "--name", "hung_wedge", "--material", "cardboard", "--out", str(descriptor))
+    assert code == 0, err
+    wedge_kb = load_kb(None, [descriptor], cache_dir=cache_dir)
+    reasoner = Reasoner(wedge_kb)
+    result = plan(reasoner, resolve_scene(reasoner, "hung_wedge", "flat", "hang_small", "human"))
+    press = next(s for s in result.strategies if str(s.value(3).value) == "grasp(bimanual_power_grab,lateral(front),2)")
+    outcome = simulate(wedge_kb, result.scene, press.values())
+    assert outcome.steps[2].detail == "both hands press the object", outcome.steps
     assert outcome.success and outcome.detail == "held at the human's hands", (outcome.final, outcome.detail, outcome.steps)

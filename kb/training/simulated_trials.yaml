@@ -5,7 +5,7 @@ command: manip train --sim --ship --seed 0
 seed: 0
 physics: kb/sim/physics.yaml
 physics_sha256: aacf544d058ab1780d7913ee74cc8e5d587970571886e689e747a72906a9712b
-trials: 2494
+trials: 2526
 workers: 2
 pick_up_trials: 1296
-delivery_trials: 1198
+delivery_trials: 1230
