@@ -272,8 +272,9 @@ class _Runner:
         """Hand poses for a grasp: a power grab's palm ``clearance`` inches off the member it
         takes; two hands' fingertips ``clearance`` inches off the faces they press, the U's
         closing axis vertical (both fingertips of a hand on its face; side by side on a hung
-        member thinner than the opening), at the press height: the object's middle, its top edge
-        under the lower fingertip, or its ends low over the support)."""
+        member thinner than the opening; the palms on the ends of a long one), at the press height:
+        the object's middle (moved into H if the hands need little, :meth:`_within_h`), its top
+        edge under the lower fingertip, or its ends low over the support)."""
         hands = self.world.physics["hands"]
         reach_out = hands["palm"][2] / 2 + hands["finger_length"]   # palm centre to fingertips
         part = value.part

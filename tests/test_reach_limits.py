@@ -25,7 +25,7 @@ LOW_CRATE = rigid_object("low_crate", "{name: body, shape: box, size: [12, 10, 9
 #: Its mid-height is 4 in: the hands would have to press 1.05 in above it, farther than 0.5 in.
 LOWER_CRATE = rigid_object("lower_crate", "{name: body, shape: box, size: [12, 10, 8], material: cardboard}")
 
-PRESS_FROM_THE_FRONT = ("approach(front)|extend(forward,2)|grasp(bimanual_power_grab,lateral(any),2)|"
+TWO_HANDS_PRESS_THE_MIDDLE = ("approach(front)|extend(forward,2)|grasp(bimanual_power_grab,lateral(any),2)|"
                         "retract(bimanual_retract_upward)|approach(front)|extend(upward,2)|"
                         "release(open_fingers,into_hands)|retract(bimanual_outward_retract)")
 
@@ -58,7 +58,7 @@ def test_pressed_anyway_the_big_ball_stays_on_the_post(reach_kb):
     """Physics agrees: the hands reach the ball inside H and press it, but cannot rise."""
     reasoner = Reasoner(reach_kb)
     scene = plan(reasoner, resolve_scene(reasoner, "big_ball", "flat", "post", "human")).scene
-    outcome = simulate(reach_kb, scene, [parse_step(term) for term in PRESS_FROM_THE_FRONT.split("|")])
+    outcome = simulate(reach_kb, scene, [parse_step(term) for term in TWO_HANDS_PRESS_THE_MIDDLE.split("|")])
     assert outcome.steps[2].ok, outcome.steps
     assert not outcome.steps[3].ok and not outcome.success, outcome.steps
 
@@ -77,5 +77,5 @@ def test_a_crate_whose_middle_is_too_low_for_the_hands_is_out_of_reach_to_both(r
     result = plan(reasoner, resolve_scene(reasoner, "lower_crate", "flat", "floor", "human"))
     assert result.impossible
     assert {r.reason.label for r in result.rejections if r.step == 3} >= {"criterion(grasp_height)"}
-    outcome = simulate(reach_kb, result.scene, [parse_step(term) for term in PRESS_FROM_THE_FRONT.split("|")])
+    outcome = simulate(reach_kb, result.scene, [parse_step(term) for term in TWO_HANDS_PRESS_THE_MIDDLE.split("|")])
     assert not outcome.steps[1].ok and "outside the safe range H" in outcome.steps[1].detail, outcome.steps

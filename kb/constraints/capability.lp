@@ -51,14 +51,15 @@ reach_share_ok(A, O, Or, S) :- inside_range(A, O, Or, S, In, D), param(reach_fra
 % fits inside H when the mid-height lies between Low + W/2 - M and High - W/2 + M.
 hand_height(A, W) :- manipulator(A), desc_palm_width(A, W).
 hand_height(A, 0) :- manipulator(A), not desc_palm_width(A, _).
-grasp_height_ok(A, O, Or, S) :- safe_range(A, Low, High), object_span(O, Or, S, B, T), param(grasp_margin, M),
-    hand_height(A, W), (B + T) / 2 >= Low + W / 2 - M, (B + T) / 2 <= High - W / 2 + M.
+mid_height(O, Or, S, (B + T) / 2) :- object_span(O, Or, S, B, T).
+grasp_height_ok(A, O, Or, S) :- safe_range(A, Low, High), mid_height(O, Or, S, Mid), param(grasp_margin, M),
+    hand_height(A, W), Mid >= Low + W / 2 - M, Mid <= High - W / 2 + M.
 
 reachable(A, O, Or, S) :- reach_share_ok(A, O, Or, S), grasp_height_ok(A, O, Or, S).
 out_of_reach(A, O, Or, S, criterion(reach), (inside_h(In), vertical_dimension(D))) :-
     inside_range(A, O, Or, S, In, D), not reach_share_ok(A, O, Or, S).
-out_of_reach(A, O, Or, S, criterion(grasp_height), (grasp_height((B + T) / 2), range_low(Low), range_high(High))) :-
-    safe_range(A, Low, High), object_span(O, Or, S, B, T), not grasp_height_ok(A, O, Or, S).
+out_of_reach(A, O, Or, S, criterion(grasp_height), (grasp_height(Mid), range_low(Low), range_high(High))) :-
+    safe_range(A, Low, High), mid_height(O, Or, S, Mid), not grasp_height_ok(A, O, Or, S).
 
 % --- the receptacle (section 4.9.3, Figure 4-19) ----------------------------------------------
 %@ criterion(receptacle_clearance): The grasp and retraction must carry the object over the receptacle's height while the hands stay inside H (section 4.9.3, Figure 4-19: grasping the upright floor cylinder at its top would lift the hands out of H).

@@ -71,9 +71,9 @@ rejected(3, V, criterion(receptacle_clearance), (grasp_at(At), rim_height(Rim), 
 %@ criterion(lift_room): Lifting an object off a surface raises the hands that hold it, and H confines the whole hand (section 4.9.1; Figure 4-15's arc "extends to the ends of her end effectors"): closed around its mid-height (Figure 4-16b), the hands need room to rise inside H above the half palm.
 % Not for a grasp at the top: Figure 4-20b has Nexi press the training box's top edges, at 47 in
 % on our 29 in table, above H, so H as the thesis applies it does not bind that grasp (docs/decisions.md).
-rejected(3, V, criterion(lift_room), (grasp_height((B + T) / 2), hands_top((B + T) / 2 + W / 2), range_high(High))) :-
-    candidate(3, V), grasp_height(V, middle), sc(O, Or, S, _, A), surface(S), object_span(O, Or, S, B, T),
-    hand_height(A, W), safe_range(A, _, High), (B + T) / 2 + W / 2 >= High.
+rejected(3, V, criterion(lift_room), (grasp_height(Mid), hands_top(Mid + W / 2), range_high(High))) :-
+    candidate(3, V), grasp_height(V, middle), sc(O, Or, S, _, A), surface(S), mid_height(O, Or, S, Mid),
+    hand_height(A, W), safe_range(A, _, High), Mid + W / 2 >= High.
 
 % Constraint 5: a human receiver must find a handle free.
 rejected(3, V, constraint(5), (no_handle_left_free,)) :-
