@@ -20,7 +20,12 @@ demo: $(STAMP)
 	$(BIN)/manip plan --all --set experiment
 	$(BIN)/manip plan --object cylinder --orientation upright --support floor --receiver bin
 	$(BIN)/manip plan --object ring_on_rope --orientation upright --support hang --receiver xylo --top 2
-	$(BIN)/manip explain --object box_with_handles --orientation flat --support hang --receiver xylo --step 7
+	$(BIN)/manip explain --object box_with_handles --orientation flat --support hang --receiver xylo
+	$(BIN)/manip explain --object box_with_handles --orientation flat --support hang --receiver xylo --step 3 --value 'Push and Collect' --full
+	@mkdir -p report; if command -v dot >/dev/null; then \
+	  $(BIN)/manip explain --object box_with_handles --orientation flat --support hang --receiver xylo --step 7 \
+	    --format dot --png report/scenario_d_step_7.png >/dev/null && echo "drew report/scenario_d_step_7.png"; \
+	else echo "Graphviz is not installed (apt-get install graphviz): no explanation picture drawn"; fi
 	$(BIN)/manip simcheck --object box_with_handles --orientation flat --support table --receiver human
 	$(BIN)/manip evaluate --random 12 --seed 3 --noise-scale 6 --workers 2 --out report --db report/trials.sqlite3
 
@@ -30,6 +35,7 @@ test: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python bench/bench_cli.py
 	$(BIN)/python bench/bench_plan.py
+	$(BIN)/python bench/bench_explain.py
 	$(BIN)/python bench/bench_rank.py
 	$(BIN)/python bench/bench_sim.py
 	$(BIN)/python bench/bench_train.py

@@ -22,7 +22,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from engine import Reasoner, derive_catalogue, load_kb  # noqa: E402
 from engine.descriptors import Entry  # noqa: E402
 from engine.scenes import Scene  # noqa: E402
-from engine.strategies import derivations, plan  # noqa: E402
+from engine.explanation import SceneExplainer  # noqa: E402
+from engine.strategies import plan  # noqa: E402
 
 
 def median_ms(times: list[float]) -> str:
@@ -73,7 +74,8 @@ def main() -> None:
         reasoner = Reasoner(kb)  # a fresh process's work, the KB already loaded
         start = time.perf_counter()
         result = plan(reasoner, scene)
-        derivations(reasoner, scene, result.rejections)
+        explainer = SceneExplainer(reasoner, scene.scope())
+        [explainer.rejection(r) for r in result.rejections]
         times.append(time.perf_counter() - start)
     print(f"explain one scene (Scenario D: ground, analyse, enumerate, derive {len(result.rejections)} "
           f"rejections' trees): {median_ms(times)}; target 200 ms")

@@ -14,7 +14,6 @@ from typing import Any
 import clingo
 
 from .errors import KBError
-from .facts import SCALE
 from .scenes import Scene
 
 
@@ -62,23 +61,6 @@ class Term:
 
 #: Functors of rule labels: shown as written (``constraint(2)``), their numbers not scaled.
 LABEL_FUNCTORS = {"rule", "constraint", "criterion", "convention", "observation", "figure_4_5", "appendix_b", "social"}
-
-
-def words(value: Any) -> str:
-    """A detail term in words: ``stability_margin(-420)`` -> ``stability margin -0.42``.
-
-    Numbers inside detail terms are in thousandths (see engine.facts) and are shown in units.
-    """
-    if isinstance(value, Term) and value.name in LABEL_FUNCTORS:
-        return str(value)
-    if isinstance(value, Term):
-        inner = ", ".join(words(arg) for arg in value.args)
-        return f"{value.name.replace('_', ' ')} {inner}"
-    if isinstance(value, tuple):
-        return "; ".join(words(arg) for arg in value)
-    if isinstance(value, int):
-        return f"{value / SCALE:g}"
-    return str(value).replace("_", " ")
 
 
 def label_text(value: Any) -> str:

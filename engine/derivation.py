@@ -41,10 +41,12 @@ from collections import defaultdict
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
-from typing import Iterable, Iterator
+from typing import Callable, Iterable, Iterator
 
 import clingo
 from clingo.ast import AggregateFunction, ASTType, BinaryOperator, ComparisonOperator, Sign, UnaryOperator
+
+from .quantities import Quantity, literal, sum_of
 
 
 @dataclass(frozen=True)
@@ -57,6 +59,12 @@ class Derivation:
     label: str | None  # the rule's label (e.g. "rule(28)") when the labels index has one
     children: tuple["Derivation", ...]  # one per positive body atom, in body order
     conditions: tuple[str, ...]  # the rest of the body, instantiated, in body order
+    #: what each argument of the atom measures (None: not a measure, or not known); filled
+    #: only when explain_atom is given the input facts' quantities
+    quantities: tuple[Quantity | None, ...] = ()
+    #: for each condition that is a negated atom, that atom (variables left as ``_``), else None:
+    #: what :func:`explain_absence` can say why is missing
+    absent: tuple[str | None, ...] = ()
 
 
 # --- public API ------------------------------------------------------------------------------
@@ -68,15 +76,21 @@ def explain_atom(
     atoms: set[clingo.Symbol] | frozenset,
     labels: dict | None = None,
     max_depth: int = 12,
+    quantities: Callable[[clingo.Symbol], tuple] | None = None,
 ) -> Derivation:
     """Explain why ``atom`` holds in the answer set ``atoms`` of the program ``statements``.
 
     ``labels`` maps ``(path, line)`` of a rule's first line to its label (see
-    :func:`label_index`). Raises :class:`ValueError` if ``atom`` is not in ``atoms``.
+    :func:`label_index`). ``quantities`` (e.g. :meth:`engine.presentation.Presentation.argument_quantities`)
+    gives what each argument of an input fact measures; the measures then flow through the
+    rules (a variable takes the quantity of the argument it was matched to, arithmetic
+    combines them: engine/quantities.py), so conditions show ``14 in < 22 in+1000 [14 in < 23 in]``
+    and each node knows its atom's quantities. Raises :class:`ValueError` if ``atom`` is
+    not in ``atoms``.
     """
     if atom not in atoms:
         raise ValueError(f"{atom} does not hold in this answer set: there is nothing to explain")
-    explainer = _Explainer(_program(statements), _Model(atoms), _normalised_labels(labels or {}), max_depth)
+    explainer = _Explainer(_program(statements), _Model(atoms), _normalised_labels(labels or {}), max_depth, quantities)
     return explainer.explain(atom, 0, frozenset())[0]
 
 
@@ -462,38 +476,45 @@ _COMPARE = {ComparisonOperator.GreaterThan: operator.gt, ComparisonOperator.Less
             ComparisonOperator.NotEqual: operator.ne, ComparisonOperator.Equal: operator.eq}
 
 
-def _render(term: _Term, bindings: dict) -> str:
-    """A term as written in a rule file, its bound variables replaced by their values."""
+def _render(term: _Term, bindings: dict, quantities: dict | None = None) -> str:
+    """A term as written in a rule file, its bound variables replaced by their values (in
+    their units, where ``quantities`` says what a variable measures)."""
     if isinstance(term, _Var):
-        return str(bindings[term.name]) if term.name in bindings else term.name
+        if term.name not in bindings:
+            return term.name
+        value = bindings[term.name]
+        quantity = quantities.get(term.name) if quantities else None
+        if quantity is not None and value.type == clingo.SymbolType.Number:
+            return quantity.text(value.number)
+        return str(value)
     if isinstance(term, _Const):
         return str(term.symbol)
     if isinstance(term, _Fun):
-        args = ",".join(_render(arg, bindings) for arg in term.args)
+        args = ",".join(_render(arg, bindings, quantities) for arg in term.args)
         sign = "" if term.positive else "-"
         if not term.name:
             return f"({args}{',' if len(term.args) == 1 else ''})"
         return f"{sign}{term.name}({args})" if term.args else f"{sign}{term.name}"
     if isinstance(term, _Pool):
-        return "(" + ";".join(_render(alt, bindings) for alt in term.alternatives) + ")"
+        return "(" + ";".join(_render(alt, bindings, quantities) for alt in term.alternatives) + ")"
     if isinstance(term, _Interval):
-        return f"{_render(term.low, bindings)}..{_render(term.high, bindings)}"
+        return f"{_render(term.low, bindings, quantities)}..{_render(term.high, bindings, quantities)}"
     if isinstance(term, _Unary):
-        inner = _render(term.arg, bindings)
+        inner = _render(term.arg, bindings, quantities)
         if term.op == UnaryOperator.Absolute:
             return f"|{inner}|"
         if isinstance(term.arg, _Binary) or inner.startswith("-"):
             inner = f"({inner})"
         return ("-" if term.op == UnaryOperator.Minus else "~") + inner
     if isinstance(term, _Binary):
-        return f"{_operand(term.left, term.op, bindings, False)}{_BINARY_TEXT[term.op]}" \
-               f"{_operand(term.right, term.op, bindings, True)}"
+        return f"{_operand(term.left, term.op, bindings, False, quantities)}{_BINARY_TEXT[term.op]}" \
+               f"{_operand(term.right, term.op, bindings, True, quantities)}"
     return term.text
 
 
-def _operand(term: _Term, parent: BinaryOperator, bindings: dict, right: bool) -> str:
+def _operand(term: _Term, parent: BinaryOperator, bindings: dict, right: bool, quantities: dict | None = None) -> str:
     """An operand of a binary operation, parenthesised where clingo's precedence needs it."""
-    text = _render(term, bindings)
+    text = _render(term, bindings, quantities)
     if isinstance(term, _Binary):
         inner, outer = _PRECEDENCE[term.op], _PRECEDENCE[parent]
         left_assoc = parent != BinaryOperator.Power
@@ -504,17 +525,57 @@ def _operand(term: _Term, parent: BinaryOperator, bindings: dict, right: bool) -
     return text
 
 
-def _comparison_text(operands, ops, values, bindings: dict) -> str:
-    """``14000 >= 10000``; with arithmetic, also its value: ``14000 < 22000+1000 [14000 < 23000]``."""
+def _comparison_text(operands, ops, values, bindings: dict, quantities: dict | None = None) -> str:
+    """``14000 >= 10000``; with arithmetic, also its value: ``14000 < 22000+1000 [14000 < 23000]``
+    (with ``quantities``: ``14 in < 22 in+1000 [14 in < 23 in]``)."""
     def chain(parts):
         return " ".join(itertools.chain.from_iterable(
             ((part,) if i == 0 else (_COMPARISON_TEXT[ops[i - 1]], part)) for i, part in enumerate(parts)))
 
-    text = chain([_render(term, bindings) for term in operands])
-    evaluated = chain([str(value) for value in values])
+    def value_text(term, value):
+        quantity = _quantity(term, quantities) if quantities else None
+        if quantity is not None and value.type == clingo.SymbolType.Number:
+            return quantity.text(value.number)
+        return str(value)
+
+    text = chain([_render(term, bindings, quantities) for term in operands])
+    evaluated = chain([value_text(term, value) for term, value in zip(operands, values)])
     if evaluated != text and not (len(ops) == 1 and ops[0] == ComparisonOperator.Equal):
         text += f" [{evaluated}]"
     return text
+
+
+def _quantity(term: _Term, quantities: dict) -> Quantity | None:
+    """What a term measures, from what its variables measure (engine/quantities.py)."""
+    if isinstance(term, _Var):
+        return quantities.get(term.name)
+    if isinstance(term, _Const):
+        return literal(term.symbol.number) if term.symbol.type == clingo.SymbolType.Number else None
+    if isinstance(term, _Unary) and term.op != UnaryOperator.Negation:
+        return _quantity(term.arg, quantities)
+    if isinstance(term, _Binary):
+        left, right = _quantity(term.left, quantities), _quantity(term.right, quantities)
+        if term.op in (BinaryOperator.Plus, BinaryOperator.Minus):
+            return sum_of(left, right)
+        if left is None or right is None:
+            return None
+        if term.op == BinaryOperator.Multiplication:
+            return left.times(right)
+        if term.op == BinaryOperator.Division:
+            return left.divided_by(right)
+    return None
+
+
+@dataclass(frozen=True)
+class _Note:
+    """A condition of a rule instance, shown once the instance's quantities are known."""
+
+    render: Callable[[dict | None], str]
+    absent: "_Fun | None" = None  # a negated atom that is missing, instantiated
+
+
+def _text_note(text: str) -> _Note:
+    return _Note(lambda quantities: text)
 
 
 # --- literals: each knows when it can be evaluated and how -------------------------------------
@@ -583,7 +644,9 @@ class _Negative(_Literal):
             present = any(True for symbol in explainer.model.candidates(alternative, bindings)
                           for _ in _unify(alternative, symbol, bindings))
             if present == self.double:
-                yield bindings, ("not not " if self.double else "not ") + _render(alternative, bindings), ()
+                prefix = "not not " if self.double else "not "
+                yield bindings, _Note(lambda q, alt=alternative, b=bindings: prefix + _render(alt, b, q),
+                                      None if self.double else _ground_part(alternative, bindings)), ()
                 return
 
 
@@ -619,8 +682,9 @@ class _Comparison(_Literal):
                 for values in itertools.product(*(_values(term, bindings) for term in operands)):
                     holds = all(_COMPARE[op](values[i], values[i + 1]) for i, op in enumerate(self.ops))
                     if holds != self.negated:
-                        text = _comparison_text(operands, self.ops, values, bindings)
-                        yield bindings, ("not " + text if self.negated else text), ()
+                        prefix = "not " if self.negated else ""
+                        yield bindings, _Note(lambda q, o=operands, v=values, b=bindings:
+                                              prefix + _comparison_text(o, self.ops, v, b, q)), ()
                         return
             return
         for operands in self.alternatives:
@@ -630,7 +694,8 @@ class _Comparison(_Literal):
             ground, pattern = sides
             for value in _values(ground, bindings):
                 for next_bindings, postponed in _unify(pattern, value, bindings):
-                    yield next_bindings, _comparison_text(operands, self.ops, (value, value), next_bindings), postponed
+                    yield next_bindings, _Note(lambda q, o=operands, v=(value, value), b=next_bindings:
+                                               _comparison_text(o, self.ops, v, b, q)), postponed
 
 
 class _Check(_Literal):
@@ -712,13 +777,13 @@ class _Aggregate(_Literal):
             value = self.value(bindings, explainer)
         except _Unsupported:
             if binding is None:  # its guards are bound (e.g. by the head): take them on trust
-                yield bindings, f"{self.text} [not checked]", ()
+                yield bindings, _text_note(f"{self.text} [not checked]"), ()
             return
         instances = _unify(binding[1], value, bindings) if binding else [(bindings, ())]
         for candidate, postponed in instances:
             holds = all(_COMPARE[op](left, right) for op, left, right in self._guard_pairs(value, candidate))
             if holds != self.negated:
-                yield candidate, f"{self.text} [= {value}]", postponed
+                yield candidate, _text_note(f"{self.text} [= {value}]"), postponed
                 return
 
     def _guard_pairs(self, value, bindings):
@@ -751,7 +816,7 @@ class _Conditional(_Literal):
         for solution, _ in explainer.solve(self.condition, bindings, None):
             if next(explainer.solve([self.literal], solution, None), None) is None:
                 return
-        yield bindings, self.text, ()
+        yield bindings, _text_note(self.text), ()
 
 
 class _Constant(_Literal):
@@ -765,7 +830,7 @@ class _Constant(_Literal):
 
     def solve(self, bindings, explainer, avoid):
         if self.holds:
-            yield bindings, self.text, ()
+            yield bindings, (_text_note(self.text) if self.text is not None else None), ()
 
 
 class _Unknown(_Literal):
@@ -962,7 +1027,7 @@ class _Model:
     def __init__(self, atoms: Iterable[clingo.Symbol]):
         self.atoms = atoms if isinstance(atoms, (set, frozenset)) else frozenset(atoms)
         self._by_key: dict[tuple, list[clingo.Symbol]] = defaultdict(list)
-        for atom in self.atoms:
+        for atom in sorted(self.atoms):  # in clingo's order: the first instance found does not depend on hashing
             key = _key(atom)
             if key:
                 self._by_key[key].append(atom)
@@ -1002,8 +1067,10 @@ class _Explainer:
     #: without cycle nodes (only recursive programs need more than one per atom).
     BUDGET = 2000
 
-    def __init__(self, program: _Program, model: _Model, labels: dict, max_depth: int):
+    def __init__(self, program: _Program, model: _Model, labels: dict, max_depth: int,
+                 fact_quantities: Callable[[clingo.Symbol], tuple] | None = None):
         self.program, self.model, self.labels, self.max_depth = program, model, labels, max_depth
+        self.fact_quantities = fact_quantities
         self._memo: dict[tuple[clingo.Symbol, int], Derivation] = {}
         self._budget = self.BUDGET
 
@@ -1024,12 +1091,19 @@ class _Explainer:
             return self._memo[(atom, depth)], False
         path = path | {atom}
         first = None
-        for rule, children, conditions in itertools.chain(self._instances(atom, key, path),
-                                                          self._instances(atom, key, None)):
+        for rule, children, notes, matched in itertools.chain(self._instances(atom, key, path),
+                                                              self._instances(atom, key, None)):
             self._budget -= 1
             explained = [self.explain(child, depth + 1, path) for child in children]
+            nodes = tuple(child for child, _ in explained)
+            quantities = self._variable_quantities(rule, matched, nodes) if self.fact_quantities else None
+            head = next((h for h in rule.heads if isinstance(h, _Fun) and h.name == atom.name
+                         and len(h.args) == len(atom.arguments)), None)
             node = Derivation(atom, "rule", rule.location, self.labels.get((_resolved(rule.filename), rule.line)),
-                              tuple(child for child, _ in explained), tuple(conditions))
+                              nodes, tuple(note.render(quantities) for note in notes),
+                              tuple(_quantity(arg, quantities) for arg in head.args) if quantities is not None and head else (),
+                              tuple(_render(note.absent, {}) if note.absent else None
+                                    for note in notes))
             if not any(cycle for _, cycle in explained):
                 self._memo[(atom, depth)] = node
                 return node, False
@@ -1043,20 +1117,100 @@ class _Explainer:
     def _fact(self, atom: clingo.Symbol) -> Derivation:
         if atom not in self.model.atoms:
             raise ValueError(f"{atom} does not hold in this answer set")
-        return Derivation(atom, "fact", None, None, (), ())
+        quantities = tuple(self.fact_quantities(atom)) if self.fact_quantities else ()
+        return Derivation(atom, "fact", None, None, (), (), quantities)
 
-    def _instances(self, atom, key, avoid) -> Iterator[tuple[_Rule, list, list]]:
+    def _instances(self, atom, key, avoid) -> Iterator[tuple[_Rule, list, list, list]]:
         """The rule instances deriving ``atom``, rules in file order: (rule, body atoms,
-        condition texts)."""
+        condition notes, the positive literals with the atoms they matched)."""
         for rule in self.program.rules_for(key):
             for head in rule.heads:
                 for bindings, postponed in _unify(head, atom, {}):
                     literals = rule.body + [_Check(term, symbol) for term, symbol in postponed]
                     for _, notes in self.solve(literals, bindings, avoid):
-                        children = [notes[i] for i, lit in enumerate(rule.body) if isinstance(lit, _Positive)]
+                        positive = [(lit, notes[i]) for i, lit in enumerate(rule.body) if isinstance(lit, _Positive)]
                         conditions = [notes[i] for i, lit in enumerate(rule.body)
                                       if not isinstance(lit, _Positive) and notes.get(i)]
-                        yield rule, children, conditions
+                        yield rule, [symbol for _, symbol in positive], conditions, positive
+
+    @staticmethod
+    def _variable_quantities(rule: _Rule, matched: list, children: tuple) -> dict:
+        """What each variable of a rule instance measures: the quantity of the argument it
+        was matched to in a body atom, or of the term an ``=`` binds it to."""
+        quantities: dict = {}
+        for (literal, symbol), child in zip(matched, children):
+            pattern = next((alt for alt in literal.alternatives if alt.name == symbol.name
+                            and len(alt.args) == len(symbol.arguments)), None)
+            for arg, quantity in zip(pattern.args if pattern else (), child.quantities):
+                if isinstance(arg, _Var) and quantity is not None:
+                    quantities.setdefault(arg.name, quantity)
+        for _ in range(2):  # a binding may use a variable another binding measures
+            for literal in rule.body:
+                if isinstance(literal, _Comparison) and literal.ops == [ComparisonOperator.Equal] and not literal.negated:
+                    for var, other in ((literal.operands[0], literal.operands[1]), (literal.operands[1], literal.operands[0])):
+                        if isinstance(var, _Var) and var.name not in quantities:
+                            quantity = _quantity(other, quantities)
+                            if quantity is not None:
+                                quantities[var.name] = quantity
+        return quantities
+
+    def absence(self, pattern: _Fun, depth: int) -> Absence:
+        """Why nothing matching ``pattern`` holds (see :func:`explain_absence`)."""
+        key = (pattern.name, len(pattern.args), pattern.positive)
+        text = _render(pattern, {})
+        if not self.program.derives(key):
+            first = pattern.args[0] if pattern.args and _is_ground(pattern.args[0], {}) else None
+            given = [] if first is None else [str(a) for a in self.model._by_key.get(key, ())
+                                                if a.arguments and a.arguments[0] in _values(first, {})]
+            return Absence(text, (), tuple(sorted(given)[:5]), False, "input" if key in self.model._by_key else "unknown")
+        if depth >= self.max_depth:
+            return Absence(text, (), (), True)
+        attempts = []
+        for rule in self.program.rules_for(key):
+            for head in rule.heads:
+                for bindings, postponed in _pattern_unify(head, pattern, {}):
+                    literals = tuple(rule.body) + tuple(_Check(term, symbol) for term, symbol in postponed)
+                    search = _Deepest(self)
+                    if search.search(literals, tuple(range(len(literals))), bindings, ()):
+                        continue  # an instance holds after all (the pattern matched a head only in part)
+                    if search.best is None:
+                        continue
+                    _, held, index, failing_bindings, kind, failing_literals = search.best
+                    literal = failing_literals[index]
+                    missing = None
+                    if kind == "missing":
+                        alternative = literal.alternatives[0]
+                        missing = self.absence(_ground_part(alternative, failing_bindings), depth + 1)
+                    quantities = self._held_quantities(rule, held) if self.fact_quantities else None
+                    attempts.append(Attempt(rule.location, self.labels.get((_resolved(rule.filename), rule.line)),
+                                            tuple(self._held_text(note, quantities) for _, note in held),
+                                            tuple(note if isinstance(note, clingo.Symbol) else None for _, note in held),
+                                            _failing_text(literal, failing_bindings, self, quantities), kind, missing))
+        return Absence(text, tuple(attempts), (), False, "rules" if attempts else "no_head")
+
+    def _held_quantities(self, rule: _Rule, held: tuple) -> dict:
+        """What the variables of a partial instance measure (as :meth:`_variable_quantities`)."""
+        matched = [(literal, note) for literal, note in held if isinstance(literal, _Positive)]
+        nodes = tuple(self.explain(symbol, 0, frozenset())[0] if self.program.derives(_key(symbol)) else self._fact(symbol)
+                      for _, symbol in matched)
+        return self._variable_quantities(rule, matched, nodes)
+
+    def _held_text(self, note, quantities) -> str:
+        if isinstance(note, clingo.Symbol):
+            node = self.explain(note, 0, frozenset())[0] if self.program.derives(_key(note)) else self._fact(note)
+            return self.text(note, node.quantities) if quantities is not None else str(note)
+        return note.render(quantities)
+
+    def text(self, atom: clingo.Symbol, quantities: tuple) -> str:
+        """An atom with its numbers in units, where the quantities say what they measure."""
+        def argument(arg, quantity):
+            if quantity is not None and arg.type == clingo.SymbolType.Number:
+                return quantity.text(arg.number)
+            return str(arg)
+        if atom.type != clingo.SymbolType.Function or not atom.arguments:
+            return str(atom)
+        args = [argument(a, quantities[i] if i < len(quantities) else None) for i, a in enumerate(atom.arguments)]
+        return f"{'' if atom.positive else '-'}{atom.name}({','.join(args)})"
 
     def solve(self, literals: list, bindings: dict, avoid) -> Iterator[tuple[dict, dict]]:
         """Every instantiation of a conjunction of literals in the model, as (bindings, notes
@@ -1085,6 +1239,251 @@ class _Explainer:
                                         next_bindings, {**notes, index: note}, avoid)
         except _Unsupported:
             return
+
+
+# --- why an atom does not hold ------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Attempt:
+    """One rule whose head could give a missing atom, and how far its body gets.
+
+    Of the rule's instantiations, the one that satisfies the most body conditions (tried in
+    body order, a condition waiting until its variables are bound; the first such on ties):
+    the conditions it satisfies, then the first one that fails."""
+
+    location: str
+    label: str | None
+    held: tuple[str, ...]  # the satisfied conditions, in the order tried (body atoms as matched)
+    held_atoms: tuple[clingo.Symbol | None, ...]  # the body atom each of ``held`` matched (None: a test)
+    failed: str  # the first failing condition, instantiated
+    kind: str  # "missing" (an atom not in the model), "present" (a negated atom holds),
+    #            "comparison", "aggregate", "unsafe" (cannot be evaluated), "check" (a head's arithmetic)
+    missing: "Absence | None"  # for "missing": why that atom does not hold, to the depth bound
+
+
+@dataclass(frozen=True)
+class Absence:
+    """Why no atom matching ``atom`` holds: every rule that could give one, and how it fails.
+    No rule and no fact: an input fact that was not given (``given`` lists the facts of the
+    predicate that were, for the same first argument)."""
+
+    atom: str
+    attempts: tuple[Attempt, ...]
+    given: tuple[str, ...]
+    cut: bool  # the depth bound stopped the explanation here
+    #: "rules" (rules could give it: ``attempts``), "no_head" (rules give the predicate, none
+    #: this atom), "input" (an input predicate: not given), "unknown" (no rule, no fact of it)
+    kind: str = "rules"
+
+
+def explain_absence(
+    atom: "clingo.Symbol | str",
+    statements: list,
+    atoms: "set[clingo.Symbol] | frozenset",
+    labels: dict | None = None,
+    max_depth: int = 4,
+    quantities: Callable[[clingo.Symbol], tuple] | None = None,
+) -> Absence:
+    """Explain why ``atom`` (a ground atom, or a pattern such as ``hang_ring(box, flat, _)``)
+    is not in the answer set ``atoms``: for each rule whose head could give it, its best
+    instantiation and first failing condition; a missing body atom is explained the same
+    way, to ``max_depth`` levels. Raises :class:`ValueError` if an atom matching it holds."""
+    pattern = parse_atom_pattern(atom)
+    explainer = _Explainer(_program(statements), _Model(atoms), _normalised_labels(labels or {}), max_depth, quantities)
+    if any(True for symbol in explainer.model.candidates(pattern, {}) for _ in _unify(pattern, symbol, {})):
+        raise ValueError(f"{_render(pattern, {})} holds in this answer set: ask why, not why not")
+    return explainer.absence(pattern, 0)
+
+
+def parse_atom_pattern(atom: "clingo.Symbol | str") -> "_Fun":
+    """An atom as written (variables and ``_`` allowed) as a pattern to match."""
+    from clingo.ast import parse_string
+
+    text = str(atom)
+    statements: list = []
+    try:
+        parse_string(f"__pattern :- {text}.", statements.append, logger=lambda code, message: None)
+    except RuntimeError:
+        raise ValueError(f"{text!r} is not an atom") from None
+    body = statements[-1].body if statements and statements[-1].ast_type == ASTType.Rule else []
+    if len(body) != 1 or body[0].ast_type != ASTType.Literal or body[0].sign != Sign.NoSign \
+            or body[0].atom.ast_type != ASTType.SymbolicAtom:
+        raise ValueError(f"{text!r} is not an atom")
+    term = _term(body[0].atom.symbol)
+    if not isinstance(term, _Fun) or not term.name:
+        raise ValueError(f"{text!r} is not an atom")
+    return term
+
+
+def matching_atoms(atom: "clingo.Symbol | str", atoms) -> list[clingo.Symbol]:
+    """The atoms of a model that match an atom pattern, in a stable order."""
+    pattern = parse_atom_pattern(atom)
+    model = atoms if isinstance(atoms, _Model) else _Model(atoms)
+    return sorted({symbol for symbol in model.candidates(pattern, {}) for _ in _unify(pattern, symbol, {})})
+
+
+def absence_lines(absence: Absence, indent: str = "", seen: set | None = None) -> list[str]:
+    """An absence as indented lines; an atom whose absence was explained above is not again."""
+    seen = set() if seen is None else seen
+    if absence.atom in seen and (absence.attempts or absence.given):
+        return [f"{indent}{absence.atom} does not hold   (see above)"]
+    seen.add(absence.atom)
+    lines = [f"{indent}{absence.atom} does not hold" + ("   (explained no deeper)" if absence.cut else "")]
+    if not absence.cut and not absence.attempts:
+        given = f"; given: {', '.join(absence.given)}" if absence.given else ""
+        lines.append(f"{indent}  {_ABSENCE_WORDS[absence.kind].format(name=_predicate(absence.atom))}{given}")
+    for attempt in absence.attempts:
+        where = " ".join(part for part in (attempt.label, _display_location(attempt.location)) if part)
+        lines.append(f"{indent}  [{where}] fails at: {attempt.failed}" + _FAILURE_WORDS.get(attempt.kind, ""))
+        if attempt.held:
+            lines.append(f"{indent}    after: {'; '.join(attempt.held)}")
+        if attempt.missing is not None:
+            lines.extend(absence_lines(attempt.missing, indent + "    ", seen))
+    return lines
+
+
+def absence_record(absence: Absence) -> dict:
+    """An absence as JSON-ready data."""
+    return {"atom": absence.atom, "kind": absence.kind, "cut": absence.cut, "given": list(absence.given),
+            "attempts": [{"location": a.location, "label": a.label, "held": list(a.held), "failed": a.failed,
+                          "kind": a.kind, "missing": absence_record(a.missing) if a.missing else None}
+                         for a in absence.attempts]}
+
+
+_ABSENCE_WORDS = {"input": "not a given fact", "no_head": "no rule's head can give it (rules of {name} give others)",
+                  "unknown": "the knowledge base has no rule and no fact of {name}",
+                  "rules": "every rule that could give it has no instance"}
+
+
+def _predicate(atom: str) -> str:
+    try:
+        pattern = parse_atom_pattern(atom)
+    except ValueError:
+        return atom
+    return f"{pattern.name}/{len(pattern.args)}"
+
+
+_FAILURE_WORDS = {"present": "   (it holds)", "comparison": "   (false)", "aggregate": "   (false)",
+                  "unsafe": "   (cannot be evaluated)", "check": "   (the head's value differs)"}
+
+
+def _pattern_unify(head: _Term, pattern: _Fun, bindings: dict) -> Iterator[tuple[dict, tuple]]:
+    """Unify a rule head with an atom pattern: its ground arguments must match, its variables
+    match anything."""
+    if not isinstance(head, _Fun) or head.name != pattern.name or len(head.args) != len(pattern.args) \
+            or head.positive != pattern.positive:
+        return
+
+    def chain(index: int, current: dict, postponed: tuple):
+        if index == len(pattern.args):
+            yield current, postponed
+            return
+        arg = pattern.args[index]
+        if not _is_ground(arg, {}):
+            yield from chain(index + 1, current, postponed)
+            return
+        for value in _values(arg, {}):
+            for next_bindings, more in _unify(head.args[index], value, current):
+                yield from chain(index + 1, next_bindings, postponed + more)
+
+    yield from chain(0, bindings, ())
+
+
+class _Deepest:
+    """The best partial instantiation of a body: most conditions satisfied in body order."""
+
+    BUDGET = 5000
+
+    def __init__(self, explainer: "_Explainer"):
+        self.explainer = explainer
+        self.best: tuple | None = None  # (held count, held notes, failing index, bindings, kind)
+        self.budget = self.BUDGET
+
+    def search(self, literals: tuple, todo: tuple, bindings: dict, held: tuple) -> bool:
+        """Depth-first; True if the whole body holds (the atom would hold)."""
+        self.budget -= 1
+        if not todo:
+            return True
+        index = next((i for i in todo if literals[i].readiness(bindings) is not None), None)
+        if index is None:
+            self._fail(held, todo[0], bindings, "unsafe", literals)
+            return False
+        literal = literals[index]
+        rest = tuple(i for i in todo if i != index)
+        found = False
+        try:
+            for next_bindings, note, postponed in literal.solve(bindings, self.explainer, None):
+                found = True
+                more = tuple(_Check(term, symbol) for term, symbol in postponed)
+                shown = held + (((literal, note),) if note is not None else ())
+                if self.search(literals + more, rest + tuple(range(len(literals), len(literals) + len(more))),
+                               next_bindings, shown):
+                    return True
+                if self.budget <= 0:
+                    return False
+        except _Unsupported:
+            self._fail(held, index, bindings, "unsafe", literals)
+            return False
+        if not found:
+            self._fail(held, index, bindings, self._kind(literal), literals)
+        return False
+
+    @staticmethod
+    def _kind(literal) -> str:
+        return {_Positive: "missing", _Negative: "present", _Comparison: "comparison", _Aggregate: "aggregate",
+                _Check: "check"}.get(type(literal), "unsafe")
+
+    def _fail(self, held, index, bindings, kind, literals):
+        if self.best is None or len(held) > self.best[0]:
+            self.best = (len(held), held, index, bindings, kind, literals)
+
+
+def _ground_part(term: _Fun, bindings: dict) -> _Fun:
+    """A body atom with its bound variables replaced by their values (the rest left variables)."""
+    def substitute(t):
+        if isinstance(t, _Var) and t.name in bindings:
+            return _Const(bindings[t.name])
+        if not isinstance(t, (_Var, _Const, _Fun)) and _is_ground(t, bindings):
+            try:
+                values = _values(t, bindings)
+                if len(values) == 1:
+                    return _Const(values[0])
+            except _Unsupported:
+                pass
+        if isinstance(t, _Fun):
+            return _Fun(t.name, tuple(substitute(a) for a in t.args), t.positive)
+        return t
+    return substitute(term)
+
+
+def _failing_text(literal, bindings: dict, explainer: "_Explainer", quantities: dict | None = None) -> str:
+    """A failing condition, instantiated as far as its variables are bound."""
+    if isinstance(literal, _Positive):
+        return " ; ".join(_render(alt, bindings, quantities) for alt in literal.alternatives)
+    if isinstance(literal, _Negative):
+        return ("not not " if literal.double else "not ") + _render(literal.term, bindings, quantities)
+    if isinstance(literal, _Comparison):
+        operands = literal.alternatives[0]
+        try:
+            values = [_values(term, bindings)[0] for term in operands]
+        except (_Unbound, _Unsupported, IndexError):
+            values = None
+        if values is None:
+            text = " ".join(itertools.chain.from_iterable(
+                ((part,) if i == 0 else (_COMPARISON_TEXT[literal.ops[i - 1]], part))
+                for i, part in enumerate(_render(term, bindings, quantities) for term in operands)))
+        else:
+            text = _comparison_text(operands, literal.ops, values, bindings, quantities)
+        return ("not " if literal.negated else "") + text
+    if isinstance(literal, _Aggregate):
+        try:
+            return f"{literal.text} [= {literal.value(bindings, explainer)}]"
+        except _Unsupported:
+            return literal.text
+    if isinstance(literal, _Check):
+        return f"{_render(literal.term, bindings)} = {literal.symbol}"
+    return getattr(literal, "text", "") or type(literal).__name__
 
 
 # --- small helpers ----------------------------------------------------------------------------

@@ -1,7 +1,8 @@
 """A knowledge base on disk: where its files are, and loading them into facts.
 
 A knowledge base is a folder (``kb/`` of this repository by default) holding
-``parameters.yaml``, YAML descriptors under ``descriptors/`` and ``observations/``, and
+``parameters.yaml``, YAML descriptors under ``descriptors/`` and ``observations/``, how
+explanations present it (``explain/presentation.yaml``, optional), and
 logic programs (``rules.lp`` and every other ``*.lp`` file below it). Users add more with
 ``extra_descriptors`` and ``extra_rules`` (the CLI's ``--descriptors`` and ``--rules``).
 """
@@ -17,6 +18,7 @@ from pathlib import Path
 from . import facts as F
 from .descriptors import Descriptors, load_descriptors, read_yaml
 from .errors import KBError
+from .presentation import Presentation, load_presentation
 from .schema import SCHEMAS, Validator
 
 #: The knowledge base shipped with the project.
@@ -52,6 +54,7 @@ class KnowledgeBase:
     metrics: dict[str, dict] = field(default_factory=dict)
     support_tops: dict[str, dict] = field(default_factory=dict)
     labels: dict[str, Label] = field(default_factory=dict)
+    presentation: Presentation = field(default_factory=Presentation)  # how explanations show it
 
     def facts(self) -> list[F.Fact]:
         """Every input fact: descriptors, observations, parameters and geometry."""
@@ -102,6 +105,7 @@ def load_kb(
     rule_files = _rule_files(root) + [Path(p) for p in extra_rules]
     kb = KnowledgeBase(root, parameters, descriptors, rule_files)
     kb.labels = read_labels(rule_files)
+    kb.presentation = load_presentation(root)
     _compute_geometry(kb, cache_dir, progress, map_jobs)
     return kb
 

@@ -88,8 +88,18 @@ def get_parser() -> argparse.ArgumentParser:
     explain.add_argument("--value", help="only rejected values whose wording contains this text")
     explain.add_argument("--strategy", metavar="'STEP1 | ... | STEP8'",
                          help="check one strategy: its 8 step values (wording or term) separated by '|'")
+    explain.add_argument("--why", metavar="ATOM",
+                         help="why an atom holds, e.g. 'affords(cylinder,roll,upright,floor)' (variables and _ allowed), "
+                              "in the scene the scene options give (the whole world without them)")
+    explain.add_argument("--why-not", metavar="ATOM",
+                         help="why an atom does not hold: each rule that could give it, and its first failing condition")
+    explain.add_argument("--full", action="store_true",
+                         help="after the summary, each rejection's derivation tree (scaffolding folded)")
+    explain.add_argument("--unfold", action="store_true",
+                         help="with --full: every atom of the trees, the scene's and the repertoire's included")
     explain.add_argument("--format", choices=("text", "json", "dot"), default="text", help="output format (default: text)")
     explain.add_argument("--png", type=Path, metavar="FILE", help="with --format dot: render to FILE with Graphviz")
+    _db(explain)
 
     navigate = commands.add_parser("navigate", help="Nexi's A* route to the object, then to the receiver (section 4.7)")
     _common(navigate)

@@ -180,6 +180,7 @@ class RankedStrategy:
     tied: bool = False                 # the random draw placed it against an equal strategy
     history: dict = field(default_factory=dict)
     key_texts: dict = field(default_factory=dict)  # (label, value) -> what it means
+    level: int = 0                     # its level of probability among those equal on the keys before it
 
     @property
     def probability(self) -> float | None:
@@ -221,6 +222,8 @@ def rank(reasoner: Reasoner, plan: Plan, tables: dict[int, SuccessTable],
         return (r.unfit, r.failures - r.successes if r.unfit else 0, *(values.get(p, 0) for p in priorities))
 
     level = _probability_levels(ranked, preference)
+    for r in ranked:
+        r.level = level[id(r)]
 
     def key(r: RankedStrategy) -> tuple:
         ties = {k.priority: k.value for k in r.strategy.tie_keys}
@@ -247,6 +250,12 @@ def rank(reasoner: Reasoner, plan: Plan, tables: dict[int, SuccessTable],
                 r.reason += f"; tied on every key with {len(group) - 1} other(s) (ranks {group[0].rank}-{group[-1].rank}), " \
                             "ordered by a seeded random draw (section 4.10.3)"
     return ranked
+
+
+def against(r: RankedStrategy, better: RankedStrategy) -> str:
+    """Why ``r`` ranks behind ``better`` (e.g. rank 1): the first key, or the networks'
+    probability, that tells them apart (``manip explain --strategy``)."""
+    return _reason(r, better, False, {**better.key_texts, **r.key_texts}, {id(r): r.level, id(better): better.level})
 
 
 def resolution(a: RankedStrategy, b: RankedStrategy) -> float:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from .answers import Grasp, words
+from .answers import Grasp
 from .kb import display_path
 from .strategies import Plan
 
@@ -40,25 +40,6 @@ def scene_words(plan: Plan) -> str:
 def dot_escape(text: str) -> str:
     """Text safe inside a Graphviz double-quoted string."""
     return text.replace("\\", "\\\\").replace('"', '\\"')
-
-
-def rejection_dot(plan: Plan, rejections, location) -> str:
-    """A Graphviz digraph: scene -> step -> rejected value -> rule (with its file:line) -> facts."""
-    lines = ["digraph explanation {", "  rankdir=LR;", '  node [shape=box, fontname="Helvetica"];',
-             f'  scene [label="{dot_escape(scene_words(plan))}", shape=ellipse];']
-    for index, rejection in enumerate(rejections):
-        step_id, value_id, rule_id, fact_id = (f"step{rejection.step}", f"value{index}", f"rule{index}", f"facts{index}")
-        lines.append(f'  {step_id} [label="step {rejection.step}"];')
-        lines.append(f"  scene -> {step_id};")
-        lines.append(f'  {value_id} [label="{dot_escape(rejection.text or str(rejection.value))}\\n{dot_escape(str(rejection.value))}", color=red];')
-        lines.append(f"  {step_id} -> {value_id};")
-        where = location(rejection.reason.label)
-        lines.append(f'  {rule_id} [label="{dot_escape(rejection.reason.label)}\\n{dot_escape(where)}", shape=note];')
-        lines.append(f'  {value_id} -> {rule_id} [label="rejected by"];')
-        lines.append(f'  {fact_id} [label="{dot_escape(words(rejection.reason.detail))}", shape=plaintext];')
-        lines.append(f'  {rule_id} -> {fact_id} [label="because"];')
-    lines.append("}")
-    return "\n".join(lines)
 
 
 def derivation_text(tree, indent: str = "", seen: set | None = None) -> list[str]:

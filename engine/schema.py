@@ -391,8 +391,23 @@ ROOM = {
     "notes": LABEL,
 }
 
+#: kb/explain/presentation.yaml: how explanations show the knowledge base (engine/presentation.py
+#: checks the units' names and the predicates' signatures).
+PRESENTATION = {
+    "kind": Field("enum", required=True, choices=("presentation",)),
+    "scaffolding": Field("list", required=True, item=Field("mapping", schema={
+        "name": Field("name", required=True),
+        "says": Field("text", required=True),
+        "predicates": Field("list", required=True, item=Field("text")),
+    })),
+    "units": Field("mapping", required=True, schema={
+        "terms": Field("any", required=True),
+        "facts": Field("any", required=True),
+    }),
+}
+
 SCHEMAS = {"object": OBJECT, "agent": AGENT, "support": SUPPORT, "observations": OBSERVATIONS, "parameters": PARAMETERS,
-           "room": ROOM}
+           "room": ROOM, "presentation": PRESENTATION}
 
 
 def check_part(validator: Validator, part: Any, field_path: str) -> None:

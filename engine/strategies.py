@@ -9,9 +9,8 @@ from typing import Any
 import clingo
 
 from .answers import (STEP_NAMES, Approach, Extend, Grasp, Rejection, Release, Strategy, is_planning_scene, read_clashes, read_handoff, read_variants,
-                      read_step_analysis, read_step_names, read_strategy, read_suited_supports, read_wordings, rejection_atoms, step_value,
+                      read_step_analysis, read_step_names, read_strategy, read_suited_supports, read_wordings, step_value,
                       to_python)
-from .derivation import explain_atom, label_index
 from .errors import KBError
 from .reasoner import Reasoner
 from .scenes import Scene
@@ -89,16 +88,6 @@ def _with_variants(strategies: list[Strategy], variants: dict[tuple[int, str], A
         if id(strategy) in variant:
             of.setdefault(variant[id(strategy)], []).append(strategy)
     return [replace(s, variants=tuple(of.get(terms(s), ()))) for s in strategies if id(s) not in variant]
-
-
-def derivations(reasoner: Reasoner, scene: Scene, rejections: list[Rejection]) -> list:
-    """The derivation tree of each rejection: the rules and facts that made it hold."""
-    answer = reasoner.solve(scene.scope())
-    atoms = frozenset(answer.atoms)
-    by_key = rejection_atoms(answer)
-    labels = label_index(reasoner.kb.labels)
-    return [explain_atom(by_key[(r.step, str(r.value), r.reason.label)], reasoner.statements, atoms, labels, max_depth=8)
-            for r in rejections]
 
 
 def _strategy_key(strategy: Strategy) -> tuple:

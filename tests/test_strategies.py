@@ -176,14 +176,14 @@ def test_explain_cli(run):
     args = ["explain", "--object", "box_with_handles", "--support", "hang", "--orientation", "flat", "--receiver", "xylo"]
     code, out, err = run(*args, "--step", "7")
     assert code == 0, err
-    assert "constraint(2) (kb/constraints/table_3_3.lp:" in out and "criterion(xylo_lay_across)" in out
-    assert "largest horizontal dimension 14; needs 23" in out
+    assert "Constraint 2 (kb/constraints/table_3_3.lp:" in out and "criterion(xylo_lay_across)" in out
+    assert "largest horizontal dimension 14 in; needs 23 in" in out
     code, out, _ = run(*args, "--format", "json")
     payload = json.loads(out)
     assert payload["impossible"] and payload["impossible_steps"] == [7]
     assert all(r["location"] for r in payload["rejected"])
     code, out, _ = run(*args, "--format", "dot")
-    assert out.startswith("digraph explanation {") and "constraint(2)" in out
+    assert out.startswith("digraph explanation {") and "Constraint 2" in out
     code, out, _ = run("explain", "--object", "cylinder", "--support", "floor", "--orientation", "upright",
                        "--receiver", "bin", "--step", "7")
     assert "no explanation: nothing was rejected" in out
@@ -212,13 +212,17 @@ def test_the_japan_gift_pack_makes_hand_overs_two_handed(run):
 def test_explain_shows_the_derivation_down_to_geometry_and_descriptors(run):
     args = ["explain", "--object", "box_with_handles", "--support", "hang", "--orientation", "flat", "--receiver", "xylo",
             "--step", "7"]
-    code, out, err = run(*args)
+    code, out, err = run(*args, "--full")
     assert code == 0, err
-    assert "derivation (down to descriptor and geometry facts):" in out
     assert "falls_between_arms(box_with_handles,flat,xylo)   [criterion(xylo_arm_gap) kb/constraints/capability.lp:" in out
+    assert ("geom_body_largest_horizontal_dimension(box_with_handles,flat,14 in)   "
+            "(computed from the meshes of box_with_handles's body, turned flat)") in out
+    assert "desc_receiving(xylo,arm_gap,22 in)   (kb/descriptors/agents/xylo.yaml: receiving.arm_gap)" in out
+    assert "if 14 in < 22 in+1 in [14 in < 23 in]" in out
+    # --unfold: every atom, in the engine's thousandths as clingo holds them
+    code, out, _ = run(*args, "--full", "--unfold")
     assert "geom_body_largest_horizontal_dimension(box_with_handles,flat,14000)   (fact)" in out
-    assert "desc_receiving(xylo,arm_gap,22000)   (fact)" in out
-    assert "if 14000 < 22000+1000 [14000 < 23000]" in out
+    assert "scope(object,box_with_handles)   (fact)" in out
     code, out, _ = run(*args, "--format", "json")
     tree = next(r for r in json.loads(out)["rejected"] if r["label"] == "criterion(xylo_lay_across)")["derivation"]
 

@@ -3,7 +3,7 @@ the trial catalogue of ``--db``."""
 
 from __future__ import annotations
 
-from ..answers import Reason, words
+from ..answers import Reason
 from ..errors import KBError
 from ..kb import kb_root
 from ..reasoner import Reasoner
@@ -28,7 +28,7 @@ def reason_text(reasoner: Reasoner, reason: Reason) -> str:
     """A reason in one line: ``label (file:line): facts``."""
     label = reasoner.kb.label(reason.label)
     where = f" ({label.location()})" if label else ""
-    return f"{reason.label}{where}: {words(reason.detail)}"
+    return f"{reason.label}{where}: {reasoner.kb.presentation.detail_words(reason.detail)}"
 
 
 def table(records: list[dict], columns: list[str]) -> str:

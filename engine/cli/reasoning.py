@@ -5,16 +5,19 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from typing import Any
 
-from ..answers import Reason, label_text, read_affordances, read_configurations, read_repertoire, words
+from ..answers import Reason, label_text, read_affordances, read_configurations, read_repertoire
 from ..catalogue import derive_catalogue, display_support, draw, scene_record
 from ..derivation import to_dict, to_dot
 from ..errors import KBError
+from ..derivation import absence_lines, absence_record, matching_atoms
+from ..explanation import SceneExplainer, fold, fold_absence, folded_dot, folded_lines, folded_record, summary
+from ..presentation import label_title
 from ..kb import stderr_progress
 from ..pattern import find, parse_pattern
 from ..reasoner import Reasoner
-from ..ranking import RankedStrategy, network_tables, probability_text, rank_plan
-from ..render import derivation_text, plan_table, rejection_dot, scene_words, target_words
-from ..strategies import check_strategy, derivations, plan as plan_scene, step_names, step_record, strategy_record
+from ..ranking import RankedStrategy, against, network_tables, probability_text, rank_plan
+from ..render import derivation_text, plan_table, scene_words, target_words
+from ..strategies import check_strategy, plan as plan_scene, step_names, step_record, strategy_record
 from .common import impossible_summary, open_store, reason_record, reason_text, scene_from_args, table
 
 
@@ -339,48 +342,84 @@ def _plan_all(reasoner: Reasoner, args) -> dict:
 
 
 def cmd_explain(reasoner: Reasoner, args) -> dict:
+    """The cause first (the step with no option, its values' rejections), then the other steps'
+    rejections; ``--full`` adds each rejection's derivation, scaffolding folded (engine/explanation.py)."""
     if args.strategy:
         return _explain_strategy(reasoner, args)
+    if args.why or args.why_not:
+        return _explain_atom(reasoner, args)
     plan = plan_scene(reasoner, scene_from_args(reasoner, args))
     names = step_names(reasoner, plan.scene)
     rejections = [r for r in plan.rejections
                   if (args.step is None or r.step == args.step)
                   and (args.value is None or args.value.lower() in (r.text or str(r.value)).lower())]
-    trees = derivations(reasoner, plan.scene, rejections)
-    records = [{"step": r.step, "value": r.text, "term": str(r.value), **reason_record(reasoner, r.reason),
-                "derivation": to_dict(tree)} for r, tree in zip(rejections, trees)]
-    payload = {"scene": plan.scene.scope(), "feasible": len(plan.strategies), "impossible": plan.impossible,
-               "impossible_steps": plan.impossible_steps, "rejected": records}
-    if args.format == "dot" and len(trees) == 1:
-        dot = to_dot(trees[0], "explanation")
-        if args.png:
-            _render_png(dot, args.png)
-        return {"text": dot, "json": payload}
+    scene = scene_words(plan)
+    brief = summary(reasoner.kb, plan, rejections, scene, names)
+    payload = {"summary": brief.record(), "scene": plan.scene.scope(), "feasible": len(plan.strategies),
+               "impossible": plan.impossible, "impossible_steps": plan.impossible_steps, "rejected": []}
+    lines = brief.lines()
+    if not args.full and args.format == "text" and not args.json:  # the summary alone: no trees to build
+        lines.append("no explanation: nothing was rejected" + (" for that step or value" if args.step or args.value else "")
+                     if not rejections else "(--full: each rejection's derivation down to the descriptor and geometry facts)")
+        return {"text": "\n".join(lines), "json": payload}
+    explainer = SceneExplainer(reasoner, plan.scene.scope())
+    trees = [explainer.rejection(r) for r in rejections]
+    folded = [fold(tree, reasoner.kb, explainer.why_not) for tree in trees]
+    payload["rejected"] = [{"step": r.step, "value": r.text, "term": str(r.value), **reason_record(reasoner, r.reason),
+                            "detail_words": reasoner.kb.presentation.detail_words(r.reason.detail),
+                            "explanation": folded_record(f, scene), "derivation": to_dict(tree)}
+                           for r, tree, f in zip(rejections, trees, folded)]
     if args.format == "dot":
-        def location(label: str) -> str:
-            found = reasoner.kb.label(label)
-            return found.location() if found else "no annotation"
-        dot = rejection_dot(plan, rejections, location)
+        titles = [f"step {r.step}: {r.text or r.value}, rejected by {label_title(r.reason.label)}" for r in rejections]
+        dot = to_dot(trees[0], "explanation") if args.unfold and len(trees) == 1 else folded_dot(folded, scene, titles)
         if args.png:
             _render_png(dot, args.png)
         return {"text": dot, "json": payload}
-    lines = [f"{scene_words(plan)}: " + (f"{len(plan.strategies)} feasible strategies" if plan.strategies
-                                         else f"impossible at step {', '.join(map(str, plan.impossible_steps)) or '?'}")]
     if not rejections:
         lines.append("no explanation: nothing was rejected" + (" for that step or value" if args.step or args.value else ""))
     shown: set = set()  # atoms already explained: later trees point back to them
-    for step in sorted({r.step for r in rejections}):
-        lines.append(f"\nstep {step} ({names.get(step, '')}):")
-        for r in (r for r in rejections if r.step == step):
-            label = reasoner.kb.label(r.reason.label)
-            lines.append(f"  {r.text or r.value} [{r.value}] is rejected by {r.reason.label}"
-                         + (f" ({label.location()})" if label else ""))
-            if label:
-                lines.append(f"      {label.text}")
-            lines.append(f"      because: {words(r.reason.detail)}")
-            lines.append("      derivation (down to descriptor and geometry facts):")
-            lines.extend("        " + line for line in derivation_text(trees[rejections.index(r)], seen=shown))
+    for r, tree, f in zip(rejections, trees, folded):
+        lines.append(f"\nstep {r.step} ({names.get(r.step, '')}): {r.text or r.value} [{r.value}], "
+                     f"rejected by {r.reason.label}:")
+        if args.unfold:
+            lines.extend("  " + line for line in derivation_text(tree, seen=shown))
+        else:
+            lines.extend(folded_lines(f, scene, "  ", shown))
     return {"text": "\n".join(lines), "json": payload}
+
+
+def _explain_atom(reasoner: Reasoner, args) -> dict:
+    """``--why ATOM`` / ``--why-not ATOM`` in the scene of the scene options (the world without them)."""
+    option, atom = ("--why", args.why) if args.why else ("--why-not", args.why_not)
+    given = {key: getattr(args, key) for key in ("object", "orientation", "support", "receiver") if getattr(args, key)}
+    if len(given) == 4:
+        scope = scene_from_args(reasoner, args).scope()
+    else:
+        scope = given
+    if len(given) == 4:
+        words = {k: v.replace("_", " ") for k, v in scope.items()}
+        where = f"the scene {words['object']}, {words['orientation']}, on the {words['support']}, to {words['receiver']}"
+    else:
+        where = ", ".join(f"{k} {v}" for k, v in scope.items()) or "the whole world"
+    explainer = SceneExplainer(reasoner, scope)
+    try:
+        matches = matching_atoms(atom, explainer.atoms)
+    except ValueError as error:
+        raise KBError(f"{option}: {error}") from None
+    if matches:
+        trees = [fold(explainer.why(m), reasoner.kb, explainer.why_not) for m in matches[:3]]
+        lines = [f"{atom} holds in {where}" + (f" ({len(matches)} atoms match; the first 3:)" if len(matches) > 3 else "")
+                 + (": why not does not apply; why:" if args.why_not else ":")]
+        shown: set = set()
+        for tree in trees:
+            lines.extend(folded_lines(tree, where, "  ", shown))
+        return {"text": "\n".join(lines), "json": {"atom": atom, "scope": scope, "holds": True, "matches": [str(m) for m in matches],
+                                                  "why": [folded_record(t, where) for t in trees]}}
+    absence = fold_absence(explainer.why_not(atom), reasoner.kb)
+    lines = [f"{atom} does not hold in {where}" + (": why does not apply; why not:" if args.why else ":")]
+    lines.extend(absence_lines(absence, "  "))
+    return {"text": "\n".join(lines), "json": {"atom": atom, "scope": scope, "holds": False, "matches": [],
+                                              "why_not": absence_record(absence)}}
 
 
 def _explain_strategy(reasoner: Reasoner, args) -> dict:
@@ -402,13 +441,38 @@ def _explain_strategy(reasoner: Reasoner, args) -> dict:
                         "rejected": [{"term": str(r.value), **reason_record(reasoner, r.reason)} for r in rejections]})
     for label, detail in check.clashes:
         lines.append(f"  across steps: {reason_text(reasoner, Reason(label_text(label), detail))}")
+    ranking = None
     if check.feasible:
         lines.append("  every step is allowed and the steps fit together")
+        ranking = _rank_against_first(reasoner, scene, check, args)
+        lines.append("  " + ranking["text"])
     elif not check.unknown and not check.clashes and not any(rs for *_, rs in check.steps):
         lines.append("  no explanation: no criterion rejects it, yet no strategy has these values")
     payload = {"scene": scene.scope(), "feasible": check.feasible, "steps": records,
-               "clashes": [reason_record(reasoner, Reason(label_text(l), d)) for l, d in check.clashes]}
+               "clashes": [reason_record(reasoner, Reason(label_text(l), d)) for l, d in check.clashes],
+               "ranking": {k: v for k, v in ranking.items() if k != "text"} if ranking else None}
     return {"text": "\n".join(lines), "json": payload}
+
+
+def _rank_against_first(reasoner: Reasoner, scene, check, args) -> dict:
+    """Where a feasible strategy ranks, and what puts it behind rank 1 (the first key, or the
+    networks' probability, that tells them apart)."""
+    store = open_store(args, reasoner)
+    try:
+        ranked = rank_plan(reasoner, plan_scene(reasoner, scene), store)
+    finally:
+        store.close()
+    meant = {number: {str(v) for v in values} for number, _, values, _ in check.steps}
+    mine = next((r for r in ranked if all(str(st.value) in meant[st.step] for st in r.strategy.steps)), None)
+    if mine is None:  # a variant the plan folds into another (kb/strategies/variants.lp)
+        return {"text": "it is a variant of a listed strategy: `manip plan` lists it under that one", "rank": None}
+    first = ranked[0]
+    record = {"rank": mine.rank, "of": len(ranked), "probability": _rounded(mine.probability),
+              "rank1": {"steps": [step_record(st) for st in first.strategy.steps], "probability": _rounded(first.probability)}}
+    if mine.rank == 1:
+        return {**record, "text": f"it is the rank-1 strategy of {len(ranked)}: {mine.reason}", "behind_rank1": None}
+    why = against(mine, first)
+    return {**record, "text": f"it ranks {mine.rank} of {len(ranked)}, {why}", "behind_rank1": why}
 
 
 def _render_png(dot: str, path) -> None:
@@ -416,5 +480,7 @@ def _render_png(dot: str, path) -> None:
     import subprocess
 
     if shutil.which("dot") is None:
-        raise KBError("--png needs Graphviz's `dot` program, which is not installed here; drop --png to get the DOT source")
+        raise KBError("--png needs Graphviz's `dot` program, which is not installed here: install the system package "
+                      "(apt-get install graphviz, dnf install graphviz, brew install graphviz), or drop --png to get "
+                      "the DOT source")
     subprocess.run(["dot", "-Tpng", "-o", str(path)], input=dot, text=True, check=True)
