@@ -18,8 +18,9 @@ from collections import Counter
 from dataclasses import dataclass, field, replace
 
 from .derivation import Absence, Derivation, absence_lines, absence_record, explain_absence, explain_atom, label_index
-from .kb import KnowledgeBase, display_path
+from .kb import KnowledgeBase
 from .presentation import Fold, label_title
+from .render import dot_escape, relative_location
 
 
 class SceneExplainer:
@@ -35,18 +36,20 @@ class SceneExplainer:
     ABSENCE_DEPTH = 4
 
     def __init__(self, reasoner, scope: dict | None = None):
-        from .answers import rejection_atoms
-
         self.reasoner = reasoner
-        answer = reasoner.solve(scope or {})
-        self.atoms = frozenset(answer.atoms)
-        self._rejections = rejection_atoms(answer) if answer.readable is None or ("rejected", 4) in answer.readable else {}
+        self.answer = reasoner.solve(scope or {})
+        self.atoms = frozenset(self.answer.atoms)
+        self._rejections: dict | None = None
         self.labels = label_index(reasoner.kb.labels)
         self.quantities = reasoner.kb.presentation.argument_quantities
         self._absences: dict[str, Absence] = {}
 
     def rejection(self, rejection) -> Derivation:
         """The derivation tree of a rejection: the rules and facts that made it hold."""
+        from .answers import rejection_atoms
+
+        if self._rejections is None:
+            self._rejections = rejection_atoms(self.answer)
         atom = self._rejections[(rejection.step, str(rejection.value), rejection.reason.label)]
         return self.why(atom)
 
@@ -199,7 +202,7 @@ def fold(tree: Derivation, kb: KnowledgeBase, why_not=None) -> FoldedTree:
                 children.append(visit(child))
         source = presentation.source(node.atom, kb) if node.kind == "fact" else None
         return FoldedNode(presentation.term_text(node.atom, node.quantities or None), node.kind, node.label,
-                          _relative(node.location), source, node.conditions, tuple(children), str(node.atom),
+                          relative_location(node.location), source, node.conditions, tuple(children), str(node.atom),
                           tuple(absence(text) for text in node.absent))
 
     root = visit(tree)
@@ -214,7 +217,7 @@ def fold_absence(absence: Absence, kb: KnowledgeBase) -> Absence:
         kept = [(text, atom) for text, atom in zip(attempt.held, attempt.held_atoms)
                 if atom is None or presentation.fold_of(atom) is None]
         attempts.append(replace(attempt, held=tuple(t for t, _ in kept), held_atoms=tuple(a for _, a in kept),
-                                location=_relative(attempt.location),
+                                location=relative_location(attempt.location),
                                 missing=fold_absence(attempt.missing, kb) if attempt.missing else None))
     return replace(absence, attempts=tuple(attempts), given=tuple(_given_text(text, kb) for text in absence.given))
 
@@ -277,8 +280,6 @@ def folded_dot(trees: list[FoldedTree], scene: str, titles: list[str] | None = N
     """Folded trees as one Graphviz digraph: a node per atom (shared between trees), each edge
     once; a title node above each tree (e.g. the rejection it explains), and each why-not as a
     dashed edge to the rule attempts that fail."""
-    from .render import dot_escape
-
     ids: dict[str, str] = {}
     lines = [f"digraph {graph_name} {{", "  rankdir=LR;", '  node [shape=box, fontname="Helvetica"];']
     edges: set[tuple[str, str]] = set()
@@ -335,13 +336,6 @@ def folded_dot(trees: list[FoldedTree], scene: str, titles: list[str] | None = N
         node_line("folded", [f"{g.says.format(scene=scene)}: {n} atoms folded" for g, n in folded.items()], "plaintext")
     lines.append("}")
     return "\n".join(lines)
-
-
-def _relative(location: str | None) -> str | None:
-    if not location:
-        return location
-    path, _, line = location.rpartition(":")
-    return f"{display_path(path)}:{line}"
 
 
 def _target_words(value) -> str:

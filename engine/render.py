@@ -47,7 +47,7 @@ def derivation_text(tree, indent: str = "", seen: set | None = None) -> list[str
     (``(see above)``), which keeps the scene's own derivation from repeating."""
     seen = set() if seen is None else seen
     if tree.kind == "rule":
-        where = " ".join(part for part in (tree.label, _relative(tree.location)) if part)
+        where = " ".join(part for part in (tree.label, relative_location(tree.location)) if part)
         head = f"{indent}{tree.atom}   [{where}]"
     else:
         head = f"{indent}{tree.atom}   ({'fact' if tree.kind == 'fact' else tree.kind})"
@@ -60,7 +60,7 @@ def derivation_text(tree, indent: str = "", seen: set | None = None) -> list[str
     return lines
 
 
-def _relative(location: str | None) -> str | None:
+def relative_location(location: str | None) -> str | None:
     """``file:line`` with the file relative to the working directory when it lies below it."""
     if not location:
         return location
