@@ -78,15 +78,17 @@ class RejectionLine:
     terms: tuple[str, ...]  # the value's terms this line stands for (several grasp targets)
     targets: tuple[str, ...]  # what tells those terms apart, in words (their grasp targets)
     label: str
-    title: str  # the label as the thesis words it: "Constraint 2", "Rule 6", or the label itself
+    title: str  # the label in a few words: "Constraint 2, may not rotate the object about an axis on its body"
     text: str | None  # the rule's annotation
     location: str | None  # its file:line
     detail: str  # the triggering values, in units
 
-    def line(self) -> str:
+    def line(self, titled: bool = True) -> str:
+        """``value (targets): label[, title] (file:line): triggering values``."""
         where = f" ({self.location})" if self.location else ""
         targets = f" ({', '.join(self.targets)})" if len(self.terms) > 1 else ""
-        return f"{self.value}{targets}: {self.title}{where}: {self.detail}"
+        label = self.title if titled else label_title(self.label)
+        return f"{self.value}{targets}: {label}{where}: {self.detail}"
 
     def record(self) -> dict:
         return {"step": self.step, "value": self.value, "terms": list(self.terms), "label": self.label,
@@ -108,15 +110,12 @@ class Summary:
         if self.impossible_steps:
             step = self.impossible_steps[0]
             lines = [f"{self.scene}: impossible: step {step} ({self.step_names.get(step, '')}) has no option left"]
-            for rejection in self.decisive:
-                lines.append(f"  {rejection.line()}")
-                if rejection.text:
-                    lines.append(f"      {rejection.text}")
+            lines.extend(f"  {rejection.line()}" for rejection in self.decisive)
         else:
             lines = [f"{self.scene}: {self.feasible} feasible strategies"]
         if self.others:
             lines.append("rejected at other steps:" if self.impossible_steps else "rejected:")
-            lines.extend(f"  step {r.step}: {r.line()}" for r in self.others)
+            lines.extend(f"  step {r.step}: {r.line(titled=False)}" for r in self.others)
         return lines
 
     def record(self) -> dict:
@@ -143,7 +142,7 @@ def _grouped(kb: KnowledgeBase, rejections: list) -> list[RejectionLine]:
     for (step, value, label, detail), members in groups.items():
         annotation = kb.label(label)
         lines.append(RejectionLine(step, value, tuple(str(r.value) for r in members),
-                                   tuple(_target_words(r.value) for r in members), label, label_title(label),
+                                   tuple(_target_words(r.value) for r in members), label, presentation.title(label),
                                    annotation.text if annotation else None,
                                    annotation.location() if annotation else None, detail))
     return sorted(lines, key=lambda line: line.step)

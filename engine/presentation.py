@@ -62,6 +62,12 @@ class Presentation:
     scaffolding: dict[Signature, Fold] = field(default_factory=dict)
     term_units: dict[str, Quantity] = field(default_factory=dict)
     facts: dict[Signature, FactSpec] = field(default_factory=dict)
+    titles: dict[str, str] = field(default_factory=dict)  # label -> a few words
+
+    def title(self, label: str) -> str:
+        """A label as a person reads it: ``Constraint 2, may not rotate the object about an axis on its body``."""
+        words = self.titles.get(label.replace(" ", ""))
+        return f"{label_title(label)}, {words}" if words else label_title(label)
 
     def fold_of(self, atom: clingo.Symbol) -> Fold | None:
         """The scaffolding group the atom belongs to, if any."""
@@ -186,6 +192,10 @@ def load_presentation(root: Path) -> Presentation:
         result.folds.append(fold)
         for position, text in enumerate(group["predicates"]):
             result.scaffolding[_parse_signature(validator, text, f"scaffolding[{index}].predicates[{position}]")] = fold
+    titles = data.get("titles") or {}
+    if not isinstance(titles, dict) or not all(isinstance(k, str) and isinstance(v, str) for k, v in titles.items()):
+        raise validator.fail("titles", "must map each label (e.g. constraint(2)) to a few words of text")
+    result.titles = {label.replace(" ", ""): words for label, words in titles.items()}
     terms = data["units"]["terms"]
     if not isinstance(terms, dict):
         raise validator.fail("units.terms", "must map each unit to a list of names")

@@ -400,6 +400,7 @@ PRESENTATION = {
         "says": Field("text", required=True),
         "predicates": Field("list", required=True, item=Field("text")),
     })),
+    "titles": Field("any"),
     "units": Field("mapping", required=True, schema={
         "terms": Field("any", required=True),
         "facts": Field("any", required=True),

@@ -23,14 +23,13 @@ def test_scenario_d_says_the_cause_first_in_at_most_15_lines(run):
     lines = out.splitlines()
     assert len(lines) <= 15, out
     assert lines[0].endswith("impossible: step 7 (IK release maneuver) has no option left")
-    # each of step 7's values next: value, label, the triggering values in inches, file:line
-    assert lines[1].startswith("  Hang: Constraint 2 (kb/constraints/table_3_3.lp:")
+    # each of step 7's values next, a line each: value, label in words, file:line, the triggering values in inches
+    assert lines[1].startswith("  Hang: Constraint 2, may not rotate the object about an axis on its body "
+                               "(kb/constraints/table_3_3.lp:")
     assert lines[1].endswith("needs regrasp; ring not over center of mass")
-    assert lines[2].strip().startswith("The manipulator agent may not rotate an object")
-    assert lines[3].startswith("  Open Fingers: criterion(xylo_lay_across) (kb/rules.lp:")
-    assert lines[3].endswith("largest horizontal dimension 14 in; needs 23 in")
-    first_other = next(i for i, line in enumerate(lines) if line.startswith("  step "))
-    assert first_other > 3 and lines[first_other].startswith("  step 3: Push and Collect")
+    assert lines[2].startswith("  Open Fingers: criterion(xylo_lay_across), L at least Xylo's arm gap plus a margin (kb/rules.lp:")
+    assert lines[2].endswith("largest horizontal dimension 14 in; needs 23 in")
+    assert lines[3] == "rejected at other steps:" and lines[4].startswith("  step 3: Push and Collect")
     assert "palm area 16.92 in²; grasped area 712 in²" in out
     assert not any(line.lstrip().startswith(SCAFFOLDING) for line in lines)
 
@@ -103,7 +102,8 @@ def test_why_not_through_two_levels_down_to_a_comparison(run):
     assert deeper["kind"] == "comparison" and deeper["label"] == "criterion(xylo_lay_across)"
     # and the same rejection, in the scene's summary (Figure 4-18a)
     code, out, _ = run("explain", *UPRIGHT_CYLINDER_TO_XYLO)
-    assert "  Open Fingers: criterion(xylo_lay_across) (kb/rules.lp:136): largest horizontal dimension 6 in; needs 23 in" in out
+    assert ("  Open Fingers: criterion(xylo_lay_across), L at least Xylo's arm gap plus a margin (kb/rules.lp:136): "
+            "largest horizontal dimension 6 in; needs 23 in") in out
 
 
 def test_why_not_of_a_user_rule_down_to_an_aggregate(run, tmp_path):
@@ -181,9 +181,13 @@ def test_the_dot_picture_is_folded_and_has_each_edge_once(run):
 
 def test_a_bad_presentation_file_names_the_file_and_field(run, kb_copy):
     presentation = kb_copy / "explain" / "presentation.yaml"
-    presentation.write_text(presentation.read_text().replace("desc_height/2: {units: [~, in]", "desc_height/2: {units: [in]"))
-    code, _, err = run("explain", "--kb", kb_copy, *SCENARIO_D)
-    assert code == 2 and "presentation.yaml" in err and "units.facts.desc_height/2.units" in err and "Traceback" not in err
+    text = presentation.read_text()
+    for bad, field in ((text.replace("desc_height/2: {units: [~, in]", "desc_height/2: {units: [in]"), "units.facts.desc_height/2.units"),
+                       (text.replace("  - name: scene", "  - name: Scene"), "scaffolding[0].name"),
+                       (text.replace("titles:\n", "titles: [constraint(2)]\nunused:\n"), "unknown field")):
+        presentation.write_text(bad)
+        code, _, err = run("explain", "--kb", kb_copy, *SCENARIO_D)
+        assert code == 2 and "presentation.yaml" in err and field in err and "Traceback" not in err, err
 
 
 def test_quantities_follow_the_arithmetic_of_thousandths():

@@ -176,7 +176,8 @@ def test_explain_cli(run):
     args = ["explain", "--object", "box_with_handles", "--support", "hang", "--orientation", "flat", "--receiver", "xylo"]
     code, out, err = run(*args, "--step", "7")
     assert code == 0, err
-    assert "Constraint 2 (kb/constraints/table_3_3.lp:" in out and "criterion(xylo_lay_across)" in out
+    assert "Constraint 2, may not rotate the object about an axis on its body (kb/constraints/table_3_3.lp:" in out
+    assert "criterion(xylo_lay_across)" in out
     assert "largest horizontal dimension 14 in; needs 23 in" in out
     code, out, _ = run(*args, "--format", "json")
     payload = json.loads(out)

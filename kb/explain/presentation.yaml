@@ -19,6 +19,37 @@ scaffolding:
     predicates: [candidate/2, valid/2, grasp_maneuver/4, release_maneuver/2, obs_maneuver/1, obs_kind/2,
                  obs_hands/2, obs_grasp_style/2, obs_direction/2, obs_requires/2, obs_order/2]
 
+# Labels in a few words, as the thesis words them (Table 3.3) or as their rule says: what the
+# summary of `manip explain` prints after the label, one line per rejected value. The rule's
+# whole wording is its `%@` annotation (--full, --json). A label without a title here is
+# shown alone.
+titles:
+  constraint(1): may translate the object in any direction
+  constraint(2): may not rotate the object about an axis on its body
+  constraint(3): may not touch the supports to aid manipulation
+  constraint(4): no configuration that is dynamically unstable
+  constraint(5): a handle left free for a human receiver
+  criterion(xylo_lay_across): L at least Xylo's arm gap plus a margin
+  criterion(xylo_arm_gap): shorter than the arm gap plus a margin, it falls between the arms
+  criterion(xylo_ring): a ring feature loops over an end effector
+  criterion(grasp_capacity): one hand only when the palm covers more than 0.84 of the grasped area
+  criterion(push_needs_a_surface): push and collect needs a surface support
+  criterion(retract_direction): retract up off a surface, down off a hanging support
+  criterion(receiver_approach): the receiver is approached as it says
+  criterion(approach_equivalence): any direction, where every side looks the same
+  criterion(extension_direction): extend forward to a surface, also upward to a hung object
+  criterion(reach): at least 31 % of the object's height inside H
+  criterion(grasp_height): the whole hand inside H at the object's mid-height
+  criterion(lift_room): the hands must rise inside H to lift it
+  criterion(press_height): faces tall enough to press
+  criterion(press_opposite_contacts): the hands meet opposite contacts within the friction cone
+  criterion(same_hands): the same hands throughout
+  criterion(grasp_follows_approach): press the faces the approach presents
+  criterion(hang_needs_a_free_ring): hanging needs a ring the hands leave free
+  criterion(receptacle_clearance): carried over the receptacle's rim inside H
+  social(front_approach): robots approach humans from the front
+  social(japan_gift_two_hands): a gift is handed over with both hands
+
 # Measures: facts reach clingo as integers in thousandths of these units (docs/kb-authoring.md);
 # a person sees them divided back, with the unit. A unit is written in, in², in³, °, °C, lb,
 # or 1 (a ratio, no unit shown); products and quotients of them are worked out
