@@ -43,12 +43,40 @@ def _cluster(parser: argparse.ArgumentParser) -> None:
                              "(e.g. tcp://head:8786; --workers is then the cluster's own): docs/scaling.md")
 
 
+def finite_number(text: str) -> float:
+    """A float option's value: a finite number (``nan`` and ``inf`` are refused)."""
+    import math
+
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"must be a finite number, got {text!r}")
+    return value
+
+
+def _version() -> str:
+    """The installed distribution's version (a source checkout without metadata: the pyproject's)."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("manip")
+    except PackageNotFoundError:
+        import re
+
+        pyproject = Path(__file__).resolve().parents[1] / "pyproject.toml"
+        found = re.search(r'^version = "([^"]+)"', pyproject.read_text(), re.M) if pyproject.is_file() else None
+        return f"{found[1]} (source)" if found else "unknown"
+
+
 def get_parser() -> argparse.ArgumentParser:
     """The argument parser of ``manip``."""
     parser = argparse.ArgumentParser(
         prog="manip",
         description="Physics-, social- and capability-based reasoning for robotic manipulation.",
     )
+    parser.add_argument("--version", action="version", version=f"manip {_version()}")
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     scenes = commands.add_parser("scenes", help="derive a scene catalogue (Appendices A and E)")
@@ -169,7 +197,7 @@ def get_parser() -> argparse.ArgumentParser:
     evaluate.add_argument("--scenes", metavar="IDS", help="only these catalogue ids, e.g. 4,10,31")
     evaluate.add_argument("--seed", type=int, default=0, help="seed of the draw and of the perception noise (default: 0)")
     evaluate.add_argument("--no-noise", action="store_true", help="perception noise off (every failure is then the strategy's)")
-    evaluate.add_argument("--noise-scale", type=float, default=1.0, metavar="X",
+    evaluate.add_argument("--noise-scale", type=finite_number, default=1.0, metavar="X",
                           help="perception noise X times kb/sim/physics.yaml's (default: 1)")
     evaluate.add_argument("--out", type=Path, default=Path("report"), metavar="DIR",
                           help="where the report goes, and the run's state for --resume (default: ./report)")
@@ -217,7 +245,7 @@ def get_parser() -> argparse.ArgumentParser:
     intake.add_argument("--name", help="the object's name (default: from the file name)")
     intake.add_argument("--units", help="the mesh's unit: m, cm, mm, in or ft (.obj, .stl and .ply have none; "
                                         "URDF and glTF are metres)")
-    intake.add_argument("--scale", type=float, help="inches per mesh unit, times --units if both are given")
+    intake.add_argument("--scale", type=finite_number, help="inches per mesh unit, times --units if both are given")
     intake.add_argument("--material", help="the material of every part (kb/sim/physics.yaml materials); a mesh cannot tell")
     intake.add_argument("--flexible", action="append", default=[], metavar="PART",
                         help="a part (or role) that is flexible (repeatable); a mesh cannot tell, so all are rigid otherwise")

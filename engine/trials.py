@@ -21,6 +21,7 @@ import sqlite3
 from contextlib import contextmanager
 from dataclasses import dataclass
 from datetime import datetime, timezone
+from functools import lru_cache
 from pathlib import Path
 from typing import Callable, Iterable, Iterator
 
@@ -116,6 +117,19 @@ class Attempt:
     detail: dict
 
 
+@lru_cache(maxsize=1)
+def _expected_columns() -> dict[str, list[str]]:
+    """Each table's columns as this version's schema creates them."""
+    db = sqlite3.connect(":memory:")
+    try:
+        for statement in (_SCHEMA + _SCHEMA_2).split(";"):
+            if statement.strip():
+                db.execute(statement)
+        return {table: [row[1] for row in db.execute(f"PRAGMA table_info({table})")] for table in sorted(_TABLES)}
+    finally:
+        db.close()
+
+
 def default_path() -> Path:
     """``$MANIP_DATA_DIR``, else ``$XDG_DATA_HOME/manip``, else ``~/.local/share/manip``."""
     base = os.environ.get("MANIP_DATA_DIR") or (
@@ -131,10 +145,21 @@ class TrialStore:
         that creates it, so it is never seen half made."""
         self.path = Path(path or default_path())
         self.created = False
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._db = sqlite3.connect(self.path, isolation_level=None, timeout=30)
-        self._db.execute("PRAGMA busy_timeout = 30000")
-        self._open(seed)
+        self._db = None
+        try:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            self._db = sqlite3.connect(self.path, isolation_level=None, timeout=30)
+            self._db.execute("PRAGMA busy_timeout = 30000")
+            self._open(seed)
+        except (sqlite3.Error, OSError) as error:  # a text file, a folder, a truncated or unwritable file
+            if self._db is not None:
+                self._db.close()
+            if isinstance(error, (FileExistsError, NotADirectoryError)):
+                reason = f"{next(p for p in self.path.parents if p.exists())} is not a folder"
+            else:
+                reason = error.strerror if isinstance(error, OSError) and error.strerror else str(error)
+            raise KBError(f"{self.path}: not a trial catalogue this manip can open ({reason}); it is left as it is: "
+                          "name another --db, or move it away to start a new catalogue") from None
 
     def _open(self, seed) -> None:
         version, tables = self._schema()
@@ -158,6 +183,12 @@ class TrialStore:
             kind = "a newer" if version > SCHEMA_VERSION else "an unknown"
             raise KBError(f"{self.path}: {kind} database schema (version {version}, tables {', '.join(sorted(tables)) or 'none'}); "
                           f"this manip reads version {SCHEMA_VERSION}: refused, the file is left as it is")
+        for table, columns in _expected_columns().items():
+            found = [row[1] for row in self._db.execute(f"PRAGMA table_info({table})")]
+            if found != columns:
+                self._db.close()
+                raise KBError(f"{self.path}: its table {table} has the columns {', '.join(found)}, where this manip "
+                              f"expects {', '.join(columns)}: refused, the file is left as it is")
         self._db.execute("PRAGMA journal_mode = WAL")
         self._db.execute("PRAGMA foreign_keys = ON")
 
@@ -177,14 +208,25 @@ class TrialStore:
 
     @contextmanager
     def transaction(self) -> Iterator[sqlite3.Connection]:
-        """One write transaction: all of it lands, or none of it."""
-        self._db.execute("BEGIN IMMEDIATE")
+        """One write transaction: all of it lands, or none of it. A file SQLite cannot write
+        (read-only, a full disk) is bad input naming the file, nothing written."""
+        try:
+            self._db.execute("BEGIN IMMEDIATE")
+        except sqlite3.OperationalError as error:
+            raise KBError(f"{self.path}: cannot write the trial catalogue ({error}); nothing was written") from None
         try:
             yield self._db
+        except sqlite3.OperationalError as error:
+            self._db.execute("ROLLBACK")
+            raise KBError(f"{self.path}: cannot write the trial catalogue ({error}); nothing was written") from None
         except BaseException:
             self._db.execute("ROLLBACK")
             raise
-        self._db.execute("COMMIT")
+        try:
+            self._db.execute("COMMIT")
+        except sqlite3.OperationalError as error:
+            self._db.execute("ROLLBACK")
+            raise KBError(f"{self.path}: cannot write the trial catalogue ({error}); nothing was written") from None
 
     def _strategy_id(self, db: sqlite3.Connection, trial: Trial) -> int:
         scene = trial.scene.where()

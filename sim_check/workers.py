@@ -97,10 +97,16 @@ class Workers:
     def here(self) -> bool:
         return self.loader is None or (self.address is None and self.count <= 1)
 
+    @property
+    def processes(self) -> int:
+        """How many worker processes run: a local cluster has one per core at most (an existing
+        cluster's own count is its own)."""
+        return self.count if self.address else min(self.count, os.cpu_count() or 1)
+
     def describe(self) -> str:
         if self.here:
             return "in this process"
-        return f"on the Dask cluster at {self.address}" if self.address else f"on a local Dask cluster of {self.count} processes"
+        return f"on the Dask cluster at {self.address}" if self.address else f"on a local Dask cluster of {self.processes} processes"
 
 
 #: Everything in this process.
@@ -187,7 +193,7 @@ class Pool:
                 _reachable(self.workers.address)
                 self._client = Client(self.workers.address, timeout=CONNECT_TIMEOUT, set_as_default=False)
             else:
-                self._cluster = _local_cluster(LocalCluster, min(self.workers.count, os.cpu_count() or 1))
+                self._cluster = _local_cluster(LocalCluster, self.workers.processes)
                 self._client = Client(self._cluster, set_as_default=False)
         return self._client
 

@@ -159,6 +159,46 @@ def test_a_newer_or_unknown_schema_is_refused_and_not_altered(tmp_path, run):
         TrialStore(unknown)
 
 
+def test_a_file_that_is_no_catalogue_is_refused_by_name_and_left_as_it_is(tmp_path, run):
+    """A text file, a folder, a truncated catalogue, a path below a file, a version-2 file whose
+    tables have other columns: one message naming the file, status 2, the file unchanged."""
+    text = tmp_path / "notes.txt"
+    text.write_text("not a database\n")
+    good = tmp_path / "good.sqlite3"
+    TrialStore(good).close()
+    truncated = tmp_path / "truncated.sqlite3"
+    truncated.write_bytes(good.read_bytes()[:3000])
+    other_columns = tmp_path / "other_columns.sqlite3"
+    connection = sqlite3.connect(other_columns)
+    for table in ("scenes", "strategies", "trials", "runs", "attempts"):
+        connection.execute(f"CREATE TABLE {table} (name TEXT)")
+    connection.execute("PRAGMA user_version = 2")
+    connection.close()
+    cases = [(text, "file is not a database"), (tmp_path, "unable to open database file"),
+             (truncated, "malformed"), (text / "trials.sqlite3", "notes.txt is not a folder"),
+             (other_columns, "its table attempts has the columns name, where this manip expects")]
+    for path, why in cases:
+        before = path.read_bytes() if path.is_file() else None
+        code, out, err = run("trials", "count", "--db", path)
+        assert code == 2 and str(path) in err and why in err and "Traceback" not in err, err
+        assert (path.read_bytes() if path.is_file() else None) == before
+    scene = ["--object", "box", "--orientation", "flat", "--support", "table", "--receiver", "human"]
+    code, _, err = run("plan", *scene, "--db", text)
+    assert code == 2 and "not a trial catalogue this manip can open" in err
+
+
+@pytest.mark.skipif(hasattr(__import__("os"), "geteuid") and __import__("os").geteuid() == 0,
+                    reason="root writes read-only files: the read-only catalogue cannot be made here")
+def test_a_read_only_catalogue_is_refused_by_name_when_written(tmp_path, run):
+    path = tmp_path / "ro.sqlite3"
+    TrialStore(path).close()
+    path.chmod(0o444)
+    before = path.read_bytes()
+    code, _, err = run("trials", "import", ROOT / "kb" / "training" / "appendix_a_trials.csv", "--db", path)
+    assert code == 2 and str(path) in err and "Traceback" not in err
+    assert path.read_bytes() == before
+
+
 def test_a_version_1_catalogue_is_migrated_and_keeps_its_trials(tmp_path):
     from engine import trials as module
 

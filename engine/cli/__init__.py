@@ -44,13 +44,35 @@ def main(argv: list[str] | None = None) -> int:
     return _print(output, args)
 
 
+#: The exit status of a command whose reader closed the pipe (``manip plan --json | head``): as
+#: a process ended by SIGPIPE, 128 + 13, and no message.
+CLOSED_PIPE = 141
+
+
 def _print(output: dict, args) -> int:
-    if args.json or getattr(args, "format", None) == "json":
-        json.dump(output["json"], sys.stdout, indent=2)
-        sys.stdout.write("\n")
-    else:
-        sys.stdout.write(output["text"].rstrip("\n") + "\n")
+    try:
+        if args.json or getattr(args, "format", None) == "json":
+            json.dump(output["json"], sys.stdout, indent=2)
+            sys.stdout.write("\n")
+        else:
+            sys.stdout.write(output["text"].rstrip("\n") + "\n")
+        sys.stdout.flush()
+    except BrokenPipeError:
+        _quiet_stdout()
+        return CLOSED_PIPE
     return output.get("status", 0)  # e.g. simcheck: 1 when physics disagrees with the reasoner
+
+
+def _quiet_stdout() -> None:
+    """After a closed pipe, point standard output at /dev/null so the interpreter's own flush
+    at exit does not raise again."""
+    import os
+
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):  # not a real file descriptor (tests capture stdout)
+        pass
 
 
 COMMANDS = {"scenes": cmd_scenes, "repertoire": cmd_repertoire, "affordances": cmd_affordances, "query": cmd_query,

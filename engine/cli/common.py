@@ -3,6 +3,8 @@ the trial catalogue of ``--db``."""
 
 from __future__ import annotations
 
+import sys
+
 from ..answers import Reason
 from ..errors import KBError
 from ..kb import kb_root
@@ -45,7 +47,11 @@ def workers_from_args(args, loader, count: int):
 
     if count < 1:
         raise KBError(f"--workers must be at least 1, got {count}")
-    return Workers(count, loader, args.cluster)
+    workers = Workers(count, loader, args.cluster)
+    if workers.processes < count:  # a local cluster runs one process per core at most
+        print(f"manip: --workers {count}: this machine has {workers.processes} cores, so {workers.processes} "
+              "worker processes run", file=sys.stderr)
+    return workers
 
 
 def scene_from_args(reasoner: Reasoner, args) -> Scene:

@@ -342,7 +342,7 @@ def _explore_pick_ups(reasoner: Reasoner, args, ids, workers) -> tuple[dict, lis
         counts["physics_S"][str(r.label.score)] += 1
     record = {"trials": len(results), "unstable": len(results) - len(labelled),
               "scenes": len({r.plan.scene_id for r in results}), "by_score": by_score, "agree_with_label_rules": agree,
-              "by_step": by_step, "by_label_rule": by_rule, "workers": workers.count, "cluster": workers.address, "seed": args.seed,
+              "by_step": by_step, "by_label_rule": by_rule, "workers": workers.processes, "cluster": workers.address, "seed": args.seed,
               "simulated_seconds": round(simulated, 1), "simulation_wall_seconds": round(wall, 1),
               "results": [{"scene": r.plan.scene_id, "step": r.plan.step, "value": str(r.plan.value), "trial": r.plan.number,
                            "steps": [str(v) for v in r.plan.steps], "score": r.label.score, "label_rules": r.plan.authored,
@@ -488,7 +488,7 @@ def cmd_evaluate(reasoner: Reasoner, args) -> dict:
                  f"(`manip trials reset --db {store.path}` restores the shipped training data)")
     record["files"] = [str(p) for p in paths]
     record["db"] = str(store.path)
-    record["timing"] = {"scenes_run": len(remaining), "workers": args.workers, "cluster": args.cluster, "scenes_wall_seconds": round(scenes_seconds, 2)}
+    record["timing"] = {"scenes_run": len(remaining), "workers": workers.processes, "cluster": args.cluster, "scenes_wall_seconds": round(scenes_seconds, 2)}
     return {"text": "\n".join(lines), "json": record}
 
 

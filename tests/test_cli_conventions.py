@@ -1,0 +1,44 @@
+"""Conventions users expect of a command line (issue 16 item 7): --version, a closed pipe."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_version(run):
+    code, out, _ = run("--version")
+    assert code == 0 and out.startswith("manip 0.") and out.strip() != "manip unknown"
+
+
+def test_a_closed_pipe_ends_quietly_with_the_sigpipe_status(cache_dir):
+    """`manip ... --json | head -c 10`: the reader goes away after 10 bytes of a 100 KB answer."""
+    process = subprocess.Popen([sys.executable, "-m", "engine", "scenes", "--set", "training", "--explain", "--json"],
+                               cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    assert process.stdout.read(10).startswith(b"{")
+    process.stdout.close()
+    err = process.stderr.read().decode()
+    assert process.wait(timeout=120) == 141, err
+    assert "Traceback" not in err and "BrokenPipe" not in err and "Exception ignored" not in err, err
+
+
+def test_numbers_that_are_not_finite_are_refused_by_option(run):
+    code, _, err = run("evaluate", "--noise-scale", "nan")
+    assert code == 2 and "argument --noise-scale: must be a finite number, got 'nan'" in err
+    code, _, err = run("intake", "mesh.obj", "--scale", "inf")
+    assert code == 2 and "argument --scale: must be a finite number, got 'inf'" in err
+
+
+def test_more_workers_than_cores_run_as_many_as_there_are_cores_and_say_so(capsys):
+    import argparse
+    import os
+
+    from engine.cli.common import workers_from_args
+
+    workers = workers_from_args(argparse.Namespace(cluster=None), None, 1000)
+    cores = os.cpu_count() or 1
+    assert workers.processes == cores and f"--workers 1000: this machine has {cores} cores" in capsys.readouterr().err
+    assert workers_from_args(argparse.Namespace(cluster="tcp://head:8786"), None, 1000).processes == 1000
