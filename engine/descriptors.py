@@ -19,9 +19,30 @@ from .errors import KBError
 from .schema import SCHEMAS, Validator, check_part
 
 try:  # the C loader is several times faster; PyYAML falls back to Python where it is absent
-    from yaml import CSafeLoader as _Loader
+    from yaml import CSafeLoader as _FastLoader
 except ImportError:  # pragma: no cover
-    from yaml import SafeLoader as _Loader
+    from yaml import SafeLoader as _FastLoader
+
+
+class _Loader(_FastLoader):
+    """The safe loader, refusing a key written twice in one mapping (YAML would keep the last)."""
+
+    def construct_mapping(self, node, deep=False):
+        if isinstance(node, yaml.MappingNode):
+            first: dict = {}
+            for key_node, _ in node.value:
+                if key_node.tag == "tag:yaml.org,2002:merge":
+                    continue  # merged keys may be overridden: that is what a merge is for
+                key = self.construct_object(key_node, deep=True)
+                try:
+                    if key in first:
+                        raise yaml.constructor.ConstructorError(
+                            None, None, f"the key {key!r} is written twice (first on line {first[key]})",
+                            key_node.start_mark)
+                    first[key] = key_node.start_mark.line + 1
+                except TypeError:  # an unhashable key: the constructor says so below
+                    pass
+        return super().construct_mapping(node, deep)
 
 
 @dataclass(frozen=True)

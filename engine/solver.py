@@ -95,6 +95,7 @@ def parse_programs(files: list[Path], allow_scripts: bool = False) -> list:
     for path in files:
         if not path.is_file():
             raise KBError(f"{path}: no such rule file")
+        _check_utf8(path)  # clingo's logger cannot pass on a message holding bytes that are not UTF-8
         try:
             with interrupts_held():
                 clingo.ast.parse_files([str(path)], add, logger=messages, message_limit=100)
@@ -103,6 +104,17 @@ def parse_programs(files: list[Path], allow_scripts: bool = False) -> list:
         if scripts:
             raise KBError(f"{scripts[0]}: a #script block runs code; it is refused unless --allow-scripts is given")
     return statements
+
+
+def _check_utf8(path: Path) -> None:
+    """A rule file must be UTF-8 text: else ``file:line:column`` of the first bad byte."""
+    data = path.read_bytes()
+    try:
+        data.decode("utf-8")
+    except UnicodeDecodeError as error:
+        line = data.count(b"\n", 0, error.start) + 1
+        column = error.start - (data.rfind(b"\n", 0, error.start) + 1) + 1
+        raise KBError(f"{path}:{line}:{column}: not UTF-8 text (byte 0x{data[error.start]:02x})") from None
 
 
 Signature = tuple[str, int]

@@ -58,3 +58,11 @@ def test_broken_rule_files_are_refused_cleanly(run, tmp_path, text):
     code, out, err = run("query", "object(O)", "--rules", rule)
     assert code == 2 and "Traceback" not in err
     assert str(rule) in err or "missing.lp" in err
+
+
+def test_a_rule_file_that_is_not_utf8_names_the_line_and_column(run, tmp_path):
+    """clingo cannot report a token holding such a byte (its logger aborts): refused before parsing."""
+    rule = tmp_path / "latin1.lp"
+    rule.write_bytes(b"p(1).\nq(\xff) :- p(1).\n")
+    code, out, err = run("query", "p(X)", "--rules", rule)
+    assert code == 2 and f"{rule}:2:3: not UTF-8 text (byte 0xff)" in err and "Traceback" not in err

@@ -57,6 +57,9 @@ BAD_EDITS = [
      ["pilot_study.yaml", "alternative", "unknown maneuver 'bimanual_power_grip'"]),
     ("parameters.yaml", "tilt_degrees: 5 ", "tilt_degrees: -5 ",
      ["parameters.yaml", "geometry.tilt_degrees", "greater than zero"]),
+    # a key written twice: YAML would keep the last without a word
+    ("descriptors/agents/nexi.yaml", "arms: 2", "arms: 2\narms: 3",
+     ["nexi.yaml:", "the key 'arms' is written twice (first on line"]),
 ]
 
 
