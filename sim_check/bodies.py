@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from engine.errors import KBError
 from engine.geometry import build_part_mesh, orientation_matrix, orientations_of
 
 from ._pybullet import pb
@@ -76,6 +77,7 @@ class ObjectModel:
     name: str
     pieces: list[Piece]
     ropes: list[Rope]
+    source: str = ""  # the descriptor file it was built from, for messages
 
     def points(self) -> np.ndarray:
         """Every vertex, rope ends included (inches, object frame)."""
@@ -114,7 +116,7 @@ def object_model(entry, orientation: str, geometry_params: dict) -> ObjectModel:
             pieces.extend(Piece(part["name"], material, chunk, part.get("role")) for chunk in _torus_segments(vertices, center, axis))
         else:
             pieces.append(Piece(part["name"], material, vertices, part.get("role")))
-    return ObjectModel(entry.name, pieces, ropes)
+    return ObjectModel(entry.name, pieces, ropes, str(entry.path))
 
 
 def turned(model: ObjectModel, degrees: float) -> ObjectModel:
@@ -122,7 +124,8 @@ def turned(model: ObjectModel, degrees: float) -> ObjectModel:
     angle = math.radians(degrees)
     rotation = np.array([[math.cos(angle), -math.sin(angle), 0], [math.sin(angle), math.cos(angle), 0], [0, 0, 1]])
     return ObjectModel(model.name, [Piece(p.part, p.material, p.vertices @ rotation.T, p.role) for p in model.pieces],
-                       [Rope(r.part, rotation @ r.start, rotation @ r.end, r.radius, r.material) for r in model.ropes])
+                       [Rope(r.part, rotation @ r.start, rotation @ r.end, r.radius, r.material) for r in model.ropes],
+                       model.source)
 
 
 def _unit(vector) -> np.ndarray:
@@ -174,6 +177,7 @@ class BuiltObject:
 
 def build_object(client: int, model: ObjectModel, origin_in: np.ndarray, materials: dict, rope_link_length: float) -> BuiltObject:
     """Create the object with its object-frame origin at ``origin_in`` (inches, world)."""
+    check_materials(model, materials)
     clusters = _rigid_clusters(model)
     bodies, pieces = [], {}
     for cluster in clusters:
@@ -212,7 +216,18 @@ def _rigid_clusters(model: ObjectModel) -> list[list[Piece]]:
 
 
 def _material(materials: dict, name: str) -> dict:
-    return materials.get(name) or materials["foam"]
+    return materials[name]
+
+
+def check_materials(model: ObjectModel, materials: dict) -> None:
+    """Every part's material must be one kb/sim/physics.yaml gives numbers for: the simulation
+    does not guess a density or a friction (a wooden handle built as foam flies off)."""
+    for part, material in [(p.part, p.material) for p in model.pieces] + [(r.part, r.material) for r in model.ropes]:
+        if material not in materials:
+            known = ", ".join(sorted(m for m in materials if m not in ("support", "hand")))
+            raise KBError(f"{model.source or 'descriptor'}: object '{model.name}', part '{part}', field 'material': "
+                          f"the simulation has no numbers for {material!r} (kb/sim/physics.yaml materials: {known}); "
+                          "add it there with its density and friction, or name one of those")
 
 
 def _multibody(client: int, pieces: list[Piece], origin_in: np.ndarray, materials: dict) -> int:

@@ -138,3 +138,16 @@ def test_json_output_stays_parseable_despite_pybullets_banner(cache_dir, data_di
                            "--cache-dir", str(cache_dir)], cwd=ROOT, capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
     assert {c["object"] for c in json.loads(done.stdout)} == {"half_cylinder"}
+
+
+def test_a_material_physics_has_no_numbers_for_is_refused_by_its_descriptor_field(run, tmp_path):
+    """A wooden broom handle built as foam would fly off: the simulation refuses to guess."""
+    path = tmp_path / "broom_handle.yaml"
+    path.write_text("kind: object\nname: broom_handle\nlabel: broom handle\nset: intake\nparts:\n"
+                    "- {name: body, shape: cylinder, radius: 0.6, length: 20, axis: [1, 0, 0], material: wood}\n"
+                    "properties: {is_rigid: true, is_flexible: false, is_solid: true, has_handles: false}\n")
+    code, _, err = run("simcheck", "--descriptors", path, "--object", "broom_handle", "--orientation", "flat",
+                       "--support", "table", "--receiver", "bin", "--db", tmp_path / "trials.sqlite3")
+    assert code == 2 and "Traceback" not in err
+    assert (f"{path}: object 'broom_handle', part 'body', field 'material': the simulation has no numbers for 'wood'"
+            in err.replace(str(path.resolve()), str(path)))
