@@ -16,10 +16,13 @@ from typing import Iterable, Iterator
 import clingo
 
 from .descriptors import Descriptors, Entry
+from .errors import KBError
 from .schema import NAME_PATTERN
 
 #: Facts are integers in thousandths of the knowledge base's units.
 SCALE = 1000
+#: clingo's integers are 32-bit: no measure in thousandths may pass this (2,147,483 of its unit).
+MAX_NUMBER = 2**31 - 1
 
 
 @dataclass(frozen=True)
@@ -199,7 +202,18 @@ def world_facts(descriptors: Descriptors) -> Iterator[Fact]:
 # --- geometry ---------------------------------------------------------------------------
 
 def geometry_facts(metrics: dict) -> Iterator[Fact]:
-    """The ``geom_`` facts of one object's metrics (see engine.geometry for their meaning)."""
+    """The ``geom_`` facts of one object's metrics (see engine.geometry for their meaning);
+    :class:`~engine.errors.KBError` if one is beyond what clingo's integers hold."""
+    for built in _geometry_facts(metrics):
+        for value in built.args:
+            if isinstance(value, int) and not isinstance(value, bool) and abs(value) > MAX_NUMBER:
+                raise KBError(f"object '{metrics['object']}': its {built.predicate.removeprefix('geom_')}, "
+                              f"{value / SCALE:,.0f}, is beyond the {MAX_NUMBER / SCALE:,.0f} that clingo's 32-bit "
+                              "integers hold in thousandths of its unit: the object is too large for the knowledge base")
+        yield built
+
+
+def _geometry_facts(metrics: dict) -> Iterator[Fact]:
     name = metrics["object"]
     yield fact("geom_volume", name, milli(metrics["volume"]))
     yield fact("geom_surface_area", name, milli(metrics["surface_area"]))

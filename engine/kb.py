@@ -74,7 +74,10 @@ class KnowledgeBase:
     def object_facts(self, name: str) -> list[F.Fact]:
         """What one object's descriptor says and its geometry."""
         entry = self.descriptors.by_name(name)
-        return [*F.object_facts(entry), *F.geometry_facts(self.metrics[name])]
+        try:
+            return [*F.object_facts(entry), *F.geometry_facts(self.metrics[name])]
+        except KBError as error:
+            raise KBError(f"{entry.path}: {error}") from None
 
     def label(self, term: str) -> Label | None:
         """The annotation of a rule label such as ``constraint(4)``, if one exists."""

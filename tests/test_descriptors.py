@@ -124,3 +124,13 @@ def test_a_mesh_file_that_is_not_a_mesh_is_one_message(run, tmp_path):
     code, out, err = run("scenes", "--descriptors", thing)
     assert code == 2 and out == "" and "Traceback" not in err
     assert "thing.yaml: object 'thing', field 'parts': cannot compute its geometry" in err
+
+
+def test_an_object_too_large_for_clingos_integers_is_refused_with_the_limit(run, tmp_path):
+    """A 130 in cube's volume, 2,197,000 in^3, is 2.2e9 in thousandths: beyond 2^31 - 1."""
+    path = tmp_path / "huge_cube.yaml"
+    path.write_text("kind: object\nname: huge_cube\nlabel: huge cube\nset: intake\nparts:\n"
+                    "- {name: body, shape: box, size: [130, 130, 130], material: cardboard}\n")
+    code, out, err = run("affordances", "huge_cube", "--descriptors", path)
+    assert code == 2 and "Traceback" not in err
+    assert f"{path}: object 'huge_cube': its volume, 2,197,000, is beyond the 2,147,484" in err
