@@ -92,6 +92,10 @@ def parse_programs(files: list[Path], allow_scripts: bool = False) -> list:
             return
         statements.append(statement)
 
+    if allow_scripts:  # the clingo wheel ships Python scripting switched off: --allow-scripts switches it on
+        from clingo.script import enable_python
+
+        enable_python()
     for path in files:
         if not path.is_file():
             raise KBError(f"{path}: no such rule file")

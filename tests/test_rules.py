@@ -34,15 +34,19 @@ def test_errors_in_a_rule_file_are_located(run, tmp_path, text, location, words)
     assert f"{bad}:{location}:" in err and words in err
 
 
-def test_script_blocks_are_refused_unless_allowed(run, tmp_path):
+def test_script_blocks_are_refused_unless_allowed_and_then_run(run, tmp_path):
+    marker = tmp_path / "ran.txt"
     script = tmp_path / "script.lp"
-    script.write_text("% runs code\n#script (python)\nimport os\n#end.\nok.\n")
-    code, _, err = run("query", "ok", "--rules", script)
+    script.write_text("% runs code\n#script (python)\nimport clingo\ndef mark(path):\n"
+                      "    open(path.string, 'w').write('ran')\n    return clingo.Number(1)\n#end.\n"
+                      f"ok(@mark(\"{marker}\")).\n")
+    code, _, err = run("query", "ok(X)", "--rules", script)
     assert code == 2
     assert f"{script}:2:1:" in err and "--allow-scripts" in err
-    code, out, err = run("query", "ok", "--rules", script, "--allow-scripts")
-    # with the flag the block reaches clingo, which runs it where it has Python support
-    assert "refused unless --allow-scripts" not in err
+    assert not marker.exists()  # refused before anything ran
+    code, out, err = run("query", "ok(X)", "--rules", script, "--allow-scripts")
+    assert code == 0, err
+    assert "ok(1)" in out and marker.read_text() == "ran"
 
 
 def test_a_new_rule_file_changes_a_query(run, tmp_path):
