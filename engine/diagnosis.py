@@ -119,3 +119,29 @@ def unsatisfiable_error(sites: list[RuleSite]) -> KBError:
         return KBError("the knowledge base is unsatisfiable, and no set of its rules alone explains it")
     listed = "; ".join(site.describe() for site in sites)
     return KBError(f"the knowledge base is unsatisfiable: these rules cannot hold together: {listed}")
+
+
+def unreadable_answer_error(statements: list, user_files: list[Path], error: Exception) -> KBError:
+    """The engine could not read an answer set that user rule files took part in: most likely
+    they give one of the predicates the engine reads (``catalogue/2``, ``rank_key/3``, ...) with
+    other arguments. Names the user rules that give a predicate the knowledge base's own rules give."""
+    from .solver import head_signatures
+
+    users = {str(Path(p).resolve()) for p in user_files}
+    shipped, sites = set(), {}
+    for statement in statements:
+        begin = statement.location.begin
+        for signature in head_signatures(statement):
+            if str(Path(begin.filename).resolve()) in users:
+                sites.setdefault(signature, []).append(f"{display_path(begin.filename)}:{begin.line}")
+            else:
+                shipped.add(signature)
+    shared = [f"{name}/{arity} ({', '.join(where)})" for (name, arity), where in sorted(sites.items()) if (name, arity) in shipped]
+    cause = f"{type(error).__name__}: {error}"
+    if shared:
+        return KBError(f"the engine cannot read the answer set ({cause}): user rules give predicates the knowledge "
+                       f"base's own rules give, perhaps with other arguments: {'; '.join(shared)} "
+                       "(docs/kb-authoring.md lists the predicates the engine reads)")
+    return KBError(f"the engine cannot read the answer set ({cause}); the user rule files loaded "
+                   f"({', '.join(display_path(p) for p in user_files)}) may give a predicate it reads other arguments "
+                   "(docs/kb-authoring.md lists them)")

@@ -79,6 +79,11 @@ class KnowledgeBase:
         except KBError as error:
             raise KBError(f"{entry.path}: {error}") from None
 
+    def user_rule_files(self) -> list[Path]:
+        """The rule files loaded from outside the knowledge-base folder (``--rules``, packs)."""
+        root = self.root.resolve()
+        return [p for p in self.rule_files if root not in p.resolve().parents]
+
     def label(self, term: str) -> Label | None:
         """The annotation of a rule label such as ``constraint(4)``, if one exists."""
         return self.labels.get(term.replace(" ", ""))

@@ -15,6 +15,8 @@ query without an object uses a control grounded for the whole world.
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import clingo
 
 from . import facts as F
@@ -43,12 +45,20 @@ class Reasoner:
         self._world_facts = F.symbols(kb.world_facts())
         self._known_scope = self._scope_values()
         self.messages: Messages | None = None
+        self._user_files = {str(p.resolve()) for p in kb.user_rule_files()}
+        #: where a user rule file uses a predicate nothing gives (a misspelling?), once each
+        self.warnings: dict[str, None] = {}
 
     def _control(self, facts: list[clingo.Symbol]) -> clingo.Control:
         control, messages = make_control()
         add_statements(control, self.statements)
         ground(control, messages, facts)
         self.messages = messages
+        for text in messages.undefined:
+            location, _, what = text.partition(": info: atom does not occur in any rule head: ")
+            if what and str(Path(location.rsplit(":", 2)[0]).resolve()) in self._user_files:
+                self.warnings.setdefault(f"{location}: {what} is used, but no rule, fact or #defined gives it "
+                                         "(a misspelt predicate?)")
         return control
 
     #: Scope keys given as facts: each value gets a grounding of its own.
@@ -105,7 +115,7 @@ class Reasoner:
                 return Answer(model.symbols(atoms=True), readable)
         from .diagnosis import minimal_conflict, unsatisfiable_error
 
-        user_files = [p for p in self.kb.rule_files if self.kb.root.resolve() not in p.resolve().parents]
+        user_files = self.kb.user_rule_files()
         key = self._key(scope or {})
         raise unsatisfiable_error(minimal_conflict(self.statements, self._facts[key], self.kb.labels,
                                                    self._on.get(key, []), user_files))

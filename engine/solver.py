@@ -144,6 +144,13 @@ def program_signatures(statements: list) -> tuple[frozenset[Signature], frozense
     return frozenset(s for s in defined if s), frozenset(s for s in shown if s)
 
 
+def head_signatures(statement) -> list[Signature]:
+    """The predicates a rule statement's head gives (none for other statements)."""
+    if statement.ast_type != clingo.ast.ASTType.Rule:
+        return []
+    return [s for s in (_signature(literal.atom) for literal in _head_literals(statement.head)) if s]
+
+
 def _head_literals(head):
     kind = head.ast_type
     if kind == clingo.ast.ASTType.Literal:

@@ -172,3 +172,22 @@ def test_rule_6_slides_what_rests_without_rolling_not_only_flat_faces(tmp_path, 
     assert code == 0, err
     labels = {r["bindings"]["L"] for r in json.loads(out)}
     assert labels == ({"(rule(6),rule(28))"} if slides else set())
+
+
+def test_a_misspelt_predicate_in_a_user_rule_file_is_warned_about(run, tmp_path):
+    rule = tmp_path / "typo.lp"
+    rule.write_text("%@ user(heavy): objects over 20 in.\nheavy(O) :- objct(O).\n")
+    code, out, err = run("query", "heavy(O)", "--rules", rule)
+    assert code == 0 and "no atom matches heavy(O)" in out
+    assert f"manip: warning: {rule}:2:13: objct(O) is used, but no rule, fact or #defined gives it" in err
+    assert err.count("objct(O)") == 1
+    code, _, err = run("query", "object(O)")
+    assert "warning" not in err  # the shipped rules are not warned about
+
+
+def test_a_user_rule_giving_an_engine_predicate_other_arguments_is_named(run, tmp_path):
+    rule = tmp_path / "catalogue.lp"
+    rule.write_text("catalogue(experiment, 5).\n")
+    code, out, err = run("scenes", "--rules", rule)
+    assert code == 2 and "Traceback" not in err
+    assert f"catalogue/2 ({rule}:1)" in err and "the engine cannot read the answer set" in err

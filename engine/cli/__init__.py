@@ -34,7 +34,17 @@ def main(argv: list[str] | None = None) -> int:
         rules = list(args.rules) + [pack_file(args.kb, name) for name in args.pack]
         kb = load_kb(args.kb, args.descriptors, rules, cache_dir=args.cache_dir, progress=stderr_progress)
         reasoner = Reasoner(kb, allow_scripts=args.allow_scripts)
-        output = COMMANDS[args.command](reasoner, args)
+        try:
+            output = COMMANDS[args.command](reasoner, args)
+        except (ValueError, TypeError) as error:
+            if not kb.user_rule_files():
+                raise  # the shipped knowledge base and the engine disagree: a bug, not bad input
+            from ..diagnosis import unreadable_answer_error
+
+            raise unreadable_answer_error(reasoner.statements, kb.user_rule_files(), error) from None
+        finally:
+            for warning in reasoner.warnings:  # a user rule file that is probably wrong: said, not refused
+                print(f"manip: warning: {warning}", file=sys.stderr)
     except KBError as error:
         print(f"manip: error: {error}", file=sys.stderr)
         return error.exit_code
