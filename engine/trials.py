@@ -379,33 +379,63 @@ def trains_without_receiver(outcome: str, steps: tuple[str, ...]) -> bool:
                                       if n not in PICK_UP_TRAINING_STEPS)
 
 
+#: The values the catalogue's columns take (its schema's CHECKs), for a CSV row's message.
+OUTCOMES = ("score", "success", "failure")
+SOURCES = ("training", "experiment", "simulation", "user")
+FAILURE_MODES = ("sensor_error", "poor_strategy")
+
+
 def read_csv(path: Path) -> list[Trial]:
     """Trials from a CSV file with :data:`CSV_COLUMNS`; a bad row names its line and field."""
     try:
         handle = open(path, newline="", encoding="utf-8")
     except OSError as error:
         raise KBError(f"{path}: cannot read: {error.strerror}") from None
-    with handle:
-        reader = csv.DictReader(handle)
-        missing = [c for c in CSV_COLUMNS if c not in (reader.fieldnames or []) and c not in ("note", "time", "score", "failure_mode")]
-        if missing:
-            raise KBError(f"{path}:1: missing columns: {', '.join(missing)}")
-        trials = []
-        for line, row in enumerate(reader, start=2):
-            score = row.get("score") or None
-            if score is not None:
-                if score not in ("0", "1", "2"):
-                    raise KBError(f"{path}:{line}: field 'score': must be 0, 1 or 2, got {score!r}")
-                score = int(score)
-            for n in range(1, 9):
-                if not _is_term(row[f"step{n}"]):
-                    raise KBError(f"{path}:{line}: field 'step{n}': a step value is a term such as "
-                                  f"grasp(unimanual_power_grab,part(rope),1) or {UNTRIED} (not tried), got {row[f'step{n}']!r}")
-            steps = tuple(row[f"step{n}"] for n in range(1, 9))
-            scene = Scene.keyed(row["object"], row["orientation"], row["support"], row["factor"],
-                                training=trains_without_receiver(row["outcome"], steps))
-            trials.append(Trial(scene, steps, row["outcome"], row["source"], score,
-                                row.get("failure_mode") or None, row.get("time") or None, row.get("note") or None))
+    reader = csv.DictReader(handle)
+    try:
+        with handle:
+            return _read_rows(path, reader)
+    except UnicodeDecodeError as error:
+        raise KBError(f"{path}: not UTF-8 text (byte 0x{error.object[error.start]:02x} at offset {error.start})") from None
+    except csv.Error as error:  # a field over the csv module's limit (128 KiB), a NUL byte, ...
+        raise KBError(f"{path}:{reader.line_num + 1}: not a CSV row manip reads: {error}") from None
+
+
+def _read_rows(path: Path, reader: csv.DictReader) -> list[Trial]:
+    missing = [c for c in CSV_COLUMNS if c not in (reader.fieldnames or []) and c not in ("note", "time", "score", "failure_mode")]
+    if missing:
+        raise KBError(f"{path}:1: missing columns: {', '.join(missing)}")
+    trials = []
+    for row in reader:
+        line = reader.line_num
+        if None in row or None in row.values():  # csv.DictReader's marks of a long or a short row
+            more = "more" if None in row else "fewer"
+            raise KBError(f"{path}:{line}: the row has {more} fields than the header's {len(reader.fieldnames)}")
+        score = row.get("score") or None
+        if score is not None:
+            if score not in ("0", "1", "2"):
+                raise KBError(f"{path}:{line}: field 'score': must be 0, 1 or 2, got {score!r}")
+            score = int(score)
+        for field, allowed in (("outcome", OUTCOMES), ("source", SOURCES), ("failure_mode", FAILURE_MODES)):
+            value = row.get(field) or None
+            if value is not None and value not in allowed:
+                raise KBError(f"{path}:{line}: field '{field}': must be one of {', '.join(allowed)}, got {value!r}")
+        outcome, failure_mode = row["outcome"], row.get("failure_mode") or None
+        if (outcome == "score") != (score is not None):
+            raise KBError(f"{path}:{line}: field 'score': a trial of outcome score has one (0, 1 or 2), any other none; "
+                          f"got outcome {outcome!r} and score {row.get('score')!r}")
+        if (outcome == "failure") != (failure_mode is not None):
+            raise KBError(f"{path}:{line}: field 'failure_mode': a trial of outcome failure has one "
+                          f"({', '.join(FAILURE_MODES)}), any other none; got outcome {outcome!r} and {failure_mode!r}")
+        for n in range(1, 9):
+            if not _is_term(row[f"step{n}"]):
+                raise KBError(f"{path}:{line}: field 'step{n}': a step value is a term such as "
+                              f"grasp(unimanual_power_grab,part(rope),1) or {UNTRIED} (not tried), got {row[f'step{n}']!r}")
+        steps = tuple(row[f"step{n}"] for n in range(1, 9))
+        scene = Scene.keyed(row["object"], row["orientation"], row["support"], row["factor"],
+                            training=trains_without_receiver(row["outcome"], steps))
+        trials.append(Trial(scene, steps, row["outcome"], row["source"], score,
+                            row.get("failure_mode") or None, row.get("time") or None, row.get("note") or None))
     return trials
 
 

@@ -85,6 +85,34 @@ def test_csv_round_trip_and_bad_rows(tmp_path, run):
     assert TrialStore(db).count() == 3
 
 
+def test_a_csv_the_catalogue_cannot_take_is_refused_by_line_and_field_and_nothing_written(tmp_path, run):
+    buffer = io.StringIO()
+    write_csv([_trial(0), _trial(1)], buffer)
+    good = buffer.getvalue()
+    header, first, second = good.splitlines()
+    db = tmp_path / "t.sqlite3"
+    TrialStore(db).close()
+    before = TrialStore(db).count()
+    cases = {
+        "short": (f"{header}\n{first}\n{second.rsplit(',', 3)[0]}\n", ":3: the row has fewer fields than the header's 18"),
+        "long": (f"{header}\n{first},extra\n", ":2: the row has more fields than the header's 18"),
+        "source": (good.replace(",training,", ",moon,", 1), ":2: field 'source': must be one of training, experiment"),
+        "outcome": (f"{header}\n{first.replace(',score,', ',won,', 1)}\n", ":2: field 'outcome': must be one of score, success, failure"),
+        "unscored": (f"{header}\n{first.replace(',score,0,', ',score,,', 1)}\n", ":2: field 'score': a trial of outcome score has one"),
+        "huge": (f"{header}\n{first[:-1]}{'x' * 140_000}\n", ":2: not a CSV row manip reads: field larger than field limit"),
+    }
+    for name, (text, message) in cases.items():
+        path = tmp_path / f"{name}.csv"
+        path.write_text(text)
+        code, _, err = run("trials", "import", path, "--db", db)
+        assert code == 2 and f"{path}{message}" in err and "Traceback" not in err, (name, err)
+    latin = tmp_path / "latin.csv"
+    latin.write_bytes(good.encode() + b"\xff,\n")
+    code, _, err = run("trials", "import", latin, "--db", db)
+    assert code == 2 and f"{latin}: not UTF-8 text (byte 0xff" in err and "Traceback" not in err
+    assert TrialStore(db).count() == before  # all or nothing: no row of any bad file landed
+
+
 def test_a_trial_whose_steps_do_not_fit_its_scene_is_refused(tmp_path):
     store = TrialStore(tmp_path / "t.sqlite3")
     training = Scene("box", "flat", "floor", approach="front")
