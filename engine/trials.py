@@ -154,10 +154,7 @@ class TrialStore:
         except (sqlite3.Error, OSError) as error:  # a text file, a folder, a truncated or unwritable file
             if self._db is not None:
                 self._db.close()
-            if isinstance(error, (FileExistsError, NotADirectoryError)):
-                reason = f"{next(p for p in self.path.parents if p.exists())} is not a folder"
-            else:
-                reason = error.strerror if isinstance(error, OSError) and error.strerror else str(error)
+            reason = os_reason(self.path, error) if isinstance(error, OSError) else str(error)
             raise KBError(f"{self.path}: not a trial catalogue this manip can open ({reason}); it is left as it is: "
                           "name another --db, or move it away to start a new catalogue") from None
 
@@ -466,12 +463,29 @@ def write_csv_file(path: Path, trials: list[Trial]) -> None:
 
 
 def replace_text(path: Path, text: str) -> None:
-    """Write ``text`` to a temporary file beside ``path``, then rename it over ``path``."""
-    path.parent.mkdir(parents=True, exist_ok=True)
+    """Write ``text`` to a temporary file beside ``path``, then rename it over ``path``; a path
+    that cannot be written (a folder, below a file, unwritable) is bad input, nothing written."""
+    if path.is_dir():
+        raise KBError(f"{path}: is a folder: name a file to write")
     temporary = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     try:
+        path.parent.mkdir(parents=True, exist_ok=True)
         with open(temporary, "w", newline="", encoding="utf-8") as handle:
             handle.write(text)
         os.replace(temporary, path)
+    except OSError as error:
+        raise KBError(f"{path}: cannot write: {os_reason(path, error)}; nothing was written") from None
     finally:
-        temporary.unlink(missing_ok=True)
+        try:
+            temporary.unlink(missing_ok=True)
+        except OSError:  # its folder is not one: nothing was made there
+            pass
+
+
+def os_reason(path: Path, error: OSError) -> str:
+    """Why the system refused a path, in words: a folder on the way that is a file is named."""
+    if isinstance(error, (FileExistsError, NotADirectoryError)):
+        blocking = next((p for p in Path(path).parents if p.exists()), None)
+        if blocking is not None and not blocking.is_dir():
+            return f"{blocking} is not a folder"
+    return error.strerror or str(error)

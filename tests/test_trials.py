@@ -301,3 +301,16 @@ def test_ctrl_c_while_the_networks_are_learned_is_one_message_status_130_and_not
     done = subprocess.run(command + ["--json"], cwd=ROOT, capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
     assert len(json.loads(done.stdout)) == 60  # every experiment scene planned
+
+
+def test_export_and_author_to_a_path_that_cannot_be_written_are_refused(tmp_path, run):
+    db = tmp_path / "t.sqlite3"
+    TrialStore(db).close()
+    blocker = tmp_path / "notes.txt"
+    blocker.write_text("a file\n")
+    for command, target, words in (("export", tmp_path, "is a folder: name a file to write"),
+                                   ("export", blocker / "out.csv", f"{blocker} is not a folder; nothing was written"),
+                                   ("author", tmp_path, "is a folder: name a file to write")):
+        code, _, err = run("trials", command, target, "--db", db)
+        assert code == 2 and str(target) in err and words in err and "Traceback" not in err, err
+    assert blocker.read_text() == "a file\n" and sorted(p.name for p in tmp_path.iterdir()) == ["notes.txt", "t.sqlite3"]

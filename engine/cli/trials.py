@@ -5,6 +5,7 @@ from __future__ import annotations
 import io
 import itertools
 import sys
+from pathlib import Path
 
 from ..errors import KBError
 from ..kb import kb_root, stderr_progress
@@ -76,8 +77,7 @@ def cmd_trials(args, reasoner: Reasoner | None = None) -> dict:
         if args.action == "export":
             trials = store.trials()
             if args.file:
-                with open(args.file, "w", newline="", encoding="utf-8") as handle:
-                    write_trials_csv(trials, handle)
+                write_csv_file(Path(args.file), trials)  # whole or not at all; a folder or an unwritable path is refused
                 return {"text": f"exported {len(trials)} trials to {args.file}",
                         "json": {"exported": len(trials), "file": str(args.file)}}
             buffer = io.StringIO()
