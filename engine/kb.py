@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import os
 import re
-import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -230,5 +229,7 @@ def display_path(path) -> str:
 
 
 def stderr_progress(message: str) -> None:
-    """Progress messages go to standard error, so standard output stays parseable."""
-    print(f"manip: {message} ...", file=sys.stderr, flush=True)
+    """Progress messages go to standard error, so standard output stays parseable (none with ``--quiet``)."""
+    from .progress import notice
+
+    notice(f"{message} ...")

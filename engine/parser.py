@@ -18,6 +18,8 @@ def _common(parser: argparse.ArgumentParser) -> None:
     group.add_argument("--allow-scripts", action="store_true", help="let #script blocks in rule files run")
     group.add_argument("--cache-dir", type=Path, metavar="DIR", help="geometry cache (default: ~/.cache/manip)")
     parser.add_argument("--json", action="store_true", help="machine-readable output")
+    parser.add_argument("--quiet", action="store_true", help="no progress and no notices on standard error "
+                                                                "(warnings and errors still)")
 
 
 def _scene_options(parser: argparse.ArgumentParser) -> None:

@@ -1,14 +1,34 @@
-"""A progress bar on standard error for long runs (standard output stays parseable)."""
+"""Progress on standard error for long runs (standard output stays parseable), and ``--quiet``.
+
+On a terminal the bar is tqdm's (the terminal's width, a smoothed estimate of the time left);
+elsewhere (a log, CI) one plain line each tenth of the way, so a two-hour run's log shows where
+it is and stays short (docs/decisions.md); with ``--quiet`` (:func:`set_quiet`) nothing, and
+no notices either (:func:`notice`). Warnings and errors are never silenced.
+"""
 
 from __future__ import annotations
 
 import sys
 import time
 
+_QUIET = False
+
+
+def set_quiet(quiet: bool) -> None:
+    """Silence (or not) progress and notices for the rest of the command."""
+    global _QUIET
+    _QUIET = bool(quiet)
+
+
+def notice(message: str) -> None:
+    """A line for the user on standard error (``manip: ...``), unless ``--quiet``."""
+    if not _QUIET:
+        print(f"manip: {message}", file=sys.stderr, flush=True)
+
 
 class ProgressBar:
-    """``bar(done, total, what)`` redraws one line on a terminal; elsewhere (a log, CI) it
-    writes a line each tenth of the way, so a log stays short."""
+    """``bar(done, total, what)``: tqdm's bar on a terminal; elsewhere a line each tenth of the
+    way; nothing with ``--quiet``."""
 
     def __init__(self, label: str, stream=None, width: int = 30):
         self.label = label
@@ -17,17 +37,32 @@ class ProgressBar:
         self.started = time.perf_counter()
         self.tenth = -1
         self.interactive = hasattr(self.stream, "isatty") and self.stream.isatty()
+        self._bar = None
 
     def __call__(self, done: int, total: int, what: str = "") -> None:
-        share = done / total if total else 1.0
-        elapsed = time.perf_counter() - self.started
-        left = elapsed / done * (total - done) if done else 0.0
-        filled = int(share * self.width)
-        line = (f"{self.label} [{'#' * filled}{'.' * (self.width - filled)}] {done}/{total} "
-                f"{elapsed:.0f} s, about {left:.0f} s left" + (f" - {what}" if what else ""))
+        if _QUIET:
+            return
         if self.interactive:
-            self.stream.write("\r" + line[:120].ljust(120) + ("\n" if done >= total else ""))
-        elif int(share * 10) > self.tenth or done >= total:
+            self._terminal(done, total, what)
+            return
+        share = done / total if total else 1.0
+        if int(share * 10) > self.tenth or done >= total:
             self.tenth = int(share * 10)
-            self.stream.write(line + "\n")
-        self.stream.flush()
+            elapsed = time.perf_counter() - self.started
+            left = elapsed / done * (total - done) if done else 0.0
+            filled = int(share * self.width)
+            self.stream.write(f"{self.label} [{'#' * filled}{'.' * (self.width - filled)}] {done}/{total} "
+                              f"{elapsed:.0f} s, about {left:.0f} s left" + (f" - {what}" if what else "") + "\n")
+            self.stream.flush()
+
+    def _terminal(self, done: int, total: int, what: str) -> None:
+        from tqdm import tqdm
+
+        if self._bar is None:
+            self._bar = tqdm(total=total, desc=self.label, file=self.stream, dynamic_ncols=True, smoothing=0.1)
+        self._bar.total = total
+        self._bar.update(done - self._bar.n)
+        if what:
+            self._bar.set_postfix_str(what, refresh=False)
+        if done >= total:
+            self._bar.close()

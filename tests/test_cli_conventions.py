@@ -42,3 +42,38 @@ def test_more_workers_than_cores_run_as_many_as_there_are_cores_and_say_so(capsy
     cores = os.cpu_count() or 1
     assert workers.processes == cores and f"--workers 1000: this machine has {cores} cores" in capsys.readouterr().err
     assert workers_from_args(argparse.Namespace(cluster="tcp://head:8786"), None, 1000).processes == 1000
+
+
+def test_quiet_silences_progress_and_notices_but_not_warnings(run, tmp_path):
+    rule = tmp_path / "typo.lp"
+    rule.write_text("heavy(O) :- objct(O).\n")
+    code, _, loud = run("query", "object(O)", "--cache-dir", tmp_path / "cache1", "--rules", rule)
+    assert code == 0 and "manip: computing the geometry of box ..." in loud and "manip: warning:" in loud
+    code, _, quiet = run("query", "object(O)", "--cache-dir", tmp_path / "cache2", "--rules", rule, "--quiet")
+    assert code == 0 and "computing the geometry" not in quiet and "manip: warning:" in quiet
+
+
+def test_the_progress_bar_is_tqdms_on_a_terminal_and_lines_in_a_log():
+    import io
+
+    from engine.progress import ProgressBar, set_quiet
+
+    class Terminal(io.StringIO):
+        def isatty(self):
+            return True
+
+    terminal, log = Terminal(), io.StringIO()
+    for stream in (terminal, log):
+        bar = ProgressBar("checks", stream=stream)
+        for done in range(1, 21):
+            bar(done, 20, f"scene {done}")
+    assert "checks" in terminal.getvalue() and "20/20" in terminal.getvalue() and "\r" in terminal.getvalue()
+    lines = log.getvalue().splitlines()
+    assert len(lines) == 11 and lines[-1].startswith("checks [") and "20/20" in lines[-1]  # the first, then each tenth
+    set_quiet(True)
+    try:
+        silent = io.StringIO()
+        ProgressBar("checks", stream=silent)(1, 1)
+        assert silent.getvalue() == ""
+    finally:
+        set_quiet(False)

@@ -13,6 +13,7 @@ import sys
 from ..errors import KBError
 from ..kb import load_kb, pack_file, stderr_progress
 from ..parser import get_parser
+from ..progress import set_quiet
 from ..reasoner import Reasoner
 from .reasoning import cmd_scenes, cmd_repertoire, cmd_affordances, cmd_query, cmd_plan, cmd_explain
 from .simulation import cmd_navigate, cmd_simcheck, cmd_train, cmd_evaluate
@@ -23,6 +24,7 @@ from .intake import cmd_generalise, cmd_intake
 def main(argv: list[str] | None = None) -> int:
     """Run ``manip``; returns the exit status."""
     args = get_parser().parse_args(argv)
+    set_quiet(getattr(args, "quiet", False))
     try:
         if args.command == "trials" and args.action != "author":  # the catalogue needs no knowledge base
             output = cmd_trials(args)

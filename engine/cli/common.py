@@ -3,11 +3,11 @@ the trial catalogue of ``--db``."""
 
 from __future__ import annotations
 
-import sys
 
 from ..answers import Reason
 from ..errors import KBError
 from ..kb import kb_root
+from ..progress import notice
 from ..reasoner import Reasoner
 from ..scenes import Scene
 from ..strategies import resolve_scene
@@ -49,8 +49,7 @@ def workers_from_args(args, loader, count: int):
         raise KBError(f"--workers must be at least 1, got {count}")
     workers = Workers(count, loader, args.cluster)
     if workers.processes < count:  # a local cluster runs one process per core at most
-        print(f"manip: --workers {count}: this machine has {workers.processes} cores, so {workers.processes} "
-              "worker processes run", file=sys.stderr)
+        notice(f"--workers {count}: this machine has {workers.processes} cores, so {workers.processes} worker processes run")
     return workers
 
 
