@@ -20,8 +20,21 @@ from .errors import KBError
 from .presentation import Presentation, load_presentation
 from .schema import SCHEMAS, Validator
 
+def _shipped_kb() -> Path:
+    """The knowledge base shipped with the project: kb/ beside the package in a source checkout,
+    else the installed package's data (``manip_kb``, pyproject.toml)."""
+    beside = Path(__file__).resolve().parents[1] / "kb"
+    if (beside / "rules.lp").is_file():
+        return beside
+    from importlib.util import find_spec
+
+    spec = find_spec("manip_kb")  # a folder of data, so a namespace package: its one location
+    locations = list(spec.submodule_search_locations or []) if spec else []
+    return Path(locations[0]) if locations else beside  # neither: load_kb says there is no such folder
+
+
 #: The knowledge base shipped with the project.
-DEFAULT_KB = Path(__file__).resolve().parents[1] / "kb"
+DEFAULT_KB = _shipped_kb()
 
 #: ``%@ label: text`` annotates the rule below it with its source label.
 LABEL_LINE = re.compile(r"^\s*%@\s*(?P<label>[a-z][A-Za-z0-9_(),\s]*?)\s*:\s*(?P<text>.*)$")

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from engine.descriptors import read_yaml
+from engine.kb import DEFAULT_KB
 
 from ._pybullet import pb
 from .bodies import ObjectModel, Rope, build_object, quaternion_z_to, set_material
@@ -25,7 +26,7 @@ from .params import load_calibration
 from .units import KG_PER_POUND, inches, metres, newtons
 
 #: The shipped knowledge base (the experiments' objects and the thesis's findings).
-KB_ROOT = Path(__file__).resolve().parents[1] / "kb"
+KB_ROOT = DEFAULT_KB
 
 #: The table's top (kb/descriptors/supports/table.yaml: a 1.5 in top centred at 28.25 in).
 TABLE_TOP = 29.0
