@@ -26,6 +26,14 @@ def main(argv: list[str] | None = None) -> int:
     args = get_parser().parse_args(argv)
     set_quiet(getattr(args, "quiet", False))
     try:
+        return _run(args)
+    finally:
+        set_quiet(False)  # --quiet is this command's: a process that runs more (tests, a service) is not silenced
+
+
+def _run(args) -> int:
+    """The command of ``args``, its output printed; bad input is one message and its status."""
+    try:
         if args.command == "trials" and args.action != "author":  # the catalogue needs no knowledge base
             output = cmd_trials(args)
             return _print(output, args)
