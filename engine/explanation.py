@@ -1,7 +1,8 @@
 """Explanations a person reads in seconds: the cause first, the scaffolding folded, units shown.
 
-Two views of a plan's rejections (engine/strategies.py) and their derivation trees
-(engine/derivation.py):
+:class:`SceneExplainer` solves a scene once and answers why an atom holds (a derivation) or
+does not (an absence: engine/derivation.py). Two views of a plan's rejections
+(engine/strategies.py) and their trees are built on it:
 
 * :func:`summary` — for an impossible scene, the step with no option and, for each of its
   values, one line (value, label, the triggering values in units, the rule's file:line); then
