@@ -88,10 +88,18 @@ def explain_atom(
     and each node knows its atom's quantities. Raises :class:`ValueError` if ``atom`` is
     not in ``atoms``.
     """
-    if atom not in atoms:
+    model = index_model(atoms)
+    if atom not in model.atoms:
         raise ValueError(f"{atom} does not hold in this answer set: there is nothing to explain")
-    explainer = _Explainer(_program(statements), _Model(atoms), _normalised_labels(labels or {}), max_depth, quantities)
+    explainer = _Explainer(_program(statements), model, _normalised_labels(labels or {}), max_depth, quantities)
     return explainer.explain(atom, 0, frozenset())[0]
+
+
+def index_model(atoms) -> "_Model":
+    """An answer set's atoms indexed for explanations; :func:`explain_atom`, :func:`explain_absence`
+    and :func:`matching_atoms` take it in place of the atoms, so several questions about one
+    answer set index it once."""
+    return atoms if isinstance(atoms, _Model) else _Model(atoms)
 
 
 def label_index(labels) -> dict[tuple[str, int], str]:
@@ -476,17 +484,20 @@ _COMPARE = {ComparisonOperator.GreaterThan: operator.gt, ComparisonOperator.Less
             ComparisonOperator.NotEqual: operator.ne, ComparisonOperator.Equal: operator.eq}
 
 
+def _value_text(value: clingo.Symbol, quantity: Quantity | None) -> str:
+    """A value as a person reads it: a number in its unit where its quantity is known."""
+    if quantity is not None and value.type == clingo.SymbolType.Number:
+        return quantity.text(value.number)
+    return str(value)
+
+
 def _render(term: _Term, bindings: dict, quantities: dict | None = None) -> str:
     """A term as written in a rule file, its bound variables replaced by their values (in
     their units, where ``quantities`` says what a variable measures)."""
     if isinstance(term, _Var):
         if term.name not in bindings:
             return term.name
-        value = bindings[term.name]
-        quantity = quantities.get(term.name) if quantities else None
-        if quantity is not None and value.type == clingo.SymbolType.Number:
-            return quantity.text(value.number)
-        return str(value)
+        return _value_text(bindings[term.name], quantities.get(term.name) if quantities else None)
     if isinstance(term, _Const):
         return str(term.symbol)
     if isinstance(term, _Fun):
@@ -527,19 +538,16 @@ def _operand(term: _Term, parent: BinaryOperator, bindings: dict, right: bool, q
 
 def _comparison_text(operands, ops, values, bindings: dict, quantities: dict | None = None) -> str:
     """``14000 >= 10000``; with arithmetic, also its value: ``14000 < 22000+1000 [14000 < 23000]``
-    (with ``quantities``: ``14 in < 22 in+1000 [14 in < 23 in]``)."""
+    (with ``quantities``: ``14 in < 22 in+1000 [14 in < 23 in]``; ``values`` None: as written)."""
     def chain(parts):
         return " ".join(itertools.chain.from_iterable(
             ((part,) if i == 0 else (_COMPARISON_TEXT[ops[i - 1]], part)) for i, part in enumerate(parts)))
 
-    def value_text(term, value):
-        quantity = _quantity(term, quantities) if quantities else None
-        if quantity is not None and value.type == clingo.SymbolType.Number:
-            return quantity.text(value.number)
-        return str(value)
-
     text = chain([_render(term, bindings, quantities) for term in operands])
-    evaluated = chain([value_text(term, value) for term, value in zip(operands, values)])
+    if values is None:
+        return text
+    evaluated = chain([_value_text(value, _quantity(term, quantities) if quantities else None)
+                       for term, value in zip(operands, values)])
     if evaluated != text and not (len(ops) == 1 and ops[0] == ComparisonOperator.Equal):
         text += f" [{evaluated}]"
     return text
@@ -1181,36 +1189,24 @@ class _Explainer:
                     if kind == "missing":
                         alternative = literal.alternatives[0]
                         missing = self.absence(_ground_part(alternative, failing_bindings), depth + 1)
-                    quantities = self._held_quantities(rule, held) if self.fact_quantities else None
+                    quantities, held_texts = self._held(rule, held)
                     attempts.append(Attempt(rule.location, self.labels.get((_resolved(rule.filename), rule.line)),
-                                            tuple(self._held_text(note, quantities) for _, note in held),
+                                            held_texts,
                                             tuple(note if isinstance(note, clingo.Symbol) else None for _, note in held),
                                             _failing_text(literal, failing_bindings, self, quantities), kind, missing))
         return Absence(text, tuple(attempts), (), False, "rules" if attempts else "no_head")
 
-    def _held_quantities(self, rule: _Rule, held: tuple) -> dict:
-        """What the variables of a partial instance measure (as :meth:`_variable_quantities`)."""
+    def _held(self, rule: _Rule, held: tuple) -> tuple[dict | None, tuple[str, ...]]:
+        """What the variables of a partial instance measure (as :meth:`_variable_quantities`),
+        and its satisfied conditions as text (body atoms with their numbers in units)."""
+        if not self.fact_quantities:
+            return None, tuple(str(note) if isinstance(note, clingo.Symbol) else note.render(None) for _, note in held)
         matched = [(literal, note) for literal, note in held if isinstance(literal, _Positive)]
-        nodes = tuple(self.explain(symbol, 0, frozenset())[0] if self.program.derives(_key(symbol)) else self._fact(symbol)
-                      for _, symbol in matched)
-        return self._variable_quantities(rule, matched, nodes)
-
-    def _held_text(self, note, quantities) -> str:
-        if isinstance(note, clingo.Symbol):
-            node = self.explain(note, 0, frozenset())[0] if self.program.derives(_key(note)) else self._fact(note)
-            return self.text(note, node.quantities) if quantities is not None else str(note)
-        return note.render(quantities)
-
-    def text(self, atom: clingo.Symbol, quantities: tuple) -> str:
-        """An atom with its numbers in units, where the quantities say what they measure."""
-        def argument(arg, quantity):
-            if quantity is not None and arg.type == clingo.SymbolType.Number:
-                return quantity.text(arg.number)
-            return str(arg)
-        if atom.type != clingo.SymbolType.Function or not atom.arguments:
-            return str(atom)
-        args = [argument(a, quantities[i] if i < len(quantities) else None) for i, a in enumerate(atom.arguments)]
-        return f"{'' if atom.positive else '-'}{atom.name}({','.join(args)})"
+        nodes = {symbol: self.explain(symbol, 0, frozenset())[0] if self.program.derives(_key(symbol)) else self._fact(symbol)
+                 for _, symbol in matched}
+        quantities = self._variable_quantities(rule, matched, tuple(nodes[symbol] for _, symbol in matched))
+        return quantities, tuple(_atom_text(note, nodes[note].quantities) if isinstance(note, clingo.Symbol)
+                                 else note.render(quantities) for _, note in held)
 
     def solve(self, literals: list, bindings: dict, avoid) -> Iterator[tuple[dict, dict]]:
         """Every instantiation of a conjunction of literals in the model, as (bindings, notes
@@ -1290,9 +1286,10 @@ def explain_absence(
     instantiation and first failing condition; a missing body atom is explained the same
     way, to ``max_depth`` levels. Raises :class:`ValueError` if an atom matching it holds."""
     pattern = parse_atom_pattern(atom)
-    explainer = _Explainer(_program(statements), _Model(atoms), _normalised_labels(labels or {}), max_depth, quantities)
-    if any(True for symbol in explainer.model.candidates(pattern, {}) for _ in _unify(pattern, symbol, {})):
+    model = index_model(atoms)
+    if _matches(model, pattern):
         raise ValueError(f"{_render(pattern, {})} holds in this answer set: ask why, not why not")
+    explainer = _Explainer(_program(statements), model, _normalised_labels(labels or {}), max_depth, quantities)
     return explainer.absence(pattern, 0)
 
 
@@ -1318,9 +1315,11 @@ def parse_atom_pattern(atom: "clingo.Symbol | str") -> "_Fun":
 
 def matching_atoms(atom: "clingo.Symbol | str", atoms) -> list[clingo.Symbol]:
     """The atoms of a model that match an atom pattern, in a stable order."""
-    pattern = parse_atom_pattern(atom)
-    model = atoms if isinstance(atoms, _Model) else _Model(atoms)
-    return sorted({symbol for symbol in model.candidates(pattern, {}) for _ in _unify(pattern, symbol, {})})
+    return sorted(_matches(index_model(atoms), parse_atom_pattern(atom)))
+
+
+def _matches(model: "_Model", pattern: "_Fun") -> set[clingo.Symbol]:
+    return {symbol for symbol in model.candidates(pattern, {}) if next(_unify(pattern, symbol, {}), None) is not None}
 
 
 def absence_lines(absence: Absence, indent: str = "", seen: set | None = None) -> list[str]:
@@ -1439,6 +1438,14 @@ class _Deepest:
             self.best = (len(held), held, index, bindings, kind, literals)
 
 
+def _atom_text(atom: clingo.Symbol, quantities: tuple) -> str:
+    """An atom with its numbers in units, where the quantities say what its arguments measure."""
+    if atom.type != clingo.SymbolType.Function or not atom.arguments:
+        return str(atom)
+    args = [_value_text(a, quantities[i] if i < len(quantities) else None) for i, a in enumerate(atom.arguments)]
+    return f"{'' if atom.positive else '-'}{atom.name}({','.join(args)})"
+
+
 def _ground_part(term: _Fun, bindings: dict) -> _Fun:
     """A body atom with its bound variables replaced by their values (the rest left variables)."""
     def substitute(t):
@@ -1469,13 +1476,7 @@ def _failing_text(literal, bindings: dict, explainer: "_Explainer", quantities: 
             values = [_values(term, bindings)[0] for term in operands]
         except (_Unbound, _Unsupported, IndexError):
             values = None
-        if values is None:
-            text = " ".join(itertools.chain.from_iterable(
-                ((part,) if i == 0 else (_COMPARISON_TEXT[literal.ops[i - 1]], part))
-                for i, part in enumerate(_render(term, bindings, quantities) for term in operands)))
-        else:
-            text = _comparison_text(operands, literal.ops, values, bindings, quantities)
-        return ("not " if literal.negated else "") + text
+        return ("not " if literal.negated else "") + _comparison_text(operands, literal.ops, values, bindings, quantities)
     if isinstance(literal, _Aggregate):
         try:
             return f"{literal.text} [= {literal.value(bindings, explainer)}]"

@@ -18,7 +18,8 @@ from __future__ import annotations
 from collections import Counter
 from dataclasses import dataclass, field, replace
 
-from .derivation import Absence, Derivation, absence_lines, absence_record, explain_absence, explain_atom, label_index
+from .derivation import (Absence, Derivation, absence_lines, absence_record, explain_absence, explain_atom, index_model,
+                         label_index, matching_atoms)
 from .kb import KnowledgeBase
 from .presentation import Fold, label_title
 from .render import dot_escape, relative_location
@@ -39,7 +40,7 @@ class SceneExplainer:
     def __init__(self, reasoner, scope: dict | None = None):
         self.reasoner = reasoner
         self.answer = reasoner.solve(scope or {})
-        self.atoms = frozenset(self.answer.atoms)
+        self.model = index_model(self.answer.atoms)  # indexed once for every question below
         self._rejections: dict | None = None
         self.labels = label_index(reasoner.kb.labels)
         self.quantities = reasoner.kb.presentation.argument_quantities
@@ -59,15 +60,19 @@ class SceneExplainer:
         import clingo
 
         symbol = atom if isinstance(atom, clingo.Symbol) else clingo.parse_term(str(atom))
-        return explain_atom(symbol, self.reasoner.statements, self.atoms, self.labels, self.DERIVATION_DEPTH,
+        return explain_atom(symbol, self.reasoner.statements, self.model, self.labels, self.DERIVATION_DEPTH,
                             self.quantities)
 
     def why_not(self, atom: str) -> Absence:
         """Why no atom matching ``atom`` (variables and ``_`` allowed) holds."""
         if atom not in self._absences:
-            self._absences[atom] = explain_absence(atom, self.reasoner.statements, self.atoms, self.labels,
+            self._absences[atom] = explain_absence(atom, self.reasoner.statements, self.model, self.labels,
                                                    self.ABSENCE_DEPTH, self.quantities)
         return self._absences[atom]
+
+    def matching(self, atom: str) -> list:
+        """The atoms of the answer set that match an atom pattern."""
+        return matching_atoms(atom, self.model)
 
 
 @dataclass(frozen=True)

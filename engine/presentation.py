@@ -50,7 +50,8 @@ class FactSpec:
     """An input fact's measures and origin (see presentation.yaml's ``units.facts``)."""
 
     units: tuple[str | None, ...]  # a unit, KEYED, or None (not a measure), per argument
-    field: str | None  # the descriptor's (parameters.yaml's, for param/2) field, {N} for argument N
+    field: str | None  # the field, {N} for argument N, of ...
+    file: str | None  # ... this file of the knowledge base, else the descriptor its first argument names
     computed: str | None  # what the geometry layer computed it from
 
 
@@ -71,7 +72,7 @@ class Presentation:
 
     def fold_of(self, atom: clingo.Symbol) -> Fold | None:
         """The scaffolding group the atom belongs to, if any."""
-        return self.scaffolding.get(_signature(atom)) if _signature(atom) else None
+        return self.scaffolding.get(_signature(atom))
 
     def fold_of_text(self, atom: str) -> Fold | None:
         """:meth:`fold_of` for an atom pattern as written (``hang_ring(O,flat,_)``)."""
@@ -156,8 +157,8 @@ class Presentation:
             return "computed from " + _fill(spec.computed, atom)
         if not spec.field:
             return None
-        if signature == ("param", 2):
-            path = Path(kb.root) / "parameters.yaml"
+        if spec.file:
+            path = Path(kb.root) / spec.file
         else:
             first = atom.arguments[0] if atom.arguments else None
             entry = kb.descriptors.by_name(first.name) if first is not None and first.type == clingo.SymbolType.Function else None
@@ -212,20 +213,20 @@ def load_presentation(root: Path) -> Presentation:
     for text, spec in facts.items():
         where = f"units.facts.{text}"
         signature = _parse_signature(validator, text, where)
-        if not isinstance(spec, dict) or set(spec) - {"units", "field", "computed"}:
-            raise validator.fail(where, "must be a mapping of units, field and computed")
+        if not isinstance(spec, dict) or set(spec) - {"units", "field", "file", "computed"}:
+            raise validator.fail(where, "must be a mapping of units, field, file and computed")
         units = spec.get("units") or [None] * signature[1]
         if not isinstance(units, list) or len(units) != signature[1]:
             raise validator.fail(f"{where}.units", f"must list one unit (or ~) per argument: {signature[1]}")
         if any(u is not None and (not isinstance(u, str) or not u) for u in units):
             raise validator.fail(f"{where}.units", "each unit must be text (in, in², °, 1, key) or ~")
-        for key in ("field", "computed"):
+        for key in ("field", "file", "computed"):
             if spec.get(key) is not None and not isinstance(spec[key], str):
                 raise validator.fail(f"{where}.{key}", "must be text")
             for number in _PLACEHOLDER.findall(spec.get(key) or ""):
                 if not 1 <= int(number) <= signature[1]:
                     raise validator.fail(f"{where}.{key}", f"{{{number}}} names no argument of {text}")
-        result.facts[signature] = FactSpec(tuple(units), spec.get("field"), spec.get("computed"))
+        result.facts[signature] = FactSpec(tuple(units), spec.get("field"), spec.get("file"), spec.get("computed"))
     return result
 
 

@@ -32,8 +32,12 @@ def target_words(target) -> str:
 
 
 def scene_words(plan: Plan) -> str:
-    """The scene in one line."""
-    s = plan.scene
+    """The plan's scene in one line."""
+    return scene_text(plan.scene)
+
+
+def scene_text(s) -> str:
+    """A scene in one line: ``box with handles, flat, on the hang small, to xylo (nexi)``."""
     return f"{s.object.replace('_', ' ')}, {s.orientation.replace('_', '-')}, on the {s.support.replace('_', ' ')}, to {s.receiver} ({s.manipulator})"
 
 

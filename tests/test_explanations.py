@@ -160,12 +160,18 @@ def test_a_feasible_strategy_is_told_what_puts_it_behind_rank_1(run, catalogue):
     assert f"it is the rank-1 strategy of {len(ranked)}" in out
 
 
-def test_png_needs_graphviz(run, tmp_path):
+def test_png_without_graphviz_says_how_to_get_it(run, tmp_path, monkeypatch):
+    monkeypatch.setattr(shutil, "which", lambda name, *a, **k: None)  # as on a machine without Graphviz
     picture = tmp_path / "d.png"
-    code, out, err = run("explain", *SCENARIO_D, "--step", "7", "--format", "dot", "--png", picture)
-    if shutil.which("dot") is None:
-        assert code == 2 and "apt-get install graphviz" in err and "Traceback" not in err
-        pytest.skip("Graphviz is not installed: the picture itself is not drawn (the refusal is checked)")
+    code, _, err = run("explain", *SCENARIO_D, "--step", "7", "--format", "dot", "--png", picture)
+    assert code == 2 and "apt-get install graphviz" in err and "Traceback" not in err
+    assert not picture.exists()
+
+
+@pytest.mark.skipif(shutil.which("dot") is None, reason="Graphviz (the system package) is not installed: no picture to draw")
+def test_png_draws_the_folded_tree_where_graphviz_is_installed(run, tmp_path):
+    picture = tmp_path / "d.png"
+    code, _, err = run("explain", *SCENARIO_D, "--step", "7", "--format", "dot", "--png", picture)
     assert code == 0, err
     assert picture.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 

@@ -3,7 +3,6 @@ the trial catalogue of ``--db``."""
 
 from __future__ import annotations
 
-
 from ..answers import Reason
 from ..errors import KBError
 from ..kb import kb_root

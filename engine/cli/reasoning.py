@@ -9,14 +9,14 @@ from ..answers import Reason, label_text, read_affordances, read_configurations,
 from ..catalogue import derive_catalogue, display_support, draw, scene_record
 from ..derivation import to_dict, to_dot
 from ..errors import KBError
-from ..derivation import absence_lines, absence_record, matching_atoms
+from ..derivation import absence_lines, absence_record
 from ..explanation import SceneExplainer, fold, fold_absence, folded_dot, folded_lines, folded_record, summary
 from ..presentation import label_title
 from ..kb import stderr_progress
 from ..pattern import find, parse_pattern
 from ..reasoner import Reasoner
 from ..ranking import RankedStrategy, against, network_tables, probability_text, rank_plan
-from ..render import derivation_text, plan_table, scene_words, target_words
+from ..render import derivation_text, plan_table, scene_text, scene_words, target_words
 from ..strategies import check_strategy, plan as plan_scene, step_names, step_record, strategy_record
 from .common import impossible_summary, open_store, reason_record, reason_text, scene_from_args, table
 
@@ -358,9 +358,11 @@ def cmd_explain(reasoner: Reasoner, args) -> dict:
     payload = {"summary": brief.record(), "scene": plan.scene.scope(), "feasible": len(plan.strategies),
                "impossible": plan.impossible, "impossible_steps": plan.impossible_steps, "rejected": []}
     lines = brief.lines()
+    if not rejections:
+        lines.append("no explanation: nothing was rejected" + (" for that step or value" if args.step or args.value else ""))
     if not args.full and args.format == "text" and not args.json:  # the summary alone: no trees to build
-        lines.append("no explanation: nothing was rejected" + (" for that step or value" if args.step or args.value else "")
-                     if not rejections else "(--full: each rejection's derivation down to the descriptor and geometry facts)")
+        if rejections:
+            lines.append("(--full: each rejection's derivation down to the descriptor and geometry facts)")
         return {"text": "\n".join(lines), "json": payload}
     explainer = SceneExplainer(reasoner, plan.scene.scope())
     trees = [explainer.rejection(r) for r in rejections]
@@ -375,8 +377,6 @@ def cmd_explain(reasoner: Reasoner, args) -> dict:
         if args.png:
             _render_png(dot, args.png)
         return {"text": dot, "json": payload}
-    if not rejections:
-        lines.append("no explanation: nothing was rejected" + (" for that step or value" if args.step or args.value else ""))
     shown: set = set()  # atoms already explained: later trees point back to them
     for r, tree, f in zip(rejections, trees, folded):
         lines.append(f"\nstep {r.step} ({names.get(r.step, '')}): {r.text or r.value} [{r.value}], "
@@ -393,17 +393,13 @@ def _explain_atom(reasoner: Reasoner, args) -> dict:
     option, atom = ("--why", args.why) if args.why else ("--why-not", args.why_not)
     given = {key: getattr(args, key) for key in ("object", "orientation", "support", "receiver") if getattr(args, key)}
     if len(given) == 4:
-        scope = scene_from_args(reasoner, args).scope()
+        scene = scene_from_args(reasoner, args)
+        scope, where = scene.scope(), f"the scene {scene_text(scene)}"
     else:
-        scope = given
-    if len(given) == 4:
-        words = {k: v.replace("_", " ") for k, v in scope.items()}
-        where = f"the scene {words['object']}, {words['orientation']}, on the {words['support']}, to {words['receiver']}"
-    else:
-        where = ", ".join(f"{k} {v}" for k, v in scope.items()) or "the whole world"
+        scope, where = given, ", ".join(f"{k} {v}" for k, v in given.items()) or "the whole world"
     explainer = SceneExplainer(reasoner, scope)
     try:
-        matches = matching_atoms(atom, explainer.atoms)
+        matches = explainer.matching(atom)
     except ValueError as error:
         raise KBError(f"{option}: {error}") from None
     if matches:

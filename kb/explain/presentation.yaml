@@ -69,8 +69,8 @@ units:
     "1": [grasp_ratio, reach_fraction, press_friction, thin_ratio, thickness_ratio, ratio]
   # Input facts (engine/facts.py): the unit of each argument, in order (~: not a measure; key:
   # the unit `terms` gives the name in the argument before it), and where the fact comes from:
-  # `field` is the field of the descriptor named by the first argument (of parameters.yaml for
-  # param/2), `computed` what the geometry layer computed it from ({N}: the N-th argument).
+  # `field` is the field of the descriptor named by the first argument (or of `file`, a file of
+  # the knowledge base), `computed` what the geometry layer computed it from ({N}: the N-th argument).
   facts:
     desc_height/2: {units: [~, in], field: height}
     desc_shoulder_height/2: {units: [~, in], field: shoulder_height}
@@ -99,7 +99,7 @@ units:
     desc_has_face/1: {field: has_face}
     desc_has_eyes/1: {field: has_eyes}
     desc_can_bend_forward/1: {field: can_bend_forward}
-    param/2: {units: [~, key], field: "reasoning.{1}"}
+    param/2: {units: [~, key], field: "reasoning.{1}", file: parameters.yaml}
     geom_volume/2: {units: [~, in³], computed: "the meshes of {1}"}
     geom_surface_area/2: {units: [~, in²], computed: "the meshes of {1}"}
     geom_bounding_volume/2: {units: [~, in³], computed: "the meshes of {1}"}
