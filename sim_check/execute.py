@@ -657,14 +657,34 @@ class _Runner:
         return True, "the hands let go" + closed
 
     def withdraw(self) -> tuple[bool, str]:
-        """Away from the delivered object: further apart, then up, then back to rest."""
+        """Away from the delivered object: further apart, then up, then back to rest — a hand
+        whose straight way down to rest runs into the receiver (out of a cavity whose rim is
+        above the rest pose) first goes back over it, at the height it rose to."""
         world = self.world
         world.step(0.5)  # the released object settles first
         world.move_hands({side: (world.hands[side].target - world.hands[side].rotation()[:, 0] * 3.0, None)
                           for side in self.hands_used})
         world.move_hands({side: (world.hands[side].target + [0, 0, 8.0], None) for side in self.hands_used})
-        world.move_hands({side: world.rest_pose(side) for side in self.hands_used})
+        rest = {side: world.rest_pose(side) for side in self.hands_used}
+        over = {side: (np.array([pose[0][0], pose[0][1], world.hands[side].target[2]]), None)
+                for side, pose in rest.items() if self._blocked(world.hands[side], pose[0])}
+        if over:
+            world.move_hands(over)
+        world.move_hands(rest)
         return True, "the hands are back at rest"
+
+    def _blocked(self, hand, goal: np.ndarray) -> bool:
+        """Whether the receiver stands in a hand's straight way to ``goal``: rays from the palm's
+        centre and from its lower edge (the palm's height below it) to the goal's."""
+        receiver = self.world.receiver
+        if receiver is None:
+            return False
+        bodies = set(receiver.rigid())
+        drop = np.array([0.0, 0.0, hand.spec.palm_height / 2])
+        starts, ends = [hand.target, hand.target - drop], [goal, goal - drop]
+        hits = pb.rayTestBatch([metres(list(p)) for p in starts], [metres(list(p)) for p in ends],
+                               physicsClientId=self.world.client)
+        return any(hit[0] in bodies for hit in hits)
 
 
 def _clear_of_receiver(world: World, points: np.ndarray, delta: np.ndarray) -> np.ndarray:
