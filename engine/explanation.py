@@ -144,13 +144,18 @@ def _grouped(kb: KnowledgeBase, rejections: list) -> list[RejectionLine]:
     for r in rejections:
         key = (r.step, r.text or str(r.value), r.reason.label, presentation.detail_words(r.reason.detail))
         groups.setdefault(key, []).append(r)
-    lines = []
+    # one value rejected by one label for several reasons (an approach blocked by two boxes)
+    # makes one line whose details are joined
+    merged: dict[tuple, tuple[list, list[str]]] = {}
     for (step, value, label, detail), members in groups.items():
+        key = (step, value, label, tuple(str(r.value) for r in members))
+        merged.setdefault(key, (members, []))[1].append(detail)
+    lines = []
+    for (step, value, label, terms), (members, details) in merged.items():
         annotation = kb.label(label)
-        lines.append(RejectionLine(step, value, tuple(str(r.value) for r in members),
-                                   tuple(_target_words(r.value) for r in members), label, presentation.title(label),
-                                   annotation.text if annotation else None,
-                                   annotation.location() if annotation else None, detail))
+        lines.append(RejectionLine(step, value, terms, tuple(_target_words(r.value) for r in members), label,
+                                   presentation.title(label), annotation.text if annotation else None,
+                                   annotation.location() if annotation else None, "; ".join(details)))
     return sorted(lines, key=lambda line: line.step)
 
 

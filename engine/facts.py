@@ -274,6 +274,15 @@ def support_geometry_facts(name: str, top: dict) -> Iterator[Fact]:
     yield fact("geom_support_top", name, milli(top["height"]), milli(top["area"]))
 
 
+def navigation_facts(blocked: Iterable[tuple[str, str, str, tuple[str, ...]]]) -> Iterator[Fact]:
+    """``approach_blocked(Target, Support, Approach, Blocker)``: in a scene on Support, the
+    approach to Target (``object``, or a receiver) has no usable goal, and Blocker is in the way
+    of one (:func:`engine.navigation.blocked_approaches`)."""
+    for target, support, approach, blockers in blocked:
+        for blocker in blockers:
+            yield fact("approach_blocked", target, support, approach, blocker)
+
+
 def scope_facts(scope: dict[str, str]) -> Iterator[Fact]:
     """Restrict the world to one scene: ``{"object": ..., "orientation": ..., ...}``."""
     for key, value in scope.items():

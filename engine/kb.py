@@ -67,6 +67,7 @@ class KnowledgeBase:
     support_tops: dict[str, dict] = field(default_factory=dict)
     labels: dict[str, Label] = field(default_factory=dict)
     presentation: Presentation = field(default_factory=Presentation)  # how explanations show it
+    blocks: list = field(default_factory=list)  # boxes in the room's way besides its descriptor's (--obstacle)
 
     def facts(self) -> list[F.Fact]:
         """Every input fact: descriptors, observations, parameters and geometry."""
@@ -81,6 +82,10 @@ class KnowledgeBase:
         result.extend(F.parameter_facts(self.parameters["reasoning"]))
         for name, top in self.support_tops.items():
             result.extend(F.support_geometry_facts(name, top))
+        if len(self.descriptors.rooms) == 1:  # scenes name no room: with several, which one is the scene's is the route's
+            from .navigation import blocked_approaches, load_room   # numpy and networkx: only when asked
+
+            result.extend(F.navigation_facts(blocked_approaches(load_room(self))))
         return result
 
     def object_facts(self, name: str) -> list[F.Fact]:

@@ -31,6 +31,19 @@ def _scene_options(parser: argparse.ArgumentParser) -> None:
     group.add_argument("--manipulator", default="nexi", help="manipulator agent (default: nexi)")
     group.add_argument("--human-attentive", choices=("yes", "no"), default="yes",
                        help="whether the human receiver's face is seen (default: yes)")
+    group.add_argument("--obstacle", type=obstacle, action="append", default=[], metavar="BOX",
+                       help="a box in the room's way besides the room's own obstacles (repeatable): "
+                            "NAME:WIDTHxDEPTHxHEIGHT@X,Y[,FACING][+BASE] in inches and degrees, e.g. crate:30x12x30@62,106")
+
+
+def obstacle(text: str):
+    """An ``--obstacle`` value: a box in the room's way (:func:`engine.navigation.parse_block`)."""
+    from .navigation import parse_block
+
+    try:
+        return parse_block(text)
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(str(error)) from None
 
 
 def _db(parser: argparse.ArgumentParser) -> None:

@@ -369,6 +369,15 @@ PLACE = {
     "facing": Field("number", required=True),
 }
 
+#: A box in the room's way (thesis 7.3.1): its size (width across its front, depth, height), its
+#: centre on the floor, the direction its front faces, and the height of its underside.
+OBSTACLE = {
+    "box": Field("size", required=True, length=3),
+    "position": Field("vector", required=True, length=2),
+    "facing": Field("number"),
+    "base": Field("nonnegative"),
+}
+
 ROOM = {
     "kind": Field("enum", required=True, choices=("room",)),
     "name": NAME,
@@ -380,6 +389,7 @@ ROOM = {
     }),
     "places": Field("dict", required=True, item=Field("mapping", schema=PLACE)),
     "footprints": Field("dict", item=Field("positive")),
+    "obstacles": Field("dict", item=Field("mapping", schema=OBSTACLE)),
     "navigation": Field("mapping", required=True, schema={
         "grid_step": Field("positive", required=True),
         "robot_radius": Field("positive", required=True),

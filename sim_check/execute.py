@@ -209,6 +209,9 @@ class _Runner:
 
     def approach(self, number: int, value) -> tuple[bool, str]:
         if number == 1:
+            blocked = self.world.base_runs_into()
+            if blocked:
+                return False, f"the robot cannot stand there to face the object: its base runs into {', '.join(blocked)}"
             return True, f"at the object, facing it ({value.direction})"
         receiver = self.world.receiver
         if receiver is None:
@@ -243,6 +246,9 @@ class _Runner:
                 break
             distance += 1.0
             _carry(world, target[:2] + offset * distance - new_left * aside, heading)
+        blocked = world.base_runs_into()
+        if blocked:
+            return False, f"the robot cannot stand there to face the receiver: its base runs into {', '.join(blocked)}"
         world.step(0.5)
         if self.hands_used and not world.holding(self.hands_used):
             return False, "the object fell while the robot drove to the receiver"

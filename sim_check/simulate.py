@@ -1,7 +1,7 @@
 """One simulated check: a scene from the room's layout, a strategy executed, the outcome.
 
 The places of the support and the receiver come from the room descriptor
-(``kb/descriptors/room/``, read by :mod:`sim_check.navigation`); where the robot stands to
+(``kb/descriptors/room/``, read by :mod:`engine.navigation`); where the robot stands to
 grasp is the simulation's: facing the object from the strategy's approach direction, as close
 as its base and the support's footprint allow.
 """
@@ -17,7 +17,7 @@ from engine.answers import Approach, Grasp
 
 from .bodies import object_model, turned
 from .execute import Outcome, PickUp, execute, pick_up
-from .navigation import load_room
+from engine.navigation import load_room
 from .params import load_physics
 from .world import FRONT_TURN, Place, World, build_world, support_parts
 
@@ -77,7 +77,7 @@ def build_scene(kb, scene, approach: str = "front", part: str | None = None) -> 
     room = load_room(kb)
     receiver_place = _place(room.places[scene.receiver]) if scene.receiver else None
     object_place, base = setting(physics, kb, scene, _place(room.places[scene.support]), approach, part)
-    return build_world(kb, physics, scene, object_place, receiver_place, base)
+    return build_world(kb, physics, scene, object_place, receiver_place, base, room.blocks)
 
 
 def _world(kb, scene, steps: Sequence) -> World:

@@ -56,17 +56,18 @@ class Loader:
     rules: tuple = ()
     cache_dir: Path | None = None
     allow_scripts: bool = False
+    blocks: tuple = ()            # the command's --obstacle boxes (engine.navigation.Block)
 
     @classmethod
     def of(cls, root: Path, descriptors: Iterable = (), rules: Iterable = (), cache_dir: Path | None = None,
-           allow_scripts: bool = False) -> "Loader":
+           allow_scripts: bool = False, blocks: Iterable = ()) -> "Loader":
         """The loader of the knowledge base at ``root`` with these extra files, every path made
         absolute (a worker's working directory is not the command's)."""
         def absolute(paths: Iterable) -> tuple:
             return tuple(Path(p).resolve() for p in paths)
 
         return cls(Path(root).resolve(), absolute(descriptors), absolute(rules),
-                   None if cache_dir is None else Path(cache_dir).resolve(), allow_scripts)
+                   None if cache_dir is None else Path(cache_dir).resolve(), allow_scripts, tuple(blocks))
 
     def state(self, with_reasoner: bool) -> dict:
         """This process's ``kb`` (and ``reasoner``), loaded on first use."""
@@ -75,6 +76,7 @@ class Loader:
             from engine.kb import load_kb
 
             kb = load_kb(self.root, list(self.descriptors), list(self.rules), cache_dir=self.cache_dir)
+            kb.blocks = list(self.blocks)
             state = {"kb": kb}
             if with_reasoner:
                 from engine.reasoner import Reasoner

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ._pybullet import pb
-from .bodies import BuiltObject, Piece, Place, _multibody, build_object, object_model, set_material, static_cylinder, turned
+from .bodies import BuiltObject, Piece, Place, _multibody, build_object, object_model, set_material, static_box, static_cylinder, turned
 from .hand import Hand, build_hand, confine, orientation_from
 from .motion import HandWorld
 from .receivers import Receiver, build_receiver
@@ -48,6 +48,7 @@ class World(HandWorld):
     maneuvers: dict[str, dict] = field(default_factory=dict)  # each maneuver's observations (kb/observations)
     time: float = 0.0                                  # simulated seconds stepped
     unstable: str | None = None
+    blocks: dict[str, int] = field(default_factory=dict)  # the boxes in the room's way (engine.navigation.Block), by name
 
     # --- stepping (HandWorld) ----------------------------------------------------------------
     def hand_list(self) -> list[Hand]:
@@ -250,6 +251,12 @@ class World(HandWorld):
             limited[:2] = shoulder[:2] + horizontal / np.linalg.norm(horizontal) * reach - tips[:2]
         return limited
 
+    def base_runs_into(self) -> list[str]:
+        """The boxes in the room's way that the robot's base overlaps where it stands (from the
+        bodies: their closest points at zero distance or less)."""
+        return [name for name, body in self.blocks.items()
+                if pb.getClosestPoints(self.base, body, 0.0, physicsClientId=self.client)]
+
     def side_of(self, hand: Hand) -> str:
         return next(side for side, other in self.hands.items() if other is hand)
 
@@ -371,8 +378,10 @@ def support_parts(entry, place: Place, geometry_params: dict) -> list[tuple[str,
             for part in entry.data.get("parts") or []]
 
 
-def build_world(kb, physics: dict, scene, object_place: Place, receiver_place: Place, base_place: Place) -> World:
-    """Build a scene: ``scene`` has object, orientation, support and receiver (names)."""
+def build_world(kb, physics: dict, scene, object_place: Place, receiver_place: Place, base_place: Place,
+                blocks=()) -> World:
+    """Build a scene: ``scene`` has object, orientation, support and receiver (names);
+    ``blocks`` are the boxes in the room's way (:class:`engine.navigation.Block`)."""
     client = pb.connect(pb.DIRECT)
     sim = physics["simulation"]
     pb.setGravity(0, 0, -9.81, physicsClientId=client)
@@ -415,6 +424,11 @@ def build_world(kb, physics: dict, scene, object_place: Place, receiver_place: P
         world.hands[side] = hand = build_hand(client, physics, position, orientation)
         for link in range(-1, pb.getNumJoints(hand.body, physicsClientId=client)):  # the base is the arm's: no collisions
             pb.setCollisionFilterPair(hand.body, world.base, link, -1, 0, physicsClientId=client)
+    for block in blocks:   # static boxes; a block's front is its descriptor's -y side, as a support's
+        width, depth, height = block.size
+        world.blocks[block.name] = static_box(client, [width, depth, height],
+                                              [block.position[0], block.position[1], block.base + height / 2],
+                                              materials["support"], math.radians(block.facing + FRONT_TURN))
     world.maneuvers = {m.name: m.data for m in kb.descriptors.maneuvers}
     if world.hanging:  # the clips bear the object's weight: a pull beyond it is the hands'
         world.hung_load = 9.81 * sum(pb.getDynamicsInfo(b, link, physicsClientId=client)[0]

@@ -13,7 +13,7 @@ import pytest
 from conftest import KB, ROOT
 from engine.errors import KBError
 from engine.strategies import plan, resolve_scene, step_record
-from sim_check.navigation import load_room, plan_route
+from engine.navigation import load_room, plan_route
 
 ROOM_FILE = "descriptors/room/lab.yaml"
 SUPPORTS = ("floor", "table", "post", "hang_large", "hang_small")
@@ -170,7 +170,7 @@ def test_bad_arguments_are_clear_errors(room):
 
 
 def test_navigation_imports_neither_pybullet_nor_matplotlib():
-    code = ("import sys, sim_check.navigation; "
+    code = ("import sys, engine.navigation; "
             "heavy = [m for m in ('pybullet', 'matplotlib') if m in sys.modules]; print(heavy); sys.exit(1 if heavy else 0)")
     done = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True)
     assert done.returncode == 0, done.stdout + done.stderr

@@ -43,6 +43,7 @@ def _run(args) -> int:
             return _print(cmd_generalise(args), args)
         rules = list(args.rules) + [pack_file(args.kb, name) for name in args.pack]
         kb = load_kb(args.kb, args.descriptors, rules, cache_dir=args.cache_dir, progress=stderr_progress)
+        kb.blocks = list(getattr(args, "obstacle", []))
         reasoner = Reasoner(kb, allow_scripts=args.allow_scripts)
         try:
             output = COMMANDS[args.command](reasoner, args)

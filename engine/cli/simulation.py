@@ -19,7 +19,7 @@ from .common import open_store, scene_from_args, scene_ids, table, workers_from_
 
 
 def cmd_navigate(reasoner: Reasoner, args) -> dict:
-    from sim_check.navigation import draw_route, load_room, plan_route
+    from engine.navigation import draw_route, load_room, plan_route
 
     scene, object_approach, receiver_approach, defaults = _navigation_approaches(reasoner, args)
     route = plan_route(load_room(reasoner.kb, args.room), scene.support, scene.receiver, object_approach, receiver_approach)
@@ -401,7 +401,8 @@ def _workers(reasoner: Reasoner, args, count: int):
     from sim_check.workers import Loader
 
     rules = list(args.rules) + [pack_file(args.kb, name) for name in args.pack]
-    return workers_from_args(args, Loader.of(reasoner.kb.root, args.descriptors, rules, args.cache_dir, args.allow_scripts), count)
+    return workers_from_args(args, Loader.of(reasoner.kb.root, args.descriptors, rules, args.cache_dir, args.allow_scripts,
+                                              reasoner.kb.blocks), count)
 
 
 def _compare(reasoner: Reasoner, tables) -> tuple[dict, list[str]]:

@@ -36,6 +36,7 @@ titles:
   criterion(push_needs_a_surface): push and collect needs a surface support
   criterion(retract_direction): retract up off a surface, down off a hanging support
   criterion(receiver_approach): the receiver is approached as it says
+  criterion(approach_blocked): nowhere to stand on that side, or something in the way
   criterion(approach_equivalence): any direction, where every side looks the same
   criterion(extension_direction): extend forward to a surface, also upward to a hung object
   criterion(reach): at least 31 % of the object's height inside H
@@ -133,3 +134,4 @@ units:
     geom_rest_height/4: {units: [~, ~, ~, in], computed: "the meshes of {1}, turned {2}, resting on {3}"}
     geom_rolls/3: {computed: "the meshes of {1}, turned {2}, resting on {3}"}
     geom_support_top/3: {units: [~, in, in²], computed: "the mesh of {1}'s top"}
+    approach_blocked/4: {computed: "the room's layout: where {2} and the receivers stand, and the boxes in the way (kb/descriptors/room/, --obstacle)"}

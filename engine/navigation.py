@@ -9,7 +9,10 @@ target (the thesis's "approach distance" and "final orientation vector").
 
 Obstacles (section 4.7): every receiver in the room, and the scene's support when it stands
 on the ground (a surface support whose top is above the floor: the table, the post); hanging
-supports and the object's spot on the floor are not obstacles. Each obstacle is a convex
+supports and the object's spot on the floor are not obstacles. Other things in the way (thesis
+7.3.1: boxes, a chair, a second object on the table) are *blocks*: the room descriptor's
+``obstacles`` and the command line's ``--obstacle`` entries (:func:`parse_block`), boxes
+standing on the floor or raised by ``base``. Each obstacle is a convex
 footprint inflated by Nexi's radius, and the walls are moved in by it, so the planner treats
 Nexi as a point.
 
@@ -129,6 +132,16 @@ class Obstacle:
         """How far each point (N x 2) lies outside the obstacle (negative inside)."""
         return _polygon_distances(np.asarray(points, float).reshape(-1, 2), self.edges) - self.radius
 
+    def covers(self, points: np.ndarray) -> np.ndarray:
+        """Which points (N x 2) lie inside the obstacle (only those within its enclosing circle
+        are measured)."""
+        centre, reach = self.enclosing_circle
+        near = np.hypot(*(points - centre).T) < reach
+        inside = np.zeros(len(points), bool)
+        if near.any():
+            inside[near] = self.clearance(points[near]) < 0
+        return inside
+
     def segment_clearance(self, a: Point, b: Point) -> float:
         """How far the segment a-b passes outside the obstacle (negative if it enters it)."""
         ends = np.array([a, b], float)
@@ -149,6 +162,53 @@ class Obstacle:
         """The obstacle as JSON."""
         return {"name": self.name, "core": [[round(x, DECIMALS), round(y, DECIMALS)] for x, y in self.core],
                 "radius": round(self.radius, DECIMALS)}
+
+
+@dataclass(frozen=True)
+class Block:
+    """A box in the room's way (thesis 7.3.1): ``size`` its width (across its front), depth and
+    height, ``position`` its centre on the floor, ``facing`` the direction its front faces,
+    ``base`` the height of its underside (a box on a table stands on the table's top)."""
+
+    name: str
+    size: tuple[float, float, float]
+    position: Point
+    facing: float = 0.0
+    base: float = 0.0
+
+    def corners(self) -> tuple[Point, ...]:
+        """Its footprint's corners in the room (inches)."""
+        width, depth, _ = self.size
+        outline = [(-width / 2, -depth / 2), (width / 2, -depth / 2), (width / 2, depth / 2), (-width / 2, depth / 2)]
+        return _placed(outline, Place(self.name, self.position, self.facing))
+
+    def record(self) -> dict:
+        """The block as JSON."""
+        return {"name": self.name, "size": list(self.size), "position": list(self.position), "facing": self.facing,
+                "base": self.base}
+
+
+#: ``--obstacle NAME:WIDTHxDEPTHxHEIGHT@X,Y[,FACING][+BASE]``, e.g. ``crate:30x12x30@62,106``.
+BLOCK_SYNTAX = "NAME:WIDTHxDEPTHxHEIGHT@X,Y[,FACING][+BASE] (inches, degrees), e.g. crate:30x12x30@62,106"
+
+
+def parse_block(text: str) -> Block:
+    """A block from its command-line form (:data:`BLOCK_SYNTAX`); ValueError says what is wrong."""
+    name, colon, rest = text.partition(":")
+    size, at, where = rest.partition("@")
+    where, plus, base = where.partition("+")
+    if not (colon and at and name.isidentifier() and name == name.lower()):
+        raise ValueError(f"expected {BLOCK_SYNTAX}, got {text!r}")
+    try:
+        numbers = [float(v) for v in size.lower().split("x")]
+        place = [float(v) for v in where.split(",")]
+        raised = float(base) if plus else 0.0
+    except ValueError:
+        raise ValueError(f"expected numbers in {BLOCK_SYNTAX}, got {text!r}") from None
+    if len(numbers) != 3 or min(numbers) <= 0 or len(place) not in (2, 3) or raised < 0 \
+            or not all(math.isfinite(v) for v in (*numbers, *place, raised)):
+        raise ValueError(f"expected three positive sizes and a position (and a facing), {BLOCK_SYNTAX}; got {text!r}")
+    return Block(name, tuple(numbers), (place[0], place[1]), place[2] if len(place) == 3 else 0.0, raised)
 
 
 # --- the room -------------------------------------------------------------------------------
@@ -181,7 +241,8 @@ class Room:
     supports: tuple[str, ...]            # the placed supports
     receivers: tuple[str, ...]           # the placed receivers: every one is an obstacle
     front_only: frozenset[str]           # receivers approached only from the front: humans (section 4.6.2)
-    obstacles: dict[str, Obstacle]       # every placed receiver and ground-standing support, inflated
+    obstacles: dict[str, Obstacle]       # every placed receiver, ground-standing support and block, inflated
+    blocks: tuple[Block, ...]            # the boxes in the way: the descriptor's obstacles, then the extra ones
     grid_step: float
     robot_radius: float
     approach_distance: dict[str, float]  # "object" and "receiver": target centre to Nexi's centre
@@ -192,7 +253,9 @@ class Room:
 
 
 def load_room(kb, name: str | None = None) -> Room:
-    """The room of a loaded knowledge base (``engine.load_kb()``): the only one, or ``name``.
+    """The room of a loaded knowledge base (``engine.load_kb()``): the only one, or ``name``,
+    with the descriptor's ``obstacles`` and the knowledge base's extra ones (``kb.blocks``:
+    the command line's ``--obstacle``) as blocks.
 
     Footprints: a standing support's is the outline of its top (computed from its parts); a
     receiver's is a circle of the room's ``footprints`` radius, else the rectangle of its
@@ -226,12 +289,23 @@ def load_room(kb, name: str | None = None) -> Room:
         top = kb.support_tops.get(support)
         if top is not None and top["height"] > 0:  # stands on the ground; the floor's top is the ground
             obstacles[support] = Obstacle(support, _placed(top["polygon"], places[support]), radius)
+    blocks = tuple(Block(key, tuple(float(v) for v in value["box"]), _point(value["position"]),
+                         float(value.get("facing", 0.0)), float(value.get("base", 0.0)))
+                   for key, value in (data.get("obstacles") or {}).items()) + tuple(getattr(kb, "blocks", ()))
+    for block in blocks:
+        if not (block.name.isidentifier() and block.name == block.name.lower()):
+            raise Validator(entry.path, f"room '{entry.name}'").fail(
+                f"obstacles.{block.name}", "an obstacle's name must be a lowercase identifier (it names it in the rules)")
+        if block.name in obstacles or block.name in places:
+            raise Validator(entry.path, f"room '{entry.name}'").fail(
+                f"obstacles.{block.name}", "an obstacle's name must differ from every place's and obstacle's")
+        obstacles[block.name] = Obstacle(block.name, block.corners(), radius)
     room = Room(
         name=entry.name, path=entry.path, size=_point(data["size"]),
         start=_point(data["robot_start"]["position"]), start_heading=float(data["robot_start"]["heading"]) % 360.0,
         places=places, supports=supports, receivers=tuple(e.name for e in receiver_entries),
         front_only=frozenset(e.name for e in receiver_entries if e.data["agent_type"] == "human"),
-        obstacles=obstacles, grid_step=float(navigation["grid_step"]), robot_radius=radius,
+        obstacles=obstacles, blocks=blocks, grid_step=float(navigation["grid_step"]), robot_radius=radius,
         approach_distance={key: float(value) for key, value in navigation["approach_distance"].items()},
     )
     if min(room.size) < 2 * radius:
@@ -414,6 +488,71 @@ def _rounded(point: Point) -> list[float]:
     return [round(point[0], DECIMALS), round(point[1], DECIMALS)]
 
 
+def scene_obstacles(room: Room, support: str) -> list[Obstacle]:
+    """What Nexi keeps out of in a scene on ``support``: every receiver, the support itself
+    when it stands on the ground (only the scene's own support is in the room), every block."""
+    names = [*room.receivers, *([support] if support in room.obstacles else []), *(b.name for b in room.blocks)]
+    return [room.obstacles[name] for name in names]
+
+
+#: Spacing (inches) of the points along the hands' way from a goal to its target that must
+#: clear the obstacles.
+PATH_STEP = 2.0
+
+
+def blocked_approaches(room: Room) -> list[tuple[str, str, str, tuple[str, ...]]]:
+    """Every approach of strategy steps 1 and 5 that has no usable goal, as (target, support,
+    approach, blockers): the target ``object`` (at the support's place) or a receiver, in a
+    scene on ``support``.
+
+    A goal (:data:`APPROACH_OFFSETS`, at the approach distance) is usable when Nexi may stand
+    there — inside the walls, clear of every obstacle — and the way from it to the target's
+    centre, as wide as Nexi, crosses no obstacle but the target's own (the support it reaches
+    over, or the receiver itself). The blockers: for each goal, ``walls``, the obstacle it lies
+    in or the first obstacle across its way, without repeats. Whether the goal can be reached
+    from where Nexi starts is the route planner's (:func:`plan_route`), not checked here.
+    """
+    found = []
+    for support in room.supports:
+        obstacles = scene_obstacles(room, support)
+        targets = [("object", room.places[support], OBJECT_APPROACHES, support)]
+        targets += [(name, room.places[name], RECEIVER_APPROACHES, name) for name in room.receivers]
+        for target, place, approaches, own in targets:
+            kind = "object" if target == "object" else "receiver"
+            for approach in approaches:
+                blockers = _blockers(room, obstacles, place, room.approach_distance[kind], approach, own)
+                if all(blockers):
+                    found.append((target, support, approach, tuple(dict.fromkeys(blockers))))
+    return found
+
+
+def _blockers(room: Room, obstacles: list[Obstacle], target: Place, distance: float, approach: str,
+              own: str) -> list[str]:
+    """For each goal of an approach to ``target``: what blocks it ('' where nothing does)."""
+    goals = np.array([target.point(offset, distance) for offset in APPROACH_OFFSETS[approach]])
+    radius, (width, depth) = room.robot_radius, room.size
+    blockers = np.where((goals[:, 0] < radius) | (goals[:, 0] > width - radius) | (goals[:, 1] < radius)
+                        | (goals[:, 1] > depth - radius), "walls", "").astype(object)
+    for obstacle in obstacles:
+        blockers[(blockers == "") & obstacle.covers(goals)] = obstacle.name
+    # the hands' way: points from each goal to the target's centre, nearest the goal first
+    steps = max(1, int(math.ceil(distance / PATH_STEP)))
+    shares = np.linspace(0.0, 1.0, steps + 1)
+    centre = np.asarray(target.position, float)
+    ways = goals[:, None, :] + (centre - goals)[:, None, :] * shares[None, :, None]
+    first = np.full(len(goals), np.inf)
+    first_name = np.full(len(goals), "", dtype=object)
+    for obstacle in obstacles:
+        if obstacle.name == own:
+            continue
+        crossed = obstacle.covers(ways.reshape(-1, 2)).reshape(len(goals), -1)
+        where = np.where(crossed.any(axis=1), crossed.argmax(axis=1), np.inf)
+        nearer = where < first
+        first[nearer], first_name[nearer] = where[nearer], obstacle.name
+    blockers[blockers == ""] = first_name[blockers == ""]
+    return [str(b) for b in blockers]
+
+
 def plan_route(room: Room, support: str, receiver: str, object_approach: str = "front",
                receiver_approach: str = "front") -> Route:
     """Nexi's route in the scene of ``support`` and ``receiver``: from its start to the object
@@ -431,9 +570,7 @@ def plan_route(room: Room, support: str, receiver: str, object_approach: str = "
     for asked, known, what in ((object_approach, OBJECT_APPROACHES, "object"), (receiver_approach, RECEIVER_APPROACHES, "receiver")):
         if asked not in known:
             raise KBError(f"the approach to the {what} must be one of {', '.join(known)}, got {asked!r}")
-    obstacles = [room.obstacles[name] for name in room.receivers]
-    if support in room.obstacles:
-        obstacles.append(room.obstacles[support])
+    obstacles = scene_obstacles(room, support)
     grid = _Grid(room, obstacles)
     if not grid.clears(np.array([room.start]))[0]:
         raise room.fail("robot_start.position", f"Nexi cannot start at {_words(room.start)}: {grid.blocker(room.start)}")
