@@ -85,6 +85,37 @@ def _version() -> str:
         return f"{found[1]} (source)" if found else "unknown"
 
 
+#: One example per command, shown at the end of its ``--help`` (tests/test_cli_conventions.py
+#: parses each, and runs the quick ones).
+EXAMPLES = {
+    "scenes": "manip scenes --set experiment",
+    "repertoire": "manip repertoire --agent nexi --explain",
+    "affordances": "manip affordances ring_on_rope --orientation upright",
+    "plan": "manip plan --object box_with_handles --orientation flat --support table --receiver human",
+    "explain": "manip explain --object ring_on_rope --orientation upright --support hang --receiver xylo",
+    "navigate": "manip navigate --object cylinder --orientation flat --support table --receiver bin --png route.png",
+    "simcheck": "manip simcheck --object box_with_handles --orientation flat --support table --receiver human --render shots",
+    "train": "manip train --sim --workers 2",
+    "evaluate": "manip evaluate --random 6 --seed 1 --workers 2",
+    "trials": "manip trials export trials.csv",
+    "feedback": "manip feedback --object cylinder --orientation flat --support table --receiver bin --outcome success",
+    "console": "manip console --scenes 3 --seed 1",
+    "bn": "manip bn show 3",
+    "intake": "manip intake mug.obj --units m --material foam --out kb/descriptors/objects/mug.yaml",
+    "generalise": "manip generalise --limit 20 --seed 7 --workers 2",
+    "query": "manip query 'affords(O,roll_when_tapped)'",
+}
+
+
+def _described(commands) -> None:
+    """Each command's ``--help``: its one-line summary on top and its example at the end."""
+    for action in commands._choices_actions:
+        command = commands.choices[action.dest]
+        command.description = action.help[0].upper() + action.help[1:] + "."
+        command.epilog = f"example:\n  {EXAMPLES[action.dest]}"
+        command.formatter_class = argparse.RawDescriptionHelpFormatter
+
+
 def get_parser() -> argparse.ArgumentParser:
     """The argument parser of ``manip``."""
     parser = argparse.ArgumentParser(
@@ -292,4 +323,5 @@ def get_parser() -> argparse.ArgumentParser:
     query.add_argument("--orientation", help="restrict the world to this orientation")
     query.add_argument("--support", help="restrict the world to this support")
     query.add_argument("--scene", metavar="SET:ID", help="restrict the world to catalogue scene ID of SET, e.g. experiment:12")
+    _described(commands)
     return parser

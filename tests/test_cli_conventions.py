@@ -77,3 +77,39 @@ def test_the_progress_bar_is_tqdms_on_a_terminal_and_lines_in_a_log():
         assert silent.getvalue() == ""
     finally:
         set_quiet(False)
+
+
+def _commands():
+    from engine.parser import get_parser
+
+    commands = next(a for a in get_parser()._actions if a.dest == "command")
+    return commands.choices
+
+
+def test_every_command_has_a_summary_and_an_example_in_its_help(run):
+    from engine.parser import EXAMPLES
+
+    assert set(EXAMPLES) == set(_commands())
+    for name in _commands():
+        code, out, _ = run(name, "--help")
+        assert code == 0
+        lines = out.splitlines()
+        summary = lines[lines.index("") + 1]   # after the usage lines
+        assert summary[0].isupper() and summary.endswith("."), (name, summary)
+        assert lines[-2:] == ["example:", f"  {EXAMPLES[name]}"], (name, lines[-2:])
+
+
+def test_every_example_is_a_valid_command_line_and_the_quick_ones_run(run, catalogue):
+    import shlex
+
+    from engine.parser import EXAMPLES, get_parser
+
+    for example in EXAMPLES.values():
+        words = shlex.split(example)
+        assert words[0] == "manip"
+        get_parser().parse_args(words[1:])   # exits 2 on a bad one
+    for name in ("scenes", "repertoire", "affordances", "plan", "explain", "query", "bn"):
+        words = shlex.split(EXAMPLES[name])[1:]
+        extra = ["--db", catalogue] if name in ("plan", "explain", "bn") and "--db" in _commands()[name].format_help() else []
+        code, out, err = run(*words, *extra)
+        assert code == 0 and out, (name, err)
