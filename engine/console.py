@@ -12,7 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import TextIO
 
-from .catalogue import derive_catalogue, draw
+
 from .protocol import attempt_trial, run_protocol
 from .ranking import network_tables, rank_plan, strategy_terms
 from .reasoner import Reasoner
@@ -35,16 +35,15 @@ class SceneRecord:
     result: str = "not tried"
 
 
-def run_console(reasoner: Reasoner, store: TrialStore, set_name: str, count: int, seed: int,
+def run_console(reasoner: Reasoner, store: TrialStore, set_name: str, entries: list,
                 input: TextIO, output: TextIO, source: str = "experiment") -> list[SceneRecord]:
-    """Run a console session over ``count`` seeded random scenes of a catalogue."""
-    catalogue = derive_catalogue(reasoner, set_name)
+    """Run a console session over some scenes (catalogue entries) of the set ``set_name``."""
     records: list[SceneRecord] = []
 
     def say(text: str) -> None:
         print(text, file=output, flush=True)
 
-    for entry in draw(catalogue, count, seed):
+    for entry in entries:
         s = entry.scene
         scene = s
         record = SceneRecord(scene, entry.id)

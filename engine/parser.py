@@ -99,7 +99,7 @@ EXAMPLES = {
     "evaluate": "manip evaluate --random 6 --seed 1 --workers 2",
     "trials": "manip trials export trials.csv",
     "feedback": "manip feedback --object cylinder --orientation flat --support table --receiver bin --outcome success",
-    "console": "manip console --scenes 3 --seed 1",
+    "console": "manip console --random 3 --seed 1",
     "bn": "manip bn show 3",
     "intake": "manip intake mug.obj --units m --material foam --out kb/descriptors/objects/mug.yaml",
     "generalise": "manip generalise --limit 20 --seed 7 --workers 2",
@@ -274,7 +274,8 @@ def get_parser() -> argparse.ArgumentParser:
     console = commands.add_parser("console", help="the experimenter's console: random scenes, verdicts from standard input")
     _common(console)
     console.add_argument("--set", default="experiment", help="scene set (default: experiment)")
-    console.add_argument("--scenes", type=int, default=12, metavar="N", help="scenes to draw (default: 12, as per experiment)")
+    console.add_argument("--random", type=int, metavar="N", help="N scenes drawn at random (default: 12, as per experiment)")
+    console.add_argument("--scenes", metavar="IDS", help="only these catalogue ids, e.g. 4,10,31")
     console.add_argument("--seed", type=int, default=0, help="seed of the draw (default: 0)")
     _db(console)
 

@@ -311,7 +311,7 @@ def test_retry_pending_counts_runs_of_sensor_errors():
 
 def test_console_driven_through_standard_input(catalogue):
     verdicts = "e\ne\nmaybe\np\ns\n"  # retry, sensor failure; next scene: a bad word, poor strategy, success
-    result = subprocess.run([sys.executable, "-m", "engine", "console", "--scenes", "2", "--seed", "3", "--db", str(catalogue),
+    result = subprocess.run([sys.executable, "-m", "engine", "console", "--random", "2", "--seed", "3", "--db", str(catalogue),
                              "--json"], input=verdicts, capture_output=True, text=True, cwd=ROOT, timeout=120)
     assert result.returncode == 0, result.stderr
     rows = json.loads(result.stdout)
@@ -390,3 +390,12 @@ def test_trials_author_writes_the_dataset(run, tmp_path, authored):
     code, out, err = run("trials", "author", target, "--json")
     assert code == 0, err
     assert json.loads(out)["trials"] == len(authored) and len(list(csv.DictReader(target.open()))) == len(authored)
+
+
+def test_console_scenes_are_catalogue_ids_as_in_every_command(catalogue, run):
+    result = subprocess.run([sys.executable, "-m", "engine", "console", "--scenes", "10", "--db", str(catalogue), "--json"],
+                            input="s\n", capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert result.returncode == 0, result.stderr
+    assert [row["id"] for row in json.loads(result.stdout)] == [10]
+    code, _, err = run("console", "--random", "2", "--scenes", "10", "--db", catalogue)
+    assert code == 2 and "give --random N or --scenes IDS, not both" in err

@@ -78,6 +78,25 @@ def open_store(args, reasoner: Reasoner | None = None) -> TrialStore:
     return open_catalogue(reasoner.kb.root if reasoner else kb_root(args.kb), args.db)
 
 
+def chosen_scenes(reasoner: Reasoner, set_name: str, random: int | None, seed: int, scenes: str | None,
+                  default_random: int | None = None) -> list:
+    """The catalogue entries a command runs on: ``--random N`` drawn with ``--seed``, else the
+    ``--scenes`` ids, else ``default_random`` drawn, else every scene of the set — the one
+    meaning of ``--scenes`` (catalogue ids) in every command."""
+    from ..catalogue import derive_catalogue, draw
+
+    if random is not None and scenes:
+        raise KBError("give --random N or --scenes IDS, not both")
+    catalogue = derive_catalogue(reasoner, set_name)
+    if random is not None or (not scenes and default_random is not None):
+        return draw(catalogue, random if random is not None else default_random, seed)
+    ids = scene_ids(scenes)
+    entries = [e for e in catalogue.scenes if ids is None or e.id in ids]
+    if not entries:
+        raise KBError(f"--scenes {scenes}: no {set_name} scene has these ids")
+    return entries
+
+
 def scene_ids(text: str | None) -> set[int] | None:
     """``--scenes 4,10,31`` as a set of ids (None: every scene)."""
     if not text:

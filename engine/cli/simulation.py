@@ -6,7 +6,7 @@ from __future__ import annotations
 import time
 from typing import Any
 
-from ..catalogue import derive_catalogue, draw
+from ..catalogue import derive_catalogue
 from ..errors import KBError
 from ..kb import display_path, pack_file, stderr_progress
 from ..reasoner import Reasoner
@@ -15,7 +15,7 @@ from ..render import scene_words
 from ..scenes import Scene
 from ..strategies import check_strategy, plan as plan_scene, resolve_scene, step_record
 from ..trials import TrialStore
-from .common import open_store, scene_from_args, scene_ids, table, workers_from_args
+from .common import chosen_scenes, open_store, scene_from_args, scene_ids, table, workers_from_args
 
 
 def cmd_navigate(reasoner: Reasoner, args) -> dict:
@@ -500,14 +500,7 @@ def _start_run(reasoner: Reasoner, store: TrialStore, args, folder) -> str:
     folder.check_free()
     if args.noise_scale < 0:
         raise KBError(f"--noise-scale must be 0 or more, got {args.noise_scale:g}")
-    catalogue = derive_catalogue(reasoner, args.set)
-    if args.random is not None:
-        entries = draw(catalogue, args.random, args.seed)
-    else:
-        ids = scene_ids(args.scenes)
-        entries = [e for e in catalogue.scenes if ids is None or e.id in ids]
-        if not entries:
-            raise KBError(f"--scenes {args.scenes}: no {args.set} scene has these ids")
+    entries = chosen_scenes(reasoner, args.set, args.random, args.seed, args.scenes)
     noise = 0.0 if args.no_noise else args.noise_scale
     settings = new_run(store, reasoner, args.set, [(e.id, e.scene) for e in entries], args.seed, noise,
                        stderr_progress)

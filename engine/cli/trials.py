@@ -15,7 +15,7 @@ from ..render import scene_words
 from ..strategies import plan as plan_scene
 from ..training import author_trials, dataset_path, shipped_trials
 from ..trials import read_csv as read_trials_csv, write_csv as write_trials_csv, write_csv_file
-from .common import open_store, scene_from_args
+from .common import chosen_scenes, open_store, scene_from_args
 
 
 def cmd_bn(reasoner: Reasoner, args) -> dict:
@@ -141,8 +141,8 @@ def cmd_console(reasoner: Reasoner, args) -> dict:
     where = store.path
     try:
         print(f"every attempt is recorded in {where}", file=sys.stderr if args.json else sys.stdout)
-        records = run_console(reasoner, store, args.set, args.scenes, args.seed, sys.stdin,
-                              sys.stderr if args.json else sys.stdout)
+        entries = chosen_scenes(reasoner, args.set, args.random, args.seed, args.scenes, default_random=12)
+        records = run_console(reasoner, store, args.set, entries, sys.stdin, sys.stderr if args.json else sys.stdout)
     finally:
         store.close()
     rows = [{"id": r.catalogue_id, **r.scene.scope(), "attempts": r.attempts, "result": r.result} for r in records]
