@@ -238,10 +238,25 @@ def object_geometry(job: tuple, on_compute=None) -> dict:
                       f"{type(error).__name__}: {error}") from None
 
 
+#: Paths in what a command prints: absolute (its ``--json``), else relative to the working
+#: directory where they lie below it (text for people). :func:`absolute_paths` switches.
+_ABSOLUTE_PATHS = False
+
+
+def absolute_paths(on: bool) -> None:
+    """Write every path :func:`display_path` gives absolute (``--json``), or back to relative."""
+    global _ABSOLUTE_PATHS
+    _ABSOLUTE_PATHS = on
+
+
 def display_path(path) -> str:
-    """A path relative to the working directory when it lies below it."""
+    """A path as a command shows it: absolute under ``--json`` (the same from every folder),
+    else relative to the working directory when it lies below it."""
+    resolved = Path(path).resolve()
+    if _ABSOLUTE_PATHS:
+        return str(resolved)
     try:
-        return str(Path(path).resolve().relative_to(Path.cwd()))
+        return str(resolved.relative_to(Path.cwd()))
     except ValueError:
         return str(path)
 

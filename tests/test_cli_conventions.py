@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -113,3 +114,17 @@ def test_every_example_is_a_valid_command_line_and_the_quick_ones_run(run, catal
         extra = ["--db", catalogue] if name in ("plan", "explain", "bn") and "--db" in _commands()[name].format_help() else []
         code, out, err = run(*words, *extra)
         assert code == 0 and out, (name, err)
+
+
+def test_json_paths_are_absolute_from_every_folder_and_text_paths_relative(run, catalogue, tmp_path, monkeypatch):
+    from conftest import KB
+
+    scene = ["explain", "--object", "box_with_handles", "--orientation", "flat", "--support", "hang", "--receiver", "xylo"]
+    monkeypatch.chdir(KB.parent)
+    here = json.loads(run(*scene, "--json")[1])["summary"]["no_option"]
+    text = run(*scene)[1]
+    monkeypatch.chdir(tmp_path)
+    elsewhere = json.loads(run(*scene, "--json")[1])["summary"]["no_option"]
+    assert here and here == elsewhere   # Scenario D: impossible at step 7
+    assert all(Path(r["location"].rsplit(":", 1)[0]).is_absolute() for r in here)
+    assert "(kb/constraints/" in text   # text for people: relative to the folder it is read in

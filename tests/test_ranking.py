@@ -372,7 +372,8 @@ def test_plan_shows_rank_probability_and_reason(run, catalogue):
     assert records[0]["keys"][0]["label"] == "ranking(xylo_hookable)" and records[0]["keys"][0]["location"]
     # one hand on the ring: no two-hand contact to compare
     assert [k["label"] for k in records[0]["tie_keys"]] == ["tie(front_approach)", "tie(forward_extension)", "tie(delivery_extension)"]
-    assert all(k["location"].startswith("kb/ranking/ties.lp:") for k in records[0]["tie_keys"])
+    ties = f"{(ROOT / 'kb' / 'ranking' / 'ties.lp').resolve()}:"   # JSON paths are absolute (docs/cli.md)
+    assert all(k["location"].startswith(ties) for k in records[0]["tie_keys"])
     unranked = json.loads(run("plan", *scene, "--no-rank", "--json")[1])
     assert all(r["rank"] is None for r in unranked) and len(unranked) == len(records)
 

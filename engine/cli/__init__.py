@@ -11,7 +11,7 @@ import json
 import sys
 
 from ..errors import KBError
-from ..kb import load_kb, pack_file, stderr_progress
+from ..kb import absolute_paths, load_kb, pack_file, stderr_progress
 from ..parser import get_parser
 from ..progress import set_quiet
 from ..reasoner import Reasoner
@@ -25,9 +25,11 @@ def main(argv: list[str] | None = None) -> int:
     """Run ``manip``; returns the exit status."""
     args = get_parser().parse_args(argv)
     set_quiet(getattr(args, "quiet", False))
+    absolute_paths(bool(getattr(args, "json", False)))
     try:
         return _run(args)
     finally:
+        absolute_paths(False)
         set_quiet(False)  # --quiet is this command's: a process that runs more (tests, a service) is not silenced
 
 
