@@ -97,9 +97,17 @@ class Descriptors:
         return None
 
 
+#: The largest YAML file read (the shipped knowledge base's largest is under 50 KiB): a bigger
+#: one is refused before it is read, not parsed into memory.
+MAX_YAML_BYTES = 4 * 1024 * 1024
+
+
 def read_yaml(path: Path) -> Any:
     """Parse one YAML file; a syntax error becomes ``file:line:col: message``."""
     try:
+        size = path.stat().st_size
+        if size > MAX_YAML_BYTES:
+            raise KBError(f"{path}: {size:,} bytes; a YAML file manip reads may have at most {MAX_YAML_BYTES:,}")
         text = path.read_text(encoding="utf-8")
     except OSError as error:
         raise KBError(f"{path}: cannot read: {error.strerror}") from None

@@ -382,9 +382,17 @@ SOURCES = ("training", "experiment", "simulation", "user")
 FAILURE_MODES = ("sensor_error", "poor_strategy")
 
 
+#: The largest CSV file imported (about a million trials; the shipped ones are 1.1 MB): a bigger
+#: one is refused before it is read. A field may hold at most 128 KiB (the csv module's limit).
+MAX_CSV_BYTES = 256 * 1024 * 1024
+
+
 def read_csv(path: Path) -> list[Trial]:
     """Trials from a CSV file with :data:`CSV_COLUMNS`; a bad row names its line and field."""
     try:
+        size = path.stat().st_size
+        if size > MAX_CSV_BYTES:
+            raise KBError(f"{path}: {size:,} bytes; a trial CSV file may have at most {MAX_CSV_BYTES:,}")
         handle = open(path, newline="", encoding="utf-8")
     except OSError as error:
         raise KBError(f"{path}: cannot read: {error.strerror}") from None

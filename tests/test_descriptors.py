@@ -134,3 +134,14 @@ def test_an_object_too_large_for_clingos_integers_is_refused_with_the_limit(run,
     code, out, err = run("affordances", "huge_cube", "--descriptors", path)
     assert code == 2 and "Traceback" not in err
     assert f"{path}: object 'huge_cube': its volume, 2,197,000, is beyond the 2,147,484" in err
+
+
+def test_a_yaml_file_over_the_size_limit_is_refused_unread(run, kb_copy):
+    from engine.descriptors import MAX_YAML_BYTES
+
+    path = kb_copy / "descriptors/objects/huge.yaml"
+    with open(path, "wb") as handle:   # sparse: nothing is written but its size
+        handle.truncate(MAX_YAML_BYTES + 1)
+    code, out, err = run("scenes", "--kb", kb_copy)
+    assert code == 2 and not out and "Traceback" not in err
+    assert "huge.yaml" in err and f"at most {MAX_YAML_BYTES:,}" in err

@@ -314,3 +314,17 @@ def test_export_and_author_to_a_path_that_cannot_be_written_are_refused(tmp_path
         code, _, err = run("trials", command, target, "--db", db)
         assert code == 2 and str(target) in err and words in err and "Traceback" not in err, err
     assert blocker.read_text() == "a file\n" and sorted(p.name for p in tmp_path.iterdir()) == ["notes.txt", "t.sqlite3"]
+
+
+def test_a_csv_over_the_size_limit_is_refused_unread_and_nothing_written(tmp_path, run):
+    from engine.trials import MAX_CSV_BYTES
+
+    huge = tmp_path / "huge.csv"
+    with open(huge, "wb") as handle:   # sparse: nothing is written but its size
+        handle.truncate(MAX_CSV_BYTES + 1)
+    db = tmp_path / "t.sqlite3"
+    TrialStore(db).close()
+    before = TrialStore(db).count()
+    code, out, err = run("trials", "import", huge, "--db", db)
+    assert code == 2 and "huge.csv" in err and f"at most {MAX_CSV_BYTES:,}" in err and "Traceback" not in err
+    assert TrialStore(db).count() == before
