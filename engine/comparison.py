@@ -40,13 +40,14 @@ class SceneComparison:
 
 
 def kendall_tau(first: list, second: list) -> float | None:
-    """Kendall's tau between two orders of the same items (1: the same order, -1: reversed)."""
-    position = {item: index for index, item in enumerate(second)}
-    n = len(first)
-    if n < 2:
+    """Kendall's tau between two orders of the same items (1: the same order, -1: reversed;
+    ``scipy.stats.kendalltau``: orders have no ties, so its tau-b is tau)."""
+    if len(first) < 2:
         return None
-    concordant = sum(1 if position[first[i]] < position[first[j]] else -1 for i in range(n) for j in range(i + 1, n))
-    return concordant / (n * (n - 1) / 2)
+    from scipy.stats import kendalltau   # scipy.stats takes a third of a second to import: only here
+
+    position = {item: index for index, item in enumerate(second)}
+    return float(kendalltau(range(len(first)), [position[item] for item in first]).statistic)
 
 
 def compare_rankings(reasoner: Reasoner, first: dict[int, SuccessTable], second: dict[int, SuccessTable],

@@ -132,11 +132,8 @@ def _polygon_area(points: np.ndarray) -> float:
 
 
 def _rotation_about(axis: np.ndarray, degrees: float) -> np.ndarray:
-    """Rotation matrix by ``degrees`` about the unit ``axis`` (Rodrigues)."""
-    theta = math.radians(degrees)
-    x, y, z = axis
-    k = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
-    return np.eye(3) + math.sin(theta) * k + (1.0 - math.cos(theta)) * (k @ k)
+    """Rotation matrix by ``degrees`` about the unit ``axis``."""
+    return Rotation.from_rotvec(np.asarray(axis, float) * math.radians(degrees)).as_matrix()
 
 
 def orientation_matrix(angles) -> np.ndarray:
