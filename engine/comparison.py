@@ -47,7 +47,8 @@ def kendall_tau(first: list, second: list) -> float | None:
     from scipy.stats import kendalltau   # scipy.stats takes a third of a second to import: only here
 
     position = {item: index for index, item in enumerate(second)}
-    return float(kendalltau(range(len(first)), [position[item] for item in first]).statistic)
+    tau = kendalltau(range(len(first)), [position[item] for item in first]).statistic
+    return round(float(tau), 12)   # scipy's tau-b divides by a square root: 1 can come out 1 - 2e-16
 
 
 def compare_rankings(reasoner: Reasoner, first: dict[int, SuccessTable], second: dict[int, SuccessTable],

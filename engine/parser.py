@@ -254,13 +254,20 @@ def get_parser() -> argparse.ArgumentParser:
     evaluate.add_argument("--resume", action="store_true", help="continue the interrupted run of --out")
     _db(evaluate)
 
-    trials = commands.add_parser("trials", help="the trial catalogue: import, export, count, reset (SQLite); author the training data")
+    trials = commands.add_parser("trials", help="the trial catalogue: import, export, count, check, remove, reset (SQLite); "
+                                                "author the training data")
     _common(trials)
-    trials.add_argument("action", choices=("import", "export", "count", "reset", "author"),
-                        help="what to do (reset: back the catalogue up as <db>.bak and restore the shipped training data; "
-                             "author: write the training dataset from kb/training/labels.lp)")
+    trials.add_argument("action", choices=("import", "export", "count", "check", "remove", "reset", "author"),
+                        help="what to do (import: the rows the knowledge base knows, all or none, each trial once; "
+                             "check: list the trials the knowledge base does not know; remove: delete trials by --id, "
+                             "--source or --scene; reset: back the catalogue up as <db>.bak and restore the shipped "
+                             "training data; author: write the training dataset from kb/training/labels.lp)")
     trials.add_argument("file", nargs="?", type=Path,
                         help="CSV file to import, or to export or author to (default: standard output; author: the kb's dataset)")
+    trials.add_argument("--id", metavar="IDS", help="remove: these trial ids, e.g. 3196,3197 (as `trials check` lists them)")
+    trials.add_argument("--source", choices=("training", "experiment", "simulation", "user"), help="remove: every trial of this source")
+    trials.add_argument("--scene", metavar="O,OR,S,F", help="remove: every trial of this scene (object, orientation, "
+                                                           "support, receiver or approach), e.g. teapot,sideways,moon,front")
     _db(trials)
 
     feedback = commands.add_parser("feedback", help="record how an executed strategy fared (section 4.10.4)")

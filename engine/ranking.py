@@ -103,7 +103,9 @@ def network_tables(reasoner: Reasoner, store: TrialStore, progress=None) -> dict
 
 def _learn_tables(reasoner: Reasoner, store: TrialStore, folder: Path, progress) -> dict[int, SuccessTable]:
     from .networks import factor_domains, learn, training_rows, write_network
+    from .trial_check import check_catalogue
 
+    check_catalogue(reasoner.kb, store)   # a trial it does not know: the catalogue named, and what to do
     specs = load_structure(reasoner.kb.root)
     trials = store.trials()
     domains = factor_domains(reasoner)

@@ -18,6 +18,7 @@ import io
 import json
 import os
 import sqlite3
+from collections import Counter
 from contextlib import contextmanager
 from dataclasses import dataclass
 from datetime import datetime, timezone
@@ -264,12 +265,50 @@ class TrialStore:
         with self.transaction() as db:
             return sum(1 for trial in trials if self._insert(db, trial))
 
+    def import_new(self, trials: Iterable[Trial]) -> tuple[int, int]:
+        """Store the trials not already in the catalogue, in one transaction: (added, already
+        present). Idempotent: a trial equal in every field (its time included) to one stored is
+        not added again, and a file that holds a trial k times adds it until the catalogue does."""
+        trials = list(trials)
+        with self.transaction() as db:
+            present = Counter(self._trials(db).values())
+            seen: Counter = Counter()
+            added = 0
+            for trial in trials:
+                seen[trial] += 1
+                if seen[trial] > present[trial]:
+                    added += bool(self._insert(db, trial))
+        return added, len(trials) - added
+
     def trials(self) -> list[Trial]:
         """Every trial, oldest first."""
-        rows = self._db.execute(
-            f"SELECT {_TRIAL_COLUMNS}"
+        return list(self._trials(self._db).values())
+
+    def trials_by_id(self) -> dict[int, Trial]:
+        """Every trial by its id, oldest first."""
+        return self._trials(self._db)
+
+    @staticmethod
+    def _trials(db: sqlite3.Connection) -> dict[int, Trial]:
+        rows = db.execute(
+            f"SELECT t.id, {_TRIAL_COLUMNS}"
             " FROM trials t JOIN strategies g ON t.strategy_id = g.id JOIN scenes s ON g.scene_id = s.id ORDER BY t.id")
-        return [_trial(r) for r in rows]
+        return {r[0]: _trial(r[1:]) for r in rows}
+
+    def remove(self, ids: Iterable[int]) -> int:
+        """Delete these trials (and what an evaluation run saw of them) in one transaction, then
+        the strategies and scenes no trial is left in; how many trials went."""
+        ids = sorted(set(ids))
+        with self.transaction() as db:
+            removed = 0
+            for start in range(0, len(ids), 500):   # SQLite's limit on bound parameters
+                chunk = ids[start:start + 500]
+                marks = ",".join("?" * len(chunk))
+                db.execute(f"DELETE FROM attempts WHERE trial_id IN ({marks})", chunk)
+                removed += db.execute(f"DELETE FROM trials WHERE id IN ({marks})", chunk).rowcount
+            db.execute("DELETE FROM strategies WHERE id NOT IN (SELECT strategy_id FROM trials)")
+            db.execute("DELETE FROM scenes WHERE id NOT IN (SELECT scene_id FROM strategies)")
+        return removed
 
     def fingerprint(self) -> str:
         """Changes whenever a trial the networks learn from is added (not a sensor error, which
@@ -389,6 +428,11 @@ MAX_CSV_BYTES = 256 * 1024 * 1024
 
 def read_csv(path: Path) -> list[Trial]:
     """Trials from a CSV file with :data:`CSV_COLUMNS`; a bad row names its line and field."""
+    return [trial for _, trial in read_csv_lines(path)]
+
+
+def read_csv_lines(path: Path) -> list[tuple[int, Trial]]:
+    """:func:`read_csv`'s trials, each with the line of the file it was read from."""
     try:
         size = path.stat().st_size
         if size > MAX_CSV_BYTES:
@@ -406,7 +450,7 @@ def read_csv(path: Path) -> list[Trial]:
         raise KBError(f"{path}:{reader.line_num + 1}: not a CSV row manip reads: {error}") from None
 
 
-def _read_rows(path: Path, reader: csv.DictReader) -> list[Trial]:
+def _read_rows(path: Path, reader: csv.DictReader) -> list[tuple[int, Trial]]:
     missing = [c for c in CSV_COLUMNS if c not in (reader.fieldnames or []) and c not in ("note", "time", "score", "failure_mode")]
     if missing:
         raise KBError(f"{path}:1: missing columns: {', '.join(missing)}")
@@ -439,8 +483,8 @@ def _read_rows(path: Path, reader: csv.DictReader) -> list[Trial]:
         steps = tuple(row[f"step{n}"] for n in range(1, 9))
         scene = Scene.keyed(row["object"], row["orientation"], row["support"], row["factor"],
                             training=trains_without_receiver(row["outcome"], steps))
-        trials.append(Trial(scene, steps, row["outcome"], row["source"], score,
-                            row.get("failure_mode") or None, row.get("time") or None, row.get("note") or None))
+        trials.append((line, Trial(scene, steps, row["outcome"], row["source"], score,
+                                   row.get("failure_mode") or None, row.get("time") or None, row.get("note") or None)))
     return trials
 
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import hashlib
 import io
+import json
 import sqlite3
 import subprocess
 import sys
@@ -328,3 +329,81 @@ def test_a_csv_over_the_size_limit_is_refused_unread_and_nothing_written(tmp_pat
     code, out, err = run("trials", "import", huge, "--db", db)
     assert code == 2 and "huge.csv" in err and f"at most {MAX_CSV_BYTES:,}" in err and "Traceback" not in err
     assert TrialStore(db).count() == before
+
+
+def _bad_rows_csv(tmp_path) -> Path:
+    buffer = io.StringIO()
+    write_csv([_trial(0), _trial(1)], buffer)
+    header, first, second = buffer.getvalue().splitlines()
+    bad = first.replace("box,flat,floor", "teapot,sideways,moon", 1)
+    path = tmp_path / "bad.csv"
+    path.write_text(f"{header}\n{bad}\n{second.replace('box,flat,floor', 'box,sideways,floor', 1)}\n")
+    return path
+
+
+def test_an_import_is_checked_against_the_knowledge_base_every_bad_row_named_and_nothing_written(tmp_path, run):
+    db = tmp_path / "t.sqlite3"
+    TrialStore(db).close()
+    before = TrialStore(db).count()
+    code, out, err = run("trials", "import", _bad_rows_csv(tmp_path), "--db", db)
+    assert code == 2 and "Traceback" not in err and "nothing was imported" in err
+    assert "bad.csv:2: field 'object': unknown object 'teapot'" in err and "bad.csv:2: field 'support': unknown support 'moon'" in err
+    assert "bad.csv:3: field 'orientation': unknown orientation of box 'sideways'" in err
+    assert TrialStore(db).count() == before
+
+
+def test_imports_are_idempotent_and_keep_a_files_repeats(tmp_path, run):
+    db, csv_file = tmp_path / "t.sqlite3", tmp_path / "mine.csv"
+    with open(csv_file, "w", newline="", encoding="utf-8") as handle:
+        write_csv([_trial(0), _trial(0), _trial(1)], handle)   # one trial twice: two trials
+    assert run("trials", "import", csv_file, "--db", db)[0] == 0
+    total = TrialStore(db).count()
+    code, out, _ = run("trials", "import", csv_file, "--db", db, "--json")
+    assert code == 0 and json.loads(out) | {"db": None} == {"imported": 0, "already_present": 3, "total": total, "db": None}
+    # exported and imported into a new catalogue, the shipped trials are not doubled
+    exported, fresh = tmp_path / "all.csv", tmp_path / "fresh.sqlite3"
+    assert run("trials", "export", exported, "--db", db)[0] == 0
+    code, out, _ = run("trials", "import", exported, "--db", fresh, "--json")
+    assert code == 0 and json.loads(out)["total"] == total
+
+
+def test_check_lists_what_the_knowledge_base_does_not_know_and_remove_repairs_it(tmp_path, run):
+    db = tmp_path / "t.sqlite3"
+    store = TrialStore(db)
+    poisoned = store.record(Trial(Scene("teapot", "sideways", "moon", receiver="bin"), STEPS, "success", "user"))
+    store.close()
+    code, out, err = run("plan", "--object", "cylinder", "--orientation", "flat", "--support", "table",
+                         "--receiver", "human", "--db", db)
+    assert code == 2 and "t.sqlite3" in err and "manip trials check" in err and f"trial {poisoned}" in err
+    code, out, _ = run("trials", "check", "--db", db, "--json")
+    record = json.loads(out)
+    assert code == 1 and {p["field"] for p in record["problems"]} == {"object", "support"}
+    assert {p["where"] for p in record["problems"]} == {f"trial {poisoned}"}
+    code, out, _ = run("trials", "remove", "--id", poisoned, "--db", db)
+    assert code == 0 and "removed 1 trials" in out
+    assert run("trials", "check", "--db", db)[0] == 0
+    code, out, err = run("plan", "--object", "cylinder", "--orientation", "flat", "--support", "table",
+                         "--receiver", "human", "--db", db)
+    assert code == 0, err
+
+
+def test_remove_by_source_and_scene_and_refusals(tmp_path, run):
+    db = tmp_path / "t.sqlite3"
+    store = TrialStore(db)
+    store.record(Trial(Scene("box", "flat", "floor", receiver="bin"), STEPS, "success", "user"))
+    store.record(Trial(Scene("box", "flat", "floor", receiver="bin"), STEPS, "success", "experiment"))
+    store.close()
+    total = TrialStore(db).count()
+    code, out, _ = run("trials", "remove", "--scene", "box,flat,floor,bin", "--source", "user", "--db", db)
+    assert code == 2
+    code, out, _ = run("trials", "remove", "--source", "user", "--db", db, "--json")
+    assert code == 0 and json.loads(out)["removed"] == 1 and json.loads(out)["total"] == total - 1
+    code, _, err = run("trials", "remove", "--id", "999999", "--db", db)
+    assert code == 2 and "no trial 999999" in err and TrialStore(db).count() == total - 1
+    code, out, _ = run("trials", "remove", "--scene", "box,flat,floor,bin", "--db", db, "--json")
+    assert code == 0 and json.loads(out)["removed"] == 1 and json.loads(out)["total"] == total - 2
+
+
+def test_the_shipped_trials_are_all_known_to_the_shipped_knowledge_base(tmp_path, run):
+    code, out, err = run("trials", "check", "--db", tmp_path / "seeded.sqlite3", "--json")
+    assert code == 0 and json.loads(out)["problems"] == [] and json.loads(out)["trials"] > 3000, err

@@ -36,7 +36,7 @@ def main(argv: list[str] | None = None) -> int:
 def _run(args) -> int:
     """The command of ``args``, its output printed; bad input is one message and its status."""
     try:
-        if args.command == "trials" and args.action != "author":  # the catalogue needs no knowledge base
+        if args.command == "trials" and args.action in ("export", "count", "remove", "reset"):  # no knowledge base needed
             output = cmd_trials(args)
             return _print(output, args)
         if args.command == "intake":  # writes a descriptor, then loads the knowledge base with it

@@ -8,13 +8,14 @@ import sys
 from pathlib import Path
 
 from ..errors import KBError
-from ..kb import kb_root, stderr_progress
+from ..kb import display_path, kb_root, stderr_progress
 from ..reasoner import Reasoner
 from ..ranking import network_tables, rank_plan, strategy_terms
 from ..render import scene_words
 from ..strategies import plan as plan_scene
 from ..training import author_trials, dataset_path, shipped_trials
-from ..trials import read_csv as read_trials_csv, write_csv as write_trials_csv, write_csv_file
+from ..trial_check import check_trials, problems_message
+from ..trials import read_csv_lines, write_csv as write_trials_csv, write_csv_file
 from .common import chosen_scenes, open_store, scene_from_args
 
 
@@ -69,11 +70,17 @@ def cmd_trials(args, reasoner: Reasoner | None = None) -> dict:
                             f"(the catalogue as it was: {backup})",
                     "json": {"db": str(store.path), "before": before, "total": store.count(), "backup": str(backup)}}
         if args.action == "import":
-            if not args.file:
-                raise KBError("manip trials import needs a CSV file")
-            added = store.record_all(read_trials_csv(args.file))
-            return {"text": f"imported {added} trials into {store.path} ({store.count()} in all)",
-                    "json": {"imported": added, "total": store.count(), "db": str(store.path)}}
+            return _import(reasoner, store, args)
+        if args.action == "check":
+            problems = check_trials(reasoner.kb, [(f"trial {i}", t) for i, t in store.trials_by_id().items()])
+            db = display_path(store.path)
+            text = (problems_message(problems, f"{db}: {len(problems)} problems for this knowledge base "
+                                               f"(`manip trials remove --id IDS --db {db}` removes trials):")
+                    if problems else f"{db}: all {store.count()} trials are of scenes and step values the knowledge base knows")
+            return {"text": text, "status": 1 if problems else 0,
+                    "json": {"db": display_path(store.path), "trials": store.count(), "problems": [p.record() for p in problems]}}
+        if args.action == "remove":
+            return _remove(store, args)
         if args.action == "export":
             trials = store.trials()
             if args.file:
@@ -86,6 +93,49 @@ def cmd_trials(args, reasoner: Reasoner | None = None) -> dict:
         return {"text": f"{store.count()} trials in {store.path}", "json": {"total": store.count(), "db": str(store.path)}}
     finally:
         store.close()
+
+
+def _import(reasoner: Reasoner, store, args) -> dict:
+    """``manip trials import FILE``: every row checked against the schema and the knowledge base
+    first (all or none, each bad row named), then the trials not already present added."""
+    if not args.file:
+        raise KBError("manip trials import needs a CSV file")
+    rows = read_csv_lines(Path(args.file))
+    problems = check_trials(reasoner.kb, [(f"{display_path(args.file)}:{line}", trial) for line, trial in rows])
+    if problems:
+        raise KBError(problems_message(problems, f"{display_path(args.file)}: {len(problems)} problems for this knowledge "
+                                                 "base; nothing was imported:"))
+    added, present = store.import_new(trial for _, trial in rows)
+    already = f"; {present} already in it" if present else ""
+    return {"text": f"imported {added} trials into {store.path} ({store.count()} in all{already})",
+            "json": {"imported": added, "already_present": present, "total": store.count(), "db": str(store.path)}}
+
+
+def _remove(store, args) -> dict:
+    """``manip trials remove``: the trials of ``--id``, ``--source`` or ``--scene`` deleted."""
+    chosen = [name for name in ("id", "source", "scene") if getattr(args, name)]
+    if len(chosen) != 1:
+        raise KBError("manip trials remove needs one of --id IDS, --source SOURCE or --scene O,OR,S,F")
+    trials = store.trials_by_id()
+    if args.id:
+        try:
+            wanted = {int(part) for part in args.id.split(",")}
+        except ValueError:
+            raise KBError(f"--id must be trial ids separated by commas, e.g. 3196,3197, got {args.id!r}") from None
+        missing = sorted(wanted - set(trials))
+        if missing:
+            raise KBError(f"--id: no trial {', '.join(map(str, missing))} in {display_path(store.path)}; nothing was removed")
+        ids = wanted
+    elif args.source:
+        ids = {i for i, t in trials.items() if t.source == args.source}
+    else:
+        key = tuple(args.scene.split(","))
+        if len(key) != 4:
+            raise KBError(f"--scene must be object,orientation,support,factor, got {args.scene!r}")
+        ids = {i for i, t in trials.items() if t.scene.where() == key}
+    removed = store.remove(ids)
+    return {"text": f"removed {removed} trials from {store.path} ({store.count()} left)",
+            "json": {"removed": removed, "total": store.count(), "db": str(store.path)}}
 
 
 def _author(reasoner: Reasoner, args) -> dict:
