@@ -347,6 +347,10 @@ PARAMETERS = {
         "default_orientations": Field("dict", required=True, item=Field("vector")),
     }),
     "reasoning": Field("dict", required=True, item=Field("number")),
+    "limits": Field("mapping", schema={   # engine/limits.py: grounding a knowledge base with user rule files
+        "grounding_seconds": Field("positive", required=True),
+        "grounding_memory_mb": Field("positive", required=True),
+    }),
     "intake": Field("mapping", schema={   # engine/intake.py: deriving a descriptor from a mesh
         "attachment_tolerance": Field("positive", required=True),
         "rod_max_thickness": Field("positive", required=True),

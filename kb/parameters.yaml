@@ -4,6 +4,10 @@
 # (a length of 23 in becomes 23000, an angle of 5 degrees becomes 5000).
 kind: parameters
 
+limits:                        # a knowledge base with user rule files (--rules, --pack) is grounded first in a child
+  grounding_seconds: 120       # process under these (engine/limits.py): a rule that makes too many atoms ends with a
+  grounding_memory_mb: 4096    # message naming the rule files, not minutes of swapping and a MemoryError
+
 geometry:
   cylinder_sections: 64        # facets around cylinders and half cylinders
   sphere_subdivisions: 5       # icosphere subdivisions

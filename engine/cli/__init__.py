@@ -12,6 +12,7 @@ import sys
 
 from ..errors import KBError
 from ..kb import absolute_paths, load_kb, pack_file, stderr_progress
+from ..limits import ground_within_limits
 from ..parser import get_parser
 from ..progress import set_quiet
 from ..reasoner import Reasoner
@@ -46,6 +47,7 @@ def _run(args) -> int:
         rules = list(args.rules) + [pack_file(args.kb, name) for name in args.pack]
         kb = load_kb(args.kb, args.descriptors, rules, cache_dir=args.cache_dir, progress=stderr_progress)
         kb.blocks = list(getattr(args, "obstacle", []))
+        ground_within_limits(kb, args.allow_scripts)   # a user rule file's blow-up stopped in a child process
         reasoner = Reasoner(kb, allow_scripts=args.allow_scripts)
         try:
             output = COMMANDS[args.command](reasoner, args)
