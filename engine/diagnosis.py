@@ -59,15 +59,32 @@ def minimal_conflict(statements: list, facts: list[clingo.Symbol], labels: dict[
     """A minimal set of rules whose conjunction, with the facts, has no answer set.
 
     The candidates are the labelled rules and every rule of the user's own files
-    (``user_files``); the unlabelled plumbing of the shipped knowledge base always holds.
+    (``user_files``), the unlabelled plumbing of the shipped knowledge base held fixed. Where the
+    plumbing conflicts by itself (an unlabelled rule edited in a copy of the knowledge base), no
+    candidate is to blame, and the candidates become every rule: the unlabelled ones are named
+    by file and line (was: an innocent labelled rule named, as the last one the shrinking kept).
     """
     labelled = {(str(l.path), line) for l in labels.values() for line in (l.rule_lines or (l.line,))}
     users = {str(Path(p).resolve()) for p in user_files}
 
-    def guard(statement) -> bool:
+    def candidate(statement) -> bool:
         begin = statement.location.begin
         return (begin.filename, begin.line) in labelled or str(Path(begin.filename).resolve()) in users
 
+    sites = _shrunk(statements, facts, externals_on, candidate)
+    if sites is None:   # the fixed rules conflict by themselves
+        sites = _shrunk(statements, facts, externals_on, lambda statement: True) or []
+    by_site = {}
+    for l in labels.values():
+        for line in l.rule_lines or (l.line,):
+            by_site.setdefault((str(l.path), line), l.label)
+    return [RuleSite(display_path(path), line, by_site.get((str(Path(path)), line))) for path, line in sites]
+
+
+def _shrunk(statements: list, facts: list[clingo.Symbol], externals_on: list[clingo.Symbol],
+            guard) -> list[tuple[str, int]] | None:
+    """The sites of a minimal set of the ``guard``-ed rules that conflict with the rest: [] when
+    all of them together do not, None when the rest conflicts without any of them."""
     guarded, sites = _guarded(statements, guard)
     control = clingo.Control(["--warn=none"])
     with clingo.ast.ProgramBuilder(control) as builder:
@@ -94,6 +111,8 @@ def minimal_conflict(statements: list, facts: list[clingo.Symbol], labels: dict[
     core = [i for i in range(len(sites)) if i in literal]
     if not unsat(core):
         return []
+    if unsat([]):
+        return None
     # Deletion-based shrinking: drop each rule whose absence leaves the conflict in place;
     # halves first, so a core of a few rules among hundreds takes few solves.
     chunk = max(1, len(core) // 2)
@@ -106,11 +125,7 @@ def minimal_conflict(statements: list, facts: list[clingo.Symbol], labels: dict[
             else:
                 index += chunk
         chunk //= 2
-    by_site = {}
-    for l in labels.values():
-        for line in l.rule_lines or (l.line,):
-            by_site.setdefault((str(l.path), line), l.label)
-    return [RuleSite(display_path(sites[i][0]), sites[i][1], by_site.get((str(Path(sites[i][0])), sites[i][1]))) for i in core]
+    return [sites[i] for i in core]
 
 
 def unsatisfiable_error(sites: list[RuleSite]) -> KBError:

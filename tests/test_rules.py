@@ -191,3 +191,18 @@ def test_a_user_rule_giving_an_engine_predicate_other_arguments_is_named(run, tm
     code, out, err = run("scenes", "--rules", rule)
     assert code == 2 and "Traceback" not in err
     assert f"catalogue/2 ({rule}:1)" in err and "the engine cannot read the answer set" in err
+
+
+def test_a_conflict_among_unlabelled_rules_names_them_not_an_innocent_labelled_one(run, kb_copy):
+    """An edit to the knowledge base's unlabelled plumbing (here kb/vocabulary.lp) that conflicts by
+    itself is traced to the unlabelled rules, by file and line."""
+    vocabulary = kb_copy / "vocabulary.lp"
+    lines = vocabulary.read_text().splitlines()
+    lines.append(":- object(O).   % an edit: no object may exist")
+    vocabulary.write_text("\n".join(lines) + "\n")
+    code, out, err = run("scenes", "--kb", kb_copy)
+    assert code == 2 and "unsatisfiable" in err and "Traceback" not in err
+    message = next(line for line in err.splitlines() if "unsatisfiable" in line)
+    blamed = message.split("cannot hold together: ")[1].split("; ")
+    assert f"an unlabelled rule (" in blamed[-1] and f"vocabulary.lp:{len(lines)})" in message
+    assert not any(part.startswith(("rule(", "constraint(", "criterion(")) for part in blamed), blamed
