@@ -128,3 +128,14 @@ def test_json_paths_are_absolute_from_every_folder_and_text_paths_relative(run, 
     assert here and here == elsewhere   # Scenario D: impossible at step 7
     assert all(Path(r["location"].rsplit(":", 1)[0]).is_absolute() for r in here)
     assert "(kb/constraints/" in text   # text for people: relative to the folder it is read in
+
+
+def test_ctrl_c_while_the_answer_is_printed_is_status_130_and_one_line(run, monkeypatch):
+    import engine.cli as cli
+
+    def interrupted(output, args):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(cli, "_print", interrupted)
+    code, out, err = run("repertoire", "--agent", "nexi")
+    assert code == 130 and err.strip().splitlines()[-1] == "manip: interrupted" and "Traceback" not in err

@@ -24,14 +24,18 @@ from .intake import cmd_generalise, cmd_intake
 
 def main(argv: list[str] | None = None) -> int:
     """Run ``manip``; returns the exit status."""
-    args = get_parser().parse_args(argv)
-    set_quiet(getattr(args, "quiet", False))
-    absolute_paths(bool(getattr(args, "json", False)))
     try:
-        return _run(args)
-    finally:
-        absolute_paths(False)
-        set_quiet(False)  # --quiet is this command's: a process that runs more (tests, a service) is not silenced
+        args = get_parser().parse_args(argv)
+        set_quiet(getattr(args, "quiet", False))
+        absolute_paths(bool(getattr(args, "json", False)))
+        try:
+            return _run(args)
+        finally:
+            absolute_paths(False)
+            set_quiet(False)  # --quiet is this command's: a process that runs more (tests, a service) is not silenced
+    except KeyboardInterrupt:  # Ctrl-C while the options are read or the answer is printed
+        print("manip: interrupted", file=sys.stderr)
+        return 130
 
 
 def _run(args) -> int:
