@@ -209,9 +209,16 @@ def _compute_geometry(kb: KnowledgeBase, cache_dir: Path | None, progress, map_j
 
     geometry = kb.parameters["geometry"]
     reasoning = kb.parameters["reasoning"]
-    surfaces = [entry.resolved() for entry in kb.descriptors.supports if entry.get("type") == "surface"]
-    for support in surfaces:
-        kb.support_tops[support["name"]] = cached_support_top(support, geometry, cache_dir=cache_dir)
+    entries = [entry for entry in kb.descriptors.supports if entry.get("type") == "surface"]
+    surfaces = [entry.resolved() for entry in entries]
+    for entry, support in zip(entries, surfaces):
+        try:
+            kb.support_tops[support["name"]] = cached_support_top(support, geometry, cache_dir=cache_dir)
+        except KBError:
+            raise
+        except Exception as error:  # a mesh trimesh cannot read, an open one, a top with no area, ...
+            raise KBError(f"{entry.path}: support '{entry.name}', field 'parts': cannot compute its top: "
+                          f"{type(error).__name__}: {error}") from None
     objects = kb.descriptors.objects
     if map_jobs is None:
         on_compute = (lambda name: progress(f"computing the geometry of {name}")) if progress else None

@@ -40,6 +40,8 @@ class Field:
     length: int = 3
     ref: str | None = None
     non_empty: bool = False
+    bounds: tuple[int, int] | None = None   # an int's least and greatest value
+    count: int | None = None                # a list's exact length
 
 
 @dataclass
@@ -104,6 +106,8 @@ class Validator:
         if kind == "int":
             if isinstance(value, bool) or not isinstance(value, int) or value < 0:
                 raise self.fail(field_path, f"must be a non-negative integer, got {_describe(value)}")
+            if spec.bounds and not spec.bounds[0] <= value <= spec.bounds[1]:
+                raise self.fail(field_path, f"must be an integer from {spec.bounds[0]} to {spec.bounds[1]}, got {value}")
             return
         if kind in ("number", "positive", "nonnegative"):
             self._check_number(value, kind, field_path)
@@ -134,6 +138,8 @@ class Validator:
                 raise self.fail(field_path, f"must be a list, got {_describe(value)}")
             if spec.non_empty and not value:
                 raise self.fail(field_path, "must not be empty")
+            if spec.count is not None and len(value) != spec.count:
+                raise self.fail(field_path, f"must be a list of {spec.count}, got {len(value)}")
             for index, element in enumerate(value):
                 self.check_value(element, spec.item, f"{field_path}[{index}]")
             return
@@ -328,11 +334,12 @@ OBSERVATIONS = {
 PARAMETERS = {
     "kind": Field("enum", required=True, choices=("parameters",)),
     "geometry": Field("mapping", required=True, schema={
-        "cylinder_sections": Field("int", required=True),
-        "sphere_subdivisions": Field("int", required=True),
-        "torus_sections": Field("list", required=True, item=Field("int")),
+        # mesh resolutions: too few facets make no solid, too many no end of computing
+        "cylinder_sections": Field("int", required=True, bounds=(3, 1024)),
+        "sphere_subdivisions": Field("int", required=True, bounds=(0, 7)),
+        "torus_sections": Field("list", required=True, item=Field("int", bounds=(3, 512)), count=2),   # around the ring, the tube
         "tilt_degrees": Field("positive", required=True),
-        "tilt_directions": Field("int", required=True),
+        "tilt_directions": Field("int", required=True, bounds=(1, 360)),
         "roll_tilt_degrees": Field("positive", required=True),
         "contact_band": Field("positive", required=True),
         "min_flat_face_area": Field("positive", required=True),

@@ -31,8 +31,9 @@ PHYSICS = {
         "rest_speed": Field("positive", required=True), "max_settle_time": Field("positive", required=True),
         "steadied_damping": Field("positive", required=True), "steadied_speed": Field("positive", required=True)}),
     "meshes": Field("mapping", required=True, schema={
-        "cylinder_sections": Field("int", required=True), "sphere_subdivisions": Field("int", required=True),
-        "torus_sections": Field("list", required=True, item=Field("int"))}),
+        "cylinder_sections": Field("int", required=True, bounds=(3, 1024)),
+        "sphere_subdivisions": Field("int", required=True, bounds=(0, 7)),
+        "torus_sections": Field("list", required=True, item=Field("int", bounds=(3, 512)), count=2)}),
     "materials": Field("dict", required=True, item=_MATERIAL),
     "hands": Field("mapping", required=True, schema={
         "palm": Field("vector", required=True), "finger_length": Field("positive", required=True),

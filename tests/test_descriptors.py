@@ -145,3 +145,38 @@ def test_a_yaml_file_over_the_size_limit_is_refused_unread(run, kb_copy):
     code, out, err = run("scenes", "--kb", kb_copy)
     assert code == 2 and not out and "Traceback" not in err
     assert "huge.yaml" in err and f"at most {MAX_YAML_BYTES:,}" in err
+
+
+@pytest.mark.parametrize("old, new, words", [
+    ("cylinder_sections: 64", "cylinder_sections: 0", "'geometry.cylinder_sections': must be an integer from 3 to 1024, got 0"),
+    ("sphere_subdivisions: 5", "sphere_subdivisions: 12", "'geometry.sphere_subdivisions': must be an integer from 0 to 7"),
+    ("torus_sections: [64, 32]", "torus_sections: [64]", "'geometry.torus_sections': must be a list of 2, got 1"),
+    ("tilt_directions: 8", "tilt_directions: 0", "'geometry.tilt_directions': must be an integer from 1 to 360"),
+])
+def test_mesh_resolutions_out_of_bounds_are_refused_by_field(run, kb_copy, old, new, words):
+    path = kb_copy / "parameters.yaml"
+    text = path.read_text()
+    assert old in text
+    path.write_text(text.replace(old, new, 1))
+    code, out, err = run("scenes", "--kb", kb_copy)
+    assert code == 2 and words in err and "parameters.yaml" in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize("mesh, words", [("not a mesh\n", "no triangles could be read"), (None, "not a closed solid")])
+def test_a_support_whose_mesh_cannot_make_a_top_is_refused_by_field(run, kb_copy, mesh, words):
+    import trimesh
+
+    path = kb_copy / "descriptors" / "supports" / "top.stl"
+    if mesh is None:   # a box with two of its triangles missing: open
+        box = trimesh.creation.box(extents=[48, 30, 1.5])
+        trimesh.Trimesh(vertices=box.vertices, faces=box.faces[:-2]).export(path)
+    else:
+        path.write_text(mesh)
+    table = kb_copy / "descriptors" / "supports" / "table.yaml"
+    text = table.read_text()
+    old = "  - name: top\n    shape: box\n    size: [48, 30, 1.5]\n    center: [0, 0, 28.25]\n"
+    assert old in text
+    table.write_text(text.replace(old, "  - name: top\n    shape: mesh\n    path: top.stl\n"))
+    code, out, err = run("scenes", "--kb", kb_copy)
+    assert code == 2 and "Traceback" not in err
+    assert "table.yaml: support 'table', field 'parts': cannot compute its top" in err and words in err
