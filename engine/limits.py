@@ -7,7 +7,9 @@ grounded once in a child process (spawned, not forked: a fork would copy another
 held locks), under an address-space limit and a timeout — ``limits`` in
 kb/parameters.yaml, which a knowledge base of one's own can change. A child that runs out of
 either is stopped, and the command ends with a message naming the user rule files; one that
-grounds within them leaves the rest (parse errors included) to the command itself.
+grounds within them leaves the rest (parse errors included) to the command itself. With
+``--allow-scripts`` nothing is grounded first: the child would run the scripts' side effects a
+second time, and code allowed to run is trusted with its own limits.
 """
 
 from __future__ import annotations
@@ -25,9 +27,10 @@ OUT_OF_MEMORY = 3
 
 def ground_within_limits(kb: KnowledgeBase, allow_scripts: bool = False) -> None:
     """Ground ``kb`` in a child process within its ``limits``; a :class:`KBError` naming the user
-    rule files if it runs out of time or memory. Nothing happens without user rule files."""
+    rule files if it runs out of time or memory. Nothing happens without user rule files, or
+    when their scripts may run."""
     files = kb.user_rule_files()
-    if not files:
+    if not files or allow_scripts:   # the child would run the scripts' side effects a second time
         return
     limits = kb.parameters.get("limits") or {}
     seconds, megabytes = float(limits.get("grounding_seconds", 120)), float(limits.get("grounding_memory_mb", 4096))

@@ -49,6 +49,18 @@ def test_script_blocks_are_refused_unless_allowed_and_then_run(run, tmp_path):
     assert "ok(1)" in out and marker.read_text() == "ran"
 
 
+def test_an_allowed_script_runs_once(run, tmp_path):
+    """The grounding limits' check in a child process (engine/limits.py) does not run it again."""
+    log = tmp_path / "runs.txt"
+    script = tmp_path / "count.lp"
+    script.write_text("#script (python)\nimport clingo\ndef once(path):\n"
+                      "    open(path.string, 'a').write('run\\n')\n    return clingo.Number(1)\n#end.\n"
+                      f"ok(@once(\"{log}\")).\n")
+    code, out, err = run("query", "ok(X)", "--rules", script, "--allow-scripts")
+    assert code == 0 and "ok(1)" in out, err
+    assert log.read_text() == "run\n"
+
+
 def test_a_new_rule_file_changes_a_query(run, tmp_path):
     code, out, _ = run("query", "affords(O,float_on_water)")
     assert code == 0 and "no atom matches" in out
