@@ -182,11 +182,6 @@ class Block:
         outline = [(-width / 2, -depth / 2), (width / 2, -depth / 2), (width / 2, depth / 2), (-width / 2, depth / 2)]
         return _placed(outline, Place(self.name, self.position, self.facing))
 
-    def record(self) -> dict:
-        """The block as JSON."""
-        return {"name": self.name, "size": list(self.size), "position": list(self.position), "facing": self.facing,
-                "base": self.base}
-
 
 #: ``--obstacle NAME:WIDTHxDEPTHxHEIGHT@X,Y[,FACING][+BASE]``, e.g. ``crate:30x12x30@62,106``.
 BLOCK_SYNTAX = "NAME:WIDTHxDEPTHxHEIGHT@X,Y[,FACING][+BASE] (inches, degrees), e.g. crate:30x12x30@62,106"
@@ -292,13 +287,12 @@ def load_room(kb, name: str | None = None) -> Room:
     blocks = tuple(Block(key, tuple(float(v) for v in value["box"]), _point(value["position"]),
                          float(value.get("facing", 0.0)), float(value.get("base", 0.0)))
                    for key, value in (data.get("obstacles") or {}).items()) + tuple(getattr(kb, "blocks", ()))
+    fail = Validator(entry.path, f"room '{entry.name}'").fail
     for block in blocks:
         if not (block.name.isidentifier() and block.name == block.name.lower()):
-            raise Validator(entry.path, f"room '{entry.name}'").fail(
-                f"obstacles.{block.name}", "an obstacle's name must be a lowercase identifier (it names it in the rules)")
+            raise fail(f"obstacles.{block.name}", "an obstacle's name must be a lowercase identifier (it names it in the rules)")
         if block.name in obstacles or block.name in places:
-            raise Validator(entry.path, f"room '{entry.name}'").fail(
-                f"obstacles.{block.name}", "an obstacle's name must differ from every place's and obstacle's")
+            raise fail(f"obstacles.{block.name}", "an obstacle's name must differ from every place's and obstacle's")
         obstacles[block.name] = Obstacle(block.name, block.corners(), radius)
     room = Room(
         name=entry.name, path=entry.path, size=_point(data["size"]),

@@ -15,10 +15,9 @@ from .answers import parse_step
 from .errors import KBError
 from .geometry import orientations_of
 from .kb import KnowledgeBase, display_path
+from .navigation import OBJECT_APPROACHES   # a training trial's scene has one instead of a receiver
 from .trials import UNTRIED, Trial
 
-#: The navigation approaches a training trial's scene has instead of a receiver.
-APPROACHES = ("front", "side", "any")
 #: The functor of each step's values (kb/strategies/steps.lp).
 STEP_KINDS = ("approach", "extend", "grasp", "retract", "approach", "extend", "release", "retract")
 #: At most this many problems are spelt out in one message.
@@ -62,8 +61,8 @@ class TrialChecker:
             unknown("orientation", f"orientation of {scene.object}", scene.orientation, self.orientations[scene.object])
         if scene.support not in self.supports:
             unknown("support", "support", scene.support, self.supports)
-        if scene.training and scene.approach not in APPROACHES:
-            unknown("factor", "approach of a training scene", scene.approach, APPROACHES)
+        if scene.training and scene.approach not in OBJECT_APPROACHES:
+            unknown("factor", "approach of a training scene", scene.approach, OBJECT_APPROACHES)
         elif not scene.training and scene.receiver not in self.receivers:
             unknown("factor", "receiver", scene.receiver, self.receivers)
         for number, (text, kind) in enumerate(zip(trial.steps, STEP_KINDS), start=1):

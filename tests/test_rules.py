@@ -34,12 +34,18 @@ def test_errors_in_a_rule_file_are_located(run, tmp_path, text, location, words)
     assert f"{bad}:{location}:" in err and words in err
 
 
+def _marking_script(path, marked, mode: str, text: str):
+    """A rule file (its line 2 a #script block) whose ok/1 atom writes ``text`` to ``marked``
+    (opened with ``mode``) when the script runs."""
+    path.write_text("% runs code\n#script (python)\nimport clingo\ndef mark(path):\n"
+                    f"    open(path.string, '{mode}').write('{text}')\n    return clingo.Number(1)\n#end.\n"
+                    f"ok(@mark(\"{marked}\")).\n")
+    return path
+
+
 def test_script_blocks_are_refused_unless_allowed_and_then_run(run, tmp_path):
     marker = tmp_path / "ran.txt"
-    script = tmp_path / "script.lp"
-    script.write_text("% runs code\n#script (python)\nimport clingo\ndef mark(path):\n"
-                      "    open(path.string, 'w').write('ran')\n    return clingo.Number(1)\n#end.\n"
-                      f"ok(@mark(\"{marker}\")).\n")
+    script = _marking_script(tmp_path / "script.lp", marker, "w", "ran")
     code, _, err = run("query", "ok(X)", "--rules", script)
     assert code == 2
     assert f"{script}:2:1:" in err and "--allow-scripts" in err
@@ -52,10 +58,7 @@ def test_script_blocks_are_refused_unless_allowed_and_then_run(run, tmp_path):
 def test_an_allowed_script_runs_once(run, tmp_path):
     """The grounding limits' check in a child process (engine/limits.py) does not run it again."""
     log = tmp_path / "runs.txt"
-    script = tmp_path / "count.lp"
-    script.write_text("#script (python)\nimport clingo\ndef once(path):\n"
-                      "    open(path.string, 'a').write('run\\n')\n    return clingo.Number(1)\n#end.\n"
-                      f"ok(@once(\"{log}\")).\n")
+    script = _marking_script(tmp_path / "count.lp", log, "a", "run\\n")
     code, out, err = run("query", "ok(X)", "--rules", script, "--allow-scripts")
     assert code == 0 and "ok(1)" in out, err
     assert log.read_text() == "run\n"
