@@ -92,10 +92,15 @@ def problems_message(problems: list[Problem], heading: str) -> str:
     return "\n".join(lines)
 
 
+def catalogue_problems(kb: KnowledgeBase, store) -> list[Problem]:
+    """The problems of every trial of a catalogue, each where ``trial ID``."""
+    return check_trials(kb, [(f"trial {i}", t) for i, t in store.trials_by_id().items()])
+
+
 def check_catalogue(kb: KnowledgeBase, store) -> None:
     """Refuse a catalogue holding trials the knowledge base does not know, naming it, the first
     of them and what to do (the ranking would otherwise fail on them for good)."""
-    problems = check_trials(kb, [(f"trial {i}", t) for i, t in store.trials_by_id().items()])
+    problems = catalogue_problems(kb, store)
     if problems:
         db = display_path(store.path)
         raise KBError(f"{db}: {len(problems)} problems in the trial catalogue for this knowledge base, the first: "

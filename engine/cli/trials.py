@@ -14,7 +14,7 @@ from ..ranking import network_tables, rank_plan, strategy_terms
 from ..render import scene_words
 from ..strategies import plan as plan_scene
 from ..training import author_trials, dataset_path, shipped_trials
-from ..trial_check import check_trials, problems_message
+from ..trial_check import catalogue_problems, check_trials, problems_message
 from ..trials import read_csv_lines, write_csv as write_trials_csv, write_csv_file
 from .common import chosen_scenes, open_store, scene_from_args
 
@@ -72,13 +72,13 @@ def cmd_trials(args, reasoner: Reasoner | None = None) -> dict:
         if args.action == "import":
             return _import(reasoner, store, args)
         if args.action == "check":
-            problems = check_trials(reasoner.kb, [(f"trial {i}", t) for i, t in store.trials_by_id().items()])
+            problems = catalogue_problems(reasoner.kb, store)
             db = display_path(store.path)
             text = (problems_message(problems, f"{db}: {len(problems)} problems for this knowledge base "
                                                f"(`manip trials remove --id IDS --db {db}` removes trials):")
                     if problems else f"{db}: all {store.count()} trials are of scenes and step values the knowledge base knows")
             return {"text": text, "status": 1 if problems else 0,
-                    "json": {"db": display_path(store.path), "trials": store.count(), "problems": [p.record() for p in problems]}}
+                    "json": {"db": db, "trials": store.count(), "problems": [p.record() for p in problems]}}
         if args.action == "remove":
             return _remove(store, args)
         if args.action == "export":
