@@ -279,13 +279,14 @@ class Part:
         return f"part({self.name})"
 
 
-#: The grasp targets that are plain names: the object's top, one end and then the other.
-TOP, ENDS = "top", "ends"
+#: The grasp targets that are plain names: the object's top, one end and then the other, from
+#: under it (a scoop's open palms).
+TOP, ENDS, UNDER = "top", "ends", "under"
 
 
 @dataclass(frozen=True)
 class Grasp:
-    """Step 3: a grasp maneuver on a target (:class:`Lateral`, :class:`Part`, ``top``, ``ends``)."""
+    """Step 3: a grasp maneuver on a target (:class:`Lateral`, :class:`Part`, ``top``, ``ends``, ``under``)."""
 
     maneuver: str
     target: Any

@@ -15,8 +15,9 @@ from typing import Sequence
 
 import numpy as np
 
-from engine.answers import ENDS, TOP, Extend, Grasp, Release
+from engine.answers import ENDS, TOP, UNDER, Extend, Grasp, Release
 
+from . import flat_palms
 from ._pybullet import pb
 from .units import inches, metres
 from .receivers import Rods
@@ -282,6 +283,8 @@ class _Runner:
         the object's middle (moved into H if the hands need little, :meth:`_within_h`), its top
         edge under the lower fingertip, or its ends low over the support)."""
         hands = self.world.physics["hands"]
+        if value.target == UNDER:
+            return self._scoop_poses(clearance)
         reach_out = hands["palm"][2] / 2 + hands["finger_length"]   # palm centre to fingertips
         part = value.part
         points = self.perceived_points(part) if part else self.perceived_points()
@@ -318,6 +321,25 @@ class _Runner:
         poses = {"left": (base + left * (spread + reach_out + clearance), orientation_from(-left, across)),
                  "right": (base - left * (spread_other + reach_out + clearance), orientation_from(left, across))}
         return poses if value.target in (TOP, ENDS) else self._within_h(poses)
+
+    def _scoop_poses(self, clearance: float, under: float | None = None) -> dict[str, tuple[np.ndarray, list[float]]]:
+        """A scoop's palm poses (:func:`sim_check.flat_palms.scoop_poses`) at the object as perceived."""
+        hands = self.world.physics["hands"]
+        points = self.perceived_points()
+        return flat_palms.scoop_poses(self.world.hands, points, self._grasp_axis(), float(points[:, 2].min()), clearance,
+                                      hands["scoop_tilt"], hands["support_clearance"], under)
+
+    def _scooped(self) -> bool:
+        """Whether the grasp is a scoop: the object lies on the palms, nothing holds it from the sides."""
+        return isinstance(self.grasp, Grasp) and self.grasp.target == UNDER
+
+    def _spread(self) -> float:
+        """How far the palms draw apart to let what lies on them fall between them: the held
+        object's half-width along the robot's left, and a hand's length."""
+        points = self.world.object_points()
+        along = points @ self._grasp_axis()
+        spec = self.world.hands[self.hands_used[0]].spec
+        return float(along.max() - along.min()) / 2 + spec.palm_height + spec.finger_length
 
     def _within_h(self, poses: dict[str, tuple[np.ndarray, list[float]]]) -> dict[str, tuple[np.ndarray, list[float]]]:
         """Two hands' press moved up or down, both alike, as little as the whole hands need to lie
@@ -455,6 +477,8 @@ class _Runner:
     def extend_to_object(self, value) -> tuple[bool, str]:
         if not isinstance(self.grasp, Grasp):
             return False, "no grasp follows"
+        if self._scooped():   # hands that open flat lay their fingers flat for a scoop
+            self.world.lay_flat(["left", "right"])
         contact = self._with_bias(self._grasp_poses(self.grasp, clearance=0.0))
         if not all(self.world.reachable(side, position, orientation) for side, (position, orientation) in contact.items()):
             return False, "the grasp's target lies outside the safe range H or the arms' reach"
@@ -508,6 +532,8 @@ class _Runner:
                 return False, f"the fingers closed but do not grip the {part.replace('_', ' ')}: it is not between them"
             world.step(0.3)
             return True, f"the fingers grip the {part.replace('_', ' ')}"
+        if value.target == UNDER:
+            return self._scoop()
         if value.target == ENDS:
             pushed, detail = self._push_across(value)
             if not pushed:
@@ -529,6 +555,26 @@ class _Runner:
             where = "" if reachable else " (a hand's goal lies outside the safe range H or the arm's reach)"
             return False, (f"only the {touched[0]} hand touches the object" if touched else "neither hand touches the object") + where
         return True, "both hands press the object"
+
+    def _scoop(self) -> tuple[bool, str]:
+        """A scoop (Figure 4-4b): both palms slide in under the object from its two sides, low
+        over its support, toward ``scoop_gap`` inches from its centre line, each stopping where
+        it pushes the object harder than ``scoop_force``, then eases back ``scoop_ease`` inches (a
+        scoop bears the object, it does not squeeze it): what curves up from the support rides
+        up onto them, what stands flat on it stops them and stays."""
+        world = self.world
+        hands = world.physics["hands"]
+        goals = self._with_bias(self._scoop_poses(0.0, under=hands["scoop_gap"]))
+        world.move_hands(goals, speed=hands["speed"] / 2, guard=world.obj.all_bodies(), guard_force=hands["scoop_force"])
+        flat_palms.part_palms(world, ["left", "right"], self._grasp_axis(), hands["scoop_ease"], speed=hands["speed"] / 4)
+        world.step(0.3)
+        touched = [side for side in ("left", "right") if world.hands[side].touching(world.obj.all_bodies())]
+        if len(touched) < 2:
+            return False, (f"only the {touched[0]} palm bears the object" if touched else
+                           "neither palm bears the object: they stopped against its sides")
+        if world.touching(world.support_bodies + [world.floor]):
+            return True, "both palms touch the object; it still rests on its support"
+        return True, "the object rests on both palms"
 
     def _push_across(self, value) -> tuple[bool, str]:
         """Push and Collect's push (Table 4.2: one hand pushes the object across a surface to
@@ -655,6 +701,14 @@ class _Runner:
         world = self.world
         taken = self.delivery.take(world) if self.delivery is not None else []
         world.let_go(self.hands_used)
+        if self._scooped():   # the palms draw apart under it, or toss it first
+            if value.maneuver == "toss":
+                flat_palms.toss(world, self.hands_used, self._grasp_axis(), self._spread())
+            else:
+                flat_palms.part_palms(world, self.hands_used, self._grasp_axis(), self._spread())
+            world.step(0.3)
+            closed = f"; the {world.receiver.label}'s hands are under it ({len(taken)})" if taken else ""
+            return True, ("the palms tossed it and drew apart" if value.maneuver == "toss" else "the palms drew apart") + closed
         # back off along the palms' normals: the open fingers slide off what they held
         world.move_hands({side: (world.hands[side].target - world.hands[side].rotation()[:, 0] * 2.5, None)
                           for side in self.hands_used})
@@ -668,8 +722,7 @@ class _Runner:
         above the rest pose) first goes back over it, at the height it rose to."""
         world = self.world
         world.step(0.5)  # the released object settles first
-        world.move_hands({side: (world.hands[side].target - world.hands[side].rotation()[:, 0] * 3.0, None)
-                          for side in self.hands_used})
+        world.move_hands({side: (world.hands[side].target + self._away(side) * 3.0, None) for side in self.hands_used})
         world.move_hands({side: (world.hands[side].target + [0, 0, 8.0], None) for side in self.hands_used})
         rest = {side: world.rest_pose(side) for side in self.hands_used}
         over = {side: (np.array([pose[0][0], pose[0][1], world.hands[side].target[2]]), None)
@@ -677,7 +730,19 @@ class _Runner:
         if over:
             world.move_hands(over)
         world.move_hands(rest)
+        if world.touching(world.robot_hands()):
+            # an object larger than the reach (a 36 in ball) still leans on the hands at rest:
+            # the robot backs away from it, the hands with it
+            backed = _back_away(world, world.physics["robot"]["back_away"])
+            return True, f"the hands are back at rest; the robot backed {backed:.0f} in away from the object"
         return True, "the hands are back at rest"
+
+    def _away(self, side: str) -> np.ndarray:
+        """The way a hand backs off what it let go: against its palm's normal, or outward from
+        under it after a scoop."""
+        if self._scooped():
+            return -flat_palms.inward(side, self._grasp_axis())
+        return -self.world.hands[side].rotation()[:, 0]
 
     def _blocked(self, hand, goal: np.ndarray) -> bool:
         """Whether the receiver stands in a hand's straight way to ``goal``: rays from the palm's
@@ -733,6 +798,26 @@ def _carry(world: World, goal_xy: np.ndarray, heading: float) -> None:
     world.base_place = Place(float(goal_xy[0]), float(goal_xy[1]), heading)
     pb.resetBasePositionAndOrientation(world.base, metres([goal_xy[0], goal_xy[1], world.physics["robot"]["base_height"] / 2]),
                                        [0, 0, 0, 1], physicsClientId=world.client)
+
+
+def _back_away(world: World, most: float) -> float:
+    """Drive the base straight back, 2 in at a time, until no hand touches the object or
+    ``most`` inches are done; the hands keep their place relative to the base (the object is
+    left where it is). How far it went (inches)."""
+    from .world import Place
+
+    heading = math.radians(world.base_place.facing)
+    back = -np.array([math.cos(heading), math.sin(heading), 0.0]) * 2.0
+    went = 0.0
+    while went < most and world.touching(world.robot_hands()):
+        place = world.base_place
+        world.base_place = Place(place.x + float(back[0]), place.y + float(back[1]), place.facing)
+        pb.resetBasePositionAndOrientation(world.base, metres([world.base_place.x, world.base_place.y,
+                                                               world.physics["robot"]["base_height"] / 2]),
+                                           [0, 0, 0, 1], physicsClientId=world.client)
+        world.move_hands({side: (hand.target + back, None) for side, hand in world.hands.items()})
+        went += 2.0
+    return went
 
 
 def _turn_held(world: World, sides: list[str], axis: np.ndarray, wanted: np.ndarray) -> None:

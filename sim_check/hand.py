@@ -19,12 +19,16 @@ The hand's geometry: the palm is ``palm[0]`` wide (y) and ``palm[1]`` tall (z); 
 ``finger_height`` tall (z), at the palm's middle, and ``(palm width - opening) / 2`` thick, so
 fully open the fingers' outer faces are flush with the palm's sides and the outline with the
 fingers spread (thesis Figure 4-17) is the palm's rectangle of area P.
+
+A hand that opens flat (a manipulator whose descriptor has ``palm_opens_flat``, Maddox's) can
+lay its fingers flat, straight on from the palm's top edge (+z): it is then one plate, the palm
+``finger_length`` longer, with nothing to close — what a scoop and a toss use (Figure 4-4a-b).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -78,6 +82,7 @@ class HandSpec:
     gear_erp: float          # how strongly the gear constraint pulls drift back each step
     contact_stiffness: float  # N/m: the rubber pads' contact stiffness
     contact_damping: float    # N s/m
+    flat: bool = False       # the fingers laid flat: the hand is one plate (nothing closes)
 
     @property
     def finger_thickness(self) -> float:
@@ -106,10 +111,19 @@ class HandSpec:
         """The palm's and the fingers' boxes (low and high corners, hand frame) at an opening."""
         t, w, h, length, f = self.palm_thickness, self.palm_width, self.palm_height, self.finger_length, self.finger_thickness
         fh = self.finger_height
+        if self.flat:   # the fingers straight on from the palm's top edge
+            return [(np.array([-t / 2, -w / 2, -h / 2]), np.array([t / 2, w / 2, h / 2 + length]))]
         palm = (np.array([-t / 2, -w / 2, -h / 2]), np.array([t / 2, w / 2, h / 2]))
         left = (np.array([t / 2, opening / 2, -fh / 2]), np.array([t / 2 + length, opening / 2 + f, fh / 2]))
         right = (np.array([t / 2, -opening / 2 - f, -fh / 2]), np.array([t / 2 + length, -opening / 2, fh / 2]))
         return [palm, left, right]
+
+    def end_offset(self, rotation: np.ndarray) -> np.ndarray:
+        """From the palm's centre to the end of the hand (inches, world) at a rotation: the
+        fingertips, along the palm's normal, or straight on from the palm when laid flat."""
+        if self.flat:
+            return rotation[:, 2] * (self.palm_height / 2 + self.finger_length)
+        return rotation[:, 0] * (self.palm_thickness / 2 + self.finger_length)
 
 
 @dataclass
@@ -183,7 +197,10 @@ class Hand:
         the finger force, from where the hand is): the fingers close by the same amount (the
         gear), so on a member that cannot move and is not exactly centred in the U the first
         finger to touch pulls the hand across until the other touches too; a rigid arm would
-        instead drive the second finger into it. Call :meth:`hold` once they have stalled."""
+        instead drive the second finger into it. Call :meth:`hold` once they have stalled.
+        Fingers laid flat do not close."""
+        if self.spec.flat:
+            return
         self.closing, self.finger_force = True, self.spec.finger_force if force is None else force
         if comply and self.pressing is None:
             self.drive_to(self.pose()[0], force=COMPLY * self.finger_force)
@@ -209,6 +226,8 @@ class Hand:
         few steps, while a free finger still moves at the finger speed. (And a velocity motor
         against the joint limit pushes through it: PyBullet's multibody joint limits give
         way under a few newtons.)"""
+        if self.spec.flat:
+            return  # no fingers to move
         if not self.closing and self.targets == [0.0, 0.0] and self._sent == (0.0, 0.0, newtons(self.spec.finger_force)):
             return  # fully open and told so: nothing moves the targets, nothing to send
         travel = self.spec.opening / 2
@@ -236,6 +255,8 @@ class Hand:
 
     def _closed_by(self) -> tuple[float, float]:
         """How far each finger has closed from fully open (inches); read once per physics step."""
+        if self.spec.flat:
+            return (0.0, 0.0)
         if self._closed is None:
             states = pb.getJointStates(self.body, list(FINGERS), physicsClientId=self.client)
             self._closed = tuple(inches(sign * state[0]) for state, sign in zip(states, CLOSING))
@@ -335,10 +356,12 @@ def confine(spec: HandSpec, position, orientation, reach: tuple[float, float]) -
     return position
 
 
-def build_hand(client: int, physics: dict, position, orientation) -> Hand:
-    """A hand with its palm's centre at ``position`` (inches) and ``orientation``, fingers open,
-    held there by its drive."""
-    spec = HandSpec.from_physics(physics)
+def build_hand(client: int, physics: dict, position, orientation, flat: bool = False) -> Hand:
+    """A hand with its palm's centre at ``position`` (inches) and ``orientation``, fingers open
+    (laid flat with ``flat``), held there by its drive."""
+    spec = replace(HandSpec.from_physics(physics), flat=flat)
+    if flat:
+        return _flat_hand(client, spec, position, orientation)
     boxes = spec.boxes(spec.opening)
     centres = [(low + high) / 2 for low, high in boxes]
     halves = [(high - low) / 2 for low, high in boxes]
@@ -368,12 +391,35 @@ def build_hand(client: int, physics: dict, position, orientation) -> Hand:
                                physicsClientId=client)
     pb.changeConstraint(gear, gearRatio=GEAR_RATIO, erp=spec.gear_erp, maxForce=newtons(10 * spec.finger_force + 1),
                         physicsClientId=client)
+    hand = _driven(client, spec, body, gear, position, orientation)
+    hand.open()
+    hand.update(0.0)
+    return hand
+
+
+def _flat_hand(client: int, spec: HandSpec, position, orientation) -> Hand:
+    """A hand with its fingers laid flat: one rubber plate, its frame the palm's (the plate
+    runs on past the palm's top edge by the fingers' length)."""
+    (low, high), = spec.boxes(spec.opening)
+    half, centre = metres(list((high - low) / 2)), metres(list((high + low) / 2))
+    shape = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=half, collisionFramePosition=centre, physicsClientId=client)
+    visual = pb.createVisualShape(pb.GEOM_BOX, halfExtents=half, visualFramePosition=centre, rgbaColor=[0.3, 0.3, 0.35, 1],
+                                  physicsClientId=client)
+    body = pb.createMultiBody(baseMass=(spec.palm_mass + 2 * spec.finger_mass) * 0.45359237, baseCollisionShapeIndex=shape,
+                              baseVisualShapeIndex=visual, basePosition=metres(list(np.array(position, float))),
+                              baseOrientation=list(orientation), physicsClientId=client)
+    pb.changeDynamics(body, PALM, lateralFriction=spec.friction, spinningFriction=metres(spec.spinning_friction),
+                      rollingFriction=metres(spec.rolling_friction), restitution=spec.restitution, frictionAnchor=1,
+                      contactStiffness=spec.contact_stiffness, contactDamping=spec.contact_damping, physicsClientId=client)
+    return _driven(client, spec, body, -1, position, orientation)
+
+
+def _driven(client: int, spec: HandSpec, body: int, gear: int, position, orientation) -> Hand:
+    """A hand body held at a pose by its drive (the arm): a fixed constraint to the world."""
     drive = pb.createConstraint(body, -1, -1, -1, pb.JOINT_FIXED, [0, 0, 0], [0, 0, 0], metres(list(np.array(position, float))),
                                 childFrameOrientation=list(orientation), physicsClientId=client)
     hand = Hand(client, spec, body, drive, gear, np.array(position, float), list(orientation), spec.drive_force)
     hand.drive_to(position, orientation)
-    hand.open()
-    hand.update(0.0)
     return hand
 
 

@@ -44,6 +44,12 @@ PHYSICS = {
         "support_clearance": Field("positive", required=True), "press_shift": Field("nonnegative", required=True),
         "grip_depth": Field("positive", required=True),
         "rise": Field("positive", required=True),
+        # open, flat palms (sim_check/flat_palms.py)
+        "scoop_tilt": Field("nonnegative", required=True, bounds=(0, 60)), "scoop_gap": Field("nonnegative", required=True),
+        "scoop_force": Field("positive", required=True), "scoop_ease": Field("nonnegative", required=True),
+        "toss": Field("mapping", required=True, schema={"rise": Field("positive", required=True),
+                                                        "speed": Field("positive", required=True),
+                                                        "acceleration": Field("positive", required=True)}),
         # the contact-only hand (sim_check/hand.py)
         "opening": Field("positive", required=True), "finger_height": Field("positive", required=True), "finger_force": Field("positive", required=True),
         "finger_speed": Field("positive", required=True), "acceleration": Field("positive", required=True),
@@ -64,7 +70,8 @@ PHYSICS = {
         "base_radius": Field("positive", required=True), "base_height": Field("positive", required=True),
         "shoulder_height": Field("positive", required=True), "shoulder_width": Field("positive", required=True),
         "approach_distance": Field("positive", required=True), "delivery_distance": Field("positive", required=True),
-        "lift": Field("positive", required=True), "retract_follow": Field("positive", required=True)}),
+        "lift": Field("positive", required=True), "retract_follow": Field("positive", required=True),
+        "back_away": Field("nonnegative", required=True)}),
     "agreement": Field("mapping", required=True, schema={"unjudged": Field("list", required=True, item=Field("mapping", schema={
         "label": Field("text", required=True), "why": Field("text", required=True), "detail": Field("text"),
         "support_type": Field("enum", choices=("surface", "hanging"))}))}),

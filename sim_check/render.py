@@ -110,7 +110,8 @@ def legend(world) -> list[tuple[str, tuple]]:
         entries.append((f"support: {world.support.replace('_', ' ')}", COLOURS["support"]))
     if world.receiver is not None:
         entries.append((f"receiver: {world.receiver.label}", COLOURS["receiver"]))
-    entries += [("Nexi (base)", COLOURS["base"]), ("Nexi's hands: palm", COLOURS["hand"]), ("fingers", COLOURS["finger"])]
+    robot = world.manipulator_label
+    entries += [(f"{robot} (base)", COLOURS["base"]), (f"{robot}'s hands: palm", COLOURS["hand"]), ("fingers", COLOURS["finger"])]
     return entries
 
 

@@ -49,6 +49,8 @@ class World(HandWorld):
     time: float = 0.0                                  # simulated seconds stepped
     unstable: str | None = None
     blocks: dict[str, int] = field(default_factory=dict)  # the boxes in the room's way (engine.navigation.Block), by name
+    palms_open_flat: bool = False                      # the manipulator's descriptor: its hands can lay their fingers flat
+    manipulator_label: str = "Nexi"                    # the manipulator's name in words (its descriptor's label)
 
     # --- stepping (HandWorld) ----------------------------------------------------------------
     def hand_list(self) -> list[Hand]:
@@ -231,11 +233,37 @@ class World(HandWorld):
 
     # --- the hands ----------------------------------------------------------------------------
     def move_hands(self, goals: dict[str, tuple[np.ndarray, list[float]]], speed: float | None = None,
-                   guard: list[int] | None = None, guard_force: float = 0.3, guard_links=None) -> bool:
+                   guard: list[int] | None = None, guard_force: float = 0.3, guard_links=None,
+                   acceleration: float | None = None) -> bool:
         """Drive hands (by side) to goal poses (:meth:`HandWorld.move`); False if a goal lies
         outside the safe range H or the arm's reach (the hand stops at the limit)."""
-        return self.move({self.hands[side]: goal for side, goal in goals.items()}, speed, guard=guard,
+        return self.move({self.hands[side]: goal for side, goal in goals.items()}, speed, acceleration, guard=guard,
                          guard_force=guard_force, guard_links=guard_links)
+
+    def lay_flat(self, sides: list[str]) -> bool:
+        """The hands lay their fingers flat (a hand that opens flat: :mod:`sim_check.flat_palms`),
+        where they are; False for a manipulator whose palms do not open flat, or a hand that
+        touches something (it keeps its shape)."""
+        if not self.palms_open_flat:
+            return False
+        for side in sides:
+            old = self.hands[side]
+            if old.spec.flat:
+                continue
+            if pb.getContactPoints(old.body, physicsClientId=self.client):
+                return False   # a hand changes shape only where it touches nothing
+            for constraint in (old.drive, old.gear):
+                pb.removeConstraint(constraint, physicsClientId=self.client)
+            pb.removeBody(old.body, physicsClientId=self.client)
+            self.hands[side] = self._new_hand(old.target, old.orientation, flat=True)
+        return True
+
+    def _new_hand(self, position, orientation, flat: bool = False) -> Hand:
+        """A hand at a pose, which does not collide with the robot's base (the arm's)."""
+        hand = build_hand(self.client, self.physics, position, orientation, flat)
+        for link in range(-1, pb.getNumJoints(hand.body, physicsClientId=self.client)):
+            pb.setCollisionFilterPair(hand.body, self.base, link, -1, 0, physicsClientId=self.client)
+        return hand
 
     def limit(self, hand: Hand, position, orientation) -> np.ndarray:
         """Where a hand may go nearest ``position``: the whole hand inside H, the end of the
@@ -243,8 +271,7 @@ class World(HandWorld):
         effectors") within the arm's horizontal reach from its shoulder."""
         limited = confine(hand.spec, position, orientation, self.reach)
         shoulder = self.shoulder(self.side_of(hand))
-        normal = np.array(pb.getMatrixFromQuaternion(list(orientation))).reshape(3, 3)[:, 0]
-        tips = normal * (hand.spec.palm_thickness / 2 + hand.spec.finger_length)
+        tips = hand.spec.end_offset(np.array(pb.getMatrixFromQuaternion(list(orientation))).reshape(3, 3))
         horizontal = limited[:2] + tips[:2] - shoulder[:2]
         reach = self.physics["hands"]["reach"]
         if np.linalg.norm(horizontal) > reach:
@@ -420,10 +447,10 @@ def build_world(kb, physics: dict, scene, object_place: Place, receiver_place: P
     world.base = static_cylinder(client, physics["robot"]["base_radius"], physics["robot"]["base_height"],
                                   [base_place.x, base_place.y, physics["robot"]["base_height"] / 2], [0, 0, 1], materials["support"])
     for side in ("left", "right"):
-        position, orientation = world.rest_pose(side)
-        world.hands[side] = hand = build_hand(client, physics, position, orientation)
-        for link in range(-1, pb.getNumJoints(hand.body, physicsClientId=client)):  # the base is the arm's: no collisions
-            pb.setCollisionFilterPair(hand.body, world.base, link, -1, 0, physicsClientId=client)
+        world.hands[side] = world._new_hand(*world.rest_pose(side))
+    manipulator = entries[scene.manipulator]
+    world.palms_open_flat = bool(manipulator.data.get("end_effectors", {}).get("palm_opens_flat"))
+    world.manipulator_label = manipulator.data.get("label", scene.manipulator)
     for block in blocks:   # static boxes; a block's front is its descriptor's -y side, as a support's
         width, depth, height = block.size
         world.blocks[block.name] = static_box(client, [width, depth, height],

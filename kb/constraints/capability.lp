@@ -63,8 +63,9 @@ out_of_reach(A, O, Or, S, criterion(grasp_height), (grasp_height(Mid), range_low
 
 % --- the receptacle (section 4.9.3, Figure 4-19) ----------------------------------------------
 %@ criterion(receptacle_clearance): The grasp and retraction must carry the object over the receptacle's height while the hands stay inside H (section 4.9.3, Figure 4-19: grasping the upright floor cylinder at its top would lift the hands out of H).
-% GraspAt is where the hands hold the object: at its middle or at its top.
+% GraspAt is where the hands hold the object: at its middle, at its top, or from under its bottom.
 grasp_offset(O, Or, middle, D / 2) :- geom_vertical_dimension(O, Or, D).
 grasp_offset(O, Or, top, D) :- geom_vertical_dimension(O, Or, D).
+grasp_offset(O, Or, bottom, 0) :- geom_vertical_dimension(O, Or, _).
 clears_receptacle(A, O, Or, R, At) :- safe_range(A, _, High), receptacle(R), desc_height(R, Rim),
     grasp_offset(O, Or, At, G), Rim + G <= High.

@@ -23,8 +23,24 @@ rejected(1, approach(X), criterion(approach_equivalence), (same_from_every_side,
 rejected(2, extend(upward, H), criterion(extension_direction), (resting_on(S),)) :-
     candidate(2, extend(upward, H)), sc(_, _, S, _, _), surface(S).
 
-% Reach (kb/constraints/capability.lp): every grasp needs the object within H.
-rejected(3, V, Label, Detail) :- candidate(3, V), sc(O, Or, S, _, A), out_of_reach(A, O, Or, S, Label, Detail).
+% Reach (kb/constraints/capability.lp): every grasp needs the object within H; hands that close
+% or press at its middle or top need room there too (a scoop's palms go in at its bottom instead).
+rejected(3, V, Label, Detail) :- candidate(3, V), grasp_height(V, At), At != bottom, sc(O, Or, S, _, A),
+    out_of_reach(A, O, Or, S, Label, Detail).
+rejected(3, V, criterion(reach), Detail) :- candidate(3, V), grasp_height(V, bottom), sc(O, Or, S, _, A),
+    out_of_reach(A, O, Or, S, criterion(reach), Detail).
+
+%@ criterion(scoop_reach): A scoop's palms go in at the object's bottom, where it meets its support: the bottom must lie inside the safe vertical range H (section 4.9.1).
+rejected(3, grasp(M, under, 2), criterion(scoop_reach), (bottom(B), range_low(Low))) :-
+    candidate(3, grasp(M, under, 2)), sc(O, Or, S, _, A), object_span(O, Or, S, B, _), safe_range(A, Low, _), B < Low.
+
+%@ criterion(scoop_needs_an_undercut): Flat palms slid in along the support meet a face that rests flat on it square on, and push the object along it (rule 6); they get in under an object only where its bottom curves up from the support (what rolls, rule 9), and lift it as they close.
+rejected(3, grasp(M, under, 2), criterion(scoop_needs_an_undercut), (rule(6), rests_on_flat_face)) :-
+    candidate(3, grasp(M, under, 2)), sc(O, Or, _, _, _), geom_rests_on_flat_face(O, Or).
+
+%@ criterion(scoop_from_a_surface): A scoop lifts from below what rests on a surface support; a hung object hangs from its support, which lifting does not undo (a hung object is taken off downward, criterion(retract_direction)).
+rejected(3, grasp(M, under, 2), criterion(scoop_from_a_surface), (hanging_from(S),)) :-
+    candidate(3, grasp(M, under, 2)), sc(_, _, S, _, _), hanging(S).
 
 % Grasp capacity: a one-handed grasp needs a part small enough for one palm.
 rejected(3, grasp(M, part(P), 1), criterion(grasp_capacity), (palm_area(Palm), grasped_area(Area))) :-
@@ -93,9 +109,9 @@ rejected(5, approach(any), criterion(receiver_approach), (approach(front),)) :-
 rejected(5, approach(front), criterion(receiver_approach), (approach(any),)) :-
     sc(_, _, _, R, _), desc_receiving(R, approach, any).
 
-% The receptacle: the object must fit in (rules 2 and 11).
-rejected(7, release(open_fingers, into_receptacle), rule(11), (volume(V), opening(W, D))) :-
-    candidate(7, release(open_fingers, into_receptacle)), sc(O, Or, S, R, _),
+% The receptacle: the object must fit in (rules 2 and 11), however it is let go into it.
+rejected(7, release(M, into_receptacle), rule(11), (volume(V), opening(W, D))) :-
+    candidate(7, release(M, into_receptacle)), sc(O, Or, S, R, _),
     not affords(O, fit_in(R), Or, S), geom_volume(O, V), opening(R, W, D).
 
 % Xylo's arms: laid across them, the object must span the gap (Figure 4-18a-b).
@@ -126,6 +142,10 @@ clash(criterion(press_both_sides), (approach(X), part(P))) :-
     member_on_support(O, Or, S, P), lateral_axis(X, Axis), lying_along(O, Or, Axis).
 lying_along(O, Or, x) :- geom_dimensions(O, Or, X, Y, _), X > Y.
 lying_along(O, Or, y) :- geom_dimensions(O, Or, X, Y, _), Y > X.
+
+%@ criterion(toss_from_open_palms): A toss throws what lies on open, flat palms (Figure 4-4a): the object must have been scooped onto them, not held by closed fingers or pressed between the hands.
+clash(criterion(toss_from_open_palms), (grasp(M),)) :-
+    chosen(7, release(toss, _)), chosen(3, grasp(M, T, _)), T != under.
 
 %@ criterion(hang_needs_a_free_ring): To be hung on an end effector the object keeps a ring whose hole the rod can pass: one the hands do not hold (Scenario B), or one wide enough for the rod beside the fingers (Table 4.3: the ring on rope held at its ring).
 ring_free_for_hanging(V) :- chosen(3, V), sc(O, Or, _, _, _), hang_ring(O, Or, P), not covers(V, P).

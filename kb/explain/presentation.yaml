@@ -48,6 +48,10 @@ titles:
   criterion(grasp_follows_approach): press the faces the approach presents
   criterion(hang_needs_a_free_ring): hanging needs a ring the hands leave free
   criterion(receptacle_clearance): carried over the receptacle's rim inside H
+  criterion(scoop_reach): the object's bottom, where the palms go in, inside H
+  criterion(scoop_needs_an_undercut): flat palms get in only under a bottom that curves up from the support
+  criterion(scoop_from_a_surface): a scoop lifts only what rests on a surface
+  criterion(toss_from_open_palms): a toss throws only what lies on open palms
   social(front_approach): robots approach humans from the front
   social(japan_gift_two_hands): a gift is handed over with both hands
 
@@ -58,7 +62,7 @@ titles:
 units:
   # Detail terms of rejections (the triggering values) and parameters, by name.
   terms:
-    in: [height, range_top, range_high, range_low, grasp_height, vertical_dimension, inside_h, hands_top,
+    in: [height, bottom, range_top, range_high, range_low, grasp_height, vertical_dimension, inside_h, hands_top,
          largest_horizontal_dimension, body_largest_horizontal_dimension, largest_dimension, needs, thickness,
          rim_height, opening, arm_gap, rod_diameter, cavity_opening, cavity_depth, large_object_dimension,
          xylo_lay_margin, finger_thickness, min_press_height, retract_lift, grasp_margin, min_press_thickness,

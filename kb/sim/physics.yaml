@@ -41,6 +41,14 @@ hands:                         # Nexi's U-shaped hands (section 2.2.1, Figure 4-
   press_shift: 0.5            # in: two hands may press this far above or below the height they aim at, to lie whole inside H (Figure 4-16b's mid-height; the reasoner's grasp_margin); farther, the press is out of reach
   grip_depth: 1.0              # in: a one-hand grab from above whose palm stops short of the member (so that the fingers stay above the surface it rests on) still needs the fingers this far down its sides (or down half its depth, if thinner); a guess of ours: the pads' middle reaches the member
   reach: 32                    # in from the shoulder the hands can reach horizontally
+  scoop_tilt: 20               # degrees a scoop's palms dip toward the object (a V between them: what rides up onto them rolls to the middle); our choice
+  scoop_gap: 0.5               # in: a scoop's palms slide in under the object to this far from its centre line
+  scoop_force: 1.0             # lbf: each palm of a scoop stops where it pushes the object harder than this; our choice
+  scoop_ease: 0.1              # in: then each palm eases back this far, so that it bears what lies on it and squeezes nothing (a squeeze is a press, Bimanual Smash); our choice
+  toss:                        # a toss (Figure 4-4a): the open palms flick up faster than gravity follows (about 4 g at the stop), then draw apart; our choice
+    rise: 3                    # in
+    speed: 60                  # in/s
+    acceleration: 1500         # in/s^2
   # the contact-only hand of sim_check/hand.py (docs/sim-check.md, "The hand")
   finger_height: 1.5           # in: each side of the U is a finger this wide (along the palm's height): tall enough that the pads' contact holds a ring by its rim against its lever (the ring on rope, 0.6 lbf in: Figure 4-18c), short enough to straddle the box's handle tube curved round a 2.5 in hole (fingers as tall as the palm could not)
   opening: 2.2                 # in between the finger pads fully open: the balls' split holds for 1.75-2.25 in (at friction 0.5); near its top, so the ring on rope's 2 in tube fits the U (Table 4.3 c holds it by its ring)
@@ -93,6 +101,7 @@ robot:                         # a simplified Nexi: a mobile base and two hands
   delivery_distance: 18        # the least distance from the receiver's target to the base's centre
   lift: 5                      # how far a retraction lifts (or lowers) the object
   retract_follow: 0.1          # a retraction goes on (lift after lift) only while some point of the object follows the hands by at least this share of a lift (our choice; the held part follows, a ring turning on its clip included)
+  back_away: 12                # in: after the hands are back at rest, a robot whose hands still touch the delivered object (one larger than its reach) backs away from it, at most this far (our choice)
 
 tap:                           # Figure 4-7's tap (sim_check/tap.py). The thesis describes the tap only by what it does
                                # (an upright cylinder knocked over, a flat one rolled): these are our estimates.

@@ -22,9 +22,13 @@ candidate(3, grasp(M, top, 2))        :- sc(_, _, _, _, A), grasp_maneuver(A, M,
 candidate(3, grasp(M, part(P), 2))    :- sc(O, _, _, _, A), grasp_maneuver(A, M, press, 2), thin_member(O, P).
 candidate(3, grasp(M, part(P), 1))    :- sc(O, _, _, _, A), grasp_maneuver(A, M, wrap, 1), desc_part(O, P).
 candidate(3, grasp(M, ends, 2))       :- sc(_, _, _, _, A), grasp_maneuver(A, M, push, 2).
+% A scoop: both palms, open flat, go in under the object from its two sides and lift it on them
+% (Figure 4-4b); only an agent whose palms open flat keeps it (kb/repertoire/filter.lp).
+candidate(3, grasp(M, under, 2))      :- sc(_, _, _, _, A), grasp_maneuver(A, M, scoop, 2).
 
 grasp_height(grasp(M, top, H), top) :- candidate(3, grasp(M, top, H)).
-grasp_height(grasp(M, T, H), middle) :- candidate(3, grasp(M, T, H)), T != top.
+grasp_height(grasp(M, under, H), bottom) :- candidate(3, grasp(M, under, H)).
+grasp_height(grasp(M, T, H), middle) :- candidate(3, grasp(M, T, H)), T != top, T != under.
 
 % Which handles a grasp covers: the lateral faces meet the parts on their side of the object.
 lateral_axis(front, x). lateral_axis(side, y). lateral_axis(any, x). lateral_axis(any, y).
@@ -57,6 +61,9 @@ candidate(7, release(open_fingers, into_receptacle)) :- sc(_, _, _, R, A), recep
 candidate(7, release(open_fingers, into_hands))      :- sc(_, _, _, R, A), human(R), release_maneuver(A, open_fingers).
 candidate(7, release(open_fingers, onto_arms))       :- sc(_, _, _, R, A), desc_receiving(R, arm_gap, _), release_maneuver(A, open_fingers).
 candidate(7, release(hang, onto_end_effector))        :- sc(_, _, _, R, A), desc_receiving(R, rod_diameter, _), release_maneuver(A, hang).
+% A toss puts the object in flight from open palms (Figure 4-4a): into a receptacle only. A human
+% is handed an object and takes it (section 4.6.2); Xylo's arms and rod catch nothing thrown.
+candidate(7, release(toss, into_receptacle))          :- sc(_, _, _, R, A), receptacle(R), release_maneuver(A, toss).
 
 % Xylo's end effector: only a ring can be looped over it (Figure 4-18c), and it must be hung by
 % a ring without turning the object (Constraint 2): the ring is over the centre of mass, or a
