@@ -14,7 +14,7 @@ from __future__ import annotations
 import random
 from collections import defaultdict
 from contextlib import nullcontext
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from engine.catalogue import derive_catalogue
 from engine.ranking import rank, rank_plan
@@ -172,16 +172,16 @@ def rejected_values(plan: Plan) -> dict[tuple[int, object], list]:
 
 def plan_checks(kb, reasoner, set_name: str, store, tables, scene_ids: set[int] | None = None,
                 progress=None, max_rejected: int | None = None, sample_seed: int = 0,
-                pool: Pool | None = None) -> tuple[list[PlannedCheck], AgreementReport]:
+                pool: Pool | None = None, manipulator: str = "nexi") -> tuple[list[PlannedCheck], AgreementReport]:
     """Every check of the catalogue ``set_name`` (or of the scenes ``scene_ids``), in catalogue
     order, and the report they will fill (its impossible scenes and unchecked rejections
-    already in); the scenes are planned here or in ``pool``. ``progress(done, total, what)`` is
-    told of each scene. With ``max_rejected``, each scene's rejected candidates are a seeded
-    sample of at most that many."""
+    already in); the scenes are planned here or in ``pool``, for ``manipulator``.
+    ``progress(done, total, what)`` is told of each scene. With ``max_rejected``, each scene's
+    rejected candidates are a seeded sample of at most that many."""
     catalogue = derive_catalogue(reasoner, set_name)
     report = AgreementReport(set_name, 0, False)
     entries = [e for e in catalogue.scenes if scene_ids is None or e.id in scene_ids]
-    jobs = [(e.id, e.scene, tables, store.executions(e.scene) if store is not None else {}, max_rejected, sample_seed)
+    jobs = [(e.id, replace(e.scene, manipulator=manipulator), tables, store.executions(e.scene) if store is not None else {}, max_rejected, sample_seed)
             for e in entries]
     planned: list[PlannedCheck] = []
     done = [0]
@@ -266,15 +266,15 @@ def _slug(value) -> str:
 def run_agreement(kb, reasoner, set_name: str, store, tables, seed: int = 0, noisy: bool = False,
                   scene_ids: set[int] | None = None, workers: Workers = HERE,
                   plan_progress=None, progress=None, render=None, max_rejected: int | None = None,
-                  pool: Pool | None = None) -> AgreementReport:
+                  pool: Pool | None = None, manipulator: str = "nexi") -> AgreementReport:
     """Every check of the catalogue ``set_name`` (or of ``scene_ids``) planned and executed,
     here or on ``workers`` (or in ``pool``, an open :class:`Pool`); ``progress(done, total,
     what)`` is told of each check; ``render`` (a directory) gives each check a folder of
     pictures; ``max_rejected``: a seeded sample (``seed``) of at most that many rejected
-    candidates per scene."""
+    candidates per scene; ``manipulator``: who executes every scene."""
     with (nullcontext(pool) if pool is not None else Pool(workers)) as pool:  # one cluster plans and runs the checks
         planned, report = plan_checks(kb, reasoner, set_name, store, tables, scene_ids, plan_progress, max_rejected,
-                                      seed, pool)
+                                      seed, pool, manipulator)
         _run_checks(pool, kb, planned, report, seed, noisy, progress, render)
     return report
 

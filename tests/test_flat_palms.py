@@ -122,3 +122,14 @@ def test_a_toss_follows_only_a_scoop(reasoner):
     tosses = [s for s in result.strategies if str(s.value(7).value).startswith("release(toss")]
     assert tosses and all(str(s.value(3).value) == SCOOP for s in tosses)
     assert any(str(s.value(3).value) != SCOOP for s in result.strategies)   # the presses stay, with Open Fingers
+
+
+def test_simcheck_all_executes_the_catalogue_with_the_manipulator_asked_for(run, catalogue):
+    code, out, err = run("simcheck", "--all", "--manipulator", "maddox", "--scenes", "56", "--db", catalogue, "--json")
+    record = json.loads(out)
+    rank_1, = [check for check in record["checks"] if check["symbolic"] == "feasible"]
+    assert rank_1["scene"]["manipulator"] == "maddox" and rank_1["steps"][2] == SCOOP
+    assert rank_1["physics"]["delivered"] and rank_1["agrees"], rank_1["physics"]
+    # Nexi has no strategy for the scene: nothing to execute at rank 1
+    code, out, err = run("simcheck", "--all", "--scenes", "56", "--db", catalogue, "--json")
+    assert json.loads(out)["impossible_scenes"] == [56]

@@ -215,7 +215,7 @@ def _simcheck_all(reasoner: Reasoner, args) -> dict:
         tables = network_tables(reasoner, store, stderr_progress)
         report = run_agreement(reasoner.kb, reasoner, args.set, store, tables, args.seed, args.noisy, ids, workers,
                                plan_progress=ProgressBar("planning the checks"),
-                               progress=ProgressBar("checks"), render=args.render)
+                               progress=ProgressBar("checks"), render=args.render, manipulator=args.manipulator)
     finally:
         store.close()
 
@@ -223,7 +223,8 @@ def _simcheck_all(reasoner: Reasoner, args) -> dict:
         fraction = report.share(checks)
         return f"{sum(c.agrees for c in checks)} of {len(checks)} agree" + (f" ({100 * fraction:.1f} %)" if checks else "")
 
-    lines = [f"{args.set}: rank-1 strategies of {len(report.feasible)} feasible scenes: {share(report.feasible)}; "
+    who = "" if args.manipulator == "nexi" else f" ({args.manipulator})"
+    lines = [f"{args.set}{who}: rank-1 strategies of {len(report.feasible)} feasible scenes: {share(report.feasible)}; "
              f"{len(report.rejected)} rejected values checked: {share(report.rejected)}; "
              f"{len(report.impossible_scenes)} impossible scenes; seed {args.seed}, "
              f"perception noise {'on' if args.noisy else 'off'}", "by label (rejected values):"]
