@@ -312,11 +312,22 @@ class Retract:
 
 
 @dataclass(frozen=True)
+class HandOver:
+    """A release mode: a robot receiver takes the object with its own ``grasp`` (section 7.3.2)."""
+
+    grasp: "Grasp"
+
+    def __str__(self) -> str:
+        return f"to_grasp({self.grasp})"
+
+
+@dataclass(frozen=True)
 class Release:
-    """Step 7: a release maneuver and how the receiver takes the object."""
+    """Step 7: a release maneuver and how the receiver takes the object (a name, or a
+    :class:`HandOver`)."""
 
     maneuver: str
-    mode: str
+    mode: Any
 
     def __str__(self) -> str:
         return f"release({self.maneuver},{self.mode})"
@@ -338,7 +349,18 @@ def step_value(value: Any) -> Any:
     args = list(value.args)
     if form is Grasp and isinstance(args[1], Term) and (args[1].name, len(args[1].args)) in (("lateral", 1), ("part", 1)):
         args[1] = _TARGETS[args[1].name](*args[1].args)
+    if form is Release and isinstance(args[1], Term) and (args[1].name, len(args[1].args)) == ("to_grasp", 1):
+        args[1] = HandOver(step_value(args[1].args[0]))
     return form(*args)
+
+
+def words(text: Any) -> str:
+    """A step value's wording as a person reads it: the thesis's words, or for a hand-over to a
+    robot (``hand_over(Release, Receiver, Grasp)``, kb/strategies/vocabulary.lp) both maneuvers."""
+    if isinstance(text, Term) and (text.name, len(text.args)) == ("hand_over", 3):
+        release, receiver, grasp = text.args
+        return f"{release} once {receiver}'s {grasp} holds"
+    return text
 
 
 _PARSED: dict[str, Any] = {}
@@ -388,7 +410,7 @@ class Strategy:
 
 def read_strategy(answer: Answer) -> Strategy:
     """The strategy of one answer set of the generator."""
-    steps = sorted((StepValue(n, step_value(value), text) for n, value, text in answer.rows("plan_step", 3)),
+    steps = sorted((StepValue(n, step_value(value), words(text)) for n, value, text in answer.rows("plan_step", 3)),
                    key=lambda s: s.step)
     if [s.step for s in steps] != list(range(1, 9)):
         raise ValueError(f"a strategy needs one worded value per step 1-8, got steps {[s.step for s in steps]}")
@@ -409,7 +431,7 @@ class Rejection:
 
 def read_step_analysis(answer: Answer) -> tuple[dict[int, list], list[Rejection], list[int]]:
     """The surviving options per step, every rejection, and the steps with no option left."""
-    wording = {(n, str(v)): text for n, v, text in answer.rows("wording", 3)}
+    wording = {(n, str(v)): words(text) for n, v, text in answer.rows("wording", 3)}
     options: dict[int, list] = defaultdict(list)
     for n, value in answer.rows("option", 2):
         options[n].append(step_value(value))
@@ -444,7 +466,7 @@ def read_wordings(answer: Answer) -> dict[int, dict[str, list[clingo.Symbol]]]:
     wordings: dict[int, dict[str, list[clingo.Symbol]]] = {}
     for atom in answer.symbols("wording", 3):
         step, value, text = atom.arguments
-        wordings.setdefault(step.number, {}).setdefault(text.string, []).append(value)
+        wordings.setdefault(step.number, {}).setdefault(words(to_python(text)), []).append(value)
     return wordings
 
 

@@ -20,6 +20,7 @@ from dataclasses import dataclass, field, replace
 
 from .derivation import (Absence, Derivation, absence_lines, absence_record, explain_absence, explain_atom, index_model,
                          label_index, matching_atoms)
+from .answers import HandOver
 from .kb import KnowledgeBase
 from .presentation import Fold, label_title
 from .render import dot_escape, relative_location
@@ -349,8 +350,14 @@ def folded_dot(trees: list[FoldedTree], scene: str, titles: list[str] | None = N
 
 
 def _target_words(value) -> str:
-    """A step value's grasp target in words (``part(handle_left)``: handle left), else the value."""
+    """A step value's grasp target in words (``part(handle_left)``: handle left), a hand-over's
+    by the receiver's grasp, else the value."""
+    if isinstance(getattr(value, "mode", None), HandOver):
+        return _target_words(value.mode.grasp)
     target = getattr(value, "target", None)
     if target is None:
         return str(value)
-    return str(target).removeprefix("part(").removesuffix(")").replace("_", " ")
+    text = str(target)
+    if text.startswith("part("):
+        text = text.removeprefix("part(").removesuffix(")")
+    return text.replace("_", " ")

@@ -234,7 +234,8 @@ class Room:
     start_heading: float
     places: dict[str, Place]
     supports: tuple[str, ...]            # the placed supports
-    receivers: tuple[str, ...]           # the placed receivers: every one is an obstacle
+    receivers: tuple[str, ...]           # the placed receivers that are always there: every one is an obstacle
+    on_call: tuple[str, ...]             # the placed receivers there only in their own scenes: robots that receive with their own grasp (section 7.3.2)
     front_only: frozenset[str]           # receivers approached only from the front: humans (section 4.6.2)
     obstacles: dict[str, Obstacle]       # every placed receiver, ground-standing support and block, inflated
     blocks: tuple[Block, ...]            # the boxes in the way: the descriptor's obstacles, then the extra ones
@@ -297,7 +298,9 @@ def load_room(kb, name: str | None = None) -> Room:
     room = Room(
         name=entry.name, path=entry.path, size=_point(data["size"]),
         start=_point(data["robot_start"]["position"]), start_heading=float(data["robot_start"]["heading"]) % 360.0,
-        places=places, supports=supports, receivers=tuple(e.name for e in receiver_entries),
+        places=places, supports=supports,
+        receivers=tuple(e.name for e in receiver_entries if not _on_call(e)),
+        on_call=tuple(e.name for e in receiver_entries if _on_call(e)),
         front_only=frozenset(e.name for e in receiver_entries if e.data["agent_type"] == "human"),
         obstacles=obstacles, blocks=blocks, grid_step=float(navigation["grid_step"]), robot_radius=radius,
         approach_distance={key: float(value) for key, value in navigation["approach_distance"].items()},
@@ -482,10 +485,18 @@ def _rounded(point: Point) -> list[float]:
     return [round(point[0], DECIMALS), round(point[1], DECIMALS)]
 
 
-def scene_obstacles(room: Room, support: str) -> list[Obstacle]:
-    """What Nexi keeps out of in a scene on ``support``: every receiver, the support itself
-    when it stands on the ground (only the scene's own support is in the room), every block."""
-    names = [*room.receivers, *([support] if support in room.obstacles else []), *(b.name for b in room.blocks)]
+def _on_call(entry) -> bool:
+    """A receiver that is in the room only when it receives: a robot that takes the object with
+    its own grasp (its descriptor's ``receiving.own_grasp``)."""
+    return bool((entry.data.get("receiving") or {}).get("own_grasp"))
+
+
+def scene_obstacles(room: Room, support: str, receiver: str | None = None) -> list[Obstacle]:
+    """What Nexi keeps out of in a scene on ``support`` (to ``receiver``): every receiver that
+    is always there, the scene's receiver, the support itself when it stands on the ground
+    (only the scene's own support is in the room), every block."""
+    called = [receiver] if receiver in room.on_call else []
+    names = [*room.receivers, *called, *([support] if support in room.obstacles else []), *(b.name for b in room.blocks)]
     return [room.obstacles[name] for name in names]
 
 
@@ -508,11 +519,11 @@ def blocked_approaches(room: Room) -> list[tuple[str, str, str, tuple[str, ...]]
     """
     found = []
     for support in room.supports:
-        obstacles = scene_obstacles(room, support)
         targets = [("object", room.places[support], OBJECT_APPROACHES, support)]
-        targets += [(name, room.places[name], RECEIVER_APPROACHES, name) for name in room.receivers]
+        targets += [(name, room.places[name], RECEIVER_APPROACHES, name) for name in (*room.receivers, *room.on_call)]
         for target, place, approaches, own in targets:
             kind = "object" if target == "object" else "receiver"
+            obstacles = scene_obstacles(room, support, None if kind == "object" else target)
             for approach in approaches:
                 blockers = _blockers(room, obstacles, place, room.approach_distance[kind], approach, own)
                 if all(blockers):
@@ -559,12 +570,12 @@ def plan_route(room: Room, support: str, receiver: str, object_approach: str = "
     """
     if support not in room.supports:
         raise room.fail("places", f"no place for support {support!r} (placed supports: {', '.join(room.supports)})")
-    if receiver not in room.receivers:
-        raise room.fail("places", f"no place for receiver {receiver!r} (placed receivers: {', '.join(room.receivers)})")
+    if receiver not in (*room.receivers, *room.on_call):
+        raise room.fail("places", f"no place for receiver {receiver!r} (placed receivers: {', '.join((*room.receivers, *room.on_call))})")
     for asked, known, what in ((object_approach, OBJECT_APPROACHES, "object"), (receiver_approach, RECEIVER_APPROACHES, "receiver")):
         if asked not in known:
             raise KBError(f"the approach to the {what} must be one of {', '.join(known)}, got {asked!r}")
-    obstacles = scene_obstacles(room, support)
+    obstacles = scene_obstacles(room, support, receiver)
     grid = _Grid(room, obstacles)
     if not grid.clears(np.array([room.start]))[0]:
         raise room.fail("robot_start.position", f"Nexi cannot start at {_words(room.start)}: {grid.blocker(room.start)}")
@@ -625,7 +636,7 @@ def draw_route(route: Route, path: Path, title: str | None = None) -> None:
         if len(obstacle.core) > 2:
             axes.add_patch(Polygon(obstacle.core, closed=True, facecolor="#c0392b", alpha=0.6))
     for place in room.places.values():
-        marker = "o" if place.name in room.receivers else "s"
+        marker = "o" if place.name in (*room.receivers, *room.on_call) else "s"
         axes.plot(*place.position, marker=marker, color="black", markersize=4)
         axes.annotate(place.name, place.position, textcoords="offset points", xytext=(5, 4), fontsize=8)
     for leg, colour in zip(route.legs, ("#1f77b4", "#2ca02c")):

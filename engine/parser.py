@@ -27,7 +27,7 @@ def _scene_options(parser: argparse.ArgumentParser) -> None:
     group.add_argument("--object", help="object, e.g. box_with_handles")
     group.add_argument("--orientation", help="flat, upright or upside_down")
     group.add_argument("--support", help="floor, table, post or hang (the hanging support that suits the object)")
-    group.add_argument("--receiver", help="xylo, human or bin")
+    group.add_argument("--receiver", help="xylo, human or bin; or a robot that takes it with its own grasp: nexi, maddox (section 7.3.2)")
     group.add_argument("--manipulator", default="nexi", help="manipulator agent (default: nexi)")
     group.add_argument("--human-attentive", choices=("yes", "no"), default="yes",
                        help="whether the human receiver's face is seen (default: yes)")

@@ -287,6 +287,7 @@ AGENT = {
         "arm_gap": Field("positive"),
         "rod_diameter": Field("positive"),
         "unbounded_range": BOOL,
+        "own_grasp": BOOL,
         "cavity_opening": Field("size", length=2),
         "cavity_depth": Field("positive"),
         "approach": Field("enum", choices=("front", "any")),

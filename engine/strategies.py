@@ -8,7 +8,7 @@ from typing import Any
 
 import clingo
 
-from .answers import (STEP_NAMES, Approach, Extend, Grasp, Rejection, Release, Strategy, is_planning_scene, read_clashes, read_handoff, read_variants,
+from .answers import (STEP_NAMES, Approach, Extend, Grasp, HandOver, Rejection, Release, Strategy, is_planning_scene, read_clashes, read_handoff, read_variants,
                       read_step_analysis, read_step_names, read_strategy, read_suited_supports, read_wordings, step_value,
                       to_python)
 from .errors import KBError
@@ -103,7 +103,9 @@ def step_record(step) -> dict:
     elif isinstance(value, Extend):
         record.update({"direction": value.direction, "hands": value.hands})
     elif isinstance(value, Release):
-        record.update({"maneuver": value.maneuver, "release_mode": value.mode})
+        record.update({"maneuver": value.maneuver, "release_mode": str(value.mode)})
+        if isinstance(value.mode, HandOver):
+            record["receiver_grasp"] = str(value.mode.grasp)
     elif isinstance(value, Approach):
         record.update({"direction": value.direction})
     return record
@@ -159,6 +161,13 @@ def check_strategy(reasoner: Reasoner, scene: Scene, given: list[str], option: s
             if not clashes or len(found) < len(clashes):
                 clashes = sorted(set(found), key=str)
     return StrategyCheck(steps, unknown, feasible, clashes)
+
+
+def fewest_clashes(reasoner: Reasoner, scene: Scene) -> list:
+    """For a scene with an option at every step and no strategy: the cross-step criteria that
+    the combinations breaking the fewest of them break, each (label, detail) once."""
+    models = reasoner.enumerate(scene.scope(), fewest_clashes=True)
+    return sorted({clash for model in models for clash in read_clashes(model)}, key=str)
 
 
 def lifted_plan(reasoner: Reasoner, scene: Scene, step: int, value) -> tuple[Plan, dict[tuple[str, ...], list]]:

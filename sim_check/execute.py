@@ -15,12 +15,12 @@ from typing import Sequence
 
 import numpy as np
 
-from engine.answers import ENDS, TOP, UNDER, Extend, Grasp, Release
+from engine.answers import ENDS, TOP, UNDER, Approach, Extend, Grasp, HandOver, Release
 
 from . import flat_palms
 from ._pybullet import pb
 from .units import inches, metres
-from .receivers import Rods
+from .receivers import Grasping, Rods
 from .hand import PALM, confine, orientation_from
 from .world import World
 
@@ -699,6 +699,8 @@ class _Runner:
 
     def release(self, value) -> tuple[bool, str]:
         world = self.world
+        if isinstance(self.delivery, Grasping) and isinstance(value.mode, HandOver):
+            return self._hand_over(value.mode.grasp)
         taken = self.delivery.take(world) if self.delivery is not None else []
         world.let_go(self.hands_used)
         if self._scooped():   # the palms draw apart under it, or toss it first
@@ -715,6 +717,50 @@ class _Runner:
         world.step(0.3)
         closed = f"; the {world.receiver.label}'s hands are under it ({len(taken)})" if taken else ""
         return True, "the hands let go" + closed
+
+    def _hand_over(self, grasp: Grasp) -> tuple[bool, str]:
+        """A hand-over to a robot (section 7.3.2): the receiver extends its hands to the object
+        where the giver holds it and closes its own grasp on it (the motions of steps 2 and 3,
+        run in the scene as the receiving robot's); the giver eases its hold (presses no more,
+        its hands 0.1 in back) and lets go only once the receiver's contacts bear ``bears`` of
+        the object's weight; else it takes hold again and the step fails."""
+        world, taker = self.world, self.delivery
+        view, name = taker.view, self.world.receiver.label
+        view.time = world.time
+        receiving = _Runner(view, [Approach("front"), Extend("forward", grasp.hands), grasp], self.perception)
+        for number, value in ((2, receiving.values[1]), (3, grasp)):
+            ok, detail = receiving.run(number, value)
+            world.time = view.time
+            if not ok:
+                return False, f"{name}'s {'extension' if number == 2 else 'grasp'} failed: {detail}"
+        eased = self._ease(0.1)
+        world.step(0.5)
+        weight = world.object_weight()
+        borne = world.support_from(taker.hand_bodies()) / weight if weight > 0 else 0.0
+        if borne < taker.spec["bears"]:
+            self._ease(-0.1, eased)
+            return False, f"{name}'s grasp bears {100 * borne:.0f} % of the object's weight: the hands keep hold"
+        world.let_go(self.hands_used)
+        world.move_hands({side: (world.hands[side].target - world.hands[side].rotation()[:, 0] * 2.5, None)
+                          for side in self.hands_used})
+        world.step(0.3)
+        return True, f"{name}'s {grasp.maneuver.replace('_', ' ')} bears the object ({100 * borne:.0f} % of its weight); the hands let go"
+
+    def _ease(self, distance: float, pressed: list[str] | None = None) -> list[str]:
+        """The giver's hands back off ``distance`` inches along their palms' normals, pressing
+        no more (negative: forward again, pressing as before the hands in ``pressed``); the
+        hands that were pressing."""
+        world = self.world
+        if pressed is None:
+            pressed = [side for side in self.hands_used if world.hands[side].pressing is not None]
+            for side in pressed:
+                world.hands[side].unpress()
+        world.move_hands({side: (world.hands[side].target - world.hands[side].rotation()[:, 0] * distance, None)
+                          for side in self.hands_used}, speed=world.physics["hands"]["speed"] / 4)
+        if distance < 0:
+            for side in pressed:
+                world.hands[side].press()
+        return pressed
 
     def withdraw(self) -> tuple[bool, str]:
         """Away from the delivered object: further apart, then up, then back to rest — a hand

@@ -20,6 +20,8 @@ CAPABILITIES = {
         "palm": Field("size"), "height": Field("positive"), "gap": Field("positive"), "reach": Field("positive"),
         "max_reach": Field("positive"), "support": Field("positive"), "squeeze": Field("positive"),
         "palm_mass": Field("positive")}),
+    "grasping": Field("mapping", schema={"reach": Field("positive"), "height": Field("positive"),
+                                         "bears": Field("positive")}),
 }
 
 PHYSICS = {
@@ -45,7 +47,7 @@ PHYSICS = {
         "grip_depth": Field("positive", required=True),
         "rise": Field("positive", required=True),
         # open, flat palms (sim_check/flat_palms.py)
-        "scoop_tilt": Field("nonnegative", required=True, bounds=(0, 60)), "scoop_gap": Field("nonnegative", required=True),
+        "scoop_tilt": Field("nonnegative", required=True), "scoop_gap": Field("nonnegative", required=True),
         "scoop_force": Field("positive", required=True), "scoop_ease": Field("nonnegative", required=True),
         "toss": Field("mapping", required=True, schema={"rise": Field("positive", required=True),
                                                         "speed": Field("positive", required=True),

@@ -11,7 +11,9 @@ section and end effectors give it, one small class each:
 * :class:`Rods` — ``rod_diameter``: an end effector a ring can be looped over; the arms'
   rods when the receiver has arms, else one rod; delivered when it hangs on one (Figure 4-18c);
 * :class:`Hands` — a receiver that can manipulate and has end effectors: two palms that come
-  under the object and close on it (the human's hand-over, section 4.6.2).
+  under the object and close on it (the human's hand-over, section 4.6.2);
+* :class:`Grasping` — ``own_grasp``: a robot that takes the object with its own hands and
+  grasp repertoire (section 7.3.2); sim_check/execute.py runs its grasp at the hand-over.
 
 Each capability builds its bodies, says where a delivery to it aims, what the receiver does as
 the object is released, and — from the bodies alone — whether the object is delivered to it.
@@ -28,6 +30,8 @@ from dataclasses import dataclass, field
 from typing import ClassVar
 
 import numpy as np
+
+from engine.answers import HandOver
 
 from ._pybullet import pb
 from .bodies import Place, set_material, static_box, static_cylinder, static_sphere
@@ -76,6 +80,9 @@ class Capability:
     def take(self, world) -> list[str]:
         """What the receiver does at the release; the names of the bodies that took hold."""
         return []
+
+    def furnish(self, world) -> None:
+        """Bodies that need the scene's world to be built (a robot receiver's hands)."""
 
     def expected(self) -> str:
         """What a delivery to it looks like, in words."""
@@ -390,7 +397,60 @@ class Hands(Capability):
 
 
 #: The capabilities in the order a delivery is judged (resting across arms before hanging on one).
-CAPABILITIES = (Cavity, Arms, Rods, Hands)
+@dataclass
+class Grasping(Capability):
+    """A robot that takes the object with its own hands and grasp repertoire (section 7.3.2):
+    its two hands, built as the giver's are (fingers laid flat for a scoop if its palms open
+    flat), wait at rest in front of it; the giver brings the object to the hand-over point,
+    ``reach`` in front of the receiver at ``height``. sim_check/execute.py then runs the
+    receiver's grasp in :attr:`view` — the scene seen as the receiving robot's: its base, its
+    hands, its reach H — and the giver lets go once the receiver's contacts bear ``bears`` of the
+    object's weight. Delivered when the receiver's hands alone hold it."""
+
+    mode: ClassVar[str] = "to_grasp"
+    section: ClassVar[str] = "grasping"
+    view: object = None          # the World as the receiving robot's (sim_check.world.World)
+
+    def furnish(self, world) -> None:
+        from dataclasses import replace as copy_with
+
+        from .world import manipulator_reach
+
+        receiver = self.receiver
+        front = receiver.place.front()
+        base = Place(receiver.place.x, receiver.place.y, math.degrees(math.atan2(front[1], front[0])))
+        entry = world.entries[receiver.name]
+        self.view = copy_with(world, hands={}, base=next(iter(receiver.body.values()), -1), base_place=base, reach=manipulator_reach(entry),
+                              support_bodies=[], hanging=[], receiver=None, blocks={},
+                              palms_open_flat=bool(entry.data.get("end_effectors", {}).get("palm_opens_flat")),
+                              manipulator_label=receiver.label)
+        for side in ("left", "right"):
+            self.view.hands[side] = self.view._new_hand(*self.view.rest_pose(side))
+            self.bodies[f"hand_{side}"] = self.view.hands[side].body
+
+    def target(self) -> np.ndarray:
+        spec = self.spec
+        return self.receiver.place.centre() + self.receiver.place.front() * spec["reach"] + [0, 0, spec["height"]]
+
+    def goal(self, centre: np.ndarray, half_height: float) -> np.ndarray:
+        return self.target()
+
+    def moving(self) -> list[int]:
+        return [hand.body for hand in self.view.hands.values()]
+
+    def hand_bodies(self) -> list[int]:
+        return [hand.body for hand in self.view.hands.values()]
+
+    def expected(self) -> str:
+        return f"held in {self.receiver.label}'s hands"
+
+    def delivered(self, world, floor: bool) -> str | None:
+        """In the receiving robot's hands, off the floor (the giver's are no longer on it:
+        :func:`sim_check.execute.verdict` asks that first)."""
+        return self.expected() if not floor and world.touching(self.hand_bodies()) else None
+
+
+CAPABILITIES = (Cavity, Arms, Rods, Hands, Grasping)
 
 
 def capabilities_of(entry) -> list[type[Capability]]:
@@ -404,7 +464,9 @@ def capabilities_of(entry) -> list[type[Capability]]:
         found.append(Arms)
     if "rod_diameter" in receiving:
         found.append(Rods)
-    if data.get("can_manipulate") and (data.get("end_effectors") or {}).get("count"):
+    if receiving.get("own_grasp"):
+        found.append(Grasping)
+    elif data.get("can_manipulate") and (data.get("end_effectors") or {}).get("count"):
         found.append(Hands)
     return found
 
@@ -465,9 +527,11 @@ class Receiver:
         """Between the rods, 0.6 of their length out: where a delivery onto them aims."""
         return np.mean([rod.root + (rod.tip - rod.root) * 0.6 for rod in self.rods], axis=0)
 
-    def capability(self, mode: str | None) -> Capability | None:
-        """The capability a release mode delivers with (None: the receiver has none)."""
-        return next((c for c in self.capabilities if c.mode == mode), None)
+    def capability(self, mode) -> Capability | None:
+        """The capability a release mode delivers with (None: the receiver has none); a
+        hand-over to a robot's own grasp (:class:`engine.answers.HandOver`) is its :class:`Grasping`."""
+        name = Grasping.mode if isinstance(mode, HandOver) else mode
+        return next((c for c in self.capabilities if c.mode == name), None)
 
     def receiving_bodies(self) -> list[int]:
         """What takes the object: every capability's bodies."""

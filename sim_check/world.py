@@ -51,6 +51,7 @@ class World(HandWorld):
     blocks: dict[str, int] = field(default_factory=dict)  # the boxes in the room's way (engine.navigation.Block), by name
     palms_open_flat: bool = False                      # the manipulator's descriptor: its hands can lay their fingers flat
     manipulator_label: str = "Nexi"                    # the manipulator's name in words (its descriptor's label)
+    entries: dict = field(default_factory=dict)        # the knowledge base's descriptors by name
 
     # --- stepping (HandWorld) ----------------------------------------------------------------
     def hand_list(self) -> list[Hand]:
@@ -354,6 +355,24 @@ class World(HandWorld):
                 hand.unpress()
         self.open_fingers(hands)
 
+    def support_from(self, bodies: list[int]) -> float:
+        """How much of the object's weight ``bodies`` bear now: the upward part of their contact
+        forces on it (normal and friction), lbf."""
+        up = 0.0
+        for part in self.obj.all_bodies():
+            for other in bodies:
+                for c in pb.getContactPoints(part, other, physicsClientId=self.client):
+                    # c[7]: the normal on ``other``, pointing toward the object; c[10], c[12]: the
+                    # friction along c[11], c[13], as PyBullet reports it on the object's side
+                    up += c[9] * c[7][2] + c[10] * c[11][2] + c[12] * c[13][2]
+        return up / newtons(1.0)
+
+    def object_weight(self) -> float:
+        """The object's weight (lbf)."""
+        mass = sum(pb.getDynamicsInfo(body, link, physicsClientId=self.client)[0] for body in self.obj.all_bodies()
+                   for link in range(-1, pb.getNumJoints(body, physicsClientId=self.client)))
+        return mass * 9.81 / newtons(1.0)
+
     def robot_hands(self) -> list[int]:
         """The bodies of the robot's hands."""
         return [h.body for h in self.hands.values()]
@@ -440,10 +459,9 @@ def build_world(kb, physics: dict, scene, object_place: Place, receiver_place: P
     if scene.receiver:
         receiver = build_receiver(client, entries[scene.receiver], physics["receivers"].get(scene.receiver) or {},
                                   physics["receiver_capabilities"], receiver_place, materials["support"])
-    reach = entries[scene.manipulator].data["reach"]
-    low_h = reach["range_start_height"]
-    world = World(client, physics, (low_h, low_h + reach["safe_vertical_range"]), floor, scene.support, support_bodies, obj, receiver,
-                  -1, base_place, {}, strings)
+    world = World(client, physics, manipulator_reach(entries[scene.manipulator]), floor, scene.support, support_bodies, obj,
+                  receiver, -1, base_place, {}, strings)
+    world.entries = entries
     world.base = static_cylinder(client, physics["robot"]["base_radius"], physics["robot"]["base_height"],
                                   [base_place.x, base_place.y, physics["robot"]["base_height"] / 2], [0, 0, 1], materials["support"])
     for side in ("left", "right"):
@@ -457,11 +475,19 @@ def build_world(kb, physics: dict, scene, object_place: Place, receiver_place: P
                                               [block.position[0], block.position[1], block.base + height / 2],
                                               materials["support"], math.radians(block.facing + FRONT_TURN))
     world.maneuvers = {m.name: m.data for m in kb.descriptors.maneuvers}
+    for capability in receiver.capabilities if receiver is not None else ():
+        capability.furnish(world)
     if world.hanging:  # the clips bear the object's weight: a pull beyond it is the hands'
         world.hung_load = 9.81 * sum(pb.getDynamicsInfo(b, link, physicsClientId=client)[0]
                                      for b in obj.all_bodies() for link in range(-1, pb.getNumJoints(b, physicsClientId=client)))
     world.steady()
     return world
+
+
+def manipulator_reach(entry) -> tuple[float, float]:
+    """A manipulator's safe vertical range H from its descriptor (inches, low and high)."""
+    reach = entry.data["reach"]
+    return reach["range_start_height"], reach["range_start_height"] + reach["safe_vertical_range"]
 
 
 def _hang(client: int, obj: BuiltObject, origin: np.ndarray) -> list[int]:

@@ -13,7 +13,7 @@ import pytest
 from conftest import KB, ROOT
 from engine.errors import KBError
 from engine.strategies import plan, resolve_scene, step_record
-from engine.navigation import load_room, plan_route
+from engine.navigation import load_room, plan_route, scene_obstacles
 
 ROOM_FILE = "descriptors/room/lab.yaml"
 SUPPORTS = ("floor", "table", "post", "hang_large", "hang_small")
@@ -50,7 +50,11 @@ def test_the_room_places_every_support_and_receiver(room):
     assert set(room.supports) == set(SUPPORTS) and set(room.receivers) == set(RECEIVERS)
     assert room.front_only == {"human"}
     # obstacles (section 4.7): the receivers, the table and the post; not the floor or the hanging supports
-    assert set(room.obstacles) == {*RECEIVERS, "table", "post"}
+    # (the robots that receive with their own grasp are in the room only in their own scenes)
+    assert set(room.on_call) == {"nexi", "maddox"}
+    assert set(room.obstacles) == {*RECEIVERS, *room.on_call, "table", "post"}
+    assert {o.name for o in scene_obstacles(room, "table")} == {*RECEIVERS, "table"}
+    assert {o.name for o in scene_obstacles(room, "table", "maddox")} == {*RECEIVERS, "table", "maddox"}
     assert all(place.position[0] > 140 for name, place in room.places.items() if name in RECEIVERS)
     assert all(50 < place.position[0] < 130 for name, place in room.places.items() if name in SUPPORTS)
 
@@ -163,8 +167,8 @@ def test_the_table_makes_nexi_go_round_it(room):
 def test_bad_arguments_are_clear_errors(room):
     with pytest.raises(KBError, match="no place for support 'shelf'"):
         plan_route(room, "shelf", "human")
-    with pytest.raises(KBError, match="no place for receiver 'nexi'"):
-        plan_route(room, "table", "nexi")
+    with pytest.raises(KBError, match="no place for receiver 'nobody'"):
+        plan_route(room, "table", "nobody")
     with pytest.raises(KBError, match="approach to the receiver must be one of front, any, got 'side'"):
         plan_route(room, "table", "xylo", "front", "side")
 
@@ -225,7 +229,7 @@ BAD_ROOMS = [
     ("places:\n", "places:\n  garage: {position: [10, 10], facing: 0}\n",
      ["field 'places.garage'", "unknown support or receiver 'garage'"]),
     ("  xylo: 12 ", "  robbie: 12 ", ["field 'footprints.robbie'", "unknown agent 'robbie'"]),
-    ("  human: 9 ", "  maddox: 9 ", ["field 'footprints.human'", "has a place but no footprint"]),
+    ("  human: 9 ", "  # human: 9 ", ["field 'footprints.human'", "has a place but no footprint"]),
     ("size: [180, 144]", "size: [180, -144]", ["field 'size[1]'", "greater than zero"]),
     ("size: [180, 144]", "size: [180]", ["field 'size'", "must be a list of 2 numbers"]),
     ("human:      {position: [156, 116]", "human:      {position: [256, 116]",

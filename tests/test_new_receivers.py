@@ -71,8 +71,11 @@ def _simcheck(run, kb: Path, catalogue, *scene) -> dict:
 
 
 def test_the_examples_are_data_the_shipped_kb_does_not_load(kb):
-    """The shipped knowledge base keeps the thesis's three receivers; the examples are files to add."""
-    assert sorted(e.name for e in kb.descriptors.agents if "receiver" in e.get("roles", [])) == ["bin", "human", "xylo"]
+    """The shipped knowledge base keeps the thesis's three receivers (and the two robots that
+    receive with their own grasp only when asked, tests/test_robot_receivers.py); the examples
+    are files to add."""
+    receivers = [e for e in kb.descriptors.agents if "receiver" in e.get("roles", [])]
+    assert sorted(e.name for e in receivers if not (e.get("receiving") or {}).get("own_grasp")) == ["bin", "human", "xylo"]
     assert sorted(p.stem for p in EXAMPLES.glob("*.yaml")) == ["child", "room_and_physics", "shelf", "xylo_narrow"]
 
 

@@ -17,7 +17,7 @@ from ..pattern import find, parse_pattern
 from ..reasoner import Reasoner
 from ..ranking import RankedStrategy, against, network_tables, probability_text, rank_plan
 from ..render import derivation_text, plan_table, scene_text, scene_words, target_words
-from ..strategies import check_strategy, plan as plan_scene, step_names, step_record, strategy_record
+from ..strategies import check_strategy, fewest_clashes, plan as plan_scene, step_names, step_record, strategy_record
 from .common import impossible_summary, open_store, reason_record, reason_text, scene_from_args, table
 
 
@@ -356,8 +356,13 @@ def cmd_explain(reasoner: Reasoner, args) -> dict:
     scene = scene_words(plan)
     brief = summary(reasoner.kb, plan, rejections, scene, names)
     payload = {"summary": brief.record(), "scene": plan.scene.scope(), "feasible": len(plan.strategies),
-               "impossible": plan.impossible, "impossible_steps": plan.impossible_steps, "rejected": []}
+               "impossible": plan.impossible, "impossible_steps": plan.impossible_steps, "rejected": [], "clashes": []}
     lines = brief.lines()
+    if not plan.strategies and not plan.impossible_steps:   # every step has options that do not fit together
+        clashes = [Reason(label_text(label), detail) for label, detail in fewest_clashes(reasoner, plan.scene)]
+        lines.append("every combination of the options left breaks a criterion across steps; the fewest break:")
+        lines.extend(f"  {reason_text(reasoner, reason)}" for reason in clashes)
+        payload["clashes"] = [reason_record(reasoner, reason) for reason in clashes]
     if not rejections:
         lines.append("no explanation: nothing was rejected" + (" for that step or value" if args.step or args.value else ""))
     if not args.full and args.format == "text" and not args.json:  # the summary alone: no trees to build

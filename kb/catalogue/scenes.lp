@@ -8,7 +8,9 @@ set_object(Set, O) :- desc_object_set(O, Set).
 set_factor(training, approach).
 set_factor(Set, receiver) :- scene_set(Set), not set_factor(Set, approach).
 
-raw_scene(Set, scene(O, Or, S, R)) :- set_factor(Set, receiver), set_object(Set, O), config(O, Or, S), receiver(R).
+%@ convention(experiment_receivers): The experiment's receivers are section 2.5's receiving agents; a robot that takes an object with its own grasp (section 7.3.2's robots as receivers) is planned for when asked (--receiver), not counted in the catalogue (Table 5.1's counts multiply by the three receivers).
+experiment_receiver(R) :- receiver(R), not desc_receiving(R, own_grasp, true).
+raw_scene(Set, scene(O, Or, S, R)) :- set_factor(Set, receiver), set_object(Set, O), config(O, Or, S), experiment_receiver(R).
 raw_scene(Set, scene(O, Or, S, A)) :- set_factor(Set, approach), set_object(Set, O), config(O, Or, S), approach(A).
 
 %@ appendix_b(orientation): Orientations that Appendix B marks "same as" another orientation of the object are not counted apart (section 5.2, Figure 5-2).

@@ -42,9 +42,14 @@ rejected(3, grasp(M, under, 2), criterion(scoop_needs_an_undercut), (rule(6), re
 rejected(3, grasp(M, under, 2), criterion(scoop_from_a_surface), (hanging_from(S),)) :-
     candidate(3, grasp(M, under, 2)), sc(_, _, S, _, _), hanging(S).
 
+% What makes a grasp of the object unfit for the agent who would grasp, wherever the object is
+% (on its support or held up by another robot, kb/strategies/robot_hand_over.lp):
+%   grasp_unfit(Agent, Grasp, Label, Detail)
+rejected(3, V, Label, Detail) :- candidate(3, V), sc(_, _, _, _, A), grasp_unfit(A, V, Label, Detail).
+
 % Grasp capacity: a one-handed grasp needs a part small enough for one palm.
-rejected(3, grasp(M, part(P), 1), criterion(grasp_capacity), (palm_area(Palm), grasped_area(Area))) :-
-    candidate(3, grasp(M, part(P), 1)), sc(O, _, _, _, A), hands_needed(A, O, P, 2),
+grasp_unfit(A, grasp(M, part(P), 1), criterion(grasp_capacity), (palm_area(Palm), grasped_area(Area))) :-
+    grasp_form(A, grasp(M, part(P), 1)), sc(O, _, _, _, _), hands_needed(A, O, P, 2),
     desc_palm_area(A, Palm), grasp_area(A, O, P, Area).
 
 %@ criterion(press_height): Pressing an object between the hands needs faces at least min_press_height tall; a thinner object resting on a surface, or a thinner member lying on it, can only be pressed by touching the surface (Constraint 3).
@@ -61,12 +66,12 @@ rejected(3, V, constraint(3), (criterion(press_height), Height)) :-
 %@ criterion(press_across_a_flexible_member): Two hands pressing an object between them squeeze what lies between them; rigid parts joined by a flexible member move within its limits when pushed together (rule 5), so pressing an object made of two or more of them holds none.
 rigid_part(O, P) :- desc_part(O, P), not desc_part_flexible(O, P).
 joined_parts(O) :- flexible(O), rigid_part(O, P), rigid_part(O, Q), P < Q.
-rejected(3, grasp(M, T, 2), rule(5), (criterion(press_across_a_flexible_member),)) :-
-    candidate(3, grasp(M, T, 2)), press_target(T), sc(O, _, _, _, _), joined_parts(O).
+grasp_unfit(A, grasp(M, T, 2), rule(5), (criterion(press_across_a_flexible_member),)) :-
+    grasp_form(A, grasp(M, T, 2)), press_target(T), sc(O, _, _, _, _), joined_parts(O).
 
 %@ criterion(press_opposite_contacts): Two hands pressing an object meet it where it stands out most toward each of them; friction holds it between them only if those two places face each other, the line between them within the friction cone of the press (the antipodal grasp condition); else the two pushes turn it or squeeze it out from between the hands (Figure 4-20: how the hands meet the faces decides whether the object slips or turns).
-rejected(3, grasp(M, lateral(X), 2), criterion(press_opposite_contacts), (press_along(Axis), offset(R), friction(F))) :-
-    candidate(3, grasp(M, lateral(X), 2)), sc(O, Or, _, _, _), lateral_axis(X, Axis),
+grasp_unfit(A, grasp(M, lateral(X), 2), criterion(press_opposite_contacts), (press_along(Axis), offset(R), friction(F))) :-
+    grasp_form(A, grasp(M, lateral(X), 2)), sc(O, Or, _, _, _), lateral_axis(X, Axis),
     geom_press_offset(O, Or, Axis, R), param(press_friction, F), R > F.
 
 %@ criterion(wrap_on_support): A power grab wraps the fingers round a thin member; round one that lies on a surface support they would pass under it, touching the support (Constraint 3). A flexible member of an object on a surface lies on it (it cannot hold itself up, rule 3); so does a ring lying at the object's bottom.
@@ -129,9 +134,11 @@ rejected(7, release(hang, onto_end_effector), constraint(2), (needs_regrasp, rin
 %@ criterion(same_hands): The hands that extend, grasp, retract, deliver and withdraw are the same hands: one or both throughout (section 4.2).
 clash(criterion(same_hands), (step(N1), step(N2))) :- step_hands(N1, H1), step_hands(N2, H2), N1 < N2, H1 != H2.
 
-%@ criterion(grasp_follows_approach): Pressing between the hands meets the faces that the approach direction presents (Scenarios A and C).
+%@ criterion(grasp_follows_approach): Pressing between the hands meets the faces that the approach direction presents (Scenarios A and C); at a hand-over the receiving robot, face to face with the giver, meets the same faces (section 7.3.2).
+pressed_faces(Y) :- chosen(3, grasp(_, lateral(Y), _)).
+pressed_faces(Y) :- chosen(7, release(_, to_grasp(grasp(_, lateral(Y), _)))).
 clash(criterion(grasp_follows_approach), (approach(X), grasp_faces(Y))) :-
-    chosen(1, approach(X)), chosen(3, grasp(_, lateral(Y), _)), X != Y.
+    chosen(1, approach(X)), pressed_faces(Y), X != Y.
 
 %@ criterion(press_both_sides): Two hands press a thin member between them from its two sides; a member joined to the rest of a rigid object has the object's body on the side it sticks out from, where no hand fits, so the hands press it across that direction (Table 4.3 b, d press the ring on rope's free ring and rope; the box with handles, Scenarios A-C). A flexible member lying on a surface runs along the object's longer horizontal side: pressed along its run, the hands meet its ends and it buckles between them (rule 5), so they press it across its run.
 clash(criterion(press_both_sides), (approach(X), part(P))) :-

@@ -76,6 +76,7 @@ receiver_capabilities:         # how each capability is built (sim_check/receive
   arms:   {height: 26, length: 18, tip_diameter: 2}        # rods arm_gap apart, from the body's front face, a ball at each end
   rods:   {height: 26, length: 18, tip_diameter: 2}        # one rod of its own, for a receiver with rods but no arms
   hands:  {palm: [4, 6, 1], height: 20, gap: 8, reach: 14, max_reach: 26, support: 20, squeeze: 3, palm_mass: 1}   # reach: where the palms wait; at the hand-over the lower palm holds up to support lbf, the upper presses with squeeze lbf (a human's light grip)
+  grasping: {reach: 20, height: 34, bears: 0.9}            # a robot receiver (section 7.3.2): the hand-over point, reach in front of its base at height; the giver lets go once the receiver's contacts bear this share of the object's weight
 
 receivers:                     # each receiver's body, stacked from the floor, depth along its front first (sizes the thesis does not give: our choice)
   xylo:                        # Xylo (22 in) on its 18 in support; its arms leave the torso's front face
@@ -83,6 +84,10 @@ receivers:                     # each receiver's body, stacked from the floor, d
   human:
     body: {torso: {cylinder: [8, 60]}}   # radius, height
   bin: {}                      # the bin is all cavity
+  nexi:                        # a robot as receiver: its base, as robot.base_radius and base_height
+    body: {base: {cylinder: [10, 36]}}
+  maddox:
+    body: {base: {cylinder: [10, 36]}}
 
 hanging_support:               # a hanging support holds the object by a clip from above (Figure 2-8a, b: the thesis does not say how)
   release_force: 0.5           # lbf: the clip lets go when the object is pulled down this much harder than its weight (less than one hand's 1 lbf grip can pull); pulled up, it holds

@@ -14,17 +14,20 @@ candidate(2, extend(D, H)) :- sc(_, _, _, _, _), reach_extension(D), hands(H).
 
 % --- step 3: the grasp --------------------------------------------------------------------
 % Targets: the two faces the hands meet (lateral), a thin member or a compact part (part(P)),
-% the object's top, or one end and then the other (push and collect).
-grasp_maneuver(A, M, Style, H) :- plan_manipulator(A), valid(A, M), obs_kind(M, grasp),
+% the object's top, or one end and then the other (push and collect). The forms are an agent's:
+% the manipulator's here, a robot receiver's at the hand-over (kb/strategies/robot_hand_over.lp).
+grasping_agent(A) :- plan_manipulator(A).
+grasp_maneuver(A, M, Style, H) :- grasping_agent(A), valid(A, M), obs_kind(M, grasp),
     obs_grasp_style(M, Style), obs_hands(M, H), Style != closure.
-candidate(3, grasp(M, lateral(X), 2)) :- sc(_, _, _, _, A), grasp_maneuver(A, M, press, 2), object_approach(X).
-candidate(3, grasp(M, top, 2))        :- sc(_, _, _, _, A), grasp_maneuver(A, M, press, 2).
-candidate(3, grasp(M, part(P), 2))    :- sc(O, _, _, _, A), grasp_maneuver(A, M, press, 2), thin_member(O, P).
-candidate(3, grasp(M, part(P), 1))    :- sc(O, _, _, _, A), grasp_maneuver(A, M, wrap, 1), desc_part(O, P).
-candidate(3, grasp(M, ends, 2))       :- sc(_, _, _, _, A), grasp_maneuver(A, M, push, 2).
+grasp_form(A, grasp(M, lateral(X), 2)) :- grasp_maneuver(A, M, press, 2), object_approach(X).
+grasp_form(A, grasp(M, top, 2))        :- grasp_maneuver(A, M, press, 2).
+grasp_form(A, grasp(M, part(P), 2))    :- sc(O, _, _, _, _), grasp_maneuver(A, M, press, 2), thin_member(O, P).
+grasp_form(A, grasp(M, part(P), 1))    :- sc(O, _, _, _, _), grasp_maneuver(A, M, wrap, 1), desc_part(O, P).
+grasp_form(A, grasp(M, ends, 2))       :- grasp_maneuver(A, M, push, 2).
 % A scoop: both palms, open flat, go in under the object from its two sides and lift it on them
 % (Figure 4-4b); only an agent whose palms open flat keeps it (kb/repertoire/filter.lp).
-candidate(3, grasp(M, under, 2))      :- sc(_, _, _, _, A), grasp_maneuver(A, M, scoop, 2).
+grasp_form(A, grasp(M, under, 2))      :- grasp_maneuver(A, M, scoop, 2).
+candidate(3, V) :- sc(_, _, _, _, A), grasp_form(A, V).
 
 grasp_height(grasp(M, top, H), top) :- candidate(3, grasp(M, top, H)).
 grasp_height(grasp(M, under, H), bottom) :- candidate(3, grasp(M, under, H)).

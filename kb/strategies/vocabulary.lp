@@ -46,5 +46,11 @@ wording(6, extend(outward, 2), "Extend outwards with both hands").
 % Steps 3, 4, 7 and 8 are maneuvers of the manipulator's repertoire, worded by their names.
 wording(3, grasp(M, T, H), Name) :- candidate(3, grasp(M, T, H)), maneuver_name(M, Name).
 wording(4, retract(M), Name) :- candidate(4, retract(M)), maneuver_name(M, Name).
-wording(7, release(M, Mode), Name) :- candidate(7, release(M, Mode)), maneuver_name(M, Name).
+wording(7, release(M, Mode), Name) :- candidate(7, release(M, Mode)), maneuver_name(M, Name), not hand_over_mode(Mode).
+% A hand-over to a robot names both maneuvers: the giver's release, once the receiver's grasp
+% holds (engine/answers.py words it "Open Fingers once Maddox's Bimanual Smash holds").
+hand_over_mode(to_grasp(V)) :- candidate(7, release(_, to_grasp(V))).
+wording(7, release(M, to_grasp(grasp(G, T, H))), hand_over(Name, Receiver, Taker)) :-
+    candidate(7, release(M, to_grasp(grasp(G, T, H)))), maneuver_name(M, Name), maneuver_name(G, Taker),
+    sc(_, _, _, R, _), desc_label(R, Receiver).
 wording(8, retract(M), Name) :- candidate(8, retract(M)), maneuver_name(M, Name).

@@ -4,7 +4,7 @@ name: nexi
 label: Nexi
 agent_type: robot
 physical: true
-roles: [manipulator]
+roles: [manipulator, receiver]   # a receiver only when asked (section 7.3.2): not in the catalogue
 height: 47
 arms: 2
 mobile: true
@@ -27,3 +27,6 @@ tactile_sensors:             # finger motor current only: no true tactile sensin
 reach:
   safe_vertical_range: 40.8  # H = 3.4 ft: the arm arc reduced by 30 %
   range_start_height: 3      # H is measured from 3 in above the ground
+receiving:
+  own_grasp: true            # takes an object with its own hands and grasp repertoire (section 7.3.2)
+  approach: front            # approached from the front, face to face, as its hands reach forward

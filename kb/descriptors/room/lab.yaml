@@ -27,10 +27,14 @@ places:
   human:      {position: [156, 116], facing: 180}
   xylo:       {position: [156, 72], facing: 180}
   bin:        {position: [156, 28], facing: 180}  # its 24 in x 18 in opening (agents/bin.yaml) is its footprint
+  nexi:       {position: [24, 128], facing: 270}  # a robot as receiver (section 7.3.2), only when asked: in the north-west corner, facing south
+  maddox:     {position: [54, 128], facing: 270}  # beside it
 
 footprints:
   human: 9      # half an adult's 18 in shoulder breadth
   xylo: 12      # its stand, which also covers its arms held 22 in apart
+  nexi: 10      # a robot's base (kb/sim/physics.yaml robot.base_radius)
+  maddox: 10
 
 navigation:
   grid_step: 3              # in: a 53 x 41 grid over where Nexi's centre may go; one route plans in 25-100 ms
