@@ -29,8 +29,9 @@ demo: $(STAMP)
 	$(BIN)/manip simcheck --object box_with_handles --orientation flat --support table --receiver human
 	$(BIN)/manip evaluate --random 12 --seed 3 --noise-scale 6 --workers 2 --out report --db report/trials.sqlite3
 
+# the tests run on every core (pytest-xdist); -rs lists what was skipped and why
 test: $(STAMP)
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -rs -n auto
 
 bench: $(STAMP)
 	$(BIN)/python bench/bench_cli.py
