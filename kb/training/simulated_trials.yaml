@@ -4,8 +4,8 @@ kind: simulated_trials
 command: manip train --sim --ship --seed 0
 seed: 0
 physics: kb/sim/physics.yaml
-physics_sha256: aacf544d058ab1780d7913ee74cc8e5d587970571886e689e747a72906a9712b
-trials: 2526
+physics_sha256: 546685bc93787e57f7e8499649e4b06db071825b0fd75ef1315a4a0e2ec8ba8d
+trials: 2527
 workers: 2
 pick_up_trials: 1296
-delivery_trials: 1230
+delivery_trials: 1231
