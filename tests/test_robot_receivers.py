@@ -84,3 +84,21 @@ def test_a_robot_does_not_hand_an_object_to_itself(run, catalogue):
     every = {term for line in lines for term in line["terms"]}
     by_itself = {term for line in lines if line["label"] == "criterion(receiver_is_the_giver)" for term in line["terms"]}
     assert every and by_itself == every   # the criterion rejects every hand-over value on its own
+
+
+def test_the_receiver_takes_the_part_on_its_own_side(run, catalogue):
+    # from the side the giver stands at the +x side and presses the faces across y; the handles
+    # are at -x (the receiver's side) and +x (the giver's, behind the object)
+    far = ("approach(side) | extend(forward,2) | grasp(bimanual_power_grab,lateral(side),2) | "
+           "retract(bimanual_retract_upward) | approach(front) | extend(outward,2) | "
+           "release(open_fingers,to_grasp(grasp(bimanual_power_grab,part(handle_right),2))) | retract(bimanual_outward_retract)")
+    code, out, err = run("explain", *BOX, "--receiver", "maddox", "--strategy", far, "--db", catalogue, "--json")
+    record = json.loads(out)
+    assert not record["feasible"] and [c["label"] for c in record["clashes"]] == ["criterion(hand_over_near_part)"], record
+    near = far.replace("handle_right", "handle_left")
+    code, out, err = run("explain", *BOX, "--receiver", "maddox", "--strategy", near, "--db", catalogue, "--json")
+    assert json.loads(out)["feasible"]
+    # and physics agrees: the far handle is out of the receiver's reach
+    code, out, err = run("simcheck", *BOX, "--receiver", "maddox", "--steps", far, "--db", catalogue, "--json")
+    record = json.loads(out)
+    assert record["agrees"] and not record["physics"]["delivered"] and record["physics"]["failed_step"] == 7, record["physics"]

@@ -25,7 +25,7 @@ rejected(7, release(M, to_grasp(V)), criterion(receiver_is_the_giver), (agent(R)
 rejected(7, release(M, to_grasp(grasp(G, ends, H))), criterion(hand_over_in_the_air), (rule(6),)) :-
     candidate(7, release(M, to_grasp(grasp(G, ends, H)))).
 
-%@ criterion(hand_over_free_faces): At a hand-over the two robots face each other, so the receiver's hands come to the object from the same sides as the giver's: the receiver's grasp must take what the giver's leaves free — not the faces the giver presses (its palms come in from those sides for a scoop too), not the top it presses, not a part its hands hold or cover, not from under palms that carry it.
+%@ criterion(hand_over_free_faces): At a hand-over the two robots face each other, so the receiver's hands come to the object from the same sides as the giver's: the receiver's grasp must take what the giver's leaves free — not the faces the giver presses (its palms come in from those sides for a scoop too), not the top it presses, not a part its hands hold or cover (a scoop's palms carry the parts at the object's bottom, and its flexible members, which cannot hold themselves up: rule 3), not from under palms that carry it.
 holds_from(grasp(M, lateral(X), H), sides) :- grasp_form(_, grasp(M, lateral(X), H)).
 holds_from(grasp(M, ends, H), sides)       :- grasp_form(_, grasp(M, ends, H)).
 holds_from(grasp(M, under, H), sides)      :- grasp_form(_, grasp(M, under, H)).
@@ -33,5 +33,15 @@ holds_from(grasp(M, under, H), under)      :- grasp_form(_, grasp(M, under, H)).
 holds_from(grasp(M, top, H), sides)        :- grasp_form(_, grasp(M, top, H)).   % the same faces, at their top edge (Figure 4-20b)
 holds_from(grasp(M, part(P), H), part(P))  :- grasp_form(_, grasp(M, part(P), H)).
 holds_from(grasp(M, T, H), part(P))        :- candidate(3, grasp(M, T, H)), covers(grasp(M, T, H), P).
+holds_from(grasp(M, under, H), part(P))    :- grasp_form(_, grasp(M, under, H)), sc(O, Or, _, _, _), geom_part_at_bottom(O, Or, P).   % on the palms
+holds_from(grasp(M, under, H), part(P))    :- grasp_form(_, grasp(M, under, H)), sc(O, _, _, _, _), desc_part_flexible(O, P).      % lies on them (rule 3)
 clash(criterion(hand_over_free_faces), (giver(Giver), receiver(Taker), both(Where))) :-
     chosen(3, Giver), chosen(7, release(_, to_grasp(Taker))), holds_from(Giver, Where), holds_from(Taker, Where).
+
+%@ criterion(hand_over_near_part): Face to face with the giver, the receiving robot reaches the parts on its own side of the object or between, not one on the giver's side, behind the object by the giver's body. The giver stands where it approached the object: in front of it (the descriptor's -y side) from the front; from the side, at the side of the part it grasps, else at the +x side (where the simulation's side approach stands, sim_check/simulate.py setting).
+giver_stands(neg_y) :- chosen(1, approach(front)).
+giver_stands(neg_x) :- chosen(1, approach(side)), chosen(3, grasp(_, part(P), _)), sc(O, Or, _, _, _), geom_part_side(O, Or, P, neg_x).
+giver_stands(pos_x) :- chosen(1, approach(side)), not giver_stands(neg_x).
+clash(criterion(hand_over_near_part), (part(P), giver_side(Side))) :-
+    chosen(7, release(_, to_grasp(grasp(_, part(P), _)))), giver_stands(Side), sc(O, Or, _, _, _),
+    geom_part_side(O, Or, P, Side).
