@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from .answers import Grasp
+from .answers import Grasp, HandOver
 from .kb import display_path
 from .strategies import Plan
 
@@ -16,6 +16,8 @@ def plan_table(strategy, step_names: dict[int, str]) -> list[str]:
         detail = ""
         if isinstance(step.value, Grasp):
             detail = f"  (at {target_words(step.value.target)})"
+        elif isinstance(getattr(step.value, "mode", None), HandOver):   # the receiving robot's grasp
+            detail = f"  (at {target_words(step.value.mode.grasp.target)})"
         lines.append(f"  {label.ljust(width)}  {step.text}{detail}")
     return lines
 

@@ -102,3 +102,10 @@ def test_the_receiver_takes_the_part_on_its_own_side(run, catalogue):
     code, out, err = run("simcheck", *BOX, "--receiver", "maddox", "--steps", far, "--db", catalogue, "--json")
     record = json.loads(out)
     assert record["agrees"] and not record["physics"]["delivered"] and record["physics"]["failed_step"] == 7, record["physics"]
+
+
+def test_the_table_shows_where_the_receiver_takes_hold(run, catalogue):
+    code, out, err = run("plan", *BOX, "--receiver", "maddox", "--top", "1", "--db", catalogue)
+    assert code == 0, err
+    line, = [line for line in out.splitlines() if line.strip().startswith("7) IK release maneuver")]
+    assert line.endswith("Open Fingers once Maddox's Bimanual Smash holds  (at the handle left)"), line
