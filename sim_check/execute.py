@@ -704,19 +704,15 @@ class _Runner:
         taken = self.delivery.take(world) if self.delivery is not None else []
         world.let_go(self.hands_used)
         if self._scooped():   # the palms draw apart under it, or toss it first
-            if value.maneuver == "toss":
-                flat_palms.toss(world, self.hands_used, self._grasp_axis(), self._spread())
-            else:
-                flat_palms.part_palms(world, self.hands_used, self._grasp_axis(), self._spread())
-            world.step(0.3)
-            closed = f"; the {world.receiver.label}'s hands are under it ({len(taken)})" if taken else ""
-            return True, ("the palms tossed it and drew apart" if value.maneuver == "toss" else "the palms drew apart") + closed
-        # back off along the palms' normals: the open fingers slide off what they held
-        world.move_hands({side: (world.hands[side].target - world.hands[side].rotation()[:, 0] * 2.5, None)
-                          for side in self.hands_used})
+            tossed = value.maneuver == "toss"
+            (flat_palms.toss if tossed else flat_palms.part_palms)(world, self.hands_used, self._grasp_axis(), self._spread())
+            done = "the palms tossed it and drew apart" if tossed else "the palms drew apart"
+        else:
+            self._back_off(2.5)   # the open fingers slide off what they held
+            done = "the hands let go"
         world.step(0.3)
         closed = f"; the {world.receiver.label}'s hands are under it ({len(taken)})" if taken else ""
-        return True, "the hands let go" + closed
+        return True, done + closed
 
     def _hand_over(self, grasp: Grasp) -> tuple[bool, str]:
         """A hand-over to a robot (section 7.3.2): the receiver extends its hands to the object
@@ -741,8 +737,7 @@ class _Runner:
             self._ease(-0.1, eased)
             return False, f"{name}'s grasp bears {100 * borne:.0f} % of the object's weight: the hands keep hold"
         world.let_go(self.hands_used)
-        world.move_hands({side: (world.hands[side].target - world.hands[side].rotation()[:, 0] * 2.5, None)
-                          for side in self.hands_used})
+        self._back_off(2.5)
         world.step(0.3)
         return True, f"{name}'s {grasp.maneuver.replace('_', ' ')} bears the object ({100 * borne:.0f} % of its weight); the hands let go"
 
@@ -755,12 +750,16 @@ class _Runner:
             pressed = [side for side in self.hands_used if world.hands[side].pressing is not None]
             for side in pressed:
                 world.hands[side].unpress()
-        world.move_hands({side: (world.hands[side].target - world.hands[side].rotation()[:, 0] * distance, None)
-                          for side in self.hands_used}, speed=world.physics["hands"]["speed"] / 4)
+        self._back_off(distance, speed=world.physics["hands"]["speed"] / 4)
         if distance < 0:
             for side in pressed:
                 world.hands[side].press()
         return pressed
+
+    def _back_off(self, distance: float, speed: float | None = None) -> None:
+        """The hands in use move ``distance`` inches back along their palms' normals."""
+        self.world.move_hands({side: (self.world.hands[side].target - self.world.hands[side].rotation()[:, 0] * distance, None)
+                               for side in self.hands_used}, speed=speed)
 
     def withdraw(self) -> tuple[bool, str]:
         """Away from the delivered object: further apart, then up, then back to rest — a hand

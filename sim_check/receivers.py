@@ -396,7 +396,6 @@ class Hands(Capability):
         return f"held at the {self.receiver.label}'s hands"
 
 
-#: The capabilities in the order a delivery is judged (resting across arms before hanging on one).
 @dataclass
 class Grasping(Capability):
     """A robot that takes the object with its own hands and grasp repertoire (section 7.3.2):
@@ -414,7 +413,7 @@ class Grasping(Capability):
     def furnish(self, world) -> None:
         from dataclasses import replace as copy_with
 
-        from .world import manipulator_reach
+        from .world import manipulator_reach, palms_open_flat   # world.py builds receivers: imported here
 
         receiver = self.receiver
         front = receiver.place.front()
@@ -422,7 +421,7 @@ class Grasping(Capability):
         entry = world.entries[receiver.name]
         self.view = copy_with(world, hands={}, base=next(iter(receiver.body.values()), -1), base_place=base, reach=manipulator_reach(entry),
                               support_bodies=[], hanging=[], receiver=None, blocks={},
-                              palms_open_flat=bool(entry.data.get("end_effectors", {}).get("palm_opens_flat")),
+                              palms_open_flat=palms_open_flat(entry),
                               manipulator_label=receiver.label)
         for side in ("left", "right"):
             self.view.hands[side] = self.view._new_hand(*self.view.rest_pose(side))
@@ -435,11 +434,11 @@ class Grasping(Capability):
     def goal(self, centre: np.ndarray, half_height: float) -> np.ndarray:
         return self.target()
 
-    def moving(self) -> list[int]:
-        return [hand.body for hand in self.view.hands.values()]
-
     def hand_bodies(self) -> list[int]:
         return [hand.body for hand in self.view.hands.values()]
+
+    def moving(self) -> list[int]:
+        return self.hand_bodies()
 
     def expected(self) -> str:
         return f"held in {self.receiver.label}'s hands"
@@ -450,6 +449,7 @@ class Grasping(Capability):
         return self.expected() if not floor and world.touching(self.hand_bodies()) else None
 
 
+#: The capabilities in the order a delivery is judged (resting across arms before hanging on one).
 CAPABILITIES = (Cavity, Arms, Rods, Hands, Grasping)
 
 

@@ -367,11 +367,14 @@ class World(HandWorld):
                     up += c[9] * c[7][2] + c[10] * c[11][2] + c[12] * c[13][2]
         return up / newtons(1.0)
 
+    def object_mass(self) -> float:
+        """The object's mass (kg): every link of every body."""
+        return sum(pb.getDynamicsInfo(body, link, physicsClientId=self.client)[0] for body in self.obj.all_bodies()
+                   for link in range(-1, pb.getNumJoints(body, physicsClientId=self.client)))
+
     def object_weight(self) -> float:
         """The object's weight (lbf)."""
-        mass = sum(pb.getDynamicsInfo(body, link, physicsClientId=self.client)[0] for body in self.obj.all_bodies()
-                   for link in range(-1, pb.getNumJoints(body, physicsClientId=self.client)))
-        return mass * 9.81 / newtons(1.0)
+        return self.object_mass() * 9.81 / newtons(1.0)
 
     def robot_hands(self) -> list[int]:
         """The bodies of the robot's hands."""
@@ -467,7 +470,7 @@ def build_world(kb, physics: dict, scene, object_place: Place, receiver_place: P
     for side in ("left", "right"):
         world.hands[side] = world._new_hand(*world.rest_pose(side))
     manipulator = entries[scene.manipulator]
-    world.palms_open_flat = bool(manipulator.data.get("end_effectors", {}).get("palm_opens_flat"))
+    world.palms_open_flat = palms_open_flat(manipulator)
     world.manipulator_label = manipulator.data.get("label", scene.manipulator)
     for block in blocks:   # static boxes; a block's front is its descriptor's -y side, as a support's
         width, depth, height = block.size
@@ -478,10 +481,14 @@ def build_world(kb, physics: dict, scene, object_place: Place, receiver_place: P
     for capability in receiver.capabilities if receiver is not None else ():
         capability.furnish(world)
     if world.hanging:  # the clips bear the object's weight: a pull beyond it is the hands'
-        world.hung_load = 9.81 * sum(pb.getDynamicsInfo(b, link, physicsClientId=client)[0]
-                                     for b in obj.all_bodies() for link in range(-1, pb.getNumJoints(b, physicsClientId=client)))
+        world.hung_load = 9.81 * world.object_mass()
     world.steady()
     return world
+
+
+def palms_open_flat(entry) -> bool:
+    """Whether a manipulator's descriptor says its hands can lay their fingers flat."""
+    return bool(entry.data.get("end_effectors", {}).get("palm_opens_flat"))
 
 
 def manipulator_reach(entry) -> tuple[float, float]:

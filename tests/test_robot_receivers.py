@@ -15,6 +15,14 @@ from engine.strategies import plan, resolve_scene
 BOX = ("--object", "box_with_handles", "--orientation", "flat", "--support", "table")
 
 
+def hand_over(approach: str, taken: str) -> str:
+    """A hand-over strategy's 8 steps: the giver presses the faces ``approach`` presents, the
+    receiver takes the object with the grasp ``taken``."""
+    return (f"approach({approach}) | extend(forward,2) | grasp(bimanual_power_grab,lateral({approach}),2) | "
+            "retract(bimanual_retract_upward) | approach(front) | extend(outward,2) | "
+            f"release(open_fingers,to_grasp({taken})) | retract(bimanual_outward_retract)")
+
+
 def test_a_robot_receiver_takes_the_object_with_a_grasp_of_its_own_repertoire(reasoner):
     result = plan(reasoner, resolve_scene(reasoner, "box_with_handles", "flat", "table", "maddox"))
     assert result.strategies
@@ -49,9 +57,7 @@ def test_a_robot_to_robot_hand_over_is_delivered_once_the_receivers_grasp_bears_
 def test_the_giver_keeps_hold_when_the_receivers_grasp_does_not_hold(run, catalogue):
     # the giver presses the faces the front presents; the receiver's top press meets the same
     # faces at their top edge, where the giver's palms are (criterion(hand_over_free_faces))
-    steps = ("approach(front) | extend(forward,2) | grasp(bimanual_power_grab,lateral(front),2) | "
-             "retract(bimanual_retract_upward) | approach(front) | extend(outward,2) | "
-             "release(open_fingers,to_grasp(grasp(bimanual_power_grab,top,2))) | retract(bimanual_outward_retract)")
+    steps = hand_over("front", "grasp(bimanual_power_grab,top,2)")
     code, out, err = run("simcheck", *BOX, "--receiver", "maddox", "--steps", steps, "--db", catalogue, "--json")
     record = json.loads(out)
     assert record["symbolic"] == "rejected" and "criterion(hand_over_free_faces)" in record["reasons"], record
@@ -89,9 +95,7 @@ def test_a_robot_does_not_hand_an_object_to_itself(run, catalogue):
 def test_the_receiver_takes_the_part_on_its_own_side(run, catalogue):
     # from the side the giver stands at the +x side and presses the faces across y; the handles
     # are at -x (the receiver's side) and +x (the giver's, behind the object)
-    far = ("approach(side) | extend(forward,2) | grasp(bimanual_power_grab,lateral(side),2) | "
-           "retract(bimanual_retract_upward) | approach(front) | extend(outward,2) | "
-           "release(open_fingers,to_grasp(grasp(bimanual_power_grab,part(handle_right),2))) | retract(bimanual_outward_retract)")
+    far = hand_over("side", "grasp(bimanual_power_grab,part(handle_right),2)")
     code, out, err = run("explain", *BOX, "--receiver", "maddox", "--strategy", far, "--db", catalogue, "--json")
     record = json.loads(out)
     assert not record["feasible"] and [c["label"] for c in record["clashes"]] == ["criterion(hand_over_near_part)"], record
