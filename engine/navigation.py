@@ -243,6 +243,11 @@ class Room:
     robot_radius: float
     approach_distance: dict[str, float]  # "object" and "receiver": target centre to Nexi's centre
 
+    @property
+    def placed_receivers(self) -> tuple[str, ...]:
+        """Every placed receiver: those always there, then those on call."""
+        return (*self.receivers, *self.on_call)
+
     def fail(self, field_path: str, message: str) -> KBError:
         """An error naming the room's file, entry and field."""
         return Validator(self.path, f"room '{self.name}'").fail(field_path, message)
@@ -520,7 +525,7 @@ def blocked_approaches(room: Room) -> list[tuple[str, str, str, tuple[str, ...]]
     found = []
     for support in room.supports:
         targets = [("object", room.places[support], OBJECT_APPROACHES, support)]
-        targets += [(name, room.places[name], RECEIVER_APPROACHES, name) for name in (*room.receivers, *room.on_call)]
+        targets += [(name, room.places[name], RECEIVER_APPROACHES, name) for name in room.placed_receivers]
         for target, place, approaches, own in targets:
             kind = "object" if target == "object" else "receiver"
             obstacles = scene_obstacles(room, support, None if kind == "object" else target)
@@ -570,8 +575,8 @@ def plan_route(room: Room, support: str, receiver: str, object_approach: str = "
     """
     if support not in room.supports:
         raise room.fail("places", f"no place for support {support!r} (placed supports: {', '.join(room.supports)})")
-    if receiver not in (*room.receivers, *room.on_call):
-        raise room.fail("places", f"no place for receiver {receiver!r} (placed receivers: {', '.join((*room.receivers, *room.on_call))})")
+    if receiver not in room.placed_receivers:
+        raise room.fail("places", f"no place for receiver {receiver!r} (placed receivers: {', '.join(room.placed_receivers)})")
     for asked, known, what in ((object_approach, OBJECT_APPROACHES, "object"), (receiver_approach, RECEIVER_APPROACHES, "receiver")):
         if asked not in known:
             raise KBError(f"the approach to the {what} must be one of {', '.join(known)}, got {asked!r}")
@@ -636,7 +641,7 @@ def draw_route(route: Route, path: Path, title: str | None = None) -> None:
         if len(obstacle.core) > 2:
             axes.add_patch(Polygon(obstacle.core, closed=True, facecolor="#c0392b", alpha=0.6))
     for place in room.places.values():
-        marker = "o" if place.name in (*room.receivers, *room.on_call) else "s"
+        marker = "o" if place.name in room.placed_receivers else "s"
         axes.plot(*place.position, marker=marker, color="black", markersize=4)
         axes.annotate(place.name, place.position, textcoords="offset points", xytext=(5, 4), fontsize=8)
     for leg, colour in zip(route.legs, ("#1f77b4", "#2ca02c")):
