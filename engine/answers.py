@@ -279,6 +279,19 @@ class Part:
         return f"part({self.name})"
 
 
+@dataclass(frozen=True)
+class Turn:
+    """A grasp target of a regrasp (Figure 3-1, kb/strategies/regrasp.lp): each hand takes one
+    of two opposite handles; the hands turn the object a quarter turn between them until ``top``
+    is over its centre of mass, and the hand on ``free`` lets go, leaving it to the receiver."""
+
+    top: str
+    free: str
+
+    def __str__(self) -> str:
+        return f"turn({self.top},{self.free})"
+
+
 #: The grasp targets that are plain names: the object's top, one end and then the other, from
 #: under it (a scoop's open palms).
 TOP, ENDS, UNDER = "top", "ends", "under"
@@ -286,7 +299,8 @@ TOP, ENDS, UNDER = "top", "ends", "under"
 
 @dataclass(frozen=True)
 class Grasp:
-    """Step 3: a grasp maneuver on a target (:class:`Lateral`, :class:`Part`, ``top``, ``ends``, ``under``)."""
+    """Step 3: a grasp maneuver on a target (:class:`Lateral`, :class:`Part`, :class:`Turn`, ``top``,
+    ``ends``, ``under``)."""
 
     maneuver: str
     target: Any
@@ -333,7 +347,7 @@ class Release:
         return f"release({self.maneuver},{self.mode})"
 
 
-_TARGETS = {"lateral": Lateral, "part": Part}
+_TARGETS = {("lateral", 1): Lateral, ("part", 1): Part, ("turn", 2): Turn}
 _STEP_FORMS = {("approach", 1): Approach, ("extend", 2): Extend, ("grasp", 3): Grasp, ("retract", 1): Retract,
                ("release", 2): Release}
 
@@ -347,8 +361,8 @@ def step_value(value: Any) -> Any:
     if form is None:
         return value
     args = list(value.args)
-    if form is Grasp and isinstance(args[1], Term) and (args[1].name, len(args[1].args)) in (("lateral", 1), ("part", 1)):
-        args[1] = _TARGETS[args[1].name](*args[1].args)
+    if form is Grasp and isinstance(args[1], Term) and (args[1].name, len(args[1].args)) in _TARGETS:
+        args[1] = _TARGETS[args[1].name, len(args[1].args)](*args[1].args)
     if form is Release and isinstance(args[1], Term) and (args[1].name, len(args[1].args)) == ("to_grasp", 1):
         args[1] = HandOver(step_value(args[1].args[0]))
     return form(*args)

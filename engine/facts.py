@@ -260,6 +260,8 @@ def _geometry_facts(metrics: dict) -> Iterator[Fact]:
                 yield fact("geom_part_at_bottom", name, orientation, part_name)
             if position["above_center_of_mass"]:
                 yield fact("geom_part_above_center_of_mass", name, orientation, part_name)
+            for about, height in position["over_com_after_turn"].items():
+                yield fact("geom_part_over_com_after_turn", name, orientation, part_name, about, milli(height))
         for support, rest in values["supports"].items():
             yield fact("geom_stability_margin", name, orientation, support, milli(rest["stability_margin"]))
             yield fact("geom_tipping_angle", name, orientation, support, milli(rest["tipping_angle"]))

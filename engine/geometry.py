@@ -972,7 +972,10 @@ def _part_positions(part_points: dict, part_centres: dict, rotation: np.ndarray,
     of it; ``at_top``: the part reaches the object's top, ``at_bottom`` its bottom (what it
     rests on), within ``part_end_tolerance``; ``above_center_of_mass``: hung from this part, the
     object would stay as it is (the part's centre within ``hang_over_com_horizontal`` of the
-    vertical through the centre of mass and at least ``hang_over_com_height`` above it).
+    vertical through the centre of mass and at least ``hang_over_com_height`` above it);
+    ``over_com_after_turn``: for each horizontal axis (``x``, ``y``) about which a quarter turn of
+    the object, either way, would bring the part so above its centre of mass, the height it would
+    then have above it (a regrasp that turns the object between the hands, Figure 3-1).
     """
     tolerance, off_centre = params["part_end_tolerance"], params["part_centre_offset"]
     over, above = params["hang_over_com_horizontal"], params["hang_over_com_height"]
@@ -988,8 +991,21 @@ def _part_positions(part_points: dict, part_centres: dict, rotation: np.ndarray,
             "at_top": bool(posed[:, 2].max() >= top - tolerance),
             "at_bottom": bool(posed[:, 2].min() <= bottom + tolerance),
             "above_center_of_mass": bool(np.hypot(*offset[:2]) <= over and offset[2] >= above),
+            "over_com_after_turn": _over_com_after_turn(offset, over, above),
         }
     return result
+
+
+def _over_com_after_turn(offset: np.ndarray, over: float, above: float) -> dict[str, float]:
+    """The horizontal axes a quarter turn about which brings a part whose centre lies at
+    ``offset`` from the centre of mass over it (as ``above_center_of_mass``), with the height
+    above it the part's centre then has: about ``y`` the part's ``x`` offset turns vertical and
+    its ``z`` offset horizontal, about ``x`` its ``y`` offset turns vertical."""
+    turns = {}
+    for about, rising in (("x", 1), ("y", 0)):
+        if abs(offset[rising]) >= above and np.hypot(offset[1 - rising], offset[2]) <= over:
+            turns[about] = float(abs(offset[rising]))
+    return turns
 
 
 def _material_centre(mesh: trimesh.Trimesh) -> np.ndarray:

@@ -20,7 +20,7 @@ import tempfile
 from pathlib import Path
 from typing import Callable
 
-GEOMETRY_VERSION = "8"   # bump when the computation in engine/geometry.py changes
+GEOMETRY_VERSION = "9"   # bump when the computation in engine/geometry.py changes
 
 _CACHE_SUBDIR = "geometry"
 

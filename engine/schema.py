@@ -317,7 +317,7 @@ MANEUVER = {
         "whole_body_manipulation", "whole_arm_manipulation", "flat_open_palm", "approach_behind_human",
         "regrasp", "reach_above_head"))),
     "direction": Field("enum", choices=("upward", "downward", "outward")),
-    "grasp_style": Field("enum", choices=("press", "wrap", "push", "closure", "scoop")),
+    "grasp_style": Field("enum", choices=("press", "wrap", "push", "closure", "scoop", "turn")),
     "robot_maneuver": Field("text"),
     "alternative": Field("ref", ref="maneuver"),
     "source": Field("text"),

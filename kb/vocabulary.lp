@@ -14,7 +14,7 @@
 #defined geom_rolls/3.         #defined geom_stability_margin/4. #defined geom_tipping_angle/4.
 #defined geom_contact_area/4.  #defined geom_support_top/3.     #defined geom_rest_height/4.
 #defined geom_rests_on_flat_face/2. #defined geom_press_offset/4. #defined desc_palm_width/2. #defined obs_direction/2. #defined obs_grasp_style/2.
-#defined geom_part_at_top/3. #defined geom_part_at_bottom/3. #defined geom_part_above_center_of_mass/3. #defined geom_part_side/4. #defined geom_mirror_parts/3.
+#defined geom_part_at_top/3. #defined geom_part_at_bottom/3. #defined geom_part_above_center_of_mass/3. #defined geom_part_over_com_after_turn/5. #defined geom_part_side/4. #defined geom_mirror_parts/3.
 #defined obs_hands/2.          #defined obs_requires/2.         #defined obs_robot_maneuver/2.
 #defined obs_alternative/2.
 

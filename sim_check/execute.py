@@ -15,9 +15,9 @@ from typing import Sequence
 
 import numpy as np
 
-from engine.answers import ENDS, TOP, UNDER, Approach, Extend, Grasp, HandOver, Release
+from engine.answers import ENDS, TOP, UNDER, Approach, Extend, Grasp, HandOver, Release, Turn
 
-from . import flat_palms
+from . import flat_palms, regrasp
 from ._pybullet import pb
 from .units import inches, metres
 from .receivers import Grasping, Rods
@@ -172,6 +172,7 @@ class _Runner:
         self.perception = perception
         self.hands_used: list[str] = []
         self._grab_sides: dict = {}            # a power grab's approach and member axis, once chosen
+        self._turn_hands: dict[str, str] = {}  # a regrasp's handle in each hand, once chosen
         self.grasp = values[2] if len(values) > 2 else None
         release = values[6] if len(values) > 6 else None
         self.release_mode = release.mode if isinstance(release, Release) else None
@@ -219,6 +220,15 @@ class _Runner:
             return False, "no receiver in the scene"
         world = self.world
         target = (self.delivery or receiver).target()
+        regrasped = ""
+        if isinstance(self.grasp, Grasp) and isinstance(self.grasp.target, Turn):
+            # Figure 3-1b-c on the way, halfway there, clear of the support and the receiver
+            start = np.array([world.base_place.x, world.base_place.y])
+            _carry(world, start + (target[:2] - start) / 2, world.base_place.facing)
+            turned, how = self._regrasp(self.grasp.target)
+            if not turned:
+                return False, how
+            regrasped = f"on the way {how}; "
         direction = target[:2] - np.array([world.base_place.x, world.base_place.y])
         base_heading = math.radians(world.base_place.facing)
         forward = np.array([math.cos(base_heading), math.sin(base_heading)])
@@ -253,7 +263,7 @@ class _Runner:
         world.step(0.5)
         if self.hands_used and not world.holding(self.hands_used):
             return False, "the object fell while the robot drove to the receiver"
-        return True, f"in front of the {receiver.name}, {distance:.0f} in from its target"
+        return True, f"{regrasped}in front of the {receiver.name}, {distance:.0f} in from its target"
 
     def _carry_above(self, receiver) -> None:
         """Raise what the hands hold (within H) until its bottom clears the top of what
@@ -285,6 +295,8 @@ class _Runner:
         hands = self.world.physics["hands"]
         if value.target == UNDER:
             return self._scoop_poses(clearance)
+        if isinstance(value.target, Turn):   # a regrasp: each hand takes the handle on its side
+            return {side: self._handle_pose(part, clearance) for side, part in self._handles_by_hand(value.target).items()}
         reach_out = hands["palm"][2] / 2 + hands["finger_length"]   # palm centre to fingertips
         part = value.part
         points = self.perceived_points(part) if part else self.perceived_points()
@@ -321,6 +333,38 @@ class _Runner:
         poses = {"left": (base + left * (spread + reach_out + clearance), orientation_from(-left, across)),
                  "right": (base - left * (spread_other + reach_out + clearance), orientation_from(left, across))}
         return poses if value.target in (TOP, ENDS) else self._within_h(poses)
+
+    def _handles_by_hand(self, turn: Turn) -> dict[str, str]:
+        """A regrasp's handles by the hand that takes each: the one further to the robot's left
+        for the left hand (chosen once, at the extension, where the handles are seen then)."""
+        if not self._turn_hands:
+            left = self._grasp_axis()
+            first, second = sorted((turn.top, turn.free), key=lambda part: -float(self.perceived_points(part).mean(axis=0) @ left))
+            self._turn_hands = {"left": first, "right": second}
+        return self._turn_hands
+
+    def _handle_pose(self, part: str, clearance: float) -> tuple[np.ndarray, list[float]]:
+        """A regrasp's hold on a ring handle (Figure 3-1a: the fingers through the handles): the
+        palm ``clearance`` inches in front of the ring's face on the robot's side, at the rim
+        farthest from the object's centre, the U's fingers closing across the tube in the ring's
+        plane, one outside the ring and one through its hole. Turned a quarter turn to bring
+        this ring on top, the rim held is the ring's top and the finger in the hole is under it:
+        the object hangs on that finger."""
+        world = self.world
+        heading = math.radians(world.base_place.facing)
+        forward = np.array([math.cos(heading), math.sin(heading), 0.0])
+        points = self.perceived_points(part)
+        centre = points.mean(axis=0)
+        axis = _ring_axis(points)
+        axis = axis if float(axis @ forward) >= 0 else -axis      # from the robot's side through the hole
+        outward = centre - self.perceived_points().mean(axis=0)
+        outward -= axis * float(outward @ axis)
+        outward /= np.linalg.norm(outward)
+        tube = float(np.ptp(points @ axis)) / 2
+        rim = centre + outward * (float(np.max((points - centre) @ outward)) - tube)   # on the tube's middle line
+        palm_half = world.physics["hands"]["palm"][2] / 2
+        position = rim - axis * (tube + palm_half + clearance)
+        return position, _orientation(axis, np.cross(axis, outward))
 
     def _scoop_poses(self, clearance: float, under: float | None = None) -> dict[str, tuple[np.ndarray, list[float]]]:
         """A scoop's palm poses (:func:`sim_check.flat_palms.scoop_poses`) at the object as perceived."""
@@ -534,6 +578,8 @@ class _Runner:
             return True, f"the fingers grip the {part.replace('_', ' ')}"
         if value.target == UNDER:
             return self._scoop()
+        if isinstance(value.target, Turn):
+            return self._grip_handles(value)
         if value.target == ENDS:
             pushed, detail = self._push_across(value)
             if not pushed:
@@ -555,6 +601,36 @@ class _Runner:
             where = "" if reachable else " (a hand's goal lies outside the safe range H or the arm's reach)"
             return False, (f"only the {touched[0]} hand touches the object" if touched else "neither hand touches the object") + where
         return True, "both hands press the object"
+
+    def _grip_handles(self, value) -> tuple[bool, str]:
+        """A regrasp's grasp (Figure 3-1a): each hand's U goes on over its handle until the palm
+        meets it (a guarded move, as a power grab's), then both hands' fingers close."""
+        world = self.world
+        handles = self._handles_by_hand(value.target)
+        goals = self._with_bias(self._grasp_poses(value, clearance=-0.1))
+        guard = [body for part in handles.values() for body in world.part_body_ids(part)]
+        if not world.move_hands(goals, speed=world.physics["hands"]["speed"] / 2, guard=guard, guard_links=(PALM,)):
+            return False, "a handle lies outside the safe range H or the arms' reach"
+        world.close_fingers([world.hands[side] for side in handles])
+        loose = [part for side, part in handles.items() if not world.hands[side].holds(world.part_body_ids(part))]
+        if loose:
+            return False, f"the fingers closed but do not grip the {' or the '.join(p.replace('_', ' ') for p in loose)}"
+        world.step(0.3)
+        return True, "each hand grips a handle"
+
+    def _regrasp(self, turn: Turn) -> tuple[bool, str]:
+        """Figure 3-1b-c: turn the object between the hands until ``turn.top`` is over its centre
+        of mass, then let go of ``turn.free``; from here the hand on the top handle carries it."""
+        by_part = {part: side for side, part in self._handles_by_hand(turn).items()}
+        keep, free = by_part[turn.top], by_part[turn.free]
+        turned, how = regrasp.turn_over(self.world, keep, free, turn.top)
+        if not turned:
+            return False, how
+        alone, let_go = regrasp.let_one_go(self.world, keep, free)
+        if not alone:
+            return False, let_go
+        self.hands_used = [keep]
+        return True, f"{how}; {let_go}"
 
     def _scoop(self) -> tuple[bool, str]:
         """A scoop (Figure 4-4b): both palms slide in under the object from its two sides, low

@@ -128,11 +128,18 @@ rejected(7, release(open_fingers, onto_arms), criterion(xylo_lay_across),
 rejected(7, release(hang, onto_end_effector), criterion(xylo_ring), (no_ring_feature,)) :-
     candidate(7, release(hang, onto_end_effector)), sc(O, _, _, _, _), not ring_feature(O, _).
 rejected(7, release(hang, onto_end_effector), constraint(2), (needs_regrasp, ring_not_over_center_of_mass)) :-
-    candidate(7, release(hang, onto_end_effector)), sc(O, Or, _, _, _), ring_feature(O, _), not hang_ring(O, Or, _).
+    candidate(7, release(hang, onto_end_effector)), sc(O, Or, _, _, A), ring_feature(O, _), not hang_ring(O, Or, _),
+    not regrasps(A).
+%@ criterion(hang_ring_as_found): A manipulator that may regrasp turns the object only to present a handle, and then holds the ring it brings over the centre of mass (kb/strategies/regrasp.lp): it hangs an object by a ring over the centre of mass as found, like any other.
+rejected(7, release(hang, onto_end_effector), criterion(hang_ring_as_found), (ring_not_over_center_of_mass,)) :-
+    candidate(7, release(hang, onto_end_effector)), sc(O, Or, _, _, A), ring_feature(O, _), not hang_ring(O, Or, _),
+    regrasps(A).
 
 % --- combinations of step values ---------------------------------------------------------
 %@ criterion(same_hands): The hands that extend, grasp, retract, deliver and withdraw are the same hands: one or both throughout (section 4.2).
-clash(criterion(same_hands), (step(N1), step(N2))) :- step_hands(N1, H1), step_hands(N2, H2), N1 < N2, H1 != H2.
+% (a regrasp changes them once, kb/strategies/regrasp.lp)
+clash(criterion(same_hands), (step(N1), step(N2))) :- step_hands(N1, H1), step_hands(N2, H2), N1 < N2, H1 != H2,
+    not hands_change(N1, N2).
 
 %@ criterion(grasp_follows_approach): Pressing between the hands meets the faces that the approach direction presents (Scenarios A and C); at a hand-over the receiving robot, face to face with the giver, meets the same faces (section 7.3.2).
 pressed_faces(Y) :- chosen(3, grasp(_, lateral(Y), _)).

@@ -8,8 +8,10 @@ may_translate(A, O) :- manipulator(A), object(O).
 
 %@ constraint(2): The manipulator agent may not rotate an object around any axis located on the object's body before, during, or after manipulation.
 % So no regrasp and no reorientation: an object is delivered in the orientation it was found in.
-may_not_rotate(A, O) :- manipulator(A), object(O).
-excluded_maneuver(A, M, constraint(2), requires(regrasp)) :- manipulator(A), obs_requires(M, regrasp).
+% The thesis imposes it because Nexi cannot sense the forces in her hands (section 7.2.2); a
+% manipulator with tactile sensing in its hands is not bound by it (kb/strategies/regrasp.lp).
+may_not_rotate(A, O) :- manipulator(A), object(O), not regrasps(A).
+excluded_maneuver(A, M, constraint(2), requires(regrasp)) :- manipulator(A), obs_requires(M, regrasp), not regrasps(A).
 
 %@ constraint(3): The manipulator agent may not touch the supporting structures in the environment to aid in object manipulation.
 may_not_touch(A, S) :- manipulator(A), support(S).

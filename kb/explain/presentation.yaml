@@ -52,6 +52,14 @@ titles:
   criterion(scoop_needs_an_undercut): flat palms get in only under a bottom that curves up from the support
   criterion(scoop_from_a_surface): a scoop lifts only what rests on a surface
   criterion(toss_from_open_palms): a toss throws only what lies on open palms
+  criterion(hang_ring_as_found): hang by a ring over the centre of mass as found
+  criterion(regrasp_presents_a_handle): a regrasp presents a handle to a receiver who needs one
+  criterion(regrasp_wraps_the_handles): the hands close round handles clear of the support
+  criterion(regrasp_carry): one hand carries the object hung from a thin top handle
+  criterion(regrasp_room): both hands inside H as the object turns
+  criterion(regrasp_follows_approach): take the handles the approach presents
+  criterion(regrasp_one_hand): one hand delivers after the regrasp
+  future_work(tactile_regrasp): tactile hands may regrasp (section 7.2.2)
   social(front_approach): robots approach humans from the front
   social(japan_gift_two_hands): a gift is handed over with both hands
 

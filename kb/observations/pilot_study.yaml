@@ -128,7 +128,7 @@ maneuvers:
   - name: reorient_to_present_handle
     label: regrasp to present a handle
     kind: grasp
-    grasp_style: press
+    grasp_style: turn            # each hand takes a handle; the hands turn the object between them
     hands: 2
     requires: [regrasp]
     alternative: bimanual_power_grab
