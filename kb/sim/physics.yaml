@@ -137,6 +137,8 @@ agreement:                     # manip simcheck --all: the rejections physics do
       why: a social criterion (Table 3.3, a handle left for the human to take); physics reports only whether the human's hands hold the object
     - label: constraint(2)
       why: a rule of the repertoire (Table 3.3, the manipulator may not rotate the object, so no regrasp) - in physics a ring released off the centre of mass swings the object round under it, which the rule forbids rather than fails
+    - label: criterion(regrasp_presents_a_handle)
+      why: the regrasp's purpose (Figure 3-1, a handle turned toward the receiver who takes it by one); physics reports only whether the turned object is delivered, which it is into a bin as well
     - label: criterion(receiver_approach)
       detail: social(front_approach)
       why: a social criterion (section 4.6.2, humans are approached from the front); physics reports only whether the delivery is made

@@ -1,6 +1,6 @@
 % Regrasping where tactile sensing allows it (section 7.2.2; Figure 3-1). The thesis forbids
 % regrasps (Constraint 2) because "object regrasping requires precise coordination and sensing
-% abilities" (section 3.2) that Nexi, sensing force only by her motors' current, lacks; "with
+% abilities" (section 3.3.3) that Nexi, sensing force only by her motors' current, lacks; "with
 % enhanced tactile sensors, maneuvers like object re-grasping and re-orientation could be
 % considered" (section 7.2.2). A manipulator whose descriptor declares tactile sensing in its
 % end effectors may regrasp, and Figure 3-1's maneuver, regrasp to present a handle, joins its
@@ -12,7 +12,7 @@
 % comes over its centre of mass and Free under it (b); the hand on Free lets go (c); the hand on
 % Top carries the object hung from it and delivers it with Free left for the receiver (d).
 
-%@ future_work(tactile_regrasp): A manipulator with tactile sensing in its hands may regrasp and turn the object it holds: Constraint 2 does not bind it (sections 3.2 and 7.2.2, Figure 3-1).
+%@ future_work(tactile_regrasp): A manipulator with tactile sensing in its hands may regrasp and turn the object it holds: Constraint 2 does not bind it (sections 3.3.3 and 7.2.2, Figure 3-1).
 regrasps(A) :- manipulator(A), desc_tactile(A, end_effectors).
 
 opposite_sides(pos_x, neg_x). opposite_sides(pos_y, neg_y).

@@ -4,7 +4,7 @@ kind: simulated_trials
 command: manip train --sim --ship --seed 0
 seed: 0
 physics: kb/sim/physics.yaml
-physics_sha256: 546685bc93787e57f7e8499649e4b06db071825b0fd75ef1315a4a0e2ec8ba8d
+physics_sha256: 9a22a76d068ea9463f36e459c433a58577df8e97c1d5dd3e29d86481a30b04f2
 trials: 2527
 workers: 2
 pick_up_trials: 1296
