@@ -71,7 +71,7 @@ def finite_number(text: str) -> float:
     return value
 
 
-def _version() -> str:
+def version() -> str:
     """The installed distribution's version (a source checkout without metadata: the pyproject's)."""
     from importlib.metadata import PackageNotFoundError, version
 
@@ -122,7 +122,7 @@ def get_parser() -> argparse.ArgumentParser:
         prog="manip",
         description="Physics-, social- and capability-based reasoning for robotic manipulation.",
     )
-    parser.add_argument("--version", action="version", version=f"manip {_version()}")
+    parser.add_argument("--version", action="version", version=f"manip {version()}")
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     scenes = commands.add_parser("scenes", help="derive a scene catalogue (Appendices A and E)")
@@ -242,6 +242,10 @@ def get_parser() -> argparse.ArgumentParser:
     evaluate.add_argument("--random", type=int, metavar="N", help="N scenes drawn at random (the thesis drew 12 per experiment)")
     evaluate.add_argument("--scenes", metavar="IDS", help="only these catalogue ids, e.g. 4,10,31")
     evaluate.add_argument("--seed", type=int, default=0, help="seed of the draw and of the perception noise (default: 0)")
+    evaluate.add_argument("--repeats", type=int, default=1, metavar="K",
+                          help="K seeded experiments (seeds S, S+1, ...), each drawing its own --random N scenes "
+                               "(default N: 12, as each of the thesis's experiments did), all started from the same "
+                               "catalogue; the report pools them with 95 %% intervals (default: 1)")
     evaluate.add_argument("--no-noise", action="store_true", help="perception noise off (every failure is then the strategy's)")
     evaluate.add_argument("--noise-scale", type=finite_number, default=1.0, metavar="X",
                           help="perception noise X times kb/sim/physics.yaml's (default: 1)")

@@ -75,7 +75,7 @@ class SuccessTable:
         return p1 / 2 + p2
 
 
-def _kb_digest(reasoner: Reasoner) -> str:
+def kb_digest(reasoner: Reasoner) -> str:
     """A digest of everything the networks depend on in the knowledge base."""
     files = sorted(Path(reasoner.kb.root).rglob("*.yaml"), key=str) + list(reasoner.kb.rule_files)
     digest = hashlib.sha256(TABLES_VERSION.encode())
@@ -89,7 +89,7 @@ def network_tables(reasoner: Reasoner, store: TrialStore, progress=None) -> dict
     """The success tables of the eight networks learned from ``store``: read from the cache
     beside the catalogue, or learned (with pgmpy) and cached when the catalogue or the
     knowledge base changed."""
-    key = hashlib.sha256(f"{_kb_digest(reasoner)}|{store.fingerprint()}".encode()).hexdigest()[:20]
+    key = hashlib.sha256(f"{kb_digest(reasoner)}|{store.fingerprint()}".encode()).hexdigest()[:20]
     cache = store.path.parent / f"{store.path.name}.networks"
     tables_file = cache / key / "tables.json"
     if tables_file.exists():

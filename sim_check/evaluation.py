@@ -60,11 +60,13 @@ class SceneRun:
     result: str                       # done, sensor_failure, exhausted, gave_up, impossible
     attempts: list[Attempt] = field(default_factory=list)
     plan: Plan | None = None          # the scene's plan, where the report has it at hand
+    run: str = ""                     # the run it belongs to
 
 
 class RunFolder:
-    """``--out DIR``: where the report goes, and ``run.json``, which names the run the folder
-    holds, its catalogue, and whether it finished (what ``--resume`` reads)."""
+    """``--out DIR``: where the report goes, and ``run.json``, which names the runs the folder
+    holds (one, or the repeats of ``--repeats``: ``runs``; ``run``, the first), their catalogue,
+    and whether they finished (what ``--resume`` reads)."""
 
     def __init__(self, out: Path):
         self.out = Path(out)
@@ -87,23 +89,26 @@ class RunFolder:
         if state is not None and not state.get("complete"):
             raise KBError(f"{self.out} holds the unfinished run {state['run']}: --resume continues it, or give another --out")
 
-    def resumable(self, store: TrialStore) -> str:
-        """The id of the unfinished (or finished) run to continue, checked against ``store``."""
+    def resumable(self, store: TrialStore) -> list[str]:
+        """The ids of the unfinished (or finished) runs to continue, checked against ``store``."""
         state = self._state()
         if state is None:
             raise KBError(f"--resume: {self.file} does not exist: there is no run to continue there")
         if Path(state.get("db", "")).resolve() != store.path.resolve():
             raise KBError(f"--resume: run {state['run']} is stored in {state.get('db')}: give --db {state.get('db')}")
-        if store.run_parameters(state["run"]) is None:
-            raise KBError(f"--resume: {store.path} has no run {state['run']!r}")
-        return state["run"]
+        runs = state.get("runs") or [state["run"]]
+        missing = [run for run in runs if store.run_parameters(run) is None]
+        if missing:
+            raise KBError(f"--resume: {store.path} has no run {missing[0]!r}")
+        return runs
 
-    def record(self, run_id: str, store: TrialStore, complete: bool) -> None:
-        """Name the folder's run, atomically (a kill leaves the old file or the new one)."""
+    def record(self, run_ids: list[str], store: TrialStore, complete: bool) -> None:
+        """Name the folder's runs, atomically (a kill leaves the old file or the new one)."""
         try:
             self.out.mkdir(parents=True, exist_ok=True)
             partial = self.file.with_name(self.file.name + ".partial")
-            partial.write_text(json.dumps({"run": run_id, "db": str(store.path.resolve()), "complete": complete}, indent=2) + "\n")
+            state = {"run": run_ids[0], "runs": list(run_ids), "db": str(store.path.resolve()), "complete": complete}
+            partial.write_text(json.dumps(state, indent=2) + "\n")
             partial.replace(self.file)
         except OSError as error:
             raise KBError(f"--out: cannot write {self.file}: {error.strerror or error}") from None
@@ -143,9 +148,9 @@ def run_scene(kb, reasoner, settings: RunSettings, scene_id: int, scene: Scene, 
 
     result = plan_scene(reasoner, scene)
     if result.impossible:
-        return SceneRun(scene_id, result.scene, 0, "impossible")
+        return SceneRun(scene_id, result.scene, 0, "impossible", run=settings.run_id)
     ranked = rank(reasoner, result, tables, history)
-    run = SceneRun(scene_id, result.scene, len(ranked), "")
+    run = SceneRun(scene_id, result.scene, len(ranked), "", run=settings.run_id)
     noise_free: dict[tuple, object] = {}
     seen: list[tuple] = []
 
@@ -185,16 +190,26 @@ def _run_job(state: dict, job: tuple) -> SceneRun:
     return run_scene(state["kb"], state["reasoner"], *job)
 
 
-def run_scenes(kb, reasoner, store: TrialStore, settings: RunSettings, tables: dict, histories: dict,
-               scenes: list[tuple[int, Scene]], workers: Workers = HERE, progress=None) -> list[SceneRun]:
-    """Run the scenes (here or on ``workers``) and store each scene's attempts as it finishes,
-    in scene order; ``progress(done, total, what)`` is told of each."""
-    jobs = [(settings, i, scene, tables, histories.get(i, {})) for i, scene in scenes]
+@dataclass(frozen=True)
+class Batch:
+    """One run's scenes still to execute, and the networks and histories it ranks them by."""
+
+    settings: RunSettings
+    tables: dict
+    histories: dict
+    scenes: list[tuple[int, Scene]]
+
+
+def run_batches(kb, reasoner, store: TrialStore, batches: list[Batch], workers: Workers = HERE,
+                progress=None) -> list[SceneRun]:
+    """Run the scenes of one or more runs (here or on ``workers``) and store each scene's attempts
+    with its run as it finishes; ``progress(done, total, what)`` is told of each."""
+    jobs = [(b.settings, i, scene, b.tables, b.histories.get(i, {})) for b in batches for i, scene in b.scenes]
     done: list[SceneRun] = []
 
     def finished(run: SceneRun) -> None:
         if run.attempts:
-            store.record_attempts(settings.run_id, run.id, run.attempts)
+            store.record_attempts(run.run, run.id, run.attempts)
         done.append(run)
         if progress:
             progress(len(done), len(jobs), f"scene {run.id}: {run.result}")

@@ -147,14 +147,18 @@ def load_calibration(kb_root: Path) -> dict:
     return data
 
 
+#: The thesis's figures (chapter 6), as shares and as [count, total].
+THESIS_FIGURES = ("overall_success", "pick_up_success", "delivery_success", "sensor_failures", "strategy_failures")
+
 EVALUATION = {
     "kind": Field("enum", required=True, choices=("evaluation",)),
     "protocol": Field("mapping", required=True, schema={
         "max_attempts": Field("int", required=True), "scenes_per_experiment": Field("int", required=True)}),
     "thesis": Field("mapping", required=True, schema={
         "trials": Field("int", required=True), "experiments": Field("int", required=True),
-        **{name: Field("nonnegative", required=True) for name in (
-            "overall_success", "pick_up_success", "delivery_success", "sensor_failures", "strategy_failures")}}),
+        **{name: Field("nonnegative", required=True) for name in THESIS_FIGURES},
+        "counts": Field("mapping", required=True, schema={
+            name: Field("list", required=True, item=Field("int", bounds=(0, 100000)), count=2) for name in THESIS_FIGURES})}),
 }
 
 
@@ -166,7 +170,12 @@ def load_evaluation(kb_root: Path) -> dict:
     validator.check_mapping(data, EVALUATION)
     if data["protocol"]["max_attempts"] < 1:
         raise validator.fail("protocol.max_attempts", "must be at least 1")
-    for name, share in data["thesis"].items():
-        if name not in ("trials", "experiments") and share > 1:
+    for name in THESIS_FIGURES:
+        share, counts = data["thesis"][name], data["thesis"]["counts"][name]
+        if share > 1:
             raise validator.fail(f"thesis.{name}", f"is a share (0 to 1), got {share}")
+        if not 0 <= counts[0] <= counts[1] or counts[1] == 0:
+            raise validator.fail(f"thesis.counts.{name}", f"must be [count, total], 0 <= count <= total, total > 0; got {counts}")
+        if round(100 * counts[0] / counts[1]) != round(100 * share):
+            raise validator.fail(f"thesis.counts.{name}", f"{counts[0]}/{counts[1]} does not round to the printed {share:.0%}")
     return data

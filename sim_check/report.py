@@ -1,24 +1,36 @@
-"""The evaluation's report (issue 6): the analogues of the thesis's Figures 6-5 to 6-8 beside
-the thesis's own figures, broken down by object and receiver, every scene with its rank-1
-strategy and outcome, and what the recorded attempts changed in the rankings.
+"""The evaluation's report (issues 6 and 19): the analogues of the thesis's Figures 6-5 to 6-8
+over one run or several seeded repeats, each figure as a count out of its total with a 95 %
+interval and its spread over the repeats, beside the thesis's own (its counts reconstructed),
+with Fisher's exact test; broken down by object and receiver; every scene with its rank-1
+strategy and outcome; what the recorded attempts changed in the rankings; and where every
+number came from (settings, catalogue, digests, version).
 
-Written as Markdown and HTML with PNG plots (matplotlib, Agg: no display). The figures are
-computed from the run's stored attempts, so a resumed run reports every scene.
+One source, two renderings: the report is a document (sections of text, tables, lists and
+pictures) rendered by one Jinja2 template (``templates/report.j2``) in a Markdown dialect and an
+HTML dialect (self-contained: the pictures embedded). The figures are computed from the runs'
+stored attempts, so a resumed run reports every scene.
 """
 
 from __future__ import annotations
 
+import base64
 import html
 import json
-from dataclasses import dataclass
+import re
+import subprocess
+from collections import Counter
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from engine.catalogue import derive_catalogue
-from engine.ranking import network_tables, probability_text, rank, strategy_terms
+from engine.parser import version
+from engine.ranking import kb_digest, network_tables, probability_text, rank, strategy_terms
 from engine.strategies import plan as plan_scene
+from engine.training import physics_digest
 from engine.trials import Attempt
 
 from .evaluation import SceneRun, load_run
+from .intervals import Comparison, Proportion, percent_interval, spread
 
 
 @dataclass(frozen=True)
@@ -56,6 +68,10 @@ class Rates:
     def strategy_share(self) -> float | None:
         return self.poor_strategies / self.failures if self.failures else None
 
+    def proportion(self, figure: "Figure") -> Proportion:
+        """The figure's count out of its total over these attempts."""
+        return Proportion(getattr(self, figure.count), getattr(self, figure.total))
+
     def record(self) -> dict:
         share = lambda v: None if v is None else round(v, 4)
         return {"attempts": self.attempts, "successes": self.successes, "picked_up": self.picked_up,
@@ -74,9 +90,66 @@ def rates(attempts: list[Attempt]) -> Rates:
                  sum(a.trial.failure_mode == "poor_strategy" for a in attempts))
 
 
-def breakdown(runs: list[SceneRun], by: str) -> dict[str, Rates]:
-    """The figures per object or per receiver (``by``: a scene field)."""
-    keys = sorted({getattr(run.scene, by) for run in runs if run.attempts})
+@dataclass(frozen=True)
+class Slice:
+    """A slice of a figure's pie: its label and colour, the :class:`Rates` field that counts it
+    and the thesis's count for it (both None: the rest of the total)."""
+
+    label: str
+    colour: str
+    field: str | None = None
+    thesis: str | None = None
+
+
+@dataclass(frozen=True)
+class Figure:
+    """One of the thesis's four figures: its name, the share it reports (the :class:`Rates`
+    field ``count`` of ``total``, the total in ``counted`` words), the thesis's key for it, and
+    its pie's slices, which together make up the total; ``heading`` names the figure as the
+    thesis's caption does, ``title`` the share it reports."""
+
+    key: str
+    name: str
+    heading: str
+    title: str
+    count: str
+    total: str
+    counted: str
+    thesis: str
+    slices: tuple[Slice, ...]
+
+    def slice_counts(self, source: "Rates | dict") -> list[tuple[Slice, int]]:
+        """Each slice with its count, the last the rest of the total; from :class:`Rates`, or
+        from the thesis's counts (a dict)."""
+        if isinstance(source, dict):
+            counts = source["counts"]
+            total = counts[self.thesis][1]
+            named = [counts[s.thesis][0] for s in self.slices if s.thesis]
+        else:
+            total = getattr(source, self.total)
+            named = [getattr(source, s.field) for s in self.slices if s.field]
+        return list(zip(self.slices, [*named, total - sum(named)]))
+
+
+FIGURES = (
+    Figure("figure_6_5_overall", "Figure 6-5", "overall success", "overall success", "successes", "attempts", "attempts", "overall_success",
+           (Slice("success", "#2e8b57", "successes", "overall_success"), Slice("failure", "#bbbbbb"))),
+    Figure("figure_6_6_failure_modes", "Figure 6-6", "failure modes", "failures from perception", "sensor_errors", "failures", "failures",
+           "sensor_failures", (Slice("perception", "#e8a33d", "sensor_errors", "sensor_failures"),
+                               Slice("poor strategy", "#c0392b", "poor_strategies", "strategy_failures"),
+                               Slice("no failure mode recorded", "#777777"))),
+    Figure("figure_6_7_pick_up", "Figure 6-7", "pick-up success", "pick-up success", "picked_up", "attempts", "attempts", "pick_up_success",
+           (Slice("picked up", "#3c78d8", "picked_up", "pick_up_success"), Slice("not picked up", "#bbbbbb"))),
+    Figure("figure_6_8_delivery", "Figure 6-8", "delivery success", "delivery success", "delivered_after_pick_up", "picked_up",
+           "attempts that picked the object up", "delivery_success",
+           (Slice("delivered", "#2e8b57", "delivered_after_pick_up", "delivery_success"), Slice("not delivered", "#bbbbbb"))),
+)
+
+
+def breakdown(runs: list[SceneRun], by: str, keys: list[str] | None = None) -> dict[str, Rates]:
+    """The figures per object or per receiver (``by``: a scene field), for every one of ``keys``
+    (every object or receiver of the scene set: those with no attempt count nothing)."""
+    keys = keys if keys is not None else sorted({getattr(run.scene, by) for run in runs if run.attempts})
     return {key: rates([a for run in runs if getattr(run.scene, by) == key for a in run.attempts]) for key in keys}
 
 
@@ -93,23 +166,50 @@ class Moved:
 
 @dataclass
 class Report:
-    """Everything the report shows."""
+    """Everything the report shows: the runs' settings (one run, or the repeats), their scenes,
+    the thesis's figures, what moved, the catalogue's earlier runs, and where it all came from."""
 
-    settings: dict
+    settings: list[dict]
     runs: list[SceneRun]
     thesis: dict
     moved: list[Moved]
-    history: list[dict]               # earlier runs in the catalogue: id, started, figures
+    history: list[dict]               # earlier runs in the catalogue: id, started, settings, figures
+    provenance: dict = field(default_factory=dict)
+    objects: list[str] = field(default_factory=list)     # every object and receiver of the scene set
+    receivers: list[str] = field(default_factory=list)
+
+    def run_rates(self) -> list[Rates]:
+        """Each run's figures, in run order."""
+        return [rates([a for run in self.runs if run.run == s["run"] for a in run.attempts]) for s in self.settings]
+
+    def pooled(self) -> Rates:
+        return rates([a for run in self.runs for a in run.attempts])
+
+    def comparisons(self) -> dict[str, dict]:
+        """Per figure: the pooled proportion with its interval, its spread over the runs, the
+        thesis's, whether the intervals overlap and Fisher's exact test."""
+        pooled, per_run = self.pooled(), self.run_rates()
+        result = {}
+        for figure in FIGURES:
+            thesis = Proportion(*self.thesis["counts"][figure.thesis])
+            compared = Comparison(pooled.proportion(figure), thesis).record()
+            compared["spread"] = spread([r.proportion(figure) for r in per_run]).record()
+            result[figure.key] = compared
+        return result
 
     def figures(self) -> dict:
-        return {"overall": rates([a for run in self.runs for a in run.attempts]).record(),
-                "by_object": {k: v.record() for k, v in breakdown(self.runs, "object").items()},
-                "by_receiver": {k: v.record() for k, v in breakdown(self.runs, "receiver").items()}}
+        return {"overall": self.pooled().record(),
+                "by_object": {k: v.record() for k, v in breakdown(self.runs, "object", self.objects or None).items()},
+                "by_receiver": {k: v.record() for k, v in breakdown(self.runs, "receiver", self.receivers or None).items()}}
 
     def record(self) -> dict:
-        """The report as JSON (``manip evaluate --json``)."""
-        return {"run": self.settings, "figures": self.figures(), "thesis": self.thesis,
-                "scenes": [scene_row(run) for run in self.runs],
+        """The report as JSON (``manip evaluate --json``): ``run`` is the first run's settings,
+        ``runs`` every run's."""
+        repeat = {s["run"]: n for n, s in enumerate(self.settings, start=1)}
+        return {"run": self.settings[0], "runs": self.settings, "figures": self.figures(),
+                "per_run": [r.record() for r in self.run_rates()], "comparison": self.comparisons(),
+                "thesis": self.thesis, "provenance": self.provenance,
+                "scenes": [{**scene_row(run), "repeat": repeat.get(run.run, 1)} for run in self.runs],
                 "moved": [{"scene": m.scene, "steps": list(m.steps), "before": m.before, "after": m.after, "why": m.why}
                           for m in self.moved],
                 "earlier_runs": self.history}
@@ -147,7 +247,7 @@ def scene_runs(reasoner, store, settings) -> list[SceneRun]:
             ended = attempts[-1].detail["next"]
             if ended in ("retry", "next_rank"):
                 ended = "gave_up"
-        runs.append(SceneRun(scene_id, result.scene, len(result.strategies), ended, attempts, result))
+        runs.append(SceneRun(scene_id, result.scene, len(result.strategies), ended, attempts, result, run=run_id))
     return runs
 
 
@@ -178,41 +278,113 @@ def moved_strategies(reasoner, store, before_tables: dict, histories: dict, runs
     return moved
 
 
-def build_report(reasoner, store, run_id: str, thesis: dict) -> Report:
-    """The report of a stored run, with the catalogue's earlier runs for comparison."""
-    settings, tables, histories = load_run(store, run_id)
-    runs = scene_runs(reasoner, store, settings)
+def provenance(reasoner, store, settings: list[dict]) -> dict:
+    """Where the report's numbers came from: the runs' settings, the catalogue and its trials,
+    the knowledge base's and the physics parameters' digests, the project's version and commit."""
+    root = Path(reasoner.kb.root)
+    return {"set": sorted({s["set"] for s in settings}), "seeds": [s["seed"] for s in settings],
+            "noise_scales": sorted({s["noise"] for s in settings}), "max_attempts": sorted({s["max_attempts"] for s in settings}),
+            "catalogue": {"path": str(store.path), "trials": store.count(),
+                          "by_source": dict(sorted(Counter(t.source for t in store.trials()).items()))},
+            "kb": str(root), "kb_sha256": kb_digest(reasoner), "physics_sha256": physics_digest(root),
+            "version": version(), "git_commit": _git_commit(root)}
+
+
+def _git_commit(root: Path) -> str | None:
+    """The commit of the checkout ``root`` lies in (None outside one, or without git)."""
+    try:
+        done = subprocess.run(["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True, text=True, timeout=10)
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return done.stdout.strip() if done.returncode == 0 and done.stdout.strip() else None
+
+
+def settings_key(settings: dict) -> tuple:
+    """What makes two runs comparable: the same scene set, number of scenes, noise and attempt limit."""
+    return settings["set"], len(settings["scenes"]), settings["noise"], settings["max_attempts"]
+
+
+def settings_words(settings: dict) -> str:
+    """A run's settings in a few words (runs.png's legend, the provenance table)."""
+    return (f"{settings['set']}, {len(settings['scenes'])} scenes, noise {_noise_words(settings['noise'])}, "
+            f"at most {settings['max_attempts']} attempts")
+
+
+def build_report(reasoner, store, run_ids: list[str] | str, thesis: dict) -> Report:
+    """The report of one or more stored runs (the repeats of one ``manip evaluate``), with the
+    catalogue's earlier runs for comparison."""
+    run_ids = [run_ids] if isinstance(run_ids, str) else list(run_ids)
+    runs, settings, moved = [], [], []
+    for run_id in run_ids:
+        run_settings, tables, histories = load_run(store, run_id)
+        these = scene_runs(reasoner, store, run_settings)
+        runs += these
+        settings.append(run_settings.record())
+        moved += moved_strategies(reasoner, store, tables, histories, these)
     history = []
     for other, started in store.runs():
-        if other == run_id:
+        if other in run_ids:
             break
         attempts = [a for _, a in store.run_attempts(other)]
-        figures = rates(attempts).record()
-        history.append({"run": other, "started": started, "scenes": len(store.run_parameters(other)["scenes"]),
-                        "figures": figures})
-    return Report(settings.record(), runs, thesis, moved_strategies(reasoner, store, tables, histories, runs), history)
+        parameters = store.run_parameters(other)
+        history.append({"run": other, "started": started, "scenes": len(parameters["scenes"]),
+                        "settings": {k: parameters[k] for k in ("set", "scenes", "seed", "noise", "max_attempts")},
+                        "figures": rates(attempts).record()})
+    sets = {s["set"] for s in settings}
+    entries = [e.scene for name in sorted(sets) for e in derive_catalogue(reasoner, name).scenes]
+    return Report(settings, runs, thesis, _unique(moved), history, provenance(reasoner, store, settings),
+                  sorted({e.object for e in entries}), sorted({e.receiver for e in entries}))
 
 
-# --- the files ----------------------------------------------------------------------------------
+def _unique(moved: list[Moved]) -> list[Moved]:
+    seen, kept = set(), []
+    for m in moved:
+        key = (m.scene, m.steps, m.before, m.after)
+        if key not in seen:
+            seen.add(key)
+            kept.append(m)
+    return kept
 
-FIGURES = (("figure_6_5_overall", "Figure 6-5: overall success", "overall_success"),
-           ("figure_6_6_failure_modes", "Figure 6-6: failure modes", None),
-           ("figure_6_7_pick_up", "Figure 6-7: pick-up success", "pick_up_success"),
-           ("figure_6_8_delivery", "Figure 6-8: delivery success", "delivery_success"))
+
+# --- the document -------------------------------------------------------------------------------
+
+@dataclass
+class Block:
+    """A piece of the document: ``text`` (a paragraph; `code` spans in backticks), ``table``
+    (``head`` and ``rows``), ``list`` (``items``) or ``image`` (``path`` and ``caption``)."""
+
+    kind: str
+    text: str = ""
+    head: tuple = ()
+    rows: list = field(default_factory=list)
+    items: list = field(default_factory=list)
+    path: Path | None = None
+    caption: str = ""
+
+
+@dataclass
+class Section:
+    title: str
+    blocks: list[Block]
+    level: int = 2
 
 
 def write_report(report: Report, out: Path) -> list[Path]:
     """Write report.md, report.html, report.json and the PNG plots to ``out``; the paths."""
     out.mkdir(parents=True, exist_ok=True)
     figures = report.figures()
-    pictures = [_pie_pair(out / f"{name}.png", title, figures["overall"], report.thesis, key) for name, title, key in FIGURES]
-    pictures.append(_bars(out / "by_object.png", "by object", figures["by_object"]))
-    pictures.append(_bars(out / "by_receiver.png", "by receiver", figures["by_receiver"]))
-    if report.history:
-        pictures.append(_runs(out / "runs.png", [*report.history, {"run": report.settings["run"], "figures": figures["overall"]}]))
+    pies = {figure.key: _pie_pair(out / f"{figure.key}.png", figure, report.pooled(), report.thesis) for figure in FIGURES}
+    bars = {by: _bars(out / f"by_{by}.png", f"by {by}", figures[f"by_{by}"]) for by in ("object", "receiver")}
+    runs_png = None
+    every_run = [*report.history, *({"run": s["run"], "settings": s, "figures": r.record()}
+                                    for s, r in zip(report.settings, report.run_rates()))]
+    if len(every_run) > 1:
+        runs_png = _runs(out / "runs.png", every_run)
+    sections = document(report, figures, pies, bars, runs_png)
     (out / "report.json").write_text(json.dumps(report.record(), indent=2) + "\n")
-    (out / "report.md").write_text(_markdown(report, figures, pictures))
-    (out / "report.html").write_text(_html(report, figures, pictures))
+    (out / "report.md").write_text(render(sections, "markdown"))
+    (out / "report.html").write_text(render(sections, "html"))
+    pictures = [*(path for path, _ in pies.values()), *(path for path, _ in bars.values())] + ([runs_png] if runs_png else [])
     return [out / "report.md", out / "report.html", out / "report.json", *pictures]
 
 
@@ -220,39 +392,59 @@ def _percent(value) -> str:
     return "-" if value is None else f"{100 * value:.0f} %"
 
 
-def _summary_rows(figures: dict, thesis: dict) -> list[tuple[str, str, str]]:
-    overall = figures["overall"]
-    return [("overall success (Figure 6-5)", _percent(overall["overall_success"]), _percent(thesis["overall_success"])),
-            ("pick-up success (Figure 6-7)", _percent(overall["pick_up_success"]), _percent(thesis["pick_up_success"])),
-            ("delivery success, of those picked up (Figure 6-8)", _percent(overall["delivery_success"]),
-             _percent(thesis["delivery_success"])),
-            ("failures from perception (Figure 6-6)", _percent(overall["sensor_failures"]), _percent(thesis["sensor_failures"])),
-            ("failures from a poor strategy (Figure 6-6)", _percent(overall["strategy_failures"]),
-             _percent(thesis["strategy_failures"])),
-            ("attempts", str(overall["attempts"]), str(thesis["trials"]))]
+def _count(record: dict) -> str:
+    return f"{record['count']}/{record['total']}"
 
 
-def _breakdown_rows(table: dict) -> list[tuple]:
-    return [(key, str(r["attempts"]), _percent(r["overall_success"]), _percent(r["pick_up_success"]),
-             _percent(r["delivery_success"]), str(r["sensor_errors"]), str(r["poor_strategies"])) for key, r in table.items()]
+def _spread_words(spread_record: dict) -> str:
+    if not spread_record["runs"]:
+        return "-"
+    if spread_record["runs"] == 1:
+        return f"{_percent(spread_record['mean'])} (one run)"
+    return (f"mean {_percent(spread_record['mean'])}, sd {_percent(spread_record['sd'])}, "
+            f"{_percent(spread_record['min'])}-{_percent(spread_record['max'])} over {spread_record['runs']} runs")
+
+
+def _comparison_rows(report: Report) -> list[tuple[str, ...]]:
+    comparisons = report.comparisons()
+    rows = []
+    for figure in FIGURES:
+        c = comparisons[figure.key]
+        ours, theirs = Proportion(c["simulation"]["count"], c["simulation"]["total"]), Proportion(*report.thesis["counts"][figure.thesis])
+        overlap = "-" if c["overlap"] is None else "yes" if c["overlap"] else "no"
+        p = "-" if c["fisher_p"] is None else f"{c['fisher_p']:.3f}"
+        rows.append((f"{figure.title} ({figure.name})", f"{percent_interval(ours)}, {_count(c['simulation'])} {figure.counted}",
+                     _spread_words(c["spread"]), f"{percent_interval(theirs)}, {_count(c['thesis'])}", overlap, p))
+    return rows
 
 
 BREAKDOWN_HEAD = ("", "attempts", "success", "pick-up", "delivery", "sensor errors", "poor strategies")
-SCENE_HEAD = ("scene", "object", "orientation", "support", "receiver", "strategies", "rank-1 strategy", "attempts", "result", "final state")
+SCENE_HEAD = ("repeat", "scene", "object", "orientation", "support", "receiver", "strategies", "rank-1 strategy", "attempts",
+              "result", "final state")
+COMPARISON_HEAD = ("figure", "simulation, pooled (95 % interval)", "spread over the runs", "thesis (95 % interval)",
+                   "intervals overlap", "Fisher's exact p")
 
 
-def _scene_cells(run: SceneRun) -> tuple:
-    row = scene_row(run)
+def _breakdown_rows(table: dict) -> list[tuple]:
+    return [(key, str(r["attempts"]) if r["attempts"] else "0 (no feasible scene drawn)", _percent(r["overall_success"]),
+             _percent(r["pick_up_success"]), _percent(r["delivery_success"]), str(r["sensor_errors"]),
+             str(r["poor_strategies"])) for key, r in table.items()]
+
+
+def _scene_cells(row: dict) -> tuple:
     strategy = " | ".join(row["rank_1"]) if row["rank_1"] else "-"
     attempts = ", ".join(row["outcomes"]) if row["outcomes"] else "-"
-    return (str(row["id"]), row["object"], row["orientation"], row["support"], row["receiver"], str(row["strategies"]),
-            strategy, attempts, row["result"], row["final"] or "-")
+    return (str(row["repeat"]), str(row["id"]), row["object"], row["orientation"], row["support"], row["receiver"],
+            str(row["strategies"]), strategy, attempts, row["result"], row["final"] or "-")
 
 
 def _intro(report: Report) -> str:
-    s = report.settings
-    return (f"Run {s['run']}: {len(s['scenes'])} scenes of the {s['set']} set, seed {s['seed']}, perception noise "
-            f"{_noise_words(s['noise'])}, at most {s['max_attempts']} attempts per scene. The thesis's figures are "
+    first, count = report.settings[0], len(report.settings)
+    runs = (f"Run {first['run']}" if count == 1 else
+            f"{count} seeded repeats (seeds {', '.join(str(s['seed']) for s in report.settings)}), each started from the same catalogue")
+    scenes = sorted({len(s["scenes"]) for s in report.settings})
+    return (f"{runs}: {'/'.join(map(str, scenes))} scenes of the {first['set']} set per run, perception noise "
+            f"{_noise_words(first['noise'])}, at most {first['max_attempts']} attempts per scene. The thesis's figures are "
             f"from {report.thesis['trials']} trials on the real Nexi over {report.thesis['experiments']} experiments.")
 
 
@@ -260,100 +452,152 @@ def _noise_words(noise: float) -> str:
     return "off" if not noise else "as kb/sim/physics.yaml gives it" if noise == 1 else f"{noise:g} times kb/sim/physics.yaml's"
 
 
-def _markdown(report: Report, figures: dict, pictures: list[Path]) -> str:
-    def table(head, rows) -> list[str]:
-        return ["| " + " | ".join(head) + " |", "|" + "---|" * len(head),
-                *("| " + " | ".join(cell.replace("|", "\\|") for cell in row) + " |" for row in rows)]
-
-    lines = ["# The thesis's experiment in simulation", "", _intro(report), "",
-             *table(("figure", "simulation", "thesis"), _summary_rows(figures, report.thesis)), ""]
-    lines += [f"![{p.stem}]({p.name})" for p in pictures] + [""]
-    lines += ["## By object", "", *table(BREAKDOWN_HEAD, _breakdown_rows(figures["by_object"])), "",
-              "## By receiver", "", *table(BREAKDOWN_HEAD, _breakdown_rows(figures["by_receiver"])), "",
-              "## Every scene", "", *table(SCENE_HEAD, [_scene_cells(run) for run in report.runs]), "",
-              "## What the recorded attempts changed", "", *_moved_lines(report), ""]
-    if report.history:
-        lines += ["## Earlier runs in this catalogue", "",
-                  *table(("run", "started", "scenes", "attempts", "success", "pick-up", "delivery"),
-                         [(h["run"], h["started"], str(h["scenes"]), str(h["figures"]["attempts"]),
-                           _percent(h["figures"]["overall_success"]), _percent(h["figures"]["pick_up_success"]),
-                           _percent(h["figures"]["delivery_success"])) for h in report.history]), ""]
-    return "\n".join(lines)
-
-
-def _moved_lines(report: Report) -> list[str]:
+def _moved_block(report: Report) -> list[Block]:
     if not report.moved:
-        return ["No strategy changed rank: the attempts recorded no poor strategy the networks or the scenes' "
-                "histories did not already know."]
-    return ["Ranked again with the catalogue as the run left it (networks relearned, each scene's executions):", "",
-            *(f"- scene {m.scene}: `{' | '.join(m.steps)}` rank {m.before} → {m.after} ({m.why})" for m in report.moved)]
+        return [Block("text", text="No strategy changed rank: the attempts recorded no poor strategy the networks or the "
+                                   "scenes' histories did not already know.")]
+    return [Block("text", text="Ranked again with the catalogue as the runs left it (networks relearned, each scene's executions):"),
+            Block("list", items=[f"scene {m.scene}: `{' | '.join(m.steps)}` rank {m.before} → {m.after} ({m.why})"
+                                 for m in report.moved])]
 
 
-def _html(report: Report, figures: dict, pictures: list[Path]) -> str:
-    def table(head, rows) -> str:
-        cells = "".join(f"<th>{html.escape(h)}</th>" for h in head)
-        body = "".join("<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in row) + "</tr>" for row in rows)
-        return f"<table><tr>{cells}</tr>{body}</table>"
+def _empty(counts: list[tuple[Slice, int]]) -> list[str]:
+    return [s.label for s, n in counts if n == 0]
 
-    moved = "".join(f"<li>{html.escape(line[2:])}</li>" for line in _moved_lines(report) if line.startswith("- "))
-    moved = f"<ul>{moved}</ul>" if moved else f"<p>{html.escape(_moved_lines(report)[0])}</p>"
-    images = "".join(f'<img src="{p.name}" alt="{p.stem}">' for p in pictures)
-    return ("<!DOCTYPE html><html><head><meta charset='utf-8'><title>manip evaluate</title><style>"
-            "body{font-family:sans-serif;margin:2em}table{border-collapse:collapse;margin:1em 0}"
-            "td,th{border:1px solid #bbb;padding:3px 6px;font-size:90%}img{width:420px;margin:4px}</style></head><body>"
-            f"<h1>The thesis's experiment in simulation</h1><p>{html.escape(_intro(report))}</p>"
-            + table(("figure", "simulation", "thesis"), _summary_rows(figures, report.thesis)) + images
-            + "<h2>By object</h2>" + table(BREAKDOWN_HEAD, _breakdown_rows(figures["by_object"]))
-            + "<h2>By receiver</h2>" + table(BREAKDOWN_HEAD, _breakdown_rows(figures["by_receiver"]))
-            + "<h2>Every scene</h2>" + table(SCENE_HEAD, [_scene_cells(run) for run in report.runs])
-            + "<h2>What the recorded attempts changed</h2>" + moved + "</body></html>\n")
+
+def document(report: Report, figures: dict, pies: dict, bars: dict, runs_png: Path | None) -> list[Section]:
+    """The report's sections, rendered alike as Markdown and as HTML."""
+    thesis = report.thesis
+    top = [Block("text", text=_intro(report)),
+           Block("table", head=COMPARISON_HEAD, rows=_comparison_rows(report)),
+           Block("text", text="Each figure is a count out of its total: Figures 6-5 and 6-7 count attempts, Figure 6-6 the "
+                              "failures, Figure 6-8 the attempts that picked the object up. The pooled share's interval is "
+                              "Wilson's (95 %); the spread is over the runs that had a total; Fisher's exact test compares the "
+                              "pooled counts with the thesis's. The thesis's counts are reconstructed from its printed "
+                              "percentages (docs/decisions.md, \"The thesis's counts\"): 6-5 and 6-8 do not reconcile "
+                              f"({thesis['counts']['overall_success'][0]} delivered overall, "
+                              f"{thesis['counts']['delivery_success'][0]} delivered of those picked up).")]
+    pictures = []
+    for figure in FIGURES:
+        path, empty = pies[figure.key]
+        caption = (f"{figure.name}: {figure.heading}, of the {figure.counted} (simulation: "
+                   f"{getattr(report.pooled(), figure.total)}; thesis: {thesis['counts'][figure.thesis][1]})")
+        if empty:
+            caption += "; empty slices: " + "; ".join(empty)
+        pictures.append(Block("image", path=path, caption=caption))
+    sections = [Section("The thesis's experiment in simulation", top + pictures, level=1)]
+    for by in ("object", "receiver"):
+        table = figures[f"by_{by}"]
+        path, missing = bars[by]
+        caption = f"Success, pick-up and delivery by {by} (attempts in brackets)" + (
+            f"; no feasible scene drawn: {', '.join(missing)}" if missing else "")
+        sections.append(Section(f"By {by}", [Block("table", head=BREAKDOWN_HEAD, rows=_breakdown_rows(table)),
+                                              Block("image", path=path, caption=caption)]))
+    provenance_rows = [(str(n), s["run"], str(s["seed"]), settings_words(s)) for n, s in enumerate(report.settings, start=1)]
+    p = report.provenance
+    sections.append(Section("Where the numbers come from", [
+        Block("table", head=("repeat", "run", "seed", "settings"), rows=provenance_rows),
+        Block("list", items=[f"catalogue `{p['catalogue']['path']}`: {p['catalogue']['trials']} trials ("
+                             + ", ".join(f"{n} {source}" for source, n in p["catalogue"]["by_source"].items()) + ")",
+                             f"knowledge base `{p['kb']}`, digest `{p['kb_sha256'][:16]}`",
+                             f"physics parameters `kb/sim/physics.yaml`, digest `{p['physics_sha256'][:16]}`",
+                             f"manip {p['version']}" + (f", commit `{p['git_commit'][:12]}`" if p["git_commit"] else ""),
+                             f"the thesis: {thesis['trials']} trials over {thesis['experiments']} experiments (chapter 6)"])]))
+    sections.append(Section("Every scene", [Block("table", head=SCENE_HEAD,
+                                                  rows=[_scene_cells(row) for row in report.record()["scenes"]])]))
+    sections.append(Section("What the recorded attempts changed", _moved_block(report)))
+    if runs_png is not None:
+        blocks = [Block("image", path=runs_png, caption="The runs in this catalogue, one line per setting (runs of "
+                                                        "different settings are never joined)")]
+        if report.history:
+            blocks.insert(0, Block("table", head=("run", "started", "settings", "attempts", "success", "pick-up", "delivery"),
+                                   rows=[(h["run"], h["started"], settings_words(h["settings"]), str(h["figures"]["attempts"]),
+                                          _percent(h["figures"]["overall_success"]), _percent(h["figures"]["pick_up_success"]),
+                                          _percent(h["figures"]["delivery_success"])) for h in report.history]))
+        sections.append(Section("Earlier runs in this catalogue" if report.history else "The runs", blocks))
+    return sections
+
+
+# --- rendering: one template, two dialects -------------------------------------------------------
+
+TEMPLATES = Path(__file__).parent / "templates"
+_CODE = re.compile(r"`([^`]+)`")
+
+
+def _inline_html(text: str) -> str:
+    """Text as HTML: escaped, its `code` spans as <code>."""
+    return _CODE.sub(lambda m: f"<code>{m[1]}</code>", html.escape(str(text)))
+
+
+def _data_uri(path: Path) -> str:
+    return "data:image/png;base64," + base64.b64encode(Path(path).read_bytes()).decode("ascii")
+
+
+def render(sections: list[Section], dialect: str) -> str:
+    """The document rendered by ``templates/report.j2`` in the ``markdown`` or ``html`` dialect."""
+    from jinja2 import Environment, FileSystemLoader, StrictUndefined
+
+    environment = Environment(loader=FileSystemLoader(TEMPLATES), undefined=StrictUndefined, keep_trailing_newline=True,
+                              trim_blocks=True, lstrip_blocks=True, autoescape=False)
+    environment.filters.update(inline_html=_inline_html, data_uri=_data_uri,
+                               cell_md=lambda text: str(text).replace("|", "\\|"), name=lambda path: Path(path).name,
+                               stem=lambda path: Path(path).stem)
+    template = environment.get_template("report.j2")
+    return template.render(sections=sections, dialect=f"{dialect}.j2", title="manip evaluate").lstrip("\n")
 
 
 def _figure(width: float, height: float):
     from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
+    from matplotlib.figure import Figure as PlotFigure
 
-    figure = Figure(figsize=(width, height), dpi=100)
+    figure = PlotFigure(figsize=(width, height), dpi=100)
     FigureCanvasAgg(figure)
     return figure
 
 
-def _pie_pair(path: Path, title: str, overall: dict, thesis: dict, key: str | None) -> Path:
-    """A figure's simulated and thesis values as two pies side by side."""
+def _pie_pair(path: Path, figure_spec: Figure, pooled: Rates, thesis: dict) -> tuple[Path, list[str]]:
+    """A figure's simulated and thesis counts as two pies side by side, each titled with the total
+    it divides and sliced into counts that make it up; the path, and the empty slices by side."""
     figure = _figure(8, 4)
-    figure.suptitle(title)
-    sides = ((f"simulation ({overall['attempts']} attempts)", overall), (f"thesis: Nexi ({thesis['trials']} trials)", thesis))
+    figure.suptitle(f"{figure_spec.name}: {figure_spec.heading}")
+    sides = (("simulation", pooled), (f"thesis: Nexi", thesis))
+    empty = []
     for index, (name, source) in enumerate(sides):
         axes = figure.add_subplot(1, 2, index + 1)
-        if key is None:
-            share = source["sensor_failures"]
-            slices = [(share, "perception", "#e8a33d"), (None if share is None else 1 - share, "poor strategy", "#c0392b")]
-        else:
-            share = source[key]
-            slices = [(share, "success", "#2e8b57"), (None if share is None else 1 - share, "failure", "#bbbbbb")]
-        if share is None:
-            axes.text(0.5, 0.5, "no failures" if key is None else "nothing to count", ha="center", va="center")
+        counts = figure_spec.slice_counts(source)
+        total = sum(n for _, n in counts)
+        axes.set_title(f"{name}: {total} {figure_spec.counted}", fontsize=10)
+        missing = [label for label in _empty(counts) if label != "no failure mode recorded"]
+        if missing:
+            empty.append(f"{name.split(':')[0]} 0 {', 0 '.join(missing)}")
+        shown = [(s, n) for s, n in counts if n > 0]
+        if not shown:
+            axes.text(0.5, 0.5, f"no {figure_spec.counted}", ha="center", va="center")
             axes.axis("off")
-        else:
-            shown = [(v, label, colour) for v, label, colour in slices if v > 0]  # no label on an empty slice
-            axes.pie([v for v, _, _ in shown], labels=[label for _, label, _ in shown], colors=[c for _, _, c in shown],
-                     autopct="%1.0f%%", startangle=90, counterclock=False)
-        axes.set_title(name)
+            continue
+        axes.pie([n for _, n in shown], labels=[f"{s.label} ({n})" for s, n in shown], colors=[s.colour for s, _ in shown],
+                 autopct="%1.0f%%", startangle=90, counterclock=False)
     figure.savefig(path)
-    return path
+    return path, empty
 
 
-def _bars(path: Path, title: str, table: dict) -> Path:
-    """Success, pick-up and delivery per object or receiver, as grouped bars."""
+def _bars(path: Path, title: str, table: dict) -> tuple[Path, list[str]]:
+    """Success, pick-up and delivery per object or receiver, as grouped bars; every key of the
+    table appears, one with no attempt marked "no feasible scene drawn". The path, and those keys."""
     figure = _figure(8, 4)
     axes = figure.add_subplot(1, 1, 1)
     keys = list(table)
-    for offset, (name, field, colour) in enumerate((("success", "overall_success", "#2e8b57"),
-                                                    ("pick-up", "pick_up_success", "#3c78d8"),
-                                                    ("delivery", "delivery_success", "#e8a33d"))):
-        values = [100 * (table[k][field] or 0) for k in keys]
-        axes.bar([i + (offset - 1) * 0.27 for i in range(len(keys))], values, width=0.27, label=name, color=colour)
-    axes.set_xticks(range(len(keys)), [f"{k.replace('_', ' ')} ({table[k]['attempts']})" for k in keys])
+    missing = [k for k in keys if not table[k]["attempts"]]
+    for offset, (name, key, colour) in enumerate((("success", "overall_success", "#2e8b57"),
+                                                  ("pick-up", "pick_up_success", "#3c78d8"),
+                                                  ("delivery", "delivery_success", "#e8a33d"))):
+        shown = [i for i, k in enumerate(keys) if table[k][key] is not None]
+        axes.bar([i + (offset - 1) * 0.27 for i in shown], [100 * table[keys[i]][key] for i in shown], width=0.27,
+                 label=name, color=colour)
+    for i, k in enumerate(keys):
+        if k in missing:
+            axes.text(i, 4, "no feasible\nscene drawn", ha="center", va="bottom", fontsize=7, color="#666666")
+    axes.set_xticks(range(len(keys)), [f"{k.replace('_', ' ')} ({table[k]['attempts']})" for k in keys], fontsize=8)
     axes.set_ylim(0, 125)
     axes.set_yticks(range(0, 101, 20))
     axes.set_ylabel("% of attempts (delivery: of those picked up)")
@@ -361,23 +605,39 @@ def _bars(path: Path, title: str, table: dict) -> Path:
     axes.legend(loc="upper center", ncols=3, frameon=False)
     figure.tight_layout()
     figure.savefig(path)
-    return path
+    return path, missing
+
+
+def run_groups(runs: list[dict]) -> dict[tuple, list[int]]:
+    """The runs (each with its ``settings``) grouped by :func:`settings_key`: the indices of each
+    group's runs, oldest first, groups in the order their first run came."""
+    groups: dict[tuple, list[int]] = {}
+    for index, run in enumerate(runs):
+        groups.setdefault(settings_key(run["settings"]), []).append(index)
+    return groups
 
 
 def _runs(path: Path, runs: list[dict]) -> Path:
-    """The four figures run after run in one catalogue: what the recorded attempts taught."""
-    figure = _figure(8, 4)
+    """The figures run after run in one catalogue, one line per setting: runs of different
+    settings are never joined into one trend."""
+    figure = _figure(9, 4.5)
     axes = figure.add_subplot(1, 1, 1)
-    numbers = list(range(1, len(runs) + 1))
-    for name, field, colour in (("success", "overall_success", "#2e8b57"), ("pick-up", "pick_up_success", "#3c78d8"),
-                                ("delivery", "delivery_success", "#e8a33d")):
-        axes.plot(numbers, [100 * (r["figures"][field] or 0) for r in runs], marker="o", label=name, color=colour)
-    axes.set_xticks(numbers, [f"{n}\n{r['run'][:6]}" for n, r in zip(numbers, runs)])
+    groups = run_groups(runs)
+    styles = ("-", "--", ":", "-.")
+    markers = ("o", "s", "^", "D", "v")
+    for number, (key, members) in enumerate(groups.items()):
+        words = settings_words(runs[members[0]]["settings"])
+        for name, field_name, colour in (("success", "overall_success", "#2e8b57"), ("pick-up", "pick_up_success", "#3c78d8"),
+                                         ("delivery", "delivery_success", "#e8a33d")):
+            points = [(i + 1, runs[i]["figures"][field_name]) for i in members if runs[i]["figures"][field_name] is not None]
+            axes.plot([x for x, _ in points], [100 * y for _, y in points], linestyle=styles[number % len(styles)],
+                      marker=markers[number % len(markers)], color=colour, label=f"{name}: {words}")
+    axes.set_xticks(range(1, len(runs) + 1), [f"{n}\n{r['run'][:6]}" for n, r in enumerate(runs, start=1)], fontsize=7)
     axes.set_ylim(0, 105)
-    axes.set_xlabel("run in this catalogue (this one last)")
+    axes.set_xlabel("run in this catalogue, oldest first")
     axes.set_ylabel("%")
-    axes.set_title("Runs in this catalogue")
-    axes.legend(loc="best")
+    axes.set_title("Runs in this catalogue, one line per setting")
+    axes.legend(loc="best", fontsize=6)
     figure.tight_layout()
     figure.savefig(path)
     return path

@@ -435,11 +435,12 @@ class Interrupted(KBError):
 
 
 def cmd_evaluate(reasoner: Reasoner, args) -> dict:
-    """Run (or resume) the experiment in simulation and write the report."""
+    """Run (or resume) the experiment in simulation, one run or ``--repeats K``, and write the report."""
     from engine.progress import ProgressBar
-    from sim_check.evaluation import RunFolder, load_run, run_scenes, stored_scenes
+    from sim_check.evaluation import Batch, RunFolder, load_run, run_batches, stored_scenes
     from sim_check.params import load_evaluation
-    from sim_check.report import build_report, write_report
+    from sim_check.report import FIGURES, build_report, write_report
+    from sim_check.intervals import Proportion, percent_interval
 
     from sim_check.workers import WorkerLost
 
@@ -447,42 +448,54 @@ def cmd_evaluate(reasoner: Reasoner, args) -> dict:
     folder = RunFolder(args.out)
     store = open_store(args, reasoner)
     try:
-        run_id = folder.resumable(store) if args.resume else _start_run(reasoner, store, args, folder)
-        settings, tables, histories = load_run(store, run_id)
-        entries = {e.id: e.scene for e in derive_catalogue(reasoner, settings.set).scenes}
-        done = stored_scenes(store, run_id)
-        remaining = [(i, entries[i]) for i in settings.scenes if i not in done]
+        run_ids = folder.resumable(store) if args.resume else _start_runs(reasoner, store, args, folder)
+        batches, stored = [], 0
+        for run_id in run_ids:
+            settings, tables, histories = load_run(store, run_id)
+            entries = {e.id: e.scene for e in derive_catalogue(reasoner, settings.set).scenes}
+            done = stored_scenes(store, run_id)
+            stored += len(done)
+            batches.append(Batch(settings, tables, histories, [(i, entries[i]) for i in settings.scenes if i not in done]))
         started = time.perf_counter()
+        what = f"run {run_ids[0]}" if len(run_ids) == 1 else f"{len(run_ids)} repeats"
         try:
-            run_scenes(reasoner.kb, reasoner, store, settings, tables, histories, remaining, workers,
-                       progress=ProgressBar(f"run {run_id}" + (f" (resumed, {len(done)} scenes stored)" if done else "")))
+            run_batches(reasoner.kb, reasoner, store, batches, workers,
+                        progress=ProgressBar(what + (f" (resumed, {stored} scenes stored)" if stored else "")))
         except (KeyboardInterrupt, WorkerLost) as error:  # Ctrl-C, or a worker process killed
-            stored = len(stored_scenes(store, run_id))
+            kept = sum(len(stored_scenes(store, run_id)) for run_id in run_ids)
             why = "interrupted" if isinstance(error, KeyboardInterrupt) else "a worker process died"
-            raise Interrupted(f"{why}: run {run_id} has the attempts of {stored} scenes stored in {store.path}; "
+            raise Interrupted(f"{why}: {what} has the attempts of {kept} scenes stored in {store.path}; "
                               f"`manip evaluate --resume --out {args.out}` continues it") from None
         scenes_seconds = time.perf_counter() - started
-        folder.record(run_id, store, complete=True)
-        report = build_report(reasoner, store, run_id, load_evaluation(reasoner.kb.root)["thesis"])
+        folder.record(run_ids, store, complete=True)
+        report = build_report(reasoner, store, run_ids, load_evaluation(reasoner.kb.root)["thesis"])
         paths = write_report(report, args.out)
     finally:
         store.close()
     record = report.record()
     overall = record["figures"]["overall"]
     thesis = report.thesis
-    percent = lambda v: "-" if v is None else f"{100 * v:.0f} %"
-    noise = "off" if not settings.noise else "on" + (f" (x{settings.noise:g})" if settings.noise != 1 else "")
-    lines = [f"run {run_id}: {len(settings.scenes)} scenes of the {settings.set} set, seed {settings.seed}, perception noise "
-             f"{noise}; {overall['attempts']} attempts (the thesis: {thesis['trials']} trials)",
-             f"  overall success   {percent(overall['overall_success']):>5}   (thesis {percent(thesis['overall_success'])})",
-             f"  pick-up success   {percent(overall['pick_up_success']):>5}   (thesis {percent(thesis['pick_up_success'])})",
-             f"  delivery success  {percent(overall['delivery_success']):>5}   (thesis {percent(thesis['delivery_success'])}, of those picked up)",
-             f"  failures: perception {percent(overall['sensor_failures'])}, poor strategy {percent(overall['strategy_failures'])}"
-             f"   (thesis {percent(thesis['sensor_failures'])} / {percent(thesis['strategy_failures'])})"]
-    rows = [{"id": r["id"], "object": r["object"], "orientation": r["orientation"], "support": r["support"],
-             "receiver": r["receiver"], "attempts": ", ".join(r["outcomes"]) or "-", "result": r["result"]}
-            for r in record["scenes"]]
-    lines.append(table(rows, ["id", "object", "orientation", "support", "receiver", "attempts", "result"]))
+    first = report.settings[0]
+    noise = "off" if not first["noise"] else "on" + (f" (x{first['noise']:g})" if first["noise"] != 1 else "")
+    runs = (f"run {first['run']}: {len(first['scenes'])} scenes" if len(run_ids) == 1 else
+            f"{len(run_ids)} repeats (seeds {', '.join(str(s['seed']) for s in report.settings)}) of "
+            f"{'/'.join(sorted({str(len(s['scenes'])) for s in report.settings}))} scenes")
+    lines = [f"{runs} of the {first['set']} set, perception noise {noise}; {overall['attempts']} attempts "
+             f"(the thesis: {thesis['trials']} trials)",
+             f"  {'':32} {'simulation (95 % interval)':>28}   {'thesis (95 % interval)':>22}   overlap  Fisher p"]
+    for figure in FIGURES:
+        compared = record["comparison"][figure.key]
+        ours = Proportion(compared["simulation"]["count"], compared["simulation"]["total"])
+        theirs = Proportion(*thesis["counts"][figure.thesis])
+        overlap = "-" if compared["overlap"] is None else "yes" if compared["overlap"] else "no"
+        p = "-" if compared["fisher_p"] is None else f"{compared['fisher_p']:.3f}"
+        lines.append(f"  {figure.title + ' (' + figure.name + ')':32} {percent_interval(ours):>28}   "
+                     f"{percent_interval(theirs):>22}   {overlap:>7}  {p:>8}")
+    rows = [{"repeat": r["repeat"], "id": r["id"], "object": r["object"], "orientation": r["orientation"],
+             "support": r["support"], "receiver": r["receiver"], "attempts": ", ".join(r["outcomes"]) or "-",
+             "result": r["result"]} for r in record["scenes"]]
+    columns = ["id", "object", "orientation", "support", "receiver", "attempts", "result"]
+    lines.append(table(rows, (["repeat"] if len(run_ids) > 1 else []) + columns))
     if report.moved:
         lines.append(f"{len(report.moved)} strategies changed rank with the attempts recorded (the report lists them)")
     lines.append(f"report: {', '.join(str(p) for p in paths[:3])} and {len(paths) - 3} PNG plots")
@@ -490,20 +503,32 @@ def cmd_evaluate(reasoner: Reasoner, args) -> dict:
                  f"(`manip trials reset --db {store.path}` restores the shipped training data)")
     record["files"] = [str(p) for p in paths]
     record["db"] = str(store.path)
-    record["timing"] = {"scenes_run": len(remaining), "workers": workers.processes, "cluster": args.cluster, "scenes_wall_seconds": round(scenes_seconds, 2)}
+    record["timing"] = {"scenes_run": sum(len(b.scenes) for b in batches), "workers": workers.processes,
+                        "cluster": args.cluster, "scenes_wall_seconds": round(scenes_seconds, 2)}
     return {"text": "\n".join(lines), "json": record}
 
 
-def _start_run(reasoner: Reasoner, store: TrialStore, args, folder) -> str:
-    """A new run of the chosen scenes; refused over an unfinished run in the same --out."""
+def _start_runs(reasoner: Reasoner, store: TrialStore, args, folder) -> list[str]:
+    """New runs of the chosen scenes — one, or ``--repeats K`` seeded repeats each drawing its own
+    scenes — all started (networks and histories kept) before any executes, so that each ranks
+    by the catalogue as it was at the start; refused over an unfinished run in the same --out."""
     from sim_check.evaluation import new_run
+    from sim_check.params import load_evaluation
 
     folder.check_free()
     if args.noise_scale < 0:
         raise KBError(f"--noise-scale must be 0 or more, got {args.noise_scale:g}")
-    entries = chosen_scenes(reasoner, args.set, args.random, args.seed, args.scenes)
+    if args.repeats < 1:
+        raise KBError(f"--repeats must be 1 or more, got {args.repeats}")
+    if args.repeats > 1 and args.scenes:
+        raise KBError("--repeats draws each repeat's scenes at random (--random N): give no --scenes")
+    per_experiment = load_evaluation(reasoner.kb.root)["protocol"]["scenes_per_experiment"]
     noise = 0.0 if args.no_noise else args.noise_scale
-    settings = new_run(store, reasoner, args.set, [(e.id, e.scene) for e in entries], args.seed, noise,
-                       stderr_progress)
-    folder.record(settings.run_id, store, complete=False)
-    return settings.run_id
+    run_ids = []
+    for seed in range(args.seed, args.seed + args.repeats):
+        entries = chosen_scenes(reasoner, args.set, args.random, seed, args.scenes,
+                                default_random=per_experiment if args.repeats > 1 else None)
+        settings = new_run(store, reasoner, args.set, [(e.id, e.scene) for e in entries], seed, noise, stderr_progress)
+        run_ids.append(settings.run_id)
+    folder.record(run_ids, store, complete=False)
+    return run_ids

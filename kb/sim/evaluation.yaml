@@ -15,3 +15,12 @@ thesis:                        # chapter 6, Figures 6-5 to 6-8 (82 trials over 8
   delivery_success: 0.89       # Figure 6-8: of the objects picked up, those delivered
   sensor_failures: 0.91        # Figure 6-6: of the failures, those from sensor (perception) errors ...
   strategy_failures: 0.09      # ... and those from a poor strategy
+  counts:                      # the figures as counts out of their totals, reconstructed from the
+                               # printed percentages (docs/decisions.md, "The thesis's counts"):
+                               # [count, total]; each count is the one whole number that rounds to
+                               # the printed percent of its total
+    overall_success: [36, 82]      # Figure 6-5: 36/82 = 43.9 %
+    sensor_failures: [42, 46]      # Figure 6-6: of the 82 - 36 = 46 failures, 42 = 91.3 % ...
+    strategy_failures: [4, 46]     # ... and 4 = 8.7 %
+    pick_up_success: [44, 82]      # Figure 6-7: 44/82 = 53.7 %
+    delivery_success: [39, 44]     # Figure 6-8: of the 44 picked up, 39 = 88.6 % (not 36: see docs/decisions.md)
