@@ -27,7 +27,7 @@ demo: $(STAMP)
 	    --format dot --png report/scenario_d_step_7.png >/dev/null && echo "drew report/scenario_d_step_7.png"; \
 	else echo "Graphviz is not installed (apt-get install graphviz): no explanation picture drawn"; fi
 	$(BIN)/manip simcheck --object box_with_handles --orientation flat --support table --receiver human
-	$(BIN)/manip evaluate --random 12 --seed 3 --noise-scale 6 --workers 2 --out report --db report/trials.sqlite3
+	$(BIN)/manip evaluate --repeats 3 --seed 3 --noise-scale 6 --workers 2 --out report --db report/trials.sqlite3
 
 # the tests run on every core (pytest-xdist); -rs lists what was skipped and why
 test: $(STAMP)

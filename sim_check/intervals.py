@@ -105,5 +105,10 @@ def percent_interval(proportion: Proportion) -> str:
     return f"{100 * proportion.share:.0f} % ({100 * low:.0f}-{100 * high:.0f} %)"
 
 
+def p_words(p: float | None) -> str:
+    """A p-value in words: ``0.062``, ``< 0.001``, or ``-`` when there is none."""
+    return "-" if p is None else "< 0.001" if p < 0.001 else f"{p:.3f}"
+
+
 def _round(value: float | None) -> float | None:
     return None if value is None or (isinstance(value, float) and math.isnan(value)) else round(value, 4)

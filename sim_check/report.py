@@ -30,7 +30,7 @@ from engine.training import physics_digest
 from engine.trials import Attempt
 
 from .evaluation import SceneRun, load_run
-from .intervals import Comparison, Proportion, percent_interval, spread
+from .intervals import Comparison, Proportion, p_words, percent_interval, spread
 
 
 @dataclass(frozen=True)
@@ -405,14 +405,16 @@ def _spread_words(spread_record: dict) -> str:
             f"{_percent(spread_record['min'])}-{_percent(spread_record['max'])} over {spread_record['runs']} runs")
 
 
-def _comparison_rows(report: Report) -> list[tuple[str, ...]]:
+def comparison_rows(report: Report) -> list[tuple[str, ...]]:
+    """The comparison table's rows (:data:`COMPARISON_HEAD`): per figure, the pooled share with
+    its interval and counts, the spread over the runs, the thesis's, the overlap, Fisher's p."""
     comparisons = report.comparisons()
     rows = []
     for figure in FIGURES:
         c = comparisons[figure.key]
         ours, theirs = Proportion(c["simulation"]["count"], c["simulation"]["total"]), Proportion(*report.thesis["counts"][figure.thesis])
         overlap = "-" if c["overlap"] is None else "yes" if c["overlap"] else "no"
-        p = "-" if c["fisher_p"] is None else f"{c['fisher_p']:.3f}"
+        p = p_words(c["fisher_p"])
         rows.append((f"{figure.title} ({figure.name})", f"{percent_interval(ours)}, {_count(c['simulation'])} {figure.counted}",
                      _spread_words(c["spread"]), f"{percent_interval(theirs)}, {_count(c['thesis'])}", overlap, p))
     return rows
@@ -469,7 +471,7 @@ def document(report: Report, figures: dict, pies: dict, bars: dict, runs_png: Pa
     """The report's sections, rendered alike as Markdown and as HTML."""
     thesis = report.thesis
     top = [Block("text", text=_intro(report)),
-           Block("table", head=COMPARISON_HEAD, rows=_comparison_rows(report)),
+           Block("table", head=COMPARISON_HEAD, rows=comparison_rows(report)),
            Block("text", text="Each figure is a count out of its total: Figures 6-5 and 6-7 count attempts, Figure 6-6 the "
                               "failures, Figure 6-8 the attempts that picked the object up. The pooled share's interval is "
                               "Wilson's (95 %); the spread is over the runs that had a total; Fisher's exact test compares the "

@@ -439,8 +439,7 @@ def cmd_evaluate(reasoner: Reasoner, args) -> dict:
     from engine.progress import ProgressBar
     from sim_check.evaluation import Batch, RunFolder, load_run, run_batches, stored_scenes
     from sim_check.params import load_evaluation
-    from sim_check.report import FIGURES, build_report, write_report
-    from sim_check.intervals import Proportion, percent_interval
+    from sim_check.report import COMPARISON_HEAD, build_report, comparison_rows, write_report
 
     from sim_check.workers import WorkerLost
 
@@ -482,15 +481,8 @@ def cmd_evaluate(reasoner: Reasoner, args) -> dict:
             f"{'/'.join(sorted({str(len(s['scenes'])) for s in report.settings}))} scenes")
     lines = [f"{runs} of the {first['set']} set, perception noise {noise}; {overall['attempts']} attempts "
              f"(the thesis: {thesis['trials']} trials)",
-             f"  {'':32} {'simulation (95 % interval)':>28}   {'thesis (95 % interval)':>22}   overlap  Fisher p"]
-    for figure in FIGURES:
-        compared = record["comparison"][figure.key]
-        ours = Proportion(compared["simulation"]["count"], compared["simulation"]["total"])
-        theirs = Proportion(*thesis["counts"][figure.thesis])
-        overlap = "-" if compared["overlap"] is None else "yes" if compared["overlap"] else "no"
-        p = "-" if compared["fisher_p"] is None else f"{compared['fisher_p']:.3f}"
-        lines.append(f"  {figure.title + ' (' + figure.name + ')':32} {percent_interval(ours):>28}   "
-                     f"{percent_interval(theirs):>22}   {overlap:>7}  {p:>8}")
+             table([dict(zip(COMPARISON_HEAD, row)) for row in comparison_rows(report)],
+                   [c for c in COMPARISON_HEAD if len(run_ids) > 1 or c != "spread over the runs"])]
     rows = [{"repeat": r["repeat"], "id": r["id"], "object": r["object"], "orientation": r["orientation"],
              "support": r["support"], "receiver": r["receiver"], "attempts": ", ".join(r["outcomes"]) or "-",
              "result": r["result"]} for r in record["scenes"]]
