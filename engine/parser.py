@@ -104,6 +104,7 @@ EXAMPLES = {
     "intake": "manip intake mug.obj --units m --material foam --out kb/descriptors/objects/mug.yaml",
     "generalise": "manip generalise --limit 20 --seed 7 --workers 2",
     "query": "manip query 'affords(O,roll_when_tapped)'",
+    "serve": "manip serve --port 8765 --workers 2",
 }
 
 
@@ -296,6 +297,17 @@ def get_parser() -> argparse.ArgumentParser:
     bn.add_argument("step", type=int, choices=range(1, 9), metavar="STEP", help="the strategy step (1-8)")
     _db(bn)
     bn.add_argument("--format", choices=("text", "json", "dot"), default="text", help="output format (default: text)")
+
+    serve = commands.add_parser("serve", help="the reasoner as an HTTP JSON service on 127.0.0.1 (docs/service.md): "
+                                              "what manip plan, explain, scenes ... --json print, under /v1/")
+    serve.add_argument("--host", default="127.0.0.1", help="address to listen on (default: 127.0.0.1, this machine only)")
+    serve.add_argument("--port", type=int, default=8765, help="port (default: 8765)")
+    serve.add_argument("--workers", type=int, default=1, metavar="N",
+                       help="N processes, each with the knowledge base loaded once (default: 1)")
+    serve.add_argument("--kb", type=Path, metavar="DIR", help="knowledge-base folder (default: the shipped kb/)")
+    serve.add_argument("--cache-dir", type=Path, metavar="DIR", help="geometry cache (default: ~/.cache/manip)")
+    serve.add_argument("--json", action="store_true", help="say where it serves as JSON, on standard output")
+    _db(serve)
 
     intake = commands.add_parser("intake", help="an object descriptor derived from a mesh (.obj, .stl, .ply, .glb, or a .urdf)")
     _common(intake)

@@ -48,6 +48,10 @@ def _run(args) -> int:
             return _print(cmd_intake(args), args)
         if args.command == "generalise":  # generates its objects, then loads the knowledge base with them
             return _print(cmd_generalise(args), args)
+        if args.command == "serve":  # each of its processes loads the knowledge base itself
+            from .serve import cmd_serve
+
+            return cmd_serve(args)
         rules = list(args.rules) + [pack_file(args.kb, name) for name in args.pack]
         kb = load_kb(args.kb, args.descriptors, rules, cache_dir=args.cache_dir, progress=stderr_progress)
         kb.blocks = list(getattr(args, "obstacle", []))

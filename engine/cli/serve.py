@@ -1,0 +1,35 @@
+"""``manip serve``: the HTTP JSON service (engine/service.py) on uvicorn, in the foreground until
+Ctrl-C."""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+
+from ..errors import KBError
+
+
+def cmd_serve(args) -> int:
+    """Serve until stopped; says where on standard error (``--json``: on standard output)."""
+    import uvicorn
+
+    from ..service import API_VERSION, Settings
+
+    if not 0 < args.port < 65536:
+        raise KBError(f"--port must be between 1 and 65535, got {args.port}")
+    if args.workers < 1:
+        raise KBError(f"--workers must be at least 1, got {args.workers}")
+    settings = Settings(args.kb.resolve() if args.kb else None, args.db.resolve() if args.db else None,
+                        args.cache_dir.resolve() if args.cache_dir else None)
+    os.environ.update(settings.environment())   # the worker processes read their settings from it
+    url = f"http://{args.host}:{args.port}"
+    where = {"url": f"{url}/{API_VERSION}/", "openapi": f"{url}/{API_VERSION}/openapi.json", "workers": args.workers}
+    if args.json:
+        print(json.dumps(where), flush=True)
+    else:
+        print(f"manip serve: {where['url']} ({args.workers} worker{'s' if args.workers > 1 else ''}; "
+              f"OpenAPI schema at {where['openapi']}; Ctrl-C stops)", file=sys.stderr, flush=True)
+    uvicorn.run("engine.service:app_from_environment", factory=True, host=args.host, port=args.port,
+                workers=args.workers, log_level="warning")
+    return 0

@@ -1,0 +1,92 @@
+"""A typed Python client of ``manip serve`` (engine/service.py): the same questions as the
+CLI's commands, over HTTP, with the standard library alone.
+
+    from engine.client import Client
+    manip = Client("http://127.0.0.1:8765")
+    strategies = manip.plan("box_with_handles", "flat", "table", "human", top=1)
+    print(strategies[0]["steps"][2]["value"])        # Bimanual Smash
+"""
+
+from __future__ import annotations
+
+import json
+import urllib.error
+import urllib.parse
+import urllib.request
+from typing import Any
+
+
+class ServiceError(Exception):
+    """The service refused a request: its HTTP status and the CLI's message."""
+
+    def __init__(self, status: int, message: str):
+        super().__init__(f"{status}: {message}")
+        self.status = status
+        self.message = message
+
+
+class Client:
+    """``manip serve`` at ``url`` (its root, e.g. ``http://127.0.0.1:8765``)."""
+
+    def __init__(self, url: str, timeout: float = 60.0):
+        self.base = url.rstrip("/") + "/v1"
+        self.timeout = timeout
+
+    # -- the routes ---------------------------------------------------------------------------
+    def scenes(self, set: str = "experiment") -> list[dict]:
+        """The scene catalogue (``manip scenes --json``)."""
+        return self._get("/scenes", {"set": set})
+
+    def repertoire(self, agent: str = "nexi", explain: bool = False) -> dict | list:
+        """A manipulator's repertoire (``manip repertoire --json``)."""
+        return self._get("/repertoire", {"agent": agent, "explain": explain})
+
+    def affordances(self, obj: str, orientation: str | None = None, support: str | None = None) -> list[dict]:
+        """An object's affordances (``manip affordances OBJECT --json``)."""
+        return self._get(f"/affordances/{urllib.parse.quote(obj)}", {"orientation": orientation, "support": support})
+
+    def objects(self) -> list[dict]:
+        return self._get("/objects")
+
+    def agents(self) -> list[dict]:
+        return self._get("/agents")
+
+    def plan(self, obj: str, orientation: str, support: str, receiver: str, **options: Any) -> list[dict]:
+        """Every feasible strategy of the scene, ranked (``manip plan --json``); options:
+        ``manipulator``, ``human_attentive``, ``obstacle`` (a list), ``top``, ``detail``, ``no_rank``."""
+        return self._post("/plan", _scene(obj, orientation, support, receiver, options))
+
+    def explain(self, obj: str, orientation: str, support: str, receiver: str, **options: Any) -> dict:
+        """Why values are rejected and the scene is (im)possible (``manip explain --json``);
+        options as :meth:`plan`'s scene ones, and ``step``, ``value``, ``strategy``, ``full``."""
+        return self._post("/explain", _scene(obj, orientation, support, receiver, options))
+
+    def openapi(self) -> dict:
+        return self._get("/openapi.json")
+
+    # -- HTTP ---------------------------------------------------------------------------------
+    def _get(self, path: str, query: dict | None = None) -> Any:
+        pairs = {k: (str(v).lower() if isinstance(v, bool) else v) for k, v in (query or {}).items() if v is not None}
+        url = self.base + path + (f"?{urllib.parse.urlencode(pairs)}" if pairs else "")
+        return self._send(urllib.request.Request(url))
+
+    def _post(self, path: str, body: dict) -> Any:
+        data = json.dumps(body).encode("utf-8")
+        return self._send(urllib.request.Request(self.base + path, data=data, method="POST",
+                                                 headers={"Content-Type": "application/json"}))
+
+    def _send(self, request: urllib.request.Request) -> Any:
+        try:
+            with urllib.request.urlopen(request, timeout=self.timeout) as response:
+                return json.loads(response.read())
+        except urllib.error.HTTPError as error:
+            try:
+                message = json.loads(error.read()).get("error", error.reason)
+            except ValueError:
+                message = error.reason
+            raise ServiceError(error.code, message) from None
+
+
+def _scene(obj: str, orientation: str, support: str, receiver: str, options: dict) -> dict:
+    return {"object": obj, "orientation": orientation, "support": support, "receiver": receiver,
+            **{k: v for k, v in options.items() if v is not None}}

@@ -1,0 +1,236 @@
+"""``manip serve``: the reasoner as an HTTP JSON service for robot runtimes (issue 18), on
+FastAPI (an ASGI application) served by uvicorn.
+
+Every route answers what the matching ``manip`` command prints with ``--json``, and by the same
+code: a request becomes that command's arguments (each field as ``--flag=value``, so a value can
+never pass for another option; the service's own ``--kb`` and ``--db`` added), parsed by the
+CLI's own parser (its defaults, its checks), and answered by the CLI's own command function
+with the knowledge base this process loaded and grounded once. Bad input gets the CLI's
+message as JSON: 422 for a request the parser refuses, 404 for an unknown name, 400 for the rest.
+
+Concurrency: a clingo control is never used by two threads at once — the endpoints are plain
+functions FastAPI runs on a thread pool, and every answer is computed under one lock per
+process; ``--workers N`` runs N processes (uvicorn), each with its own knowledge base.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import os
+import threading
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from .errors import KBError
+
+API_VERSION = "v1"
+#: Request bodies larger than this are refused (413): a scene query is a few hundred bytes.
+MAX_BODY_BYTES = 64 * 1024
+
+
+class ServiceError(Exception):
+    """A request the service answers with an error: its HTTP status and the CLI's message."""
+
+    def __init__(self, status: int, message: str):
+        super().__init__(message)
+        self.status = status
+        self.message = message
+
+
+@dataclass(frozen=True)
+class Settings:
+    """What the service serves: the knowledge base folder (None: the shipped one), the trial
+    catalogue (None: the CLI's default) and the geometry cache."""
+
+    kb: Path | None = None
+    db: Path | None = None
+    cache_dir: Path | None = None
+
+    @classmethod
+    def from_environment(cls) -> "Settings":
+        """The settings ``manip serve`` hands its worker processes (``MANIP_SERVE_*``)."""
+        value = lambda name: Path(os.environ[name]) if os.environ.get(name) else None
+        return cls(value("MANIP_SERVE_KB"), value("MANIP_SERVE_DB"), value("MANIP_SERVE_CACHE_DIR"))
+
+    def environment(self) -> dict[str, str]:
+        return {name: str(path) for name, path in (("MANIP_SERVE_KB", self.kb), ("MANIP_SERVE_DB", self.db),
+                                                   ("MANIP_SERVE_CACHE_DIR", self.cache_dir)) if path is not None}
+
+
+class Answers:
+    """The knowledge base and reasoner of one process, and the CLI's commands run on them."""
+
+    def __init__(self, settings: Settings):
+        from .kb import load_kb
+        from .limits import ground_within_limits
+        from .reasoner import Reasoner
+
+        self.settings = settings
+        self.kb = load_kb(settings.kb, cache_dir=settings.cache_dir)
+        ground_within_limits(self.kb, False)
+        self.reasoner = Reasoner(self.kb)
+        self.lock = threading.Lock()
+
+    def command(self, name: str, options: dict[str, Any], positional: list[str] = ()) -> Any:
+        """What ``manip NAME [positional] --option=value ... --json`` prints, as JSON data."""
+        from .cli import COMMANDS
+        from .kb import absolute_paths
+        from .parser import get_parser
+
+        argv = [name, *positional, "--json"] + self._own()
+        for option, value in options.items():
+            flag = "--" + option.replace("_", "-")
+            for one in value if isinstance(value, list) else [value]:   # a list: the option repeated
+                if one is True:
+                    argv.append(flag)
+                elif one not in (None, False):
+                    argv.append(f"{flag}={one}")
+        refused = io.StringIO()
+        try:
+            with contextlib.redirect_stderr(refused):
+                args = get_parser().parse_args(argv)
+        except SystemExit:
+            lines = [line for line in refused.getvalue().splitlines() if line.strip()]
+            message = lines[-1].split("error: ", 1)[-1] if lines else "the request's options were refused"
+            raise ServiceError(422, message) from None
+        with self.lock:
+            absolute_paths(True)
+            try:
+                return COMMANDS[name](self.reasoner, args)["json"]
+            except KBError as error:
+                raise ServiceError(404 if str(error).startswith("unknown") else 400, str(error)) from None
+            finally:
+                absolute_paths(False)
+
+    def _own(self) -> list[str]:
+        """The service's own options, which no request can set."""
+        own = []
+        if self.settings.kb is not None:
+            own.append(f"--kb={self.settings.kb}")
+        if self.settings.cache_dir is not None:
+            own.append(f"--cache-dir={self.settings.cache_dir}")
+        return own
+
+    def catalogue_options(self) -> dict[str, Any]:
+        return {"db": self.settings.db} if self.settings.db is not None else {}
+
+    def descriptors(self, kind: str) -> list[dict]:
+        """The knowledge base's objects or agents: name, label and what the descriptor says of it."""
+        entries = self.kb.descriptors.objects if kind == "objects" else self.kb.descriptors.agents
+        return [{"name": e.name, "label": e.get("label", e.name), "file": str(e.path),
+                 **({"roles": list(e.get("roles", []))} if kind == "agents" else {"set": e.get("set")})} for e in entries]
+
+
+def create_app(settings: Settings | None = None):
+    """The service's ASGI application, its knowledge base loaded once."""
+    from fastapi import Body, FastAPI, Request
+    from fastapi.exceptions import RequestValidationError
+    from fastapi.responses import JSONResponse
+
+    from .parser import version
+
+    answers = Answers(settings or Settings())
+    app = FastAPI(title="manip", version=version(), docs_url=None, redoc_url=None,
+                  openapi_url=f"/{API_VERSION}/openapi.json",
+                  description="Physics-, social- and capability-based reasoning for robotic manipulation: "
+                              "the answers of `manip ... --json` over HTTP (docs/service.md).")
+
+    @app.middleware("http")
+    async def body_limit(request: Request, call_next):
+        length = request.headers.get("content-length")
+        if length is not None and length.isdigit() and int(length) > MAX_BODY_BYTES:
+            return JSONResponse({"error": f"the request body is {length} bytes: at most {MAX_BODY_BYTES}"}, status_code=413)
+        return await call_next(request)
+
+    @app.exception_handler(ServiceError)
+    async def service_error(_request, error: ServiceError):
+        return JSONResponse({"error": error.message}, status_code=error.status)
+
+    @app.exception_handler(RequestValidationError)
+    async def invalid(_request, error: RequestValidationError):
+        problems = "; ".join(f"{'.'.join(str(p) for p in e['loc'][1:]) or 'body'}: {e['msg']}" for e in error.errors())
+        return JSONResponse({"error": f"invalid request: {problems}"}, status_code=422)
+
+    @app.exception_handler(Exception)
+    async def unexpected(_request, error: Exception):   # a bug: said plainly, never a traceback
+        return JSONResponse({"error": f"internal error: {type(error).__name__}: {error}"}, status_code=500)
+
+    v = f"/{API_VERSION}"
+
+    @app.get(f"{v}/scenes", summary="a scene catalogue (Appendices A and E): manip scenes --json")
+    def scenes(set: str = "experiment"):
+        return answers.command("scenes", {"set": set})
+
+    @app.get(f"{v}/repertoire", summary="a manipulator's repertoire (Figure 4-5): manip repertoire --explain --json")
+    def repertoire(agent: str = "nexi", explain: bool = False):
+        return answers.command("repertoire", {"agent": agent, "explain": explain})
+
+    @app.get(v + "/affordances/{object}", summary="an object's affordances: manip affordances OBJECT --json")
+    def affordances(object: str, orientation: str | None = None, support: str | None = None):
+        return answers.command("affordances", {"orientation": orientation, "support": support}, [object])
+
+    @app.get(f"{v}/objects", summary="the knowledge base's objects")
+    def objects():
+        return answers.descriptors("objects")
+
+    @app.get(f"{v}/agents", summary="the knowledge base's agents (manipulators and receivers)")
+    def agents():
+        return answers.descriptors("agents")
+
+    @app.post(f"{v}/plan", summary="every feasible strategy of a scene, ranked: manip plan --json")
+    def plan(query: PlanQuery = Body(...)):
+        return answers.command("plan", {**query.options(), **answers.catalogue_options()})
+
+    @app.post(f"{v}/explain", summary="why step values are rejected and scenes impossible: manip explain --json")
+    def explain(query: ExplainQuery = Body(...)):
+        return answers.command("explain", {**query.options(), **answers.catalogue_options()})
+
+    return app
+
+
+def app_from_environment():
+    """The application of a ``manip serve`` worker process (uvicorn's factory)."""
+    return create_app(Settings.from_environment())
+
+
+# --- the request bodies --------------------------------------------------------------------------
+
+def _models():
+    from pydantic import BaseModel, ConfigDict, Field
+
+    class SceneQuery(BaseModel):
+        """A scene, as the CLI's scene options give it."""
+
+        model_config = ConfigDict(extra="forbid")
+        object: str = Field(description="object, e.g. box_with_handles")
+        orientation: str = Field(description="flat, upright or upside_down")
+        support: str = Field(description="floor, table, post or hang")
+        receiver: str = Field(description="xylo, human, bin, or a robot that takes it with its own grasp")
+        manipulator: str = "nexi"
+        human_attentive: str = Field("yes", pattern="^(yes|no)$")
+        obstacle: list[str] = Field(default_factory=list, description="boxes in the room's way, as --obstacle takes them")
+
+        def options(self) -> dict[str, Any]:
+            return self.model_dump()
+
+    class PlanQuery(SceneQuery):
+        """``manip plan`` of one scene."""
+
+        top: int | None = Field(None, ge=1)
+        detail: bool = False
+        no_rank: bool = False
+
+    class ExplainQuery(SceneQuery):
+        """``manip explain`` of one scene: every rejection, or one step or value, or one strategy."""
+
+        step: int | None = Field(None, ge=1, le=8)
+        value: str | None = None
+        strategy: str | None = Field(None, description="its 8 step values (wording or term) separated by '|'")
+        full: bool = False
+
+    return PlanQuery, ExplainQuery
+
+
+PlanQuery, ExplainQuery = _models()

@@ -1,0 +1,150 @@
+"""Issue 18, items 1-4 and 7 (first increment): `manip serve`, the reasoner as an HTTP JSON
+service. Every route answers what the matching command prints with --json (the same parser,
+the same command functions, the knowledge base loaded once); bad requests get the CLI's
+message as JSON with 400/404/422, never a traceback; concurrent requests are safe; the typed
+client and the `manip serve` command work over real HTTP."""
+
+from __future__ import annotations
+
+import json
+import os
+import socket
+import subprocess
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor
+
+import pytest
+
+from conftest import ROOT
+
+fastapi = pytest.importorskip("fastapi")
+from fastapi.testclient import TestClient  # noqa: E402
+
+from engine.client import Client, ServiceError  # noqa: E402
+from engine.service import MAX_BODY_BYTES, Settings, create_app  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def service(catalogue_template, cache_dir):
+    """The service on the seeded catalogue, in process."""
+    return TestClient(create_app(Settings(db=catalogue_template, cache_dir=cache_dir)))
+
+
+def _scenes(run):
+    code, out, err = run("scenes", "--set", "experiment", "--json")
+    assert code == 0, err
+    return json.loads(out)
+
+
+def _scene_body(scene: dict) -> dict:
+    return {"object": scene["object"], "orientation": scene["orientation"], "support": scene["support"],
+            "receiver": scene["receiver"]}
+
+
+def _cli(run, command: str, body: dict, catalogue, *extra) -> object:
+    words = [f"--{k}={v}" for k, v in body.items()]
+    code, out, err = run(command, *words, "--db", catalogue, "--json", *extra)
+    assert code == 0, err
+    return json.loads(out)
+
+
+def test_plan_and_explain_answer_as_the_cli_does_for_every_experiment_scene(run, service, catalogue_template):
+    scenes = _scenes(run)
+    assert len(scenes) == 60
+    for scene in scenes:
+        body = _scene_body(scene)
+        planned = service.post("/v1/plan", json=body)
+        assert planned.status_code == 200 and planned.json() == _cli(run, "plan", body, catalogue_template), scene["id"]
+        explained = service.post("/v1/explain", json=body)
+        assert explained.status_code == 200 and explained.json() == _cli(run, "explain", body, catalogue_template), scene["id"]
+
+
+def test_the_catalogue_routes_answer_as_the_cli_does(run, service):
+    assert service.get("/v1/scenes").json() == _scenes(run)
+    code, out, _ = run("repertoire", "--agent", "maddox", "--explain", "--json")
+    assert service.get("/v1/repertoire", params={"agent": "maddox", "explain": "true"}).json() == json.loads(out)
+    code, out, _ = run("affordances", "ring_on_rope", "--orientation", "upright", "--json")
+    assert service.get("/v1/affordances/ring_on_rope", params={"orientation": "upright"}).json() == json.loads(out)
+    objects = {o["name"] for o in service.get("/v1/objects").json()}
+    agents = {a["name"]: a["roles"] for a in service.get("/v1/agents").json()}
+    assert {"box_with_handles", "ring_on_rope", "cylinder"} <= objects and agents["nexi"] == ["manipulator", "receiver"]
+    schema = service.get("/v1/openapi.json").json()
+    assert {"/v1/plan", "/v1/explain", "/v1/scenes", "/v1/repertoire", "/v1/affordances/{object}", "/v1/objects",
+            "/v1/agents"} <= set(schema["paths"])
+
+
+def test_bad_requests_get_the_clis_message_as_json(run, service):
+    scene = {"object": "box", "orientation": "flat", "support": "table", "receiver": "human"}
+    unknown = service.post("/v1/plan", json={**scene, "object": "teapot"})
+    code, _, err = run("plan", "--object", "teapot", "--orientation", "flat", "--support", "table", "--receiver", "human")
+    assert unknown.status_code == 404 and code == 2 and unknown.json()["error"] in err
+    assert service.get("/v1/affordances/teapot").status_code == 404
+    missing = service.post("/v1/plan", json={k: v for k, v in scene.items() if k != "receiver"})
+    assert missing.status_code == 422 and "receiver" in missing.json()["error"]
+    # no request sets the service's own options, and no value passes for an option
+    smuggled = service.post("/v1/plan", json={**scene, "rules": "/etc/passwd.lp"})
+    assert smuggled.status_code == 422 and "rules" in smuggled.json()["error"]
+    flag = service.post("/v1/plan", json={**scene, "object": "--allow-scripts"})
+    assert flag.status_code == 404 and "unknown object '--allow-scripts'" in flag.json()["error"]
+    bad_step = service.post("/v1/explain", json={**scene, "step": 9})
+    assert bad_step.status_code == 422
+    wrong = service.post("/v1/explain", json={**scene, "strategy": "approach(front) | nonsense"})
+    assert wrong.status_code in (400, 422) and wrong.json()["error"]
+    big = service.post("/v1/plan", content=b"{" + b" " * (MAX_BODY_BYTES + 1) + b"}",
+                       headers={"content-type": "application/json"})
+    assert big.status_code == 413 and str(MAX_BODY_BYTES) in big.json()["error"]
+    for response in (unknown, missing, smuggled, flag, bad_step, wrong, big):
+        assert "Traceback" not in response.text
+
+
+def test_concurrent_requests_get_the_same_answers(service):
+    bodies = [{"object": o, "orientation": "flat", "support": "table", "receiver": r}
+              for o in ("box_with_handles", "cylinder", "ring_on_rope") for r in ("human", "bin")]
+    alone = [service.post("/v1/plan", json=body).json() for body in bodies]
+    with ThreadPoolExecutor(max_workers=8) as pool:
+        together = list(pool.map(lambda body: service.post("/v1/plan", json=body), bodies * 3))
+    assert all(r.status_code == 200 for r in together)
+    assert [r.json() for r in together] == alone * 3
+
+
+def _free_port() -> int:
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return probe.getsockname()[1]
+
+
+@pytest.fixture(scope="module")
+def served(catalogue_template, cache_dir):
+    """`manip serve --json` in a process of its own, on a free port of the loopback address."""
+    port = _free_port()
+    process = subprocess.Popen([sys.executable, "-m", "engine", "serve", "--port", str(port), "--db", str(catalogue_template),
+                                "--cache-dir", str(cache_dir), "--json"], cwd=ROOT, stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True, env={**os.environ, "PYTHONPATH": str(ROOT)})
+    where = json.loads(process.stdout.readline())
+    client = Client(where["url"].rsplit("/v1/", 1)[0])
+    deadline = time.monotonic() + 120
+    while True:
+        try:
+            client.objects()
+            break
+        except OSError:
+            if process.poll() is not None or time.monotonic() > deadline:
+                raise AssertionError(f"manip serve did not answer: {process.stderr.read()}")
+            time.sleep(0.2)
+    yield where, client
+    process.terminate()
+    process.wait(timeout=30)
+
+
+def test_manip_serve_listens_on_localhost_and_the_client_asks_it(run, served, catalogue_template):
+    where, client = served
+    assert where["url"].startswith("http://127.0.0.1:") and where["openapi"].endswith("/v1/openapi.json")
+    body = {"object": "box_with_handles", "orientation": "flat", "support": "table", "receiver": "human"}
+    assert client.plan(*body.values(), top=1) == _cli(run, "plan", body, catalogue_template, "--top", "1")
+    scenario_d = client.explain("box_with_handles", "flat", "hang", "xylo")
+    assert scenario_d["summary"]["impossible_steps"] == [7]
+    assert len(client.scenes()) == 60 and "/v1/plan" in client.openapi()["paths"]
+    with pytest.raises(ServiceError) as refused:
+        client.plan("teapot", "flat", "table", "human")
+    assert refused.value.status == 404 and "unknown object 'teapot'" in refused.value.message
