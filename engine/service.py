@@ -116,6 +116,17 @@ class Answers:
     def catalogue_options(self) -> dict[str, Any]:
         return {"db": self.settings.db} if self.settings.db is not None else {}
 
+    def choices(self) -> dict[str, list[str]]:
+        """What a scene can be made of, for the viewer's menus: the objects, the orientations of
+        the parameters, the surface supports and ``hang`` (the hanging support that suits the
+        object, as the CLI's ``--support hang``), the manipulators and the receivers."""
+        agents = self.kb.descriptors.agents
+        return {"objects": [e.name for e in self.kb.descriptors.objects],
+                "orientations": list(self.kb.parameters["geometry"]["default_orientations"]),
+                "supports": [e.name for e in self.kb.descriptors.supports if e.get("type") == "surface"] + ["hang"],
+                "manipulators": [e.name for e in agents if "manipulator" in e.get("roles", [])],
+                "receivers": [e.name for e in agents if "receiver" in e.get("roles", [])]}
+
     def descriptors(self, kind: str) -> list[dict]:
         """The knowledge base's objects or agents: name, label and what the descriptor says of it."""
         entries = self.kb.descriptors.objects if kind == "objects" else self.kb.descriptors.agents
@@ -127,7 +138,8 @@ def create_app(settings: Settings | None = None):
     """The service's ASGI application, its knowledge base loaded once."""
     from fastapi import Body, FastAPI, Request
     from fastapi.exceptions import RequestValidationError
-    from fastapi.responses import JSONResponse
+    from fastapi.responses import FileResponse, JSONResponse
+    from fastapi.staticfiles import StaticFiles
 
     from .parser import version
 
@@ -178,6 +190,18 @@ def create_app(settings: Settings | None = None):
     @app.get(f"{v}/agents", summary="the knowledge base's agents (manipulators and receivers)")
     def agents():
         return answers.descriptors("agents")
+
+    @app.get(f"{v}/choices", summary="what a scene can be made of: objects, orientations, supports, agents")
+    def choices():
+        return answers.choices()
+
+    static = Path(__file__).parent / "static"
+
+    @app.get("/", include_in_schema=False)
+    def viewer():   # the browser viewer: one page and its script and style, all in the repository
+        return FileResponse(static / "index.html")
+
+    app.mount("/static", StaticFiles(directory=static), name="static")
 
     @app.post(f"{v}/plan", summary="every feasible strategy of a scene, ranked: manip plan --json")
     def plan(query: PlanQuery = Body(...)):

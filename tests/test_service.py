@@ -7,21 +7,14 @@ client and the `manip serve` command work over real HTTP."""
 from __future__ import annotations
 
 import json
-import os
-import socket
-import subprocess
-import sys
-import time
 from concurrent.futures import ThreadPoolExecutor
 
 import pytest
 
-from conftest import ROOT
-
 fastapi = pytest.importorskip("fastapi")
 from fastapi.testclient import TestClient  # noqa: E402
 
-from engine.client import Client, ServiceError  # noqa: E402
+from engine.client import ServiceError  # noqa: E402
 from engine.service import MAX_BODY_BYTES, Settings, create_app  # noqa: E402
 
 
@@ -106,35 +99,6 @@ def test_concurrent_requests_get_the_same_answers(service):
         together = list(pool.map(lambda body: service.post("/v1/plan", json=body), bodies * 3))
     assert all(r.status_code == 200 for r in together)
     assert [r.json() for r in together] == alone * 3
-
-
-def _free_port() -> int:
-    with socket.socket() as probe:
-        probe.bind(("127.0.0.1", 0))
-        return probe.getsockname()[1]
-
-
-@pytest.fixture(scope="module")
-def served(catalogue_template, cache_dir):
-    """`manip serve --json` in a process of its own, on a free port of the loopback address."""
-    port = _free_port()
-    process = subprocess.Popen([sys.executable, "-m", "engine", "serve", "--port", str(port), "--db", str(catalogue_template),
-                                "--cache-dir", str(cache_dir), "--json"], cwd=ROOT, stdout=subprocess.PIPE,
-                               stderr=subprocess.PIPE, text=True, env={**os.environ, "PYTHONPATH": str(ROOT)})
-    where = json.loads(process.stdout.readline())
-    client = Client(where["url"].rsplit("/v1/", 1)[0])
-    deadline = time.monotonic() + 120
-    while True:
-        try:
-            client.objects()
-            break
-        except OSError:
-            if process.poll() is not None or time.monotonic() > deadline:
-                raise AssertionError(f"manip serve did not answer: {process.stderr.read()}")
-            time.sleep(0.2)
-    yield where, client
-    process.terminate()
-    process.wait(timeout=30)
 
 
 def test_manip_serve_listens_on_localhost_and_the_client_asks_it(run, served, catalogue_template):

@@ -1,0 +1,119 @@
+// manip viewer: asks this service (/v1/) and shows its answers. No external resources.
+"use strict";
+
+const $ = (selector) => document.querySelector(selector);
+
+function element(tag, attributes = {}, ...children) {
+  const node = document.createElement(tag);
+  for (const [key, value] of Object.entries(attributes)) {
+    if (key === "text") node.textContent = value; else node.setAttribute(key, value);
+  }
+  for (const child of children) node.append(child);
+  return node;
+}
+
+async function ask(path, body) {
+  const response = await fetch("/v1" + path, body === undefined ? {} :
+    {method: "POST", headers: {"Content-Type": "application/json"}, body: JSON.stringify(body)});
+  const answer = await response.json();
+  if (!response.ok) throw new Error(answer.error || response.statusText);
+  return answer;
+}
+
+function fill(id, names, chosen) {
+  const select = $("#" + id);
+  for (const name of names) select.append(element("option", {value: name, text: name.replaceAll("_", " ")}));
+  if (chosen && names.includes(chosen)) select.value = chosen;
+}
+
+async function start() {
+  const choices = await ask("/choices");
+  fill("manipulator", choices.manipulators, "nexi");
+  fill("object", choices.objects, "box_with_handles");
+  fill("orientation", choices.orientations, "flat");
+  fill("support", choices.supports, "table");
+  fill("receiver", choices.receivers, "human");
+  $("#scene").addEventListener("submit", (event) => { event.preventDefault(); show(); });
+}
+
+function scene() {
+  const chosen = {};
+  for (const id of ["manipulator", "object", "orientation", "support", "receiver"]) chosen[id] = $("#" + id).value;
+  return chosen;
+}
+
+async function show() {
+  const results = $("#results");
+  results.replaceChildren(element("p", {class: "hint", text: "Reasoning…"}));
+  try {
+    const query = scene();
+    const [strategies, explained] = await Promise.all([ask("/plan", {...query, top: 5}), ask("/explain", query)]);
+    results.replaceChildren(...render(strategies, explained));
+  } catch (error) {
+    results.replaceChildren(element("p", {class: "error", text: error.message}));
+  }
+}
+
+function render(strategies, explained) {
+  const parts = [];
+  const summary = explained.summary;
+  if (!strategies.length) {
+    const steps = summary.impossible_steps.join(", ");
+    const card = element("div", {class: "card impossible", id: "impossible"},
+      element("h2", {text: `Impossible at step ${steps}`}),
+      element("p", {text: "No value of the step survives; each was rejected:"}));
+    const list = element("ul");
+    for (const reason of summary.no_option) {
+      list.append(element("li", {class: "reason"},
+        element("span", {class: "label", text: reason.label}), ` ${reason.value}: ${reason.detail} `,
+        element("span", {class: "location", text: reason.location})));
+    }
+    card.append(list);
+    parts.push(card);
+  }
+  strategies.forEach((strategy) => parts.push(strategyCard(strategy)));
+  parts.push(rejections(explained.rejected || []));
+  return parts;
+}
+
+function strategyCard(strategy) {
+  const table = element("table", {class: "steps"}, element("tr", {}, element("th", {text: "#"}), element("th", {text: "step"}),
+                                                           element("th", {text: "term"})));
+  for (const step of strategy.steps) {
+    table.append(element("tr", {}, element("td", {class: "step", text: String(step.step)}),
+                          element("td", {class: "value", text: step.value}), element("td", {}, element("code", {text: step.term}))));
+  }
+  const probability = strategy.probability === null || strategy.probability === undefined ? "-" : strategy.probability.toFixed(3);
+  return element("div", {class: "card strategy", "data-rank": String(strategy.rank)},
+    element("h3", {}, `Rank ${strategy.rank} `, element("span", {class: "probability", text: `P = ${probability}`})),
+    element("p", {class: "why", text: strategy.reason || ""}), table);
+}
+
+function rejections(rejected) {
+  const card = element("div", {class: "card", id: "rejected"}, element("h2", {text: `Rejected values (${rejected.length})`}));
+  for (const rejection of rejected) {
+    const details = element("details", {class: "rejection"},
+      element("summary", {}, `step ${rejection.step}: ${rejection.value} — `, element("span", {class: "label", text: rejection.label}),
+              ` (${rejection.detail_words || ""}) `, element("span", {class: "location", text: rejection.location})));
+    details.addEventListener("toggle", () => {
+      if (details.open && !details.querySelector(".tree")) details.append(tree(rejection.explanation.tree));
+    });
+    card.append(details);
+  }
+  return card;
+}
+
+function tree(node) {
+  const item = element("li", {class: "node"},
+    element("span", {class: "kind " + node.kind, text: node.kind}), element("code", {class: "atom", text: node.atom}));
+  if (node.label) item.append(" ", element("span", {class: "label", text: node.label}));
+  if (node.location) item.append(" ", element("span", {class: "location", text: node.location}));
+  for (const condition of node.conditions || []) item.append(element("div", {class: "why-not", text: "condition: " + condition}));
+  for (const missing of node.why_not || []) item.append(element("div", {class: "why-not", text: "does not hold: " + missing.atom}));
+  const children = element("ul", {class: "tree"});
+  for (const child of node.children || []) children.append(tree(child));
+  item.append(children);
+  return element("ul", {class: "tree"}, item);
+}
+
+start().catch((error) => $("#results").replaceChildren(element("p", {class: "error", text: error.message})));

@@ -1,0 +1,81 @@
+"""Issue 18, items 5 and 6: the browser viewer `manip serve` answers at `GET /`, driven in
+headless Chromium through Playwright with the machine's own Chromium (Debian's `chromium`;
+Playwright's own browser download cannot reach the network here). Without a Chromium these
+tests are skipped and say so — except with CI=true, where they fail. A screenshot of each is
+saved under tests/artifacts/ (not committed)."""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import shutil
+from pathlib import Path
+
+import pytest
+
+from conftest import ROOT
+
+ARTIFACTS = ROOT / "tests" / "artifacts"
+CHROMIUM = next((found for name in ("chromium", "chromium-browser", "google-chrome") if (found := shutil.which(name))), None)
+
+
+@pytest.fixture(scope="module")
+def page(served):
+    if CHROMIUM is None:
+        message = "no Chromium found (apt-get install chromium): the viewer's browser tests are skipped"
+        if os.environ.get("CI") == "true":
+            pytest.fail(message.replace("are skipped", "cannot run, and CI=true requires them"))
+        pytest.skip(message)
+    sync_api = pytest.importorskip("playwright.sync_api")
+    where, _ = served
+    ARTIFACTS.mkdir(exist_ok=True)
+    with sync_api.sync_playwright() as playwright:
+        browser = playwright.chromium.launch(executable_path=CHROMIUM, args=["--no-sandbox"])
+        tab = browser.new_page(viewport={"width": 1280, "height": 800})
+        tab.goto(where["url"].rsplit("/v1/", 1)[0] + "/")
+        tab.wait_for_selector("#object option", state="attached")
+        yield tab
+        browser.close()
+
+
+def _choose(page, obj: str, orientation: str, support: str, receiver: str) -> None:
+    for name, value in (("object", obj), ("orientation", orientation), ("support", support), ("receiver", receiver)):
+        page.select_option(f"#{name}", value)
+    page.click("#plan")
+
+
+def test_scenario_d_is_impossible_at_step_7_with_both_reasons_and_where_they_are(page):
+    _choose(page, "box_with_handles", "flat", "hang", "xylo")
+    card = page.wait_for_selector("#impossible")
+    text = card.inner_text()
+    assert "Impossible at step 7" in text
+    assert "constraint(2)" in text and "criterion(xylo_lay_across)" in text
+    assert re.search(r"kb/constraints/table_3_3\.lp:\d+", text) and re.search(r"kb/rules\.lp:\d+", text), text
+    assert page.query_selector(".strategy") is None
+    page.screenshot(path=str(ARTIFACTS / "viewer_scenario_d.png"), full_page=False)
+
+
+def test_a_derivation_tree_opens_from_a_rejected_value(page):
+    _choose(page, "box_with_handles", "flat", "hang", "xylo")
+    page.wait_for_selector("#impossible")
+    first = page.query_selector("details.rejection")
+    first.query_selector("summary").click()
+    atom = page.wait_for_selector("details.rejection[open] .tree .atom")
+    assert atom.inner_text().startswith("rejected(")
+    # the rule's label and file:line, and below it what it needed: derived atoms, or what does not hold
+    opened = page.query_selector("details.rejection[open] .tree").inner_text()
+    assert re.search(r"criterion\(\w+\)|constraint\(\d\)|rule\(\d+\)", opened) and re.search(r"\.lp:\d+", opened), opened
+    assert page.query_selector("details.rejection[open] .tree .tree .atom, details.rejection[open] .tree .why-not") is not None
+    page.screenshot(path=str(ARTIFACTS / "viewer_derivation_tree.png"), full_page=False)
+
+
+def test_scenario_c_shows_rank_1s_eight_steps_as_the_cli_plans_them(page, run, catalogue_template):
+    _choose(page, "box_with_handles", "upright", "table", "human")
+    page.wait_for_selector('.strategy[data-rank="1"]')
+    shown = [cell.inner_text() for cell in page.query_selector_all('.strategy[data-rank="1"] td.value')]
+    code, out, err = run("plan", "--object", "box_with_handles", "--orientation", "upright", "--support", "table",
+                         "--receiver", "human", "--top", "1", "--db", catalogue_template, "--json")
+    assert code == 0, err
+    assert shown == [step["value"] for step in json.loads(out)[0]["steps"]] and len(shown) == 8
+    page.screenshot(path=str(ARTIFACTS / "viewer_scenario_c.png"), full_page=False)
