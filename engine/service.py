@@ -77,24 +77,9 @@ class Answers:
         """What ``manip NAME [positional] --option=value ... --json`` prints, as JSON data."""
         from .cli import COMMANDS
         from .kb import absolute_paths
-        from .parser import get_parser
 
-        argv = [name, *positional, "--json"] + self._own()
-        for option, value in options.items():
-            flag = "--" + option.replace("_", "-")
-            for one in value if isinstance(value, list) else [value]:   # a list: the option repeated
-                if one is True:
-                    argv.append(flag)
-                elif one not in (None, False):
-                    argv.append(f"{flag}={one}")
-        refused = io.StringIO()
-        try:
-            with contextlib.redirect_stderr(refused):
-                args = get_parser().parse_args(argv)
-        except SystemExit:
-            lines = [line for line in refused.getvalue().splitlines() if line.strip()]
-            message = lines[-1].split("error: ", 1)[-1] if lines else "the request's options were refused"
-            raise ServiceError(422, message) from None
+        argv = self.argv(name, options, positional)
+        args = _parsed(argv)
         with self.lock:
             absolute_paths(True)
             try:
@@ -103,6 +88,19 @@ class Answers:
                 raise ServiceError(404 if str(error).startswith("unknown") else 400, str(error)) from None
             finally:
                 absolute_paths(False)
+
+    def argv(self, name: str, options: dict[str, Any], positional: list[str] = ()) -> list[str]:
+        """The command line of ``manip NAME ... --json`` for a request: each option as
+        ``--flag=value`` (a list repeats it, True is the bare flag), the service's own after."""
+        argv = [name, *positional, "--json"] + self._own()
+        for option, value in options.items():
+            flag = "--" + option.replace("_", "-")
+            for one in value if isinstance(value, list) else [value]:
+                if one is True:
+                    argv.append(flag)
+                elif one not in (None, False):
+                    argv.append(f"{flag}={one}")
+        return argv
 
     def _own(self) -> list[str]:
         """The service's own options, which no request can set."""
@@ -132,6 +130,78 @@ class Answers:
         entries = self.kb.descriptors.objects if kind == "objects" else self.kb.descriptors.agents
         return [{"name": e.name, "label": e.get("label", e.name), "file": str(e.path),
                  **({"roles": list(e.get("roles", []))} if kind == "agents" else {"set": e.get("set")})} for e in entries]
+
+
+def _parsed(argv: list[str]):
+    """``argv`` parsed by the CLI's parser; a :class:`ServiceError` (422) with its message if refused."""
+    from .parser import get_parser
+
+    refused = io.StringIO()
+    try:
+        with contextlib.redirect_stderr(refused):
+            return get_parser().parse_args(argv)
+    except SystemExit:
+        lines = [line for line in refused.getvalue().splitlines() if line.strip()]
+        message = lines[-1].split("error: ", 1)[-1] if lines else "the request's options were refused"
+        raise ServiceError(422, message) from None
+
+
+@dataclass
+class Job:
+    """A simulation check run as ``manip simcheck ... --json --render DIR`` in a process of its
+    own (so the service's lock is not held for the seconds it takes): its state, the command's
+    JSON when done, its snapshots' folder."""
+
+    id: str
+    folder: Path
+    state: str = "queued"          # queued, running, done, failed
+    result: Any = None
+    error: str | None = None
+
+    def record(self, base: str) -> dict:
+        # in the order they were taken: the scene, each step, the end
+        order = lambda name: (0 if name.startswith("start") else 2 if name.startswith("final") else 1, name)
+        snapshots = sorted((p.name for p in self.folder.glob("*.png")), key=order) if self.state == "done" else []
+        return {"id": self.id, "state": self.state, "result": self.result, "error": self.error,
+                "snapshots": [f"{base}/jobs/{self.id}/snapshots/{name}" for name in snapshots]}
+
+
+class Jobs:
+    """The service's simulation-check jobs: at most ``running`` at once, each in a child process."""
+
+    def __init__(self, answers: Answers, running: int = 2):
+        import tempfile
+
+        self.answers = answers
+        self.root = Path(tempfile.mkdtemp(prefix="manip-serve-jobs-"))
+        self.jobs: dict[str, Job] = {}
+        self.slots = threading.Semaphore(running)
+
+    def start(self, options: dict[str, Any]) -> Job:
+        import uuid
+
+        job = Job(uuid.uuid4().hex[:12], self.root / "pending")
+        job.folder = self.root / job.id
+        argv = self.answers.argv("simcheck", {**options, "render": job.folder})
+        _parsed(argv)   # refused now (422), not in the child
+        self.jobs[job.id] = job
+        threading.Thread(target=self._run, args=(job, argv), daemon=True).start()
+        return job
+
+    def _run(self, job: Job, argv: list[str]) -> None:
+        import json
+        import subprocess
+        import sys
+
+        with self.slots:
+            job.state = "running"
+            done = subprocess.run([sys.executable, "-m", "engine", *argv], capture_output=True, text=True,
+                                  cwd=Path(__file__).resolve().parents[1])
+        if done.returncode in (0, 1) and done.stdout.strip():   # simcheck: 1 when physics disagrees
+            job.result, job.state = json.loads(done.stdout), "done"
+        else:
+            lines = [line for line in done.stderr.splitlines() if line.strip()]
+            job.error, job.state = (lines[-1].removeprefix("manip: error: ") if lines else f"exit status {done.returncode}"), "failed"
 
 
 def create_app(settings: Settings | None = None):
@@ -190,6 +260,28 @@ def create_app(settings: Settings | None = None):
     @app.get(f"{v}/agents", summary="the knowledge base's agents (manipulators and receivers)")
     def agents():
         return answers.descriptors("agents")
+
+    jobs = Jobs(answers)
+
+    @app.post(f"{v}/simcheck", status_code=202,
+              summary="start the simulation check of a strategy (manip simcheck --json --render): a job")
+    def simcheck(query: SimcheckQuery = Body(...)):
+        options = {**query.options(), **answers.catalogue_options()}
+        return jobs.start(options).record(v)
+
+    @app.get(v + "/jobs/{job}", summary="a simulation-check job: its state, and when done its result and snapshots")
+    def job_state(job: str):
+        if job not in jobs.jobs:
+            raise ServiceError(404, f"unknown job {job!r}")
+        return jobs.jobs[job].record(v)
+
+    @app.get(v + "/jobs/{job}/snapshots/{name}", summary="a snapshot of a finished simulation check (PNG)")
+    def snapshot(job: str, name: str):
+        found = jobs.jobs.get(job)
+        path = found.folder / name if found is not None else None
+        if path is None or name != Path(name).name or not name.endswith(".png") or not path.is_file():
+            raise ServiceError(404, f"job {job!r} has no snapshot {name!r}")
+        return FileResponse(path, media_type="image/png")
 
     @app.get(f"{v}/choices", summary="what a scene can be made of: objects, orientations, supports, agents")
     def choices():
@@ -254,7 +346,15 @@ def _models():
         strategy: str | None = Field(None, description="its 8 step values (wording or term) separated by '|'")
         full: bool = False
 
-    return PlanQuery, ExplainQuery
+    class SimcheckQuery(SceneQuery):
+        """``manip simcheck`` of one strategy of a scene: the rank-R one, or 8 step values."""
+
+        strategy: int = Field(1, ge=1)
+        steps: str | None = Field(None, description="its 8 step values (wording or term) separated by '|'")
+        noisy: bool = False
+        seed: int = 0
+
+    return PlanQuery, ExplainQuery, SimcheckQuery
 
 
-PlanQuery, ExplainQuery = _models()
+PlanQuery, ExplainQuery, SimcheckQuery = _models()

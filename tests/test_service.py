@@ -112,3 +112,28 @@ def test_manip_serve_listens_on_localhost_and_the_client_asks_it(run, served, ca
     with pytest.raises(ServiceError) as refused:
         client.plan("teapot", "flat", "table", "human")
     assert refused.value.status == 404 and "unknown object 'teapot'" in refused.value.message
+
+
+def test_the_simulation_check_runs_as_a_job_and_serves_its_snapshots(run, service, catalogue_template):
+    import time
+
+    body = {"object": "box_with_handles", "orientation": "flat", "support": "table", "receiver": "human"}
+    started = service.post("/v1/simcheck", json=body)
+    assert started.status_code == 202 and started.json()["state"] in ("queued", "running")
+    job = started.json()["id"]
+    deadline = time.monotonic() + 240
+    while (state := service.get(f"/v1/jobs/{job}").json())["state"] in ("queued", "running"):
+        assert time.monotonic() < deadline, state
+        time.sleep(0.5)
+    assert state["state"] == "done", state["error"]
+    cli = _cli(run, "simcheck", body, catalogue_template)
+    for key in ("steps", "symbolic", "agrees"):
+        assert state["result"][key] == cli[key], key
+    assert state["result"]["physics"]["verdict"] == cli["physics"]["verdict"] == "delivered"
+    names = [url.rsplit("/", 1)[1] for url in state["snapshots"]]
+    assert names[0] == "start-scene.png" and names[-1] == "final.png" and len(names) == 10, names
+    picture = service.get(state["snapshots"][1])
+    assert picture.status_code == 200 and picture.headers["content-type"] == "image/png" and picture.content[:4] == b"\x89PNG"
+    assert service.get("/v1/jobs/nothing").status_code == 404
+    assert service.get(f"/v1/jobs/{job}/snapshots/..%2F..%2Fetc%2Fpasswd").status_code == 404
+    assert service.post("/v1/simcheck", json={**body, "strategy": 0}).status_code == 422

@@ -79,3 +79,16 @@ def test_scenario_c_shows_rank_1s_eight_steps_as_the_cli_plans_them(page, run, c
     assert code == 0, err
     assert shown == [step["value"] for step in json.loads(out)[0]["steps"]] and len(shown) == 8
     page.screenshot(path=str(ARTIFACTS / "viewer_scenario_c.png"), full_page=False)
+
+
+def test_a_simulation_check_runs_from_the_page_and_its_snapshots_appear(page):
+    _choose(page, "box_with_handles", "upright", "table", "human")
+    card = page.wait_for_selector('.strategy[data-rank="1"]')
+    card.query_selector("button.check").click()
+    page.wait_for_selector('.strategy[data-rank="1"] .snapshots img', timeout=240_000)
+    verdict = page.query_selector('.strategy[data-rank="1"] .outcome p').inner_text()
+    assert verdict.startswith("Physics: delivered") and "agrees with the reasoner" in verdict, verdict
+    names = [img.get_attribute("alt") for img in page.query_selector_all('.strategy[data-rank="1"] .snapshots img')]
+    assert names[0] == "start scene" and names[-1] == "final" and len(names) >= 10, names
+    page.query_selector('.strategy[data-rank="1"] .snapshots').scroll_into_view_if_needed()
+    page.screenshot(path=str(ARTIFACTS / "viewer_simulation_check.png"), full_page=False)

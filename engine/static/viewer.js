@@ -84,9 +84,42 @@ function strategyCard(strategy) {
                           element("td", {class: "value", text: step.value}), element("td", {}, element("code", {text: step.term}))));
   }
   const probability = strategy.probability === null || strategy.probability === undefined ? "-" : strategy.probability.toFixed(3);
+  const check = element("button", {type: "button", class: "check", text: "Check in simulation"});
+  const outcome = element("div", {class: "outcome"});
+  check.addEventListener("click", () => simulate(strategy.rank, check, outcome));
   return element("div", {class: "card strategy", "data-rank": String(strategy.rank)},
     element("h3", {}, `Rank ${strategy.rank} `, element("span", {class: "probability", text: `P = ${probability}`})),
-    element("p", {class: "why", text: strategy.reason || ""}), table);
+    element("p", {class: "why", text: strategy.reason || ""}), table, check, outcome);
+}
+
+// The simulation check of one strategy, as a job of the service: started, then polled until done.
+async function simulate(rank, button, outcome) {
+  button.disabled = true;
+  outcome.replaceChildren(element("p", {class: "hint", text: "Simulating in PyBullet…"}));
+  try {
+    let job = await ask("/simcheck", {...scene(), strategy: rank});
+    while (job.state === "queued" || job.state === "running") {
+      await new Promise((resolve) => setTimeout(resolve, 1000));
+      job = await ask("/jobs/" + job.id);
+    }
+    if (job.state === "failed") throw new Error(job.error);
+    const physics = job.result.physics;
+    const verdict = element("p", {class: job.result.agrees ? "agrees" : "disagrees",
+      text: `Physics: ${physics.verdict} (${physics.detail}); ${job.result.agrees ? "agrees" : "disagrees"} with the reasoner`});
+    const steps = element("ol", {class: "physics-steps"});
+    for (const step of physics.steps) steps.append(element("li", {text: `${step.ok ? "ok" : "failed"}: ${step.detail}`}));
+    const pictures = element("div", {class: "snapshots"});
+    for (const url of job.snapshots) {
+      const name = url.split("/").pop().replace(".png", "").replaceAll("-", " ");
+      pictures.append(element("figure", {}, element("img", {src: url, alt: name, loading: "lazy"}),
+                              element("figcaption", {text: name})));
+    }
+    outcome.replaceChildren(verdict, steps, pictures);
+  } catch (error) {
+    outcome.replaceChildren(element("p", {class: "error", text: error.message}));
+  } finally {
+    button.disabled = false;
+  }
 }
 
 function rejections(rejected) {
