@@ -261,6 +261,14 @@ def create_app(settings: Settings | None = None):
     def agents():
         return answers.descriptors("agents")
 
+    @app.post(f"{v}/feedback", summary="record how an executed strategy fared (section 4.10.4): manip feedback --json")
+    def feedback(report: FeedbackReport = Body(...)):
+        return answers.command("feedback", {**report.options(), **answers.catalogue_options()})
+
+    @app.post(f"{v}/navigate", summary="Nexi's A* route to the object, then to the receiver: manip navigate --json")
+    def navigate(query: NavigateQuery = Body(...)):
+        return answers.command("navigate", query.options())
+
     jobs = Jobs(answers)
 
     @app.post(f"{v}/simcheck", status_code=202,
@@ -354,7 +362,19 @@ def _models():
         noisy: bool = False
         seed: int = 0
 
-    return PlanQuery, ExplainQuery, SimcheckQuery
+    class FeedbackReport(SceneQuery):
+        """What the observer saw when the rank-R strategy was executed (``manip feedback``)."""
+
+        rank: int = Field(1, ge=1)
+        outcome: str = Field(pattern="^(success|sensor-error|poor-strategy)$")
+
+    class NavigateQuery(SceneQuery):
+        """``manip navigate``: the route to the object, then to the receiver."""
+
+        approach_object: str | None = Field(None, pattern="^(front|side|any)$")
+        approach_receiver: str | None = Field(None, pattern="^(front|any)$")
+
+    return PlanQuery, ExplainQuery, SimcheckQuery, FeedbackReport, NavigateQuery
 
 
-PlanQuery, ExplainQuery, SimcheckQuery = _models()
+PlanQuery, ExplainQuery, SimcheckQuery, FeedbackReport, NavigateQuery = _models()

@@ -137,3 +137,28 @@ def test_the_simulation_check_runs_as_a_job_and_serves_its_snapshots(run, servic
     assert service.get("/v1/jobs/nothing").status_code == 404
     assert service.get(f"/v1/jobs/{job}/snapshots/..%2F..%2Fetc%2Fpasswd").status_code == 404
     assert service.post("/v1/simcheck", json={**body, "strategy": 0}).status_code == 422
+
+
+def test_feedback_records_the_outcome_and_says_what_to_do_next_as_the_cli_does(run, catalogue, tmp_path, cache_dir):
+    import shutil
+
+    ours = tmp_path / "served.sqlite3"   # the service's catalogue and the CLI's start the same
+    shutil.copy(catalogue, ours)
+    served = TestClient(create_app(Settings(db=ours, cache_dir=cache_dir)))
+    scene = {"object": "cylinder", "orientation": "upright", "support": "floor", "receiver": "bin"}
+    answered = served.post("/v1/feedback", json={**scene, "outcome": "poor-strategy"})
+    cli = _cli(run, "feedback", {**scene, "outcome": "poor-strategy"}, catalogue)
+    assert answered.status_code == 200
+    assert answered.json()["next"] == cli["next"] and cli["next"]["action"] == "next_rank" and cli["next"]["rank"] == 2
+    assert answered.json()["recorded"]["outcome"] == "poor-strategy"
+    # the recorded failure is the catalogue's: the next plan from the service ranks it lower
+    again = served.post("/v1/feedback", json={**scene, "rank": 2, "outcome": "success"}).json()
+    assert again["next"]["action"] == "done"
+    assert served.post("/v1/feedback", json={**scene, "outcome": "fine"}).status_code == 422
+
+
+def test_navigate_answers_as_the_cli_does(run, service):
+    scene = {"object": "cylinder", "orientation": "upright", "support": "floor", "receiver": "bin"}
+    code, out, err = run("navigate", *[f"--{k}={v}" for k, v in scene.items()], "--json")
+    assert code == 0, err
+    assert service.post("/v1/navigate", json=scene).json() == json.loads(out)

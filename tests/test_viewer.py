@@ -78,6 +78,14 @@ def test_scenario_c_shows_rank_1s_eight_steps_as_the_cli_plans_them(page, run, c
                          "--receiver", "human", "--top", "1", "--db", catalogue_template, "--json")
     assert code == 0, err
     assert shown == [step["value"] for step in json.loads(out)[0]["steps"]] and len(shown) == 8
+    # Nexi's route: the leg to the object and the leg to the receiver, as manip navigate plans them
+    page.wait_for_selector("#route svg polyline")
+    assert len(page.query_selector_all("#route svg polyline")) == 2
+    code, out, err = run("navigate", "--object", "box_with_handles", "--orientation", "upright", "--support", "table",
+                         "--receiver", "human", "--json")
+    legs = json.loads(out)["legs"]
+    drawn = [line.get_attribute("points").split() for line in page.query_selector_all("#route svg polyline")]
+    assert [len(points) for points in drawn] == [len(leg["waypoints"]) for leg in legs]
     page.screenshot(path=str(ARTIFACTS / "viewer_scenario_c.png"), full_page=False)
 
 

@@ -49,6 +49,7 @@ async function show() {
     const query = scene();
     const [strategies, explained] = await Promise.all([ask("/plan", {...query, top: 5}), ask("/explain", query)]);
     results.replaceChildren(...render(strategies, explained));
+    if (strategies.length) results.insertBefore(await routeCard(query), results.children[1] || null);
   } catch (error) {
     results.replaceChildren(element("p", {class: "error", text: error.message}));
   }
@@ -120,6 +121,52 @@ async function simulate(rank, button, outcome) {
   } finally {
     button.disabled = false;
   }
+}
+
+// Nexi's route (manip navigate): the room from above, the receivers as the planner inflates them,
+// the leg to the object and the leg to the receiver.
+async function routeCard(query) {
+  const card = element("div", {class: "card", id: "route"}, element("h2", {text: "Nexi's route (A*, section 4.7)"}));
+  try {
+    const route = await ask("/navigate", query);
+    card.append(routeDrawing(route));
+    const lengths = route.legs.map((leg) => `to the ${leg.kind} (${leg.target}), approached ${leg.approach}: ${leg.length.toFixed(0)} in`);
+    card.append(element("p", {class: "why", text: lengths.join("; ")}));
+  } catch (error) {
+    card.append(element("p", {class: "error", text: error.message}));
+  }
+  return card;
+}
+
+function routeDrawing(route) {
+  const svg = (tag, attributes) => {
+    const node = document.createElementNS("http://www.w3.org/2000/svg", tag);
+    for (const [key, value] of Object.entries(attributes)) node.setAttribute(key, value);
+    return node;
+  };
+  const points = [route.scene.start, ...route.legs.flatMap((leg) => leg.waypoints)];
+  for (const obstacle of route.obstacles) for (const corner of obstacle.core)
+    points.push([corner[0] - obstacle.radius, corner[1] - obstacle.radius], [corner[0] + obstacle.radius, corner[1] + obstacle.radius]);
+  const xs = points.map((p) => p[0]), ys = points.map((p) => p[1]);
+  const [left, right, bottom, top] = [Math.min(...xs) - 10, Math.max(...xs) + 10, Math.min(...ys) - 10, Math.max(...ys) + 10];
+  const drawing = svg("svg", {viewBox: `${left} ${-top} ${right - left} ${top - bottom}`, width: "100%", height: "260",
+                              role: "img", "aria-label": "route from above"});
+  const flip = (p) => `${p[0]},${-p[1]}`;   // y up, as the room's frame has it
+  for (const obstacle of route.obstacles) {
+    for (const corner of obstacle.core)
+      drawing.append(svg("circle", {cx: corner[0], cy: -corner[1], r: obstacle.radius, class: "inflated"}));
+    drawing.append(obstacle.core.length > 1 ? svg("polygon", {points: obstacle.core.map(flip).join(" "), class: "obstacle"})
+                                            : svg("circle", {cx: obstacle.core[0][0], cy: -obstacle.core[0][1], r: 3, class: "obstacle"}));
+    const label = svg("text", {x: obstacle.core[0][0], y: -obstacle.core[0][1] - obstacle.radius - 2, class: "name"});
+    label.textContent = obstacle.name;
+    drawing.append(label);
+  }
+  route.legs.forEach((leg, index) => {
+    drawing.append(svg("polyline", {points: leg.waypoints.map(flip).join(" "), class: "leg leg-" + index}));
+    drawing.append(svg("circle", {cx: leg.goal[0], cy: -leg.goal[1], r: 2.5, class: "goal leg-" + index}));
+  });
+  drawing.append(svg("circle", {cx: route.scene.start[0], cy: -route.scene.start[1], r: 3.5, class: "start"}));
+  return drawing;
 }
 
 function rejections(rejected) {
