@@ -306,6 +306,8 @@ def get_parser() -> argparse.ArgumentParser:
                        help="N processes, each with the knowledge base loaded once (default: 1)")
     serve.add_argument("--kb", type=Path, metavar="DIR", help="knowledge-base folder (default: the shipped kb/)")
     serve.add_argument("--cache-dir", type=Path, metavar="DIR", help="geometry cache (default: ~/.cache/manip)")
+    serve.add_argument("--no-cache", action="store_true",
+                       help="answer every request afresh (default: keep answers, keyed by the request and the catalogue's state)")
     serve.add_argument("--json", action="store_true", help="say where it serves as JSON, on standard output")
     _db(serve)
 

@@ -28,6 +28,9 @@ from .errors import KBError
 API_VERSION = "v1"
 #: Request bodies larger than this are refused (413): a scene query is a few hundred bytes.
 MAX_BODY_BYTES = 64 * 1024
+#: The commands whose answers are kept (they only read the catalogue), and how many answers.
+CACHED = frozenset({"scenes", "repertoire", "affordances", "plan", "explain", "navigate"})
+CACHE_SIZE = 2048
 
 
 class ServiceError(Exception):
@@ -47,16 +50,19 @@ class Settings:
     kb: Path | None = None
     db: Path | None = None
     cache_dir: Path | None = None
+    cache: bool = True      # keep answers, keyed by the request and the catalogue's state
 
     @classmethod
     def from_environment(cls) -> "Settings":
         """The settings ``manip serve`` hands its worker processes (``MANIP_SERVE_*``)."""
         value = lambda name: Path(os.environ[name]) if os.environ.get(name) else None
-        return cls(value("MANIP_SERVE_KB"), value("MANIP_SERVE_DB"), value("MANIP_SERVE_CACHE_DIR"))
+        return cls(value("MANIP_SERVE_KB"), value("MANIP_SERVE_DB"), value("MANIP_SERVE_CACHE_DIR"),
+                   os.environ.get("MANIP_SERVE_NO_CACHE") != "1")
 
     def environment(self) -> dict[str, str]:
-        return {name: str(path) for name, path in (("MANIP_SERVE_KB", self.kb), ("MANIP_SERVE_DB", self.db),
-                                                   ("MANIP_SERVE_CACHE_DIR", self.cache_dir)) if path is not None}
+        paths = {name: str(path) for name, path in (("MANIP_SERVE_KB", self.kb), ("MANIP_SERVE_DB", self.db),
+                                                    ("MANIP_SERVE_CACHE_DIR", self.cache_dir)) if path is not None}
+        return paths | ({} if self.cache else {"MANIP_SERVE_NO_CACHE": "1"})
 
 
 class Answers:
@@ -72,6 +78,7 @@ class Answers:
         ground_within_limits(self.kb, False)
         self.reasoner = Reasoner(self.kb)
         self.lock = threading.Lock()
+        self.answered: dict[tuple, Any] = {}   # the cache: (command line, catalogue state) -> answer
 
     def command(self, name: str, options: dict[str, Any], positional: list[str] = ()) -> Any:
         """What ``manip NAME [positional] --option=value ... --json`` prints, as JSON data."""
@@ -81,13 +88,33 @@ class Answers:
         argv = self.argv(name, options, positional)
         args = _parsed(argv)
         with self.lock:
+            key = (tuple(argv), self._catalogue_state())
+            if self.settings.cache and name in CACHED and key in self.answered:
+                return self.answered[key]
             absolute_paths(True)
             try:
-                return COMMANDS[name](self.reasoner, args)["json"]
+                answer = COMMANDS[name](self.reasoner, args)["json"]
             except KBError as error:
                 raise ServiceError(404 if str(error).startswith("unknown") else 400, str(error)) from None
             finally:
                 absolute_paths(False)
+            if name not in CACHED:   # it wrote the catalogue (feedback): what was kept may be stale
+                self.answered.clear()
+            elif self.settings.cache:
+                if len(self.answered) >= CACHE_SIZE:
+                    self.answered.pop(next(iter(self.answered)))
+                self.answered[key] = answer
+            return answer
+
+    def _catalogue_state(self) -> tuple:
+        """The catalogue file's size and time of change: another process's write changes the key."""
+        from .trials import default_path
+
+        try:
+            stat = Path(self.settings.db or default_path()).stat()
+        except OSError:
+            return ()
+        return stat.st_size, stat.st_mtime_ns
 
     def argv(self, name: str, options: dict[str, Any], positional: list[str] = ()) -> list[str]:
         """The command line of ``manip NAME ... --json`` for a request: each option as

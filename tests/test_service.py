@@ -162,3 +162,24 @@ def test_navigate_answers_as_the_cli_does(run, service):
     code, out, err = run("navigate", *[f"--{k}={v}" for k, v in scene.items()], "--json")
     assert code == 0, err
     assert service.post("/v1/navigate", json=scene).json() == json.loads(out)
+
+
+def test_kept_answers_are_keyed_by_the_catalogues_state_and_feedback_invalidates_them(run, catalogue, cache_dir):
+    from engine import service as module
+
+    served = TestClient(create_app(Settings(db=catalogue, cache_dir=cache_dir)))
+    scene = {"object": "cylinder", "orientation": "upright", "support": "floor", "receiver": "bin"}
+    first = served.post("/v1/plan", json=scene).json()
+    assert served.post("/v1/plan", json=scene).json() == first
+    # a poor strategy recorded through the service: rank 1 is another strategy at once
+    served.post("/v1/feedback", json={**scene, "outcome": "poor-strategy"})
+    after = served.post("/v1/plan", json=scene).json()
+    assert after[0]["steps"] != first[0]["steps"]
+    # ... and one recorded by another process (the CLI) changes the catalogue the key includes
+    code, _, err = run("feedback", *[f"--{k}={v}" for k, v in scene.items()], "--outcome", "poor-strategy", "--db", catalogue)
+    assert code == 0, err
+    later = served.post("/v1/plan", json=scene).json()
+    assert later[0]["steps"] not in (first[0]["steps"], after[0]["steps"])
+    fresh = TestClient(create_app(Settings(db=catalogue, cache_dir=cache_dir, cache=False)))
+    assert fresh.post("/v1/plan", json=scene).json() == later
+    assert {"plan", "explain"} <= module.CACHED and "feedback" not in module.CACHED

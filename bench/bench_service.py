@@ -1,0 +1,122 @@
+"""Benchmark of issue 18: `manip serve` on the loopback address, a bounded load generator that
+stops by itself.
+
+    .venv/bin/python bench/bench_service.py [--rounds 3] [--clients 20] [--workers 2]
+
+- cold start: from `manip serve` to its first answer of POST /v1/plan (target: under 3 s);
+- one client: POST /v1/plan over the 60 experiment scenes, --rounds times, latency p50 and p99
+  (targets: 15 ms and 60 ms; the service keeps no cache of answers yet, so every request is
+  answered afresh);
+- --clients concurrent clients on --workers processes: failed requests (target: none) and the
+  throughput against one client's (target: at least 1.5x with 2 workers).
+
+Figures go to docs/performance.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import socket
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from engine.client import Client, ServiceError  # noqa: E402
+
+
+def _port() -> int:
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return probe.getsockname()[1]
+
+
+def _serve(db: Path, workers: int, cache: bool) -> tuple[subprocess.Popen, Client, float]:
+    """`manip serve` started; the client, and the seconds until its first plan was answered."""
+    port = _port()
+    started = time.perf_counter()
+    process = subprocess.Popen([sys.executable, "-m", "engine", "serve", "--port", str(port), "--db", str(db),
+                                "--workers", str(workers), "--json", *([] if cache else ["--no-cache"])],
+                               cwd=ROOT, stdout=subprocess.PIPE,
+                               stderr=subprocess.DEVNULL, text=True)
+    client = Client(f"http://127.0.0.1:{port}", timeout=120)
+    process.stdout.readline()
+    while True:
+        try:
+            client.plan("box_with_handles", "flat", "table", "human", top=1)
+            return process, client, time.perf_counter() - started
+        except OSError:
+            if process.poll() is not None:
+                sys.exit("manip serve ended before it answered")
+            time.sleep(0.05)
+
+
+def _timed(client: Client, scene: dict) -> tuple[float, bool]:
+    start = time.perf_counter()
+    try:
+        client.plan(scene["object"], scene["orientation"], scene["support"], scene["receiver"])
+        ok = True
+    except (ServiceError, OSError):
+        ok = False
+    return time.perf_counter() - start, ok
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--rounds", type=int, default=3, help="passes over the 60 scenes (default: 3)")
+    parser.add_argument("--clients", type=int, default=20, help="concurrent clients (default: 20)")
+    parser.add_argument("--workers", type=int, default=2, help="server processes for the concurrent run (default: 2)")
+    args = parser.parse_args()
+    with tempfile.TemporaryDirectory() as folder:
+        db = Path(folder) / "trials.sqlite3"   # the shipped training data, networks learned once
+        subprocess.run([sys.executable, "-m", "engine", "train", "--db", str(db)], cwd=ROOT, check=True, capture_output=True)
+        figures = {}
+        for cache in (False, True):
+            words = "cache on" if cache else "cache off"
+            process, client, cold = _serve(db, 1, cache)
+            try:
+                scenes = client.scenes()
+                for scene in scenes:   # one warm-up pass: the first answer of each scene reads its networks
+                    _timed(client, scene)
+                one = [_timed(client, scene) for _ in range(args.rounds) for scene in scenes]
+            finally:
+                process.terminate()
+                process.wait(timeout=30)
+            latencies = sorted(seconds for seconds, _ in one)
+            p50 = statistics.median(latencies) * 1000
+            p99 = latencies[min(len(latencies) - 1, int(0.99 * len(latencies)))] * 1000
+            single_rate = len(one) / sum(latencies)
+            print(f"{words}: cold start to the first plan {cold:.2f} s (target 3 s: {'meets' if cold < 3 else 'MISSES'})")
+            print(f"{words}: one client, {len(one)} plans of the {len(scenes)} experiment scenes: p50 {p50:.1f} ms "
+                  f"(target 15: {'meets' if p50 < 15 else 'MISSES'}), p99 {p99:.1f} ms "
+                  f"(target 60: {'meets' if p99 < 60 else 'MISSES'}); {single_rate:.1f} plans/s")
+            process, client, _ = _serve(db, args.workers, cache)
+            try:
+                for scene in scenes:
+                    _timed(client, scene)
+                jobs = [scene for _ in range(args.rounds) for scene in scenes]
+                start = time.perf_counter()
+                with ThreadPoolExecutor(max_workers=args.clients) as pool:
+                    together = list(pool.map(lambda scene: _timed(client, scene), jobs))
+                wall = time.perf_counter() - start
+            finally:
+                process.terminate()
+                process.wait(timeout=30)
+            failed = sum(1 for _, ok in together if not ok)
+            rate = len(together) / wall
+            print(f"{words}: {args.clients} clients on {args.workers} workers, {len(together)} plans: {failed} failed "
+                  f"(target 0: {'meets' if not failed else 'MISSES'}); {rate:.1f} plans/s, {rate / single_rate:.2f}x one "
+                  f"client's (target 1.5x: {'meets' if rate / single_rate >= 1.5 else 'MISSES'})")
+            figures[words] = {"cold_start_s": round(cold, 2), "p50_ms": round(p50, 1), "p99_ms": round(p99, 1),
+                              "one_client_per_s": round(single_rate, 1), "concurrent_per_s": round(rate, 1), "failed": failed}
+        print(json.dumps(figures))
+
+if __name__ == "__main__":
+    main()
