@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import contextlib
 import io
+import json
 import os
 import threading
 from dataclasses import dataclass
@@ -78,22 +79,26 @@ class Answers:
         ground_within_limits(self.kb, False)
         self.reasoner = Reasoner(self.kb)
         self.lock = threading.Lock()
-        self.answered: dict[tuple, Any] = {}   # the cache: (command line, catalogue state) -> answer
+        self.answered: dict[tuple, bytes] = {}   # the cache: (command line, catalogue state) -> answer
+        from .parser import get_parser
 
-    def command(self, name: str, options: dict[str, Any], positional: list[str] = ()) -> Any:
-        """What ``manip NAME [positional] --option=value ... --json`` prints, as JSON data."""
+        self.parser = get_parser()   # built once; used under the lock
+
+    def command(self, name: str, options: dict[str, Any], positional: list[str] = ()) -> bytes:
+        """What ``manip NAME [positional] --option=value ... --json`` prints, as JSON text
+        (encoded once: the answer kept is the text sent)."""
         from .cli import COMMANDS
         from .kb import absolute_paths
 
         argv = self.argv(name, options, positional)
-        args = _parsed(argv)
         with self.lock:
             key = (tuple(argv), self._catalogue_state())
             if self.settings.cache and name in CACHED and key in self.answered:
                 return self.answered[key]
+            args = _parsed(argv, self.parser)
             absolute_paths(True)
             try:
-                answer = COMMANDS[name](self.reasoner, args)["json"]
+                answer = json.dumps(COMMANDS[name](self.reasoner, args)["json"]).encode("utf-8")
             except KBError as error:
                 raise ServiceError(404 if str(error).startswith("unknown") else 400, str(error)) from None
             finally:
@@ -159,14 +164,15 @@ class Answers:
                  **({"roles": list(e.get("roles", []))} if kind == "agents" else {"set": e.get("set")})} for e in entries]
 
 
-def _parsed(argv: list[str]):
-    """``argv`` parsed by the CLI's parser; a :class:`ServiceError` (422) with its message if refused."""
+def _parsed(argv: list[str], parser=None):
+    """``argv`` parsed by the CLI's parser (``parser``, or a new one); a :class:`ServiceError`
+    (422) with its message if refused."""
     from .parser import get_parser
 
     refused = io.StringIO()
     try:
         with contextlib.redirect_stderr(refused):
-            return get_parser().parse_args(argv)
+            return (parser or get_parser()).parse_args(argv)
     except SystemExit:
         lines = [line for line in refused.getvalue().splitlines() if line.strip()]
         message = lines[-1].split("error: ", 1)[-1] if lines else "the request's options were refused"
@@ -270,15 +276,15 @@ def create_app(settings: Settings | None = None):
 
     @app.get(f"{v}/scenes", summary="a scene catalogue (Appendices A and E): manip scenes --json")
     def scenes(set: str = "experiment"):
-        return answers.command("scenes", {"set": set})
+        return _json(answers.command("scenes", {"set": set}))
 
     @app.get(f"{v}/repertoire", summary="a manipulator's repertoire (Figure 4-5): manip repertoire --explain --json")
     def repertoire(agent: str = "nexi", explain: bool = False):
-        return answers.command("repertoire", {"agent": agent, "explain": explain})
+        return _json(answers.command("repertoire", {"agent": agent, "explain": explain}))
 
     @app.get(v + "/affordances/{object}", summary="an object's affordances: manip affordances OBJECT --json")
     def affordances(object: str, orientation: str | None = None, support: str | None = None):
-        return answers.command("affordances", {"orientation": orientation, "support": support}, [object])
+        return _json(answers.command("affordances", {"orientation": orientation, "support": support}, [object]))
 
     @app.get(f"{v}/objects", summary="the knowledge base's objects")
     def objects():
@@ -290,11 +296,11 @@ def create_app(settings: Settings | None = None):
 
     @app.post(f"{v}/feedback", summary="record how an executed strategy fared (section 4.10.4): manip feedback --json")
     def feedback(report: FeedbackReport = Body(...)):
-        return answers.command("feedback", {**report.options(), **answers.catalogue_options()})
+        return _json(answers.command("feedback", {**report.options(), **answers.catalogue_options()}))
 
     @app.post(f"{v}/navigate", summary="Nexi's A* route to the object, then to the receiver: manip navigate --json")
     def navigate(query: NavigateQuery = Body(...)):
-        return answers.command("navigate", query.options())
+        return _json(answers.command("navigate", query.options()))
 
     jobs = Jobs(answers)
 
@@ -332,13 +338,19 @@ def create_app(settings: Settings | None = None):
 
     @app.post(f"{v}/plan", summary="every feasible strategy of a scene, ranked: manip plan --json")
     def plan(query: PlanQuery = Body(...)):
-        return answers.command("plan", {**query.options(), **answers.catalogue_options()})
+        return _json(answers.command("plan", {**query.options(), **answers.catalogue_options()}))
 
     @app.post(f"{v}/explain", summary="why step values are rejected and scenes impossible: manip explain --json")
     def explain(query: ExplainQuery = Body(...)):
-        return answers.command("explain", {**query.options(), **answers.catalogue_options()})
+        return _json(answers.command("explain", {**query.options(), **answers.catalogue_options()}))
 
     return app
+
+
+def _json(text: bytes):
+    from fastapi.responses import Response
+
+    return Response(content=text, media_type="application/json")
 
 
 def app_from_environment():
