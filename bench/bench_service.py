@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import socket
 import statistics
 import subprocess
 import sys
@@ -29,33 +28,17 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from engine.client import Client, ServiceError  # noqa: E402
-
-
-def _port() -> int:
-    with socket.socket() as probe:
-        probe.bind(("127.0.0.1", 0))
-        return probe.getsockname()[1]
+from engine.client import Client, ServiceError, start_service  # noqa: E402
 
 
 def _serve(db: Path, workers: int, cache: bool) -> tuple[subprocess.Popen, Client, float]:
     """`manip serve` started; the client, and the seconds until its first plan was answered."""
-    port = _port()
     started = time.perf_counter()
-    process = subprocess.Popen([sys.executable, "-m", "engine", "serve", "--port", str(port), "--db", str(db),
-                                "--workers", str(workers), "--json", *([] if cache else ["--no-cache"])],
-                               cwd=ROOT, stdout=subprocess.PIPE,
-                               stderr=subprocess.DEVNULL, text=True)
-    client = Client(f"http://127.0.0.1:{port}", timeout=120)
-    process.stdout.readline()
-    while True:
-        try:
-            client.plan("box_with_handles", "flat", "table", "human", top=1)
-            return process, client, time.perf_counter() - started
-        except OSError:
-            if process.poll() is not None:
-                sys.exit("manip serve ended before it answered")
-            time.sleep(0.05)
+    process, client, _ = start_service("--db", str(db), "--workers", str(workers), *([] if cache else ["--no-cache"]),
+                                       cwd=ROOT)
+    client.timeout = 120
+    client.plan("box_with_handles", "flat", "table", "human", top=1)
+    return process, client, time.perf_counter() - started
 
 
 def _timed(client: Client, scene: dict) -> tuple[float, bool]:

@@ -10,6 +10,11 @@ CLI's commands, over HTTP, with the standard library alone.
 from __future__ import annotations
 
 import json
+import socket
+import subprocess
+import sys
+import tempfile
+import time
 import urllib.error
 import urllib.parse
 import urllib.request
@@ -90,3 +95,35 @@ class Client:
 def _scene(obj: str, orientation: str, support: str, receiver: str, options: dict) -> dict:
     return {"object": obj, "orientation": orientation, "support": support, "receiver": receiver,
             **{k: v for k, v in options.items() if v is not None}}
+
+
+def start_service(*options: str, timeout: float = 120.0, **popen) -> tuple[subprocess.Popen, Client, dict]:
+    """``manip serve --json OPTIONS`` in a child process, on a free port of the loopback address
+    unless ``--port`` is among OPTIONS; waits until it answers. The process (``terminate()`` it),
+    a client of it, and where it says it serves (``{"url", "openapi", "workers"}``)."""
+    if "--port" not in options:
+        with socket.socket() as probe:
+            probe.bind(("127.0.0.1", 0))
+            options = (*options, "--port", str(probe.getsockname()[1]))
+    said = tempfile.TemporaryFile("w+")   # its standard error: a file, so that it never blocks on a full pipe
+    process = subprocess.Popen([sys.executable, "-m", "engine", "serve", "--json", *options], stdout=subprocess.PIPE,
+                               stderr=said, text=True, **popen)
+
+    def stderr() -> str:
+        said.seek(0)
+        return said.read().strip()
+
+    where = json.loads(process.stdout.readline() or "{}")
+    if not where:
+        raise RuntimeError(f"manip serve did not start: {stderr()}")
+    client = Client(where["url"].rsplit("/v1/", 1)[0])
+    deadline = time.monotonic() + timeout
+    while True:
+        try:
+            client.objects()
+            return process, client, where
+        except OSError:
+            if process.poll() is not None or time.monotonic() > deadline:
+                process.kill()
+                raise RuntimeError(f"manip serve did not answer: {stderr()}") from None
+            time.sleep(0.05)

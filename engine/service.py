@@ -24,6 +24,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from pydantic import BaseModel, ConfigDict, Field
+
 from .errors import KBError
 
 API_VERSION = "v1"
@@ -32,6 +34,8 @@ MAX_BODY_BYTES = 64 * 1024
 #: The commands whose answers are kept (they only read the catalogue), and how many answers.
 CACHED = frozenset({"scenes", "repertoire", "affordances", "plan", "explain", "navigate"})
 CACHE_SIZE = 2048
+#: The commands that read or write the trial catalogue (they get the service's ``--db``).
+WITH_CATALOGUE = frozenset({"plan", "explain", "feedback", "simcheck"})
 
 
 class ServiceError(Exception):
@@ -124,7 +128,7 @@ class Answers:
     def argv(self, name: str, options: dict[str, Any], positional: list[str] = ()) -> list[str]:
         """The command line of ``manip NAME ... --json`` for a request: each option as
         ``--flag=value`` (a list repeats it, True is the bare flag), the service's own after."""
-        argv = [name, *positional, "--json"] + self._own()
+        argv = [name, *positional, "--json"] + self._own(name)
         for option, value in options.items():
             flag = "--" + option.replace("_", "-")
             for one in value if isinstance(value, list) else [value]:
@@ -134,17 +138,16 @@ class Answers:
                     argv.append(f"{flag}={one}")
         return argv
 
-    def _own(self) -> list[str]:
-        """The service's own options, which no request can set."""
-        own = []
+    def _own(self, name: str) -> list[str]:
+        """The service's own options, which no request can set: its knowledge base, geometry
+        cache and, for the commands that use one, its catalogue."""
+        own = [f"--db={self.settings.db}"] if self.settings.db is not None and name in WITH_CATALOGUE else []
         if self.settings.kb is not None:
             own.append(f"--kb={self.settings.kb}")
         if self.settings.cache_dir is not None:
             own.append(f"--cache-dir={self.settings.cache_dir}")
         return own
 
-    def catalogue_options(self) -> dict[str, Any]:
-        return {"db": self.settings.db} if self.settings.db is not None else {}
 
     def choices(self) -> dict[str, list[str]]:
         """What a scene can be made of, for the viewer's menus: the objects, the orientations of
@@ -213,8 +216,8 @@ class Jobs:
     def start(self, options: dict[str, Any]) -> Job:
         import uuid
 
-        job = Job(uuid.uuid4().hex[:12], self.root / "pending")
-        job.folder = self.root / job.id
+        name = uuid.uuid4().hex[:12]
+        job = Job(name, self.root / name)
         argv = self.answers.argv("simcheck", {**options, "render": job.folder})
         _parsed(argv)   # refused now (422), not in the child
         self.jobs[job.id] = job
@@ -296,7 +299,7 @@ def create_app(settings: Settings | None = None):
 
     @app.post(f"{v}/feedback", summary="record how an executed strategy fared (section 4.10.4): manip feedback --json")
     def feedback(report: FeedbackReport = Body(...)):
-        return _json(answers.command("feedback", {**report.options(), **answers.catalogue_options()}))
+        return _json(answers.command("feedback", report.options()))
 
     @app.post(f"{v}/navigate", summary="Nexi's A* route to the object, then to the receiver: manip navigate --json")
     def navigate(query: NavigateQuery = Body(...)):
@@ -307,8 +310,7 @@ def create_app(settings: Settings | None = None):
     @app.post(f"{v}/simcheck", status_code=202,
               summary="start the simulation check of a strategy (manip simcheck --json --render): a job")
     def simcheck(query: SimcheckQuery = Body(...)):
-        options = {**query.options(), **answers.catalogue_options()}
-        return jobs.start(options).record(v)
+        return jobs.start(query.options()).record(v)
 
     @app.get(v + "/jobs/{job}", summary="a simulation-check job: its state, and when done its result and snapshots")
     def job_state(job: str):
@@ -338,11 +340,11 @@ def create_app(settings: Settings | None = None):
 
     @app.post(f"{v}/plan", summary="every feasible strategy of a scene, ranked: manip plan --json")
     def plan(query: PlanQuery = Body(...)):
-        return _json(answers.command("plan", {**query.options(), **answers.catalogue_options()}))
+        return _json(answers.command("plan", query.options()))
 
     @app.post(f"{v}/explain", summary="why step values are rejected and scenes impossible: manip explain --json")
     def explain(query: ExplainQuery = Body(...)):
-        return _json(answers.command("explain", {**query.options(), **answers.catalogue_options()}))
+        return _json(answers.command("explain", query.options()))
 
     return app
 
@@ -360,60 +362,57 @@ def app_from_environment():
 
 # --- the request bodies --------------------------------------------------------------------------
 
-def _models():
-    from pydantic import BaseModel, ConfigDict, Field
+class SceneQuery(BaseModel):
+    """A scene, as the CLI's scene options give it."""
 
-    class SceneQuery(BaseModel):
-        """A scene, as the CLI's scene options give it."""
+    model_config = ConfigDict(extra="forbid")
+    object: str = Field(description="object, e.g. box_with_handles")
+    orientation: str = Field(description="flat, upright or upside_down")
+    support: str = Field(description="floor, table, post or hang")
+    receiver: str = Field(description="xylo, human, bin, or a robot that takes it with its own grasp")
+    manipulator: str = "nexi"
+    human_attentive: str = Field("yes", pattern="^(yes|no)$")
+    obstacle: list[str] = Field(default_factory=list, description="boxes in the room's way, as --obstacle takes them")
 
-        model_config = ConfigDict(extra="forbid")
-        object: str = Field(description="object, e.g. box_with_handles")
-        orientation: str = Field(description="flat, upright or upside_down")
-        support: str = Field(description="floor, table, post or hang")
-        receiver: str = Field(description="xylo, human, bin, or a robot that takes it with its own grasp")
-        manipulator: str = "nexi"
-        human_attentive: str = Field("yes", pattern="^(yes|no)$")
-        obstacle: list[str] = Field(default_factory=list, description="boxes in the room's way, as --obstacle takes them")
-
-        def options(self) -> dict[str, Any]:
-            return self.model_dump()
-
-    class PlanQuery(SceneQuery):
-        """``manip plan`` of one scene."""
-
-        top: int | None = Field(None, ge=1)
-        detail: bool = False
-        no_rank: bool = False
-
-    class ExplainQuery(SceneQuery):
-        """``manip explain`` of one scene: every rejection, or one step or value, or one strategy."""
-
-        step: int | None = Field(None, ge=1, le=8)
-        value: str | None = None
-        strategy: str | None = Field(None, description="its 8 step values (wording or term) separated by '|'")
-        full: bool = False
-
-    class SimcheckQuery(SceneQuery):
-        """``manip simcheck`` of one strategy of a scene: the rank-R one, or 8 step values."""
-
-        strategy: int = Field(1, ge=1)
-        steps: str | None = Field(None, description="its 8 step values (wording or term) separated by '|'")
-        noisy: bool = False
-        seed: int = 0
-
-    class FeedbackReport(SceneQuery):
-        """What the observer saw when the rank-R strategy was executed (``manip feedback``)."""
-
-        rank: int = Field(1, ge=1)
-        outcome: str = Field(pattern="^(success|sensor-error|poor-strategy)$")
-
-    class NavigateQuery(SceneQuery):
-        """``manip navigate``: the route to the object, then to the receiver."""
-
-        approach_object: str | None = Field(None, pattern="^(front|side|any)$")
-        approach_receiver: str | None = Field(None, pattern="^(front|any)$")
-
-    return PlanQuery, ExplainQuery, SimcheckQuery, FeedbackReport, NavigateQuery
+    def options(self) -> dict[str, Any]:
+        return self.model_dump()
 
 
-PlanQuery, ExplainQuery, SimcheckQuery, FeedbackReport, NavigateQuery = _models()
+class PlanQuery(SceneQuery):
+    """``manip plan`` of one scene."""
+
+    top: int | None = Field(None, ge=1)
+    detail: bool = False
+    no_rank: bool = False
+
+
+class ExplainQuery(SceneQuery):
+    """``manip explain`` of one scene: every rejection, or one step or value, or one strategy."""
+
+    step: int | None = Field(None, ge=1, le=8)
+    value: str | None = None
+    strategy: str | None = Field(None, description="its 8 step values (wording or term) separated by '|'")
+    full: bool = False
+
+
+class SimcheckQuery(SceneQuery):
+    """``manip simcheck`` of one strategy of a scene: the rank-R one, or 8 step values."""
+
+    strategy: int = Field(1, ge=1)
+    steps: str | None = Field(None, description="its 8 step values (wording or term) separated by '|'")
+    noisy: bool = False
+    seed: int = 0
+
+
+class FeedbackReport(SceneQuery):
+    """What the observer saw when the rank-R strategy was executed (``manip feedback``)."""
+
+    rank: int = Field(1, ge=1)
+    outcome: str = Field(pattern="^(success|sensor-error|poor-strategy)$")
+
+
+class NavigateQuery(SceneQuery):
+    """``manip navigate``: the route to the object, then to the receiver."""
+
+    approach_object: str | None = Field(None, pattern="^(front|side|any)$")
+    approach_receiver: str | None = Field(None, pattern="^(front|any)$")

@@ -30,7 +30,7 @@ from engine.training import physics_digest
 from engine.trials import Attempt
 
 from .evaluation import SceneRun, load_run
-from .intervals import Comparison, Proportion, p_words, percent_interval, spread
+from .intervals import Comparison, Proportion, Spread, p_words, percent_interval, spread
 
 
 @dataclass(frozen=True)
@@ -185,17 +185,21 @@ class Report:
     def pooled(self) -> Rates:
         return rates([a for run in self.runs for a in run.attempts])
 
-    def comparisons(self) -> dict[str, dict]:
-        """Per figure: the pooled proportion with its interval, its spread over the runs, the
-        thesis's, whether the intervals overlap and Fisher's exact test."""
+    def compared(self) -> list[tuple["Figure", Comparison, Spread]]:
+        """Per figure: the pooled proportion beside the thesis's (intervals, overlap, Fisher's
+        exact test), and its spread over the runs."""
         pooled, per_run = self.pooled(), self.run_rates()
-        result = {}
-        for figure in FIGURES:
-            thesis = Proportion(*self.thesis["counts"][figure.thesis])
-            compared = Comparison(pooled.proportion(figure), thesis).record()
-            compared["spread"] = spread([r.proportion(figure) for r in per_run]).record()
-            result[figure.key] = compared
-        return result
+        return [(figure, Comparison(pooled.proportion(figure), Proportion(*self.thesis["counts"][figure.thesis])),
+                 spread([r.proportion(figure) for r in per_run])) for figure in FIGURES]
+
+    def comparisons(self) -> dict[str, dict]:
+        """:meth:`compared` as JSON, by figure key."""
+        return {figure.key: {**comparison.record(), "spread": values.record()} for figure, comparison, values in self.compared()}
+
+    def scene_rows(self) -> list[dict]:
+        """Every scene's row (:func:`scene_row`) with the repeat it belongs to."""
+        repeat = {s["run"]: n for n, s in enumerate(self.settings, start=1)}
+        return [{**scene_row(run), "repeat": repeat.get(run.run, 1)} for run in self.runs]
 
     def figures(self) -> dict:
         return {"overall": self.pooled().record(),
@@ -205,11 +209,10 @@ class Report:
     def record(self) -> dict:
         """The report as JSON (``manip evaluate --json``): ``run`` is the first run's settings,
         ``runs`` every run's."""
-        repeat = {s["run"]: n for n, s in enumerate(self.settings, start=1)}
         return {"run": self.settings[0], "runs": self.settings, "figures": self.figures(),
                 "per_run": [r.record() for r in self.run_rates()], "comparison": self.comparisons(),
                 "thesis": self.thesis, "provenance": self.provenance,
-                "scenes": [{**scene_row(run), "repeat": repeat.get(run.run, 1)} for run in self.runs],
+                "scenes": self.scene_rows(),
                 "moved": [{"scene": m.scene, "steps": list(m.steps), "before": m.before, "after": m.after, "why": m.why}
                           for m in self.moved],
                 "earlier_runs": self.history}
@@ -392,10 +395,6 @@ def _percent(value) -> str:
     return "-" if value is None else f"{100 * value:.0f} %"
 
 
-def _count(record: dict) -> str:
-    return f"{record['count']}/{record['total']}"
-
-
 def _spread_words(spread_record: dict) -> str:
     if not spread_record["runs"]:
         return "-"
@@ -408,15 +407,13 @@ def _spread_words(spread_record: dict) -> str:
 def comparison_rows(report: Report) -> list[tuple[str, ...]]:
     """The comparison table's rows (:data:`COMPARISON_HEAD`): per figure, the pooled share with
     its interval and counts, the spread over the runs, the thesis's, the overlap, Fisher's p."""
-    comparisons = report.comparisons()
     rows = []
-    for figure in FIGURES:
-        c = comparisons[figure.key]
-        ours, theirs = Proportion(c["simulation"]["count"], c["simulation"]["total"]), Proportion(*report.thesis["counts"][figure.thesis])
-        overlap = "-" if c["overlap"] is None else "yes" if c["overlap"] else "no"
-        p = p_words(c["fisher_p"])
-        rows.append((f"{figure.title} ({figure.name})", f"{percent_interval(ours)}, {_count(c['simulation'])} {figure.counted}",
-                     _spread_words(c["spread"]), f"{percent_interval(theirs)}, {_count(c['thesis'])}", overlap, p))
+    for figure, comparison, values in report.compared():
+        ours, theirs = comparison.simulation, comparison.thesis
+        overlap = "-" if comparison.overlap is None else "yes" if comparison.overlap else "no"
+        rows.append((f"{figure.title} ({figure.name})", f"{percent_interval(ours)}, {ours.count}/{ours.total} {figure.counted}",
+                     _spread_words(values.record()), f"{percent_interval(theirs)}, {theirs.count}/{theirs.total}", overlap,
+                     p_words(comparison.fisher_p)))
     return rows
 
 
@@ -469,7 +466,7 @@ def _empty(counts: list[tuple[Slice, int]]) -> list[str]:
 
 def document(report: Report, figures: dict, pies: dict, bars: dict, runs_png: Path | None) -> list[Section]:
     """The report's sections, rendered alike as Markdown and as HTML."""
-    thesis = report.thesis
+    thesis, pooled = report.thesis, report.pooled()
     top = [Block("text", text=_intro(report)),
            Block("table", head=COMPARISON_HEAD, rows=comparison_rows(report)),
            Block("text", text="Each figure is a count out of its total: Figures 6-5 and 6-7 count attempts, Figure 6-6 the "
@@ -483,7 +480,7 @@ def document(report: Report, figures: dict, pies: dict, bars: dict, runs_png: Pa
     for figure in FIGURES:
         path, empty = pies[figure.key]
         caption = (f"{figure.name}: {figure.heading}, of the {figure.counted} (simulation: "
-                   f"{getattr(report.pooled(), figure.total)}; thesis: {thesis['counts'][figure.thesis][1]})")
+                   f"{getattr(pooled, figure.total)}; thesis: {thesis['counts'][figure.thesis][1]})")
         if empty:
             caption += "; empty slices: " + "; ".join(empty)
         pictures.append(Block("image", path=path, caption=caption))
@@ -506,7 +503,7 @@ def document(report: Report, figures: dict, pies: dict, bars: dict, runs_png: Pa
                              f"manip {p['version']}" + (f", commit `{p['git_commit'][:12]}`" if p["git_commit"] else ""),
                              f"the thesis: {thesis['trials']} trials over {thesis['experiments']} experiments (chapter 6)"])]))
     sections.append(Section("Every scene", [Block("table", head=SCENE_HEAD,
-                                                  rows=[_scene_cells(row) for row in report.record()["scenes"]])]))
+                                                  rows=[_scene_cells(row) for row in report.scene_rows()])]))
     sections.append(Section("What the recorded attempts changed", _moved_block(report)))
     if runs_png is not None:
         blocks = [Block("image", path=runs_png, caption="The runs in this catalogue, one line per setting (runs of "

@@ -109,41 +109,15 @@ def rigid_object(name: str, *parts: str) -> str:
                       "properties: {is_rigid: true, is_flexible: false, is_solid: true, has_handles: false}\n"])
 
 
-def _free_port() -> int:
-    import socket
-
-    with socket.socket() as probe:
-        probe.bind(("127.0.0.1", 0))
-        return probe.getsockname()[1]
-
-
 @pytest.fixture(scope="session")
 def served(catalogue_template, cache_dir):
     """`manip serve --json` in a process of its own, on a free port of the loopback address:
     where it says it serves, and a client of it (tests/test_service.py, tests/test_viewer.py)."""
-    import json
-    import subprocess
-    import sys
-    import time
-
     pytest.importorskip("fastapi")
-    from engine.client import Client
+    from engine.client import start_service
 
-    port = _free_port()
-    process = subprocess.Popen([sys.executable, "-m", "engine", "serve", "--port", str(port), "--db", str(catalogue_template),
-                                "--cache-dir", str(cache_dir), "--json"], cwd=ROOT, stdout=subprocess.PIPE,
-                               stderr=subprocess.PIPE, text=True, env={**os.environ, "PYTHONPATH": str(ROOT)})
-    where = json.loads(process.stdout.readline())
-    client = Client(where["url"].rsplit("/v1/", 1)[0])
-    deadline = time.monotonic() + 120
-    while True:
-        try:
-            client.objects()
-            break
-        except OSError:
-            if process.poll() is not None or time.monotonic() > deadline:
-                raise AssertionError(f"manip serve did not answer: {process.stderr.read()}")
-            time.sleep(0.2)
+    process, client, where = start_service("--db", str(catalogue_template), "--cache-dir", str(cache_dir), cwd=ROOT,
+                                           env={**os.environ, "PYTHONPATH": str(ROOT)})
     yield where, client
     process.terminate()
     process.wait(timeout=30)

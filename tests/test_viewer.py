@@ -6,6 +6,7 @@ saved under tests/artifacts/ (not committed)."""
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import os
 import re
@@ -20,18 +21,27 @@ ARTIFACTS = ROOT / "tests" / "artifacts"
 CHROMIUM = next((found for name in ("chromium", "chromium-browser", "google-chrome") if (found := shutil.which(name))), None)
 
 
+def _browser():
+    """The system Chromium and Playwright's API; without either, the tests are skipped and say
+    why — or, with CI=true, fail."""
+    missing = ("no Chromium found (apt-get install chromium)" if CHROMIUM is None else
+               None if importlib.util.find_spec("playwright") else "Playwright is not installed (pip install playwright)")
+    if missing and os.environ.get("CI") == "true":
+        pytest.fail(f"{missing}: the viewer's browser tests cannot run, and CI=true requires them")
+    if missing:
+        pytest.skip(f"{missing}: the viewer's browser tests are skipped")
+    from playwright import sync_api
+
+    return CHROMIUM, sync_api
+
+
 @pytest.fixture(scope="module")
-def page(served):
-    if CHROMIUM is None:
-        message = "no Chromium found (apt-get install chromium): the viewer's browser tests are skipped"
-        if os.environ.get("CI") == "true":
-            pytest.fail(message.replace("are skipped", "cannot run, and CI=true requires them"))
-        pytest.skip(message)
-    sync_api = pytest.importorskip("playwright.sync_api")
-    where, _ = served
+def page(request):
+    chromium, sync_api = _browser()   # before the service is started for nothing
+    where, _ = request.getfixturevalue("served")
     ARTIFACTS.mkdir(exist_ok=True)
     with sync_api.sync_playwright() as playwright:
-        browser = playwright.chromium.launch(executable_path=CHROMIUM, args=["--no-sandbox"])
+        browser = playwright.chromium.launch(executable_path=chromium, args=["--no-sandbox"])
         tab = browser.new_page(viewport={"width": 1280, "height": 800})
         tab.goto(where["url"].rsplit("/v1/", 1)[0] + "/")
         tab.wait_for_selector("#object option", state="attached")
