@@ -5,10 +5,16 @@ CLI's commands, over HTTP, with the standard library alone.
     manip = Client("http://127.0.0.1:8765")
     strategies = manip.plan("box_with_handles", "flat", "table", "human", top=1)
     print(strategies[0]["steps"][2]["value"])        # Bimanual Smash
+
+    # an object of one's own (a service started with --allow-user-rules): its mesh taken in,
+    # then planned with the descriptor the service derived
+    torus = manip.intake("torus.obj", units="m")
+    manip.plan("torus", "flat", "table", "human", **request_files("my_rules.lp", intake=torus))
 """
 
 from __future__ import annotations
 
+import base64
 import json
 import socket
 import subprocess
@@ -18,6 +24,7 @@ import time
 import urllib.error
 import urllib.parse
 import urllib.request
+from pathlib import Path
 from typing import Any
 
 
@@ -58,13 +65,25 @@ class Client:
 
     def plan(self, obj: str, orientation: str, support: str, receiver: str, **options: Any) -> list[dict]:
         """Every feasible strategy of the scene, ranked (``manip plan --json``); options:
-        ``manipulator``, ``human_attentive``, ``obstacle`` (a list), ``top``, ``detail``, ``no_rank``."""
+        ``manipulator``, ``human_attentive``, ``obstacle`` (a list), ``top``, ``detail``, ``no_rank``,
+        and the knowledge the request brings: ``pack`` (a list), ``rules``, ``descriptors`` and
+        ``meshes`` (see :func:`request_files`)."""
         return self._post("/plan", _scene(obj, orientation, support, receiver, options))
 
     def explain(self, obj: str, orientation: str, support: str, receiver: str, **options: Any) -> dict:
         """Why values are rejected and the scene is (im)possible (``manip explain --json``);
         options as :meth:`plan`'s scene ones, and ``step``, ``value``, ``strategy``, ``full``."""
         return self._post("/explain", _scene(obj, orientation, support, receiver, options))
+
+    def intake(self, mesh: str | Path, **options: Any) -> dict:
+        """The descriptor derived from a mesh file (``manip intake MESH --json``), with its text
+        (``descriptor_yaml``) and part meshes (``meshes``, base64); options: ``name``, ``units``,
+        ``scale``, ``material``, ``flexible`` (a list)."""
+        mesh = Path(mesh)
+        query = urllib.parse.urlencode({"filename": mesh.name, **{k: v for k, v in options.items() if v is not None}},
+                                       doseq=True)
+        return self._send(urllib.request.Request(f"{self.base}/intake?{query}", data=mesh.read_bytes(), method="POST",
+                                                 headers={"Content-Type": "application/octet-stream"}))
 
     def openapi(self) -> dict:
         return self._get("/openapi.json")
@@ -90,6 +109,21 @@ class Client:
             except ValueError:
                 message = error.reason
             raise ServiceError(error.code, message) from None
+
+
+def request_files(*paths: str | Path, intake: dict | None = None) -> dict[str, dict[str, str]]:
+    """Local rule files (.lp), descriptors (.yaml) and meshes, and the descriptor and meshes
+    of what :meth:`Client.intake` answered, as a request's ``rules``, ``descriptors`` and
+    ``meshes`` (by file name; meshes in base64)."""
+    files: dict[str, dict[str, str]] = {"rules": {}, "descriptors": {}, "meshes": {}}
+    for path in map(Path, paths):
+        kind = "rules" if path.suffix == ".lp" else "descriptors" if path.suffix in (".yaml", ".yml") else "meshes"
+        files[kind][path.name] = (base64.b64encode(path.read_bytes()).decode("ascii") if kind == "meshes"
+                                  else path.read_text(encoding="utf-8"))
+    if intake is not None:
+        files["descriptors"][intake["descriptor"]] = intake["descriptor_yaml"]
+        files["meshes"].update(intake["meshes"])
+    return files
 
 
 def _scene(obj: str, orientation: str, support: str, receiver: str, options: dict) -> dict:

@@ -10,6 +10,10 @@ either is stopped, and the command ends with a message naming the user rule file
 grounds within them leaves the rest (parse errors included) to the command itself. With
 ``--allow-scripts`` nothing is grounded first: the child would run the scripts' side effects a
 second time, and code allowed to run is trusted with its own limits.
+
+:func:`call_within_limits` is the one way work runs under the limits: the grounding above, and
+the service's requests that bring files of their own (engine/service.py), answered whole in
+such a child.
 """
 
 from __future__ import annotations
@@ -25,43 +29,101 @@ from .kb import KnowledgeBase, display_path
 OUT_OF_MEMORY = 3
 
 
+class LimitExceeded(KBError):
+    """Work stopped at a limit of ``limits`` in kb/parameters.yaml: ``kind`` is ``time`` or
+    ``memory``. The service answers it with 503; the CLI, like any bad input, with status 2."""
+
+    def __init__(self, message: str, kind: str):
+        super().__init__(message)
+        self.kind = kind
+        self.args = (message, kind)   # so that it crosses a process boundary whole
+
+
+def limits_of(kb_parameters: dict) -> tuple[float, float]:
+    """The seconds and megabytes of ``limits`` in a knowledge base's parameters."""
+    limits = kb_parameters.get("limits") or {}
+    return float(limits.get("grounding_seconds", 120)), float(limits.get("grounding_memory_mb", 4096))
+
+
 def ground_within_limits(kb: KnowledgeBase, allow_scripts: bool = False) -> None:
-    """Ground ``kb`` in a child process within its ``limits``; a :class:`KBError` naming the user
-    rule files if it runs out of time or memory. Nothing happens without user rule files, or
-    when their scripts may run."""
+    """Ground ``kb`` in a child process within its ``limits``; a :class:`LimitExceeded` naming
+    the user rule files if it runs out of time or memory. Nothing happens without user rule
+    files, or when their scripts may run. Bad input the child meets is left to the command,
+    which reports it with its own message."""
     files = kb.user_rule_files()
     if not files or allow_scripts:   # the child would run the scripts' side effects a second time
         return
-    limits = kb.parameters.get("limits") or {}
-    seconds, megabytes = float(limits.get("grounding_seconds", 120)), float(limits.get("grounding_memory_mb", 4096))
     names = ", ".join(display_path(p) for p in files)
-    child = multiprocessing.get_context("spawn").Process(target=_ground, args=(kb, allow_scripts, megabytes), daemon=True)
+    try:
+        call_within_limits(_solve_once, (kb,), *limits_of(kb.parameters),
+                           doing=f"grounding the knowledge base with the user rule files {names}")
+    except LimitExceeded:
+        raise
+    except Exception:   # noqa: BLE001 - the command meets it again and says it in its own words
+        pass
+
+
+def call_within_limits(function, arguments: tuple, seconds: float, megabytes: float, doing: str):
+    """``function(*arguments)`` in a spawned child process (spawned, not forked: a fork would copy
+    another thread's held locks) whose address space may grow by ``megabytes``, stopped after
+    ``seconds``: its return value, or the exception it raised raised again here; a
+    :class:`LimitExceeded` saying ``doing`` took too long or too much memory."""
+    context = multiprocessing.get_context("spawn")
+    receiving, sending = context.Pipe(duplex=False)
+    child = context.Process(target=_call, args=(sending, function, arguments, megabytes), daemon=True)
     child.start()
-    child.join(seconds)
-    if child.is_alive():
-        child.kill()
+    sending.close()
+    try:
+        if not receiving.poll(seconds):
+            child.kill()
+            raise LimitExceeded(f"{doing} took longer than {seconds:g} s "
+                                "(limits.grounding_seconds in kb/parameters.yaml): a rule that makes too many atoms?", "time")
+        try:
+            outcome, value = receiving.recv()
+        except EOFError:   # it died without a word: the kernel or the allocator stopped it
+            outcome, value = "died", None
+    finally:
         child.join()
-        raise KBError(f"grounding the knowledge base with the user rule files {names} took longer than {seconds:g} s "
-                      "(limits.grounding_seconds in kb/parameters.yaml): a rule that makes too many atoms?")
+        receiving.close()
+    if outcome == "value":
+        return value
+    if outcome == "raised":
+        raise value
     if child.exitcode in (OUT_OF_MEMORY, -9):
-        raise KBError(f"grounding the knowledge base with the user rule files {names} needs more than {megabytes:g} MB "
-                      "(limits.grounding_memory_mb in kb/parameters.yaml): a rule that makes too many atoms?")
+        raise LimitExceeded(f"{doing} needs more than {megabytes:g} MB "
+                            "(limits.grounding_memory_mb in kb/parameters.yaml): a rule that makes too many atoms?", "memory")
+    raise RuntimeError(f"{doing}: the child process ended with status {child.exitcode}")
 
 
-def _ground(kb: KnowledgeBase, allow_scripts: bool, megabytes: float) -> None:
-    """In the child: the memory limit set, the whole world grounded and solved once."""
+def _call(sending, function, arguments: tuple, megabytes: float) -> None:
+    """In the child: the memory limit set, ``function`` called, what came of it sent back."""
     _limit_memory(megabytes)
     try:
-        from .reasoner import Reasoner
-
-        Reasoner(kb, allow_scripts=allow_scripts).solve()
+        sending.send(("value", function(*arguments)))
     except MemoryError:
         os._exit(OUT_OF_MEMORY)
     except RuntimeError as error:   # clingo's std::bad_alloc
-        os._exit(OUT_OF_MEMORY if "alloc" in str(error) else 0)
-    except BaseException:           # bad input the command itself reports, with its message
-        os._exit(0)
+        if "alloc" in str(error):
+            os._exit(OUT_OF_MEMORY)
+        _send_raised(sending, error)
+    except Exception as error:      # noqa: BLE001 - bad input: the parent raises it again
+        _send_raised(sending, error)
+    sending.close()
     os._exit(0)
+
+
+def _send_raised(sending, error: Exception) -> None:
+    try:
+        sending.send(("raised", error))
+    except Exception:   # noqa: BLE001 - an exception that does not pickle: its words suffice
+        sending.send(("raised", RuntimeError(f"{type(error).__name__}: {error}")))
+
+
+def _solve_once(kb: KnowledgeBase) -> None:
+    """The whole world grounded and solved once (scripts are never allowed here)."""
+    from .reasoner import Reasoner
+
+    Reasoner(kb).solve()
 
 
 def _limit_memory(megabytes: float) -> None:

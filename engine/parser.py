@@ -308,6 +308,9 @@ def get_parser() -> argparse.ArgumentParser:
     serve.add_argument("--cache-dir", type=Path, metavar="DIR", help="geometry cache (default: ~/.cache/manip)")
     serve.add_argument("--no-cache", action="store_true",
                        help="answer every request afresh (default: keep answers, keyed by the request and the catalogue's state)")
+    serve.add_argument("--allow-user-rules", action="store_true",
+                       help="let requests bring rule files, descriptors and meshes of their own, each request "
+                            "grounded afresh in a child process within kb/parameters.yaml's limits (default: refused)")
     serve.add_argument("--json", action="store_true", help="say where it serves as JSON, on standard output")
     _db(serve)
 

@@ -22,6 +22,7 @@ of P(success | parents) in the learned table.
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import math
@@ -77,12 +78,17 @@ class SuccessTable:
 
 def kb_digest(reasoner: Reasoner) -> str:
     """A digest of everything the networks depend on in the knowledge base."""
-    files = sorted(Path(reasoner.kb.root).rglob("*.yaml"), key=str) + list(reasoner.kb.rule_files)
+    root = Path(reasoner.kb.root).resolve()
+    files = sorted(root.rglob("*.yaml"), key=str) + [Path(p).resolve() for p in reasoner.kb.rule_files]
     digest = hashlib.sha256(TABLES_VERSION.encode())
-    for path in files:
-        digest.update(str(path).encode())
+    for path in files:   # by place in the knowledge base and content: a copy elsewhere is the same knowledge
+        digest.update(str(path.relative_to(root) if root in path.parents else path.name).encode())
         digest.update(path.read_bytes())
     return digest.hexdigest()
+
+
+#: How many knowledge bases' networks are kept beside a catalogue.
+NETWORKS_KEPT = 8
 
 
 def network_tables(reasoner: Reasoner, store: TrialStore, progress=None) -> dict[int, SuccessTable]:
@@ -93,9 +99,14 @@ def network_tables(reasoner: Reasoner, store: TrialStore, progress=None) -> dict
     cache = store.path.parent / f"{store.path.name}.networks"
     tables_file = cache / key / "tables.json"
     if tables_file.exists():
+        with contextlib.suppress(OSError):   # used now: the last to be dropped (a read-only catalogue: never)
+            os.utime(tables_file.parent)
         return _read_tables(tables_file)
     tables = _learn_tables(reasoner, store, cache / key, progress)
-    for stale in cache.iterdir():  # keep only the networks of the catalogue as it is now
+    # the networks of the few knowledge bases used last (a service's requests may bring rule
+    # files of their own); those of older catalogue states and knowledge bases go
+    kept = sorted(cache.iterdir(), key=lambda folder: folder.stat().st_mtime_ns, reverse=True)
+    for stale in kept[NETWORKS_KEPT:]:
         if stale.name != key:
             shutil.rmtree(stale, ignore_errors=True)
     return tables

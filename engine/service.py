@@ -11,6 +11,11 @@ message as JSON: 422 for a request the parser refuses, 404 for an unknown name, 
 Concurrency: a clingo control is never used by two threads at once — the endpoints are plain
 functions FastAPI runs on a thread pool, and every answer is computed under one lock per
 process; ``--workers N`` runs N processes (uvicorn), each with its own knowledge base.
+
+A request that changes the knowledge base — rule files, descriptors and meshes of its own
+(only under ``--allow-user-rules``), or a rule pack — and a mesh sent to ``/v1/intake`` are
+answered afresh in a child process under the ``limits`` of kb/parameters.yaml (engine/limits.py),
+without the lock: one over a limit gets 503 while the others are served.
 """
 
 from __future__ import annotations
@@ -25,12 +30,18 @@ from pathlib import Path
 from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field
+from starlette.requests import Request   # here, not in create_app: FastAPI reads the routes' annotations by name
 
 from .errors import KBError
+from .request_files import SUFFIXES, RequestFiles
 
 API_VERSION = "v1"
 #: Request bodies larger than this are refused (413): a scene query is a few hundred bytes.
 MAX_BODY_BYTES = 64 * 1024
+#: ... but a mesh sent to /v1/intake, or a request's own files, may be as large as this.
+MAX_UPLOAD_BYTES = 16 * 1024 * 1024
+#: How many requests are answered in child processes at once (the others wait their turn).
+CHILDREN = 2
 #: The commands whose answers are kept (they only read the catalogue), and how many answers.
 CACHED = frozenset({"scenes", "repertoire", "affordances", "plan", "explain", "navigate"})
 CACHE_SIZE = 2048
@@ -56,18 +67,20 @@ class Settings:
     db: Path | None = None
     cache_dir: Path | None = None
     cache: bool = True      # keep answers, keyed by the request and the catalogue's state
+    user_rules: bool = False   # requests may bring rule files, descriptors and meshes of their own
 
     @classmethod
     def from_environment(cls) -> "Settings":
         """The settings ``manip serve`` hands its worker processes (``MANIP_SERVE_*``)."""
         value = lambda name: Path(os.environ[name]) if os.environ.get(name) else None
         return cls(value("MANIP_SERVE_KB"), value("MANIP_SERVE_DB"), value("MANIP_SERVE_CACHE_DIR"),
-                   os.environ.get("MANIP_SERVE_NO_CACHE") != "1")
+                   os.environ.get("MANIP_SERVE_NO_CACHE") != "1", os.environ.get("MANIP_SERVE_USER_RULES") == "1")
 
     def environment(self) -> dict[str, str]:
         paths = {name: str(path) for name, path in (("MANIP_SERVE_KB", self.kb), ("MANIP_SERVE_DB", self.db),
                                                     ("MANIP_SERVE_CACHE_DIR", self.cache_dir)) if path is not None}
-        return paths | ({} if self.cache else {"MANIP_SERVE_NO_CACHE": "1"})
+        return (paths | ({} if self.cache else {"MANIP_SERVE_NO_CACHE": "1"})
+                | ({"MANIP_SERVE_USER_RULES": "1"} if self.user_rules else {}))
 
 
 class Answers:
@@ -83,17 +96,22 @@ class Answers:
         ground_within_limits(self.kb, False)
         self.reasoner = Reasoner(self.kb)
         self.lock = threading.Lock()
+        self.children = threading.Semaphore(CHILDREN)   # requests answered in child processes
         self.answered: dict[tuple, bytes] = {}   # the cache: (command line, catalogue state) -> answer
         from .parser import get_parser
 
         self.parser = get_parser()   # built once; used under the lock
 
-    def command(self, name: str, options: dict[str, Any], positional: list[str] = ()) -> bytes:
+    def command(self, name: str, options: dict[str, Any], positional: list[str] = (),
+                files: RequestFiles = RequestFiles()) -> bytes:
         """What ``manip NAME [positional] --option=value ... --json`` prints, as JSON text
-        (encoded once: the answer kept is the text sent)."""
+        (encoded once: the answer kept is the text sent); with ``files`` of the request's own
+        or a rule pack, as it prints with them given as ``--rules`` and ``--descriptors``."""
         from .cli import COMMANDS
         from .kb import absolute_paths
 
+        if files or options.get("pack"):
+            return self._afresh(name, options, files)
         argv = self.argv(name, options, positional)
         with self.lock:
             key = (tuple(argv), self._catalogue_state())
@@ -104,7 +122,7 @@ class Answers:
             try:
                 answer = json.dumps(COMMANDS[name](self.reasoner, args)["json"]).encode("utf-8")
             except KBError as error:
-                raise ServiceError(404 if str(error).startswith("unknown") else 400, str(error)) from None
+                raise _refusal(error) from None
             finally:
                 absolute_paths(False)
             if name not in CACHED:   # it wrote the catalogue (feedback): what was kept may be stale
@@ -114,6 +132,46 @@ class Answers:
                     self.answered.pop(next(iter(self.answered)))
                 self.answered[key] = answer
             return answer
+
+    def _afresh(self, name: str, options: dict[str, Any], files: RequestFiles) -> bytes:
+        """The answer of a knowledge base changed by the request, grounded afresh in a child
+        process under the knowledge base's limits: 503 over one of them."""
+        import tempfile
+
+        if files and not self.settings.user_rules:
+            raise ServiceError(403, "rule files, descriptors and meshes in a request need the service started "
+                                    "with manip serve --allow-user-rules")
+        try:
+            files.check()
+        except KBError as error:
+            raise ServiceError(400, str(error)) from None
+        with self.children, tempfile.TemporaryDirectory(prefix="manip-request-") as folder:
+            rules, descriptors = files.write(Path(folder))
+            argv = (self.argv(name, options) + [f"--rules={path}" for path in rules]
+                    + [f"--descriptors={path}" for path in descriptors])
+            _parsed(argv, self.parser)   # refused now (422), not in the child
+            doing = f"answering with the request's files {files.names()}" if files else "answering with the rule packs"
+            return _in_child(_answer_request, (argv, Path(folder), descriptors), self.kb.parameters, doing, folder)
+
+    def intake(self, mesh: bytes, file_name: str, options: dict[str, Any]) -> bytes:
+        """What ``manip intake MESH --json`` says of a mesh sent as bytes, with the descriptor
+        it writes (``descriptor_yaml``) and its part meshes (``meshes``, base64): what
+        ``/v1/plan`` takes as a request's ``descriptors`` and ``meshes``."""
+        import tempfile
+
+        from .request_files import FILE_NAME
+
+        if not FILE_NAME.match(file_name) or not file_name.endswith(SUFFIXES["meshes"]):
+            raise ServiceError(400, f"filename {file_name!r}: a file name without a folder, ending in "
+                                    f"{' or '.join(SUFFIXES['meshes'])} (a URDF needs its mesh: send the mesh)")
+        with self.children, tempfile.TemporaryDirectory(prefix="manip-intake-request-") as folder:
+            source = Path(folder) / "mesh" / file_name
+            source.parent.mkdir()
+            source.write_bytes(mesh)
+            argv = self.argv("intake", options, [str(source)])
+            _parsed(argv, self.parser)
+            return _in_child(_intake_request, (argv, Path(folder) / "out"), self.kb.parameters,
+                             f"the intake of {file_name}", folder)
 
     def _catalogue_state(self) -> tuple:
         """The catalogue file's size and time of change: another process's write changes the key."""
@@ -165,6 +223,62 @@ class Answers:
         entries = self.kb.descriptors.objects if kind == "objects" else self.kb.descriptors.agents
         return [{"name": e.name, "label": e.get("label", e.name), "file": str(e.path),
                  **({"roles": list(e.get("roles", []))} if kind == "agents" else {"set": e.get("set")})} for e in entries]
+
+
+def _refusal(error: KBError, folder: str | None = None) -> ServiceError:
+    """The service's answer to bad input: 503 over a limit, 404 for an unknown name, 400 for
+    the rest; a request's own folder left out of the message (its files go by their names)."""
+    from .limits import LimitExceeded
+
+    message = str(error).replace(f"{folder}/", "") if folder else str(error)
+    status = 503 if isinstance(error, LimitExceeded) else 404 if message.startswith("unknown") else 400
+    return ServiceError(status, message)
+
+
+def _in_child(function, arguments: tuple, parameters: dict, doing: str, folder: str) -> bytes:
+    """``function(*arguments)``'s JSON text from a child process within the limits."""
+    from .limits import call_within_limits, limits_of
+
+    try:
+        return call_within_limits(function, arguments, *limits_of(parameters), doing=doing)
+    except KBError as error:
+        raise _refusal(error, folder) from None
+
+
+def _answer_request(argv: list[str], folder: Path, descriptors: list[Path]) -> bytes:
+    """In the child: the request's meshes confined to its folder, the knowledge base loaded
+    with its files, the command answered as the CLI answers it (the folder left out of paths)."""
+    from .cli import answer, reasoner_for
+    from .kb import absolute_paths
+    from .progress import set_quiet
+    from .request_files import confine_meshes
+
+    set_quiet(True)
+    confine_meshes(descriptors, folder)
+    args = _parsed(argv)
+    absolute_paths(True)
+    return json.dumps(answer(reasoner_for(args, ground_first=False), args)["json"]).replace(f"{folder}/", "").encode("utf-8")
+
+
+def _intake_request(argv: list[str], out: Path) -> bytes:
+    """In the child: ``manip intake`` of the mesh, writing into ``out``; its report (file names,
+    not paths), the descriptor's text and the part meshes in base64."""
+    import base64
+
+    from .cli.intake import cmd_intake
+    from .progress import set_quiet
+
+    set_quiet(True)
+    out.mkdir()
+    os.chdir(out)   # the child's own: intake writes NAME.yaml and its part meshes here
+    report = cmd_intake(_parsed(argv))["json"]
+    files = [Path(name) for name in report["files"]]
+    report |= {"descriptor": Path(report["descriptor"]).name, "files": [p.name for p in files],
+               "source": Path(report["source"]).name,
+               "descriptor_yaml": (out / Path(report["descriptor"]).name).read_text(encoding="utf-8"),
+               "meshes": {p.name: base64.b64encode((out / p.name).read_bytes()).decode("ascii")
+                          for p in files if p.suffix != ".yaml"}}
+    return json.dumps(report).encode("utf-8")
 
 
 def _parsed(argv: list[str], parser=None):
@@ -242,7 +356,7 @@ class Jobs:
 
 def create_app(settings: Settings | None = None):
     """The service's ASGI application, its knowledge base loaded once."""
-    from fastapi import Body, FastAPI, Request
+    from fastapi import Body, FastAPI, Query
     from fastapi.exceptions import RequestValidationError
     from fastapi.responses import FileResponse, JSONResponse
     from fastapi.staticfiles import StaticFiles
@@ -255,12 +369,9 @@ def create_app(settings: Settings | None = None):
                   description="Physics-, social- and capability-based reasoning for robotic manipulation: "
                               "the answers of `manip ... --json` over HTTP (docs/service.md).")
 
-    @app.middleware("http")
-    async def body_limit(request: Request, call_next):
-        length = request.headers.get("content-length")
-        if length is not None and length.isdigit() and int(length) > MAX_BODY_BYTES:
-            return JSONResponse({"error": f"the request body is {length} bytes: at most {MAX_BODY_BYTES}"}, status_code=413)
-        return await call_next(request)
+    uploads = {f"/{API_VERSION}/intake"} | ({f"/{API_VERSION}/plan", f"/{API_VERSION}/explain"}
+                                            if answers.settings.user_rules else set())
+    app.add_middleware(BodyLimit, limit=lambda path: MAX_UPLOAD_BYTES if path in uploads else MAX_BODY_BYTES)
 
     @app.exception_handler(ServiceError)
     async def service_error(_request, error: ServiceError):
@@ -340,13 +451,59 @@ def create_app(settings: Settings | None = None):
 
     @app.post(f"{v}/plan", summary="every feasible strategy of a scene, ranked: manip plan --json")
     def plan(query: PlanQuery = Body(...)):
-        return _json(answers.command("plan", query.options()))
+        return _json(answers.command("plan", query.options(), files=query.files()))
 
     @app.post(f"{v}/explain", summary="why step values are rejected and scenes impossible: manip explain --json")
     def explain(query: ExplainQuery = Body(...)):
-        return _json(answers.command("explain", query.options()))
+        return _json(answers.command("explain", query.options(), files=query.files()))
+
+    @app.post(f"{v}/intake", summary="an object descriptor derived from a mesh (the body): manip intake --json")
+    async def intake(request: Request, filename: str, name: str | None = None, units: str | None = None,
+                     scale: float | None = None, material: str | None = None, flexible: list[str] = Query([])):
+        from starlette.concurrency import run_in_threadpool
+
+        mesh = await request.body()
+        options = {"name": name, "units": units, "scale": scale, "material": material, "flexible": flexible}
+        return _json(await run_in_threadpool(answers.intake, mesh, filename, options))
 
     return app
+
+
+class BodyLimit:
+    """ASGI middleware: a request body over ``limit(path)`` bytes gets 413, whether it says its
+    length (refused before it is read) or comes in chunks (read up to the limit, then refused)."""
+
+    def __init__(self, app, limit):
+        self.app, self.limit = app, limit
+
+    async def __call__(self, scope, receive, send):
+        if scope["type"] != "http":
+            return await self.app(scope, receive, send)
+        limit = self.limit(scope["path"])
+        length = dict(scope["headers"]).get(b"content-length", b"")
+        if length.isdigit() and int(length) > limit:
+            return await self._refuse(send, f"the request body is {int(length)} bytes: at most {limit}")
+        messages, size = [], 0
+        while True:   # the body read whole, within the limit, then given to the application
+            message = await receive()
+            messages.append(message)
+            size += len(message.get("body", b""))
+            if size > limit:
+                return await self._refuse(send, f"the request body is over {limit} bytes")
+            if message["type"] != "http.request" or not message.get("more_body"):
+                break
+
+        async def replay():
+            return messages.pop(0) if messages else await receive()
+
+        return await self.app(scope, replay, send)
+
+    @staticmethod
+    async def _refuse(send, message: str) -> None:
+        body = json.dumps({"error": message}).encode("utf-8")
+        await send({"type": "http.response.start", "status": 413,
+                    "headers": [(b"content-type", b"application/json"), (b"content-length", str(len(body)).encode())]})
+        await send({"type": "http.response.body", "body": body})
 
 
 def _json(text: bytes):
@@ -378,7 +535,27 @@ class SceneQuery(BaseModel):
         return self.model_dump()
 
 
-class PlanQuery(SceneQuery):
+class KnowledgeQuery(SceneQuery):
+    """A scene asked of the knowledge base as the request changes it: rule packs of kb/packs/,
+    and (under ``manip serve --allow-user-rules``) rule files, descriptors and meshes of its own,
+    as ``--pack``, ``--rules`` and ``--descriptors`` give them."""
+
+    pack: list[str] = Field(default_factory=list, description="rule packs of kb/packs/, e.g. japan_gifts")
+    rules: dict[str, str] = Field(default_factory=dict, description="rule files: name (NAME.lp) -> text")
+    descriptors: dict[str, str] = Field(default_factory=dict, description="descriptor files: name (NAME.yaml) -> YAML text")
+    meshes: dict[str, str] = Field(default_factory=dict, description="the descriptors' meshes: name -> base64 of the file")
+
+    def options(self) -> dict[str, Any]:
+        return self.model_dump(exclude={"rules", "descriptors", "meshes"})
+
+    def files(self) -> RequestFiles:
+        try:
+            return RequestFiles.from_request(self.rules, self.descriptors, self.meshes)
+        except KBError as error:
+            raise ServiceError(400, str(error)) from None
+
+
+class PlanQuery(KnowledgeQuery):
     """``manip plan`` of one scene."""
 
     top: int | None = Field(None, ge=1)
@@ -386,7 +563,7 @@ class PlanQuery(SceneQuery):
     no_rank: bool = False
 
 
-class ExplainQuery(SceneQuery):
+class ExplainQuery(KnowledgeQuery):
     """``manip explain`` of one scene: every rejection, or one step or value, or one strategy."""
 
     step: int | None = Field(None, ge=1, le=8)

@@ -38,6 +38,32 @@ def main(argv: list[str] | None = None) -> int:
         return 130
 
 
+def reasoner_for(args, ground_first: bool = True) -> Reasoner:
+    """The reasoner of a command's knowledge-base options (``--kb``, ``--descriptors``,
+    ``--rules``, ``--pack``, ``--obstacle``); with user rule files, grounded first in a child
+    process within the limits (``ground_first``: the caller may already be such a child)."""
+    rules = list(args.rules) + [pack_file(args.kb, name) for name in args.pack]
+    kb = load_kb(args.kb, args.descriptors, rules, cache_dir=args.cache_dir, progress=stderr_progress)
+    kb.blocks = list(getattr(args, "obstacle", []))
+    if ground_first:
+        ground_within_limits(kb, args.allow_scripts)   # a user rule file's blow-up stopped in a child process
+    return Reasoner(kb, allow_scripts=args.allow_scripts)
+
+
+def answer(reasoner: Reasoner, args) -> dict:
+    """The command's output (``{"json", "text"}``); an answer set a user rule file made
+    unreadable is bad input, said as such."""
+    try:
+        return COMMANDS[args.command](reasoner, args)
+    except (ValueError, TypeError) as error:
+        user_files = reasoner.kb.user_rule_files()
+        if not user_files:
+            raise  # the shipped knowledge base and the engine disagree: a bug, not bad input
+        from ..diagnosis import unreadable_answer_error
+
+        raise unreadable_answer_error(reasoner.statements, user_files, error) from None
+
+
 def _run(args) -> int:
     """The command of ``args``, its output printed; bad input is one message and its status."""
     try:
@@ -52,19 +78,9 @@ def _run(args) -> int:
             from .serve import cmd_serve
 
             return cmd_serve(args)
-        rules = list(args.rules) + [pack_file(args.kb, name) for name in args.pack]
-        kb = load_kb(args.kb, args.descriptors, rules, cache_dir=args.cache_dir, progress=stderr_progress)
-        kb.blocks = list(getattr(args, "obstacle", []))
-        ground_within_limits(kb, args.allow_scripts)   # a user rule file's blow-up stopped in a child process
-        reasoner = Reasoner(kb, allow_scripts=args.allow_scripts)
+        reasoner = reasoner_for(args)
         try:
-            output = COMMANDS[args.command](reasoner, args)
-        except (ValueError, TypeError) as error:
-            if not kb.user_rule_files():
-                raise  # the shipped knowledge base and the engine disagree: a bug, not bad input
-            from ..diagnosis import unreadable_answer_error
-
-            raise unreadable_answer_error(reasoner.statements, kb.user_rule_files(), error) from None
+            output = answer(reasoner, args)
         finally:
             for warning in reasoner.warnings:  # a user rule file that is probably wrong: said, not refused
                 print(f"manip: warning: {warning}", file=sys.stderr)

@@ -21,7 +21,8 @@ def cmd_serve(args) -> int:
     if args.workers < 1:
         raise KBError(f"--workers must be at least 1, got {args.workers}")
     settings = Settings(args.kb.resolve() if args.kb else None, args.db.resolve() if args.db else None,
-                        args.cache_dir.resolve() if args.cache_dir else None, cache=not args.no_cache)
+                        args.cache_dir.resolve() if args.cache_dir else None, cache=not args.no_cache,
+                        user_rules=args.allow_user_rules)
     os.environ.update(settings.environment())   # the worker processes read their settings from it
     url = f"http://{args.host}:{args.port}"
     where = {"url": f"{url}/{API_VERSION}/", "openapi": f"{url}/{API_VERSION}/openapi.json", "workers": args.workers}
