@@ -5,10 +5,11 @@ stops by itself.
 
 - cold start: from `manip serve` to its first answer of POST /v1/plan (target: under 3 s);
 - one client: POST /v1/plan over the 60 experiment scenes, --rounds times, latency p50 and p99
-  (targets: 15 ms and 60 ms; the service keeps no cache of answers yet, so every request is
-  answered afresh);
-- --clients concurrent clients on --workers processes: failed requests (target: none) and the
-  throughput against one client's (target: at least 1.5x with 2 workers).
+  (targets: 15 ms and 60 ms uncached), with the cache of answers off (every request answered
+  afresh) and on;
+- --clients concurrent clients on --workers processes, after an untimed concurrent pass: failed
+  requests (target: none) and the throughput against one client's (target: at least 1.5x with 2
+  workers).
 
 Figures go to docs/performance.md.
 """
@@ -82,11 +83,12 @@ def main() -> None:
                   f"(target 60: {'meets' if p99 < 60 else 'MISSES'}); {single_rate:.1f} plans/s")
             process, client, _ = _serve(db, args.workers, cache)
             try:
-                for scene in scenes:
-                    _timed(client, scene)
                 jobs = [scene for _ in range(args.rounds) for scene in scenes]
-                start = time.perf_counter()
                 with ThreadPoolExecutor(max_workers=args.clients) as pool:
+                    # warm-up, untimed: every worker reads each scene's networks (and, cache on, keeps
+                    # its answers: each worker process keeps its own)
+                    list(pool.map(lambda scene: _timed(client, scene), jobs))
+                    start = time.perf_counter()
                     together = list(pool.map(lambda scene: _timed(client, scene), jobs))
                 wall = time.perf_counter() - start
             finally:

@@ -33,6 +33,21 @@ def to_python(symbol: clingo.Symbol) -> Any:
     return value
 
 
+_PARTS: dict[clingo.Symbol, tuple[tuple[str, int], list[clingo.Symbol]]] = {}
+
+
+def _parts(atom: clingo.Symbol) -> tuple[tuple[str, int], list[clingo.Symbol]]:
+    """An atom's signature and arguments, remembered: a scene's strategies share most of their
+    atoms, and asking clingo for them costs more than looking them up."""
+    known = _PARTS.get(atom)
+    if known is None:
+        arguments = atom.arguments
+        known = ((atom.name, len(arguments)), arguments)
+        if len(_PARTS) < 100_000:
+            _PARTS[atom] = known
+    return known
+
+
 def _convert(symbol: clingo.Symbol) -> Any:
     if symbol.type == clingo.SymbolType.Number:
         return symbol.number
@@ -106,8 +121,8 @@ class Answer:
         if self._by_signature is None:  # one pass over the atoms (all functions), however many predicates are read
             self._by_signature = {}
             for atom in self.atoms:
-                arguments = atom.arguments
-                self._by_signature.setdefault((atom.name, len(arguments)), []).append((atom, arguments))
+                signature, arguments = _parts(atom)
+                self._by_signature.setdefault(signature, []).append((atom, arguments))
         return self._by_signature.get((name, arity), [])
 
     def rows(self, name: str, arity: int) -> list[tuple]:
@@ -501,6 +516,10 @@ STEP_NAMES = frozenset({("step_name", 2)})
 def read_step_names(answer: Answer) -> dict[int, str]:
     """The thesis's names of the 8 steps (section 4.2)."""
     return dict(answer.rows("step_name", 2))
+
+
+#: What :func:`read_suited_supports` reads (the solve need hold nothing else).
+SUITS = frozenset({("suits", 2)})
 
 
 def read_suited_supports(answer: Answer, obj: str) -> list[str]:

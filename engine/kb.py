@@ -9,6 +9,7 @@ logic programs (``rules.lp`` and every other ``*.lp`` file below it). Users add 
 
 from __future__ import annotations
 
+import functools
 import os
 import re
 from dataclasses import dataclass, field
@@ -68,6 +69,22 @@ class KnowledgeBase:
     labels: dict[str, Label] = field(default_factory=dict)
     presentation: Presentation = field(default_factory=Presentation)  # how explanations show it
     blocks: list = field(default_factory=list)  # boxes in the room's way besides its descriptor's (--obstacle)
+    _digest: str | None = field(default=None, repr=False, compare=False)
+
+    def content_digest(self) -> str:
+        """A digest of the folder's YAML files and the rule files, by place and content (a copy
+        elsewhere is the same knowledge), read once: the knowledge base as this process has it."""
+        if self._digest is None:
+            import hashlib
+
+            root = self.root.resolve()
+            files = sorted(root.rglob("*.yaml"), key=str) + [Path(p).resolve() for p in self.rule_files]
+            digest = hashlib.sha256()
+            for path in files:
+                digest.update(str(path.relative_to(root) if root in path.parents else path.name).encode())
+                digest.update(path.read_bytes())
+            self._digest = digest.hexdigest()
+        return self._digest
 
     def facts(self) -> list[F.Fact]:
         """Every input fact: descriptors, observations, parameters and geometry."""
@@ -259,13 +276,19 @@ def absolute_paths(on: bool) -> None:
 def display_path(path) -> str:
     """A path as a command shows it: absolute under ``--json`` (the same from every folder),
     else relative to the working directory when it lies below it."""
-    resolved = Path(path).resolve()
+    resolved = _resolved(str(path)) if os.path.isabs(path) else Path(path).resolve()
     if _ABSOLUTE_PATHS:
         return str(resolved)
     try:
         return str(resolved.relative_to(Path.cwd()))
     except ValueError:
         return str(path)
+
+
+@functools.lru_cache(maxsize=4096)
+def _resolved(path: str) -> Path:
+    """An absolute path resolved (links followed) once: explanations show the same files often."""
+    return Path(path).resolve()
 
 
 def stderr_progress(message: str) -> None:

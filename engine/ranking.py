@@ -78,13 +78,7 @@ class SuccessTable:
 
 def kb_digest(reasoner: Reasoner) -> str:
     """A digest of everything the networks depend on in the knowledge base."""
-    root = Path(reasoner.kb.root).resolve()
-    files = sorted(root.rglob("*.yaml"), key=str) + [Path(p).resolve() for p in reasoner.kb.rule_files]
-    digest = hashlib.sha256(TABLES_VERSION.encode())
-    for path in files:   # by place in the knowledge base and content: a copy elsewhere is the same knowledge
-        digest.update(str(path.relative_to(root) if root in path.parents else path.name).encode())
-        digest.update(path.read_bytes())
-    return digest.hexdigest()
+    return hashlib.sha256(f"{TABLES_VERSION}|{reasoner.kb.content_digest()}".encode()).hexdigest()
 
 
 #: How many knowledge bases' networks are kept beside a catalogue.
@@ -156,8 +150,18 @@ def _table_of(spec: NetworkSpec, model, rows: list[dict[str, str]]) -> SuccessTa
     return SuccessTable(spec.step, spec.name, parents, columns, len(rows), counts)
 
 
+_TABLES_READ: dict[tuple, dict[int, SuccessTable]] = {}
+
+
 def _read_tables(path: Path) -> dict[int, SuccessTable]:
-    return tables_from_json(json.loads(path.read_text()))
+    """The cached tables, read once per version of the file (a service plans many scenes)."""
+    stat = path.stat()
+    key = (str(path), stat.st_size, stat.st_mtime_ns)
+    if key not in _TABLES_READ:
+        if len(_TABLES_READ) >= NETWORKS_KEPT:
+            _TABLES_READ.pop(next(iter(_TABLES_READ)))
+        _TABLES_READ[key] = tables_from_json(json.loads(path.read_text()))
+    return _TABLES_READ[key]
 
 
 def tables_to_json(tables: dict[int, SuccessTable]) -> dict:

@@ -21,6 +21,7 @@ without the lock: one over a limit gets 503 while the others are served.
 from __future__ import annotations
 
 import contextlib
+import gc
 import io
 import json
 import os
@@ -364,6 +365,8 @@ def create_app(settings: Settings | None = None):
     from .parser import version
 
     answers = Answers(settings or Settings())
+    gc.collect()
+    gc.freeze()   # the loaded knowledge base and its groundings: never traversed by the collector again (fewer long pauses)
     app = FastAPI(title="manip", version=version(), docs_url=None, redoc_url=None,
                   openapi_url=f"/{API_VERSION}/openapi.json",
                   description="Physics-, social- and capability-based reasoning for robotic manipulation: "

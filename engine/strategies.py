@@ -8,7 +8,7 @@ from typing import Any
 
 import clingo
 
-from .answers import (STEP_NAMES, Approach, Extend, Grasp, HandOver, Rejection, Release, Strategy, is_planning_scene, read_clashes, read_handoff, read_variants,
+from .answers import (STEP_NAMES, SUITS, Approach, Extend, Grasp, HandOver, Rejection, Release, Strategy, is_planning_scene, read_clashes, read_handoff, read_variants,
                       read_step_analysis, read_step_names, read_strategy, read_suited_supports, read_wordings, step_value,
                       to_python)
 from .errors import KBError
@@ -37,7 +37,8 @@ def resolve_scene(reasoner: Reasoner, obj: str, orientation: str, support: str, 
                   manipulator: str = "nexi", human_attentive: bool = True) -> Scene:
     """A scene from command-line words: ``hang`` is the hanging support that suits the object."""
     if support == "hang":
-        suited = read_suited_supports(reasoner.solve({"object": obj}), obj)
+        # read from the grounding the scene is planned in (its object and manipulator), not one of its own
+        suited = read_suited_supports(reasoner.solve({"object": obj, "manipulator": manipulator}, reading=SUITS), obj)
         if not suited:
             raise KBError(f"no hanging support suits {obj!r}")
         support = suited[0]
