@@ -28,7 +28,7 @@ demo: $(STAMP)
 	else echo "Graphviz is not installed (apt-get install graphviz): no explanation picture drawn"; fi
 	$(BIN)/manip simcheck --object box_with_handles --orientation flat --support table --receiver human
 	$(BIN)/manip evaluate --repeats 3 --seed 3 --noise-scale 6 --workers 2 --out report --db report/trials.sqlite3
-	@echo "The reasoner as a service for a robot runtime: $(BIN)/manip serve  (then http://127.0.0.1:8765/v1/; docs/service.md)"
+	@echo "The reasoner as a service: $(BIN)/manip serve  -- then the viewer at http://127.0.0.1:8765/ in a browser, the JSON API at http://127.0.0.1:8765/v1/ (docs/service.md)"
 
 # the tests run on every core (pytest-xdist); -rs lists what was skipped and why
 test: $(STAMP)

@@ -1032,19 +1032,32 @@ def press_offset(points: np.ndarray, axis: int, depth: float) -> float:
 
 def _planar_gap(a: np.ndarray, b: np.ndarray) -> float:
     """The distance between the convex hulls of two sets of plane points: the distance from the
-    origin to the hull of their differences (0 when the hulls overlap)."""
-    differences = np.unique(np.round((a[:, None, :] - b[None, :, :]).reshape(-1, 2), 9), axis=0)
+    origin to the hull of their differences (0 when the hulls overlap). That hull is the hull of
+    the differences of the two hulls' corners alone, so each set is reduced to its corners first
+    (a ball's thousands of points to a few dozen: the differences of all pairs took minutes)."""
+    differences = _corners(((_corners(a)[:, None, :] - _corners(b)[None, :, :]).reshape(-1, 2)))
     if len(differences) == 1:
         return float(np.linalg.norm(differences[0]))
-    try:
-        hull = ConvexHull(differences)
-    except QhullError:   # the differences lie on a line: the segment between its ends
-        direction = np.linalg.svd(differences - differences.mean(axis=0))[2][0]
-        order = differences @ direction
-        return _segment_distance(differences[np.argmin(order)], differences[np.argmax(order)])
+    if len(differences) == 2:   # the differences lie on a line: the segment between its ends
+        return _segment_distance(differences[0], differences[1])
+    hull = ConvexHull(differences)
     if np.all(hull.equations[:, 2] <= 1e-9):   # the origin is inside
         return 0.0
     return min(_segment_distance(differences[i], differences[j]) for i, j in hull.simplices)
+
+
+def _corners(points: np.ndarray) -> np.ndarray:
+    """The corners of the convex hull of plane points: one point, the two ends of a segment
+    (points on a line), or the hull's vertices."""
+    points = np.unique(np.round(points, 9), axis=0)
+    if len(points) <= 2:
+        return points
+    try:
+        return points[ConvexHull(points).vertices]
+    except QhullError:   # on a line: its two ends
+        direction = np.linalg.svd(points - points.mean(axis=0))[2][0]
+        order = points @ direction
+        return points[[np.argmin(order), np.argmax(order)]]
 
 
 def _segment_distance(p: np.ndarray, q: np.ndarray) -> float:

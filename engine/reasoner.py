@@ -67,6 +67,19 @@ class Reasoner:
     def _switch(self, scope: dict[str, str], generating: bool, allow_clashes: bool = False) -> clingo.Control:
         """The grounded control of the scope's object and manipulator (or of the whole world),
         with the rest of the scope and the generator switched on as external atoms."""
+        key = self._key(scope)
+        control = self._grounded(scope)
+        for atom in self._on[key]:
+            control.assign_external(atom, False)
+        self._on[key] = [f.symbol() for f in F.scope_facts({k: v for k, v in scope.items() if k not in self.GROUNDED_KEYS})]
+        for atom in self._on[key]:
+            control.assign_external(atom, True)
+        control.assign_external(clingo.Function("generating"), generating)
+        control.assign_external(clingo.Function("allow_clashes"), allow_clashes)
+        return control
+
+    def _grounded(self, scope: dict[str, str]) -> clingo.Control:
+        """The grounded control of the scope's object and manipulator: kept, or grounded now."""
         self._check_scope(scope)
         key = self._key(scope)
         control = self._controls.pop(key, None)
@@ -81,13 +94,6 @@ class Reasoner:
             self._readable[key] = self._defined | {(f.name, len(f.arguments)) for f in self._facts[key]}
             control = self._controls[key] = self._control(self._facts[key])
             self._on[key] = []
-        for atom in self._on[key]:
-            control.assign_external(atom, False)
-        self._on[key] = [f.symbol() for f in F.scope_facts({k: v for k, v in scope.items() if k not in self.GROUNDED_KEYS})]
-        for atom in self._on[key]:
-            control.assign_external(atom, True)
-        control.assign_external(clingo.Function("generating"), generating)
-        control.assign_external(clingo.Function("allow_clashes"), allow_clashes)
         return control
 
     def _facts_of(self, key: tuple) -> list[clingo.Symbol]:
@@ -102,10 +108,19 @@ class Reasoner:
         """The answer set of the knowledge base for a scope (stratified: exactly one); with
         ``shown_only``, only the atoms that kb/show.lp shows; with ``reading``, only the atoms
         of those predicates (name, arity), taken from the grounding's candidates rather than
-        from the whole model, and reading any other predicate is an error."""
-        control = self._switch(scope or {}, generating=False)
+        from the whole model, and reading any other predicate is an error — and when every
+        candidate of those predicates is a fact of the grounding (the step names, which
+        supports suit an object), they are the answer, without solving."""
+        scope = scope or {}
+        if reading is not None:
+            grounded = self._grounded(scope)
+            readable = self._readable[self._key(scope)]
+            facts = self._facts_only(grounded, reading & readable)
+            if facts is not None:
+                return Answer(facts, readable, asked=reading)
+        control = self._switch(scope, generating=False)
         control.configuration.solve.models = 1
-        readable = self._readable[self._key(scope or {})]
+        readable = self._readable[self._key(scope)]
         with interrupts_held(), control.solve(yield_=True) as handle:
             for model in handle:
                 if shown_only:
@@ -167,6 +182,18 @@ class Reasoner:
         instead of indexing every atom of the model."""
         return [atom.symbol for name, arity in sorted(signatures)
                 for atom in control.symbolic_atoms.by_signature(name, arity) if model.is_true(atom.literal)]
+
+    @staticmethod
+    def _facts_only(control: clingo.Control, signatures: frozenset[tuple[str, int]]) -> list[clingo.Symbol] | None:
+        """The atoms of these predicates if the grounding made every one of them a fact (true
+        whatever the scene's external atoms say); None if any is not."""
+        atoms = []
+        for name, arity in sorted(signatures):
+            for atom in control.symbolic_atoms.by_signature(name, arity):
+                if not atom.is_fact:
+                    return None
+                atoms.append(atom.symbol)
+        return atoms
 
     def _shown_answer(self, model: clingo.Model) -> Answer:
         return Answer(model.symbols(shown=True), self._shown, shown_only=True)
