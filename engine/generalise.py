@@ -65,6 +65,21 @@ def generate(kb_root: Path, folder: Path, intake_params: dict, mesh_root: Path, 
     return objects
 
 
+def sample_scenes(entries: list, per_object: int, seed: int) -> set[int]:
+    """The catalogue ids of a seeded sample of ``per_object`` scenes of each object: drawn by
+    the object's name and the scenes themselves, not their ids, so a shard draws for its
+    objects what the whole run draws."""
+    by_object: dict[str, list] = {}
+    for entry in entries:
+        by_object.setdefault(entry.scene.object, []).append(entry)
+    chosen = set()
+    for name, found in by_object.items():
+        found.sort(key=lambda e: (e.scene.orientation, e.scene.support, e.scene.receiver, e.scene.manipulator))
+        rng = random.Random(f"{seed}:{name}")
+        chosen.update(e.id for e in rng.sample(found, min(per_object, len(found))))
+    return chosen
+
+
 def parse_shard(text: str) -> tuple[int, int]:
     """``K/N`` (1 <= K <= N) as (K, N), or one message."""
     head, _, tail = text.partition("/")

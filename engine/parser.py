@@ -331,6 +331,9 @@ def get_parser() -> argparse.ArgumentParser:
                                                         "that are not the thesis's (kb/generalise/families.yaml)")
     _common(generalise)
     generalise.add_argument("--limit", type=int, metavar="N", help="a seeded sample of N objects (default: all)")
+    generalise.add_argument("--scenes-per-object", type=int, metavar="N",
+                            help="a seeded sample of N scenes of each object, the same in a shard as in the whole run "
+                                 "(default: all)")
     generalise.add_argument("--seed", type=int, default=0, help="seed of the sample and of the rejected candidates (default: 0)")
     generalise.add_argument("--workers", type=int, default=1, metavar="N",
                             help="the checks run on a local Dask cluster of N processes (default: 1, here)")

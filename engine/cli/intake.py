@@ -116,7 +116,8 @@ def cmd_generalise(args) -> dict:
     from ..progress import ProgressBar
     from ..ranking import network_tables
     from ..reasoner import Reasoner
-    from ..generalise import SET, generate, parse_shard, targets
+    from ..catalogue import derive_catalogue
+    from ..generalise import SET, generate, parse_shard, sample_scenes, targets
     from ..intake import intake_params
     from ..geometry_cache import default_cache_dir
     from .common import open_store, workers_from_args
@@ -124,14 +125,16 @@ def cmd_generalise(args) -> dict:
     from sim_check.workers import Loader, Pool
 
     workers_from_args(args, None, args.workers)  # a bad --workers is refused before the objects are made
+    if args.scenes_per_object is not None and args.scenes_per_object < 1:
+        raise KBError(f"--scenes-per-object must be at least 1, got {args.scenes_per_object}")
     root = kb_root(args.kb)
     goals = targets(root)
     shard = parse_shard(args.shard) if args.shard is not None else None
     if args.plot is not None:
         _refuse_unwritable(args.plot, "--plot")
     if args.merge:
-        if args.shard is not None or args.limit is not None:
-            raise KBError("--merge adds up reports already run: it takes no --shard or --limit")
+        if args.shard is not None or args.limit is not None or args.scenes_per_object is not None:
+            raise KBError("--merge adds up reports already run: it takes no --shard, --limit or --scenes-per-object")
         return _shown(merge_reports([_read_report(path) for path in args.merge], goals, args.merge), args.plot)
     params = intake_params(load_parameters(root / "parameters.yaml"))
     cache = Path(args.cache_dir) if args.cache_dir is not None else default_cache_dir()  # the workers' too
@@ -154,13 +157,16 @@ def cmd_generalise(args) -> dict:
             store = open_store(args, reasoner)
             try:
                 tables = network_tables(reasoner, store)
-                report = run_agreement(kb, reasoner, SET, store, tables, seed=args.seed, pool=pool,
+                scene_ids = (None if args.scenes_per_object is None else
+                             sample_scenes(derive_catalogue(reasoner, SET).scenes, args.scenes_per_object, args.seed))
+                report = run_agreement(kb, reasoner, SET, store, tables, seed=args.seed, pool=pool, scene_ids=scene_ids,
                                        plan_progress=ProgressBar("planning the checks"), progress=ProgressBar("checks"),
                                        max_rejected=2)
             finally:
                 store.close()
     summary = _generalisation_summary(objects, report, goals)
     summary["shard"] = args.shard
+    summary["scenes_per_object"] = args.scenes_per_object
     return _shown(summary, args.plot)
 
 
@@ -253,6 +259,10 @@ def merge_reports(reports: list[dict], goals: dict, paths: list[Path]) -> dict:
     seeds = {r["seed"] for r in reports}
     if len(seeds) > 1:
         raise KBError(f"--merge: the reports were run with different seeds ({', '.join(map(str, sorted(seeds)))})")
+    samples = {r.get("scenes_per_object") for r in reports}
+    if len(samples) > 1:
+        raise KBError("--merge: the reports sampled different numbers of scenes per object "
+                      f"({', '.join(sorted(str(n) if n is not None else 'all' for n in samples))})")
     seen: dict[str, Path] = {}
     for report, path in zip(reports, paths):
         for name in report["object_names"]:
@@ -282,6 +292,7 @@ def merge_reports(reports: list[dict], goals: dict, paths: list[Path]) -> dict:
         by_label={label: added(cells) for label, cells in labels.items()},
         disagreements=[d for r in reports for d in r["disagreements"]])
     summary["shard"] = None
+    summary["scenes_per_object"] = samples.pop()
     summary["merged"] = [str(p) for p in paths]
     return summary
 
