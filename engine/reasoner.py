@@ -63,19 +63,27 @@ class Reasoner:
 
     #: Scope keys given as facts: each value gets a grounding of its own.
     GROUNDED_KEYS = ("object", "manipulator")
+    _GENERATING = clingo.Function("generating")
+    _ALLOW_CLASHES = clingo.Function("allow_clashes")
 
     def _switch(self, scope: dict[str, str], generating: bool, allow_clashes: bool = False) -> clingo.Control:
         """The grounded control of the scope's object and manipulator (or of the whole world),
         with the rest of the scope and the generator switched on as external atoms."""
         key = self._key(scope)
         control = self._grounded(scope)
+        # only the external atoms that change are assigned: each assignment costs clingo a pass
+        # over the grounding, and a plan's solves share their scene
+        wanted = [f.symbol() for f in F.scope_facts({k: v for k, v in scope.items() if k not in self.GROUNDED_KEYS})]
+        wanted += [atom for atom, on in ((self._GENERATING, generating), (self._ALLOW_CLASHES, allow_clashes)) if on]
+        kept = set(wanted)
         for atom in self._on[key]:
-            control.assign_external(atom, False)
-        self._on[key] = [f.symbol() for f in F.scope_facts({k: v for k, v in scope.items() if k not in self.GROUNDED_KEYS})]
-        for atom in self._on[key]:
-            control.assign_external(atom, True)
-        control.assign_external(clingo.Function("generating"), generating)
-        control.assign_external(clingo.Function("allow_clashes"), allow_clashes)
+            if atom not in kept:
+                control.assign_external(atom, False)
+        was = set(self._on[key])
+        for atom in wanted:
+            if atom not in was:
+                control.assign_external(atom, True)
+        self._on[key] = wanted
         return control
 
     def _grounded(self, scope: dict[str, str]) -> clingo.Control:
