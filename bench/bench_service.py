@@ -23,6 +23,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import urllib.request
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
@@ -42,14 +43,21 @@ def _serve(db: Path, workers: int, cache: bool) -> tuple[subprocess.Popen, Clien
     return process, client, time.perf_counter() - started
 
 
-def _timed(client: Client, scene: dict) -> tuple[float, bool]:
+def _timed(client: Client, scene: dict) -> tuple[float, bool, float]:
+    """One POST /v1/plan: the round trip's seconds, whether it was answered, and the seconds
+    the service says it took (its Server-Timing header)."""
+    body = json.dumps({key: scene[key] for key in ("object", "orientation", "support", "receiver")}).encode()
+    request = urllib.request.Request(client.base + "/plan", data=body, method="POST",
+                                     headers={"Content-Type": "application/json"})
     start = time.perf_counter()
     try:
-        client.plan(scene["object"], scene["orientation"], scene["support"], scene["receiver"])
+        with urllib.request.urlopen(request, timeout=client.timeout) as response:
+            json.loads(response.read())
+            server = float(response.headers["server-timing"].split("dur=")[1]) / 1000
         ok = True
     except (ServiceError, OSError):
-        ok = False
-    return time.perf_counter() - start, ok
+        ok, server = False, 0.0
+    return time.perf_counter() - start, ok, server
 
 
 def main() -> None:
@@ -73,14 +81,16 @@ def main() -> None:
             finally:
                 process.terminate()
                 process.wait(timeout=30)
-            latencies = sorted(seconds for seconds, _ in one)
+            latencies = sorted(seconds for seconds, _, _ in one)
+            server_p50 = statistics.median(server for _, _, server in one) * 1000
             p50 = statistics.median(latencies) * 1000
             p99 = latencies[min(len(latencies) - 1, int(0.99 * len(latencies)))] * 1000
             single_rate = len(one) / sum(latencies)
             print(f"{words}: cold start to the first plan {cold:.2f} s (target 3 s: {'meets' if cold < 3 else 'MISSES'})")
             print(f"{words}: one client, {len(one)} plans of the {len(scenes)} experiment scenes: p50 {p50:.1f} ms "
                   f"(target 15: {'meets' if p50 < 15 else 'MISSES'}), p99 {p99:.1f} ms "
-                  f"(target 60: {'meets' if p99 < 60 else 'MISSES'}); {single_rate:.1f} plans/s")
+                  f"(target 60: {'meets' if p99 < 60 else 'MISSES'}); {single_rate:.1f} plans/s; "
+                  f"the service's own time (Server-Timing) p50 {server_p50:.1f} ms")
             process, client, _ = _serve(db, args.workers, cache)
             try:
                 jobs = [scene for _ in range(args.rounds) for scene in scenes]
@@ -94,12 +104,13 @@ def main() -> None:
             finally:
                 process.terminate()
                 process.wait(timeout=30)
-            failed = sum(1 for _, ok in together if not ok)
+            failed = sum(1 for _, ok, _ in together if not ok)
             rate = len(together) / wall
             print(f"{words}: {args.clients} clients on {args.workers} workers, {len(together)} plans: {failed} failed "
                   f"(target 0: {'meets' if not failed else 'MISSES'}); {rate:.1f} plans/s, {rate / single_rate:.2f}x one "
                   f"client's (target 1.5x: {'meets' if rate / single_rate >= 1.5 else 'MISSES'})")
             figures[words] = {"cold_start_s": round(cold, 2), "p50_ms": round(p50, 1), "p99_ms": round(p99, 1),
+                              "server_p50_ms": round(server_p50, 1),
                               "one_client_per_s": round(single_rate, 1), "concurrent_per_s": round(rate, 1), "failed": failed}
         print(json.dumps(figures))
 

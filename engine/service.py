@@ -375,6 +375,7 @@ def create_app(settings: Settings | None = None):
     uploads = {f"/{API_VERSION}/intake"} | ({f"/{API_VERSION}/plan", f"/{API_VERSION}/explain"}
                                             if answers.settings.user_rules else set())
     app.add_middleware(BodyLimit, limit=lambda path: MAX_UPLOAD_BYTES if path in uploads else MAX_BODY_BYTES)
+    app.add_middleware(ServerTiming)
 
     @app.exception_handler(ServiceError)
     async def service_error(_request, error: ServiceError):
@@ -470,6 +471,30 @@ def create_app(settings: Settings | None = None):
         return _json(await run_in_threadpool(answers.intake, mesh, filename, options))
 
     return app
+
+
+class ServerTiming:
+    """ASGI middleware: every response says how long the service took to answer, from the
+    request read to the answer's first byte, as the standard ``Server-Timing`` header
+    (``app;dur=MILLISECONDS``): a runtime can tell the reasoner's time from the network's."""
+
+    def __init__(self, app):
+        self.app = app
+
+    async def __call__(self, scope, receive, send):
+        if scope["type"] != "http":
+            return await self.app(scope, receive, send)
+        import time
+
+        start = time.perf_counter()
+
+        async def timed(message):
+            if message["type"] == "http.response.start":
+                took = f"app;dur={(time.perf_counter() - start) * 1000:.2f}".encode()
+                message = {**message, "headers": [*message.get("headers", []), (b"server-timing", took)]}
+            await send(message)
+
+        return await self.app(scope, receive, timed)
 
 
 class BodyLimit:

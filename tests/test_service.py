@@ -101,6 +101,16 @@ def test_concurrent_requests_get_the_same_answers(service):
     assert [r.json() for r in together] == alone * 3
 
 
+def test_every_answer_says_how_long_the_service_took(service):
+    import re
+
+    for response in (service.post("/v1/plan", json={"object": "cylinder", "orientation": "flat", "support": "table",
+                                                    "receiver": "bin"}),
+                     service.get("/v1/objects"), service.post("/v1/plan", json={"object": "teapot"})):
+        timing = re.fullmatch(r"app;dur=(\d+\.\d\d)", response.headers["server-timing"])
+        assert timing and 0 < float(timing.group(1)) < 60_000, response.headers
+
+
 def test_manip_serve_listens_on_localhost_and_the_client_asks_it(run, served, catalogue_template):
     where, client = served
     assert where["url"].startswith("http://127.0.0.1:") and where["openapi"].endswith("/v1/openapi.json")
