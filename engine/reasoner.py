@@ -23,7 +23,7 @@ from . import facts as F
 from .answers import Answer
 from .errors import KBError
 from .kb import KnowledgeBase
-from .solver import Messages, add_statements, ground, interrupts_held, make_control, parse_programs, program_signatures
+from .solver import Messages, add_statements, ground, interrupts_held, make_control, parsed_programs
 
 
 class Reasoner:
@@ -36,8 +36,8 @@ class Reasoner:
     def __init__(self, kb: KnowledgeBase, allow_scripts: bool = False):
         self.kb = kb
         self.allow_scripts = allow_scripts
-        self.statements = parse_programs(kb.rule_files, allow_scripts)  # parsed once; explanations read them
-        self._defined, self._shown = program_signatures(self.statements)
+        # parsed once (per process, while the files do not change); explanations read them
+        self.statements, self._defined, self._shown = parsed_programs(kb.rule_files, allow_scripts)
         self._readable: dict[tuple, frozenset] = {}  # each control's: defined predicates and its input facts'
         self._controls: dict[tuple, clingo.Control] = {}  # by (object, manipulator); None: all
         self._facts: dict[tuple, list[clingo.Symbol]] = {}  # each control's facts, for diagnosis

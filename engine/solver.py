@@ -8,6 +8,8 @@ explicitly allowed.
 
 from __future__ import annotations
 
+import hashlib
+
 import re
 import signal
 import threading
@@ -74,6 +76,32 @@ def make_control(arguments: Iterable[str] = ()) -> tuple[clingo.Control, Message
 def _location(stm) -> str:
     begin = stm.location.begin
     return f"{begin.filename}:{begin.line}:{begin.column}"
+
+
+_PARSED: dict[tuple, tuple[tuple, frozenset, frozenset]] = {}
+
+
+def parsed_programs(files: list[Path], allow_scripts: bool = False) -> tuple[list, frozenset, frozenset]:
+    """:func:`parse_programs` and :func:`program_signatures` of the files, remembered in this
+    process while no file changes: the statements are only
+    read, and a process that loads the knowledge base again (a test suite, a console) need not
+    parse it again. Keyed by each file's path and content."""
+    key = (allow_scripts, *((str(p), *_stamp(p)) for p in files))
+    if key not in _PARSED:
+        statements = parse_programs(files, allow_scripts)
+        if len(_PARSED) >= 8:
+            _PARSED.pop(next(iter(_PARSED)))
+        _PARSED[key] = (tuple(statements), *program_signatures(statements))
+    statements, defined, shown = _PARSED[key]
+    return list(statements), defined, shown
+
+
+def _stamp(path: Path) -> tuple:
+    """What a file is now: its content's digest (a time of change can repeat within a tick)."""
+    try:
+        return (hashlib.sha256(path.read_bytes()).hexdigest(),)
+    except OSError:   # parse_programs says so
+        return (None,)
 
 
 def parse_programs(files: list[Path], allow_scripts: bool = False) -> list:
