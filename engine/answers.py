@@ -367,11 +367,24 @@ _STEP_FORMS = {("approach", 1): Approach, ("extend", 2): Extend, ("grasp", 3): G
                ("release", 2): Release}
 
 
+_TYPED: dict[Term, Any] = {}
+
+
 def step_value(value: Any) -> Any:
     """A step value read from an answer set (a :class:`Term`) as its typed form; a form the
-    simulation does not know stays a :class:`Term` (a rule file may add new ones)."""
+    simulation does not know stays a :class:`Term` (a rule file may add new ones). Remembered:
+    a scene's strategies share most of their step values."""
     if not isinstance(value, Term):
         return value
+    typed = _TYPED.get(value)
+    if typed is None:
+        typed = _typed(value)
+        if len(_TYPED) < 100_000:
+            _TYPED[value] = typed
+    return typed
+
+
+def _typed(value: Term) -> Any:
     form = _STEP_FORMS.get((value.name, len(value.args)))
     if form is None:
         return value

@@ -42,6 +42,10 @@ from .trials import TrialStore
 TABLES_VERSION = "2"  # 2: each column keeps how many trials informed it
 
 
+#: The prior of a column no trial has informed (BDeu's is uniform).
+UNIFORM = (1 / 3, 1 / 3, 1 / 3)
+
+
 @dataclass(frozen=True)
 class SuccessTable:
     """P(S = 0, 1, 2 | parents) of one step's network; parent combinations no trial has seen
@@ -54,25 +58,29 @@ class SuccessTable:
     trials: int
     counts: dict[tuple[str, ...], int] = field(default_factory=dict)  # trials behind each column
 
-    def _column(self, nodes: dict[str, str]) -> tuple[str, ...]:
+    def column(self, nodes: dict[str, str]) -> tuple[str, ...]:
+        """The column of the table these nodes' values pick (``none`` for a parent they lack)."""
         return tuple(nodes.get(p, "none") for p in self.parents)
 
     def distribution(self, nodes: dict[str, str]) -> tuple[float, float, float]:
         """P(S = 0, 1, 2) given the step's nodes."""
-        uniform = (1 / 3, 1 / 3, 1 / 3)
-        return self.columns.get(self._column(nodes), uniform)
+        return self.columns.get(self.column(nodes), UNIFORM)
 
     def seen(self, nodes: dict[str, str]) -> bool:
         """Whether some trial has informed the column of these nodes."""
-        return self._column(nodes) in self.columns
+        return self.column(nodes) in self.columns
 
     def trials_behind(self, nodes: dict[str, str]) -> int:
         """How many catalogued trials informed the column of these nodes."""
-        return self.counts.get(self._column(nodes), 0)
+        return self.counts.get(self.column(nodes), 0)
 
     def success(self, nodes: dict[str, str]) -> float:
         """The step's probability of success: E[S] / 2 (S = 1 is an even chance)."""
-        p0, p1, p2 = self.distribution(nodes)
+        return self.success_of(self.column(nodes))
+
+    def success_of(self, column: tuple[str, ...]) -> float:
+        """:meth:`success` of a column (:meth:`column`)."""
+        p0, p1, p2 = self.columns.get(column, UNIFORM)
         return p1 / 2 + p2
 
 
@@ -220,10 +228,10 @@ def rank(reasoner: Reasoner, plan: Plan, tables: dict[int, SuccessTable],
     ranked = []
     for strategy in plan.strategies:
         terms = strategy_terms(strategy)
-        nodes = {n: {**factors, **step_nodes(n, terms[n - 1], targets)} for n in range(1, 9)}
-        steps = [tables[n].success(nodes[n]) if n in tables else 0.5 for n in range(1, 9)]
-        untrained = [n for n in range(1, 9) if n not in tables or not tables[n].seen(nodes[n])]
-        behind = [tables[n].trials_behind(nodes[n]) if n in tables else 0 for n in range(1, 9)]
+        columns = {n: tables[n].column({**factors, **step_nodes(n, terms[n - 1], targets)}) for n in range(1, 9) if n in tables}
+        steps = [tables[n].success_of(columns[n]) if n in tables else 0.5 for n in range(1, 9)]
+        untrained = [n for n in range(1, 9) if n not in tables or columns[n] not in tables[n].columns]
+        behind = [tables[n].counts.get(columns[n], 0) if n in tables else 0 for n in range(1, 9)]
         probability = math.prod(steps)
         history = executions.get(terms, {"success": 0, "poor_strategy": 0, "sensor_error": 0})
         unfit = history["poor_strategy"] >= settings["unfit_after_failures"] > 0 and history["poor_strategy"] > history["success"]

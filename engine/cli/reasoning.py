@@ -153,8 +153,18 @@ def cmd_plan(reasoner: Reasoner, args) -> dict:
     if args.top is not None and args.top < 1:
         raise KBError(f"--top must be at least 1, got {args.top}")
     plan = plan_scene(reasoner, scene_from_args(reasoner, args))
-    names = step_names(reasoner, plan.scene)
     ranked = _ranked(reasoner, plan, args)
+    if ranked is not None:
+        records = [ranked_record(reasoner, r, plan.handoff) for r in ranked.strategies]
+    else:
+        records = [{**strategy_record(s), "handoff": plan.handoff, "rank": None} for s in plan.strategies]
+    text = "" if args.json else _plan_text(reasoner, plan, ranked, args)   # a service asks for the JSON alone
+    return {"text": text, "json": records[:args.top] if args.top else records}
+
+
+def _plan_text(reasoner: Reasoner, plan, ranked, args) -> str:
+    """``manip plan``'s text: the scene, the ranking's basis, the strategies, the hand-off."""
+    names = step_names(reasoner, plan.scene)
     lines = [f"{scene_words(plan)}: " + (f"{len(plan.strategies)} feasible strategies" if plan.strategies else "impossible")]
     if plan.impossible:
         step, _ = impossible_summary(plan)
@@ -178,11 +188,7 @@ def cmd_plan(reasoner: Reasoner, args) -> dict:
     if plan.handoff and plan.strategies:
         lines.append("\nhanding over to the human (section 4.6.2):")
         lines.extend(f"  {i}. {text}" for i, text in enumerate(plan.handoff, start=1))
-    if ranked is not None:
-        records = [ranked_record(reasoner, r, plan.handoff) for r in ranked.strategies]
-    else:
-        records = [{**strategy_record(s), "handoff": plan.handoff, "rank": None} for s in plan.strategies]
-    return {"text": "\n".join(lines), "json": records[:args.top] if args.top else records}
+    return "\n".join(lines)
 
 
 def _ranked_summary(listed: list[RankedStrategy]) -> list[str]:
