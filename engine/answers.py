@@ -7,6 +7,7 @@ silently as an empty answer.
 
 from __future__ import annotations
 
+import functools
 from collections import defaultdict
 from dataclasses import dataclass
 from typing import Any
@@ -17,35 +18,23 @@ from .errors import KBError
 from .scenes import Scene
 
 
-_CONVERTED: dict[clingo.Symbol, Any] = {}
+#: How many symbols' conversions are remembered (a scene's strategies share most of their atoms
+#: and step values, and asking clingo for them costs more than looking them up).
+REMEMBERED = 100_000
 
 
+@functools.lru_cache(maxsize=REMEMBERED)
 def to_python(symbol: clingo.Symbol) -> Any:
     """A clingo symbol as plain Python: names and strings as str, numbers as int,
-    tuples as tuple, compound terms as :class:`Term`. Conversions are remembered: the same
-    step values recur across a scene's strategies."""
-    known = _CONVERTED.get(symbol)
-    if known is not None:
-        return known
-    value = _convert(symbol)
-    if len(_CONVERTED) < 100_000:
-        _CONVERTED[symbol] = value
-    return value
+    tuples as tuple, compound terms as :class:`Term`. Conversions are remembered."""
+    return _convert(symbol)
 
 
-_PARTS: dict[clingo.Symbol, tuple[tuple[str, int], list[clingo.Symbol]]] = {}
-
-
+@functools.lru_cache(maxsize=REMEMBERED)
 def _parts(atom: clingo.Symbol) -> tuple[tuple[str, int], list[clingo.Symbol]]:
-    """An atom's signature and arguments, remembered: a scene's strategies share most of their
-    atoms, and asking clingo for them costs more than looking them up."""
-    known = _PARTS.get(atom)
-    if known is None:
-        arguments = atom.arguments
-        known = ((atom.name, len(arguments)), arguments)
-        if len(_PARTS) < 100_000:
-            _PARTS[atom] = known
-    return known
+    """An atom's signature and arguments, remembered."""
+    arguments = atom.arguments
+    return (atom.name, len(arguments)), arguments
 
 
 def _convert(symbol: clingo.Symbol) -> Any:
@@ -367,23 +356,14 @@ _STEP_FORMS = {("approach", 1): Approach, ("extend", 2): Extend, ("grasp", 3): G
                ("release", 2): Release}
 
 
-_TYPED: dict[Term, Any] = {}
-
-
 def step_value(value: Any) -> Any:
     """A step value read from an answer set (a :class:`Term`) as its typed form; a form the
     simulation does not know stays a :class:`Term` (a rule file may add new ones). Remembered:
     a scene's strategies share most of their step values."""
-    if not isinstance(value, Term):
-        return value
-    typed = _TYPED.get(value)
-    if typed is None:
-        typed = _typed(value)
-        if len(_TYPED) < 100_000:
-            _TYPED[value] = typed
-    return typed
+    return _typed(value) if isinstance(value, Term) else value
 
 
+@functools.lru_cache(maxsize=REMEMBERED)
 def _typed(value: Term) -> Any:
     form = _STEP_FORMS.get((value.name, len(value.args)))
     if form is None:

@@ -115,9 +115,14 @@ def request_files(*paths: str | Path, intake: dict | None = None) -> dict[str, d
     """Local rule files (.lp), descriptors (.yaml) and meshes, and the descriptor and meshes
     of what :meth:`Client.intake` answered, as a request's ``rules``, ``descriptors`` and
     ``meshes`` (by file name; meshes in base64)."""
-    files: dict[str, dict[str, str]] = {"rules": {}, "descriptors": {}, "meshes": {}}
+    from .request_files import SUFFIXES
+
+    files: dict[str, dict[str, str]] = {kind: {} for kind in SUFFIXES}
     for path in map(Path, paths):
-        kind = "rules" if path.suffix == ".lp" else "descriptors" if path.suffix in (".yaml", ".yml") else "meshes"
+        kind = next((kind for kind, suffixes in SUFFIXES.items() if path.name.endswith(suffixes)), None)
+        if kind is None:
+            raise ValueError(f"{path}: not a rule file, descriptor or mesh (a request takes "
+                             f"{', '.join(s for suffixes in SUFFIXES.values() for s in suffixes)})")
         files[kind][path.name] = (base64.b64encode(path.read_bytes()).decode("ascii") if kind == "meshes"
                                   else path.read_text(encoding="utf-8"))
     if intake is not None:

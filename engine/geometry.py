@@ -1035,12 +1035,10 @@ def _planar_gap(a: np.ndarray, b: np.ndarray) -> float:
     origin to the hull of their differences (0 when the hulls overlap). That hull is the hull of
     the differences of the two hulls' corners alone, so each set is reduced to its corners first
     (a ball's thousands of points to a few dozen: the differences of all pairs took minutes)."""
-    differences = _corners(((_corners(a)[:, None, :] - _corners(b)[None, :, :]).reshape(-1, 2)))
-    if len(differences) == 1:
-        return float(np.linalg.norm(differences[0]))
-    if len(differences) == 2:   # the differences lie on a line: the segment between its ends
-        return _segment_distance(differences[0], differences[1])
-    hull = ConvexHull(differences)
+    differences, hull = _hull((_corners(a)[:, None, :] - _corners(b)[None, :, :]).reshape(-1, 2))
+    if hull is None:   # one point, or the two ends of the segment the differences lie on
+        return float(np.linalg.norm(differences[0])) if len(differences) == 1 else \
+            _segment_distance(differences[0], differences[1])
     if np.all(hull.equations[:, 2] <= 1e-9):   # the origin is inside
         return 0.0
     return min(_segment_distance(differences[i], differences[j]) for i, j in hull.simplices)
@@ -1049,15 +1047,22 @@ def _planar_gap(a: np.ndarray, b: np.ndarray) -> float:
 def _corners(points: np.ndarray) -> np.ndarray:
     """The corners of the convex hull of plane points: one point, the two ends of a segment
     (points on a line), or the hull's vertices."""
+    points, hull = _hull(points)
+    return points if hull is None else points[hull.vertices]
+
+
+def _hull(points: np.ndarray) -> tuple[np.ndarray, ConvexHull | None]:
+    """Plane points without repeats and their convex hull; no hull (None) for one or two
+    points, or for points on a line, which are then its two ends."""
     points = np.unique(np.round(points, 9), axis=0)
     if len(points) <= 2:
-        return points
+        return points, None
     try:
-        return points[ConvexHull(points).vertices]
+        return points, ConvexHull(points)
     except QhullError:   # on a line: its two ends
         direction = np.linalg.svd(points - points.mean(axis=0))[2][0]
         order = points @ direction
-        return points[[np.argmin(order), np.argmax(order)]]
+        return points[[np.argmin(order), np.argmax(order)]], None
 
 
 def _segment_distance(p: np.ndarray, q: np.ndarray) -> float:

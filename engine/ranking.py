@@ -23,6 +23,7 @@ of P(success | parents) in the learned table.
 from __future__ import annotations
 
 import contextlib
+import functools
 import hashlib
 import json
 import math
@@ -66,20 +67,9 @@ class SuccessTable:
         """P(S = 0, 1, 2) given the step's nodes."""
         return self.columns.get(self.column(nodes), UNIFORM)
 
-    def seen(self, nodes: dict[str, str]) -> bool:
-        """Whether some trial has informed the column of these nodes."""
-        return self.column(nodes) in self.columns
-
-    def trials_behind(self, nodes: dict[str, str]) -> int:
-        """How many catalogued trials informed the column of these nodes."""
-        return self.counts.get(self.column(nodes), 0)
-
-    def success(self, nodes: dict[str, str]) -> float:
-        """The step's probability of success: E[S] / 2 (S = 1 is an even chance)."""
-        return self.success_of(self.column(nodes))
-
     def success_of(self, column: tuple[str, ...]) -> float:
-        """:meth:`success` of a column (:meth:`column`)."""
+        """The step's probability of success in a column (:meth:`column`): E[S] / 2 (S = 1 is
+        an even chance)."""
         p0, p1, p2 = self.columns.get(column, UNIFORM)
         return p1 / 2 + p2
 
@@ -158,18 +148,15 @@ def _table_of(spec: NetworkSpec, model, rows: list[dict[str, str]]) -> SuccessTa
     return SuccessTable(spec.step, spec.name, parents, columns, len(rows), counts)
 
 
-_TABLES_READ: dict[tuple, dict[int, SuccessTable]] = {}
-
-
 def _read_tables(path: Path) -> dict[int, SuccessTable]:
     """The cached tables, read once per version of the file (a service plans many scenes)."""
     stat = path.stat()
-    key = (str(path), stat.st_size, stat.st_mtime_ns)
-    if key not in _TABLES_READ:
-        if len(_TABLES_READ) >= NETWORKS_KEPT:
-            _TABLES_READ.pop(next(iter(_TABLES_READ)))
-        _TABLES_READ[key] = tables_from_json(json.loads(path.read_text()))
-    return _TABLES_READ[key]
+    return _tables_of_version(str(path), stat.st_size, stat.st_mtime_ns)
+
+
+@functools.lru_cache(maxsize=NETWORKS_KEPT)
+def _tables_of_version(path: str, _size: int, _changed: int) -> dict[int, SuccessTable]:
+    return tables_from_json(json.loads(Path(path).read_text()))
 
 
 def tables_to_json(tables: dict[int, SuccessTable]) -> dict:

@@ -26,12 +26,14 @@ import io
 import json
 import os
 import threading
+import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field
 from starlette.requests import Request   # here, not in create_app: FastAPI reads the routes' annotations by name
+from starlette.responses import Response
 
 from .errors import KBError
 from .request_files import SUFFIXES, RequestFiles
@@ -90,6 +92,7 @@ class Answers:
     def __init__(self, settings: Settings):
         from .kb import load_kb
         from .limits import ground_within_limits
+        from .parser import get_parser
         from .reasoner import Reasoner
 
         self.settings = settings
@@ -99,8 +102,6 @@ class Answers:
         self.lock = threading.Lock()
         self.children = threading.Semaphore(CHILDREN)   # requests answered in child processes
         self.answered: dict[tuple, bytes] = {}   # the cache: (command line, catalogue state) -> answer
-        from .parser import get_parser
-
         self.parser = get_parser()   # built once; used under the lock
 
     def command(self, name: str, options: dict[str, Any], positional: list[str] = (),
@@ -108,7 +109,7 @@ class Answers:
         """What ``manip NAME [positional] --option=value ... --json`` prints, as JSON text
         (encoded once: the answer kept is the text sent); with ``files`` of the request's own
         or a rule pack, as it prints with them given as ``--rules`` and ``--descriptors``."""
-        from .cli import COMMANDS
+        from .cli import answer
         from .kb import absolute_paths
 
         if files or options.get("pack"):
@@ -121,7 +122,7 @@ class Answers:
             args = _parsed(argv, self.parser)
             absolute_paths(True)
             try:
-                answer = json.dumps(COMMANDS[name](self.reasoner, args)["json"]).encode("utf-8")
+                text = json.dumps(answer(self.reasoner, args)["json"]).encode("utf-8")
             except KBError as error:
                 raise _refusal(error) from None
             finally:
@@ -131,8 +132,8 @@ class Answers:
             elif self.settings.cache:
                 if len(self.answered) >= CACHE_SIZE:
                     self.answered.pop(next(iter(self.answered)))
-                self.answered[key] = answer
-            return answer
+                self.answered[key] = text
+            return text
 
     def _afresh(self, name: str, options: dict[str, Any], files: RequestFiles) -> bytes:
         """The answer of a knowledge base changed by the request, grounded afresh in a child
@@ -273,12 +274,11 @@ def _intake_request(argv: list[str], out: Path) -> bytes:
     out.mkdir()
     os.chdir(out)   # the child's own: intake writes NAME.yaml and its part meshes here
     report = cmd_intake(_parsed(argv))["json"]
-    files = [Path(name) for name in report["files"]]
-    report |= {"descriptor": Path(report["descriptor"]).name, "files": [p.name for p in files],
-               "source": Path(report["source"]).name,
-               "descriptor_yaml": (out / Path(report["descriptor"]).name).read_text(encoding="utf-8"),
-               "meshes": {p.name: base64.b64encode((out / p.name).read_bytes()).decode("ascii")
-                          for p in files if p.suffix != ".yaml"}}
+    descriptor, files = Path(report["descriptor"]).name, [Path(name).name for name in report["files"]]
+    report |= {"descriptor": descriptor, "files": files, "source": Path(report["source"]).name,
+               "descriptor_yaml": (out / descriptor).read_text(encoding="utf-8"),
+               "meshes": {name: base64.b64encode((out / name).read_bytes()).decode("ascii")
+                          for name in files if name != descriptor}}
     return json.dumps(report).encode("utf-8")
 
 
@@ -340,7 +340,6 @@ class Jobs:
         return job
 
     def _run(self, job: Job, argv: list[str]) -> None:
-        import json
         import subprocess
         import sys
 
@@ -484,8 +483,6 @@ class ServerTiming:
     async def __call__(self, scope, receive, send):
         if scope["type"] != "http":
             return await self.app(scope, receive, send)
-        import time
-
         start = time.perf_counter()
 
         async def timed(message):
@@ -534,9 +531,7 @@ class BodyLimit:
         await send({"type": "http.response.body", "body": body})
 
 
-def _json(text: bytes):
-    from fastapi.responses import Response
-
+def _json(text: bytes) -> Response:
     return Response(content=text, media_type="application/json")
 
 

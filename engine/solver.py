@@ -8,8 +8,8 @@ explicitly allowed.
 
 from __future__ import annotations
 
+import functools
 import hashlib
-
 import re
 import signal
 import threading
@@ -78,30 +78,26 @@ def _location(stm) -> str:
     return f"{begin.filename}:{begin.line}:{begin.column}"
 
 
-_PARSED: dict[tuple, tuple[tuple, frozenset, frozenset]] = {}
-
-
 def parsed_programs(files: list[Path], allow_scripts: bool = False) -> tuple[list, frozenset, frozenset]:
     """:func:`parse_programs` and :func:`program_signatures` of the files, remembered in this
-    process while no file changes: the statements are only
-    read, and a process that loads the knowledge base again (a test suite, a console) need not
-    parse it again. Keyed by each file's path and content."""
-    key = (allow_scripts, *((str(p), *_stamp(p)) for p in files))
-    if key not in _PARSED:
-        statements = parse_programs(files, allow_scripts)
-        if len(_PARSED) >= 8:
-            _PARSED.pop(next(iter(_PARSED)))
-        _PARSED[key] = (tuple(statements), *program_signatures(statements))
-    statements, defined, shown = _PARSED[key]
+    process while no file's content changes (a time of change can repeat within a tick): the
+    statements are only read, and a process that loads the knowledge base again (a test suite,
+    a console) need not parse it again."""
+    statements, defined, shown = _parsed_versions(allow_scripts, tuple((str(p), _digest(p)) for p in files))
     return list(statements), defined, shown
 
 
-def _stamp(path: Path) -> tuple:
-    """What a file is now: its content's digest (a time of change can repeat within a tick)."""
+@functools.lru_cache(maxsize=8)
+def _parsed_versions(allow_scripts: bool, files: tuple[tuple[str, str | None], ...]) -> tuple[tuple, frozenset, frozenset]:
+    statements = parse_programs([Path(path) for path, _ in files], allow_scripts)
+    return (tuple(statements), *program_signatures(statements))
+
+
+def _digest(path: Path) -> str | None:
     try:
-        return (hashlib.sha256(path.read_bytes()).hexdigest(),)
+        return hashlib.sha256(path.read_bytes()).hexdigest()
     except OSError:   # parse_programs says so
-        return (None,)
+        return None
 
 
 def parse_programs(files: list[Path], allow_scripts: bool = False) -> list:

@@ -26,7 +26,7 @@ def _browser():
     why — or, with CI=true, fail."""
     missing = ("no Chromium found (apt-get install chromium)" if CHROMIUM is None else
                None if importlib.util.find_spec("playwright") else "Playwright is not installed (pip install playwright)")
-    if missing and os.environ.get("CI") == "true":
+    if missing and os.environ.get("CI", "").lower() in ("true", "1", "yes"):
         pytest.fail(f"{missing}: the viewer's browser tests cannot run, and CI=true requires them")
     if missing:
         pytest.skip(f"{missing}: the viewer's browser tests are skipped")
