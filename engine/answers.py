@@ -23,16 +23,30 @@ from .scenes import Scene
 REMEMBERED = 100_000
 
 
-@functools.lru_cache(maxsize=REMEMBERED)
+# Conversions are remembered by the symbol's representation, a Python int: clingo keeps one
+# copy of every symbol, so two symbols are equal exactly when their representations are, and
+# hashing an int costs nothing, where a Symbol's hash and equality are calls into clingo (half
+# the time of reading a plan's answer sets, measured).
+
 def to_python(symbol: clingo.Symbol) -> Any:
     """A clingo symbol as plain Python: names and strings as str, numbers as int,
     tuples as tuple, compound terms as :class:`Term`. Conversions are remembered."""
-    return _convert(symbol)
+    return _to_python(symbol._rep)
 
 
 @functools.lru_cache(maxsize=REMEMBERED)
+def _to_python(representation: int) -> Any:
+    return _convert(clingo.Symbol(representation))
+
+
 def _parts(atom: clingo.Symbol) -> tuple[tuple[str, int], list[clingo.Symbol]]:
     """An atom's signature and arguments, remembered."""
+    return _parts_of(atom._rep)
+
+
+@functools.lru_cache(maxsize=REMEMBERED)
+def _parts_of(representation: int) -> tuple[tuple[str, int], list[clingo.Symbol]]:
+    atom = clingo.Symbol(representation)
     arguments = atom.arguments
     return (atom.name, len(arguments)), arguments
 

@@ -41,7 +41,8 @@ class Reasoner:
         self._readable: dict[tuple, frozenset] = {}  # each control's: defined predicates and its input facts'
         self._controls: dict[tuple, clingo.Control] = {}  # by (object, manipulator); None: all
         self._facts: dict[tuple, list[clingo.Symbol]] = {}  # each control's facts, for diagnosis
-        self._on: dict[tuple, list[clingo.Symbol]] = {}
+        self._on: dict[tuple, list[clingo.Symbol]] = {}  # each control's external atoms switched on
+        self._freed: dict[tuple, dict[clingo.Symbol, int]] = {}  # each control's free externals: their literals
         self._world_facts = F.symbols(kb.world_facts())
         self._known_scope = self._scope_values()
         self.messages: Messages | None = None
@@ -66,25 +67,30 @@ class Reasoner:
     _GENERATING = clingo.Function("generating")
     _ALLOW_CLASHES = clingo.Function("allow_clashes")
 
-    def _switch(self, scope: dict[str, str], generating: bool, allow_clashes: bool = False) -> clingo.Control:
+    def _switch(self, scope: dict[str, str], generating: bool, allow_clashes: bool = False,
+                also: tuple[clingo.Symbol, ...] = ()) -> tuple[clingo.Control, list[int]]:
         """The grounded control of the scope's object and manipulator (or of the whole world),
-        with the rest of the scope and the generator switched on as external atoms."""
+        and the assumptions that switch on the rest of the scope, the generator and ``also``
+        (external atoms) for one solve. Assumptions, not assigned values: each assignment
+        costs clingo an update of its program, while an external atom freed once (the first
+        time a solve wants it) is then switched by the solve's assumptions alone, true where
+        wanted and false elsewhere; the externals never freed keep their default, false."""
         key = self._key(scope)
         control = self._grounded(scope)
-        # only the external atoms that change are assigned: each assignment costs clingo a pass
-        # over the grounding, and a plan's solves share their scene
         wanted = [f.symbol() for f in F.scope_facts({k: v for k, v in scope.items() if k not in self.GROUNDED_KEYS})]
         wanted += [atom for atom, on in ((self._GENERATING, generating), (self._ALLOW_CLASHES, allow_clashes)) if on]
-        kept = set(wanted)
-        for atom in self._on[key]:
-            if atom not in kept:
-                control.assign_external(atom, False)
-        was = set(self._on[key])
+        wanted += also
+        freed = self._freed[key]
         for atom in wanted:
-            if atom not in was:
-                control.assign_external(atom, True)
+            if atom not in freed:
+                found = control.symbolic_atoms[atom]
+                if found is None or not found.is_external:   # not in this grounding: nothing to switch
+                    continue
+                control.assign_external(atom, None)
+                freed[atom] = found.literal
         self._on[key] = wanted
-        return control
+        on = set(wanted)
+        return control, [literal if atom in on else -literal for atom, literal in freed.items()]
 
     def _grounded(self, scope: dict[str, str]) -> clingo.Control:
         """The grounded control of the scope's object and manipulator: kept, or grounded now."""
@@ -96,12 +102,12 @@ class Reasoner:
         else:
             if len(self._controls) >= self.CACHED_CONTROLS:
                 evicted = next(iter(self._controls))
-                for cache in (self._controls, self._facts, self._on, self._readable):
+                for cache in (self._controls, self._facts, self._on, self._freed, self._readable):
                     cache.pop(evicted, None)
             self._facts[key] = self._facts_of(key)
             self._readable[key] = self._defined | {(f.name, len(f.arguments)) for f in self._facts[key]}
             control = self._controls[key] = self._control(self._facts[key])
-            self._on[key] = []
+            self._on[key], self._freed[key] = [], {}
         return control
 
     def _facts_of(self, key: tuple) -> list[clingo.Symbol]:
@@ -126,10 +132,10 @@ class Reasoner:
             facts = self._facts_only(grounded, reading & readable)
             if facts is not None:
                 return Answer(facts, readable, asked=reading)
-        control = self._switch(scope, generating=False)
+        control, assumptions = self._switch(scope, generating=False)
         control.configuration.solve.models = 1
         readable = self._readable[self._key(scope)]
-        with interrupts_held(), control.solve(yield_=True) as handle:
+        with interrupts_held(), control.solve(yield_=True, assumptions=assumptions) as handle:
             for model in handle:
                 if shown_only:
                     return self._shown_answer(model)
@@ -152,30 +158,27 @@ class Reasoner:
         cross-step clashes derived instead of forbidden; with ``fewest_clashes`` (which implies
         it), only the strategies with the fewest clashes, all of them (the weak constraint of
         kb/strategies/generate.lp, solved to proven optimality). At most ``limit`` (0: all)."""
-        control = self._switch(scope, generating=True, allow_clashes=allow_clashes or fewest_clashes)
-        control.configuration.solve.models = 0 if fewest_clashes else limit
-        control.configuration.solve.opt_mode = "optN" if fewest_clashes else "ignore"
-        assumptions = []
+        also, chosen = (), []
         if lifted is not None:
             step, value = lifted
-            atom = clingo.Function("lifted", [clingo.Number(step), value])
-            control.assign_external(atom, True)
-            assumptions = [(clingo.Function("chosen", [clingo.Number(step), value]), True)]
+            also = (clingo.Function("lifted", [clingo.Number(step), value]),)
+            chosen = [(clingo.Function("chosen", [clingo.Number(step), value]), True)]
+        control, assumptions = self._switch(scope, generating=True, allow_clashes=allow_clashes or fewest_clashes,
+                                            also=also)
+        control.configuration.solve.models = 0 if fewest_clashes else limit
+        control.configuration.solve.opt_mode = "optN" if fewest_clashes else "ignore"
         try:
-            with interrupts_held(), control.solve(yield_=True, assumptions=assumptions) as handle:
+            with interrupts_held(), control.solve(yield_=True, assumptions=assumptions + chosen) as handle:
                 return [self._shown_answer(model) for model in handle if not fewest_clashes or model.optimality_proven]
         finally:
             control.configuration.solve.opt_mode = "ignore"
-            if lifted is not None:
-                control.assign_external(atom, False)
 
     def check(self, scope: dict[str, str], chosen: dict[int, list[clingo.Symbol]], limit: int = 20) -> list[Answer]:
         """Answer sets of the generator with each step's value among ``chosen[step]`` and the
         cross-step clashes derived instead of forbidden (``allow_clashes``): how a given
         strategy fares. At most ``limit`` of them."""
-        control = self._switch(scope, generating=True, allow_clashes=True)
+        control, assumptions = self._switch(scope, generating=True, allow_clashes=True)
         control.configuration.solve.models = limit
-        assumptions = []
         for atom in control.symbolic_atoms.by_signature("chosen", 2):
             step, value = atom.symbol.arguments
             if step.number in chosen and value not in chosen[step.number]:

@@ -94,9 +94,11 @@ class Answers:
         from .limits import ground_within_limits
         from .parser import get_parser
         from .reasoner import Reasoner
+        from .trials import keep_open
 
         self.settings = settings
         self.kb = load_kb(settings.kb, cache_dir=settings.cache_dir)
+        keep_open()   # the catalogue, opened at nearly every request
         ground_within_limits(self.kb, False)
         self.reasoner = Reasoner(self.kb)
         self.lock = threading.Lock()
@@ -176,14 +178,20 @@ class Answers:
                              f"the intake of {file_name}", folder)
 
     def _catalogue_state(self) -> tuple:
-        """The catalogue file's size and time of change: another process's write changes the key."""
+        """The catalogue file's and its write-ahead log's identity, size and time of change:
+        another process's write changes the key (a commit lands in the log first)."""
         from .trials import default_path
 
-        try:
-            stat = Path(self.settings.db or default_path()).stat()
-        except OSError:
-            return ()
-        return stat.st_size, stat.st_mtime_ns
+        state = []
+        path = Path(self.settings.db or default_path())
+        for file in (path, path.with_name(path.name + "-wal")):
+            try:
+                stat = file.stat()
+            except OSError:
+                state.append(None)
+                continue
+            state.append((stat.st_ino, stat.st_size, stat.st_mtime_ns))
+        return tuple(state)
 
     def argv(self, name: str, options: dict[str, Any], positional: list[str] = ()) -> list[str]:
         """The command line of ``manip NAME ... --json`` for a request: each option as

@@ -18,6 +18,7 @@ import io
 import json
 import os
 import sqlite3
+import threading
 from collections import Counter
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -138,6 +139,36 @@ def default_path() -> Path:
     return Path(base) / "trials.sqlite3"
 
 
+#: Whether a closed catalogue stays open for its thread's next use (:func:`keep_open`).
+_KEEP_OPEN = False
+#: Each thread's catalogues kept open: by path, (connection, the file's identity, memo).
+_kept = threading.local()
+
+
+def keep_open(on: bool = True) -> None:
+    """From now on in this process, a catalogue a thread closes stays open for that thread's
+    next opening of the same file (the same path, device and inode; a connection serves one
+    thread only, as SQLite wants). For a long-lived process that opens its catalogue at every
+    request, a service: opening costs SQLite a read of the schema and this module a check of
+    it, and the networks' key a count over the trials, about 2 ms, where a kept connection
+    answers what changed (``PRAGMA data_version``) in microseconds. ``keep_open(False)``
+    stops it and closes this thread's kept connections."""
+    global _KEEP_OPEN
+    _KEEP_OPEN = on
+    if not on:   # this thread's kept connections closed
+        for db, _, _ in getattr(_kept, "stores", {}).values():
+            db.close()
+        _kept.stores = {}
+
+
+def _identity(path: Path) -> tuple[int, int] | None:
+    try:
+        found = path.stat()
+    except OSError:
+        return None
+    return found.st_dev, found.st_ino
+
+
 class TrialStore:
     """The catalogue in one SQLite file."""
 
@@ -147,6 +178,9 @@ class TrialStore:
         self.path = Path(path or default_path())
         self.created = False
         self._db = None
+        self._memo: dict = {}   # answers kept while the catalogue does not change (_changes)
+        if self._reopened():
+            return
         try:
             self.path.parent.mkdir(parents=True, exist_ok=True)
             self._db = sqlite3.connect(self.path, isolation_level=None, timeout=30)
@@ -200,9 +234,34 @@ class TrialStore:
         version = self._db.execute("PRAGMA user_version").fetchone()[0]
         return version, {row[0] for row in self._db.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
 
+    def _reopened(self) -> bool:
+        """Take this thread's kept connection to the same file, if there is one (keep_open)."""
+        kept = getattr(_kept, "stores", None)
+        entry = kept.pop(str(self.path), None) if kept else None
+        if entry is None:
+            return False
+        db, identity, memo = entry
+        if identity != _identity(self.path):   # replaced or removed since: opened and checked anew
+            db.close()
+            return False
+        self._db, self._memo = db, memo
+        return True
+
     def close(self) -> None:
-        """Close the database."""
-        self._db.close()
+        """Close the database (or keep it open for this thread's next use: keep_open)."""
+        if not _KEEP_OPEN or self._db.in_transaction:
+            self._db.close()
+            return
+        kept = _kept.__dict__.setdefault("stores", {})
+        other = kept.pop(str(self.path), None)
+        if other is not None:   # two opened at once in this thread: one is kept
+            other[0].close()
+        kept[str(self.path)] = (self._db, _identity(self.path), self._memo)
+
+    def _changes(self) -> tuple[int, int]:
+        """Changes whenever the catalogue does: a commit by another connection (SQLite's
+        data_version) or by this one (its total changes)."""
+        return self._db.execute("PRAGMA data_version").fetchone()[0], self._db.total_changes
 
     @contextmanager
     def transaction(self) -> Iterator[sqlite3.Connection]:
@@ -313,8 +372,12 @@ class TrialStore:
     def fingerprint(self) -> str:
         """Changes whenever a trial the networks learn from is added (not a sensor error, which
         says nothing about the strategy): what learned networks are cached by."""
+        changes = self._changes()
+        if self._memo.get("fingerprint", (None,))[0] == changes:
+            return self._memo["fingerprint"][1]
         count, last = self._db.execute("SELECT count(*), coalesce(max(id), 0) FROM trials"
                                        " WHERE failure_mode IS NULL OR failure_mode != 'sensor_error'").fetchone()
+        self._memo["fingerprint"] = changes, f"{count}:{last}"
         return f"{count}:{last}"
 
     def scene_executions(self, scene: Scene) -> list[tuple[tuple[str, ...], str]]:

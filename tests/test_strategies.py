@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from engine.strategies import plan, resolve_scene
+from engine.strategies import lifted_plan, plan, resolve_scene
 
 DATA = Path(__file__).resolve().parent / "data"
 EXPECTED = yaml.safe_load((DATA / "expected_strategies.yaml").read_text())
@@ -292,3 +292,17 @@ def test_a_value_no_strategy_carries_cleanly_gets_all_fewest_clash_strategies_wh
         lifted_plan(used, resolve_scene(used, "half_cylinder", "upside_down", "hang", "human"), 4, clingo.parse_term(other))
     again, again_clashes = lifted_plan(used, resolve_scene(used, "half_cylinder", "flat", "hang", "bin"), 4, value)
     assert [terms(s) for s in again.strategies] == [terms(s) for s in checked.strategies] and again_clashes == clashes
+
+
+def test_a_lifted_rejection_is_switched_on_for_its_own_solve_only(reasoner):
+    """The scene and the lifted value are switched on by each solve's assumptions: a plan
+    after solving with a rejection lifted is the plan before it, and the lifted plan holds
+    that value at its step in every strategy."""
+    scene = resolve_scene(reasoner, "box_with_handles", "flat", "hang", "xylo")
+    before = plan(reasoner, resolve_scene(reasoner, "box_with_handles", "flat", "table", "human"))
+    step, value = 7, next(r.value for r in plan(reasoner, scene).rejections if r.step == 7)
+    lifted, _ = lifted_plan(reasoner, scene, step, value)
+    assert lifted.strategies and all(str(s.value(step).value) == str(value) for s in lifted.strategies)
+    after = plan(reasoner, resolve_scene(reasoner, "box_with_handles", "flat", "table", "human"))
+    assert [s.values() for s in after.strategies] == [s.values() for s in before.strategies]
+    assert plan(reasoner, scene).impossible and not plan(reasoner, scene).strategies

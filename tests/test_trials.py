@@ -15,7 +15,7 @@ import pytest
 
 from engine.errors import KBError
 from engine.scenes import Scene
-from engine.trials import UNTRIED, Trial, TrialStore, read_csv, trains_without_receiver, write_csv
+from engine.trials import UNTRIED, Trial, TrialStore, keep_open, read_csv, trains_without_receiver, write_csv
 
 ROOT = Path(__file__).resolve().parents[1]
 STEPS = ("approach(front)", "extend(forward,2)", "grasp(bimanual_power_grab,lateral(front),2)",
@@ -407,3 +407,35 @@ def test_remove_by_source_and_scene_and_refusals(tmp_path, run):
 def test_the_shipped_trials_are_all_known_to_the_shipped_knowledge_base(tmp_path, run):
     code, out, err = run("trials", "check", "--db", tmp_path / "seeded.sqlite3", "--json")
     assert code == 0 and json.loads(out)["problems"] == [] and json.loads(out)["trials"] > 3000, err
+
+
+def test_a_catalogue_kept_open_sees_every_change_and_a_replaced_file_is_checked_anew(tmp_path):
+    """A service keeps its catalogue open between requests (keep_open): what the networks are
+    keyed by still changes with a trial recorded through it or by another process, and a file
+    replaced meanwhile is opened and checked afresh."""
+    path = tmp_path / "t.sqlite3"
+    TrialStore(path).close()
+    keep_open()
+    try:
+        store = TrialStore(path)
+        empty = store.fingerprint()
+        kept = store._db
+        store.close()
+        store = TrialStore(path)
+        assert store._db is kept and store.fingerprint() == empty      # the same connection, nothing changed
+        store.record(_trial(2))
+        mine = store.fingerprint()
+        assert mine != empty
+        store.close()
+        subprocess.run([sys.executable, "-c", "import sys; from engine.trials import TrialStore; "
+                        "from test_trials import _trial; s = TrialStore(sys.argv[1]); s.record(_trial(0)); s.close()",
+                        str(path)], check=True, cwd=ROOT, env={"PYTHONPATH": f"{ROOT}:{ROOT / 'tests'}"})
+        store = TrialStore(path)
+        assert store._db is kept and store.fingerprint() not in (empty, mine) and store.count() == 2
+        store.close()
+        path.rename(tmp_path / "old.sqlite3")
+        path.write_text("not a catalogue")
+        with pytest.raises(KBError, match="not a trial catalogue"):
+            TrialStore(path)
+    finally:
+        keep_open(False)
