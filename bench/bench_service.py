@@ -23,14 +23,13 @@ import subprocess
 import sys
 import tempfile
 import time
-import urllib.request
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from engine.client import Client, ServiceError, start_service  # noqa: E402
+from engine.client import Client, start_service  # noqa: E402
 
 
 def _serve(db: Path, workers: int, cache: bool) -> tuple[subprocess.Popen, Client, float]:
@@ -47,15 +46,13 @@ def _timed(client: Client, scene: dict) -> tuple[float, bool, float]:
     """One POST /v1/plan: the round trip's seconds, whether it was answered, and the seconds
     the service says it took (its Server-Timing header)."""
     body = json.dumps({key: scene[key] for key in ("object", "orientation", "support", "receiver")}).encode()
-    request = urllib.request.Request(client.base + "/plan", data=body, method="POST",
-                                     headers={"Content-Type": "application/json"})
     start = time.perf_counter()
     try:
-        with urllib.request.urlopen(request, timeout=client.timeout) as response:
-            json.loads(response.read())
-            server = float(response.headers["server-timing"].split("dur=")[1]) / 1000
-        ok = True
-    except (ServiceError, OSError):
+        answer = client.exchange("POST", "/plan", body)
+        json.loads(answer.body)
+        ok = answer.status == 200
+        server = float(answer.headers["server-timing"].split("dur=")[1]) / 1000 if ok else 0.0
+    except OSError:
         ok, server = False, 0.0
     return time.perf_counter() - start, ok, server
 

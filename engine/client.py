@@ -15,15 +15,16 @@ CLI's commands, over HTTP, with the standard library alone.
 from __future__ import annotations
 
 import base64
+import http.client
 import json
 import socket
 import subprocess
 import sys
 import tempfile
+import threading
 import time
-import urllib.error
 import urllib.parse
-import urllib.request
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -37,12 +38,33 @@ class ServiceError(Exception):
         self.message = message
 
 
+@dataclass(frozen=True)
+class Exchange:
+    """One HTTP request's answer as received: status, headers (lower-case names) and body."""
+
+    status: int
+    headers: dict[str, str]
+    body: bytes
+
+
+#: What a kept-alive connection the service closed while idle raises at its next request.
+_STALE = (http.client.RemoteDisconnected, ConnectionResetError, BrokenPipeError, http.client.CannotSendRequest)
+
+
 class Client:
-    """``manip serve`` at ``url`` (its root, e.g. ``http://127.0.0.1:8765``)."""
+    """``manip serve`` at ``url`` (its root, e.g. ``http://127.0.0.1:8765``). Each thread
+    that uses a client keeps one connection to the service alive between its requests (HTTP
+    keep-alive: no new connection per question, as a robot runtime asking many times a second
+    wants); a connection the service closed while idle is opened anew, once."""
 
     def __init__(self, url: str, timeout: float = 60.0):
         self.base = url.rstrip("/") + "/v1"
         self.timeout = timeout
+        where = urllib.parse.urlsplit(url)
+        self._path = where.path.rstrip("/") + "/v1"
+        self._server = (http.client.HTTPSConnection if where.scheme == "https" else http.client.HTTPConnection,
+                        where.hostname, where.port)
+        self._local = threading.local()
 
     # -- the routes ---------------------------------------------------------------------------
     def scenes(self, set: str = "experiment") -> list[dict]:
@@ -82,33 +104,61 @@ class Client:
         mesh = Path(mesh)
         query = urllib.parse.urlencode({"filename": mesh.name, **{k: v for k, v in options.items() if v is not None}},
                                        doseq=True)
-        return self._send(urllib.request.Request(f"{self.base}/intake?{query}", data=mesh.read_bytes(), method="POST",
-                                                 headers={"Content-Type": "application/octet-stream"}))
+        return self._send("POST", f"/intake?{query}", mesh.read_bytes(), "application/octet-stream")
 
     def openapi(self) -> dict:
         return self._get("/openapi.json")
 
     # -- HTTP ---------------------------------------------------------------------------------
+    def exchange(self, method: str, path: str, body: bytes | None = None,
+                 content_type: str = "application/json") -> Exchange:
+        """One request to ``/v1`` + ``path`` (with its query) on this thread's connection, and
+        the answer as received, whatever its status (the routes' methods raise on errors)."""
+        headers = {"Content-Type": content_type} if body is not None else {}
+        for reused in (True, False):
+            connection = getattr(self._local, "connection", None)
+            if connection is None:
+                kind, host, port = self._server
+                connection = self._local.connection = kind(host, port, timeout=self.timeout)
+                reused = False
+            elif connection.sock is not None:
+                connection.sock.settimeout(self.timeout)
+            try:
+                connection.request(method, self._path + path, body=body, headers=headers)
+                response = connection.getresponse()
+                data = response.read()
+            except _STALE:
+                connection.close()
+                self._local.connection = None
+                if reused:   # closed by the service while idle, before it read this request: once more
+                    continue
+                raise
+            except OSError:
+                connection.close()
+                self._local.connection = None
+                raise
+            if response.will_close:
+                connection.close()
+                self._local.connection = None
+            return Exchange(response.status, {k.lower(): v for k, v in response.getheaders()}, data)
+        raise AssertionError("unreachable")
+
     def _get(self, path: str, query: dict | None = None) -> Any:
         pairs = {k: (str(v).lower() if isinstance(v, bool) else v) for k, v in (query or {}).items() if v is not None}
-        url = self.base + path + (f"?{urllib.parse.urlencode(pairs)}" if pairs else "")
-        return self._send(urllib.request.Request(url))
+        return self._send("GET", path + (f"?{urllib.parse.urlencode(pairs)}" if pairs else ""))
 
     def _post(self, path: str, body: dict) -> Any:
-        data = json.dumps(body).encode("utf-8")
-        return self._send(urllib.request.Request(self.base + path, data=data, method="POST",
-                                                 headers={"Content-Type": "application/json"}))
+        return self._send("POST", path, json.dumps(body).encode("utf-8"))
 
-    def _send(self, request: urllib.request.Request) -> Any:
-        try:
-            with urllib.request.urlopen(request, timeout=self.timeout) as response:
-                return json.loads(response.read())
-        except urllib.error.HTTPError as error:
+    def _send(self, method: str, path: str, body: bytes | None = None, content_type: str = "application/json") -> Any:
+        answer = self.exchange(method, path, body, content_type)
+        if answer.status >= 400:
             try:
-                message = json.loads(error.read()).get("error", error.reason)
+                message = json.loads(answer.body).get("error", "")
             except ValueError:
-                message = error.reason
-            raise ServiceError(error.code, message) from None
+                message = ""
+            raise ServiceError(answer.status, message or http.client.responses.get(answer.status, "error"))
+        return json.loads(answer.body)
 
 
 def request_files(*paths: str | Path, intake: dict | None = None) -> dict[str, dict[str, str]]:

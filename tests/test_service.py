@@ -124,6 +124,27 @@ def test_manip_serve_listens_on_localhost_and_the_client_asks_it(run, served, ca
     assert refused.value.status == 404 and "unknown object 'teapot'" in refused.value.message
 
 
+
+def test_the_client_keeps_one_connection_per_thread_and_opens_a_dropped_one_anew(served):
+    import socket
+
+    from engine.client import Client
+
+    where, _ = served
+    client = Client(where["url"].rsplit("/v1/", 1)[0])
+    agents = client.agents()
+    connection = client._local.connection
+    local = connection.sock.getsockname()
+    assert client.objects() and client._local.connection.sock.getsockname() == local   # kept alive
+    with ThreadPoolExecutor(max_workers=1) as pool:   # another thread: a connection of its own
+        assert pool.submit(lambda: client._local.connection.sock.getsockname() if client.agents() else None).result() != local
+    connection.sock.shutdown(socket.SHUT_RDWR)   # as if the service had closed it while idle
+    assert client.agents() == agents and client._local.connection.sock.getsockname() != local
+    with pytest.raises(ServiceError) as refused:   # an error keeps the connection
+        client.affordances("teapot")
+    assert refused.value.status == 404 and client.agents() == agents
+
+
 def test_the_simulation_check_runs_as_a_job_and_serves_its_snapshots(run, service, catalogue_template):
     import time
 
