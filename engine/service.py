@@ -94,11 +94,9 @@ class Answers:
         from .limits import ground_within_limits
         from .parser import get_parser
         from .reasoner import Reasoner
-        from .trials import keep_open
 
         self.settings = settings
         self.kb = load_kb(settings.kb, cache_dir=settings.cache_dir)
-        keep_open()   # the catalogue, opened at nearly every request
         ground_within_limits(self.kb, False)
         self.reasoner = Reasoner(self.kb)
         self.lock = threading.Lock()
@@ -113,6 +111,7 @@ class Answers:
         or a rule pack, as it prints with them given as ``--rules`` and ``--descriptors``."""
         from .cli import answer
         from .kb import absolute_paths
+        from .trials import kept_open
 
         if files or options.get("pack"):
             return self._afresh(name, options, files)
@@ -124,7 +123,8 @@ class Answers:
             args = _parsed(argv, self.parser)
             absolute_paths(True)
             try:
-                text = json.dumps(answer(self.reasoner, args)["json"]).encode("utf-8")
+                with kept_open():   # the catalogue, opened at nearly every request
+                    text = json.dumps(answer(self.reasoner, args)["json"]).encode("utf-8")
             except KBError as error:
                 raise _refusal(error) from None
             finally:

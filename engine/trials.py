@@ -139,34 +139,34 @@ def default_path() -> Path:
     return Path(base) / "trials.sqlite3"
 
 
-#: Whether a closed catalogue stays open for its thread's next use (:func:`keep_open`).
-_KEEP_OPEN = False
-#: Each thread's catalogues kept open: by path, (connection, the file's identity, memo).
+#: Each thread's catalogues kept open (:func:`kept_open`): whether it keeps them now, and
+#: by path, (connection, the file's identity, memo).
 _kept = threading.local()
 
 
-def keep_open(on: bool = True) -> None:
-    """From now on in this process, a catalogue a thread closes stays open for that thread's
-    next opening of the same file (the same path, device and inode; a connection serves one
-    thread only, as SQLite wants). For a long-lived process that opens its catalogue at every
-    request, a service: opening costs SQLite a read of the schema and this module a check of
-    it, and the networks' key a count over the trials, about 2 ms, where a kept connection
-    answers what changed (``PRAGMA data_version``) in microseconds. ``keep_open(False)``
-    stops it and closes this thread's kept connections."""
-    global _KEEP_OPEN
-    _KEEP_OPEN = on
-    if not on:   # this thread's kept connections closed
-        for db, _, _ in getattr(_kept, "stores", {}).values():
-            db.close()
-        _kept.stores = {}
+@contextmanager
+def kept_open() -> Iterator[None]:
+    """Within it, a catalogue this thread closes stays open for the thread's next opening of
+    the same file, inside such a block too (the same path, device, inode and mode; a connection
+    serves one thread only, as SQLite wants): what a service answering many requests a second
+    wants. Opening costs SQLite a read of the schema and this module a check of it, and the
+    networks' key a count over the trials, about 2 ms; a kept connection learns whether
+    anything changed from ``PRAGMA data_version`` and its own count of changes, and checks the
+    schema again only then."""
+    was = getattr(_kept, "on", False)
+    _kept.on = True
+    try:
+        yield
+    finally:
+        _kept.on = was
 
 
-def _identity(path: Path) -> tuple[int, int] | None:
+def _identity(path: Path) -> tuple[int, int, int] | None:
     try:
         found = path.stat()
     except OSError:
         return None
-    return found.st_dev, found.st_ino
+    return found.st_dev, found.st_ino, found.st_mode
 
 
 class TrialStore:
@@ -186,6 +186,7 @@ class TrialStore:
             self._db = sqlite3.connect(self.path, isolation_level=None, timeout=30)
             self._db.execute("PRAGMA busy_timeout = 30000")
             self._open(seed)
+            self._check()
         except (sqlite3.Error, OSError) as error:  # a text file, a folder, a truncated or unwritable file
             if self._db is not None:
                 self._db.close()
@@ -209,7 +210,10 @@ class TrialStore:
                 if self._schema()[0] == 1:  # not migrated by another process meanwhile
                     self._execute_all(db, _SCHEMA_2)
                     db.execute(f"PRAGMA user_version = {SCHEMA_VERSION}")
-            version, tables = self._schema()
+
+    def _check(self) -> None:
+        """Refuse (closed, the file left as it is) a schema this manip does not read."""
+        version, tables = self._schema()
         if version != SCHEMA_VERSION or not _TABLES <= tables:
             self._db.close()
             kind = "a newer" if version > SCHEMA_VERSION else "an unknown"
@@ -223,6 +227,7 @@ class TrialStore:
                               f"expects {', '.join(columns)}: refused, the file is left as it is")
         self._db.execute("PRAGMA journal_mode = WAL")
         self._db.execute("PRAGMA foreign_keys = ON")
+        self._memo["checked"] = self._changes()
 
     @staticmethod
     def _execute_all(db: sqlite3.Connection, script: str) -> None:
@@ -235,21 +240,24 @@ class TrialStore:
         return version, {row[0] for row in self._db.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
 
     def _reopened(self) -> bool:
-        """Take this thread's kept connection to the same file, if there is one (keep_open)."""
-        kept = getattr(_kept, "stores", None)
+        """Take this thread's kept connection to the same file, if there is one (kept_open);
+        its schema checked again if the file changed since."""
+        kept = getattr(_kept, "stores", None) if getattr(_kept, "on", False) else None
         entry = kept.pop(str(self.path), None) if kept else None
         if entry is None:
             return False
         db, identity, memo = entry
-        if identity != _identity(self.path):   # replaced or removed since: opened and checked anew
+        if identity != _identity(self.path):   # replaced, removed or made read-only since: opened and checked anew
             db.close()
             return False
         self._db, self._memo = db, memo
+        if memo.get("checked") != self._changes():
+            self._check()
         return True
 
     def close(self) -> None:
-        """Close the database (or keep it open for this thread's next use: keep_open)."""
-        if not _KEEP_OPEN or self._db.in_transaction:
+        """Close the database (or keep it open for this thread's next use: kept_open)."""
+        if not getattr(_kept, "on", False) or self._db.in_transaction:
             self._db.close()
             return
         kept = _kept.__dict__.setdefault("stores", {})

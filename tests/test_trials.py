@@ -15,7 +15,7 @@ import pytest
 
 from engine.errors import KBError
 from engine.scenes import Scene
-from engine.trials import UNTRIED, Trial, TrialStore, keep_open, read_csv, trains_without_receiver, write_csv
+from engine.trials import UNTRIED, Trial, TrialStore, kept_open, read_csv, trains_without_receiver, write_csv
 
 ROOT = Path(__file__).resolve().parents[1]
 STEPS = ("approach(front)", "extend(forward,2)", "grasp(bimanual_power_grab,lateral(front),2)",
@@ -409,14 +409,13 @@ def test_the_shipped_trials_are_all_known_to_the_shipped_knowledge_base(tmp_path
     assert code == 0 and json.loads(out)["problems"] == [] and json.loads(out)["trials"] > 3000, err
 
 
-def test_a_catalogue_kept_open_sees_every_change_and_a_replaced_file_is_checked_anew(tmp_path):
-    """A service keeps its catalogue open between requests (keep_open): what the networks are
-    keyed by still changes with a trial recorded through it or by another process, and a file
-    replaced meanwhile is opened and checked afresh."""
+def test_a_catalogue_kept_open_sees_every_change_and_a_changed_or_replaced_file_is_checked_anew(tmp_path):
+    """A service keeps its catalogue open between requests (kept_open): what the networks are
+    keyed by still changes with a trial recorded through it or by another process, a schema
+    changed meanwhile is refused as on a first opening, and a file replaced is opened afresh."""
     path = tmp_path / "t.sqlite3"
     TrialStore(path).close()
-    keep_open()
-    try:
+    with kept_open():
         store = TrialStore(path)
         empty = store.fingerprint()
         kept = store._db
@@ -433,9 +432,15 @@ def test_a_catalogue_kept_open_sees_every_change_and_a_replaced_file_is_checked_
         store = TrialStore(path)
         assert store._db is kept and store.fingerprint() not in (empty, mine) and store.count() == 2
         store.close()
+        connection = sqlite3.connect(path)
+        connection.execute("PRAGMA user_version = 99")
+        connection.close()
+        with pytest.raises(KBError, match="a newer database schema"):
+            TrialStore(path)
         path.rename(tmp_path / "old.sqlite3")
         path.write_text("not a catalogue")
         with pytest.raises(KBError, match="not a trial catalogue"):
             TrialStore(path)
-    finally:
-        keep_open(False)
+    other = TrialStore(tmp_path / "t2.sqlite3")   # outside the block: closed, not kept
+    other.close()
+    assert sorted(p.name for p in tmp_path.iterdir() if p.name.startswith("t2")) == ["t2.sqlite3"]   # no log left
