@@ -1,7 +1,7 @@
 """Benchmark of issue 18: `manip serve` on the loopback address, a bounded load generator that
 stops by itself.
 
-    .venv/bin/python bench/bench_service.py [--rounds 3] [--clients 20] [--workers 2]
+    .venv/bin/python bench/bench_service.py [--rounds 5] [--clients 20] [--workers 2]
 
 - cold start: from `manip serve` to its first answer of POST /v1/plan (target: under 3 s);
 - one client: POST /v1/plan over the 60 experiment scenes, --rounds times, latency p50 and p99
@@ -9,7 +9,15 @@ stops by itself.
   afresh) and on;
 - --clients concurrent clients on --workers processes, after an untimed concurrent pass: failed
   requests (target: none) and the throughput against one client's (target: at least 1.5x with 2
-  workers).
+  workers). Both rates are measured on the same service in alternating passes (one client over
+  the 60 scenes, then the clients together over them three times, --rounds times), so that the
+  shared machine's changes of speed from minute to minute fall on both alike.
+
+The one-client latencies are those of engine.client.Client (its answers decoded). The rates are
+those of a load generator in one asyncio thread, one kept-alive connection per client, each
+sending its next request when its answer has arrived: cheap enough per request that with the
+answers kept (cache on, under a millisecond each) it is the service that is measured, not 20
+Python threads taking turns at the interpreter lock.
 
 Figures go to docs/performance.md.
 """
@@ -17,13 +25,15 @@ Figures go to docs/performance.md.
 from __future__ import annotations
 
 import argparse
+import asyncio
 import json
+import re
 import statistics
 import subprocess
 import sys
 import tempfile
 import time
-from concurrent.futures import ThreadPoolExecutor
+import urllib.parse
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -57,9 +67,51 @@ def _timed(client: Client, scene: dict) -> tuple[float, bool, float]:
     return time.perf_counter() - start, ok, server
 
 
+class LoadGenerator:
+    """``clients`` connections to POST /v1/plan, kept alive across passes and opened one after
+    another (each answered once before the next opens, so that the workers' accepts share them
+    out), driven from one asyncio thread: each sends its next request when its answer is in."""
+
+    def __init__(self, url: str, clients: int, warm_up: bytes):
+        self.where = urllib.parse.urlsplit(url)
+        self.loop = asyncio.new_event_loop()
+        self.connections = []
+        for _ in range(clients):
+            self.connections.append(self.loop.run_until_complete(
+                asyncio.open_connection(self.where.hostname, self.where.port)))
+            self.loop.run_until_complete(self._ask(self.connections[-1], warm_up))
+
+    async def _ask(self, connection, body: bytes) -> bool:
+        reader, writer = connection
+        writer.write(b"POST /v1/plan HTTP/1.1\r\nHost: %s\r\nContent-Type: application/json\r\n"
+                     b"Content-Length: %d\r\n\r\n%s" % (self.where.netloc.encode(), len(body), body))
+        head = await reader.readuntil(b"\r\n\r\n")
+        await reader.readexactly(int(re.search(rb"(?i)content-length: *(\d+)", head).group(1)))
+        return head.split(b" ", 2)[1] == b"200"
+
+    def run(self, bodies: list[bytes], clients: int) -> tuple[int, int, float]:
+        """The bodies asked over the first ``clients`` connections: (answered, failed, seconds)."""
+        queue = iter(bodies)
+
+        async def one(connection) -> list[bool]:
+            return [await self._ask(connection, body) for body in queue]
+
+        async def together() -> list[list[bool]]:
+            return await asyncio.gather(*(one(c) for c in self.connections[:clients]))
+
+        start = time.perf_counter()
+        answers = [ok for oks in self.loop.run_until_complete(together()) for ok in oks]
+        return sum(answers), len(answers) - sum(answers), time.perf_counter() - start
+
+    def close(self) -> None:
+        for _, writer in self.connections:
+            writer.close()
+        self.loop.close()
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--rounds", type=int, default=3, help="passes over the 60 scenes (default: 3)")
+    parser.add_argument("--rounds", type=int, default=5, help="passes over the 60 scenes (default: 5)")
     parser.add_argument("--clients", type=int, default=20, help="concurrent clients (default: 20)")
     parser.add_argument("--workers", type=int, default=2, help="server processes for the concurrent run (default: 2)")
     args = parser.parse_args()
@@ -89,26 +141,32 @@ def main() -> None:
                   f"(target 60: {'meets' if p99 < 60 else 'MISSES'}); {single_rate:.1f} plans/s; "
                   f"the service's own time (Server-Timing) p50 {server_p50:.1f} ms")
             process, client, _ = _serve(db, args.workers, cache)
+            bodies = [json.dumps({key: scene[key] for key in ("object", "orientation", "support", "receiver")}).encode()
+                      for scene in scenes]
+            passes = {"alone": [0, 0, 0.0], "together": [0, 0, 0.0]}   # answered, failed, seconds
             try:
-                jobs = [scene for _ in range(args.rounds) for scene in scenes]
-                with ThreadPoolExecutor(max_workers=args.clients) as pool:
-                    # warm-up, untimed: every worker reads each scene's networks (and, cache on, keeps
-                    # its answers: each worker process keeps its own)
-                    list(pool.map(lambda scene: _timed(client, scene), jobs))
-                    start = time.perf_counter()
-                    together = list(pool.map(lambda scene: _timed(client, scene), jobs))
-                wall = time.perf_counter() - start
+                load = LoadGenerator(client.base, args.clients, bodies[0])
+                # warm-up, untimed: every worker reads each scene's networks (and, cache on, keeps
+                # its answers: each worker process keeps its own)
+                load.run(bodies * 3, args.clients)
+                for _ in range(args.rounds):
+                    for name, clients, jobs in (("alone", 1, bodies), ("together", args.clients, bodies * 3)):
+                        passes[name] = [sum(pair) for pair in zip(passes[name], load.run(jobs, clients))]
+                load.close()
             finally:
                 process.terminate()
                 process.wait(timeout=30)
-            failed = sum(1 for _, ok, _ in together if not ok)
-            rate = len(together) / wall
+            failed = passes["together"][1] + passes["alone"][1]
+            rate, one_rate = passes["together"][0] / passes["together"][2], passes["alone"][0] / passes["alone"][2]
+            together = range(passes["together"][0] + passes["together"][1])
             print(f"{words}: {args.clients} clients on {args.workers} workers, {len(together)} plans: {failed} failed "
-                  f"(target 0: {'meets' if not failed else 'MISSES'}); {rate:.1f} plans/s, {rate / single_rate:.2f}x one "
-                  f"client's (target 1.5x: {'meets' if rate / single_rate >= 1.5 else 'MISSES'})")
+                  f"(target 0: {'meets' if not failed else 'MISSES'}); {rate:.1f} plans/s, {rate / one_rate:.2f}x one "
+                  f"client's on the same service in the passes between ({one_rate:.1f} plans/s; target 1.5x: "
+                  f"{'meets' if rate / one_rate >= 1.5 else 'MISSES'})")
             figures[words] = {"cold_start_s": round(cold, 2), "p50_ms": round(p50, 1), "p99_ms": round(p99, 1),
-                              "server_p50_ms": round(server_p50, 1),
-                              "one_client_per_s": round(single_rate, 1), "concurrent_per_s": round(rate, 1), "failed": failed}
+                              "server_p50_ms": round(server_p50, 1), "one_client_per_s": round(single_rate, 1),
+                              "concurrent_per_s": round(rate, 1), "alternating_one_client_per_s": round(one_rate, 1),
+                              "ratio": round(rate / one_rate, 2), "failed": failed}
         print(json.dumps(figures))
 
 if __name__ == "__main__":
