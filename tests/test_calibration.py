@@ -107,14 +107,19 @@ def test_the_whole_hand_stays_inside_H(physics):
         rig.close_world()
 
 
-def test_simcheck_calibrate_prints_the_experiments_beside_the_thesis(run, tmp_path):
+def test_simcheck_calibrate_prints_the_experiments_beside_the_thesis(reasoner, cache_dir, data_dir, tmp_path):
+    """`manip simcheck --calibrate --render DIR`: the command's answer, computed once (a minute
+    of physics), holds the JSON that --json prints and the text printed without it."""
     import json
 
     from matplotlib.image import imread
 
-    code, out, err = run("simcheck", "--calibrate", "--render", tmp_path / "pictures", "--json")
-    assert code == 0, err
-    record = json.loads(out)
+    from engine.cli import answer
+    from engine.parser import get_parser
+
+    output = answer(reasoner, get_parser().parse_args(["simcheck", "--calibrate", "--render", str(tmp_path / "pictures")]))
+    assert output["status"] == 0
+    record = json.loads(json.dumps(output["json"]))
     assert [(row["area"], row["one_hand_held"], row["two_hands_held"]) for row in record["balls"]] == [
         (6.79, True, True), (11.522, True, True), (20.143, False, True), (25.804, False, True)]
     assert all({"object", "height", "fraction_in_h", "held"} <= set(row) for row in record["reach"])
@@ -126,5 +131,5 @@ def test_simcheck_calibrate_prints_the_experiments_beside_the_thesis(run, tmp_pa
         picture = imread(path)
         assert picture.std() > 0.05, path                      # a figure, not a blank page
     assert [Path(p).name for p in record["pictures"]] == ["calibration-balls.png", "calibration-reach.png"]
-    code, text, _ = run("simcheck", "--calibrate")
-    assert code == 0 and "thesis: 31 %" in text and "thesis: S = 1" in text and "DIFFERS" not in text
+    text = output["text"]
+    assert "thesis: 31 %" in text and "thesis: S = 1" in text and "DIFFERS" not in text and "calibration-reach.png" in text
