@@ -289,11 +289,9 @@ class Hands(Capability):
     def receive(self, world) -> None:
         """The palms come to the object where it is held (humans receive anywhere within their
         reach), at its lowest part: one under it and one over it where nothing else is above
-        it and rigid with it and the whole upper palm would touch nothing but the object (the
-        robot's hands pressing a small object's sides stand above its edges, and a palm pressed
-        onto them would push the object out of their hold); where something else is (a hand
-        holding a hung object, or the rest of a flexible one), the two close on the part from
-        two sides where nothing is in their way (a hand round a dangling object)."""
+        it and rigid with it; where something else is (a hand holding a hung object, or the
+        rest of a flexible one), the two close on the part from two sides where nothing is in
+        their way (a hand round a dangling object)."""
         spec = self.spec
         self.pinch = None
         low_part = min(world.obj.part_names(), key=lambda part: float(world.part_points(part)[:, 2].min()))
@@ -321,11 +319,10 @@ class Hands(Capability):
             if axis is vertical and hits[0][0] in world.obj.all_bodies():
                 under = self._off(hits[0], -axis)
                 self._place(world, "palm_under", under, spec["support"])
-                if hits[1][0] in low_bodies and self._clear(world, [("palm_over", hits[1], axis)]):
+                if hits[1][0] in low_bodies:
                     self._place(world, "palm_over", self._off(hits[1], axis), spec["support"])
                     return
-                self._place(world, "palm_over", parked, spec["support"])   # out of the side rays' way
-                continue  # no room over it: try a pinch from the sides
+                continue  # nothing over it: try a pinch from the sides
             if all(hit[0] in low_bodies for hit in hits) and self._clear_pinch(world, hits, axis):
                 self.pinch = axis
                 self._place(world, "palm_under", self._off(hits[0], -axis), spec["support"])
@@ -353,26 +350,19 @@ class Hands(Capability):
     def _clear_pinch(self, world, hits, axis: np.ndarray) -> bool:
         """Whether the two palms, pressing the object along ``axis`` where the rays ``hits``
         met it, would overlap nothing but the object (a robot hand that holds it from above can
-        stand in their way though its middle is clear)."""
+        stand in their way though its middle is clear): their boxes at that pose, checked
+        against every other body."""
         self.pinch = axis
-        try:
-            return self._clear(world, [("palm_under", hits[0], -axis), ("palm_over", hits[1], axis)])
-        finally:
-            self.pinch = None
-
-    def _clear(self, world, placements: list) -> bool:
-        """Whether each palm ``(name, hit, outward)``, touching the object where a ray met it
-        from the side ``outward`` points to, would overlap nothing but the object: its box at
-        that pose, checked against every other body (the palms are left there)."""
         mine = set(self.bodies.values()) | set(world.obj.all_bodies())
         others = [b for b in range(pb.getNumBodies(physicsClientId=world.client))
                   if pb.getBodyUniqueId(b, physicsClientId=world.client) not in mine]
         clear = True
-        for name, hit, outward in placements:
+        for name, hit, outward in (("palm_under", hits[0], -axis), ("palm_over", hits[1], axis)):
             touching = self._off(hit, outward) - outward * 0.3
             self._place(world, name, touching, self.spec["support"])
             clear = clear and not any(pb.getClosestPoints(self.bodies[name], other, 0.0, physicsClientId=world.client)
                                       for other in others)
+        self.pinch = None
         return clear
 
     def _off(self, hit, outward: np.ndarray) -> np.ndarray:

@@ -3,8 +3,6 @@ their names (sim_check/receivers.py)."""
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
 
 from engine import Reasoner, load_kb
@@ -116,25 +114,6 @@ def test_the_human_takes_what_rests_in_its_palms_and_what_dangles_from_nexis_han
              "approach(front)|extend(upward,1)|release(open_fingers,into_hands)|retract(unimanual_retract_upward)")):
         outcome = _executed(kb, reasoner, scene, steps)
         assert outcome.success and outcome.detail == "held at the human's hands", (scene, outcome.final, outcome.detail, outcome.steps)
-
-
-def test_the_persons_upper_palm_comes_only_where_it_touches_nothing_but_the_object(tmp_path, run):
-    """A lump from pybullet_data's random_urdfs (026, taken in from its mesh), pressed by Nexi's
-    two hands, which stand above its edges, and handed to a person: an upper palm lowered onto
-    Nexi's hands pushed the lump out of their hold before they let go (it fell to the floor);
-    it now stays away, and the lower palm bears the lump."""
-    import json
-
-    import pybullet_data
-
-    urdf = Path(pybullet_data.getDataPath()) / "random_urdfs" / "026" / "026.urdf"
-    code, _, err = run("intake", urdf, "--name", "lump", "--material", "cardboard", "--out", tmp_path / "lump.yaml")
-    assert code == 0, err
-    code, out, err = run("simcheck", "--descriptors", tmp_path / "lump.yaml", "--object", "lump", "--orientation", "upright",
-                         "--support", "table", "--receiver", "human", "--db", tmp_path / "trials.sqlite3", "--json")
-    record = json.loads(out)
-    assert record["steps"][2].startswith("grasp(bimanual_power_grab"), record["steps"]
-    assert code == 0 and record["physics"]["detail"] == "held at the human's hands", record["physics"]
 
 
 def test_a_ring_carried_over_the_rods_is_threaded_from_in_front_of_a_tip(kb, reasoner):
