@@ -179,9 +179,9 @@ class TrialStore:
         self.created = False
         self._db = None
         self._memo: dict = {}   # answers kept while the catalogue does not change (_changes)
-        if self._reopened():
-            return
         try:
+            if self._reopened():   # a kept connection's file changed into one it cannot read: the same message
+                return
             self.path.parent.mkdir(parents=True, exist_ok=True)
             self._db = sqlite3.connect(self.path, isolation_level=None, timeout=30)
             self._db.execute("PRAGMA busy_timeout = 30000")
