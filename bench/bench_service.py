@@ -158,8 +158,7 @@ def main() -> None:
                 process.wait(timeout=30)
             failed = passes["together"][1] + passes["alone"][1]
             rate, one_rate = passes["together"][0] / passes["together"][2], passes["alone"][0] / passes["alone"][2]
-            together = range(passes["together"][0] + passes["together"][1])
-            print(f"{words}: {args.clients} clients on {args.workers} workers, {len(together)} plans: {failed} failed "
+            print(f"{words}: {args.clients} clients on {args.workers} workers, {sum(passes['together'][:2])} plans: {failed} failed "
                   f"(target 0: {'meets' if not failed else 'MISSES'}); {rate:.1f} plans/s, {rate / one_rate:.2f}x one "
                   f"client's on the same service in the passes between ({one_rate:.1f} plans/s; target 1.5x: "
                   f"{'meets' if rate / one_rate >= 1.5 else 'MISSES'})")
