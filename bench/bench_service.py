@@ -10,8 +10,13 @@ stops by itself.
 - --clients concurrent clients on --workers processes, after an untimed concurrent pass: failed
   requests (target: none) and the throughput against one client's (target: at least 1.5x with 2
   workers). Both rates are measured on the same service in alternating passes (one client over
-  the 60 scenes, then the clients together over them three times, --rounds times), so that the
-  shared machine's changes of speed from minute to minute fall on both alike.
+  the 60 scenes, then the clients together over them three times, --concurrent-rounds times, and
+  one client once more), so that the shared machine's changes of speed from minute to minute fall
+  on both alike. The ratio judged is the pooled one (all concurrent plans over their seconds,
+  against the same of one client); each round's own ratio (against the mean of the one-client
+  passes either side of it) is printed beside it, and, on Linux, the service's processor seconds
+  per plan in each kind of pass: equal, they say the service scales and what is missing of 2x
+  is the machine's (its second core giving less while both are busy).
 
 The one-client latencies are those of engine.client.Client (its answers decoded). The rates are
 those of a load generator in one asyncio thread, one kept-alive connection per client, each
@@ -27,6 +32,7 @@ from __future__ import annotations
 import argparse
 import asyncio
 import json
+import os
 import re
 import statistics
 import subprocess
@@ -65,6 +71,29 @@ def _timed(client: Client, scene: dict) -> tuple[float, bool, float]:
     except OSError:
         ok, server = False, 0.0
     return time.perf_counter() - start, ok, server
+
+
+def _processor_seconds(root: int) -> float | None:
+    """User and system seconds of process ``root`` and all its descendants (Linux /proc), or
+    None where there is no /proc."""
+    ticks, children = {}, {}
+    try:
+        entries = [entry for entry in os.listdir("/proc") if entry.isdigit()]
+    except OSError:
+        return None
+    for entry in entries:
+        try:
+            fields = Path(f"/proc/{entry}/stat").read_text().rsplit(")", 1)[1].split()
+        except OSError:   # it ended meanwhile
+            continue
+        ticks[int(entry)] = int(fields[11]) + int(fields[12])
+        children.setdefault(int(fields[1]), []).append(int(entry))
+    total, todo = 0, [root]
+    while todo:
+        pid = todo.pop()
+        total += ticks.get(pid, 0)
+        todo.extend(children.get(pid, []))
+    return total / os.sysconf("SC_CLK_TCK")
 
 
 class LoadGenerator:
@@ -111,7 +140,9 @@ class LoadGenerator:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--rounds", type=int, default=5, help="passes over the 60 scenes (default: 5)")
+    parser.add_argument("--rounds", type=int, default=5, help="one client's passes over the 60 scenes (default: 5)")
+    parser.add_argument("--concurrent-rounds", type=int, default=10,
+                        help="alternating passes of one client and of all the clients (default: 10)")
     parser.add_argument("--clients", type=int, default=20, help="concurrent clients (default: 20)")
     parser.add_argument("--workers", type=int, default=2, help="server processes for the concurrent run (default: 2)")
     args = parser.parse_args()
@@ -143,29 +174,42 @@ def main() -> None:
             process, client, _ = _serve(db, args.workers, cache)
             bodies = [json.dumps({key: scene[key] for key in ("object", "orientation", "support", "receiver")}).encode()
                       for scene in scenes]
-            passes = {"alone": [0, 0, 0.0], "together": [0, 0, 0.0]}   # answered, failed, seconds
+            passes = {"alone": [], "together": []}   # each pass: (answered, failed, seconds, processor seconds)
             try:
                 load = LoadGenerator(client.base, args.clients, bodies[0])
                 # warm-up, untimed: every worker reads each scene's networks (and, cache on, keeps
                 # its answers: each worker process keeps its own)
                 load.run(bodies * 3, args.clients)
-                for _ in range(args.rounds):
-                    for name, clients, jobs in (("alone", 1, bodies), ("together", args.clients, bodies * 3)):
-                        passes[name] = [sum(pair) for pair in zip(passes[name], load.run(jobs, clients))]
+                order = [("alone", 1, bodies), ("together", args.clients, bodies * 3)] * args.concurrent_rounds
+                for name, clients, jobs in order + [("alone", 1, bodies)]:
+                    before = _processor_seconds(process.pid)
+                    answered, failures, seconds = load.run(jobs, clients)
+                    after = _processor_seconds(process.pid)
+                    passes[name].append((answered, failures, seconds, None if before is None else after - before))
                 load.close()
             finally:
                 process.terminate()
                 process.wait(timeout=30)
-            failed = passes["together"][1] + passes["alone"][1]
-            rate, one_rate = passes["together"][0] / passes["together"][2], passes["alone"][0] / passes["alone"][2]
-            print(f"{words}: {args.clients} clients on {args.workers} workers, {sum(passes['together'][:2])} plans: {failed} failed "
+            failed = sum(p[1] for kind in passes.values() for p in kind)
+            rate, one_rate = (sum(p[0] for p in passes[kind]) / sum(p[2] for p in passes[kind]) for kind in ("together", "alone"))
+            alone_rates = [p[0] / p[2] for p in passes["alone"]]
+            rounds = [p[0] / p[2] / ((alone_rates[i] + alone_rates[i + 1]) / 2) for i, p in enumerate(passes["together"])]
+            cpu = {kind: (None if any(p[3] is None for p in passes[kind])
+                          else 1000 * sum(p[3] for p in passes[kind]) / sum(p[0] for p in passes[kind])) for kind in passes}
+            print(f"{words}: {args.clients} clients on {args.workers} workers, {sum(p[0] + p[1] for p in passes['together'])} plans: {failed} failed "
                   f"(target 0: {'meets' if not failed else 'MISSES'}); {rate:.1f} plans/s, {rate / one_rate:.2f}x one "
                   f"client's on the same service in the passes between ({one_rate:.1f} plans/s; target 1.5x: "
                   f"{'meets' if rate / one_rate >= 1.5 else 'MISSES'})")
+            print(f"{words}: the {len(rounds)} rounds' own ratios: median {statistics.median(rounds):.2f}x, "
+                  f"{min(rounds):.2f}-{max(rounds):.2f}x"
+                  + ("" if None in cpu.values() else f"; the service's processor time per plan: one client "
+                     f"{cpu['alone']:.1f} ms, {args.clients} clients {cpu['together']:.1f} ms"))
             figures[words] = {"cold_start_s": round(cold, 2), "p50_ms": round(p50, 1), "p99_ms": round(p99, 1),
                               "server_p50_ms": round(server_p50, 1), "one_client_per_s": round(single_rate, 1),
                               "concurrent_per_s": round(rate, 1), "alternating_one_client_per_s": round(one_rate, 1),
-                              "ratio": round(rate / one_rate, 2), "failed": failed}
+                              "ratio": round(rate / one_rate, 2), "round_ratios": [round(r, 2) for r in rounds],
+                              "processor_ms_per_plan": {kind: None if ms is None else round(ms, 2) for kind, ms in cpu.items()},
+                              "failed": failed}
         print(json.dumps(figures))
 
 if __name__ == "__main__":
