@@ -41,6 +41,7 @@ import tempfile
 import time
 import urllib.parse
 from pathlib import Path
+from typing import NamedTuple
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
@@ -94,6 +95,27 @@ def _processor_seconds(root: int) -> float | None:
         total += ticks.get(pid, 0)
         todo.extend(children.get(pid, []))
     return total / os.sysconf("SC_CLK_TCK")
+
+
+class Pass(NamedTuple):
+    """One pass of the load generator: plans answered and failed, its seconds, and the
+    service's processor seconds over it (None without /proc)."""
+
+    answered: int
+    failed: int
+    seconds: float
+    processor: float | None
+
+    @property
+    def rate(self) -> float:
+        return self.answered / self.seconds
+
+
+def _pooled(passes: list[Pass]) -> tuple[float, float | None]:
+    """Plans per second over all ``passes``, and the service's processor milliseconds per plan."""
+    answered = sum(p.answered for p in passes)
+    processor = None if any(p.processor is None for p in passes) else 1000 * sum(p.processor for p in passes) / answered
+    return answered / sum(p.seconds for p in passes), processor
 
 
 class LoadGenerator:
@@ -174,7 +196,7 @@ def main() -> None:
             process, client, _ = _serve(db, args.workers, cache)
             bodies = [json.dumps({key: scene[key] for key in ("object", "orientation", "support", "receiver")}).encode()
                       for scene in scenes]
-            passes = {"alone": [], "together": []}   # each pass: (answered, failed, seconds, processor seconds)
+            passes: dict[str, list[Pass]] = {"alone": [], "together": []}
             try:
                 load = LoadGenerator(client.base, args.clients, bodies[0])
                 # warm-up, untimed: every worker reads each scene's networks (and, cache on, keeps
@@ -185,18 +207,17 @@ def main() -> None:
                     before = _processor_seconds(process.pid)
                     answered, failures, seconds = load.run(jobs, clients)
                     after = _processor_seconds(process.pid)
-                    passes[name].append((answered, failures, seconds, None if before is None else after - before))
+                    passes[name].append(Pass(answered, failures, seconds, None if before is None else after - before))
                 load.close()
             finally:
                 process.terminate()
                 process.wait(timeout=30)
-            failed = sum(p[1] for kind in passes.values() for p in kind)
-            rate, one_rate = (sum(p[0] for p in passes[kind]) / sum(p[2] for p in passes[kind]) for kind in ("together", "alone"))
-            alone_rates = [p[0] / p[2] for p in passes["alone"]]
-            rounds = [p[0] / p[2] / ((alone_rates[i] + alone_rates[i + 1]) / 2) for i, p in enumerate(passes["together"])]
-            cpu = {kind: (None if any(p[3] is None for p in passes[kind])
-                          else 1000 * sum(p[3] for p in passes[kind]) / sum(p[0] for p in passes[kind])) for kind in passes}
-            print(f"{words}: {args.clients} clients on {args.workers} workers, {sum(p[0] + p[1] for p in passes['together'])} plans: {failed} failed "
+            failed = sum(p.failed for kind in passes.values() for p in kind)
+            (rate, together_ms), (one_rate, alone_ms) = _pooled(passes["together"]), _pooled(passes["alone"])
+            cpu = {"alone": alone_ms, "together": together_ms}
+            alone = passes["alone"]   # one more than the concurrent passes: one either side of each
+            rounds = [p.rate / ((alone[i].rate + alone[i + 1].rate) / 2) for i, p in enumerate(passes["together"])]
+            print(f"{words}: {args.clients} clients on {args.workers} workers, {sum(p.answered + p.failed for p in passes['together'])} plans: {failed} failed "
                   f"(target 0: {'meets' if not failed else 'MISSES'}); {rate:.1f} plans/s, {rate / one_rate:.2f}x one "
                   f"client's on the same service in the passes between ({one_rate:.1f} plans/s; target 1.5x: "
                   f"{'meets' if rate / one_rate >= 1.5 else 'MISSES'})")
