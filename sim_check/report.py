@@ -31,6 +31,7 @@ from engine.trials import Attempt
 
 from .evaluation import SceneRun, load_run
 from .intervals import Comparison, Proportion, Spread, p_words, percent_interval, spread
+from .reliability import BAND_HEAD, Reliability, band_rows, summary_words
 
 
 @dataclass(frozen=True)
@@ -177,6 +178,7 @@ class Report:
     provenance: dict = field(default_factory=dict)
     objects: list[str] = field(default_factory=list)     # every object and receiver of the scene set
     receivers: list[str] = field(default_factory=list)
+    reliability: Reliability = field(default_factory=lambda: Reliability(()))   # the ranking's forecasts against the attempts
 
     def run_rates(self) -> list[Rates]:
         """Each run's figures, in run order."""
@@ -215,6 +217,7 @@ class Report:
                 "scenes": self.scene_rows(),
                 "moved": [{"scene": m.scene, "steps": list(m.steps), "before": m.before, "after": m.after, "why": m.why}
                           for m in self.moved],
+                "reliability": self.reliability.record(),
                 "earlier_runs": self.history}
 
 
@@ -254,19 +257,38 @@ def scene_runs(reasoner, store, settings) -> list[SceneRun]:
     return runs
 
 
-def moved_strategies(reasoner, store, before_tables: dict, histories: dict, runs: list[SceneRun]) -> list[Moved]:
-    """The strategies of the run's scenes whose rank differs between the run's start (its
-    networks and histories) and the catalogue as it is now (networks relearned, each scene's
-    executions)."""
+def ranked_at_start(reasoner, tables: dict, histories: dict, runs: list[SceneRun]) -> dict[int, dict]:
+    """Each executed scene's strategies (by their terms) ranked as the run ranked them when it
+    started: with its networks and the scene's history then."""
+    return {run.id: _ranked(reasoner, run, tables, histories.get(run.id, {})) for run in runs if run.attempts}
+
+
+def _ranked(reasoner, run: SceneRun, tables: dict, executions: dict) -> dict:
+    result = run.plan or plan_scene(reasoner, run.scene)
+    return {strategy_terms(r.strategy): r for r in rank(reasoner, result, tables, executions)}
+
+
+def forecasts(runs: list[SceneRun], started: dict[int, dict]) -> list[tuple[float | None, bool]]:
+    """Each attempt's forecast and outcome (:mod:`sim_check.reliability`): the probability of
+    success its strategy had when the run ranked it, and whether it delivered. A retry after a
+    recalibration is left out: the same strategy, its placement bias cleared, is not the
+    execution the forecast was made for."""
+    return [(started[run.id][tuple(a.trial.steps)].probability, bool(a.detail["delivered"]))
+            for run in runs for a in run.attempts if not a.detail.get("recalibrated")]
+
+
+def moved_strategies(reasoner, store, started: dict[int, dict], runs: list[SceneRun]) -> list[Moved]:
+    """The strategies of the run's scenes whose rank differs between the run's start
+    (``started``: :func:`ranked_at_start`) and the catalogue as it is now (networks relearned,
+    each scene's executions)."""
     after_tables = network_tables(reasoner, store)
     moved = []
     for run in runs:
         if not run.attempts:
             continue
-        result = run.plan or plan_scene(reasoner, run.scene)
         executions = store.executions(run.scene)
-        before = {strategy_terms(r.strategy): r for r in rank(reasoner, result, before_tables, histories.get(run.id, {}))}
-        after = {strategy_terms(r.strategy): r for r in rank(reasoner, result, after_tables, executions)}
+        before = started[run.id]
+        after = _ranked(reasoner, run, after_tables, executions)
         watched = [tuple(a.trial.steps) for a in run.attempts]
         watched += [terms for terms in after if after[terms].rank == 1 or before[terms].rank == 1]
         for terms in dict.fromkeys(watched):
@@ -317,13 +339,15 @@ def build_report(reasoner, store, run_ids: list[str] | str, thesis: dict) -> Rep
     """The report of one or more stored runs (the repeats of one ``manip evaluate``), with the
     catalogue's earlier runs for comparison."""
     run_ids = [run_ids] if isinstance(run_ids, str) else list(run_ids)
-    runs, settings, moved = [], [], []
+    runs, settings, moved, forecast = [], [], [], []
     for run_id in run_ids:
         run_settings, tables, histories = load_run(store, run_id)
         these = scene_runs(reasoner, store, run_settings)
         runs += these
         settings.append(run_settings.record())
-        moved += moved_strategies(reasoner, store, tables, histories, these)
+        started = ranked_at_start(reasoner, tables, histories, these)
+        moved += moved_strategies(reasoner, store, started, these)
+        forecast += forecasts(these, started)
     history = []
     for other, started in store.runs():
         if other in run_ids:
@@ -336,7 +360,7 @@ def build_report(reasoner, store, run_ids: list[str] | str, thesis: dict) -> Rep
     sets = {s["set"] for s in settings}
     entries = [e.scene for name in sorted(sets) for e in derive_catalogue(reasoner, name).scenes]
     return Report(settings, runs, thesis, _unique(moved), history, provenance(reasoner, store, settings),
-                  sorted({e.object for e in entries}), sorted({e.receiver for e in entries}))
+                  sorted({e.object for e in entries}), sorted({e.receiver for e in entries}), Reliability.of(forecast))
 
 
 def _unique(moved: list[Moved]) -> list[Moved]:
@@ -505,6 +529,12 @@ def document(report: Report, figures: dict, pies: dict, bars: dict, runs_png: Pa
     sections.append(Section("Every scene", [Block("table", head=SCENE_HEAD,
                                                   rows=[_scene_cells(row) for row in report.scene_rows()])]))
     sections.append(Section("What the recorded attempts changed", _moved_block(report)))
+    reliability = report.reliability.record()
+    sections.append(Section("The ranking's probability of success against the attempts", [
+        Block("text", text=summary_words(reliability) + ". Each attempt (a retry after recalibration left out) with the "
+                           "probability of success its strategy had when the run ranked it (the networks' E[S]/2 over "
+                           "the steps a trial informs): within each band of forecasts, the share physics delivered."),
+        Block("table", head=BAND_HEAD, rows=band_rows(reliability))]))
     if runs_png is not None:
         blocks = [Block("image", path=runs_png, caption="The runs in this catalogue, one line per setting (runs of "
                                                         "different settings are never joined)")]

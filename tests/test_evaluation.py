@@ -103,6 +103,39 @@ def test_every_attempt_follows_the_protocol_and_is_catalogued(serial):
     assert record["thesis"]["overall_success"] == 0.44 and record["thesis"]["trials"] == 82
 
 
+def test_the_report_scores_each_attempts_forecast_against_its_outcome(serial, reasoner):
+    """Every attempt but a retry after recalibration, with the probability its strategy had when
+    the run ranked it (the run's networks and the scene's history then), against whether it
+    delivered: the Brier score recomputed from the catalogue's attempts."""
+    from engine.ranking import strategy_terms
+    from engine.ranking import rank
+    from sim_check.evaluation import load_run
+
+    record, db, out = serial
+    store = TrialStore(db)
+    try:
+        settings, tables, histories = load_run(store, record["run"]["run"])
+        attempts = store.run_attempts(record["run"]["run"])
+    finally:
+        store.close()
+    scenes = {row["id"]: (row["object"], row["orientation"], row["support"], row["receiver"]) for row in record["scenes"]}
+    pairs = []
+    for scene_id, attempt in attempts:
+        if attempt.detail["recalibrated"]:
+            continue
+        ranked = rank(reasoner, plan(reasoner, resolve_scene(reasoner, *scenes[scene_id])), tables, histories.get(scene_id, {}))
+        probability = next(r.probability for r in ranked if strategy_terms(r.strategy) == tuple(attempt.trial.steps))
+        pairs.append((probability, attempt.detail["delivered"]))
+    reliability = record["reliability"]
+    forecast = [(p, d) for p, d in pairs if p is not None]
+    assert reliability["executions"] == len(forecast) > 0 and reliability["unforecast"] == len(pairs) - len(forecast)
+    assert reliability["brier"] == pytest.approx(sum((p - d) ** 2 for p, d in forecast) / len(forecast), abs=1e-4)
+    assert sum(band["executions"] for band in reliability["bands"]) == len(forecast)
+    won = [(p > q) + 0.5 * (p == q) for p, d in forecast if d for q, e in forecast if not e]
+    assert reliability["auc"] == (pytest.approx(sum(won) / len(won), abs=1e-4) if won else None)
+    assert "## The ranking's probability of success against the attempts" in (out / "report.md").read_text()
+
+
 def test_the_report_files(serial):
     _, _, out = serial
     for name in ("report.md", "report.html", "report.json"):

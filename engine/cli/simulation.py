@@ -440,6 +440,7 @@ def cmd_evaluate(reasoner: Reasoner, args) -> dict:
     from sim_check.evaluation import Batch, RunFolder, load_run, run_batches, stored_scenes
     from sim_check.params import load_evaluation
     from sim_check.report import COMPARISON_HEAD, build_report, comparison_rows, write_report
+    from sim_check.reliability import summary_words
 
     from sim_check.workers import WorkerLost
 
@@ -490,6 +491,7 @@ def cmd_evaluate(reasoner: Reasoner, args) -> dict:
     lines.append(table(rows, (["repeat"] if len(run_ids) > 1 else []) + columns))
     if report.moved:
         lines.append(f"{len(report.moved)} strategies changed rank with the attempts recorded (the report lists them)")
+    lines.append("the ranking's probability of success against the attempts: " + summary_words(record["reliability"]))
     lines.append(f"report: {', '.join(str(p) for p in paths[:3])} and {len(paths) - 3} PNG plots")
     lines.append(f"the {overall['attempts']} attempts are recorded in {store.path}: the networks learn from them "
                  f"(`manip trials reset --db {store.path}` restores the shipped training data)")
