@@ -23,6 +23,7 @@ from engine.strategies import Plan, lifted_plan, plan as plan_scene, terms
 
 from .execute import Outcome
 from .params import load_physics
+from .reliability import Reliability
 from .simulate import simulate
 from .workers import HERE, Pool, Workers, once
 
@@ -38,6 +39,7 @@ class PlannedCheck:
     rank: int | None = None           # a feasible strategy's rank
     reasons: tuple[str, ...] = ()     # a rejected one's labels (the lifted value's, and any clash)
     changed_step: int | None = None   # a rejected one: the step whose rejected value it uses
+    probability: float | None = None  # a feasible one's probability of success as ranked (None: no trial informs it)
 
 
 @dataclass
@@ -56,7 +58,7 @@ class SimCheck:
         outcome, planned = self.outcome, self.planned
         return {"id": planned.catalogue_id, "scene": planned.scene.scope(), "steps": [str(v) for v in planned.steps],
                 "symbolic": planned.symbolic, "rank": planned.rank, "reasons": list(planned.reasons),
-                "changed_step": planned.changed_step,
+                "changed_step": planned.changed_step, "probability": planned.probability,
                 "physics": {"verdict": outcome.final, "detail": outcome.detail, "expected": outcome.expected,
                             "delivered": outcome.success, "failed_step": outcome.failed_step,
                             "position": outcome.position,
@@ -109,6 +111,11 @@ class AgreementReport:
                 labels[label].append(check)
         return dict(sorted(labels.items()))
 
+    def reliability(self) -> Reliability:
+        """The ranking's probability of success of each rank-1 strategy against whether physics
+        delivered it (:mod:`sim_check.reliability`)."""
+        return Reliability.of((c.planned.probability, c.outcome.success) for c in self.feasible)
+
     def unjudged_labels(self) -> dict[str, tuple[int, str]]:
         """Each unjudged label: how many rejections it left unchecked, and why."""
         counts: dict[str, list] = {}
@@ -126,6 +133,7 @@ class AgreementReport:
                 "feasible": summary(self.feasible), "rejected": summary(self.rejected),
                 "by_label": {label: summary(checks) for label, checks in self.by_label().items()},
                 "unjudged": {label: {"rejections": count, "why": why} for label, (count, why) in self.unjudged_labels().items()},
+                "reliability": self.reliability().record(),
                 "impossible_scenes": self.impossible_scenes,
                 "not_checked": [item.record() for item in self.unjudged + self.unusable],
                 "checks": [c.record() for c in self.feasible + self.rejected]}
@@ -136,7 +144,7 @@ def check_ranked(kb, reasoner, scene: Scene, store, tables, rank_number: int = 1
     """Execute the scene's rank-``rank_number`` strategy in simulation."""
     plan = plan or plan_scene(reasoner, scene)
     chosen = rank_plan(reasoner, plan, store, tables)[rank_number - 1]
-    planned = PlannedCheck(None, plan.scene, chosen.strategy.values(), "feasible", chosen.rank)
+    planned = PlannedCheck(None, plan.scene, chosen.strategy.values(), "feasible", chosen.rank, probability=chosen.probability)
     return SimCheck(planned, simulate(kb, plan.scene, planned.steps, seed=seed, noisy=noisy, snapshots=snapshots))
 
 
@@ -222,7 +230,7 @@ def _plan_job(state: dict, job: tuple) -> _ScenePlan:
     unusable: list[NotChecked] = []
     if not plan.impossible:
         best = rank(reasoner, plan, tables, executions)[0]
-        checks.append(PlannedCheck(catalogue_id, scene, best.strategy.values(), "feasible", best.rank))
+        checks.append(PlannedCheck(catalogue_id, scene, best.strategy.values(), "feasible", best.rank, probability=best.probability))
     for (step, value), rejections in rejected_values(plan).items():
         labels = tuple(dict.fromkeys(r.reason.label for r in rejections))
         judged = [r.reason.label for r in rejections

@@ -81,6 +81,16 @@ def test_manip_generalise_reports_agreement_by_source(kb_copy, tmp_path, run):
     assert report["overall"]["rejections"]["checked"] <= 2 * report["scenes"]    # at most two per scene
     rejected = Counter(d["id"] for d in report["disagreements"] if d["symbolic"] == "rejected")
     assert all(count <= 2 for count in rejected.values())
+    # each rank-1 check's forecast and outcome, and the reliability scored from them
+    reliability = report["reliability"]
+    forecasts = reliability["forecasts"]["procedural"]
+    assert reliability["forecasts"]["intake"] == [] and len(forecasts) == report["overall"]["rank1"]["checked"]
+    undelivered = sum(1 for d in report["disagreements"] if d["symbolic"] == "feasible")   # a rank-1 disagreement
+    assert sum(delivered for _, delivered in forecasts) == len(forecasts) - undelivered
+    scored = [(p, d) for p, d in forecasts if p is not None]
+    assert reliability["overall"]["executions"] == len(scored) and reliability["overall"] == reliability["by_source"]["procedural"]
+    if scored:
+        assert reliability["overall"]["brier"] == pytest.approx(sum((p - d) ** 2 for p, d in scored) / len(scored), abs=1e-4)
     # on a local Dask cluster (the geometry, the planning and the checks on its workers): the same report
     code, out, err = run("generalise", "--kb", str(kb_copy), "--db", str(tmp_path / "other.sqlite3"), "--json",
                          "--workers", "2", "--scenes-per-object", "6")
@@ -136,6 +146,10 @@ def test_shards_merged_give_the_whole_runs_report(kb_copy, tmp_path, run):
         assert merged[key] == whole[key], key
     key = lambda d: (d["scene"]["object"], d["scene"]["orientation"], d["scene"]["support"], d["scene"]["receiver"], d["steps"])
     assert sorted(map(key, merged["disagreements"])) == sorted(map(key, whole["disagreements"]))
+    assert merged["reliability"]["overall"] == whole["reliability"]["overall"]
+    assert merged["reliability"]["by_source"] == whole["reliability"]["by_source"]
+    assert sorted(map(tuple, merged["reliability"]["forecasts"]["procedural"])) == \
+        sorted(map(tuple, whole["reliability"]["forecasts"]["procedural"]))
     # a shard merged twice, another seed, and bad arguments: one message each, exit status 2
     code, _, err = run("generalise", "--kb", str(kb_copy), "--merge", str(tmp_path / "1-2.json"), str(tmp_path / "1-2.json"))
     assert code == 2 and "'ball_001' is in both" in err

@@ -72,10 +72,22 @@ def test_simcheck_all_checks_every_rejected_value_and_reports_by_label(run, cata
     assert {"criterion(grasp_capacity)", "criterion(retract_direction)"} <= set(by_label), by_label
     assert report["unjudged"]["constraint(5)"]["why"].startswith("a social criterion")  # the human scene, 44
     assert "rank-1 strategies" not in err and "checks" in err  # the progress bar
+    # each rank-1 check's forecast is the probability `manip plan` gives its strategy, scored against physics
+    feasible = [c for c in report["checks"] if c["symbolic"] == "feasible"]
+    for check in feasible:
+        scene = check["scene"]
+        planned = json.loads(run("plan", "--object", scene["object"], "--orientation", scene["orientation"], "--support",
+                                 scene["support"], "--receiver", scene["receiver"], "--top", "1", "--db", catalogue, "--json")[1])
+        assert [s["term"] for s in planned[0]["steps"]] == check["steps"]
+        assert check["probability"] == pytest.approx(planned[0]["probability"], abs=5e-4)
+    reliability = report["reliability"]
+    assert reliability["executions"] == len(feasible) and reliability["delivered_share"] == 1.0 and reliability["auc"] is None
+    assert reliability["brier"] == pytest.approx(sum((1 - c["probability"]) ** 2 for c in feasible) / len(feasible), abs=1e-4)
     again = json.loads(run(*args, "--workers", "2")[1])
     assert [(c["steps"], c["agrees"]) for c in again["checks"]] == [(c["steps"], c["agrees"]) for c in report["checks"]]
     code, text, _ = run("simcheck", "--all", "--scenes", "10,44", "--db", catalogue)
     assert code == 0 and "2 of 2 agree (100.0 %)" in text and "not judged by physics" in text
+    assert "the ranking's probability of success against the rank-1 checks: Brier score" in text
 
 
 def test_simcheck_exits_1_when_physics_disagrees(run, catalogue):

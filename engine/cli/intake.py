@@ -14,7 +14,8 @@ from ..kb import kb_root, load_kb, load_parameters
 #: The benchmark's measures as a person reads them.
 MEASURES = {"rank1": "rank 1", "rejections": "rejections", "scenes": "whole scenes"}
 #: What --merge needs of a report.
-REPORT_KEYS = ("objects", "object_names", "scenes", "seed", "overall", "by_source", "by_family", "by_label", "disagreements")
+REPORT_KEYS = ("objects", "object_names", "scenes", "seed", "overall", "by_source", "by_family", "by_label", "disagreements",
+               "reliability")
 
 
 def cmd_intake(args) -> dict:
@@ -228,19 +229,26 @@ def _generalisation_summary(objects, report, goals: dict[str, float]) -> dict:
                 "rejections": share([c.agrees for c in report.rejected if keep(c.planned.scene.object)]),
                 "scenes": share([ok for sid, ok in scene_verdicts.items() if keep(scenes[sid]["object"])])}
 
+    forecasts = {kind: [[c.planned.probability, c.outcome.success] for c in report.feasible
+                        if source.get(c.planned.scene.object) == kind] for kind in ("procedural", "intake")}
     return _summary(
         objects=[o.name for o in objects], scenes=len(scenes), seed=report.seed, goals=goals, overall=shares(lambda name: True),
         by_source={kind: shares(lambda name, kind=kind: source.get(name) == kind) for kind in ("procedural", "intake")},
         by_family={name: {"source": next(o.source for o in objects if o.family == name),
                           **shares(lambda o, name=name: family.get(o) == name)}
                    for name in dict.fromkeys(family.values())},
-        by_label=report.record()["by_label"], disagreements=[c.record() for c in report.disagreements()])
+        by_label=report.record()["by_label"], disagreements=[c.record() for c in report.disagreements()],
+        forecasts=forecasts)
 
 
 def _summary(objects: list[str], scenes: int, seed, goals: dict, overall: dict, by_source: dict, by_family: dict,
-             by_label: dict, disagreements: list) -> dict:
+             by_label: dict, disagreements: list, forecasts: dict[str, list]) -> dict:
     """The report's stable shape (docs/cli.md), from the objects' names and the counts; the
-    fractions and the targets' verdicts follow from them."""
+    fractions and the targets' verdicts follow from them. ``forecasts``: by source, each rank-1
+    check's probability of success as ranked and whether physics delivered it, which the
+    reliability (:mod:`sim_check.reliability`) is scored from."""
+    from sim_check.reliability import Reliability
+
     return {
         "objects": len(objects), "object_names": objects, "scenes": scenes, "seed": seed,
         "rank1_agreement": overall["rank1"]["share"], "rejection_agreement": overall["rejections"]["share"],
@@ -249,6 +257,9 @@ def _summary(objects: list[str], scenes: int, seed, goals: dict, overall: dict, 
         "targets": {key: {"target": goal, "met": overall[key]["share"] is not None and overall[key]["share"] >= goal}
                     for key, goal in goals.items()},
         "by_source": by_source, "by_family": by_family, "by_label": by_label, "disagreements": disagreements,
+        "reliability": {"overall": Reliability.of(f for kind in forecasts.values() for f in kind).record(),
+                        "by_source": {kind: Reliability.of(items).record() for kind, items in forecasts.items()},
+                        "forecasts": forecasts},
     }
 
 
@@ -290,7 +301,8 @@ def merge_reports(reports: list[dict], goals: dict, paths: list[Path]) -> dict:
         by_source={kind: measures([r["by_source"][kind] for r in reports]) for kind in ("procedural", "intake")},
         by_family={name: {"source": entries[0]["source"], **measures(entries)} for name, entries in families.items()},
         by_label={label: added(cells) for label, cells in labels.items()},
-        disagreements=[d for r in reports for d in r["disagreements"]])
+        disagreements=[d for r in reports for d in r["disagreements"]],
+        forecasts={kind: [f for r in reports for f in r["reliability"]["forecasts"][kind]] for kind in ("procedural", "intake")})
     summary["shard"] = None
     summary["scenes_per_object"] = samples.pop()
     summary["merged"] = [str(p) for p in paths]
@@ -298,6 +310,8 @@ def merge_reports(reports: list[dict], goals: dict, paths: list[Path]) -> dict:
 
 
 def _generalisation_text(summary: dict) -> str:
+    from sim_check.reliability import summary_words
+
     def cell(entry) -> str:
         return f"{entry['agree']} of {entry['checked']}" + (f" ({100 * entry['share']:.1f} %)" if entry["checked"] else "")
 
@@ -312,4 +326,7 @@ def _generalisation_text(summary: dict) -> str:
             for key, t in summary["targets"].items()))
     lines.append("by label (rejected candidates):")
     lines.extend(f"  {label:<40} {e['agree']} of {e['checked']}" for label, e in summary["by_label"].items())
+    lines.append("the ranking's probability of success against the rank-1 checks:")
+    lines.extend(f"  {name:<12} {summary_words(record)}" for name, record in
+                 [("all", summary["reliability"]["overall"]), *summary["reliability"]["by_source"].items()])
     return "\n".join(lines)

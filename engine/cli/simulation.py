@@ -205,6 +205,7 @@ def _snapshots(directory, name: str | None = None):
 def _simcheck_all(reasoner: Reasoner, args) -> dict:
     from engine.progress import ProgressBar
     from sim_check.agreement import run_agreement
+    from sim_check.reliability import summary_words
 
     workers = _workers(reasoner, args, args.workers)
     if args.render is not None:
@@ -233,6 +234,7 @@ def _simcheck_all(reasoner: Reasoner, args) -> dict:
         lines.append(f"  {label:<40} not judged by physics ({count} rejections): {why}")
     if report.unusable:
         lines.append(f"  {len(report.unusable)} rejected values no strategy can use (another step has no option)")
+    lines.append("the ranking's probability of success against the rank-1 checks: " + summary_words(report.reliability().record()))
     disagreements = report.disagreements()
     if disagreements:
         lines.append("disagreements:")
