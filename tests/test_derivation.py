@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import time
 
 import clingo
 import clingo.ast
@@ -310,14 +309,22 @@ def test_every_rule_of_the_knowledge_base_can_be_read(statements):
     assert unsupported_rules(statements) == []
 
 
-def test_explaining_is_fast(reasoner, statements, labels):
+def test_a_second_explanation_compiles_no_rule_again(reasoner, statements, labels, monkeypatch):
+    """Explaining compiles each rule it needs once per program: asked again, it compiles none and
+    gives the same derivation. (How long it takes is bench/bench_explain.py's, docs/performance.md:
+    no timed assertion here.)"""
+    from engine import derivation
+
     atoms = set(reasoner.solve({"object": "box_with_handles", "orientation": "flat", "support": "hang_small",
                                 "receiver": "xylo"}).atoms)
     atom = clingo.parse_term(REJECTED)
-    explain_atom(atom, statements, atoms, labels)  # compiles the rules it needs
-    start = time.perf_counter()
-    explain_atom(atom, statements, atoms, labels)
-    assert time.perf_counter() - start < 0.1
+    first = explain_atom(atom, statements, atoms, labels)  # compiles the rules it needs
+    compiled, compile_rule = [], derivation._compile_rule
+    monkeypatch.setattr(derivation, "_compile_rule", lambda statement: compiled.append(statement) or compile_rule(statement))
+    again = explain_atom(atom, statements, atoms, labels)
+    assert compiled == [] and again == first and first.children
+    derivation._PROGRAMS.clear()   # a new program compiles them anew: the counter sees it
+    assert explain_atom(atom, statements, atoms, labels) == first and compiled
 
 
 def test_ctrl_c_waits_until_clingo_has_returned():
