@@ -14,7 +14,6 @@ import math
 import statistics
 from dataclasses import dataclass
 
-from scipy.stats import binomtest, fisher_exact
 
 LEVEL = 0.95
 
@@ -34,6 +33,8 @@ class Proportion:
         """Wilson's score interval at ``level`` (None when there is nothing to divide)."""
         if not self.total:
             return None
+        from scipy.stats import binomtest   # scipy.stats takes a second to import: only when asked
+
         ci = binomtest(self.count, self.total).proportion_ci(confidence_level=level, method="wilson")
         return float(ci.low), float(ci.high)
 
@@ -89,11 +90,18 @@ class Comparison:
             return None
         table = [[self.simulation.count, self.simulation.total - self.simulation.count],
                  [self.thesis.count, self.thesis.total - self.thesis.count]]
+        from scipy.stats import fisher_exact
+
         return float(fisher_exact(table, alternative="two-sided").pvalue)
 
     def record(self) -> dict:
         return {"simulation": self.simulation.record(), "thesis": self.thesis.record(), "overlap": self.overlap,
                 "fisher_p": _round(self.fisher_p)}
+
+
+def percent(value: float | None) -> str:
+    """A share in whole percents (``44 %``); ``-`` for none."""
+    return "-" if value is None else f"{100 * value:.0f} %"
 
 
 def percent_interval(proportion: Proportion) -> str:

@@ -13,6 +13,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from .intervals import percent
+
 #: The forecast bands of the reliability table: fifths of the probability (the last band includes 1).
 BANDS = (0.0, 0.2, 0.4, 0.6, 0.8, 1.0)
 
@@ -89,7 +91,6 @@ def _rounded(value: float | None) -> float | None:
 
 def band_rows(record: dict) -> list[tuple[str, ...]]:
     """A :meth:`Reliability.record`'s table as text rows (:data:`BAND_HEAD`)."""
-    percent = lambda v: "-" if v is None else f"{100 * v:.0f} %"
     return [(f"{row['from']:.1f}-{row['to']:.1f}", str(row["executions"]), percent(row["mean_forecast"]),
              percent(row["delivered_share"])) for row in record["bands"]]
 

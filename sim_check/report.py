@@ -30,7 +30,7 @@ from engine.training import physics_digest
 from engine.trials import Attempt
 
 from .evaluation import SceneRun, load_run
-from .intervals import Comparison, Proportion, Spread, p_words, percent_interval, spread
+from .intervals import Comparison, Proportion, Spread, p_words, percent, percent_interval, spread
 from .reliability import BAND_HEAD, Reliability, band_rows, summary_words
 
 
@@ -415,17 +415,13 @@ def write_report(report: Report, out: Path) -> list[Path]:
     return [out / "report.md", out / "report.html", out / "report.json", *pictures]
 
 
-def _percent(value) -> str:
-    return "-" if value is None else f"{100 * value:.0f} %"
-
-
 def _spread_words(spread_record: dict) -> str:
     if not spread_record["runs"]:
         return "-"
     if spread_record["runs"] == 1:
-        return f"{_percent(spread_record['mean'])} (one run)"
-    return (f"mean {_percent(spread_record['mean'])}, sd {_percent(spread_record['sd'])}, "
-            f"{_percent(spread_record['min'])}-{_percent(spread_record['max'])} over {spread_record['runs']} runs")
+        return f"{percent(spread_record['mean'])} (one run)"
+    return (f"mean {percent(spread_record['mean'])}, sd {percent(spread_record['sd'])}, "
+            f"{percent(spread_record['min'])}-{percent(spread_record['max'])} over {spread_record['runs']} runs")
 
 
 def comparison_rows(report: Report) -> list[tuple[str, ...]]:
@@ -449,8 +445,8 @@ COMPARISON_HEAD = ("figure", "simulation, pooled (95 % interval)", "spread over 
 
 
 def _breakdown_rows(table: dict) -> list[tuple]:
-    return [(key, str(r["attempts"]) if r["attempts"] else "0 (no feasible scene drawn)", _percent(r["overall_success"]),
-             _percent(r["pick_up_success"]), _percent(r["delivery_success"]), str(r["sensor_errors"]),
+    return [(key, str(r["attempts"]) if r["attempts"] else "0 (no feasible scene drawn)", percent(r["overall_success"]),
+             percent(r["pick_up_success"]), percent(r["delivery_success"]), str(r["sensor_errors"]),
              str(r["poor_strategies"])) for key, r in table.items()]
 
 
@@ -541,8 +537,8 @@ def document(report: Report, figures: dict, pies: dict, bars: dict, runs_png: Pa
         if report.history:
             blocks.insert(0, Block("table", head=("run", "started", "settings", "attempts", "success", "pick-up", "delivery"),
                                    rows=[(h["run"], h["started"], settings_words(h["settings"]), str(h["figures"]["attempts"]),
-                                          _percent(h["figures"]["overall_success"]), _percent(h["figures"]["pick_up_success"]),
-                                          _percent(h["figures"]["delivery_success"])) for h in report.history]))
+                                          percent(h["figures"]["overall_success"]), percent(h["figures"]["pick_up_success"]),
+                                          percent(h["figures"]["delivery_success"])) for h in report.history]))
         sections.append(Section("Earlier runs in this catalogue" if report.history else "The runs", blocks))
     return sections
 

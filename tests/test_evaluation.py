@@ -107,8 +107,7 @@ def test_the_report_scores_each_attempts_forecast_against_its_outcome(serial, re
     """Every attempt but a retry after recalibration, with the probability its strategy had when
     the run ranked it (the run's networks and the scene's history then), against whether it
     delivered: the Brier score recomputed from the catalogue's attempts."""
-    from engine.ranking import strategy_terms
-    from engine.ranking import rank
+    from engine.ranking import rank, strategy_terms
     from sim_check.evaluation import load_run
 
     record, db, out = serial

@@ -13,6 +13,8 @@ from ..kb import kb_root, load_kb, load_parameters
 
 #: The benchmark's measures as a person reads them.
 MEASURES = {"rank1": "rank 1", "rejections": "rejections", "scenes": "whole scenes"}
+#: Where the benchmark's objects come from: seeded families of descriptors, or meshes through intake.
+SOURCES = ("procedural", "intake")
 #: What --merge needs of a report.
 REPORT_KEYS = ("objects", "object_names", "scenes", "seed", "overall", "by_source", "by_family", "by_label", "disagreements",
                "reliability")
@@ -230,10 +232,10 @@ def _generalisation_summary(objects, report, goals: dict[str, float]) -> dict:
                 "scenes": share([ok for sid, ok in scene_verdicts.items() if keep(scenes[sid]["object"])])}
 
     forecasts = {kind: [[c.planned.probability, c.outcome.success] for c in report.feasible
-                        if source.get(c.planned.scene.object) == kind] for kind in ("procedural", "intake")}
+                        if source.get(c.planned.scene.object) == kind] for kind in SOURCES}
     return _summary(
         objects=[o.name for o in objects], scenes=len(scenes), seed=report.seed, goals=goals, overall=shares(lambda name: True),
-        by_source={kind: shares(lambda name, kind=kind: source.get(name) == kind) for kind in ("procedural", "intake")},
+        by_source={kind: shares(lambda name, kind=kind: source.get(name) == kind) for kind in SOURCES},
         by_family={name: {"source": next(o.source for o in objects if o.family == name),
                           **shares(lambda o, name=name: family.get(o) == name)}
                    for name in dict.fromkeys(family.values())},
@@ -298,11 +300,11 @@ def merge_reports(reports: list[dict], goals: dict, paths: list[Path]) -> dict:
     summary = _summary(
         objects=list(seen), scenes=sum(r["scenes"] for r in reports), seed=seeds.pop(),
         goals=goals, overall=measures([r["overall"] for r in reports]),
-        by_source={kind: measures([r["by_source"][kind] for r in reports]) for kind in ("procedural", "intake")},
+        by_source={kind: measures([r["by_source"][kind] for r in reports]) for kind in SOURCES},
         by_family={name: {"source": entries[0]["source"], **measures(entries)} for name, entries in families.items()},
         by_label={label: added(cells) for label, cells in labels.items()},
         disagreements=[d for r in reports for d in r["disagreements"]],
-        forecasts={kind: [f for r in reports for f in r["reliability"]["forecasts"][kind]] for kind in ("procedural", "intake")})
+        forecasts={kind: [f for r in reports for f in r["reliability"]["forecasts"][kind]] for kind in SOURCES})
     summary["shard"] = None
     summary["scenes_per_object"] = samples.pop()
     summary["merged"] = [str(p) for p in paths]
