@@ -24,6 +24,10 @@ from .receivers import Grasping, Rods
 from .hand import PALM, confine, orientation_from
 from .world import World
 
+#: How far (inches) what the hands hold keeps off what it must pass: the ball on a rod's tip it
+#: is threaded onto, the robot's own body it is drawn back toward.
+CLEARANCE = 1.0
+
 
 @dataclass
 class StepResult:
@@ -750,28 +754,65 @@ class _Runner:
         _turn_held(world, self.hands_used, _ring_axis(ring_points), -front)
         # Out in front of the tip at the height carried (over or under the rods, not through
         # them), far enough that nothing held reaches past the tip's ball, then level with it;
-        # then onto the rod in 1 in moves, each corrected by where the ring is seen to be (the
-        # motion capture's closed loop): the hole clears the tip by little
-        centre = world.part_points(ring).mean(axis=0)
-        behind = float(np.max((centre - world.object_points()) @ front))  # how far it reaches toward the receiver
-        standoff = max(4.0, behind + rod.tip_radius + 1.0)
-        out = rod.tip + front * standoff
-        path = [np.array([out[0], out[1], centre[2]]), out]
-        path += [rod.tip + front * (standoff - 1.0 - inch) for inch in range(int(standoff) + 4)]
-        for goal in path:
-            for _ in range(3):
-                delta = goal - world.part_points(ring).mean(axis=0)
-                if np.linalg.norm(delta) < 0.1:
-                    break
-                goals = {side: (world.hands[side].target + delta, None) for side in self.hands_used}
-                if not world.move_hands(goals, speed=world.physics["hands"]["speed"] / 2):
-                    return False, "the end effector lies outside the safe range H or the arms' reach"
+        # then onto the rod in 1 in moves. Every move is corrected by where the ring and the
+        # object are seen to be (the motion capture's closed loop): an object carried across
+        # turns a little in the hands, so how far it reaches past the ring is measured again
+        # before each move out in front; the hole clears the tip by little.
+        def standoff() -> float:
+            centre = world.part_points(ring).mean(axis=0)
+            behind = float(np.max((centre - world.object_points()) @ front))  # how far it reaches toward the receiver
+            return max(4.0, behind + rod.tip_radius + CLEARANCE)
+
+        def out_in_front(height: float | None):
+            out = rod.tip + front * standoff()
+            if height is not None:
+                out[2] = height
+            return out
+
+        carried = world.part_points(ring).mean(axis=0)[2]
+        self._step_back_for(ring, [out_in_front(carried), out_in_front(None)], front)
+        for goal in (lambda: out_in_front(carried), lambda: out_in_front(None)):
+            if not self._move_ring(ring, goal):
+                return False, "the end effector lies outside the safe range H or the arms' reach"
+        reach_past = standoff()
+        for inch in range(int(reach_past) + 4):
+            if not self._move_ring(ring, lambda: rod.tip + front * (reach_past - 1.0 - inch)):
+                return False, "the end effector lies outside the safe range H or the arms' reach"
         centre = world.part_points(ring).mean(axis=0)
         hole = _distance_to_segment(centre[None, :], rod.tip, rod.root)
         where = f"{receiver.label}'s {rod.name.replace('_', ' ')}"
         if hole > 1.0:
             return False, f"the {ring.replace('_', ' ')} did not go over {where} ({hole:.1f} in off its rod)"
         return True, f"the {ring.replace('_', ' ')} is around {where}"
+
+    def _step_back_for(self, part: str, goals: list[np.ndarray], away: np.ndarray, clearance: float = CLEARANCE) -> None:
+        """Drive the base back along ``away`` (horizontal) as far as it takes for the object,
+        moved so that ``part``'s centre is at each of ``goals``, to clear the robot's own body
+        by ``clearance`` inches: what the hands hold out in front of a receiver close by would
+        otherwise be pulled into the robot."""
+        world = self.world
+        robot = world.physics["robot"]
+        centre = np.array([world.base_place.x, world.base_place.y])
+        points, at = world.object_points(), world.part_points(part).mean(axis=0)
+        back = max(backing_needed(points + (goal - at), centre, robot["base_radius"] + clearance,
+                                   robot["base_height"] + clearance, away[:2]) for goal in goals)
+        if back > 0:
+            _carry(world, centre + away[:2] / np.linalg.norm(away[:2]) * back, world.base_place.facing)
+            world.step(0.2)
+
+    def _move_ring(self, ring: str, goal) -> bool:
+        """Move the hands until the ring's centre is at ``goal()`` (a function: the goal is
+        looked at again after each move), in at most three corrected moves; False if the
+        hands would leave H or the arms' reach."""
+        world = self.world
+        for _ in range(3):
+            delta = goal() - world.part_points(ring).mean(axis=0)
+            if np.linalg.norm(delta) < 0.1:
+                break
+            goals = {side: (world.hands[side].target + delta, None) for side in self.hands_used}
+            if not world.move_hands(goals, speed=world.physics["hands"]["speed"] / 2):
+                return False
+        return True
 
     def release(self, value) -> tuple[bool, str]:
         world = self.world
@@ -892,6 +933,24 @@ def _clear_of_receiver(world: World, points: np.ndarray, delta: np.ndarray) -> n
         if not any(np.any(np.all((moved >= low) & (moved <= high), axis=1)) for low, high in boxes):
             return delta + front * outward
     return delta
+
+
+def backing_needed(points: np.ndarray, centre: np.ndarray, radius: float, height: float, away: np.ndarray) -> float:
+    """How far (inches) a cylinder of ``radius`` and ``height`` standing at ``centre`` must move
+    along the horizontal ``away`` so that none of ``points`` below its top lies inside it (0 if
+    none does). A point at q from the centre is inside while |q - d away| < radius, that is
+    between the two roots of d^2 - 2 d (q . away) + |q|^2 - radius^2 = 0: clear beyond the larger."""
+    away = np.asarray(away, float) / np.linalg.norm(away)
+    low = points[points[:, 2] < height]
+    if not len(low):
+        return 0.0
+    q = low[:, :2] - centre
+    along = q @ away
+    discriminant = along ** 2 - np.einsum("ij,ij->i", q, q) + radius ** 2
+    inside = discriminant > 0
+    if not inside.any():
+        return 0.0
+    return max(0.0, float(np.max(along[inside] + np.sqrt(discriminant[inside]))))
 
 
 def _carry(world: World, goal_xy: np.ndarray, heading: float) -> None:

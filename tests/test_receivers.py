@@ -7,7 +7,7 @@ import pytest
 
 from engine import Reasoner, load_kb
 from engine.strategies import plan, resolve_scene
-from sim_check.execute import verdict
+from sim_check.execute import backing_needed, verdict
 from sim_check.receivers import Arms, Cavity, Hands, Rods, capabilities_of
 from sim_check.simulate import build_scene, simulate
 
@@ -119,7 +119,10 @@ def test_the_human_takes_what_rests_in_its_palms_and_what_dangles_from_nexis_han
 def test_a_ring_carried_over_the_rods_is_threaded_from_in_front_of_a_tip(kb, reasoner):
     """Scenario B (Table 6.2): carried in above Xylo's arms, the box with handles hung upright is
     taken out in front of a rod's tip and down to it before its upper handle slides on; straight
-    down from above the arms, its body met the rod and the hands were dragged out of reach."""
+    down from above the arms, its body met the rod and the hands were dragged out of reach. Out
+    in front of the tip, the box's lower handle would be pulled into the top of Nexi's own base,
+    which stands 8 in from the tip: the robot steps back first (it failed so on one CPU and not
+    on another before)."""
     outcome = _executed(kb, reasoner, ("box_with_handles", "upright", "hang_small", "xylo"),
                         "approach(front)|extend(forward,2)|grasp(bimanual_power_grab,lateral(front),2)|retract(bimanual_retract_downward)|"
                         "approach(front)|extend(outward,2)|release(hang,onto_end_effector)|retract(bimanual_outward_retract)")
@@ -132,3 +135,20 @@ def test_a_cavity_is_approached_from_a_side_the_object_fits_from(kb, reasoner):
                         "approach(side)|extend(forward,2)|grasp(bimanual_power_grab,lateral(side),2)|retract(bimanual_retract_upward)|"
                         "approach(any)|extend(outward,2)|release(open_fingers,into_receptacle)|retract(bimanual_outward_retract)")
     assert outcome.success and outcome.detail == "inside the bin", (outcome.final, outcome.detail, outcome.steps)
+
+
+def test_the_robot_steps_back_just_far_enough_for_what_it_holds():
+    """How far a base (a cylinder of radius 10 in, 36 in tall, at the origin) must back along +x
+    for points of a held object to clear it: each point ends on its circle."""
+    import numpy as np
+    away = np.array([1.0, 0.0])
+
+    def needed(*points):
+        return backing_needed(np.array(points, float), np.zeros(2), 10.0, 36.0, away)
+
+    assert needed((-5, 0, 20)) == pytest.approx(5.0)          # straight ahead, 5 in inside
+    assert needed((-5, 8, 20)) == pytest.approx(1.0)          # off to the side: |(-6, 8)| = 10
+    assert needed((-5, 0, 40)) == 0.0                         # above the base's top
+    assert needed((-15, 0, 20)) == 0.0                        # already clear in front
+    assert needed((-5, 12, 20)) == 0.0                        # beside it, never in its way
+    assert needed((-5, 0, 20), (-2, 0, 10)) == pytest.approx(8.0)   # the deepest point decides
