@@ -19,6 +19,7 @@ The small Python API that the CLI itself uses::
     plan(reasoner, resolve_scene(reasoner, "cylinder", "upright", "floor", "bin")).strategies
 """
 
+from . import numerics  # noqa: F401  (first: numpy's loops held at AVX2 before numpy is imported)
 from .catalogue import derive_catalogue, draw
 from .errors import KBError
 from .kb import KnowledgeBase, load_kb

@@ -4,3 +4,5 @@
 only by the modules that simulate, so the symbolic layer, its tests and ``manip navigate`` run
 without a simulator.
 """
+
+import engine  # noqa: F401,E402  (first: engine.numerics holds numpy's loops at AVX2 before numpy is imported)

@@ -11,6 +11,8 @@ from pathlib import Path
 
 import pytest
 
+import engine  # noqa: F401  (first of the project: engine.numerics holds numpy's loops at AVX2 before any test imports numpy)
+
 ROOT = Path(__file__).resolve().parents[1]
 KB = ROOT / "kb"
 DATA = Path(__file__).resolve().parent / "data"
