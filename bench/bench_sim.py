@@ -4,8 +4,9 @@ wall second), over every experiment scene's rank-1 strategy.
     .venv/bin/python bench/bench_sim.py [--runs N]
 
 Figures go to docs/performance.md. Targets (issue 12): at least 20x real time, judged on the
-median check as the issue says; under 2 s of wall time, judged on every check (the slowest). A throw-away catalogue (the shipped training data) ranks the
-strategies; the world is built anew for each check, as ``manip simcheck`` does.
+median check as the issue says; under 2 s of wall time, judged on every check (the slowest).
+A throw-away catalogue (the shipped training data) ranks the strategies; the world is built
+anew for each check, as ``manip simcheck`` does.
 """
 
 from __future__ import annotations
@@ -65,7 +66,6 @@ def main() -> None:
     print(f"  wall time per check: median {statistics.median(walls):.2f} s, max {max(walls):.2f} s; "
           f"target 2 s: {'meets' if max(walls) < 2 else 'MISSES'}")
     print(f"  simulated seconds per check: median {statistics.median(simulated):.1f} s")
-    # issue 12: "a full 8-step check at least 20x real time (median)": the median is judged
     print(f"  speed: median {statistics.median(speeds):.0f}x real time, min {min(speeds):.0f}x; "
           f"target 20x (median): {'meets' if statistics.median(speeds) >= 20 else 'MISSES'}")
     print(f"  all {len(walls)} checks: {sum(walls):.1f} s")

@@ -21,3 +21,13 @@ AVX512_TARGETS = ("X86_V4 AVX512F AVX512CD AVX512_KNL AVX512_KNM AVX512_SKX AVX5
                   "AVX512_ICL AVX512_SPR")
 
 os.environ.setdefault("NPY_DISABLE_CPU_FEATURES", AVX512_TARGETS)
+
+
+def avx512_loops() -> list[str]:
+    """numpy's dispatch targets with AVX-512 that its loops run with in this process (what
+    ``numpy.show_runtime()`` calls "found"): none once the setting above came before numpy."""
+    import numpy as np
+
+    core = getattr(np, "_core", None) or np.core   # numpy 2 and 1.26
+    found = core._multiarray_umath
+    return sorted(t for t in found.__cpu_dispatch__ if found.__cpu_features__.get(t) and ("AVX512" in t or t == "X86_V4"))

@@ -770,7 +770,8 @@ class _Runner:
             return out
 
         carried = world.part_points(ring).mean(axis=0)[2]
-        self._step_back_for(ring, [out_in_front(carried), out_in_front(None)], front)
+        out = out_in_front(None)
+        self._step_back_for(ring, [np.array([out[0], out[1], carried]), out], front)
         for goal in (lambda: out_in_front(carried), lambda: out_in_front(None)):
             if not self._move_ring(ring, goal):
                 return False, "the end effector lies outside the safe range H or the arms' reach"
@@ -785,17 +786,17 @@ class _Runner:
             return False, f"the {ring.replace('_', ' ')} did not go over {where} ({hole:.1f} in off its rod)"
         return True, f"the {ring.replace('_', ' ')} is around {where}"
 
-    def _step_back_for(self, part: str, goals: list[np.ndarray], away: np.ndarray, clearance: float = CLEARANCE) -> None:
+    def _step_back_for(self, part: str, goals: list[np.ndarray], away: np.ndarray) -> None:
         """Drive the base back along ``away`` (horizontal) as far as it takes for the object,
         moved so that ``part``'s centre is at each of ``goals``, to clear the robot's own body
-        by ``clearance`` inches: what the hands hold out in front of a receiver close by would
+        by :data:`CLEARANCE`: what the hands hold out in front of a receiver close by would
         otherwise be pulled into the robot."""
         world = self.world
         robot = world.physics["robot"]
         centre = np.array([world.base_place.x, world.base_place.y])
         points, at = world.object_points(), world.part_points(part).mean(axis=0)
-        back = max(backing_needed(points + (goal - at), centre, robot["base_radius"] + clearance,
-                                   robot["base_height"] + clearance, away[:2]) for goal in goals)
+        back = max(backing_needed(points + (goal - at), centre, robot["base_radius"] + CLEARANCE,
+                                   robot["base_height"] + CLEARANCE, away[:2]) for goal in goals)
         if back > 0:
             _carry(world, centre + away[:2] / np.linalg.norm(away[:2]) * back, world.base_place.facing)
             world.step(0.2)

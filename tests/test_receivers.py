@@ -3,6 +3,7 @@ their names (sim_check/receivers.py)."""
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from engine import Reasoner, load_kb
@@ -140,7 +141,6 @@ def test_a_cavity_is_approached_from_a_side_the_object_fits_from(kb, reasoner):
 def test_the_robot_steps_back_just_far_enough_for_what_it_holds():
     """How far a base (a cylinder of radius 10 in, 36 in tall, at the origin) must back along +x
     for points of a held object to clear it: each point ends on its circle."""
-    import numpy as np
     away = np.array([1.0, 0.0])
 
     def needed(*points):
