@@ -3,8 +3,7 @@
 A rule file can make clingo's grounder run for minutes and take all the memory
 (``n(1..100000000).``), and no alarm in this process can interrupt the grounder. So before the
 command grounds it, the knowledge base with its user rule files (``--rules``, ``--pack``) is
-grounded once in a child process (spawned, not forked: a fork would copy another thread's
-held locks), under an address-space limit and a timeout — ``limits`` in
+grounded once in a child process, under an address-space limit and a timeout — ``limits`` in
 kb/parameters.yaml, which a knowledge base of one's own can change. A child that runs out of
 either is stopped, and the command ends with a message naming the user rule files; one that
 grounds within them leaves the rest (parse errors included) to the command itself. With
@@ -14,6 +13,13 @@ second time, and code allowed to run is trusted with its own limits.
 :func:`call_within_limits` is the one way work runs under the limits: the grounding above, and
 the service's requests that bring files of their own (engine/service.py), answered whole in
 such a child.
+
+The children come from a fork server (:func:`_context`): one fresh, single-threaded process
+per ``manip`` process that imports, once, the modules its first child needs; each child is
+forked from it. A child
+so costs a fork, not a new interpreter's imports (1.5 s of a service request that brings
+files), and still copies no other thread's held locks, as a fork of this process would. It
+is given this process's environment and folder, which the fork server may no longer share.
 """
 
 from __future__ import annotations
@@ -56,21 +62,24 @@ def ground_within_limits(kb: KnowledgeBase, allow_scripts: bool = False) -> None
     names = ", ".join(display_path(p) for p in files)
     try:
         call_within_limits(_solve_once, (kb,), *limits_of(kb.parameters),
-                           doing=f"grounding the knowledge base with the user rule files {names}")
+                           doing=f"grounding the knowledge base with the user rule files {names}", preload=("engine.reasoner",))
     except LimitExceeded:
         raise
     except Exception:   # noqa: BLE001 - the command meets it again and says it in its own words
         pass
 
 
-def call_within_limits(function, arguments: tuple, seconds: float, megabytes: float, doing: str):
-    """``function(*arguments)`` in a spawned child process (spawned, not forked: a fork would copy
-    another thread's held locks) whose address space may grow by ``megabytes``, stopped after
-    ``seconds``: its return value, or the exception it raised raised again here; a
-    :class:`LimitExceeded` saying ``doing`` took too long or too much memory."""
-    context = multiprocessing.get_context("spawn")
+def call_within_limits(function, arguments: tuple, seconds: float, megabytes: float, doing: str,
+                       preload: tuple[str, ...] = ()):
+    """``function(*arguments)`` in a child process (:func:`_context`) whose address space may
+    grow by ``megabytes``, stopped after ``seconds``: its return value, or the exception it
+    raised raised again here; a :class:`LimitExceeded` saying ``doing`` took too long or too
+    much memory. ``preload`` names modules the fork server imports for its children, beside
+    ``function``'s own, if this call starts it."""
+    context = _context([function.__module__, *preload])
     receiving, sending = context.Pipe(duplex=False)
-    child = context.Process(target=_call, args=(sending, function, arguments, megabytes), daemon=True)
+    child = context.Process(target=_call, args=(sending, function, arguments, megabytes, dict(os.environ), os.getcwd()),
+                            daemon=True)
     child.start()
     sending.close()
     try:
@@ -95,8 +104,22 @@ def call_within_limits(function, arguments: tuple, seconds: float, megabytes: fl
     raise RuntimeError(f"{doing}: the child process ended with status {child.exitcode}")
 
 
-def _call(sending, function, arguments: tuple, megabytes: float) -> None:
-    """In the child: the memory limit set, ``function`` called, what came of it sent back."""
+def _context(preload: list[str]):
+    """The fork server's context where the platform has one (started on first use, importing
+    ``preload``; later calls leave what it imported as it is), else spawned children."""
+    if "forkserver" not in multiprocessing.get_all_start_methods():
+        return multiprocessing.get_context("spawn")
+    context = multiprocessing.get_context("forkserver")
+    context.set_forkserver_preload(preload)
+    return context
+
+
+def _call(sending, function, arguments: tuple, megabytes: float, environment: dict, folder: str) -> None:
+    """In the child: the caller's environment and folder taken, the memory limit set,
+    ``function`` called, what came of it sent back."""
+    os.environ.clear()
+    os.environ.update(environment)
+    os.chdir(folder)
     _limit_memory(megabytes)
     try:
         sending.send(("value", function(*arguments)))

@@ -45,6 +45,9 @@ MAX_BODY_BYTES = 64 * 1024
 MAX_UPLOAD_BYTES = 16 * 1024 * 1024
 #: How many requests are answered in child processes at once (the others wait their turn).
 CHILDREN = 2
+#: What the children's fork server imports once for all of them (engine/limits.py): a request
+#: answered as the CLI answers it, ranked, or a mesh taken in.
+CHILD_IMPORTS = ("engine.cli", "engine.ranking", "engine.cli.intake")
 #: The commands whose answers are kept (they only read the catalogue), and how many answers.
 CACHED = frozenset({"scenes", "repertoire", "affordances", "plan", "explain", "navigate"})
 CACHE_SIZE = 2048
@@ -250,7 +253,7 @@ def _in_child(function, arguments: tuple, parameters: dict, doing: str, folder: 
     from .limits import call_within_limits, limits_of
 
     try:
-        return call_within_limits(function, arguments, *limits_of(parameters), doing=doing)
+        return call_within_limits(function, arguments, *limits_of(parameters), doing=doing, preload=CHILD_IMPORTS)
     except KBError as error:
         raise _refusal(error, folder) from None
 
