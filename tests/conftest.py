@@ -48,13 +48,17 @@ def catalogue_template(data_dir, reasoner) -> Path:
     return path
 
 
+def copy_catalogue(source: Path, target: Path) -> Path:
+    """A copy of the catalogue ``source`` with its learned networks, at ``target``."""
+    shutil.copy(source, target)
+    shutil.copytree(source.parent / f"{source.name}.networks", target.parent / f"{target.name}.networks")
+    return target
+
+
 @pytest.fixture
 def catalogue(catalogue_template, tmp_path) -> Path:
     """A fresh copy of the seeded catalogue (networks already learned) for one test."""
-    target = tmp_path / "trials.sqlite3"
-    shutil.copy(catalogue_template, target)
-    shutil.copytree(catalogue_template.parent / f"{catalogue_template.name}.networks", tmp_path / f"{target.name}.networks")
-    return target
+    return copy_catalogue(catalogue_template, tmp_path / "trials.sqlite3")
 
 
 @pytest.fixture(scope="session")

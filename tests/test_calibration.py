@@ -20,10 +20,21 @@ def physics():
     return load_physics(KB)
 
 
-def test_balls_split_one_hand_from_two(physics):
+@pytest.fixture(scope="module")
+def calibrated(reasoner, cache_dir, data_dir, tmp_path_factory) -> dict:
+    """`manip simcheck --calibrate --render DIR`'s answer (a minute of physics), computed once:
+    the JSON that --json prints and the text printed without it."""
+    from engine.cli import answer
+    from engine.parser import get_parser
+
+    pictures = tmp_path_factory.mktemp("calibration") / "pictures"
+    return answer(reasoner, get_parser().parse_args(["simcheck", "--calibrate", "--render", str(pictures)]))
+
+
+def test_balls_split_one_hand_from_two(calibrated):
     """Section 4.10.2: one hand holds balls 1 and 2 and not 3 and 4; two hands hold all four.
     The balls are spheres of the printed total areas (diameters 1.47-2.87 in)."""
-    rows = C.balls(physics)
+    rows = calibrated["json"]["balls"]
     assert [round(row["diameter"], 2) for row in rows] == [1.47, 1.92, 2.53, 2.87]
     assert [row["one_hand_held"] for row in rows] == [True, True, False, False]
     assert [row["two_hands_held"] for row in rows] == [True, True, True, True]
@@ -42,12 +53,12 @@ def test_reach_limit_is_31_percent_within_10_points(physics, obj, limit):
     assert not below.held, below
 
 
-def test_figure_4_20(physics):
+def test_figure_4_20(calibrated):
     """Figure 4-20: one hand cannot pick the box up (S = 0); two hands with few contact points
     (the lower fingertips on the faces' top edges) hold it but it slips or turns (S = 1); two
     hands with more contact (both fingertips on the faces at its centre height) hold it steadily
     (S = 2)."""
-    rows = {row["grasp"]: row["S"] for row in C.figure_4_20(physics)}
+    rows = {row["grasp"]: row["S"] for row in calibrated["json"]["figure_4_20"]}
     assert rows == {"one_hand": 0, "few_contacts": 1, "more_contact": 2}
 
 
@@ -107,17 +118,14 @@ def test_the_whole_hand_stays_inside_H(physics):
         rig.close_world()
 
 
-def test_simcheck_calibrate_prints_the_experiments_beside_the_thesis(reasoner, cache_dir, data_dir, tmp_path):
-    """`manip simcheck --calibrate --render DIR`: the command's answer, computed once (a minute
-    of physics), holds the JSON that --json prints and the text printed without it."""
+def test_simcheck_calibrate_prints_the_experiments_beside_the_thesis(calibrated):
+    """`manip simcheck --calibrate --render DIR`: the experiments beside the thesis, as JSON,
+    as text and as pictures."""
     import json
 
     from matplotlib.image import imread
 
-    from engine.cli import answer
-    from engine.parser import get_parser
-
-    output = answer(reasoner, get_parser().parse_args(["simcheck", "--calibrate", "--render", str(tmp_path / "pictures")]))
+    output = calibrated
     assert output["status"] == 0
     record = json.loads(json.dumps(output["json"]))
     assert [(row["area"], row["one_hand_held"], row["two_hands_held"]) for row in record["balls"]] == [

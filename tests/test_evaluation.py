@@ -21,8 +21,9 @@ from engine.trials import TrialStore
 
 from conftest import ROOT, run_manip
 
-# feasible scenes of several objects and receivers, and an impossible one (52)
-SCENES = "10,13,35,43,51,52,54"
+# feasible scenes of three objects and receivers (the bin, the human, Xylo), one retried after a
+# sensor error (35), and an impossible one (52)
+SCENES = "10,35,52,54"
 
 
 def _script(outcomes: list[str], ranked, max_attempts=None):

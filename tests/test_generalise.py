@@ -133,7 +133,7 @@ def test_shards_merged_give_the_whole_runs_report(kb_copy, tmp_path, run):
     for shard in (None, "1/2", "2/2"):
         extra = ["--shard", shard] if shard else []
         code, out, err = run("generalise", "--kb", str(kb_copy), "--db", str(tmp_path / f"{shard or 'all'}.sqlite3".replace("/", "-")),
-                             "--json", "--workers", "2", "--scenes-per-object", "5", *extra)
+                             "--json", "--scenes-per-object", "5", *extra)
         assert code == 0, err
         reports[shard] = json.loads(out)
         (tmp_path / f"{(shard or 'all').replace('/', '-')}.json").write_text(out)

@@ -57,11 +57,16 @@ def test_a_rejected_strategy_fails_in_physics_too(run):
     assert record["physics"]["delivered"] is False and record["agrees"] is True
 
 
-def test_simcheck_all_checks_every_rejected_value_and_reports_by_label(run, catalogue):
-    args = ("simcheck", "--all", "--scenes", "10,44", "--db", catalogue, "--json")
-    code, out, err = run(*args)
-    report = json.loads(out)
-    assert code == 0, err  # every check agrees: exit status 0
+def test_simcheck_all_checks_every_rejected_value_and_reports_by_label(run, reasoner, catalogue, capsys):
+    """The command's answer, computed once, holds the JSON that --json prints and the text
+    printed without it; two workers give the same checks."""
+    from engine.cli import answer
+    from engine.parser import get_parser
+
+    args = ("simcheck", "--all", "--scenes", "10,44", "--db", str(catalogue))
+    output = answer(reasoner, get_parser().parse_args(args))
+    report, err = json.loads(json.dumps(output["json"])), capsys.readouterr().err
+    assert output["status"] == 0, err  # every check agrees: exit status 0
     assert report["feasible"]["checked"] == 2 and report["feasible"]["share"] == 1.0
     rejected = [c for c in report["checks"] if c["symbolic"] == "rejected"]
     assert len(rejected) == report["rejected"]["checked"] >= 6
@@ -83,10 +88,11 @@ def test_simcheck_all_checks_every_rejected_value_and_reports_by_label(run, cata
     reliability = report["reliability"]
     assert reliability["executions"] == len(feasible) and reliability["delivered_share"] == 1.0 and reliability["auc"] is None
     assert reliability["brier"] == pytest.approx(sum((1 - c["probability"]) ** 2 for c in feasible) / len(feasible), abs=1e-4)
-    again = json.loads(run(*args, "--workers", "2")[1])
-    assert [(c["steps"], c["agrees"]) for c in again["checks"]] == [(c["steps"], c["agrees"]) for c in report["checks"]]
-    code, text, _ = run("simcheck", "--all", "--scenes", "10,44", "--db", catalogue)
-    assert code == 0 and "2 of 2 agree (100.0 %)" in text and "not judged by physics" in text
+    code, again, _ = run(*args, "--workers", "2", "--json")
+    assert code == 0
+    assert [(c["steps"], c["agrees"]) for c in json.loads(again)["checks"]] == [(c["steps"], c["agrees"]) for c in report["checks"]]
+    text = output["text"]
+    assert "2 of 2 agree (100.0 %)" in text and "not judged by physics" in text
     assert "the ranking's probability of success against the rank-1 checks: Brier score" in text
 
 

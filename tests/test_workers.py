@@ -13,7 +13,7 @@ import sys
 import cloudpickle
 import pytest
 
-from conftest import KB
+from conftest import KB, copy_catalogue
 from sim_check.workers import HERE, Loader, WorkerLost, Workers, run_jobs
 
 pytestmark = pytest.mark.slow
@@ -53,8 +53,9 @@ def test_evaluate_and_train_on_an_existing_cluster_give_the_serial_results(run, 
     """Evaluation's workers plan as well as simulate (a reasoner on each worker); self-exploration
     runs seeded noisy pick-ups: both identical to the serial run."""
     def evaluated(*extra):
+        db = copy_catalogue(catalogue, tmp_path / f"e{len(extra)}.sqlite3")   # the same start, networks learned
         code, out, err = run("evaluate", "--scenes", "4,10,31", "--seed", "3", "--out", tmp_path / f"r{len(extra)}",
-                             "--db", tmp_path / f"e{len(extra)}.sqlite3", "--json", *extra)
+                             "--db", db, "--json", *extra)
         assert code == 0, err
         record = json.loads(out)
         return record["scenes"], record["figures"]

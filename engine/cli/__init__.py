@@ -7,6 +7,7 @@ what they share."""
 
 from __future__ import annotations
 
+import functools
 import json
 import sys
 
@@ -22,10 +23,17 @@ from .trials import cmd_bn, cmd_trials, cmd_feedback, cmd_console
 from .intake import cmd_generalise, cmd_intake
 
 
+@functools.cache
+def _parser():
+    """``manip``'s parser, built once per process: a process that runs several commands (the
+    console, the tests) parses each with the same one (building it is 16 ms a command)."""
+    return get_parser()
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run ``manip``; returns the exit status."""
     try:
-        args = get_parser().parse_args(argv)
+        args = _parser().parse_args(argv)
         set_quiet(getattr(args, "quiet", False))
         absolute_paths(bool(getattr(args, "json", False)))
         try:
