@@ -6,6 +6,7 @@ so the catalogue rules give its scenes and the physics issue's agreement check r
 
 from __future__ import annotations
 
+import functools
 import random
 from dataclasses import dataclass
 from pathlib import Path
@@ -186,8 +187,11 @@ def _mesh_count(entry: dict, mesh_root: Path) -> int:
     return 1
 
 
-def _urdfs(folder: Path) -> list[Path]:
-    return sorted(p for p in folder.rglob("*.urdf"))
+@functools.cache
+def _urdfs(folder: Path) -> tuple[Path, ...]:
+    """The URDF files under ``folder``, sorted; looked for once per folder (random_urdfs holds
+    a thousand, and each of its objects asks)."""
+    return tuple(sorted(folder.rglob("*.urdf")))
 
 
 def _mesh_path(entry: dict, mesh_root: Path, index: int) -> Path:

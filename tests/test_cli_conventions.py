@@ -7,6 +7,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+from conftest import rigid_object
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -48,9 +50,12 @@ def test_more_workers_than_cores_run_as_many_as_there_are_cores_and_say_so(capsy
 def test_quiet_silences_progress_and_notices_but_not_warnings(run, tmp_path):
     rule = tmp_path / "typo.lp"
     rule.write_text("heavy(O) :- objct(O).\n")
-    code, _, loud = run("query", "object(O)", "--cache-dir", tmp_path / "cache1", "--rules", rule)
-    assert code == 0 and "manip: computing the geometry of box ..." in loud and "manip: warning:" in loud
-    code, _, quiet = run("query", "object(O)", "--cache-dir", tmp_path / "cache2", "--rules", rule, "--quiet")
+    # an object whose geometry is in no cache yet, another for the quiet run
+    for name, size in (("loud_block", "[3, 2, 1]"), ("quiet_block", "[3, 2, 1.5]")):
+        (tmp_path / f"{name}.yaml").write_text(rigid_object(name, f"{{name: body, shape: box, size: {size}}}"))
+    code, _, loud = run("query", "object(O)", "--descriptors", tmp_path / "loud_block.yaml", "--rules", rule)
+    assert code == 0 and "manip: computing the geometry of loud_block ..." in loud and "manip: warning:" in loud
+    code, _, quiet = run("query", "object(O)", "--descriptors", tmp_path / "quiet_block.yaml", "--rules", rule, "--quiet")
     assert code == 0 and "computing the geometry" not in quiet and "manip: warning:" in quiet
 
 

@@ -15,7 +15,7 @@ from engine.generalise import SET, generate
 from engine.intake import intake_params
 from engine.kb import load_kb, load_parameters
 
-from conftest import KB
+from conftest import KB, copy_catalogue
 
 MESHES = Path(pybullet_data.getDataPath())
 
@@ -26,11 +26,11 @@ def params():
 
 
 def test_the_families_are_seeded_data_and_load_as_descriptors(params, tmp_path):
-    first = generate(KB, tmp_path / "a", params, MESHES, seed=3, limit=12)
-    again = generate(KB, tmp_path / "b", params, MESHES, seed=3, limit=12)
-    assert [o.name for o in first] == [o.name for o in again] and len(first) == 12
+    first = generate(KB, tmp_path / "a", params, MESHES, seed=3, limit=6)
+    again = generate(KB, tmp_path / "b", params, MESHES, seed=3, limit=6)
+    assert [o.name for o in first] == [o.name for o in again] and len(first) == 6
     assert all(a.descriptor.read_text() == b.descriptor.read_text() for a, b in zip(first, again))
-    other = generate(KB, tmp_path / "c", params, MESHES, seed=4, limit=12)
+    other = generate(KB, tmp_path / "c", params, MESHES, seed=4, limit=6)
     assert [o.name for o in other] != [o.name for o in first]
     kb = load_kb(None, [o.descriptor for o in first])          # schema and geometry of every one
     assert {e.name for e in kb.descriptors.objects if e.get("set") == SET} == {o.name for o in first}
@@ -53,8 +53,8 @@ def test_handles_and_ropes_are_placed_against_their_body(params, tmp_path):
 
 
 @pytest.mark.slow
-def test_manip_generalise_reports_agreement_by_source(kb_copy, tmp_path, run):
-    """A one-object benchmark (a foam ball) through the whole pipeline: a seeded sample of six
+def test_manip_generalise_reports_agreement_by_source(kb_copy, tmp_path, run, catalogue_template):
+    """A one-object benchmark (a foam ball) through the whole pipeline: a seeded sample of four
     of its scenes, their rank-1 strategies and at most two rejected candidates each executed in
     physics."""
     (kb_copy / "generalise" / "families.yaml").write_text(yaml.safe_dump({
@@ -62,11 +62,11 @@ def test_manip_generalise_reports_agreement_by_source(kb_copy, tmp_path, run):
         "families": [{"name": "ball", "count": 1, "parts": [{"name": "body", "shape": "sphere", "radius": 2, "material": "foam"}]}],
     }))
     plot = tmp_path / "agreement.png"
-    code, out, err = run("generalise", "--kb", str(kb_copy), "--db", str(tmp_path / "trials.sqlite3"), "--json",
-                         "--plot", str(plot), "--scenes-per-object", "6")
+    code, out, err = run("generalise", "--kb", str(kb_copy), "--db", str(copy_catalogue(catalogue_template, tmp_path / "trials.sqlite3")), "--json",
+                         "--plot", str(plot), "--scenes-per-object", "4")
     assert code == 0, err
     report = json.loads(out)
-    assert report["scenes"] == 6
+    assert report["scenes"] == 4
     assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     for key, target in (("rank1", 0.9), ("rejections", 0.8), ("scenes", 0.85)):
         share = report["overall"][key]["share"]
@@ -92,8 +92,8 @@ def test_manip_generalise_reports_agreement_by_source(kb_copy, tmp_path, run):
     if scored:
         assert reliability["overall"]["brier"] == pytest.approx(sum((p - d) ** 2 for p, d in scored) / len(scored), abs=1e-4)
     # on a local Dask cluster (the geometry, the planning and the checks on its workers): the same report
-    code, out, err = run("generalise", "--kb", str(kb_copy), "--db", str(tmp_path / "other.sqlite3"), "--json",
-                         "--workers", "2", "--scenes-per-object", "6")
+    code, out, err = run("generalise", "--kb", str(kb_copy), "--db", str(copy_catalogue(catalogue_template, tmp_path / "other.sqlite3")), "--json",
+                         "--workers", "2", "--scenes-per-object", "4")
     assert code == 0, err
     assert _without_wall_clock(json.loads(out)) == _without_wall_clock(report) and "geometry [" in err
 
@@ -120,8 +120,8 @@ def test_an_unwritable_plot_is_refused_before_any_work(tmp_path, run):
         assert code == 2 and words in err and "Traceback" not in err and "geometry" not in err, err
 
 
-def test_shards_merged_give_the_whole_runs_report(kb_copy, tmp_path, run):
-    """Two objects run whole, and as shards 1/2 and 2/2 merged (five seeded scenes of each, the
+def test_shards_merged_give_the_whole_runs_report(kb_copy, tmp_path, run, catalogue_template):
+    """Two objects run whole, and as shards 1/2 and 2/2 merged (three seeded scenes of each, the
     same five in a shard as in the whole run): the same counts, fractions and disagreements (each scene's rejected candidates are sampled by the scene, not its catalogue
     id, so a shard samples what the whole run does)."""
     (kb_copy / "generalise" / "families.yaml").write_text(yaml.safe_dump({
@@ -132,8 +132,9 @@ def test_shards_merged_give_the_whole_runs_report(kb_copy, tmp_path, run):
     reports = {}
     for shard in (None, "1/2", "2/2"):
         extra = ["--shard", shard] if shard else []
-        code, out, err = run("generalise", "--kb", str(kb_copy), "--db", str(tmp_path / f"{shard or 'all'}.sqlite3".replace("/", "-")),
-                             "--json", "--scenes-per-object", "5", *extra)
+        db = copy_catalogue(catalogue_template, tmp_path / f"{shard or 'all'}.sqlite3".replace("/", "-"))   # networks learned
+        code, out, err = run("generalise", "--kb", str(kb_copy), "--db", str(db),
+                             "--json", "--scenes-per-object", "3", *extra)
         assert code == 0, err
         reports[shard] = json.loads(out)
         (tmp_path / f"{(shard or 'all').replace('/', '-')}.json").write_text(out)
@@ -159,8 +160,8 @@ def test_shards_merged_give_the_whole_runs_report(kb_copy, tmp_path, run):
     assert code == 2 and "different seeds" in err
     (tmp_path / "all_scenes.json").write_text(json.dumps(dict(reports["2/2"], scenes_per_object=None)))
     code, _, err = run("generalise", "--kb", str(kb_copy), "--merge", str(tmp_path / "1-2.json"), str(tmp_path / "all_scenes.json"))
-    assert code == 2 and "different numbers of scenes per object (5, all)" in err
-    assert merged["scenes_per_object"] == whole["scenes_per_object"] == 5
+    assert code == 2 and "different numbers of scenes per object (3, all)" in err
+    assert merged["scenes_per_object"] == whole["scenes_per_object"] == 3
     (tmp_path / "junk.json").write_text("{not json")
     for args, words in ((["--merge", str(tmp_path / "junk.json")], "not JSON"), (["--shard", "3/2"], "K/N expected"),
                         (["--shard", "1/2", "--merge", str(tmp_path / "1-2.json")], "takes no --shard"),

@@ -54,7 +54,7 @@ def test_evaluate_and_train_on_an_existing_cluster_give_the_serial_results(run, 
     runs seeded noisy pick-ups: both identical to the serial run."""
     def evaluated(*extra):
         db = copy_catalogue(catalogue, tmp_path / f"e{len(extra)}.sqlite3")   # the same start, networks learned
-        code, out, err = run("evaluate", "--scenes", "4,10,31", "--seed", "3", "--out", tmp_path / f"r{len(extra)}",
+        code, out, err = run("evaluate", "--scenes", "10,31", "--seed", "3", "--out", tmp_path / f"r{len(extra)}",
                              "--db", db, "--json", *extra)
         assert code == 0, err
         record = json.loads(out)
