@@ -30,9 +30,10 @@ demo: $(STAMP)
 	$(BIN)/manip evaluate --repeats 3 --seed 3 --noise-scale 6 --workers 2 --out report --db report/trials.sqlite3
 	@echo "The reasoner as a service: $(BIN)/manip serve  -- then the viewer at http://127.0.0.1:8765/ in a browser, the JSON API at http://127.0.0.1:8765/v1/ (docs/service.md)"
 
-# the tests run on every core (pytest-xdist); -rs lists what was skipped and why
+# the tests run on every core (pytest-xdist; a module marked xdist_group stays on one worker, so its
+# module fixtures are computed once); -rs lists what was skipped and why
 test: $(STAMP)
-	$(BIN)/python -m pytest -q -rs -n auto
+	$(BIN)/python -m pytest -q -rs -n auto --dist loadgroup
 
 bench: $(STAMP)
 	$(BIN)/python bench/bench_cli.py

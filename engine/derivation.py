@@ -88,11 +88,25 @@ def explain_atom(
     and each node knows its atom's quantities. Raises :class:`ValueError` if ``atom`` is
     not in ``atoms``.
     """
-    model = index_model(atoms)
-    if atom not in model.atoms:
-        raise ValueError(f"{atom} does not hold in this answer set: there is nothing to explain")
-    explainer = _Explainer(_program(statements), model, _normalised_labels(labels or {}), max_depth, quantities)
-    return explainer.explain(atom, 0, frozenset())[0]
+    return Explainer(statements, atoms, labels, max_depth, quantities).why(atom)
+
+
+class Explainer:
+    """:func:`explain_atom` for several atoms of one answer set: the subtrees built for one
+    are kept for the next (the rejections of a scene share most of theirs), while each
+    explanation has the whole search budget to itself."""
+
+    def __init__(self, statements: list, atoms, labels: dict | None = None, max_depth: int = 12,
+                 quantities: Callable[[clingo.Symbol], tuple] | None = None):
+        self.model = index_model(atoms)
+        self._explainer = _Explainer(_program(statements), self.model, _normalised_labels(labels or {}), max_depth, quantities)
+
+    def why(self, atom: clingo.Symbol) -> Derivation:
+        """The derivation of ``atom``; :class:`ValueError` if it does not hold."""
+        if atom not in self.model.atoms:
+            raise ValueError(f"{atom} does not hold in this answer set: there is nothing to explain")
+        self._explainer.reset_budget()
+        return self._explainer.explain(atom, 0, frozenset())[0]
 
 
 def index_model(atoms) -> "_Model":
@@ -1080,6 +1094,10 @@ class _Explainer:
         self.program, self.model, self.labels, self.max_depth = program, model, labels, max_depth
         self.fact_quantities = fact_quantities
         self._memo: dict[tuple[clingo.Symbol, int], Derivation] = {}
+        self._budget = self.BUDGET
+
+    def reset_budget(self) -> None:
+        """A new explanation: the whole budget again (the subtrees built are kept)."""
         self._budget = self.BUDGET
 
     def explain(self, atom: clingo.Symbol, depth: int, path: frozenset) -> tuple[Derivation, bool]:

@@ -18,7 +18,7 @@ from __future__ import annotations
 from collections import Counter
 from dataclasses import dataclass, field, replace
 
-from .derivation import (Absence, Derivation, absence_lines, absence_record, explain_absence, explain_atom, index_model,
+from .derivation import (Absence, Derivation, Explainer, absence_lines, absence_record, explain_absence, index_model,
                          label_index, matching_atoms)
 from .answers import HandOver
 from .kb import KnowledgeBase
@@ -46,6 +46,7 @@ class SceneExplainer:
         self.labels = label_index(reasoner.kb.labels)
         self.quantities = reasoner.kb.presentation.argument_quantities
         self._absences: dict[str, Absence] = {}
+        self._derivations: Explainer | None = None   # made on the first question, kept for the next
 
     def rejection(self, rejection) -> Derivation:
         """The derivation tree of a rejection: the rules and facts that made it hold."""
@@ -61,8 +62,10 @@ class SceneExplainer:
         import clingo
 
         symbol = atom if isinstance(atom, clingo.Symbol) else clingo.parse_term(str(atom))
-        return explain_atom(symbol, self.reasoner.statements, self.model, self.labels, self.DERIVATION_DEPTH,
-                            self.quantities)
+        if self._derivations is None:
+            self._derivations = Explainer(self.reasoner.statements, self.model, self.labels, self.DERIVATION_DEPTH,
+                                          self.quantities)
+        return self._derivations.why(symbol)
 
     def why_not(self, atom: str) -> Absence:
         """Why no atom matching ``atom`` (variables and ``_`` allowed) holds."""

@@ -12,6 +12,8 @@ from sim_check import calibration as C  # noqa: E402
 from sim_check._pybullet import pb  # noqa: E402
 from sim_check.params import load_physics  # noqa: E402
 
+pytestmark = pytest.mark.xdist_group("calibration")   # one worker computes the calibration's run once (make test: --dist loadgroup)
+
 KB = Path(__file__).resolve().parents[1] / "kb"
 
 

@@ -1,6 +1,7 @@
 """`manip evaluate` (issue 6): the experiment in simulation under the error-correction
-protocol, the catalogue it writes, the report, serial against parallel, interruption and
---resume."""
+protocol, the catalogue it writes, the report, interruption and --resume. (Serial against
+distributed: tests/test_workers.py, on one cluster for every command; Ctrl-C below stops a run
+on the local cluster of --workers 2.)"""
 
 from __future__ import annotations
 
@@ -20,6 +21,8 @@ from engine.strategies import plan, resolve_scene
 from engine.trials import TrialStore
 
 from conftest import ROOT, run_manip
+
+pytestmark = pytest.mark.xdist_group("evaluation")   # one worker computes its serial run once (make test: --dist loadgroup)
 
 # feasible scenes of three objects and receivers (the bin, the human, Xylo), one retried after a
 # sensor error (35), and an impossible one (52)
@@ -152,12 +155,6 @@ def test_the_report_files(serial):
         with Image.open(png) as image:
             colours = image.convert("RGB").getcolors(maxcolors=1 << 16)
         assert colours is None or len(colours) > 20, png  # drawn on, not blank
-
-
-def test_two_workers_give_the_same_results_as_one(run, serial, catalogue, tmp_path):
-    record, _, _ = serial
-    parallel = _evaluate(run, catalogue, tmp_path / "report", "--workers", "2")
-    assert parallel["scenes"] == record["scenes"] and parallel["figures"] == record["figures"]
 
 
 def test_a_second_run_shows_what_the_first_one_changed(run, serial, tmp_path):

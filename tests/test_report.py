@@ -20,6 +20,8 @@ from conftest import KB
 from sim_check.intervals import Comparison, Proportion, spread
 from sim_check.report import FIGURES, Rates, run_groups
 
+pytestmark = pytest.mark.xdist_group("report")   # one worker computes its two seeded repeats once (make test: --dist loadgroup)
+
 
 def _wilson(count: int, total: int, z: float = 1.959963984540054) -> tuple[float, float]:
     """Wilson's score interval, from its formula."""

@@ -17,6 +17,8 @@ from fastapi.testclient import TestClient  # noqa: E402
 from engine.client import ServiceError  # noqa: E402
 from engine.service import MAX_BODY_BYTES, Settings, create_app  # noqa: E402
 
+pytestmark = pytest.mark.xdist_group("served")   # the `manip serve` process they share is started by one worker (make test: --dist loadgroup)
+
 
 @pytest.fixture(scope="module")
 def service(catalogue_template, cache_dir):
@@ -35,6 +37,21 @@ def _scene_body(scene: dict) -> dict:
             "receiver": scene["receiver"]}
 
 
+def _answered(reasoner, command: str, body: dict, catalogue) -> object:
+    """What `manip COMMAND --json` prints for ``body``, from the command's answer on a reasoner
+    already loaded (JSON paths absolute, as `manip` gives them with --json)."""
+    from engine.cli import answer
+    from engine.kb import absolute_paths
+    from engine.parser import get_parser
+
+    args = get_parser().parse_args([command, *(f"--{k}={v}" for k, v in body.items()), "--db", str(catalogue), "--json"])
+    absolute_paths(True)
+    try:
+        return json.loads(json.dumps(answer(reasoner, args)["json"]))
+    finally:
+        absolute_paths(False)
+
+
 def _cli(run, command: str, body: dict, catalogue, *extra) -> object:
     words = [f"--{k}={v}" for k, v in body.items()]
     code, out, err = run(command, *words, "--db", catalogue, "--json", *extra)
@@ -42,15 +59,22 @@ def _cli(run, command: str, body: dict, catalogue, *extra) -> object:
     return json.loads(out)
 
 
-def test_plan_and_explain_answer_as_the_cli_does_for_every_experiment_scene(run, service, catalogue_template):
+def test_plan_and_explain_answer_as_the_cli_does_for_every_experiment_scene(run, reasoner, service, catalogue_template):
+    """Every scene's answer is the one the command gives (what `manip ... --json` prints);
+    for a scene of each receiver, through `manip` itself (its own knowledge base loaded and
+    grounded afresh each time)."""
     scenes = _scenes(run)
     assert len(scenes) == 60
+    through_manip = {next(s["id"] for s in scenes if s["receiver"] == receiver) for receiver in ("bin", "human", "xylo")}
     for scene in scenes:
         body = _scene_body(scene)
-        planned = service.post("/v1/plan", json=body)
-        assert planned.status_code == 200 and planned.json() == _cli(run, "plan", body, catalogue_template), scene["id"]
-        explained = service.post("/v1/explain", json=body)
-        assert explained.status_code == 200 and explained.json() == _cli(run, "explain", body, catalogue_template), scene["id"]
+        for command in ("plan", "explain"):
+            served = service.post(f"/v1/{command}", json=body)
+            if scene["id"] in through_manip:
+                expected = _cli(run, command, body, catalogue_template)
+            else:
+                expected = _answered(reasoner, command, body, catalogue_template)
+            assert served.status_code == 200 and served.json() == expected, (scene["id"], command)
 
 
 def test_the_catalogue_routes_answer_as_the_cli_does(run, service):

@@ -11,6 +11,8 @@ from engine.strategies import plan, resolve_scene
 from sim_check.render import CAPTION_HEIGHT, Camera, Snapshots, frame, render, save_png, scene_points, step_name, view_direction
 from sim_check.simulate import simulate
 
+pytestmark = pytest.mark.xdist_group("sim_render")   # one worker computes its rendered run once (make test: --dist loadgroup)
+
 SCENE = ("half_cylinder", "flat", "table", "bin")
 GRASP = "grasp(bimanual_power_grab,lateral(front),2)"  # the rank-1 strategy `simcheck --all` delivers: all 8 steps run
 SIZE = (640, 480)

@@ -59,7 +59,7 @@ def test_a_rejected_strategy_fails_in_physics_too(run):
 
 def test_simcheck_all_checks_every_rejected_value_and_reports_by_label(run, reasoner, catalogue, capsys):
     """The command's answer, computed once, holds the JSON that --json prints and the text
-    printed without it; two workers give the same checks."""
+    printed without it. (On a cluster, the same checks: tests/test_workers.py.)"""
     from engine.cli import answer
     from engine.parser import get_parser
 
@@ -88,9 +88,6 @@ def test_simcheck_all_checks_every_rejected_value_and_reports_by_label(run, reas
     reliability = report["reliability"]
     assert reliability["executions"] == len(feasible) and reliability["delivered_share"] == 1.0 and reliability["auc"] is None
     assert reliability["brier"] == pytest.approx(sum((1 - c["probability"]) ** 2 for c in feasible) / len(feasible), abs=1e-4)
-    code, again, _ = run(*args, "--workers", "2", "--json")
-    assert code == 0
-    assert [(c["steps"], c["agrees"]) for c in json.loads(again)["checks"]] == [(c["steps"], c["agrees"]) for c in report["checks"]]
     text = output["text"]
     assert "2 of 2 agree (100.0 %)" in text and "not judged by physics" in text
     assert "the ranking's probability of success against the rank-1 checks: Brier score" in text

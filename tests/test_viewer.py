@@ -17,6 +17,8 @@ import pytest
 
 from conftest import ROOT
 
+pytestmark = pytest.mark.xdist_group("served")   # the `manip serve` process they share is started by one worker (make test: --dist loadgroup)
+
 ARTIFACTS = ROOT / "tests" / "artifacts"
 CHROMIUM = next((found for name in ("chromium", "chromium-browser", "google-chrome") if (found := shutil.which(name))), None)
 

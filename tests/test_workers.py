@@ -16,7 +16,7 @@ import pytest
 from conftest import KB, copy_catalogue
 from sim_check.workers import HERE, Loader, WorkerLost, Workers, run_jobs
 
-pytestmark = pytest.mark.slow
+pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("cluster")]   # one worker starts its cluster once (make test: --dist loadgroup)
 
 # This module's job functions travel to the workers by value: tests/ is not importable there.
 cloudpickle.register_pickle_by_value(sys.modules[__name__])
