@@ -256,3 +256,10 @@ def _check_rooms(descriptors: Descriptors) -> None:
         if points > MAX_GRID_POINTS:
             raise validator.fail("navigation.grid_step", f"{step} in is too fine for a {width} x {depth} in room: "
                                                          f"{points:,.0f} grid points (at most {MAX_GRID_POINTS:,})")
+
+
+def orientations_of(descriptor: dict, params: dict) -> dict:
+    """Orientation name -> Euler angles: the defaults overridden by the descriptor."""
+    merged = dict(params.get("default_orientations", {}))
+    merged.update(descriptor.get("orientations") or {})
+    return merged

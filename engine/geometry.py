@@ -49,6 +49,8 @@ import trimesh
 from scipy.spatial import ConvexHull, QhullError, cKDTree
 from scipy.spatial.transform import Rotation
 
+from .descriptors import orientations_of
+
 # Number of points sampled along the boundary of a support's top region.
 BOUNDARY_SAMPLES = 360
 # A planar facet that meets its neighbours at less than this many times the coarsest
@@ -139,13 +141,6 @@ def _rotation_about(axis: np.ndarray, degrees: float) -> np.ndarray:
 def orientation_matrix(angles) -> np.ndarray:
     """Rotation for extrinsic x-y-z Euler angles in degrees."""
     return Rotation.from_euler("xyz", [float(a) for a in angles], degrees=True).as_matrix()
-
-
-def orientations_of(descriptor: dict, params: dict) -> dict:
-    """Orientation name -> Euler angles: the defaults overridden by the descriptor."""
-    merged = dict(params.get("default_orientations", {}))
-    merged.update(descriptor.get("orientations") or {})
-    return merged
 
 
 # --------------------------------------------------------------------------- primitives

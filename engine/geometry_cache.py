@@ -8,7 +8,8 @@ The key is the SHA-256 of the canonical JSON (sorted keys) of every input — th
 descriptor, the support descriptors, the ``geometry`` and ``reasoning`` parameters, the
 GEOMETRY_VERSION below and, for parts read from mesh files, a hash of each file's bytes.
 Files live in ``<cache dir>/geometry/<key>.json``.  Support top regions (height, area,
-polygon) are cached the same way by cached_support_top.
+polygon) are cached the same way by cached_support_top, and the room's blocked approaches
+by cached_blocked_approaches (keyed by the room's inputs and engine/navigation.py's bytes).
 """
 
 from __future__ import annotations
@@ -166,3 +167,40 @@ def cached_support_top(support: dict, params: dict, cache_dir: Path | None = Non
         return support_top(support, params)
 
     return _cached(path, "support", support.get("name"), compute)
+
+
+#: The module whose code computes the blocked approaches: its bytes are part of their key.
+_NAVIGATION_CODE = Path(__file__).with_name("navigation.py")
+
+
+def cached_blocked_approaches(kb, cache_dir: Path | None = None) -> list[tuple[str, str, str, tuple[str, ...]]]:
+    """engine.navigation.blocked_approaches of a knowledge base's only room, cached on disk.
+
+    The key is everything the room is built from — its descriptor, the supports' names and
+    tops, the agents' descriptors, the extra boxes of ``kb.blocks`` (``--obstacle``) — and
+    engine/navigation.py's own bytes, so a change to the code is a miss. A hit skips numpy
+    and networkx altogether (they are imported only to compute); a room the navigation code
+    refuses is never stored, so it is refused again.
+    """
+    room = kb.descriptors.rooms[0]
+    payload = {
+        "kind": "blocked_approaches",
+        "code": _file_digest(str(_NAVIGATION_CODE)),
+        "room": [room.name, room.data],
+        "supports": [entry.name for entry in kb.descriptors.supports],
+        "tops": kb.support_tops,
+        "agents": [[entry.name, entry.data] for entry in kb.descriptors.agents],
+        "blocks": [repr(block) for block in kb.blocks],
+    }
+    text = json.dumps(payload, sort_keys=True, separators=(",", ":"), default=str)
+    root = Path(cache_dir) if cache_dir is not None else default_cache_dir()
+    path = root / _CACHE_SUBDIR / f"{hashlib.sha256(text.encode('utf-8')).hexdigest()}.json"
+
+    def compute() -> dict:
+        from engine.navigation import blocked_approaches, load_room   # numpy and networkx: only on a miss
+
+        return {"room": room.name, "blocked": [[target, support, approach, list(blockers)]
+                                               for target, support, approach, blockers in blocked_approaches(load_room(kb))]}
+
+    data = _cached(path, "room", room.name, compute)
+    return [(target, support, approach, tuple(blockers)) for target, support, approach, blockers in data["blocked"]]

@@ -69,6 +69,7 @@ class KnowledgeBase:
     labels: dict[str, Label] = field(default_factory=dict)
     presentation: Presentation = field(default_factory=Presentation)  # how explanations show it
     blocks: list = field(default_factory=list)  # boxes in the room's way besides its descriptor's (--obstacle)
+    cache_dir: Path | None = None  # where its geometry is cached (None: the default folder)
     _digest: str | None = field(default=None, repr=False, compare=False)
 
     def content_digest(self) -> str:
@@ -100,9 +101,9 @@ class KnowledgeBase:
         for name, top in self.support_tops.items():
             result.extend(F.support_geometry_facts(name, top))
         if len(self.descriptors.rooms) == 1:  # scenes name no room: with several, which one is the scene's is the route's
-            from .navigation import blocked_approaches, load_room   # numpy and networkx: only when asked
+            from .geometry_cache import cached_blocked_approaches
 
-            result.extend(F.navigation_facts(blocked_approaches(load_room(self))))
+            result.extend(F.navigation_facts(cached_blocked_approaches(self, self.cache_dir)))
         return result
 
     def object_facts(self, name: str) -> list[F.Fact]:
@@ -145,7 +146,7 @@ def load_kb(
     yaml_files = sorted((root / "descriptors").rglob("*.yaml")) + sorted((root / "observations").rglob("*.yaml"))
     descriptors = load_descriptors(yaml_files + [Path(p) for p in extra_descriptors])
     rule_files = _rule_files(root) + [Path(p) for p in extra_rules]
-    kb = KnowledgeBase(root, parameters, descriptors, rule_files)
+    kb = KnowledgeBase(root, parameters, descriptors, rule_files, cache_dir=cache_dir)
     kb.labels = read_labels(rule_files)
     kb.presentation = load_presentation(root)
     _compute_geometry(kb, cache_dir, progress, map_jobs)

@@ -33,13 +33,11 @@ import networkx as nx
 import numpy as np
 
 from engine.errors import KBError
+from engine.scenes import OBJECT_APPROACHES, RECEIVER_APPROACHES
 from engine.schema import Validator
 
 Point = tuple[float, float]
 
-#: The approach directions of strategy steps 1 and 5 (kb/strategies/vocabulary.lp).
-OBJECT_APPROACHES = ("front", "side", "any")
-RECEIVER_APPROACHES = ("front", "any")
 
 #: The goal's direction from the target, relative to the target's facing, for each approach;
 #: "any" tries a goal every 5 degrees round the approach circle.

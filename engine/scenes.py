@@ -10,6 +10,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+#: The approach directions of strategy steps 1 and 5 (kb/strategies/vocabulary.lp): a training
+#: scene has one of the first instead of a receiver.
+OBJECT_APPROACHES = ("front", "side", "any")
+RECEIVER_APPROACHES = ("front", "any")
+
 
 @dataclass(frozen=True)
 class Scene:

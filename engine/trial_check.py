@@ -12,10 +12,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from .answers import parse_step
+from .descriptors import orientations_of
 from .errors import KBError
-from .geometry import orientations_of
 from .kb import KnowledgeBase, display_path
-from .navigation import OBJECT_APPROACHES   # a training trial's scene has one instead of a receiver
+from .scenes import OBJECT_APPROACHES   # a training trial's scene has one instead of a receiver
 from .trials import UNTRIED, Trial
 
 #: The functor of each step's values (kb/strategies/steps.lp).

@@ -15,7 +15,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from engine.errors import KBError
-from engine.geometry import build_part_mesh, orientation_matrix, orientations_of
+from engine.descriptors import orientations_of
+from engine.geometry import build_part_mesh, orientation_matrix
 
 from ._pybullet import pb
 from .units import KG_PER_POUND, metres

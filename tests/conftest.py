@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import csv
+import fcntl
 import io
 import os
 import shutil
-from contextlib import redirect_stderr, redirect_stdout
+from contextlib import contextmanager, redirect_stderr, redirect_stdout
 from pathlib import Path
 
 import pytest
@@ -18,10 +19,28 @@ KB = ROOT / "kb"
 DATA = Path(__file__).resolve().parent / "data"
 
 
+def _shared(tmp_path_factory, name: str) -> Path:
+    """A folder of this test run that every pytest-xdist worker shares (beside the workers'
+    own temporary folders)."""
+    base = tmp_path_factory.getbasetemp()
+    path = (base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base) / name
+    path.mkdir(exist_ok=True)
+    return path
+
+
+@contextmanager
+def _one_worker_at_a_time(folder: Path):
+    """Hold ``folder``'s lock: what one worker makes there, the others wait for and take."""
+    with open(folder / ".lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        yield
+
+
 @pytest.fixture(scope="session")
 def cache_dir(tmp_path_factory) -> Path:
-    """One geometry cache for the whole session, so meshes are computed once."""
-    path = tmp_path_factory.mktemp("geometry-cache")
+    """One geometry cache for the whole run, shared by the workers (its entries are written
+    whole, by rename), so meshes are computed once."""
+    path = _shared(tmp_path_factory, "geometry-cache")
     os.environ["MANIP_CACHE_DIR"] = str(path)
     return path
 
@@ -36,15 +55,20 @@ def data_dir(tmp_path_factory) -> Path:
 
 
 @pytest.fixture(scope="session")
-def catalogue_template(data_dir, reasoner) -> Path:
-    """A seeded catalogue with its learned networks, to copy for tests that record trials."""
+def catalogue_template(tmp_path_factory, data_dir, reasoner) -> Path:
+    """A seeded catalogue with its learned networks, to copy for tests that record trials
+    (made by the first worker that asks; tests only read it)."""
     from engine.ranking import network_tables
     from engine.training import open_catalogue
 
-    path = data_dir / "template" / "trials.sqlite3"
-    store = open_catalogue(KB, path)
-    network_tables(reasoner, store)
-    store.close()
+    folder = _shared(tmp_path_factory, "template")
+    path = folder / "trials.sqlite3"
+    with _one_worker_at_a_time(folder):
+        if not (folder / "made").exists():
+            store = open_catalogue(KB, path)
+            network_tables(reasoner, store)
+            store.close()
+            (folder / "made").touch()
     return path
 
 

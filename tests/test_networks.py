@@ -103,6 +103,23 @@ def test_commands_that_do_not_rank_do_not_import_pgmpy():
     assert result.returncode == 0, result.stderr
 
 
+def test_a_cached_knowledge_base_is_answered_without_the_numerical_libraries(run, cache_dir):
+    """With the geometry and the room's blocked approaches in the cache, a command that does
+    not simulate imports neither numpy, scipy, trimesh, networkx nor pgmpy (docs/performance.md:
+    they were most of a cold command's second)."""
+    import os
+    import subprocess
+    import sys
+
+    assert run("scenes", "--set", "experiment", "--cache-dir", cache_dir)[0] == 0   # the cache filled
+    heavy = ("numpy", "scipy", "trimesh", "networkx", "pgmpy")
+    code = ("import sys; from engine.cli import main; status = main(['scenes', '--set', 'experiment', '--quiet']); "
+            f"print(status, [name for name in {heavy!r} if name in sys.modules])")
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                            env={**os.environ, "MANIP_CACHE_DIR": str(cache_dir)})
+    assert result.stdout.strip().splitlines()[-1] == "0 []", result.stdout + result.stderr
+
+
 def test_bn_show_cli(run, tmp_path):
     from engine.trials import TrialStore
 

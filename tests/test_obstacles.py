@@ -124,3 +124,28 @@ def test_an_obstacle_named_like_a_place_is_refused(run):
 
 def test_parse_block_reads_facing_and_base():
     assert parse_block("box:10x8x6@50,60,90+30") == Block("box", (10.0, 8.0, 6.0), (50.0, 60.0), 90.0, 30.0)
+
+
+def test_the_blocked_approaches_are_cached_by_everything_the_room_is_built_from(cache_dir, tmp_path):
+    """A cache hit gives what the navigation code computes; another obstacle is another key,
+    and so is a change to the navigation code (its bytes are in the key)."""
+    from engine import geometry_cache
+    from engine.kb import load_kb
+
+    kb = load_kb(cache_dir=cache_dir)   # its geometry from the session's cache; the room's cached in tmp_path
+    computed = blocked_approaches(load_room(kb))
+    assert geometry_cache.cached_blocked_approaches(kb, tmp_path) == computed     # a miss: computed, stored
+    stored = set((tmp_path / "geometry").glob("*.json"))
+    assert geometry_cache.cached_blocked_approaches(kb, tmp_path) == computed     # a hit
+    assert set((tmp_path / "geometry").glob("*.json")) == stored
+    kb.blocks = [parse_block("crate:30x30x30@60,70")]
+    blocked = geometry_cache.cached_blocked_approaches(kb, tmp_path)
+    assert blocked == blocked_approaches(load_room(kb)) and len(set((tmp_path / "geometry").glob("*.json"))) == len(stored) + 1
+    code = tmp_path / "navigation.py"
+    code.write_text(geometry_cache._NAVIGATION_CODE.read_text() + "\n# changed\n")
+    geometry_cache._NAVIGATION_CODE, shipped = code, geometry_cache._NAVIGATION_CODE
+    try:
+        geometry_cache.cached_blocked_approaches(kb, tmp_path)
+    finally:
+        geometry_cache._NAVIGATION_CODE = shipped
+    assert len(set((tmp_path / "geometry").glob("*.json"))) == len(stored) + 2
