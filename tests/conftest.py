@@ -79,6 +79,23 @@ def copy_catalogue(source: Path, target: Path) -> Path:
     return target
 
 
+@pytest.fixture(scope="session")
+def simcheck_scenes_10_44(reasoner, catalogue_template, tmp_path_factory) -> dict:
+    """`manip simcheck --all --scenes 10,44` (two scenes' rank-1 checks and every rejected
+    value's), serial, computed once for the tests that read it (tests/test_simcheck.py, and
+    tests/test_workers.py against a cluster: both modules are in one xdist group): the
+    command's answer (its JSON and its text), what it wrote on standard error, and the copy
+    of the seeded catalogue it ran on."""
+    from engine.cli import answer
+    from engine.parser import get_parser
+
+    db = copy_catalogue(catalogue_template, tmp_path_factory.mktemp("simcheck") / "trials.sqlite3")
+    err = io.StringIO()
+    with redirect_stderr(err):
+        output = answer(reasoner, get_parser().parse_args(["simcheck", "--all", "--scenes", "10,44", "--db", str(db)]))
+    return {"output": output, "stderr": err.getvalue(), "db": db}
+
+
 @pytest.fixture
 def catalogue(catalogue_template, tmp_path) -> Path:
     """A fresh copy of the seeded catalogue (networks already learned) for one test."""

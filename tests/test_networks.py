@@ -11,7 +11,7 @@ from engine.scenes import Scene
 from engine.networks import factor_domains, learn, load_structure, read_network, scene_factors, training_rows, write_network
 from engine.trials import Trial
 
-from conftest import KB
+from conftest import KB, ROOT
 
 GRASP = ("approach(front)", "extend(forward,2)", "grasp(bimanual_power_grab,lateral(front),2)",
          "retract(bimanual_retract_upward)", "approach(any)", "extend(upward,2)", "release(open_fingers,into_receptacle)",
@@ -115,7 +115,7 @@ def test_a_cached_knowledge_base_is_answered_without_the_numerical_libraries(run
     heavy = ("numpy", "scipy", "trimesh", "networkx", "pgmpy")
     code = ("import sys; from engine.cli import main; status = main(['scenes', '--set', 'experiment', '--quiet']); "
             f"print(status, [name for name in {heavy!r} if name in sys.modules])")
-    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT,   # this checkout's engine
                             env={**os.environ, "MANIP_CACHE_DIR": str(cache_dir)})
     assert result.stdout.strip().splitlines()[-1] == "0 []", result.stdout + result.stderr
 

@@ -11,6 +11,9 @@ from engine.answers import parse_step
 from engine.strategies import plan, resolve_scene
 from sim_check.simulate import simulate
 
+# one worker runs the serial simcheck --all of scenes 10 and 44 that tests/test_workers.py reads too (make test: --dist loadgroup)
+pytestmark = pytest.mark.xdist_group("simcheck")
+
 ONTO_ARMS = ("approach(front)|extend(forward,2)|grasp(bimanual_power_grab,lateral(front),2)|retract(bimanual_retract_upward)|"
              "approach(front)|extend(outward,2)|release(open_fingers,onto_arms)|retract(bimanual_outward_retract)")
 BOX_TO_HUMAN = ("--object", "box_with_handles", "--orientation", "flat", "--support", "table", "--receiver", "human")
@@ -57,15 +60,11 @@ def test_a_rejected_strategy_fails_in_physics_too(run):
     assert record["physics"]["delivered"] is False and record["agrees"] is True
 
 
-def test_simcheck_all_checks_every_rejected_value_and_reports_by_label(run, reasoner, catalogue, capsys):
+def test_simcheck_all_checks_every_rejected_value_and_reports_by_label(run, simcheck_scenes_10_44):
     """The command's answer, computed once, holds the JSON that --json prints and the text
     printed without it. (On a cluster, the same checks: tests/test_workers.py.)"""
-    from engine.cli import answer
-    from engine.parser import get_parser
-
-    args = ("simcheck", "--all", "--scenes", "10,44", "--db", str(catalogue))
-    output = answer(reasoner, get_parser().parse_args(args))
-    report, err = json.loads(json.dumps(output["json"])), capsys.readouterr().err
+    output, err, catalogue = (simcheck_scenes_10_44[key] for key in ("output", "stderr", "db"))
+    report = json.loads(json.dumps(output["json"]))
     assert output["status"] == 0, err  # every check agrees: exit status 0
     assert report["feasible"]["checked"] == 2 and report["feasible"]["share"] == 1.0
     rejected = [c for c in report["checks"] if c["symbolic"] == "rejected"]

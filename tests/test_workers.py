@@ -16,7 +16,8 @@ import pytest
 from conftest import KB, copy_catalogue
 from sim_check.workers import HERE, Loader, WorkerLost, Workers, run_jobs
 
-pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("cluster")]   # one worker starts its cluster once (make test: --dist loadgroup)
+# one worker starts the cluster once, and runs the serial simcheck that tests/test_simcheck.py reads too (make test: --dist loadgroup)
+pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("simcheck")]
 
 # This module's job functions travel to the workers by value: tests/ is not importable there.
 cloudpickle.register_pickle_by_value(sys.modules[__name__])
@@ -40,11 +41,9 @@ def _checks(out: str) -> list:
     return checks
 
 
-def test_simcheck_on_an_existing_cluster_gives_the_serial_results(run, catalogue, cluster):
-    args = ("simcheck", "--all", "--scenes", "10,44", "--db", catalogue, "--json")
-    code, serial, err = run(*args)
-    assert code == 0, err
-    code, distributed, err = run(*args, "--cluster", cluster)
+def test_simcheck_on_an_existing_cluster_gives_the_serial_results(run, catalogue, cluster, simcheck_scenes_10_44):
+    serial = json.dumps(simcheck_scenes_10_44["output"]["json"])   # the serial run tests/test_simcheck.py reads too
+    code, distributed, err = run("simcheck", "--all", "--scenes", "10,44", "--db", catalogue, "--json", "--cluster", cluster)
     assert code == 0, err
     assert _checks(distributed) == _checks(serial) and len(_checks(serial)) >= 8
 
