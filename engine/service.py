@@ -46,8 +46,9 @@ MAX_UPLOAD_BYTES = 16 * 1024 * 1024
 #: How many requests are answered in child processes at once (the others wait their turn).
 CHILDREN = 2
 #: What the children's fork server imports once for all of them (engine/limits.py): a request
-#: answered as the CLI answers it, ranked, or a mesh taken in.
-CHILD_IMPORTS = ("engine.cli", "engine.ranking", "engine.cli.intake")
+#: answered as the CLI answers it, ranked, or a mesh taken in; and pgmpy's learning, which a
+#: request's new rule files need (3 s of imports in each such child otherwise).
+CHILD_IMPORTS = ("engine.cli", "engine.ranking", "engine.cli.intake", "pgmpy.estimators", "pgmpy.models", "pgmpy.readwrite")
 #: The commands whose answers are kept (they only read the catalogue), and how many answers.
 CACHED = frozenset({"scenes", "repertoire", "affordances", "plan", "explain", "navigate"})
 CACHE_SIZE = 2048

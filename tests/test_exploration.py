@@ -14,7 +14,6 @@ from engine.training import dataset_path, simulated_trials_shipped
 from engine.trials import UNTRIED, TrialStore, read_csv
 from engine.answers import parse_step
 from engine.scenes import Scene
-from sim_check.workers import Loader, Workers
 from sim_check.exploration import PlannedTrial, catalogue_trials, explore, label, plan_trials
 from sim_check.execute import PickUp, StepResult
 
@@ -94,12 +93,15 @@ def test_physics_labels_a_pick_up(kb, planned):
     assert label(stays, TRAINING).score == 0 and stays.failed_step == 4, stays.steps  # lowered into the table: it stays
 
 
-def test_same_seed_same_labels_in_one_process_or_two(kb, planned):
+def test_same_seed_same_labels_whatever_ran_before(kb, planned):
+    """Each trial is seeded by itself: run in the opposite order, every trial is labelled as
+    before (so workers that take the trials in any order agree; on a cluster against a serial
+    run: tests/test_workers.py)."""
     sample = _chosen(planned, "flat_plate", "table", 3, "grasp(push_and_collect,ends,2)") + \
         _chosen(planned, "box", "table", 3, "grasp(bimanual_power_grab,lateral(any),2)")
-    serial = explore(kb, sample)
-    parallel = explore(kb, sample, Workers(2, Loader(KB)))
-    assert [(r.label, r.slip, r.turn) for r in serial] == [(r.label, r.slip, r.turn) for r in parallel]
+    forward = explore(kb, sample)
+    backward = explore(kb, sample[::-1])[::-1]
+    assert [(r.label, r.slip, r.turn) for r in forward] == [(r.label, r.slip, r.turn) for r in backward]
 
 
 def test_catalogued_trials_carry_only_the_trained_value_and_skip_unstable_ones():

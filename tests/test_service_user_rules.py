@@ -99,7 +99,7 @@ def test_a_requests_bad_files_get_one_message_naming_the_file(open_service, file
 def test_a_request_over_the_memory_limit_gets_503_while_others_are_served(kb_copy, catalogue, cache_dir):
     from tests.test_limits import BLOW_UP, _limited
 
-    _limited(kb_copy, 120, 1000)
+    _limited(kb_copy, 120, 400)
     service = TestClient(create_app(Settings(kb=kb_copy, db=catalogue, cache_dir=cache_dir, user_rules=True)))
     assert service.post("/v1/plan", json=SCENE).status_code == 200   # its networks learned, before the clock starts
     answers: dict = {}
@@ -116,7 +116,7 @@ def test_a_request_over_the_memory_limit_gets_503_while_others_are_served(kb_cop
     thread.join(120)
     huge = answers["huge"]
     assert huge.status_code == 503 and "Traceback" not in huge.text
-    assert huge.json()["error"].startswith("answering with the request's files huge.lp needs more than 1000 MB")
+    assert huge.json()["error"].startswith("answering with the request's files huge.lp needs more than 400 MB")
     assert all(other.status_code == 200 for other in others) and others_at < answers["huge_at"]
     assert service.post("/v1/plan", json=SCENE).status_code == 200   # and it still serves
 
