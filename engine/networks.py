@@ -20,6 +20,7 @@ from .answers import (SCENE_EVIDENCE, Answer, Grasp, parse_step, read_grasp_targ
                       read_network_factors)
 from .reasoner import Reasoner
 from .scenes import Scene
+from .solver import interrupts_held
 from .schema import Field, Validator
 from .trials import UNTRIED, Trial
 
@@ -141,7 +142,7 @@ def training_rows(reasoner: Reasoner, trials: list[Trial], spec: NetworkSpec,
 def learn(spec: NetworkSpec, rows: list[dict[str, str]], domains: dict[str, list[str]], values: list[str],
           equivalent_sample_size: float = 5.0):
     """A step's network with parameters learned from ``rows`` (BDeu prior), checked."""
-    with warnings.catch_warnings():
+    with warnings.catch_warnings(), interrupts_held():   # Ctrl-C while they are imported: raised after
         warnings.simplefilter("ignore")  # pgmpy announces deprecations on import
         import pandas as pd
         from pgmpy.estimators import BayesianEstimator

@@ -50,8 +50,11 @@ class Messages:
 def interrupts_held():
     """Hold Ctrl-C back while clingo may call into Python (its logger, the parser's callback):
     a KeyboardInterrupt raised inside one of clingo's callbacks aborts the whole process
-    ("exception in nothrow scope"). The interrupt is raised once clingo has returned. Nested
-    uses and threads other than the main one leave the handler alone."""
+    ("exception in nothrow scope"); and while a numerical library is first imported (pgmpy's
+    imports run for seconds, and a KeyboardInterrupt inside them can be swallowed by a bare
+    ``except`` there: the command then carried on and ended 0). The interrupt is raised once
+    the block has returned. Nested uses and threads other than the main one leave the handler
+    alone."""
     if threading.current_thread() is not threading.main_thread() or signal.getsignal(signal.SIGINT) is not signal.default_int_handler:
         yield
         return

@@ -35,18 +35,22 @@ def test_figure_4_18c_the_ring_on_rope_hangs_on_an_end_effector(kb, reasoner):
     assert outcome.success and outcome.detail == "looped over Xylo's end effector", (outcome.final, outcome.detail, outcome.steps)
 
 
-def test_simcheck_reports_each_step_and_the_physical_verdict(run, catalogue):
-    code, out, err = run("simcheck", *BOX_TO_HUMAN, "--db", catalogue, "--json")
-    assert code == 0, err
-    record = json.loads(out)
+def test_simcheck_reports_each_step_and_the_physical_verdict(reasoner, catalogue):
+    """The command's answer (computed once) holds the JSON that --json prints and the text."""
+    from engine.cli import answer
+    from engine.parser import get_parser
+
+    output = answer(reasoner, get_parser().parse_args(["simcheck", *BOX_TO_HUMAN, "--db", str(catalogue)]))
+    assert output["status"] == 0
+    record = json.loads(json.dumps(output["json"]))
     assert set(record) >= {"scene", "steps", "symbolic", "rank", "physics", "agrees", "pictures"}
     assert record["rank"] == 1 and record["symbolic"] == "feasible"
     physics = record["physics"]
     assert [s["step"] for s in physics["steps"]] == list(range(1, 9)) and all(s["ok"] for s in physics["steps"])
     assert physics["verdict"] == "delivered" and physics["detail"] == "held at the human's hands"
     assert record["agrees"] is True and physics["simulated_seconds"] > physics["wall_seconds"]
-    code, text, _ = run("simcheck", *BOX_TO_HUMAN, "--db", catalogue)
-    assert code == 0 and "agrees with the reasoner" in text and "8) retract(bimanual_outward_retract)" in text
+    text = output["text"]
+    assert "agrees with the reasoner" in text and "8) retract(bimanual_outward_retract)" in text
 
 
 def test_a_rejected_strategy_fails_in_physics_too(run):
