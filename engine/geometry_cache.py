@@ -174,7 +174,8 @@ _NAVIGATION_CODE = Path(__file__).with_name("navigation.py")
 
 
 def cached_blocked_approaches(kb, cache_dir: Path | None = None) -> list[tuple[str, str, str, tuple[str, ...]]]:
-    """engine.navigation.blocked_approaches of a knowledge base's only room, cached on disk.
+    """engine.navigation.blocked_approaches of a knowledge base's only room, cached on disk (in
+    ``cache_dir``, else the knowledge base's own cache folder).
 
     The key is everything the room is built from — its descriptor, the supports' names and
     tops, the agents' descriptors, the extra boxes of ``kb.blocks`` (``--obstacle``) — and
@@ -193,7 +194,8 @@ def cached_blocked_approaches(kb, cache_dir: Path | None = None) -> list[tuple[s
         "blocks": [repr(block) for block in kb.blocks],
     }
     text = json.dumps(payload, sort_keys=True, separators=(",", ":"), default=str)
-    root = Path(cache_dir) if cache_dir is not None else default_cache_dir()
+    folder = cache_dir if cache_dir is not None else kb.cache_dir
+    root = Path(folder) if folder is not None else default_cache_dir()
     path = root / _CACHE_SUBDIR / f"{hashlib.sha256(text.encode('utf-8')).hexdigest()}.json"
 
     def compute() -> dict:

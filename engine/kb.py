@@ -103,7 +103,7 @@ class KnowledgeBase:
         if len(self.descriptors.rooms) == 1:  # scenes name no room: with several, which one is the scene's is the route's
             from .geometry_cache import cached_blocked_approaches
 
-            result.extend(F.navigation_facts(cached_blocked_approaches(self, self.cache_dir)))
+            result.extend(F.navigation_facts(cached_blocked_approaches(self)))
         return result
 
     def object_facts(self, name: str) -> list[F.Fact]:

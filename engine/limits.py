@@ -16,10 +16,10 @@ such a child.
 
 The children come from a fork server (:func:`_context`): one fresh, single-threaded process
 per ``manip`` process that imports, once, the modules its first child needs; each child is
-forked from it. A child
-so costs a fork, not a new interpreter's imports (1.5 s of a service request that brings
-files), and still copies no other thread's held locks, as a fork of this process would. It
-is given this process's environment and folder, which the fork server may no longer share.
+forked from it. A child so costs a fork, not a new interpreter's imports (1.5 s of a service
+request that brings files), and still copies no other thread's held locks, as a fork of this
+process would. It is given this process's environment and folder, which the fork server may
+no longer share.
 """
 
 from __future__ import annotations

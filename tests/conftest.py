@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import fcntl
 import io
+import json
 import os
 import shutil
 from contextlib import contextmanager, redirect_stderr, redirect_stdout
@@ -79,6 +80,24 @@ def copy_catalogue(source: Path, target: Path) -> Path:
     return target
 
 
+def command_answer(reasoner, *argv) -> dict:
+    """A command's answer on a reasoner already loaded, as `manip` would print it: ``json``
+    (through a JSON round trip, paths absolute when ``--json`` is given, as `manip` gives them),
+    ``text`` (the text without ``--json``) and ``status``. What one run of a costly command
+    gives the tests that read both its JSON and its text."""
+    from engine.cli import answer
+    from engine.kb import absolute_paths
+    from engine.parser import get_parser
+
+    args = get_parser().parse_args([str(word) for word in argv])
+    absolute_paths(bool(args.json))
+    try:
+        output = answer(reasoner, args)
+    finally:
+        absolute_paths(False)
+    return {**output, "json": json.loads(json.dumps(output["json"]))}
+
+
 @pytest.fixture(scope="session")
 def simcheck_scenes_10_44(reasoner, catalogue_template, tmp_path_factory) -> dict:
     """`manip simcheck --all --scenes 10,44` (two scenes' rank-1 checks and every rejected
@@ -86,13 +105,10 @@ def simcheck_scenes_10_44(reasoner, catalogue_template, tmp_path_factory) -> dic
     tests/test_workers.py against a cluster: both modules are in one xdist group): the
     command's answer (its JSON and its text), what it wrote on standard error, and the copy
     of the seeded catalogue it ran on."""
-    from engine.cli import answer
-    from engine.parser import get_parser
-
     db = copy_catalogue(catalogue_template, tmp_path_factory.mktemp("simcheck") / "trials.sqlite3")
     err = io.StringIO()
     with redirect_stderr(err):
-        output = answer(reasoner, get_parser().parse_args(["simcheck", "--all", "--scenes", "10,44", "--db", str(db)]))
+        output = command_answer(reasoner, "simcheck", "--all", "--scenes", "10,44", "--db", db)
     return {"output": output, "stderr": err.getvalue(), "db": db}
 
 

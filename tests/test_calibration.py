@@ -11,6 +11,7 @@ pytest.importorskip("pybullet")
 from sim_check import calibration as C  # noqa: E402
 from sim_check._pybullet import pb  # noqa: E402
 from sim_check.params import load_physics  # noqa: E402
+from conftest import command_answer  # noqa: E402
 
 pytestmark = pytest.mark.xdist_group("calibration")   # one worker computes the calibration's run once (make test: --dist loadgroup)
 
@@ -26,11 +27,7 @@ def physics():
 def calibrated(reasoner, cache_dir, data_dir, tmp_path_factory) -> dict:
     """`manip simcheck --calibrate --render DIR`'s answer (a minute of physics), computed once:
     the JSON that --json prints and the text printed without it."""
-    from engine.cli import answer
-    from engine.parser import get_parser
-
-    pictures = tmp_path_factory.mktemp("calibration") / "pictures"
-    return answer(reasoner, get_parser().parse_args(["simcheck", "--calibrate", "--render", str(pictures)]))
+    return command_answer(reasoner, "simcheck", "--calibrate", "--render", tmp_path_factory.mktemp("calibration") / "pictures")
 
 
 def test_balls_split_one_hand_from_two(calibrated):
@@ -123,13 +120,11 @@ def test_the_whole_hand_stays_inside_H(physics):
 def test_simcheck_calibrate_prints_the_experiments_beside_the_thesis(calibrated):
     """`manip simcheck --calibrate --render DIR`: the experiments beside the thesis, as JSON,
     as text and as pictures."""
-    import json
-
     from matplotlib.image import imread
 
     output = calibrated
     assert output["status"] == 0
-    record = json.loads(json.dumps(output["json"]))
+    record = output["json"]
     assert [(row["area"], row["one_hand_held"], row["two_hands_held"]) for row in record["balls"]] == [
         (6.79, True, True), (11.522, True, True), (20.143, False, True), (25.804, False, True)]
     assert all({"object", "height", "fraction_in_h", "held"} <= set(row) for row in record["reach"])

@@ -16,6 +16,7 @@ from fastapi.testclient import TestClient  # noqa: E402
 
 from engine.client import ServiceError  # noqa: E402
 from engine.service import MAX_BODY_BYTES, Settings, create_app  # noqa: E402
+from conftest import command_answer  # noqa: E402
 
 pytestmark = pytest.mark.xdist_group("served")   # the `manip serve` process they share is started by one worker (make test: --dist loadgroup)
 
@@ -35,21 +36,6 @@ def _scenes(run):
 def _scene_body(scene: dict) -> dict:
     return {"object": scene["object"], "orientation": scene["orientation"], "support": scene["support"],
             "receiver": scene["receiver"]}
-
-
-def _answered(reasoner, command: str, body: dict, catalogue) -> object:
-    """What `manip COMMAND --json` prints for ``body``, from the command's answer on a reasoner
-    already loaded (JSON paths absolute, as `manip` gives them with --json)."""
-    from engine.cli import answer
-    from engine.kb import absolute_paths
-    from engine.parser import get_parser
-
-    args = get_parser().parse_args([command, *(f"--{k}={v}" for k, v in body.items()), "--db", str(catalogue), "--json"])
-    absolute_paths(True)
-    try:
-        return json.loads(json.dumps(answer(reasoner, args)["json"]))
-    finally:
-        absolute_paths(False)
 
 
 def _cli(run, command: str, body: dict, catalogue, *extra) -> object:
@@ -73,7 +59,8 @@ def test_plan_and_explain_answer_as_the_cli_does_for_every_experiment_scene(run,
             if scene["id"] in through_manip:
                 expected = _cli(run, command, body, catalogue_template)
             else:
-                expected = _answered(reasoner, command, body, catalogue_template)
+                expected = command_answer(reasoner, command, *(f"--{k}={v}" for k, v in body.items()),
+                                          "--db", catalogue_template, "--json")["json"]
             assert served.status_code == 200 and served.json() == expected, (scene["id"], command)
 
 

@@ -10,6 +10,7 @@ import pytest
 from engine.answers import parse_step
 from engine.strategies import plan, resolve_scene
 from sim_check.simulate import simulate
+from conftest import command_answer
 
 # one worker runs the serial simcheck --all of scenes 10 and 44 that tests/test_workers.py reads too (make test: --dist loadgroup)
 pytestmark = pytest.mark.xdist_group("simcheck")
@@ -37,12 +38,9 @@ def test_figure_4_18c_the_ring_on_rope_hangs_on_an_end_effector(kb, reasoner):
 
 def test_simcheck_reports_each_step_and_the_physical_verdict(reasoner, catalogue):
     """The command's answer (computed once) holds the JSON that --json prints and the text."""
-    from engine.cli import answer
-    from engine.parser import get_parser
-
-    output = answer(reasoner, get_parser().parse_args(["simcheck", *BOX_TO_HUMAN, "--db", str(catalogue)]))
+    output = command_answer(reasoner, "simcheck", *BOX_TO_HUMAN, "--db", catalogue)
     assert output["status"] == 0
-    record = json.loads(json.dumps(output["json"]))
+    record = output["json"]
     assert set(record) >= {"scene", "steps", "symbolic", "rank", "physics", "agrees", "pictures"}
     assert record["rank"] == 1 and record["symbolic"] == "feasible"
     physics = record["physics"]
@@ -68,7 +66,7 @@ def test_simcheck_all_checks_every_rejected_value_and_reports_by_label(run, simc
     """The command's answer, computed once, holds the JSON that --json prints and the text
     printed without it. (On a cluster, the same checks: tests/test_workers.py.)"""
     output, err, catalogue = (simcheck_scenes_10_44[key] for key in ("output", "stderr", "db"))
-    report = json.loads(json.dumps(output["json"]))
+    report = output["json"]
     assert output["status"] == 0, err  # every check agrees: exit status 0
     assert report["feasible"]["checked"] == 2 and report["feasible"]["share"] == 1.0
     rejected = [c for c in report["checks"] if c["symbolic"] == "rejected"]
