@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import functools
 import random
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import yaml
@@ -32,15 +32,26 @@ class BenchmarkObject:
     descriptor: Path
 
 
-def generate(kb_root: Path, folder: Path, intake_params: dict, mesh_root: Path, seed: int | None = None,
-             limit: int | None = None, shard: tuple[int, int] | None = None) -> list[BenchmarkObject]:
-    """Write every benchmark object's descriptor into ``folder``; with ``limit``, a seeded
-    sample of that many (procedural and intake objects in proportion); with ``shard`` (K, N),
-    only every N-th of them from the K-th (the shares of N runs, disjoint, together all)."""
-    path = kb_root / FAMILIES
-    data = _families(path)
+@dataclass(frozen=True)
+class PlannedObject:
+    """One benchmark object before it is written: its family entry of the families file (a
+    procedural family, or a mesh entry) and its index in that family."""
+
+    name: str
+    family: str
+    source: str          # "procedural" or "intake"
+    index: int
+    entry: dict = field(compare=False, repr=False)
+
+
+def plan_objects(kb_root: Path, mesh_root: Path, seed: int | None = None, limit: int | None = None,
+                 shard: tuple[int, int] | None = None) -> tuple[list[PlannedObject], int]:
+    """The benchmark's objects, in order, and the seed they are drawn with: every family's
+    (a mesh entry counts the meshes it names); with ``limit``, a seeded sample of that many
+    (procedural and intake objects in proportion); with ``shard`` (K, N), only every N-th of
+    them from the K-th (the shares of N runs, disjoint, together all)."""
+    data = _families(kb_root / FAMILIES)
     seed = data.get("seed", 0) if seed is None else seed
-    folder.mkdir(parents=True, exist_ok=True)
     planned = [("procedural", family["name"], index, family) for family in data.get("families") or []
                for index in range(int(family.get("count", 1)))]
     planned += [("intake", _mesh_family(entry), index, entry) for entry in data.get("meshes") or []
@@ -51,19 +62,33 @@ def generate(kb_root: Path, folder: Path, intake_params: dict, mesh_root: Path, 
         planned = sorted(random.Random(seed).sample(planned, min(limit, len(planned))), key=planned.index)
     if shard is not None:
         planned = planned[shard[0] - 1::shard[1]]
-    objects = []
-    for source, family, index, entry in planned:
-        name = f"{family}_{index + 1:03d}"
-        if source == "procedural":
-            descriptor = _procedural(path, entry, name, random.Random(f"{seed}:{family}:{index}"))
-            target = folder / f"{name}.yaml"
-            target.write_text(yaml.safe_dump(descriptor, sort_keys=False), encoding="utf-8")
-        else:
-            result = intake(_mesh_path(entry, mesh_root, index), intake_params, name=name, units=entry.get("units"),
-                            scale=entry.get("scale"), material=entry.get("material"))
-            target = write_descriptor(result, folder / f"{name}.yaml", set_name=SET)[0]
-        objects.append(BenchmarkObject(name, family, source, target))
-    return objects
+    return [PlannedObject(f"{family}_{index + 1:03d}", family, source, index, entry)
+            for source, family, index, entry in planned], seed
+
+
+def write_object(planned: PlannedObject, kb_root: Path, folder: Path, intake_params: dict, mesh_root: Path,
+                 seed: int) -> BenchmarkObject:
+    """Write one planned object's descriptor into ``folder``: a procedural family's drawn with
+    the object's own seeded generator, a mesh's through :func:`engine.intake.intake`."""
+    folder.mkdir(parents=True, exist_ok=True)
+    name, family, entry = planned.name, planned.family, planned.entry
+    if planned.source == "procedural":
+        descriptor = _procedural(kb_root / FAMILIES, entry, name, random.Random(f"{seed}:{family}:{planned.index}"))
+        target = folder / f"{name}.yaml"
+        target.write_text(yaml.safe_dump(descriptor, sort_keys=False), encoding="utf-8")
+    else:
+        result = intake(_mesh_path(entry, mesh_root, planned.index), intake_params, name=name, units=entry.get("units"),
+                        scale=entry.get("scale"), material=entry.get("material"))
+        target = write_descriptor(result, folder / f"{name}.yaml", set_name=SET)[0]
+    return BenchmarkObject(name, family, planned.source, target)
+
+
+def generate(kb_root: Path, folder: Path, intake_params: dict, mesh_root: Path, seed: int | None = None,
+             limit: int | None = None, shard: tuple[int, int] | None = None) -> list[BenchmarkObject]:
+    """Write the descriptor of every benchmark object :func:`plan_objects` gives into ``folder``."""
+    planned, seed = plan_objects(kb_root, mesh_root, seed, limit, shard)
+    folder.mkdir(parents=True, exist_ok=True)
+    return [write_object(one, kb_root, folder, intake_params, mesh_root, seed) for one in planned]
 
 
 def sample_scenes(entries: list, per_object: int, seed: int) -> set[int]:

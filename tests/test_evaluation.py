@@ -57,8 +57,8 @@ def test_the_protocol_retries_after_a_sensor_error_and_moves_on_after_a_poor_str
     assert _script(["poor-strategy", "poor-strategy"], ranked, max_attempts=2) == ("gave_up", [(1, False), (2, False)])
 
 
-def _evaluate(run, catalogue, out, *extra):
-    code, stdout, err = run("evaluate", "--scenes", SCENES, "--seed", "0", "--out", out, "--db", catalogue, "--json", *extra)
+def _evaluate(run, catalogue, out, *extra, scenes=SCENES):
+    code, stdout, err = run("evaluate", "--scenes", scenes, "--seed", "0", "--out", out, "--db", catalogue, "--json", *extra)
     assert code == 0, err
     return json.loads(stdout)
 
@@ -158,13 +158,16 @@ def test_the_report_files(serial):
 
 
 def test_a_second_run_shows_what_the_first_one_changed(run, serial, tmp_path):
+    """A second run on the same catalogue, of the scenes whose rank 1 failed as a poor strategy
+    in the first (or, where none did, of the impossible scene alone: what it shows of the first
+    run does not depend on its scenes)."""
     record, db, _ = serial
-    again = _evaluate(run, db, tmp_path / "again")
+    failed = {r["id"]: r["rank_1"] for r in record["scenes"] if r["outcomes"][:1] == ["poor_strategy"]}
+    again = _evaluate(run, db, tmp_path / "again", scenes=",".join(map(str, sorted(failed))) or "52")
     assert [r["run"] for r in again["earlier_runs"]][-1] == record["run"]["run"]
     assert (tmp_path / "again" / "runs.png").exists() and not (serial[2] / "runs.png").exists()  # the learning curve
     assert again["earlier_runs"][-1]["figures"] == record["figures"]["overall"]
     # the first run's rank-1 strategies that failed as poor strategies are not rank 1 any more
-    failed = {r["id"]: r["rank_1"] for r in record["scenes"] if r["outcomes"][:1] == ["poor_strategy"]}
     for row in again["scenes"]:
         if row["id"] in failed:
             assert row["rank_1"] != failed[row["id"]]
@@ -183,14 +186,15 @@ def _stored_scenes(db) -> int:
         return 0
 
 
-def _interrupted(db, out, how, *extra) -> subprocess.CompletedProcess:
-    """Start a run in a process, stop it (``how``) once some scene is stored but not all."""
+def _interrupted(db, out, how, *extra, once=lambda process, db, out: _stored_scenes(db) >= 1) -> subprocess.CompletedProcess:
+    """Start a run in a process, stop it (``how``) ``once`` it has got that far (by default:
+    some scene is stored, but not all)."""
     process = subprocess.Popen([sys.executable, "-m", "engine", "evaluate", "--scenes", SCENES, "--out", str(out),
                                 "--db", str(db), *extra], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                text=True, start_new_session=True)
     deadline = time.monotonic() + 240
-    while _stored_scenes(db) < 1 and process.poll() is None and time.monotonic() < deadline:
-        time.sleep(0.05)
+    while not once(process, db, out) and process.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.02)
     assert process.poll() is None, "the run ended before it could be interrupted"
     os.killpg(process.pid, how)  # the whole process group, as a terminal's Ctrl-C reaches it
     stdout, stderr = process.communicate(timeout=120)
@@ -228,7 +232,13 @@ def test_an_interrupted_run_loses_nothing_and_resumes_to_the_same_results(run, s
 
 @pytest.mark.parametrize("workers", ["1", "2"])
 def test_ctrl_c_stops_a_run_with_a_message_and_status_130(catalogue, tmp_path, workers):
-    stopped = _interrupted(catalogue, tmp_path / "report", signal.SIGINT, "--workers", workers)
+    """Ctrl-C in one process once the run is recorded (its run.json written), from when it can
+    be resumed; with two workers, once the local cluster runs scenes (a scene is stored: while
+    the cluster starts, its processes are started ignoring SIGINT and a Ctrl-C then is lost,
+    docs/cli.md)."""
+    recorded = lambda process, db, out: (out / "run.json").exists()
+    stopped = _interrupted(catalogue, tmp_path / "report", signal.SIGINT, "--workers", workers,
+                           **({"once": recorded} if workers == "1" else {}))
     assert stopped.returncode == 130, stopped.stderr
     assert "interrupted" in stopped.stderr and "--resume" in stopped.stderr and "Traceback" not in stopped.stderr
 

@@ -11,7 +11,7 @@ import pybullet_data
 import pytest
 import yaml
 
-from engine.generalise import SET, generate
+from engine.generalise import SET, generate, plan_objects, write_object
 from engine.intake import intake_params
 from engine.kb import load_kb, load_parameters
 
@@ -36,18 +36,21 @@ def test_the_families_are_seeded_data_and_load_as_descriptors(params, tmp_path):
     assert {e.name for e in kb.descriptors.objects if e.get("set") == SET} == {o.name for o in first}
 
 
-@pytest.mark.slow
 def test_handles_and_ropes_are_placed_against_their_body(params, tmp_path):
-    objects = generate(KB, tmp_path, params, MESHES)
+    """The whole benchmark's plan (every object's family and source: intake itself is tested in
+    tests/test_intake.py and run whole by `manip generalise`), and two of its procedural
+    objects written."""
+    objects, seed = plan_objects(KB, MESHES)
     families = Counter(o.family for o in objects)
     assert families["box"] == 30 and families["random_urdfs"] == 100 and sum(families.values()) >= 200
     assert sum(1 for o in objects if o.source == "intake") >= 100
-    two = yaml.safe_load(next(o for o in objects if o.family == "box_with_two_handles").descriptor.read_text())
+    written = lambda family: write_object(next(o for o in objects if o.family == family), KB, tmp_path, params, MESHES, seed)
+    two = yaml.safe_load(written("box_with_two_handles").descriptor.read_text())
     body, left, right = two["parts"]
     half, major, minor = body["size"][0] / 2, left["major_radius"], left["minor_radius"]
     assert right["major_radius"] == major and left["center"][0] == pytest.approx(-(half + major - 0.3 * minor), abs=1e-3)
     assert right["center"][0] == pytest.approx(half + major - 0.3 * minor, abs=1e-3)
-    rope = yaml.safe_load(next(o for o in objects if o.family == "ring_on_rope").descriptor.read_text())
+    rope = yaml.safe_load(written("ring_on_rope").descriptor.read_text())
     ring, cord = rope["parts"]
     assert cord["flexible"] and cord["center"][0] - cord["length"] / 2 < ring["major_radius"] + ring["minor_radius"]
 

@@ -451,16 +451,16 @@ def cmd_evaluate(reasoner: Reasoner, args) -> dict:
     store = open_store(args, reasoner)
     try:
         run_ids = folder.resumable(store) if args.resume else _start_runs(reasoner, store, args, folder)
-        batches, stored = [], 0
-        for run_id in run_ids:
-            settings, tables, histories = load_run(store, run_id)
-            entries = {e.id: e.scene for e in derive_catalogue(reasoner, settings.set).scenes}
-            done = stored_scenes(store, run_id)
-            stored += len(done)
-            batches.append(Batch(settings, tables, histories, [(i, entries[i]) for i in settings.scenes if i not in done]))
-        started = time.perf_counter()
         what = f"run {run_ids[0]}" if len(run_ids) == 1 else f"{len(run_ids)} repeats"
-        try:
+        try:   # from the moment the run is recorded, an interrupt says how to resume it
+            batches, stored = [], 0
+            for run_id in run_ids:
+                settings, tables, histories = load_run(store, run_id)
+                entries = {e.id: e.scene for e in derive_catalogue(reasoner, settings.set).scenes}
+                done = stored_scenes(store, run_id)
+                stored += len(done)
+                batches.append(Batch(settings, tables, histories, [(i, entries[i]) for i in settings.scenes if i not in done]))
+            started = time.perf_counter()
             run_batches(reasoner.kb, reasoner, store, batches, workers,
                         progress=ProgressBar(what + (f" (resumed, {stored} scenes stored)" if stored else "")))
         except (KeyboardInterrupt, WorkerLost) as error:  # Ctrl-C, or a worker process killed
