@@ -140,6 +140,17 @@ def kb_copy(tmp_path) -> Path:
     return target
 
 
+def one_trial_each(kb_copy: Path) -> Path:
+    """``kb_copy`` with self-exploration trying each step value once (``training.trials`` of
+    kb/sim/physics.yaml, three as the thesis did): for the tests of what `manip train --sim`
+    does with its trials, not of how many it runs."""
+    physics = kb_copy / "sim" / "physics.yaml"
+    text = physics.read_text()
+    assert "\n  trials: 3 " in text
+    physics.write_text(text.replace("\n  trials: 3 ", "\n  trials: 1 ", 1))
+    return kb_copy
+
+
 def run_manip(*args) -> tuple[int, str, str]:
     """Run ``manip`` in process: (exit status, stdout, stderr)."""
     from engine.cli import main

@@ -17,7 +17,7 @@ from engine.scenes import Scene
 from sim_check.exploration import PlannedTrial, catalogue_trials, explore, label, plan_trials
 from sim_check.execute import PickUp, StepResult
 
-from conftest import KB
+from conftest import KB, one_trial_each
 
 TRAINING = {"slip_distance": 0.75, "slip_angle": 10}
 
@@ -119,13 +119,16 @@ def test_catalogued_trials_carry_only_the_trained_value_and_skip_unstable_ones()
     assert "extend(forward,2)" in trial.note and "seed 7" in trial.note
 
 
-def test_manip_train_sim_catalogues_the_trials_and_learns_from_them(run, tmp_path):
+def test_manip_train_sim_catalogues_the_trials_and_learns_from_them(run, tmp_path, kb_copy):
+    """Self-exploration of scene 20 with each value tried once (three times each is counted
+    above: test_every_value_the_label_rules_try_is_tried_three_times)."""
     db = tmp_path / "sim.sqlite3"
-    code, out, err = run("train", "--sim", "--scenes", "20", "--simulation-only", "--db", db, "--json")
+    code, out, err = run("train", "--sim", "--kb", one_trial_each(kb_copy), "--scenes", "20", "--simulation-only", "--db", db,
+                         "--json")
     assert code == 0, err
     record = json.loads(out)
     sim = record["simulation"]
-    assert sim["scenes"] == 1 and sim["trials"] == 36 and sum(sim["by_score"].values()) + sim["unstable"] == 36
+    assert sim["scenes"] == 1 and sim["trials"] == 12 and sum(sim["by_score"].values()) + sim["unstable"] == 12
     delivery = sim["delivery"]
     assert sim["catalogued"] == sum(sim["by_score"].values()) + delivery["trials"] and "self-exploration" in err  # progress
     assert record["by_source"] == {"simulation": sim["catalogued"]} and record["networks"] == 8

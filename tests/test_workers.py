@@ -13,7 +13,7 @@ import sys
 import cloudpickle
 import pytest
 
-from conftest import KB, copy_catalogue
+from conftest import KB, copy_catalogue, one_trial_each
 from sim_check.workers import HERE, Loader, WorkerLost, Workers, run_jobs
 
 # one worker starts the cluster once, and runs the serial simcheck that tests/test_simcheck.py reads too (make test: --dist loadgroup)
@@ -48,7 +48,7 @@ def test_simcheck_on_an_existing_cluster_gives_the_serial_results(run, catalogue
     assert _checks(distributed) == _checks(serial) and len(_checks(serial)) >= 8
 
 
-def test_evaluate_and_train_on_an_existing_cluster_give_the_serial_results(run, catalogue, cluster, tmp_path):
+def test_evaluate_and_train_on_an_existing_cluster_give_the_serial_results(run, catalogue, cluster, tmp_path, kb_copy):
     """Evaluation's workers plan as well as simulate (a reasoner on each worker); self-exploration
     runs seeded noisy pick-ups: both identical to the serial run."""
     def evaluated(*extra):
@@ -61,8 +61,11 @@ def test_evaluate_and_train_on_an_existing_cluster_give_the_serial_results(run, 
 
     assert evaluated("--cluster", cluster) == evaluated()
 
+    once = one_trial_each(kb_copy)   # the workers load this knowledge base too
+
     def explored(*extra):
-        code, out, err = run("train", "--sim", "--scenes", "1", "--db", tmp_path / f"t{len(extra)}.sqlite3", "--json", *extra)
+        code, out, err = run("train", "--sim", "--kb", once, "--scenes", "1", "--db", tmp_path / f"t{len(extra)}.sqlite3",
+                             "--json", *extra)
         assert code == 0, err
         return json.loads(out)["simulation"]["results"]
 
