@@ -18,6 +18,7 @@ import html
 import json
 import re
 import subprocess
+import warnings
 from collections import Counter
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -697,6 +698,8 @@ def plot_generalisation(summary: dict, path: Path) -> Path:
         axes.set_title(title, fontsize=10)
         if index == 0:
             axes.set_ylabel("% agreement (blue: procedural, orange: intake)")
-    figure.tight_layout()
+    with warnings.catch_warnings():   # a panel of few or no bars (a small sample) leaves margins it cannot tighten: drawn as is
+        warnings.filterwarnings("ignore", message="Tight layout not applied", category=UserWarning)
+        figure.tight_layout()
     figure.savefig(path)
     return path

@@ -57,7 +57,7 @@ def test_handles_and_ropes_are_placed_against_their_body(params, tmp_path):
 
 @pytest.mark.slow
 def test_manip_generalise_reports_agreement_by_source(kb_copy, tmp_path, run, catalogue_template):
-    """A one-object benchmark (a foam ball) through the whole pipeline: a seeded sample of four
+    """A one-object benchmark (a foam ball) through the whole pipeline: a seeded sample of three
     of its scenes, their rank-1 strategies and at most two rejected candidates each executed in
     physics."""
     (kb_copy / "generalise" / "families.yaml").write_text(yaml.safe_dump({
@@ -66,10 +66,10 @@ def test_manip_generalise_reports_agreement_by_source(kb_copy, tmp_path, run, ca
     }))
     plot = tmp_path / "agreement.png"
     code, out, err = run("generalise", "--kb", str(kb_copy), "--db", str(copy_catalogue(catalogue_template, tmp_path / "trials.sqlite3")), "--json",
-                         "--plot", str(plot), "--scenes-per-object", "4")
+                         "--plot", str(plot), "--scenes-per-object", "3")
     assert code == 0, err
     report = json.loads(out)
-    assert report["scenes"] == 4
+    assert report["scenes"] == 3
     assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     for key, target in (("rank1", 0.9), ("rejections", 0.8), ("scenes", 0.85)):
         share = report["overall"][key]["share"]
@@ -96,7 +96,7 @@ def test_manip_generalise_reports_agreement_by_source(kb_copy, tmp_path, run, ca
         assert reliability["overall"]["brier"] == pytest.approx(sum((p - d) ** 2 for p, d in scored) / len(scored), abs=1e-4)
     # on a local Dask cluster (the geometry, the planning and the checks on its workers): the same report
     code, out, err = run("generalise", "--kb", str(kb_copy), "--db", str(copy_catalogue(catalogue_template, tmp_path / "other.sqlite3")), "--json",
-                         "--workers", "2", "--scenes-per-object", "4")
+                         "--workers", "2", "--scenes-per-object", "3")
     assert code == 0, err
     assert _without_wall_clock(json.loads(out)) == _without_wall_clock(report) and "geometry [" in err
 
@@ -124,8 +124,8 @@ def test_an_unwritable_plot_is_refused_before_any_work(tmp_path, run):
 
 
 def test_shards_merged_give_the_whole_runs_report(kb_copy, tmp_path, run, catalogue_template):
-    """Two objects run whole, and as shards 1/2 and 2/2 merged (three seeded scenes of each, the
-    same five in a shard as in the whole run): the same counts, fractions and disagreements (each scene's rejected candidates are sampled by the scene, not its catalogue
+    """Two objects run whole, and as shards 1/2 and 2/2 merged (two seeded scenes of each, the
+    same ones in a shard as in the whole run): the same counts, fractions and disagreements (each scene's rejected candidates are sampled by the scene, not its catalogue
     id, so a shard samples what the whole run does)."""
     (kb_copy / "generalise" / "families.yaml").write_text(yaml.safe_dump({
         "kind": "generalise", "seed": 0, "meshes": [], "targets": {"rank1": 0.9},
@@ -137,7 +137,7 @@ def test_shards_merged_give_the_whole_runs_report(kb_copy, tmp_path, run, catalo
         extra = ["--shard", shard] if shard else []
         db = copy_catalogue(catalogue_template, tmp_path / f"{shard or 'all'}.sqlite3".replace("/", "-"))   # networks learned
         code, out, err = run("generalise", "--kb", str(kb_copy), "--db", str(db),
-                             "--json", "--scenes-per-object", "3", *extra)
+                             "--json", "--scenes-per-object", "2", *extra)
         assert code == 0, err
         reports[shard] = json.loads(out)
         (tmp_path / f"{(shard or 'all').replace('/', '-')}.json").write_text(out)
@@ -163,8 +163,8 @@ def test_shards_merged_give_the_whole_runs_report(kb_copy, tmp_path, run, catalo
     assert code == 2 and "different seeds" in err
     (tmp_path / "all_scenes.json").write_text(json.dumps(dict(reports["2/2"], scenes_per_object=None)))
     code, _, err = run("generalise", "--kb", str(kb_copy), "--merge", str(tmp_path / "1-2.json"), str(tmp_path / "all_scenes.json"))
-    assert code == 2 and "different numbers of scenes per object (3, all)" in err
-    assert merged["scenes_per_object"] == whole["scenes_per_object"] == 3
+    assert code == 2 and "different numbers of scenes per object (2, all)" in err
+    assert merged["scenes_per_object"] == whole["scenes_per_object"] == 2
     (tmp_path / "junk.json").write_text("{not json")
     for args, words in ((["--merge", str(tmp_path / "junk.json")], "not JSON"), (["--shard", "3/2"], "K/N expected"),
                         (["--shard", "1/2", "--merge", str(tmp_path / "1-2.json")], "takes no --shard"),

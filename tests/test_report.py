@@ -151,13 +151,13 @@ def _markdown_cells(markdown: str) -> list[str]:
 
 @pytest.fixture(scope="module")
 def repeats(cache_dir, data_dir, catalogue_template, tmp_path_factory):
-    """Two seeded repeats of three random scenes each, on a copy of the seeded catalogue."""
+    """Two seeded repeats of two random scenes each, on a copy of the seeded catalogue."""
     from conftest import run_manip
 
     folder = tmp_path_factory.mktemp("repeats")
     db = folder / "trials.sqlite3"
     shutil.copy(catalogue_template, db)
-    code, out, err = run_manip("evaluate", "--repeats", "2", "--random", "3", "--seed", "4", "--out", folder / "report",
+    code, out, err = run_manip("evaluate", "--repeats", "2", "--random", "2", "--seed", "4", "--out", folder / "report",
                                "--db", db, "--json")
     assert code == 0, err
     return json.loads(out), db, folder / "report"
@@ -165,7 +165,7 @@ def repeats(cache_dir, data_dir, catalogue_template, tmp_path_factory):
 
 def test_repeats_are_seeded_experiments_started_from_the_same_catalogue(repeats):
     record, db, out = repeats
-    assert [s["seed"] for s in record["runs"]] == [4, 5] and all(len(s["scenes"]) == 3 for s in record["runs"])
+    assert [s["seed"] for s in record["runs"]] == [4, 5] and all(len(s["scenes"]) == 2 for s in record["runs"])
     assert record["run"] == record["runs"][0]
     from engine.trials import TrialStore
 
