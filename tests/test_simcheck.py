@@ -94,14 +94,20 @@ def test_simcheck_all_checks_every_rejected_value_and_reports_by_label(run, simc
     assert "the ranking's probability of success against the rank-1 checks: Brier score" in text
 
 
-def test_simcheck_exits_1_when_physics_disagrees(run, catalogue):
+def test_simcheck_exits_1_when_physics_disagrees(reasoner, catalogue):
     """Scene 31, the balls on rope flat on the table: one hand wrapping the rope, rejected by
     constraint(3) (the fingers would pass under it, touching the table), is picked up in
-    simulation, the pads pinching the rope clear of the table (docs/sim-check.md)."""
-    code, out, _ = run("simcheck", "--all", "--scenes", "31", "--db", catalogue, "--json")
-    report = json.loads(out)
-    disagree = [c for c in report["checks"] if not c["agrees"]]
-    assert code == 1 and disagree and report["rejected"]["share"] < 1.0
+    simulation, the pads pinching the rope clear of the table (docs/sim-check.md): the check
+    disagrees and the command ends 1. (`--all` ends 1 on any disagreement by the same rule; its
+    run of scenes 10 and 44 above, where all agree, ends 0.)"""
+    steps = ("approach(front)|extend(forward,1)|grasp(unimanual_power_grab,part(rope),1)|retract(unimanual_retract_upward)|"
+             "approach(any)|extend(outward,1)|release(open_fingers,into_receptacle)|retract(unimanual_retract_upward)")
+    answer = command_answer(reasoner, "simcheck", "--object", "balls_on_rope", "--orientation", "flat", "--support", "table",
+                            "--receiver", "bin", "--steps", steps, "--db", catalogue, "--json")
+    record = answer["json"]
+    assert answer["status"] == 1 and record["symbolic"] == "rejected" and "constraint(3)" in record["reasons"]
+    assert record["physics"]["delivered"] is True and record["agrees"] is False
+    assert "DISAGREES with the reasoner" in answer["text"]
 
 
 def test_simcheck_renders_the_run(run, catalogue, tmp_path):

@@ -299,9 +299,11 @@ def test_ctrl_c_while_the_networks_are_learned_is_one_message_status_130_and_not
         process.wait(timeout=60)
     said = errors.read_text()
     assert process.returncode == 130 and said.rstrip().endswith("manip: interrupted") and "Traceback" not in said
-    done = subprocess.run(command + ["--json"], cwd=ROOT, capture_output=True, text=True)
+    scene = ["--object", "cylinder", "--orientation", "upright", "--support", "floor", "--receiver", "bin"]
+    done = subprocess.run([sys.executable, "-m", "engine", "plan", *scene, "--db", str(db), "--json"], cwd=ROOT,
+                          capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
-    assert len(json.loads(done.stdout)) == 60  # every experiment scene planned
+    assert "learning the eight networks" in done.stderr and json.loads(done.stdout)[0]["rank"] == 1  # learned, then planned
 
 
 def test_export_and_author_to_a_path_that_cannot_be_written_are_refused(tmp_path, run):
