@@ -618,11 +618,23 @@ def reach_centre(fraction: float, diameter: float, limit: str, reach: tuple[floa
     return reach[0] - diameter / 2 + fraction * diameter
 
 
-def reach(physics: dict, root: Path = KB_ROOT, step: float = 1.0) -> list[dict]:
+def _reach_trial_once(trials: dict | None, physics: dict, obj: str, grasp: str, centre: float, H, root: Path) -> Trial:
+    """:func:`reach_trial`, run once for each object, grasp and height kept in ``trials`` (a
+    trial's physics is deterministic: the reach rows and the limits' bisection share the
+    heights they both try)."""
+    if trials is None:
+        return reach_trial(physics, obj, grasp, centre, H, root)
+    key = (obj, grasp, round(float(centre), 9), tuple(H))
+    if key not in trials:
+        trials[key] = reach_trial(physics, obj, grasp, centre, H, root)
+    return trials[key]
+
+
+def reach(physics: dict, root: Path = KB_ROOT, step: float = 1.0, trials: dict | None = None) -> list[dict]:
     """Section 4.10.2's adjustable hanging support: each object hung flat at centre heights
     ``step`` inches apart around H's top and bottom (where the floor allows), each grasp of
     REACH_GRASPS tried there; each row {object, grasp, limit, height, fraction_in_h, held,
-    note}."""
+    note}. ``trials`` keeps the trials run (:func:`_reach_trial_once`)."""
     H = safe_range(root)
     rows = []
     for obj, grasps in REACH_GRASPS.items():
@@ -634,23 +646,24 @@ def reach(physics: dict, root: Path = KB_ROOT, step: float = 1.0) -> list[dict]:
                     centre = reach_centre(index * step / diameter, diameter, limit, H)
                     if centre - diameter / 2 < FLOOR_CLEARANCE:
                         continue
-                    trial = reach_trial(physics, obj, grasp, centre, H, root)
+                    trial = _reach_trial_once(trials, physics, obj, grasp, centre, H, root)
                     rows.append({"object": obj, "grasp": trial.grasp, "limit": limit, "height": round(centre, 3),
                                  "fraction_in_h": trial.fraction_in_h, "held": trial.held, "note": trial.note})
     return rows
 
 
 def limiting_fraction(physics: dict, obj: str, grasp: str, limit: str, root: Path = KB_ROOT,
-                      tolerance: float = 0.02) -> float | None:
+                      tolerance: float = 0.02, trials: dict | None = None) -> float | None:
     """The least share of D inside H at which ``grasp`` holds ``obj`` hung at H's ``limit``
     (bisection, to ``tolerance``, assuming more inside never holds worse). None if it does not
-    hold even wholly inside H, or the floor is in the way of the search."""
+    hold even wholly inside H, or the floor is in the way of the search. ``trials`` keeps the
+    trials run (:func:`_reach_trial_once`)."""
     H = safe_range(root)
     diameter = diameter_of(obj, root)
 
     def holds(fraction: float) -> bool:
         centre = reach_centre(fraction, diameter, limit, H)
-        return reach_trial(physics, obj, grasp, centre, H, root).held
+        return _reach_trial_once(trials, physics, obj, grasp, centre, H, root).held
 
     if reach_centre(0.0, diameter, limit, H) - diameter / 2 < FLOOR_CLEARANCE or not holds(1.0):
         return None
@@ -926,12 +939,13 @@ def calibrate(physics: dict, root: Path = KB_ROOT, progress=None) -> dict:
         row["thesis_hands"] = expected["hands"]
         row["agrees"] = row["one_hand_held"] == (expected["hands"] == 1) and row["two_hands_held"]
     tell("balls")
-    reach_rows = reach(physics, root)
+    trials: dict = {}   # the heights the reach rows and the limits both try are run once
+    reach_rows = reach(physics, root, trials=trials)
     tell("reach")
     low, high = found["reach"]["fraction"] - found["reach"]["tolerance"], found["reach"]["fraction"] + found["reach"]["tolerance"]
     limits = []
     for obj, grasp, limit in REACH_LIMITS:
-        fraction = limiting_fraction(physics, obj, grasp, limit, root)
+        fraction = limiting_fraction(physics, obj, grasp, limit, root, trials=trials)
         limits.append({"object": obj, "grasp": grasp, "limit": limit, "D": diameter_of(obj, root), "fraction_in_h": fraction,
                        "thesis": found["reach"]["fraction"], "agrees": fraction is not None and low <= fraction <= high})
         tell(f"limit: {obj} {limit}")
