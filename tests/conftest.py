@@ -37,19 +37,21 @@ def _one_worker_at_a_time(folder: Path):
         yield
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="session", autouse=True)
 def cache_dir(tmp_path_factory) -> Path:
     """One geometry cache for the whole run, shared by the workers (its entries are written
-    whole, by rename), so meshes are computed once."""
+    whole, by rename), so meshes are computed once; set for every test (none writes the user's
+    own cache)."""
     path = _shared(tmp_path_factory, "geometry-cache")
     os.environ["MANIP_CACHE_DIR"] = str(path)
     return path
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="session", autouse=True)
 def data_dir(tmp_path_factory) -> Path:
     """One user data directory for the session: `manip` commands share its trial catalogue,
-    seeded with the training data and its networks learned once."""
+    seeded with the training data and its networks learned once; set for every test (none
+    writes the user's own catalogue)."""
     path = tmp_path_factory.mktemp("data")
     os.environ["MANIP_DATA_DIR"] = str(path)
     return path

@@ -254,12 +254,12 @@ REJECTED = ("rejected(7, release(open_fingers, onto_arms), criterion(xylo_lay_ac
 
 
 @pytest.fixture(scope="module")
-def reasoner(tmp_path_factory):
+def reasoner(cache_dir):
+    """A reasoner of this module's own (its explanations' compiled rules are not the session's),
+    on the run's geometry cache."""
     from engine import Reasoner, load_kb
 
-    with pytest.MonkeyPatch.context() as monkeypatch:
-        monkeypatch.setenv("MANIP_CACHE_DIR", str(tmp_path_factory.mktemp("derivation-cache")))
-        yield Reasoner(load_kb())
+    return Reasoner(load_kb(cache_dir=cache_dir))
 
 
 @pytest.fixture(scope="module")

@@ -48,13 +48,16 @@ def objects() -> dict[str, dict]:
 
 
 @pytest.fixture(scope="module")
-def metrics(objects, supports, params, reasoning):
-    """Metrics of an object by name, each computed once for the module."""
+def metrics(objects, supports, params, reasoning, cache_dir):
+    """Metrics of an object by name, each computed once for the test run: object_metrics on
+    the surface supports, as the knowledge base computes them, through the run's geometry cache
+    (which starts empty, so every entry is this code's)."""
+    surfaces = [support for support in supports if support.get("type") == "surface"]
     computed: dict[str, dict] = {}
 
     def get(name: str) -> dict:
         if name not in computed:
-            computed[name] = geometry.object_metrics(objects[name], supports, params, reasoning)
+            computed[name] = geometry_cache.cached_object_metrics(objects[name], surfaces, params, reasoning, cache_dir)
         return computed[name]
 
     return get

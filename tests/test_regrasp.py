@@ -16,7 +16,7 @@ import pytest
 from conftest import KB
 from engine.answers import Turn
 from engine.strategies import plan, resolve_scene
-from sim_check import regrasp
+from sim_check import agreement, regrasp
 from sim_check._pybullet import pb
 from sim_check.simulate import simulate
 
@@ -88,11 +88,16 @@ def test_the_regrasp_presents_a_handle_only_to_a_receiver_who_needs_one(run, tac
     assert all(r["location"].split(":")[0].endswith("kb/strategies/regrasp.lp") for r in turns), turns
 
 
-def test_the_friction_hands_turn_the_box_and_one_hand_delivers_it(tactile, monkeypatch):
+def test_the_friction_hands_turn_the_box_one_hand_delivers_it_and_simcheck_agrees(run, tactile, tactile_kb, catalogue,
+                                                                                  monkeypatch):
+    """`manip simcheck --manipulator nexi_tactile --steps` of the planned regrasp, its physics
+    watched step by step (one run serves both): a quarter turn, one hand alone bearing the
+    weight, nothing teleported or welded, delivered; the reasoner's verdict agrees. For Nexi
+    the regrasp is no value of step 3 at all."""
     kb, with_tactile = tactile
     result = plan(with_tactile, resolve_scene(with_tactile, *FLAT_BOX, manipulator="nexi_tactile"))
     strategy = _regrasps(result)[0]
-    seen, regrasping, moved = {}, [], []
+    seen, regrasping, moved, outcomes = {}, [], [], []
 
     def watched(function):
         def wrapper(world, *args, **kwargs):
@@ -110,10 +115,6 @@ def test_the_friction_hands_turn_the_box_and_one_hand_delivers_it(tactile, monke
             moved.append(body)
         return reset(body, *args, **kwargs)
 
-    monkeypatch.setattr(regrasp, "turn_over", watched(regrasp.turn_over))
-    monkeypatch.setattr(regrasp, "let_one_go", watched(regrasp.let_one_go))
-    monkeypatch.setattr(pb, "resetBasePositionAndOrientation", recorded_reset)
-
     def after(world, step):
         if step.step == 4:
             seen["lifted"] = world.object_rotation()
@@ -127,23 +128,26 @@ def test_the_friction_hands_turn_the_box_and_one_hand_delivers_it(tactile, monke
                                 if {pb.getConstraintInfo(pb.getConstraintUniqueId(i, physicsClientId=world.client),
                                                          physicsClientId=world.client)[j] for j in (0, 2)} & own]
 
-    outcome = simulate(kb, result.scene, strategy.values(), on_step=after)
-    assert outcome.success and outcome.detail == "held at the human's hands", (outcome.final, outcome.detail, outcome.steps)
-    assert "turned a quarter turn" in outcome.steps[4].detail and "hangs from the" in outcome.steps[4].detail
-    # a quarter turn, then one hand alone bears the whole weight; nothing was teleported or welded
-    assert 80 <= seen["turned"] <= 100 and len(seen["holding"]) == 1 and seen["borne"] > 0.95, seen
-    assert seen["attached"] == [] and moved == [], (seen, moved)
+    def watched_simulate(*args, **kwargs):
+        outcomes.append(simulate(*args, on_step=after, **kwargs))
+        return outcomes[-1]
 
-
-def test_simcheck_agrees_with_the_regrasp(run, tactile_kb, catalogue):
-    steps = ("approach(front) | extend(forward,2) | grasp(reorient_to_present_handle,turn(handle_left,handle_right),2) | "
-             "retract(bimanual_retract_upward) | approach(front) | extend(upward,1) | release(open_fingers,into_hands) | "
-             "retract(unimanual_retract_upward)")
+    monkeypatch.setattr(regrasp, "turn_over", watched(regrasp.turn_over))
+    monkeypatch.setattr(regrasp, "let_one_go", watched(regrasp.let_one_go))
+    monkeypatch.setattr(pb, "resetBasePositionAndOrientation", recorded_reset)
+    monkeypatch.setattr(agreement, "simulate", watched_simulate)
+    steps = " | ".join(str(value) for value in strategy.values())
     scene = ["--object", "box_with_handles", "--orientation", "flat", "--support", "table", "--receiver", "human"]
     code, out, err = run("simcheck", "--kb", tactile_kb, "--db", catalogue, *scene, "--manipulator", "nexi_tactile",
                          "--steps", steps, "--json")
     record = json.loads(out)
     assert code == 0 and record["symbolic"] == "feasible" and record["agrees"], record
+    [outcome] = outcomes
+    assert outcome.success and outcome.detail == "held at the human's hands", (outcome.final, outcome.detail, outcome.steps)
+    assert "turned a quarter turn" in outcome.steps[4].detail and "hangs from the" in outcome.steps[4].detail
+    # a quarter turn, then one hand alone bears the whole weight; nothing was teleported or welded
+    assert 80 <= seen["turned"] <= 100 and len(seen["holding"]) == 1 and seen["borne"] > 0.95, seen
+    assert seen["attached"] == [] and moved == [], (seen, moved)
     # for Nexi the regrasp is no value of step 3 at all: her repertoire has dropped it (Constraint 2)
     code, out, err = run("simcheck", "--kb", tactile_kb, "--db", catalogue, *scene, "--steps", steps, "--json")
     assert code == 2 and "step 3" in err and "names no value of the step" in err, err
