@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import functools
 from pathlib import Path
 
 
@@ -117,8 +118,15 @@ def _described(commands) -> None:
         command.formatter_class = argparse.RawDescriptionHelpFormatter
 
 
+@functools.cache
+def shared_parser() -> argparse.ArgumentParser:
+    """``manip``'s parser, built once per process (16 ms): a process that runs several commands
+    (the console, the tests) parses each with the same one."""
+    return get_parser()
+
+
 def get_parser() -> argparse.ArgumentParser:
-    """The argument parser of ``manip``."""
+    """The argument parser of ``manip`` (a new one: :func:`shared_parser` is built once)."""
     parser = argparse.ArgumentParser(
         prog="manip",
         description="Physics-, social- and capability-based reasoning for robotic manipulation.",

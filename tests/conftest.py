@@ -89,9 +89,9 @@ def command_answer(reasoner, *argv) -> dict:
     gives the tests that read both its JSON and its text."""
     from engine.cli import answer
     from engine.kb import absolute_paths
-    from engine.parser import get_parser
+    from engine.parser import shared_parser
 
-    args = get_parser().parse_args([str(word) for word in argv])
+    args = shared_parser().parse_args([str(word) for word in argv])
     absolute_paths(bool(args.json))
     try:
         output = answer(reasoner, args)

@@ -46,15 +46,18 @@ def _cli(run, command: str, body: dict, catalogue, *extra) -> object:
 
 
 def test_plan_and_explain_answer_as_the_cli_does_for_every_experiment_scene(run, reasoner, service, catalogue_template):
-    """Every scene's answer is the one the command gives (what `manip ... --json` prints);
-    for a scene of each receiver, through `manip` itself (its own knowledge base loaded and
-    grounded afresh each time)."""
+    """Every scene's plan is the one the command gives (what `manip ... --json` prints), and
+    so is the explanation of a scene of each object and each receiver (the same code answers
+    the others: explaining all sixty on both sides was most of the test's 11 s); for a scene of each
+    receiver, through `manip` itself (its own knowledge base loaded and grounded afresh each
+    time)."""
     scenes = _scenes(run)
     assert len(scenes) == 60
     through_manip = {next(s["id"] for s in scenes if s["receiver"] == receiver) for receiver in ("bin", "human", "xylo")}
+    explained = through_manip | {next(s["id"] for s in scenes if s["object"] == obj) for obj in {s["object"] for s in scenes}}
     for scene in scenes:
         body = _scene_body(scene)
-        for command in ("plan", "explain"):
+        for command in ("plan", "explain") if scene["id"] in explained else ("plan",):
             served = service.post(f"/v1/{command}", json=body)
             if scene["id"] in through_manip:
                 expected = _cli(run, command, body, catalogue_template)

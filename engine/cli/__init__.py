@@ -7,14 +7,13 @@ what they share."""
 
 from __future__ import annotations
 
-import functools
 import json
 import sys
 
 from ..errors import KBError
 from ..kb import absolute_paths, load_kb, pack_file, stderr_progress
 from ..limits import ground_within_limits
-from ..parser import get_parser
+from ..parser import shared_parser
 from ..progress import set_quiet
 from ..reasoner import Reasoner
 from .reasoning import cmd_scenes, cmd_repertoire, cmd_affordances, cmd_query, cmd_plan, cmd_explain
@@ -23,17 +22,10 @@ from .trials import cmd_bn, cmd_trials, cmd_feedback, cmd_console
 from .intake import cmd_generalise, cmd_intake
 
 
-@functools.cache
-def _parser():
-    """``manip``'s parser, built once per process: a process that runs several commands (the
-    console, the tests) parses each with the same one (building it is 16 ms a command)."""
-    return get_parser()
-
-
 def main(argv: list[str] | None = None) -> int:
     """Run ``manip``; returns the exit status."""
     try:
-        args = _parser().parse_args(argv)
+        args = shared_parser().parse_args(argv)
         set_quiet(getattr(args, "quiet", False))
         absolute_paths(bool(getattr(args, "json", False)))
         try:
