@@ -447,11 +447,9 @@ def _unify(term: _Term, symbol: clingo.Symbol, bindings: dict) -> Iterator[tuple
         if term.symbol == symbol:
             yield bindings, ()
     elif isinstance(term, _Fun):
-        if (symbol.type == clingo.SymbolType.Function and symbol.name == term.name
-                and symbol.positive == term.positive):
-            arguments = symbol.arguments
-            if len(arguments) == len(term.args):
-                yield from _unify_all(term.args, arguments, 0, bindings, ())
+        key = _key(symbol)
+        if key is not None and key == (term.name, len(term.args), term.positive):
+            yield from _unify_all(term.args, _arguments(symbol), 0, bindings, ())
     elif isinstance(term, _Pool):
         for alternative in term.alternatives:
             yield from _unify(alternative, symbol, bindings)
@@ -462,7 +460,7 @@ def _unify(term: _Term, symbol: clingo.Symbol, bindings: dict) -> Iterator[tuple
         yield bindings, ((term, symbol),)
 
 
-def _unify_all(terms: tuple, symbols: list, index: int, bindings: dict, postponed: tuple):
+def _unify_all(terms: tuple, symbols: tuple, index: int, bindings: dict, postponed: tuple):
     if index == len(terms):
         yield bindings, postponed
         return
@@ -1037,7 +1035,17 @@ def _program(statements: list) -> _Program:
 # --- the model --------------------------------------------------------------------------------
 
 
+@lru_cache(maxsize=1 << 16)
+def _arguments(symbol: clingo.Symbol) -> tuple[clingo.Symbol, ...]:
+    """A function symbol's arguments, remembered (as :func:`_key`)."""
+    return tuple(symbol.arguments)
+
+
+@lru_cache(maxsize=1 << 16)
 def _key(symbol: clingo.Symbol) -> tuple[str, int, bool] | None:
+    """An atom's predicate (name, arity, sign); None for a number or string. Remembered: each
+    of the four reads is a call into clingo (the arguments a list built each time), and the
+    same atoms are asked for again and again (a scene's explanations ask for 76,000)."""
     if symbol.type != clingo.SymbolType.Function:
         return None
     return symbol.name, len(symbol.arguments), symbol.positive
