@@ -69,7 +69,9 @@ def test_a_requests_rule_file_is_answered_as_the_cli_answers_with_rules(run, ope
 
 
 def test_a_requests_files_may_include_one_another_and_nothing_else(run, open_service, catalogue_template, tmp_path):
-    files = {"main.lp": '#include "respect.lp".\n', "respect.lp": RESPECT}
+    """A request's file includes another of its files (beside an include of another file
+    commented out, which is no include); an include of anything else is refused."""
+    files = {"main.lp": '%* #include "/etc/passwd". *%\n#include "respect.lp".\n', "respect.lp": RESPECT}
     included = open_service.post("/v1/plan", json={**SCENE, "rules": files})
     (tmp_path / "respect.lp").write_text(RESPECT)
     assert included.status_code == 200 and included.json() == _cli(run, "plan", SCENE, "--rules", tmp_path / "respect.lp",
@@ -77,8 +79,6 @@ def test_a_requests_files_may_include_one_another_and_nothing_else(run, open_ser
     for target in ('"/etc/passwd"', '"../kb/rules.lp"', "<incmode>"):
         escaped = open_service.post("/v1/plan", json={**SCENE, "rules": {"a.lp": f"a.\n% {target}\n  #include {target}.\n"}})
         assert escaped.status_code == 400 and escaped.json()["error"].startswith(f"a.lp:3:3: #include {target} is not one of")
-    commented = open_service.post("/v1/plan", json={**SCENE, "rules": {"a.lp": '%* #include "/etc/passwd". *%\na.\n'}})
-    assert commented.status_code == 200
 
 
 @pytest.mark.parametrize("files, status, words", [
@@ -164,7 +164,8 @@ def test_bodies_over_the_limit_are_refused_whether_they_say_their_length_or_not(
     # a request's files may be larger, but only where they are allowed
     files = {**SCENE, "rules": {"big.lp": "% " + "x" * (2 * MAX_BODY_BYTES) + "\n"}}
     assert closed.post("/v1/plan", json=files).status_code == 413
-    assert _service(catalogue_template, cache_dir, user_rules=True).post("/v1/plan", json=files).status_code == 200
+    # (explained, which ranks nothing: a plan would learn the networks anew for the new file)
+    assert _service(catalogue_template, cache_dir, user_rules=True).post("/v1/explain", json=files).status_code == 200
 
 
 @pytest.mark.skipif(not TORUS.is_file(), reason="pybullet_data's torus is not installed")
