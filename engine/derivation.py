@@ -1048,7 +1048,7 @@ def _key(symbol: clingo.Symbol) -> tuple[str, int, bool] | None:
     same atoms are asked for again and again (a scene's explanations ask for 76,000)."""
     if symbol.type != clingo.SymbolType.Function:
         return None
-    return symbol.name, len(symbol.arguments), symbol.positive
+    return symbol.name, len(_arguments(symbol)), symbol.positive
 
 
 class _Model:

@@ -87,7 +87,6 @@ def generate(kb_root: Path, folder: Path, intake_params: dict, mesh_root: Path, 
              limit: int | None = None, shard: tuple[int, int] | None = None) -> list[BenchmarkObject]:
     """Write the descriptor of every benchmark object :func:`plan_objects` gives into ``folder``."""
     planned, seed = plan_objects(kb_root, mesh_root, seed, limit, shard)
-    folder.mkdir(parents=True, exist_ok=True)
     return [write_object(one, kb_root, folder, intake_params, mesh_root, seed) for one in planned]
 
 

@@ -618,12 +618,10 @@ def reach_centre(fraction: float, diameter: float, limit: str, reach: tuple[floa
     return reach[0] - diameter / 2 + fraction * diameter
 
 
-def _reach_trial_once(trials: dict | None, physics: dict, obj: str, grasp: str, centre: float, H, root: Path) -> Trial:
+def _reach_trial_once(trials: dict, physics: dict, obj: str, grasp: str, centre: float, H, root: Path) -> Trial:
     """:func:`reach_trial`, run once for each object, grasp and height kept in ``trials`` (a
     trial's physics is deterministic: the reach rows and the limits' bisection share the
     heights they both try)."""
-    if trials is None:
-        return reach_trial(physics, obj, grasp, centre, H, root)
     key = (obj, grasp, round(float(centre), 9), tuple(H))
     if key not in trials:
         trials[key] = reach_trial(physics, obj, grasp, centre, H, root)
@@ -636,6 +634,7 @@ def reach(physics: dict, root: Path = KB_ROOT, step: float = 1.0, trials: dict |
     REACH_GRASPS tried there; each row {object, grasp, limit, height, fraction_in_h, held,
     note}. ``trials`` keeps the trials run (:func:`_reach_trial_once`)."""
     H = safe_range(root)
+    trials = {} if trials is None else trials
     rows = []
     for obj, grasps in REACH_GRASPS.items():
         diameter = diameter_of(obj, root)
@@ -660,6 +659,7 @@ def limiting_fraction(physics: dict, obj: str, grasp: str, limit: str, root: Pat
     trials run (:func:`_reach_trial_once`)."""
     H = safe_range(root)
     diameter = diameter_of(obj, root)
+    trials = {} if trials is None else trials
 
     def holds(fraction: float) -> bool:
         centre = reach_centre(fraction, diameter, limit, H)

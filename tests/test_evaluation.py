@@ -20,7 +20,7 @@ from engine.ranking import rank_plan
 from engine.strategies import plan, resolve_scene
 from engine.trials import TrialStore
 
-from conftest import ROOT, run_manip
+from conftest import ROOT, copy_catalogue, run_manip
 
 pytestmark = pytest.mark.xdist_group("evaluation")   # one worker computes its serial run once (make test: --dist loadgroup)
 
@@ -66,11 +66,8 @@ def _evaluate(run, catalogue, out, *extra, scenes=SCENES):
 @pytest.fixture(scope="module")
 def serial(cache_dir, data_dir, catalogue_template, tmp_path_factory):
     """One serial run of SCENES on a copy of the seeded catalogue: its JSON and catalogue."""
-    import shutil
-
     folder = tmp_path_factory.mktemp("serial")
-    db = folder / "trials.sqlite3"
-    shutil.copy(catalogue_template, db)
+    db = copy_catalogue(catalogue_template, folder / "trials.sqlite3")   # its networks learned
     return _evaluate(run_manip, db, folder / "report"), db, folder / "report"
 
 
@@ -186,14 +183,23 @@ def _stored_scenes(db) -> int:
         return 0
 
 
-def _interrupted(db, out, how, *extra, once=lambda process, db, out: _stored_scenes(db) >= 1) -> subprocess.CompletedProcess:
+def _a_scene_stored(db, out) -> bool:
+    return _stored_scenes(db) >= 1
+
+
+def _recorded(db, out) -> bool:
+    """The run is recorded (its run.json written): from then on it can be resumed."""
+    return (out / "run.json").exists()
+
+
+def _interrupted(db, out, how, *extra, once=_a_scene_stored) -> subprocess.CompletedProcess:
     """Start a run in a process, stop it (``how``) ``once`` it has got that far (by default:
     some scene is stored, but not all)."""
     process = subprocess.Popen([sys.executable, "-m", "engine", "evaluate", "--scenes", SCENES, "--out", str(out),
                                 "--db", str(db), *extra], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                text=True, start_new_session=True)
     deadline = time.monotonic() + 240
-    while not once(process, db, out) and process.poll() is None and time.monotonic() < deadline:
+    while not once(db, out) and process.poll() is None and time.monotonic() < deadline:
         time.sleep(0.02)
     assert process.poll() is None, "the run ended before it could be interrupted"
     os.killpg(process.pid, how)  # the whole process group, as a terminal's Ctrl-C reaches it
@@ -230,15 +236,12 @@ def test_an_interrupted_run_loses_nothing_and_resumes_to_the_same_results(run, s
         store.close()
 
 
-@pytest.mark.parametrize("workers", ["1", "2"])
-def test_ctrl_c_stops_a_run_with_a_message_and_status_130(catalogue, tmp_path, workers):
-    """Ctrl-C in one process once the run is recorded (its run.json written), from when it can
-    be resumed; with two workers, once the local cluster runs scenes (a scene is stored: while
-    the cluster starts, its processes are started ignoring SIGINT and a Ctrl-C then is lost,
-    docs/cli.md)."""
-    recorded = lambda process, db, out: (out / "run.json").exists()
-    stopped = _interrupted(catalogue, tmp_path / "report", signal.SIGINT, "--workers", workers,
-                           **({"once": recorded} if workers == "1" else {}))
+@pytest.mark.parametrize("workers, once", [("1", _recorded), ("2", _a_scene_stored)])
+def test_ctrl_c_stops_a_run_with_a_message_and_status_130(catalogue, tmp_path, workers, once):
+    """Ctrl-C in one process once the run is recorded; with two workers, once the local cluster
+    runs scenes (while the cluster starts, its processes are started ignoring SIGINT and a
+    Ctrl-C then is lost, docs/cli.md)."""
+    stopped = _interrupted(catalogue, tmp_path / "report", signal.SIGINT, "--workers", workers, once=once)
     assert stopped.returncode == 130, stopped.stderr
     assert "interrupted" in stopped.stderr and "--resume" in stopped.stderr and "Traceback" not in stopped.stderr
 

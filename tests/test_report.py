@@ -9,7 +9,6 @@ import hashlib
 import json
 import math
 import re
-import shutil
 from html.parser import HTMLParser
 from pathlib import Path
 
@@ -152,11 +151,10 @@ def _markdown_cells(markdown: str) -> list[str]:
 @pytest.fixture(scope="module")
 def repeats(cache_dir, data_dir, catalogue_template, tmp_path_factory):
     """Two seeded repeats of two random scenes each, on a copy of the seeded catalogue."""
-    from conftest import run_manip
+    from conftest import copy_catalogue, run_manip
 
     folder = tmp_path_factory.mktemp("repeats")
-    db = folder / "trials.sqlite3"
-    shutil.copy(catalogue_template, db)
+    db = copy_catalogue(catalogue_template, folder / "trials.sqlite3")   # its networks learned
     code, out, err = run_manip("evaluate", "--repeats", "2", "--random", "2", "--seed", "4", "--out", folder / "report",
                                "--db", db, "--json")
     assert code == 0, err
