@@ -40,6 +40,7 @@ symmetric object upside down) share their stability results.
 from __future__ import annotations
 
 import copy
+import functools
 import math
 from dataclasses import dataclass, field
 from typing import Callable
@@ -744,6 +745,25 @@ def _touch(hull: _Hull, rotation: np.ndarray, shift: np.ndarray, region: TopRegi
 # --------------------------------------------------------------------------- stability
 
 
+@functools.lru_cache(maxsize=None)
+def _tilt_directions(count: int) -> np.ndarray:
+    """``count`` horizontal unit directions, evenly spaced from +x (read-only)."""
+    angles = 2.0 * math.pi * np.arange(count) / count
+    directions = np.column_stack([np.cos(angles), np.sin(angles)])
+    directions.setflags(write=False)
+    return directions
+
+
+@functools.lru_cache(maxsize=65536)
+def _tilt_rotation(count: int, direction: int, degrees: float) -> np.ndarray:
+    """The rotation tilting an object's top toward one of ``count`` directions by ``degrees``
+    (read-only): every object's scan meets the same angles, so each is computed once."""
+    d = _tilt_directions(count)[direction]
+    rotation = _rotation_about(np.array([-d[1], d[0], 0.0]), degrees)
+    rotation.setflags(write=False)
+    return rotation
+
+
 @dataclass
 class _Tilt:
     lever: float
@@ -757,9 +777,7 @@ class _Resting:
         self.hull = hull
         self.region = region
         self.band = float(params["contact_band"])
-        n = int(params["tilt_directions"])
-        angles = 2.0 * math.pi * np.arange(n) / n
-        self.directions = np.column_stack([np.cos(angles), np.sin(angles)])
+        self.directions = _tilt_directions(int(params["tilt_directions"]))
         shift = np.append(region.centroid - com[:2], 0.0)
         # the centre of mass is inside the hull, above the region's centroid
         lowest, contacts = _touch(hull, np.eye(3), shift, region, self.band, com[2])
@@ -790,7 +808,7 @@ class _Resting:
         key = (direction, round(float(degrees), 9))
         if key not in self._memo:
             d = self.directions[direction]
-            rotation = _rotation_about(np.array([-d[1], d[0], 0.0]), degrees)
+            rotation = _tilt_rotation(len(self.directions), direction, degrees)
             shift = rotation @ (self.shift - self.pivot) + self.pivot
             # the pivot stays where it was, on the hull and above the region
             lowest, contacts = _touch(self.hull, rotation, shift, self.region, self.band,

@@ -6,20 +6,27 @@ miss imports engine.geometry to compute the metrics.
 
 The key is the SHA-256 of the canonical JSON (sorted keys) of every input — the object
 descriptor, the support descriptors, the ``geometry`` and ``reasoning`` parameters, the
-GEOMETRY_VERSION below and, for parts read from mesh files, a hash of each file's bytes.
-Files live in ``<cache dir>/geometry/<key>.json``.  Support top regions (height, area,
+GEOMETRY_VERSION below; a part read from a mesh file enters it as the file's suffix (which
+tells the loader its format) and a hash of its bytes, not its path, so a copied or moved
+knowledge base finds its entries.  Files live in ``<cache dir>/geometry/<key>.json``.  Support top regions (height, area,
 polygon) are cached the same way by cached_support_top, and the room's blocked approaches
 by cached_blocked_approaches (keyed by the room's inputs and engine/navigation.py's bytes).
 """
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import os
 import tempfile
 from pathlib import Path
-from typing import Callable
+from typing import Callable, Iterator
+
+try:
+    import fcntl
+except ImportError:   # not on this system: the cache is shared without locks
+    fcntl = None
 
 GEOMETRY_VERSION = "9"   # bump when the computation in engine/geometry.py changes
 
@@ -49,42 +56,46 @@ def _file_digest(path: str) -> str:
     return digest.hexdigest()
 
 
-def _mesh_file_digests(descriptors: list[dict]) -> dict[str, str]:
-    """Path -> content hash for every ``mesh`` part of the given descriptors."""
-    digests = {}
-    for descriptor in descriptors:
-        for part in descriptor.get("parts") or []:
-            if part.get("shape") == "mesh" and "path" in part:
-                path = str(part["path"])
-                digests[path] = _file_digest(path)
-    return digests
+def _located_by_content(descriptor: dict) -> dict:
+    """The descriptor with each mesh part's ``path`` replaced by what the computation reads
+    of it: the file's suffix and the hash of its bytes."""
+    parts = descriptor.get("parts")
+    if not isinstance(parts, list):
+        return descriptor
+    located = []
+    for part in parts:
+        if isinstance(part, dict) and part.get("shape") == "mesh" and "path" in part:
+            path = str(part["path"])
+            part = {**part, "path": {"suffix": Path(path).suffix.lower(), "sha256": _file_digest(path)}}
+        located.append(part)
+    return {**descriptor, "parts": located}
+
+
+def _digest(payload: dict) -> str:
+    """SHA-256 hex digest of the payload's canonical JSON (sorted keys)."""
+    text = json.dumps(payload, sort_keys=True, separators=(",", ":"), default=str)
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
 
 def cache_key(descriptor: dict, supports: list[dict], params: dict, reasoning: dict) -> str:
     """SHA-256 hex digest identifying one object_metrics computation."""
-    payload = {
+    return _digest({
         "version": GEOMETRY_VERSION,
-        "descriptor": descriptor,
-        "supports": supports,
+        "descriptor": _located_by_content(descriptor),
+        "supports": [_located_by_content(support) for support in supports],
         "params": params,
         "reasoning": reasoning,
-        "mesh_files": _mesh_file_digests([descriptor, *supports]),
-    }
-    text = json.dumps(payload, sort_keys=True, separators=(",", ":"), default=str)
-    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+    })
 
 
 def support_top_key(support: dict, params: dict) -> str:
     """SHA-256 hex digest identifying one support_top computation."""
-    payload = {
+    return _digest({
         "version": GEOMETRY_VERSION,
         "kind": "support_top",
-        "support": support,
+        "support": _located_by_content(support),
         "params": params,
-        "mesh_files": _mesh_file_digests([support]),
-    }
-    text = json.dumps(payload, sort_keys=True, separators=(",", ":"), default=str)
-    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+    })
 
 
 def _read(path: Path, field: str, name: str) -> dict | None:
@@ -116,26 +127,66 @@ def _write_atomically(path: Path, data: dict) -> None:
         raise
 
 
-def _cached(path: Path, kind: str, name: str, compute: Callable[[], dict]) -> dict:
-    """The JSON at ``path`` if it is a valid cache entry, else ``compute()`` stored there."""
+@contextlib.contextmanager
+def _computing(path: Path, wait: bool) -> Iterator[bool]:
+    """Hold the entry's lock file while it is computed, so that two processes sharing the
+    cache do not compute one entry twice: True once held; False, without waiting, if another
+    process holds it and ``wait`` is false. A cache folder that cannot hold a lock file (read
+    only, or no ``fcntl`` on this system) is not locked: True."""
+    lock = path.with_suffix(".lock")
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        handle = open(lock, "a")
+    except OSError:
+        yield True
+        return
+    with handle:
+        if fcntl is not None:
+            try:
+                fcntl.flock(handle, fcntl.LOCK_EX | (0 if wait else fcntl.LOCK_NB))
+            except BlockingIOError:
+                yield False
+                return
+        try:
+            yield True
+        finally:
+            try:
+                os.unlink(lock)   # one who waited on it reads the entry written meanwhile
+            except OSError:
+                pass
+
+
+def _cached(path: Path, kind: str, name: str, compute: Callable[[], dict],
+            skip_busy: bool = False) -> dict | None:
+    """The JSON at ``path`` if it is a valid cache entry, else ``compute()`` stored there; None
+    if ``skip_busy`` and another process is computing it right now."""
     cached = _read(path, kind, name)
     if cached is not None:
         return cached
-    result = compute()
-    try:
-        _write_atomically(path, result)
-    except OSError:
-        pass  # a cache that cannot be written is skipped
-    return result
+    with _computing(path, wait=not skip_busy) as held:
+        if not held:
+            return None
+        cached = _read(path, kind, name)   # written while this process waited for the lock
+        if cached is not None:
+            return cached
+        result = compute()
+        try:
+            _write_atomically(path, result)
+        except OSError:
+            pass  # a cache that cannot be written is skipped
+        return result
 
 
 def cached_object_metrics(descriptor: dict, supports: list[dict], params: dict, reasoning: dict,
                           cache_dir: Path | None = None,
-                          on_compute: Callable[[str], None] | None = None) -> dict:
+                          on_compute: Callable[[str], None] | None = None,
+                          skip_busy: bool = False) -> dict | None:
     """object_metrics(descriptor, supports, params, reasoning), cached on disk.
 
     ``on_compute(name)`` is called just before a metrics computation (on a cache miss).  A
     corrupt cache file is ignored and overwritten; a cache that cannot be written is skipped.
+    An entry another process is computing is waited for, or with ``skip_busy`` left to it:
+    None.
     """
     name = descriptor.get("name")
     root = Path(cache_dir) if cache_dir is not None else default_cache_dir()
@@ -148,7 +199,7 @@ def cached_object_metrics(descriptor: dict, supports: list[dict], params: dict, 
 
         return object_metrics(descriptor, supports, params, reasoning)
 
-    return _cached(path, "object", name, compute)
+    return _cached(path, "object", name, compute, skip_busy)
 
 
 def cached_support_top(support: dict, params: dict, cache_dir: Path | None = None) -> dict | None:
@@ -193,10 +244,9 @@ def cached_blocked_approaches(kb, cache_dir: Path | None = None) -> list[tuple[s
         "agents": [[entry.name, entry.data] for entry in kb.descriptors.agents],
         "blocks": [repr(block) for block in kb.blocks],
     }
-    text = json.dumps(payload, sort_keys=True, separators=(",", ":"), default=str)
     folder = cache_dir if cache_dir is not None else kb.cache_dir
     root = Path(folder) if folder is not None else default_cache_dir()
-    path = root / _CACHE_SUBDIR / f"{hashlib.sha256(text.encode('utf-8')).hexdigest()}.json"
+    path = root / _CACHE_SUBDIR / f"{_digest(payload)}.json"
 
     def compute() -> dict:
         from engine.navigation import blocked_approaches, load_room   # numpy and networkx: only on a miss

@@ -240,22 +240,26 @@ def _compute_geometry(kb: KnowledgeBase, cache_dir: Path | None, progress, map_j
     objects = kb.descriptors.objects
     if map_jobs is None:
         on_compute = (lambda name: progress(f"computing the geometry of {name}")) if progress else None
-        metrics = [object_geometry((entry, surfaces, geometry, reasoning, cache_dir), on_compute) for entry in objects]
+        jobs = [(entry, surfaces, geometry, reasoning, cache_dir) for entry in objects]
+        # what another process sharing the cache is computing is left to it, and read after
+        metrics = [object_geometry(job, on_compute, skip_busy=True) for job in jobs]
+        metrics = [m if m is not None else object_geometry(job, on_compute) for m, job in zip(metrics, jobs)]
     else:  # the workers share this cache folder, named in full (they may not share the environment)
         root = (Path(cache_dir) if cache_dir is not None else default_cache_dir()).resolve()
         metrics = map_jobs(object_geometry, [(entry, surfaces, geometry, reasoning, root) for entry in objects])
     kb.metrics.update((entry.name, m) for entry, m in zip(objects, metrics))
 
 
-def object_geometry(job: tuple, on_compute=None) -> dict:
+def object_geometry(job: tuple, on_compute=None, skip_busy: bool = False) -> dict | None:
     """One object's geometric metrics, from the cache or computed (and cached); an object whose
-    geometry cannot be computed is bad input naming its file and entry."""
+    geometry cannot be computed is bad input naming its file and entry. With ``skip_busy``, None
+    while another process computes it."""
     from .geometry_cache import cached_object_metrics
 
     entry, surfaces, geometry, reasoning, cache_dir = job
     try:
         return cached_object_metrics(entry.resolved(), surfaces, geometry, reasoning, cache_dir=cache_dir,
-                                     on_compute=on_compute)
+                                     on_compute=on_compute, skip_busy=skip_busy)
     except KBError:
         raise
     except Exception as error:  # a mesh trimesh cannot read, a shape with no volume, ...

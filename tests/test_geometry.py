@@ -449,6 +449,44 @@ def test_key_hashes_mesh_file_contents(tmp_path, supports, params, reasoning):
     assert geometry_cache.cache_key(descriptor, supports, params, reasoning) != before
 
 
+def test_key_is_the_mesh_files_content_not_its_place(tmp_path, supports, params, reasoning):
+    """A copied or moved knowledge base finds its geometry: the key holds a mesh file's bytes and
+    its suffix (the loader's format), not its path."""
+    def key(path: Path) -> str:
+        descriptor = {"name": "thing", "parts": [{"name": "m", "shape": "mesh", "path": str(path)}]}
+        return geometry_cache.cache_key(descriptor, supports, params, reasoning)
+
+    here, there, other_format = tmp_path / "a" / "shape.obj", tmp_path / "b" / "shape.obj", tmp_path / "shape.stl"
+    for path in (here, there, other_format):
+        path.parent.mkdir(exist_ok=True)
+        path.write_text("v 0 0 0\n", encoding="utf-8")
+    assert key(here) == key(there)
+    assert key(here) != key(other_format)
+
+
+def test_an_entry_another_process_computes_is_left_to_it_or_waited_for(tmp_path, objects, supports, params, reasoning):
+    import fcntl
+    import threading
+
+    key = geometry_cache.cache_key(objects["box"], supports, params, reasoning)
+    (tmp_path / "geometry").mkdir()
+    computed = []
+    with open(tmp_path / "geometry" / f"{key}.lock", "a") as held:   # as another process would
+        fcntl.flock(held, fcntl.LOCK_EX)
+        assert geometry_cache.cached_object_metrics(objects["box"], supports, params, reasoning, cache_dir=tmp_path,
+                                                    on_compute=computed.append, skip_busy=True) is None
+        assert computed == []
+        waited = []
+        waiter = threading.Thread(target=lambda: waited.append(geometry_cache.cached_object_metrics(
+            objects["box"], supports, params, reasoning, cache_dir=tmp_path, on_compute=computed.append)))
+        waiter.start()
+        waiter.join(0.5)
+        assert waiter.is_alive() and computed == []   # it waits for the lock ...
+    waiter.join()
+    assert computed == ["box"] and waited[0]["object"] == "box"   # ... and, the entry still missing, computes it
+    assert not list((tmp_path / "geometry").glob("*.lock"))
+
+
 def test_default_cache_dir_follows_environment(monkeypatch, tmp_path):
     monkeypatch.setenv("MANIP_CACHE_DIR", str(tmp_path / "explicit"))
     assert geometry_cache.default_cache_dir() == tmp_path / "explicit"
