@@ -105,7 +105,7 @@ def network_tables(reasoner: Reasoner, store: TrialStore, progress=None) -> dict
 
 
 def _learn_tables(reasoner: Reasoner, store: TrialStore, folder: Path, progress) -> dict[int, SuccessTable]:
-    from .networks import factor_domains, learn, training_rows, write_network
+    from .networks import factor_domains, training_rows
     from .trial_check import check_catalogue
 
     check_catalogue(reasoner.kb, store)   # a trial it does not know: the catalogue named, and what to do
@@ -113,22 +113,63 @@ def _learn_tables(reasoner: Reasoner, store: TrialStore, folder: Path, progress)
     trials = store.trials()
     domains = factor_domains(reasoner)
     ess = reasoner.kb.parameters["ranking"]["equivalent_sample_size"]
-    partial = folder.with_name(folder.name + f".partial-{os.getpid()}")
-    partial.mkdir(parents=True, exist_ok=True)
-    tables = {}
-    if progress:
-        progress(f"learning the eight networks from the {len(trials)} catalogued trials (once per change of the catalogue)")
     evidence: dict = {}  # each scene's factors, solved once for the eight networks
-    for spec in specs:
-        rows = training_rows(reasoner, trials, spec, evidence)
-        model = learn(spec, rows, domains, [], equivalent_sample_size=ess)
-        write_network(model, partial / f"step{spec.step}_{spec.name}.xml")
-        tables[spec.step] = _table_of(spec, model, rows)
-    (partial / "tables.json").write_text(json.dumps(tables_to_json(tables)))
+    rows = {spec.step: training_rows(reasoner, trials, spec, evidence) for spec in specs}
+    digest = _evidence_digest(specs, rows, domains, ess)
+    partial = folder.with_name(folder.name + f".partial-{os.getpid()}")
+    taught = _networks_of_evidence(folder.parent, digest)
+    if taught is not None:   # learned before from the same rows: a rule file that leaves every trial's factors as they were
+        shutil.copytree(taught, partial, dirs_exist_ok=True)
+        tables = tables_from_json(json.loads((partial / "tables.json").read_text()))
+    else:
+        if progress:
+            progress(f"learning the eight networks from the {len(trials)} catalogued trials (once per change of the catalogue)")
+        tables = _learned(specs, rows, domains, ess, partial)
+    (partial / EVIDENCE_FILE).write_text(digest)
     try:
         partial.rename(folder)  # atomic: a reader sees all of the tables or none
     except OSError:  # another process got there first with the same tables
         shutil.rmtree(partial, ignore_errors=True)
+    return tables
+
+
+#: In each folder of learned networks: the digest of the evidence they were learned from.
+EVIDENCE_FILE = "evidence.sha256"
+
+
+def _evidence_digest(specs: list[NetworkSpec], rows: dict[int, list[dict[str, str]]],
+                     domains: dict[str, list[str]], ess: float) -> str:
+    """A digest of all the networks are learned from: their structure, every training row,
+    the nodes' domains and the prior's sample size (and the tables' format)."""
+    payload = {"version": TABLES_VERSION, "ess": ess, "domains": domains,
+               "networks": [[spec.step, spec.name, list(spec.nodes), [list(edge) for edge in spec.edges], rows[spec.step]]
+                            for spec in specs]}
+    return hashlib.sha256(json.dumps(payload, sort_keys=True).encode()).hexdigest()
+
+
+def _networks_of_evidence(cache: Path, digest: str) -> Path | None:
+    """A folder of networks beside the catalogue learned from the evidence ``digest`` names."""
+    if not cache.is_dir():
+        return None
+    for folder in cache.iterdir():
+        with contextlib.suppress(OSError):
+            if (folder / EVIDENCE_FILE).read_text() == digest and (folder / "tables.json").is_file():
+                return folder
+    return None
+
+
+def _learned(specs: list[NetworkSpec], rows: dict[int, list[dict[str, str]]], domains: dict[str, list[str]],
+             ess: float, folder: Path) -> dict[int, SuccessTable]:
+    """The eight networks learned with pgmpy, written to ``folder`` with their tables."""
+    from .networks import learn, write_network
+
+    folder.mkdir(parents=True, exist_ok=True)
+    tables = {}
+    for spec in specs:
+        model = learn(spec, rows[spec.step], domains, [], equivalent_sample_size=ess)
+        write_network(model, folder / f"step{spec.step}_{spec.name}.xml")
+        tables[spec.step] = _table_of(spec, model, rows[spec.step])
+    (folder / "tables.json").write_text(json.dumps(tables_to_json(tables)))
     return tables
 
 

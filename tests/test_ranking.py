@@ -179,6 +179,29 @@ def test_success_table_lookup_is_pgmpy_inference(reasoner, catalogue):
         assert tables[3].distribution(evidence) == pytest.approx(expected)
 
 
+def test_networks_learned_from_the_same_rows_are_taken_not_learned_again(reasoner, catalogue, kb_copy, cache_dir):
+    """A knowledge base that changed but leaves every training row as it was (here the tie
+    draw's seed; a rule file of a request's own that only rejects, in the service) takes the
+    networks learned from the same rows, without pgmpy; a prior of another size learns anew."""
+    from engine import Reasoner, load_kb
+
+    store = TrialStore(catalogue)
+    shipped = network_tables(reasoner, store)
+    parameters = kb_copy / "parameters.yaml"
+
+    def tables_of(old: str, new: str):
+        parameters.write_text(parameters.read_text().replace(old, new))
+        said: list[str] = []
+        tables = network_tables(Reasoner(load_kb(kb_copy, cache_dir=cache_dir)), store, progress=said.append)
+        return tables, said
+
+    reseeded, said = tables_of("tie_seed: 0", "tie_seed: 7")
+    assert said == [] and reseeded == shipped
+    assert len(list((catalogue.parent / f"{catalogue.name}.networks").iterdir())) == 2   # kept under the new key too
+    weaker, said = tables_of("equivalent_sample_size: 5", "equivalent_sample_size: 2")
+    assert len(said) == 1 and said[0].startswith("learning the eight networks") and weaker != shipped
+
+
 def test_no_tie_is_left_for_the_seeded_draw(reasoner, catalogue, kb_copy, cache_dir):
     """The tie criteria and the merged variants leave the draw nothing to order: another
     tie_seed ranks every strategy of a scene the same."""
