@@ -5,12 +5,15 @@ scipy: it hashes the inputs and returns the stored JSON when there is one, and o
 miss imports engine.geometry to compute the metrics.
 
 The key is the SHA-256 of the canonical JSON (sorted keys) of every input — the object
-descriptor, the support descriptors, the ``geometry`` and ``reasoning`` parameters, the
-GEOMETRY_VERSION below; a part read from a mesh file enters it as the file's suffix (which
-tells the loader its format) and a hash of its bytes, not its path, so a copied or moved
-knowledge base finds its entries.  Files live in ``<cache dir>/geometry/<key>.json``.  Support top regions (height, area,
-polygon) are cached the same way by cached_support_top, and the room's blocked approaches
-by cached_blocked_approaches (keyed by the room's inputs and engine/navigation.py's bytes).
+descriptor, the support descriptors, the ``geometry`` parameters, the two ``reasoning``
+parameters the geometry reads (GEOMETRY_REASONING) and the GEOMETRY_VERSION below; a part
+read from a mesh file enters it as the file's suffix (which tells the loader its format) and
+a hash of its bytes, not its path, so a copied or moved knowledge base finds its entries.
+Files live in ``<cache dir>/geometry/<key>.json``; a process computing one holds
+``<key>.lock``, so that processes sharing the cache compute each entry once.  Support top
+regions (height, area, polygon) are cached the same way by cached_support_top, and the room's
+blocked approaches by cached_blocked_approaches (keyed by the room's inputs and
+engine/navigation.py's bytes).
 """
 
 from __future__ import annotations
@@ -31,6 +34,11 @@ except ImportError:   # not on this system: the cache is shared without locks
 GEOMETRY_VERSION = "9"   # bump when the computation in engine/geometry.py changes
 
 _CACHE_SUBDIR = "geometry"
+
+#: The ``reasoning`` parameters engine/geometry.py reads (rule 28's tolerances): only these
+#: reach the computation and its key, so a threshold of the rules alone (``min_press_height``)
+#: leaves the geometry cached; a read of any other is a KeyError, never a stale entry.
+GEOMETRY_REASONING = ("stability_tolerance", "roll_tolerance")
 
 
 def default_cache_dir() -> Path:
@@ -71,6 +79,11 @@ def _located_by_content(descriptor: dict) -> dict:
     return {**descriptor, "parts": located}
 
 
+def _read_by_geometry(reasoning: dict) -> dict:
+    """The reasoning parameters the geometry reads (GEOMETRY_REASONING)."""
+    return {key: reasoning[key] for key in GEOMETRY_REASONING}
+
+
 def _digest(payload: dict) -> str:
     """SHA-256 hex digest of the payload's canonical JSON (sorted keys)."""
     text = json.dumps(payload, sort_keys=True, separators=(",", ":"), default=str)
@@ -84,7 +97,7 @@ def cache_key(descriptor: dict, supports: list[dict], params: dict, reasoning: d
         "descriptor": _located_by_content(descriptor),
         "supports": [_located_by_content(support) for support in supports],
         "params": params,
-        "reasoning": reasoning,
+        "reasoning": _read_by_geometry(reasoning),
     })
 
 
@@ -181,7 +194,8 @@ def cached_object_metrics(descriptor: dict, supports: list[dict], params: dict, 
                           cache_dir: Path | None = None,
                           on_compute: Callable[[str], None] | None = None,
                           skip_busy: bool = False) -> dict | None:
-    """object_metrics(descriptor, supports, params, reasoning), cached on disk.
+    """object_metrics(descriptor, supports, params, reasoning), cached on disk: of
+    ``reasoning``, only the GEOMETRY_REASONING parameters are passed on and keyed.
 
     ``on_compute(name)`` is called just before a metrics computation (on a cache miss).  A
     corrupt cache file is ignored and overwritten; a cache that cannot be written is skipped.
@@ -189,6 +203,7 @@ def cached_object_metrics(descriptor: dict, supports: list[dict], params: dict, 
     None.
     """
     name = descriptor.get("name")
+    reasoning = _read_by_geometry(reasoning)
     root = Path(cache_dir) if cache_dir is not None else default_cache_dir()
     path = root / _CACHE_SUBDIR / f"{cache_key(descriptor, supports, params, reasoning)}.json"
 

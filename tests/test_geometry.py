@@ -425,6 +425,16 @@ def test_corrupt_cache_file_is_recomputed(tmp_path, objects, supports, params, r
     assert json.loads(path.read_text(encoding="utf-8")) == result
 
 
+def test_a_threshold_of_the_rules_alone_leaves_the_geometry_cached(tmp_path, objects, supports, params, reasoning):
+    """Only rule 28's tolerances of the reasoning parameters reach the geometry (the computation
+    is given no others, so reading one would fail, not be stale); a rule's threshold is not a miss."""
+    computed = []
+    for changed in (reasoning, {**reasoning, "min_press_height": 0.4}, {**reasoning, "roll_tolerance": 0.03}):
+        geometry_cache.cached_object_metrics(objects["box"], supports, params, changed, cache_dir=tmp_path,
+                                             on_compute=computed.append)
+    assert computed == ["box", "box"]
+
+
 def test_key_depends_on_every_input(objects, supports, params, reasoning):
     base = geometry_cache.cache_key(objects["box"], supports, params, reasoning)
     assert base == geometry_cache.cache_key(json.loads(json.dumps(objects["box"])), supports,
