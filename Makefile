@@ -31,9 +31,11 @@ demo: $(STAMP)
 	@echo "The reasoner as a service: $(BIN)/manip serve  -- then the viewer at http://127.0.0.1:8765/ in a browser, the JSON API at http://127.0.0.1:8765/v1/ (docs/service.md)"
 
 # the tests run on every core (pytest-xdist; a module marked xdist_group stays on one worker, so its
-# module fixtures are computed once); -rs lists what was skipped and why
+# module fixtures are computed once); -rs lists what was skipped and why. Bytecode is written
+# (__pycache__, ignored by git) even where the environment sets PYTHONDONTWRITEBYTECODE: else each
+# worker and each `manip` a test starts compiles the project anew (collecting 5.4 s -> 2.3 s a worker)
 test: $(STAMP)
-	$(BIN)/python -m pytest -q -rs -n auto --dist loadgroup
+	PYTHONDONTWRITEBYTECODE= $(BIN)/python -m pytest -q -rs -n auto --dist loadgroup
 
 bench: $(STAMP)
 	$(BIN)/python bench/bench_cli.py
