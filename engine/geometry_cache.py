@@ -145,7 +145,7 @@ def _computing(path: Path, wait: bool) -> Iterator[bool]:
     """Hold the entry's lock file while it is computed, so that two processes sharing the
     cache do not compute one entry twice: True once held; False, without waiting, if another
     process holds it and ``wait`` is false. A cache folder that cannot hold a lock file (read
-    only, or no ``fcntl`` on this system) is not locked: True."""
+    only, no ``fcntl`` on this system, a file system without locks) is not locked: True."""
     lock = path.with_suffix(".lock")
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -160,6 +160,8 @@ def _computing(path: Path, wait: bool) -> Iterator[bool]:
             except BlockingIOError:
                 yield False
                 return
+            except OSError:
+                pass   # a file system without locks (some network ones): computed unlocked
         try:
             yield True
         finally:
