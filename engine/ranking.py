@@ -152,6 +152,8 @@ def _networks_of_evidence(cache: Path, digest: str) -> Path | None:
     if not cache.is_dir():
         return None
     for folder in cache.iterdir():
+        if ".partial-" in folder.name:   # another process is still writing it
+            continue
         with contextlib.suppress(OSError):
             if (folder / EVIDENCE_FILE).read_text() == digest and (folder / "tables.json").is_file():
                 return folder
