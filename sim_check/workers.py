@@ -15,11 +15,13 @@ Ray: docs/decisions.md, "Distributed engine".
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import os
 import signal
 import socket
 import threading
+import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Iterable, Iterator
@@ -248,15 +250,42 @@ SILENCED = logging.CRITICAL
 def _local_cluster(LocalCluster, count: int):
     """A cluster of ``count`` single-threaded worker processes on this machine. The processes
     are started ignoring SIGINT: Ctrl-C reaches a terminal's whole process group, and the
-    command, not its workers, answers it (it closes the cluster and says what is stored)."""
+    command, not its workers, answers it (it closes the cluster and says what is stored). The
+    command ignores SIGINT itself only while the processes are spawned (they inherit that), not
+    while they start up: a Ctrl-C then stops it as anywhere else."""
     import dask
+    import multiprocessing
 
-    in_main_thread = threading.current_thread() is threading.main_thread()  # signals are set there only
-    previous = signal.signal(signal.SIGINT, signal.SIG_IGN) if in_main_thread else None
+    with dask.config.set(WORKER_CONFIG):
+        cluster = LocalCluster(n_workers=0, threads_per_worker=1, processes=True, scheduler_port=0,
+                               dashboard_address=":0", silence_logs=SILENCED)
+        try:
+            before = {child.pid for child in multiprocessing.active_children()}
+            with _sigint_ignored():
+                cluster.scale(count)
+                deadline = time.monotonic() + SPAWN_SECONDS
+                while (len({child.pid for child in multiprocessing.active_children()} - before) < count
+                       and time.monotonic() < deadline):
+                    time.sleep(0.01)
+            cluster.wait_for_workers(count)
+        except BaseException:
+            cluster.close()
+            raise
+    return cluster
+
+
+#: How long a local cluster's worker processes may take to be spawned (not to start up).
+SPAWN_SECONDS = 30.0
+
+
+@contextlib.contextmanager
+def _sigint_ignored() -> Iterator[None]:
+    """SIGINT ignored (in the main thread, where signals are set; elsewhere nothing changes)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
     try:
-        with dask.config.set(WORKER_CONFIG):
-            return LocalCluster(n_workers=count, threads_per_worker=1, processes=True, scheduler_port=0,
-                                dashboard_address=":0", silence_logs=SILENCED)
+        yield
     finally:
-        if in_main_thread:
-            signal.signal(signal.SIGINT, signal.default_int_handler if previous is None else previous)
+        signal.signal(signal.SIGINT, signal.default_int_handler if previous is None else previous)

@@ -239,11 +239,43 @@ def test_an_interrupted_run_loses_nothing_and_resumes_to_the_same_results(run, s
 @pytest.mark.parametrize("workers, once", [("1", _recorded), ("2", _a_scene_stored)])
 def test_ctrl_c_stops_a_run_with_a_message_and_status_130(catalogue, tmp_path, workers, once):
     """Ctrl-C in one process once the run is recorded; with two workers, once the local cluster
-    runs scenes (while the cluster starts, its processes are started ignoring SIGINT and a
-    Ctrl-C then is lost, docs/cli.md)."""
+    has stored a scene (while it starts: the test below)."""
     stopped = _interrupted(catalogue, tmp_path / "report", signal.SIGINT, "--workers", workers, once=once)
     assert stopped.returncode == 130, stopped.stderr
     assert "interrupted" in stopped.stderr and "--resume" in stopped.stderr and "Traceback" not in stopped.stderr
+
+
+def _spawned_workers(pid: int) -> int:
+    """How many Dask worker processes (multiprocessing's spawned children) ``pid`` has."""
+    count = 0
+    for entry in os.listdir("/proc"):
+        if entry.isdigit():
+            try:
+                with open(f"/proc/{entry}/stat") as stat:
+                    parent = int(stat.read().rsplit(")", 1)[1].split()[1])
+                with open(f"/proc/{entry}/cmdline", "rb") as cmdline:
+                    count += parent == pid and b"spawn_main" in cmdline.read()
+            except (OSError, ValueError, IndexError):
+                continue
+    return count
+
+
+@pytest.mark.skipif(not os.path.isdir("/proc/self"), reason="reads the process table from /proc")
+def test_ctrl_c_while_the_local_cluster_starts_is_not_lost(catalogue, tmp_path):
+    """The command ignores SIGINT only while its workers are spawned (they inherit it), not
+    while they start up: a Ctrl-C just after they are spawned stops the run."""
+    process = subprocess.Popen([sys.executable, "-m", "engine", "evaluate", "--scenes", SCENES, "--out", str(tmp_path / "report"),
+                                "--db", str(catalogue), "--workers", "2"], cwd=ROOT, stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True, start_new_session=True)
+    deadline = time.monotonic() + 120
+    while _spawned_workers(process.pid) < 2 and process.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.01)
+    time.sleep(0.2)   # the command takes SIGINT back within a hundredth of a second of the spawn
+    assert process.poll() is None and not _a_scene_stored(catalogue, None), "the run got past the cluster's start"
+    os.killpg(process.pid, signal.SIGINT)
+    _, stderr = process.communicate(timeout=120)
+    assert process.returncode == 130, stderr
+    assert "interrupted" in stderr and "Traceback" not in stderr
 
 
 def test_bad_input(run, catalogue, tmp_path):
