@@ -120,7 +120,7 @@ def _learn_tables(reasoner: Reasoner, store: TrialStore, folder: Path, progress)
     taught = _networks_of_evidence(folder.parent, digest)
     if taught is not None:   # learned before from the same rows: a rule file that leaves every trial's factors as they were
         shutil.copytree(taught, partial, dirs_exist_ok=True)
-        tables = tables_from_json(json.loads((partial / "tables.json").read_text()))
+        tables = _read_tables(taught / "tables.json")
     else:
         if progress:
             progress(f"learning the eight networks from the {len(trials)} catalogued trials (once per change of the catalogue)")

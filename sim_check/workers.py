@@ -247,6 +247,10 @@ def _reachable(address: str) -> None:
 SILENCED = logging.CRITICAL
 
 
+#: How long a local cluster's worker processes may take to be spawned (not to start up).
+SPAWN_SECONDS = 30.0
+
+
 def _local_cluster(LocalCluster, count: int):
     """A cluster of ``count`` single-threaded worker processes on this machine. The processes
     are started ignoring SIGINT: Ctrl-C reaches a terminal's whole process group, and the
@@ -273,9 +277,6 @@ def _local_cluster(LocalCluster, count: int):
             raise
     return cluster
 
-
-#: How long a local cluster's worker processes may take to be spawned (not to start up).
-SPAWN_SECONDS = 30.0
 
 
 @contextlib.contextmanager

@@ -5,6 +5,7 @@ on the local cluster of --workers 2.)"""
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import signal
@@ -247,20 +248,19 @@ def test_ctrl_c_stops_a_run_with_a_message_and_status_130(catalogue, tmp_path, w
 
 def _spawned_workers(pid: int) -> int:
     """How many Dask worker processes (multiprocessing's spawned children) ``pid`` has."""
-    count = 0
-    for entry in os.listdir("/proc"):
-        if entry.isdigit():
-            try:
-                with open(f"/proc/{entry}/stat") as stat:
-                    parent = int(stat.read().rsplit(")", 1)[1].split()[1])
-                with open(f"/proc/{entry}/cmdline", "rb") as cmdline:
-                    count += parent == pid and b"spawn_main" in cmdline.read()
-            except (OSError, ValueError, IndexError):
-                continue
-    return count
+    import psutil   # Dask's own dependency
+
+    try:
+        children = psutil.Process(pid).children()
+    except psutil.NoSuchProcess:
+        return 0
+    spawned = 0
+    for child in children:
+        with contextlib.suppress(psutil.Error):
+            spawned += any("spawn_main" in word for word in child.cmdline())
+    return spawned
 
 
-@pytest.mark.skipif(not os.path.isdir("/proc/self"), reason="reads the process table from /proc")
 def test_ctrl_c_while_the_local_cluster_starts_is_not_lost(catalogue, tmp_path):
     """The command ignores SIGINT only while its workers are spawned (they inherit it), not
     while they start up: a Ctrl-C just after they are spawned stops the run."""

@@ -6,7 +6,6 @@ saved under tests/artifacts/ (not committed)."""
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import os
 import re
@@ -24,13 +23,13 @@ CHROMIUM = next((found for name in ("chromium", "chromium-browser", "google-chro
 
 
 def _browser():
-    """The system Chromium and Playwright's API; without either, the tests are skipped and say
-    why — or, with CI=true, fail."""
-    missing = ("no Chromium found (apt-get install chromium)" if CHROMIUM is None else
-               None if importlib.util.find_spec("playwright") else "Playwright is not installed (pip install playwright)")
-    if missing and os.environ.get("CI", "").lower() in ("true", "1", "yes"):
-        pytest.fail(f"{missing}: the viewer's browser tests cannot run, and CI=true requires them")
-    if missing:
+    """The system Chromium and Playwright's API. Without a Chromium (a system package, not one
+    `make test` installs) the tests are skipped and say why — or, with CI=true, fail; Playwright
+    is one of the test extras, so its absence is an error like any missing dependency's."""
+    if CHROMIUM is None:
+        missing = "no Chromium found (apt-get install chromium)"
+        if os.environ.get("CI", "").lower() in ("true", "1", "yes"):
+            pytest.fail(f"{missing}: the viewer's browser tests cannot run, and CI=true requires them")
         pytest.skip(f"{missing}: the viewer's browser tests are skipped")
     from playwright import sync_api
 
