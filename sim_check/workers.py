@@ -15,6 +15,7 @@ Ray: docs/decisions.md, "Distributed engine".
 
 from __future__ import annotations
 
+import asyncio
 import contextlib
 import logging
 import os
@@ -24,7 +25,7 @@ import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable, Iterable, Iterator
+from typing import Callable, Generator, Iterable, Iterator
 
 from engine.errors import KBError
 
@@ -149,8 +150,8 @@ class Pool:
     def __enter__(self) -> "Pool":
         return self
 
-    def __exit__(self, *_exc) -> None:
-        self.close()
+    def __exit__(self, kind, *_exc) -> None:
+        self.close(abandon=kind is not None)
 
     def run(self, function: Callable, jobs: list, state: dict, on_result: Callable | None = None,
             with_reasoner: bool = False) -> list:
@@ -201,21 +202,30 @@ class Pool:
                 self._client = Client(self._cluster, set_as_default=False)
         return self._client
 
-    def close(self) -> None:
+    def close(self, abandon: bool = False) -> None:
+        """Close the client and the local cluster this pool started. ``abandon`` (Ctrl-C or a
+        failure: the jobs are given up) closes the local cluster's workers at once, killing the
+        busy ones: what they compute is cancelled anyway, and a worker let finish its job (seconds
+        of physics) held the command's exit up to the nanny's 5 s timeout."""
         if self._client is not None:
             self._client.close()
         if self._cluster is not None:
+            if abandon:
+                _close_workers_now(self._cluster)
             self._cluster.close()
         self._client = self._cluster = None
 
 
-def _collect(results: Iterable, on_result: Callable | None) -> list:
-    """The results as a list, ``on_result`` told of each as it comes."""
+def _collect(results: Generator, on_result: Callable | None) -> list:
+    """The results as a list, ``on_result`` told of each as it comes. If ``on_result`` raises,
+    the generator is closed then (cancelling the jobs left while the client is still open),
+    not whenever it is collected."""
     collected = []
-    for result in results:
-        collected.append(result)
-        if on_result:
-            on_result(result)
+    with contextlib.closing(results):
+        for result in results:
+            collected.append(result)
+            if on_result:
+                on_result(result)
     return collected
 
 
@@ -277,6 +287,19 @@ def _local_cluster(LocalCluster, count: int):
             raise
     return cluster
 
+
+#: How long a local cluster's worker given up on may take to stop before it is killed: its job
+#: is cancelled, and a worker let finish it (seconds of physics) held the command's exit.
+GIVE_UP_SECONDS = 0.25
+
+
+def _close_workers_now(cluster) -> None:
+    """Close a local cluster's workers at once: each nanny stops its worker process, killing it
+    after GIVE_UP_SECONDS (being closed, the nanny does not start another)."""
+    async def close(nannies):
+        await asyncio.gather(*(nanny.close(timeout=GIVE_UP_SECONDS, reason="jobs given up") for nanny in nannies))
+
+    cluster.sync(close, list(cluster.workers.values()))
 
 
 @contextlib.contextmanager

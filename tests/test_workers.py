@@ -9,12 +9,14 @@ import logging
 import os
 import socket
 import sys
+import time
+from pathlib import Path
 
 import cloudpickle
 import pytest
 
 from conftest import KB, copy_catalogue, one_trial_each
-from sim_check.workers import HERE, Loader, WorkerLost, Workers, run_jobs
+from sim_check.workers import HERE, Loader, Pool, WorkerLost, Workers, run_jobs
 
 # one worker starts the cluster once, and runs the serial simcheck that tests/test_simcheck.py reads too (make test: --dist loadgroup)
 pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("simcheck")]
@@ -98,6 +100,38 @@ def test_a_worker_that_dies_is_replaced_and_the_results_are_unchanged(tmp_path):
 def test_a_job_that_kills_every_worker_is_reported_not_retried_for_ever():
     with pytest.raises(WorkerLost, match="a worker process died on a local Dask cluster of 2 processes"):
         run_jobs(_always_die, [1, 2], {}, Workers(2, Loader(KB)))
+
+
+def _slow_or_quick(job):
+    """The slow job marks that it started, then (unless killed) that it ran to its end; the
+    quick one returns once the slow one has started."""
+    kind, folder = job
+    folder = Path(folder)
+    if kind == "slow":
+        (folder / "started").touch()
+        time.sleep(SLOW_JOB_SECONDS)
+        (folder / "finished").touch()
+    else:
+        while not (folder / "started").exists():
+            time.sleep(0.01)
+    return kind
+
+
+SLOW_JOB_SECONDS = 0.5
+
+
+def test_jobs_given_up_are_not_let_run_on_in_the_local_clusters_workers(tmp_path):
+    """Ctrl-C (here, raised as the first result comes in) gives the jobs up: the local
+    cluster's worker processes are killed, not let finish the job they are in before the
+    command can exit."""
+    def interrupt(result):
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt), Pool(Workers(2, Loader(KB))) as pool:
+        pool.map(_slow_or_quick, [("quick", str(tmp_path)), ("slow", str(tmp_path))], on_result=interrupt)
+    assert (tmp_path / "started").exists()
+    time.sleep(SLOW_JOB_SECONDS + 0.5)   # time enough for a worker that was spared to finish its job
+    assert not (tmp_path / "finished").exists()
 
 
 def test_one_worker_runs_here_without_a_cluster(kb):
