@@ -14,12 +14,13 @@ second time, and code allowed to run is trusted with its own limits.
 the service's requests that bring files of their own (engine/service.py), answered whole in
 such a child.
 
-The children come from a fork server (:func:`_context`): one fresh, single-threaded process
-per ``manip`` process that imports, once, the modules its first child needs; each child is
-forked from it. A child so costs a fork, not a new interpreter's imports (1.5 s of a service
-request that brings files), and still copies no other thread's held locks, as a fork of this
-process would. It is given this process's environment and folder, which the fork server may
-no longer share.
+The children come from the process's fork server (engine/forkserver.py): one fresh,
+single-threaded process per ``manip`` process that imports, once, the modules its first child
+needs; each child is forked from it. A child so costs a fork, not a new interpreter's imports
+(1.5 s of a service request that brings files), and still copies no other thread's held locks,
+as a fork of this process would. It is given this process's environment and folder, which the
+fork server may no longer share; it ignores SIGINT, as the server does, and is killed when
+this process is interrupted while it waits.
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ import multiprocessing
 import os
 import resource
 
+from . import forkserver
 from .errors import KBError
 from .kb import KnowledgeBase, display_path
 
@@ -71,12 +73,12 @@ def ground_within_limits(kb: KnowledgeBase, allow_scripts: bool = False) -> None
 
 def call_within_limits(function, arguments: tuple, seconds: float, megabytes: float, doing: str,
                        preload: tuple[str, ...] = ()):
-    """``function(*arguments)`` in a child process (:func:`_context`) whose address space may
+    """``function(*arguments)`` in a child process (engine/forkserver.py) whose address space may
     grow by ``megabytes``, stopped after ``seconds``: its return value, or the exception it
     raised raised again here; a :class:`LimitExceeded` saying ``doing`` took too long or too
     much memory. ``preload`` names modules the fork server imports for its children, beside
     ``function``'s own, if this call starts it."""
-    context = _context([function.__module__, *preload])
+    context = forkserver.context([function.__module__, *preload])
     receiving, sending = context.Pipe(duplex=False)
     child = context.Process(target=_call, args=(sending, function, arguments, megabytes, dict(os.environ), os.getcwd()),
                             daemon=True)
@@ -91,6 +93,9 @@ def call_within_limits(function, arguments: tuple, seconds: float, megabytes: fl
             outcome, value = receiving.recv()
         except EOFError:   # it died without a word: the kernel or the allocator stopped it
             outcome, value = "died", None
+    except BaseException:  # Ctrl-C while it works: it ignores SIGINT (engine/forkserver.py), so it is stopped here
+        child.kill()
+        raise
     finally:
         child.join()
         receiving.close()
@@ -102,16 +107,6 @@ def call_within_limits(function, arguments: tuple, seconds: float, megabytes: fl
         raise LimitExceeded(f"{doing} needs more than {megabytes:g} MB "
                             "(limits.grounding_memory_mb in kb/parameters.yaml): a rule that makes too many atoms?", "memory")
     raise RuntimeError(f"{doing}: the child process ended with status {child.exitcode}")
-
-
-def _context(preload: list[str]):
-    """The fork server's context where the platform has one (started on first use, importing
-    ``preload``; later calls leave what it imported as it is), else spawned children."""
-    if "forkserver" not in multiprocessing.get_all_start_methods():
-        return multiprocessing.get_context("spawn")
-    context = multiprocessing.get_context("forkserver")
-    context.set_forkserver_preload(preload)
-    return context
 
 
 def _call(sending, function, arguments: tuple, megabytes: float, environment: dict, folder: str) -> None:

@@ -19,14 +19,13 @@ import asyncio
 import contextlib
 import logging
 import os
-import signal
 import socket
 import threading
-import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Generator, Iterable, Iterator
 
+from engine import forkserver
 from engine.errors import KBError
 
 #: Each worker process's loaded state, by the loader (and whether a reasoner was asked for).
@@ -257,35 +256,38 @@ def _reachable(address: str) -> None:
 SILENCED = logging.CRITICAL
 
 
-#: How long a local cluster's worker processes may take to be spawned (not to start up).
-SPAWN_SECONDS = 30.0
+#: What a local cluster's worker processes import before their first job: the fork server
+#: they come from imports it once for all of them (engine/forkserver.py).
+WORKER_PRELOAD = ("distributed", "sim_check.agreement", "sim_check.simulate", "engine.kb", "engine.reasoner",
+                  "engine.geometry")
 
 
 def _local_cluster(LocalCluster, count: int):
-    """A cluster of ``count`` single-threaded worker processes on this machine. The processes
-    are started ignoring SIGINT: Ctrl-C reaches a terminal's whole process group, and the
-    command, not its workers, answers it (it closes the cluster and says what is stored). The
-    command ignores SIGINT itself only while the processes are spawned (they inherit that), not
-    while they start up: a Ctrl-C then stops it as anywhere else."""
+    """A cluster of ``count`` single-threaded worker processes on this machine, forked from the
+    process's fork server (engine/forkserver.py): they ignore SIGINT, as it does. Ctrl-C reaches
+    a terminal's whole process group, and the command, not its workers, answers it (it closes
+    the cluster and says what is stored), also while they start up."""
     import dask
-    import multiprocessing
 
+    # process-wide: a nanny that restarts a worker (one that died) takes it from the fork server too
+    dask.config.set({"distributed.worker.multiprocessing-method": "forkserver"})
+    forkserver.context(WORKER_PRELOAD)
     with dask.config.set(WORKER_CONFIG):
         cluster = LocalCluster(n_workers=0, threads_per_worker=1, processes=True, scheduler_port=0,
-                               dashboard_address=":0", silence_logs=SILENCED)
+                               dashboard_address=":0", silence_logs=SILENCED, env=_manip_environment())
         try:
-            before = {child.pid for child in multiprocessing.active_children()}
-            with _sigint_ignored():
-                cluster.scale(count)
-                deadline = time.monotonic() + SPAWN_SECONDS
-                while (len({child.pid for child in multiprocessing.active_children()} - before) < count
-                       and time.monotonic() < deadline):
-                    time.sleep(0.01)
+            cluster.scale(count)
             cluster.wait_for_workers(count)
         except BaseException:
             cluster.close()
             raise
     return cluster
+
+
+def _manip_environment() -> dict:
+    """This process's MANIP_ variables (the cache and data folders), for workers forked from a
+    fork server that may have started with others."""
+    return {name: value for name, value in os.environ.items() if name.startswith("MANIP_")}
 
 
 #: How long a local cluster's worker given up on may take to stop before it is killed: its job
@@ -300,16 +302,3 @@ def _close_workers_now(cluster) -> None:
         await asyncio.gather(*(nanny.close(timeout=GIVE_UP_SECONDS, reason="jobs given up") for nanny in nannies))
 
     cluster.sync(close, list(cluster.workers.values()))
-
-
-@contextlib.contextmanager
-def _sigint_ignored() -> Iterator[None]:
-    """SIGINT ignored (in the main thread, where signals are set; elsewhere nothing changes)."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGINT, signal.default_int_handler if previous is None else previous)

@@ -8,7 +8,7 @@ import io
 import json
 import os
 import shutil
-from contextlib import contextmanager, redirect_stderr, redirect_stdout
+from contextlib import contextmanager, redirect_stderr, redirect_stdout, suppress
 from pathlib import Path
 
 import pytest
@@ -170,6 +170,23 @@ def run_manip(*args) -> tuple[int, str, str]:
 def run(cache_dir, data_dir):
     """Run ``manip`` in process: returns (exit status, stdout, stderr)."""
     return run_manip
+
+
+def forked_by_fork_server(pid: int) -> list:
+    """The processes that process ``pid``'s fork server has forked (engine/forkserver.py):
+    the workers of its local cluster, or its grounding child under the limits."""
+    import psutil   # Dask's own dependency
+
+    forked = []
+    try:
+        children = psutil.Process(pid).children()
+    except psutil.Error:
+        return []
+    for child in children:
+        with suppress(psutil.Error):
+            if any("forkserver" in word for word in child.cmdline()):
+                forked += child.children()
+    return forked
 
 
 def read_csv(name: str) -> list[dict]:

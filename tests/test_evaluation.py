@@ -5,7 +5,6 @@ on the local cluster of --workers 2.)"""
 
 from __future__ import annotations
 
-import contextlib
 import json
 import os
 import signal
@@ -21,7 +20,7 @@ from engine.ranking import rank_plan
 from engine.strategies import plan, resolve_scene
 from engine.trials import TrialStore
 
-from conftest import ROOT, copy_catalogue, run_manip
+from conftest import ROOT, copy_catalogue, forked_by_fork_server, run_manip
 
 pytestmark = pytest.mark.xdist_group("evaluation")   # one worker computes its serial run once (make test: --dist loadgroup)
 
@@ -246,31 +245,16 @@ def test_ctrl_c_stops_a_run_with_a_message_and_status_130(catalogue, tmp_path, w
     assert "interrupted" in stopped.stderr and "--resume" in stopped.stderr and "Traceback" not in stopped.stderr
 
 
-def _spawned_workers(pid: int) -> int:
-    """How many Dask worker processes (multiprocessing's spawned children) ``pid`` has."""
-    import psutil   # Dask's own dependency
-
-    try:
-        children = psutil.Process(pid).children()
-    except psutil.NoSuchProcess:
-        return 0
-    spawned = 0
-    for child in children:
-        with contextlib.suppress(psutil.Error):
-            spawned += any("spawn_main" in word for word in child.cmdline())
-    return spawned
-
-
 def test_ctrl_c_while_the_local_cluster_starts_is_not_lost(catalogue, tmp_path):
-    """The command ignores SIGINT only while its workers are spawned (they inherit it), not
-    while they start up: a Ctrl-C just after they are spawned stops the run."""
+    """The workers, forked from a fork server started with SIGINT ignored, ignore it; the
+    command does not (but for the moment it starts that server): a Ctrl-C just after the
+    workers are forked, while they start up, stops the run."""
     process = subprocess.Popen([sys.executable, "-m", "engine", "evaluate", "--scenes", SCENES, "--out", str(tmp_path / "report"),
                                 "--db", str(catalogue), "--workers", "2"], cwd=ROOT, stdout=subprocess.PIPE,
                                stderr=subprocess.PIPE, text=True, start_new_session=True)
     deadline = time.monotonic() + 120
-    while _spawned_workers(process.pid) < 2 and process.poll() is None and time.monotonic() < deadline:
+    while len(forked_by_fork_server(process.pid)) < 2 and process.poll() is None and time.monotonic() < deadline:
         time.sleep(0.01)
-    time.sleep(0.2)   # the command takes SIGINT back within a hundredth of a second of the spawn
     assert process.poll() is None and not _a_scene_stored(catalogue, None), "the run got past the cluster's start"
     os.killpg(process.pid, signal.SIGINT)
     _, stderr = process.communicate(timeout=120)

@@ -3,9 +3,15 @@ within the limits of kb/parameters.yaml, not after minutes of swapping."""
 
 from __future__ import annotations
 
+import os
+import signal
+import subprocess
+import sys
 import time
 
 import pytest
+
+from conftest import ROOT, forked_by_fork_server
 
 BLOW_UP = "n(1..100000000).\n"   # a hundred million atoms: gigabytes and minutes
 
@@ -30,6 +36,24 @@ def test_a_grounding_blow_up_stops_at_the_limit_naming_the_rule_file(run, kb_cop
     assert code == 2 and not out and "Traceback" not in err
     assert "huge.lp" in err and words in err and "kb/parameters.yaml" in err
     assert time.monotonic() - start < 60
+
+
+def test_ctrl_c_while_rules_are_grounded_under_the_limits_stops_the_child_too(kb_copy, tmp_path):
+    """The grounding child ignores SIGINT, as the fork server it comes from does: on Ctrl-C the
+    command stops it (within limits of ten minutes and 100 GB it would ground for minutes), says
+    it was interrupted and exits 130."""
+    _limited(kb_copy, 600, 100000)
+    rules = tmp_path / "huge.lp"
+    rules.write_text(BLOW_UP)
+    process = subprocess.Popen([sys.executable, "-m", "engine", "query", "p(X)", "--kb", str(kb_copy), "--rules", str(rules)],
+                               cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    deadline = time.monotonic() + 60
+    while not forked_by_fork_server(process.pid) and process.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.01)
+    assert process.poll() is None, "the command ended before its grounding child started"
+    os.killpg(process.pid, signal.SIGINT)
+    _, err = process.communicate(timeout=60)   # a child left grounding would hold the command for minutes
+    assert process.returncode == 130 and err.rstrip().endswith("manip: interrupted") and "Traceback" not in err, err
 
 
 def test_rule_files_within_the_limits_run_as_before(run, tmp_path):
