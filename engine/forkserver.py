@@ -26,8 +26,8 @@ from typing import Iterable, Iterator
 
 def context(preload: Iterable[str]):
     """The fork server's multiprocessing context, started here (importing ``preload``, with
-    SIGINT ignored) unless it runs already; where the platform has no fork server, spawned
-    children instead (each imports what it needs)."""
+    SIGINT ignored) unless it runs already; where the platform has no fork server (Windows),
+    spawned children instead, which import what they need and take SIGINT as the command does."""
     if "forkserver" not in multiprocessing.get_all_start_methods():
         return multiprocessing.get_context("spawn")
     forkserver = multiprocessing.get_context("forkserver")
