@@ -28,6 +28,8 @@ from engine.strategies import plan  # noqa: E402
 from engine.training import open_catalogue  # noqa: E402
 from sim_check.simulate import simulate  # noqa: E402
 
+from machine_speed import speed_index  # noqa: E402  (bench/, beside this script)
+
 
 def rank_one_strategies(reasoner: Reasoner, store) -> list[tuple[int, Scene, tuple]]:
     """Every feasible experiment scene with its rank-1 strategy (its typed step values)."""
@@ -53,6 +55,7 @@ def main() -> None:
         scenes = rank_one_strategies(reasoner, store)
         store.close()
     walls, speeds, simulated = [], [], []
+    index_before = speed_index()
     for _, scene, terms in scenes:
         for _ in range(args.runs):
             start = time.perf_counter()
@@ -68,7 +71,8 @@ def main() -> None:
     print(f"  simulated seconds per check: median {statistics.median(simulated):.1f} s")
     print(f"  speed: median {statistics.median(speeds):.0f}x real time, min {min(speeds):.0f}x; "
           f"target 20x (median): {'meets' if statistics.median(speeds) >= 20 else 'MISSES'}")
-    print(f"  all {len(walls)} checks: {sum(walls):.1f} s")
+    print(f"  all {len(walls)} checks: {sum(walls):.1f} s; machine speed index {index_before}-{speed_index()} s "
+          "(bench/machine_speed.py: higher is slower)")
 
 
 if __name__ == "__main__":

@@ -6,10 +6,8 @@ machine's speed at the time.
 Runs the suite (`pytest -q -rs -n auto --dist loadgroup --durations=0`, bytecode written, as the
 Makefile's `test` target) ``--runs`` times and prints for each run its wall time, the tests'
 summed time (what the workers share), the modules that took longest, and a speed index taken
-just before and after: the seconds a plain Python loop of 20 million additions takes at a
-script's top level (``SPEED_LOOP``, the least of three). This
-machine's speed drifts by up to a third within an hour, and every test slows alike, so a wall
-time means little without the index beside it. Target: under 210 s. Figures go to
+just before and after (bench/machine_speed.py: every test slows alike when the machine does,
+so a wall time means little without it). Target: under 210 s. Figures go to
 docs/performance.md.
 """
 
@@ -25,27 +23,12 @@ import time
 from collections import Counter
 from pathlib import Path
 
+from machine_speed import speed_index
+
 ROOT = Path(__file__).resolve().parents[1]
 TARGET_SECONDS = 210.0
 #: One line of pytest's --durations report: "12.34s call     tests/test_x.py::test_y".
 DURATION = re.compile(r"^([\d.]+)s (?:call|setup|teardown)\s+(\S+?)::")
-
-
-#: The speed index's loop, run at a module's top level (its names global), as a plain script
-#: would run it: ``python3 -c`` of these lines gives the same figure.
-SPEED_LOOP = "total = 0\nfor number in range(20_000_000):\n    total += number\n"
-
-
-def speed_index(repeats: int = 3) -> float:
-    """Seconds SPEED_LOOP takes here now, the least of ``repeats`` runs as timeit takes it
-    (about 1.6 s is this machine's usual speed; higher is slower)."""
-    code = compile(SPEED_LOOP, "<speed index>", "exec")
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        exec(code, {})
-        times.append(time.perf_counter() - start)
-    return round(min(times), 2)
 
 
 def run_suite() -> dict:
