@@ -117,7 +117,7 @@ def _slow_or_quick(job):
     return kind
 
 
-SLOW_JOB_SECONDS = 0.5
+SLOW_JOB_SECONDS = 1.5   # well past the 0.25 s a given-up worker has (GIVE_UP_SECONDS), well short of the nanny's own 4 s
 
 
 def test_jobs_given_up_are_not_let_run_on_in_the_local_clusters_workers(tmp_path):
