@@ -297,8 +297,11 @@ GIVE_UP_SECONDS = 0.25
 
 def _close_workers_now(cluster) -> None:
     """Close a local cluster's workers at once: each nanny stops its worker process, killing it
-    after GIVE_UP_SECONDS (being closed, the nanny does not start another)."""
+    after GIVE_UP_SECONDS (being closed, the nanny does not start another). A nanny that cannot
+    join its killed process within that time either (a loaded machine) raises a timeout; it is
+    closed all the same, and the command's own interruption or failure is what it reports."""
     async def close(nannies):
-        await asyncio.gather(*(nanny.close(timeout=GIVE_UP_SECONDS, reason="jobs given up") for nanny in nannies))
+        await asyncio.gather(*(nanny.close(timeout=GIVE_UP_SECONDS, reason="jobs given up") for nanny in nannies),
+                             return_exceptions=True)
 
     cluster.sync(close, list(cluster.workers.values()))

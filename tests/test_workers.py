@@ -134,6 +134,31 @@ def test_jobs_given_up_are_not_let_run_on_in_the_local_clusters_workers(tmp_path
     assert not (tmp_path / "finished").exists()
 
 
+def test_a_nanny_that_cannot_join_its_killed_worker_in_time_does_not_hide_the_interruption():
+    """On a loaded machine a nanny may not join its killed worker within the 0.25 s it has and
+    raise a timeout: the other nannies are closed all the same and nothing is raised, so the
+    command reports its Ctrl-C or failure, not the timeout."""
+    import asyncio
+
+    from sim_check.workers import _close_workers_now
+
+    closed = []
+
+    class SlowNanny:
+        async def close(self, timeout, reason):
+            closed.append(self)
+            raise asyncio.TimeoutError
+
+    class Cluster:
+        workers = {"a": SlowNanny(), "b": SlowNanny()}
+
+        def sync(self, function, *args):
+            return asyncio.run(function(*args))
+
+    _close_workers_now(Cluster())
+    assert len(closed) == 2
+
+
 def test_one_worker_runs_here_without_a_cluster(kb):
     assert HERE.here and Workers(4).here and not Workers(1, Loader(KB), "tcp://x:1").here
     assert run_jobs(lambda state, job: (job, state["kb"].root.name), [1, 2], {"kb": kb}) == [(1, "kb"), (2, "kb")]
