@@ -25,7 +25,6 @@ this process is interrupted while it waits.
 
 from __future__ import annotations
 
-import multiprocessing
 import os
 import resource
 

@@ -273,6 +273,8 @@ def _local_cluster(LocalCluster, count: int):
     dask.config.set({"distributed.worker.multiprocessing-method": "forkserver"})
     forkserver.context(WORKER_PRELOAD)
     with dask.config.set(WORKER_CONFIG):
+        # made empty, then scaled: a Ctrl-C while the workers start closes what was started
+        # (LocalCluster's constructor cleans up after an Exception only, not a KeyboardInterrupt)
         cluster = LocalCluster(n_workers=0, threads_per_worker=1, processes=True, scheduler_port=0,
                                dashboard_address=":0", silence_logs=SILENCED, env=_manip_environment())
         try:
