@@ -330,15 +330,38 @@ class Job:
 
 
 class Jobs:
-    """The service's simulation-check jobs: at most ``running`` at once, each in a child process."""
+    """The service's simulation-check jobs: at most ``running`` at once, each in a child process.
+    Their snapshots live in a temporary folder, made with the first job and removed with the
+    service (when it exits, or when an application made in process is collected)."""
 
     def __init__(self, answers: Answers, running: int = 2):
-        import tempfile
-
         self.answers = answers
-        self.root = Path(tempfile.mkdtemp(prefix="manip-serve-jobs-"))
+        self._folder: Path | None = None
         self.jobs: dict[str, Job] = {}
         self.slots = threading.Semaphore(running)
+        self.children: set = set()   # the running jobs' processes (subprocess.Popen)
+
+    @property
+    def root(self) -> Path:
+        """The jobs' folder, made on first use."""
+        if self._folder is None:
+            import shutil
+            import tempfile
+            import weakref
+
+            self._folder = Path(tempfile.mkdtemp(prefix="manip-serve-jobs-"))
+            self._remove = weakref.finalize(self, shutil.rmtree, self._folder, ignore_errors=True)
+        return self._folder
+
+    def close(self) -> None:
+        """Stop the jobs still running and remove their folder, if one was made (the service's
+        shutdown: uvicorn ends a process it stopped by re-raising SIGTERM, so exit handlers
+        would not run)."""
+        for child in list(self.children):
+            child.kill()
+            child.wait()
+        if self._folder is not None:
+            self._remove()
 
     def start(self, options: dict[str, Any]) -> Job:
         import uuid
@@ -357,13 +380,18 @@ class Jobs:
 
         with self.slots:
             job.state = "running"
-            done = subprocess.run([sys.executable, "-m", "engine", *argv], capture_output=True, text=True,
-                                  cwd=Path(__file__).resolve().parents[1])
-        if done.returncode in (0, 1) and done.stdout.strip():   # simcheck: 1 when physics disagrees
-            job.result, job.state = json.loads(done.stdout), "done"
+            child = subprocess.Popen([sys.executable, "-m", "engine", *argv], stdout=subprocess.PIPE,
+                                     stderr=subprocess.PIPE, text=True, cwd=Path(__file__).resolve().parents[1])
+            self.children.add(child)
+            try:
+                stdout, stderr = child.communicate()
+            finally:
+                self.children.discard(child)
+        if child.returncode in (0, 1) and stdout.strip():   # simcheck: 1 when physics disagrees
+            job.result, job.state = json.loads(stdout), "done"
         else:
-            lines = [line for line in done.stderr.splitlines() if line.strip()]
-            job.error, job.state = (lines[-1].removeprefix("manip: error: ") if lines else f"exit status {done.returncode}"), "failed"
+            lines = [line for line in stderr.splitlines() if line.strip()]
+            job.error, job.state = (lines[-1].removeprefix("manip: error: ") if lines else f"exit status {child.returncode}"), "failed"
 
 
 def create_app(settings: Settings | None = None):
@@ -378,7 +406,14 @@ def create_app(settings: Settings | None = None):
     answers = Answers(settings or Settings())
     gc.collect()
     gc.freeze()   # the loaded knowledge base and its groundings: never traversed by the collector again (fewer long pauses)
-    app = FastAPI(title="manip", version=version(), docs_url=None, redoc_url=None,
+    jobs = Jobs(answers)
+
+    @contextlib.asynccontextmanager
+    async def lifespan(_app):
+        yield
+        jobs.close()
+
+    app = FastAPI(title="manip", version=version(), docs_url=None, redoc_url=None, lifespan=lifespan,
                   openapi_url=f"/{API_VERSION}/openapi.json",
                   description="Physics-, social- and capability-based reasoning for robotic manipulation: "
                               "the answers of `manip ... --json` over HTTP (docs/service.md).")
@@ -430,8 +465,6 @@ def create_app(settings: Settings | None = None):
     @app.post(f"{v}/navigate", summary="Nexi's A* route to the object, then to the receiver: manip navigate --json")
     def navigate(query: NavigateQuery = Body(...)):
         return _json(answers.command("navigate", query.options()))
-
-    jobs = Jobs(answers)
 
     @app.post(f"{v}/simcheck", status_code=202,
               summary="start the simulation check of a strategy (manip simcheck --json --render): a job")

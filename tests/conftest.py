@@ -203,14 +203,19 @@ def rigid_object(name: str, *parts: str) -> str:
 
 
 @pytest.fixture(scope="session")
-def served(catalogue_template, cache_dir):
+def served(catalogue_template, cache_dir, tmp_path_factory):
     """`manip serve --json` in a process of its own, on a free port of the loopback address:
-    where it says it serves, and a client of it (tests/test_service.py, tests/test_viewer.py)."""
+    where it says it serves, and a client of it (tests/test_service.py, tests/test_viewer.py).
+    Its temporary files go in a folder of the run's, which is empty again once it has exited
+    (its simulation-check jobs' snapshots removed with it)."""
     pytest.importorskip("fastapi")
     from engine.client import start_service
 
+    temporary = tmp_path_factory.mktemp("served-tmp")
     process, client, where = start_service("--db", str(catalogue_template), "--cache-dir", str(cache_dir), cwd=ROOT,
-                                           env={**os.environ, "PYTHONPATH": str(ROOT)})
+                                           env={**os.environ, "PYTHONPATH": str(ROOT), "TMPDIR": str(temporary)})
     yield where, client
     process.terminate()
     process.wait(timeout=30)
+    left = sorted(path.name for path in temporary.iterdir())
+    assert not left, f"`manip serve` left {left} in its temporary folder"

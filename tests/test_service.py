@@ -184,6 +184,36 @@ def test_the_simulation_check_runs_as_a_job_and_serves_its_snapshots(run, servic
     assert service.post("/v1/simcheck", json={**body, "strategy": 0}).status_code == 422
 
 
+def test_the_jobs_folder_is_made_with_the_first_job_and_removed_with_the_service(tmp_path, monkeypatch):
+    """The jobs' snapshots go in a temporary folder that a service without jobs never makes and
+    that goes with the service (for `manip serve`, at its exit: the ``served`` fixture checks
+    that), so the tests' hundreds of services and a server's restarts leave nothing behind."""
+    import gc
+    import subprocess
+    import sys
+    import tempfile
+
+    from engine.service import Jobs
+
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+    jobs = Jobs(answers=None)
+    assert list(tmp_path.iterdir()) == []
+    folder = jobs.root
+    assert folder.parent == tmp_path and folder.name.startswith("manip-serve-jobs-") and jobs.root == folder
+    (folder / "job").mkdir()
+    (folder / "job" / "final.png").write_bytes(b"\x89PNG")
+    del jobs
+    gc.collect()
+    assert list(tmp_path.iterdir()) == []
+    # the service's shutdown (its lifespan's end) stops a job still running and removes the folder
+    jobs = Jobs(answers=None)
+    folder = jobs.root
+    running = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"])
+    jobs.children.add(running)
+    jobs.close()
+    assert running.poll() is not None and not folder.exists()
+
+
 def test_feedback_records_the_outcome_and_says_what_to_do_next_as_the_cli_does(run, catalogue, tmp_path, cache_dir):
     import shutil
 
