@@ -904,7 +904,7 @@ class _ObjectGeometry:
 
     hull: _Hull
     com: np.ndarray
-    body_points: np.ndarray          # vertices of the parts that are not handles
+    body_points: np.ndarray          # vertices of the parts that are neither handles nor flexible
     flexible_axes: list[np.ndarray]
     flat_face_normals: np.ndarray    # outward normals of the parts' flat faces (model frame)
     part_points: dict[str, np.ndarray]  # each part's vertices (model frame)
@@ -1117,7 +1117,8 @@ def object_metrics(descriptor: dict, supports: list[dict], params: dict, reasoni
     com = (np.array([m.center_mass for m in meshes]) * volumes[:, None]).sum(axis=0) / volumes.sum()
     all_points = np.vstack([np.array(m.vertices) for m in meshes])
     extent = all_points.max(axis=0) - all_points.min(axis=0)
-    body = [np.array(m.vertices) for p, m in zip(parts, meshes) if p.get("role") != HANDLE_ROLE]
+    # what can bear the object on two rods (criterion(xylo_lay_across)'s L): not its handles, nor its flexible members
+    body = [np.array(m.vertices) for p, m in zip(parts, meshes) if p.get("role") != HANDLE_ROLE and not p.get("flexible")]
     part_results = {p["name"]: part_metrics(p, m, params) for p, m in zip(parts, meshes)}
     geo = _ObjectGeometry(
         hull=_Hull.of(all_points),

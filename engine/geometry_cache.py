@@ -31,7 +31,7 @@ try:
 except ImportError:   # not on this system: the cache is shared without locks
     fcntl = None
 
-GEOMETRY_VERSION = "9"   # bump when the computation in engine/geometry.py changes
+GEOMETRY_VERSION = "10"   # bump when the computation in engine/geometry.py changes
 
 _CACHE_SUBDIR = "geometry"
 

@@ -240,6 +240,15 @@ def test_orientation_dimensions(objects, metrics):
     assert box["upright"]["dimensions"] == pytest.approx([18, 18, 24])
 
 
+def test_a_rope_is_left_out_of_the_length_that_spans_xylos_arms(metrics):
+    """A flexible member bears nothing on two rods (it drapes over one), as foam handles do not:
+    the ring on rope lying flat spans Xylo's arms with its 12 in ring, not its 29.5 in with the rope."""
+    flat = metrics("ring_on_rope")["orientations"]["flat"]
+    assert flat["largest_horizontal_dimension"] == pytest.approx(29.5)
+    assert flat["body_largest_horizontal_dimension"] == pytest.approx(12)
+    assert metrics("balls_on_rope")["orientations"]["flat"]["body_largest_horizontal_dimension"] == pytest.approx(18)  # its balls are at the rope's ends
+
+
 def test_box_with_handles_body_dimension_leaves_out_handles(objects, metrics):
     flat = metrics("box_with_handles")["orientations"]["flat"]
     assert flat["body_largest_horizontal_dimension"] == pytest.approx(14)
