@@ -31,6 +31,7 @@ import resource
 from . import forkserver
 from .errors import KBError
 from .kb import KnowledgeBase, display_path
+from .solver import interrupts_held
 
 #: The child's exit status when it ran out of memory.
 OUT_OF_MEMORY = 3
@@ -81,9 +82,13 @@ def call_within_limits(function, arguments: tuple, seconds: float, megabytes: fl
     receiving, sending = context.Pipe(duplex=False)
     child = context.Process(target=_call, args=(sending, function, arguments, megabytes, dict(os.environ), os.getcwd()),
                             daemon=True)
-    child.start()
-    sending.close()
     try:
+        # a Ctrl-C while the fork server forks the child is held until the child is known, and
+        # then stops it below: raised inside the start, it left an unknown child grounding for
+        # minutes, holding the command's standard error open (1 of 20 interrupted runs, measured)
+        with interrupts_held():
+            child.start()
+        sending.close()
         if not receiving.poll(seconds):
             child.kill()
             raise LimitExceeded(f"{doing} took longer than {seconds:g} s "
@@ -93,10 +98,12 @@ def call_within_limits(function, arguments: tuple, seconds: float, megabytes: fl
         except EOFError:   # it died without a word: the kernel or the allocator stopped it
             outcome, value = "died", None
     except BaseException:  # Ctrl-C while it works: it ignores SIGINT (engine/forkserver.py), so it is stopped here
-        child.kill()
+        if child.pid is not None:
+            child.kill()
         raise
     finally:
-        child.join()
+        if child.pid is not None:
+            child.join()
         receiving.close()
     if outcome == "value":
         return value
