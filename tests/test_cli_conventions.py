@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -37,7 +38,6 @@ def test_numbers_that_are_not_finite_are_refused_by_option(run):
 
 def test_more_workers_than_cores_run_as_many_as_there_are_cores_and_say_so(capsys):
     import argparse
-    import os
 
     from engine.cli.common import workers_from_args
 
@@ -144,3 +144,29 @@ def test_ctrl_c_while_the_answer_is_printed_is_status_130_and_one_line(run, monk
     monkeypatch.setattr(cli, "_print", interrupted)
     code, out, err = run("repertoire", "--agent", "nexi")
     assert code == 130 and err.strip().splitlines()[-1] == "manip: interrupted" and "Traceback" not in err
+
+
+def test_an_interrupt_caught_after_it_passed_through_exec_does_not_end_python_m_engine_by_sigint(tmp_path):
+    """CPython marks a KeyboardInterrupt that leaves an ``exec`` of a string (a dataclass being
+    made while Ctrl-C lands in an import) as unhandled, even once caught; under ``python -m``
+    the interpreter then kills itself by SIGINT at exit (seen as status -2 after "manip:
+    interrupted", 1 run in 5). ``python -m engine`` clears the mark: its status is its own."""
+    (tmp_path / "interrupted_then_manip.py").write_text(
+        "import runpy\n"
+        "import engine.cli\n"
+        "command = engine.cli.main\n"
+        "def main(argv=None):\n"   # the command, then a Ctrl-C through an exec, caught, as the last such exec
+        "    status = command(argv)\n"
+        "    try:\n"
+        "        exec('raise KeyboardInterrupt')\n"
+        "    except KeyboardInterrupt:\n"
+        "        pass\n"
+        "    return status\n"
+        "engine.cli.main = main\n"
+        "runpy.run_module('engine', run_name='__main__', alter_sys=True)\n")
+    command = ["trials", "count", "--db", str(tmp_path / "trials.sqlite3")]   # one that returns its status
+    plain = subprocess.run([sys.executable, "-m", "engine", *command], cwd=ROOT, capture_output=True, text=True,
+                           timeout=60)
+    result = subprocess.run([sys.executable, "-m", "interrupted_then_manip", *command], cwd=tmp_path,
+                            env={**os.environ, "PYTHONPATH": str(ROOT)}, capture_output=True, text=True, timeout=60)
+    assert plain.returncode >= 0 and result.returncode == plain.returncode, (result.returncode, result.stderr)
