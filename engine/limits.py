@@ -31,7 +31,7 @@ import resource
 from . import forkserver
 from .errors import KBError
 from .kb import KnowledgeBase, display_path
-from .solver import interrupts_held
+from .interrupts import interrupts_held
 
 #: The child's exit status when it ran out of memory.
 OUT_OF_MEMORY = 3

@@ -20,7 +20,7 @@ from .answers import (SCENE_EVIDENCE, Answer, Grasp, parse_step, read_grasp_targ
                       read_network_factors)
 from .reasoner import Reasoner
 from .scenes import Scene
-from .solver import interrupts_held
+from .interrupts import interrupts_held
 from .schema import Field, Validator
 from .trials import UNTRIED, Trial
 

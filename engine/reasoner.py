@@ -23,7 +23,8 @@ from . import facts as F
 from .answers import Answer
 from .errors import KBError
 from .kb import KnowledgeBase
-from .solver import Messages, add_statements, ground, interrupts_held, make_control, parsed_programs
+from .interrupts import interrupts_held
+from .solver import Messages, add_statements, ground, make_control, parsed_programs
 
 
 class Reasoner:

@@ -11,9 +11,6 @@ from __future__ import annotations
 import functools
 import hashlib
 import re
-import signal
-import threading
-from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Iterable
@@ -22,6 +19,7 @@ import clingo
 import clingo.ast
 
 from .errors import KBError
+from .interrupts import interrupts_held
 
 
 #: clingo writes ``file:line:col-endcol:`` (or ``-endline:endcol``); we report ``file:line:col:``.
@@ -44,28 +42,6 @@ class Messages:
             (self.errors if code == clingo.MessageCode.RuntimeError else self.warnings).append(text)
         else:
             self.warnings.append(text)
-
-
-@contextmanager
-def interrupts_held():
-    """Hold Ctrl-C back while clingo may call into Python (its logger, the parser's callback):
-    a KeyboardInterrupt raised inside one of clingo's callbacks aborts the whole process
-    ("exception in nothrow scope"); and while a numerical library is first imported (pgmpy's
-    imports run for seconds, and a KeyboardInterrupt inside them can be swallowed by a bare
-    ``except`` there: the command then carried on and ended 0). The interrupt is raised once
-    the block has returned. Nested uses and threads other than the main one leave the handler
-    alone."""
-    if threading.current_thread() is not threading.main_thread() or signal.getsignal(signal.SIGINT) is not signal.default_int_handler:
-        yield
-        return
-    received = []
-    signal.signal(signal.SIGINT, lambda number, frame: received.append(number))
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGINT, signal.default_int_handler)
-    if received:
-        raise KeyboardInterrupt
 
 
 def make_control(arguments: Iterable[str] = ()) -> tuple[clingo.Control, Messages]:

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import functools
 import logging
 import os
 import socket
@@ -27,6 +28,7 @@ from typing import Callable, Generator, Iterable, Iterator
 
 from engine import forkserver
 from engine.errors import KBError
+from engine.interrupts import interrupts_held
 
 #: Each worker process's loaded state, by the loader (and whether a reasoner was asked for).
 _STATE: dict = {}
@@ -182,12 +184,13 @@ class Pool:
 
         try:
             for future in futures:
-                yield future.result()
+                yield _waited(future.result)
         except KilledWorker as error:
             raise WorkerLost(f"a worker process died {self.workers.describe()} and its job could not be finished: "
                              f"{error}") from None
         finally:
-            self._client.cancel(futures)
+            with interrupts_held():
+                self._client.cancel(futures)
 
     def _connected(self):
         if self._client is None:
@@ -195,10 +198,12 @@ class Pool:
 
             if self.workers.address:
                 _reachable(self.workers.address)
-                self._client = Client(self.workers.address, timeout=CONNECT_TIMEOUT, set_as_default=False)
+                with interrupts_held():   # raised once the client is made, so that close() closes it
+                    self._client = Client(self.workers.address, timeout=CONNECT_TIMEOUT, set_as_default=False)
             else:
                 self._cluster = _local_cluster(LocalCluster, self.workers.processes)
-                self._client = Client(self._cluster, set_as_default=False)
+                with interrupts_held():
+                    self._client = Client(self._cluster, set_as_default=False)
         return self._client
 
     def close(self, abandon: bool = False) -> None:
@@ -206,13 +211,30 @@ class Pool:
         failure: the jobs are given up) closes the local cluster's workers at once, killing the
         busy ones: what they compute is cancelled anyway, and a worker let finish its job (seconds
         of physics) held the command's exit up to the nanny's 5 s timeout."""
-        if self._client is not None:
-            self._client.close()
-        if self._cluster is not None:
-            if abandon:
-                _close_workers_now(self._cluster)
-            self._cluster.close()
+        with interrupts_held():   # a second Ctrl-C is raised once all is closed
+            if self._client is not None:
+                self._client.close()
+            if self._cluster is not None:
+                if abandon:
+                    _close_workers_now(self._cluster)
+                self._cluster.close()
         self._client = self._cluster = None
+
+
+#: How long a wait on Dask lasts before Ctrl-C is looked at: the interrupt is held while Dask
+#: waits (engine/interrupts.py says why), so this is how late a Ctrl-C can be taken.
+INTERRUPT_POLL_SECONDS = 0.1
+
+
+def _waited(wait: Callable[..., object]) -> object:
+    """``wait(timeout=...)`` called in spells of INTERRUPT_POLL_SECONDS until it returns, with
+    Ctrl-C held in each spell and raised between them."""
+    while True:
+        with interrupts_held():
+            try:
+                return wait(timeout=INTERRUPT_POLL_SECONDS)
+            except TimeoutError:   # not done yet (distributed's TimeoutError is the built-in one)
+                continue
 
 
 def _collect(results: Generator, on_result: Callable | None) -> list:
@@ -275,13 +297,17 @@ def _local_cluster(LocalCluster, count: int):
     with dask.config.set(WORKER_CONFIG):
         # made empty, then scaled: a Ctrl-C while the workers start closes what was started
         # (LocalCluster's constructor cleans up after an Exception only, not a KeyboardInterrupt)
-        cluster = LocalCluster(n_workers=0, threads_per_worker=1, processes=True, scheduler_port=0,
-                               dashboard_address=":0", silence_logs=SILENCED, env=_manip_environment())
+        cluster = None
         try:
-            cluster.scale(count)
-            cluster.wait_for_workers(count)
+            with interrupts_held():   # raised once the cluster is made, so that it is closed below
+                cluster = LocalCluster(n_workers=0, threads_per_worker=1, processes=True, scheduler_port=0,
+                                       dashboard_address=":0", silence_logs=SILENCED, env=_manip_environment())
+                cluster.scale(count)
+            _waited(functools.partial(cluster.wait_for_workers, count))
         except BaseException:
-            cluster.close()
+            if cluster is not None:
+                with interrupts_held():
+                    cluster.close()
             raise
     return cluster
 

@@ -8,6 +8,7 @@ import io
 import json
 import os
 import shutil
+import signal
 from contextlib import contextmanager, redirect_stderr, redirect_stdout, suppress
 from pathlib import Path
 
@@ -18,6 +19,15 @@ import engine  # noqa: F401  (first of the project: engine.numerics holds numpy'
 ROOT = Path(__file__).resolve().parents[1]
 KB = ROOT / "kb"
 DATA = Path(__file__).resolve().parent / "data"
+
+
+def pytest_configure(config):
+    """Python's own Ctrl-C handler, as an interactive run has it. A suite started in the
+    background by a shell (`make test &`) inherits SIGINT ignored, and Python then never installs
+    the handler: the tests of Ctrl-C in this process failed, and the commands the tests start
+    inherited the ignoring too."""
+    if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
 
 
 def _shared(tmp_path_factory, name: str) -> Path:

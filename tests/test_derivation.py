@@ -333,7 +333,7 @@ def test_ctrl_c_waits_until_clingo_has_returned():
     import os
     import signal
 
-    from engine.solver import interrupts_held
+    from engine.interrupts import interrupts_held
 
     reached = []
     with pytest.raises(KeyboardInterrupt):

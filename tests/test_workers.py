@@ -187,3 +187,34 @@ def test_a_bad_cluster_address_is_refused_with_exit_2(run, catalogue, address, m
 def test_a_bad_worker_count_is_refused_before_anything_runs(run, tmp_path):
     code, _, err = run("generalise", "--workers", "0", "--db", tmp_path / "g.sqlite3")
     assert code == 2 and "--workers must be at least 1, got 0" in err
+
+
+def _slow(job):
+    """Marks that it started, then sleeps."""
+    (Path(job) / "started").touch()
+    time.sleep(SLOW_JOB_SECONDS)
+    return job
+
+
+def test_ctrl_c_while_a_result_is_waited_for_is_raised_outside_dask(tmp_path):
+    """A KeyboardInterrupt raised inside Dask's wait can leave a lock its event loop needs held
+    (engine/interrupts.py), and the client then hung in close() until its 60 s timeout: Ctrl-C
+    is held while Dask waits and raised in this project's code, between waits."""
+    import signal
+    import threading
+    import traceback
+
+    def interrupt_once_started():
+        while not (tmp_path / "started").exists():
+            time.sleep(0.01)
+        time.sleep(0.2)   # the command is well into its wait for the slow job's result
+        os.kill(os.getpid(), signal.SIGINT)
+
+    sender = threading.Thread(target=interrupt_once_started, daemon=True)
+    with pytest.raises(KeyboardInterrupt) as raised, Pool(Workers(2, Loader(KB))) as pool:
+        sender.start()
+        pool.map(_slow, [str(tmp_path), str(tmp_path)])
+    sender.join()
+    innermost = traceback.extract_tb(raised.value.__traceback__)[-1].filename
+    assert "/distributed/" not in innermost and "threading" not in innermost and "asyncio" not in innermost, innermost
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
