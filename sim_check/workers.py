@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
-import functools
 import logging
 import os
 import socket
@@ -184,7 +183,7 @@ class Pool:
 
         try:
             for future in futures:
-                yield _waited(future.result)
+                yield _result(future)
         except KilledWorker as error:
             raise WorkerLost(f"a worker process died {self.workers.describe()} and its job could not be finished: "
                              f"{error}") from None
@@ -221,20 +220,23 @@ class Pool:
         self._client = self._cluster = None
 
 
-#: How long a wait on Dask lasts before Ctrl-C is looked at: the interrupt is held while Dask
-#: waits (engine/interrupts.py says why), so this is how late a Ctrl-C can be taken.
+#: How long a wait for a result lasts before Ctrl-C is looked at: the interrupt is held while
+#: Dask is called (engine/interrupts.py says why), so this is how late a Ctrl-C can be taken.
 INTERRUPT_POLL_SECONDS = 0.1
 
 
-def _waited(wait: Callable[..., object]) -> object:
-    """``wait(timeout=...)`` called in spells of INTERRUPT_POLL_SECONDS until it returns, with
-    Ctrl-C held in each spell and raised between them."""
+def _result(future):
+    """The future's result once it is done, waited for in spells of INTERRUPT_POLL_SECONDS with
+    Ctrl-C held in each and raised between them. The wait is on an event the future's done
+    callback sets, not Dask's ``result(timeout=...)``: a result that arrives as that timeout
+    expires is lost inside Dask's ``sync`` (its task ends cancelled, and ``sync`` then fails
+    with an UnboundLocalError; seen in a self-exploration run)."""
+    done = threading.Event()
+    future.add_done_callback(lambda _: done.set())
     while True:
         with interrupts_held():
-            try:
-                return wait(timeout=INTERRUPT_POLL_SECONDS)
-            except TimeoutError:   # not done yet (distributed's TimeoutError is the built-in one)
-                continue
+            if done.wait(INTERRUPT_POLL_SECONDS):
+                return future.result()
 
 
 def _collect(results: Generator, on_result: Callable | None) -> list:
@@ -303,7 +305,13 @@ def _local_cluster(LocalCluster, count: int):
                 cluster = LocalCluster(n_workers=0, threads_per_worker=1, processes=True, scheduler_port=0,
                                        dashboard_address=":0", silence_logs=SILENCED, env=_manip_environment())
                 cluster.scale(count)
-            _waited(functools.partial(cluster.wait_for_workers, count))
+            while True:   # in spells, Ctrl-C held in each (the timeout is the coroutine's own, not sync's)
+                with interrupts_held():
+                    try:
+                        cluster.wait_for_workers(count, timeout=INTERRUPT_POLL_SECONDS)
+                        break
+                    except TimeoutError:   # not all up yet (distributed's is the built-in one)
+                        continue
         except BaseException:
             if cluster is not None:
                 with interrupts_held():
