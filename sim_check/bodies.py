@@ -89,6 +89,15 @@ class ObjectModel:
         """The parts a hook or a hand goes through or round as rings: role ring or handle."""
         return list(dict.fromkeys(p.part for p in self.pieces if p.role in ("ring", "handle")))
 
+    def rigid_parts(self) -> list[str] | None:
+        """The parts a two-hand press of the whole object squeezes and a lift takes up, where
+        that is not all of it: the rigid ones, when the object has ropes too (else None). A rope
+        bears no press and no lift of its own: between two palms it buckles, and lifted by what
+        it is tied to it hangs or trails (a ring on rope pressed by its ring and lifted off a
+        table with its rope trailing: S = 2 in Appendix A)."""
+        rigid = list(dict.fromkeys(p.part for p in self.pieces))
+        return rigid if self.ropes and rigid else None
+
     def part_points(self, part: str) -> np.ndarray:
         """One part's vertices (a rope's end points; inches, object frame)."""
         rope = [p for r in self.ropes if r.part == part for p in (r.start, r.end)]

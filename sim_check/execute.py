@@ -192,6 +192,35 @@ class _Runner:
         points = self.world.part_points(part) if part else self.world.object_points()
         return points + self.perception.object_offset
 
+    def _rigid_parts(self) -> list[str] | None:
+        """The parts a two-hand press of the whole object squeezes and a lift takes up, where
+        that is not all of it (:meth:`sim_check.bodies.ObjectModel.rigid_parts`)."""
+        return self.world.obj.model.rigid_parts()
+
+    def _squeezable_points(self) -> np.ndarray:
+        """Where two hands pressing the whole object squeeze it: its rigid parts
+        (:meth:`_rigid_parts`), or all of it."""
+        parts = self._rigid_parts()
+        return self.perceived_points() if parts is None else np.vstack([self.perceived_points(part) for part in parts])
+
+    def _squeezable_bodies(self) -> list[int]:
+        """The bodies a two-hand press of the whole object stops at (a guarded move): the rigid
+        parts'; a hand that meets a rope first pushes it aside."""
+        parts = self._rigid_parts()
+        if parts is None:
+            return self.world.obj.all_bodies()
+        return list(dict.fromkeys(body for part in parts for body in self.world.part_body_ids(part)))
+
+    def _off_support(self) -> bool:
+        """Whether the lift has taken the object off what it rested on: nothing of it (or of its
+        rigid parts, :meth:`_rigid_parts`: a rope may trail) touches the support or the floor,
+        and no hanging support holds it."""
+        world = self.world
+        below = world.support_bodies + [world.floor]
+        parts = self._rigid_parts()
+        resting = world.touching(below) if parts is None else bool(world.touching_parts(below) & set(parts))
+        return not resting and not world.hanging
+
     def _with_bias(self, goals: dict) -> dict:
         return {side: (position + self.perception.hand_bias[side], orientation) for side, (position, orientation) in goals.items()}
 
@@ -303,7 +332,7 @@ class _Runner:
             return {side: self._handle_pose(part, clearance) for side, part in self._handles_by_hand(value.target).items()}
         reach_out = hands["palm"][2] / 2 + hands["finger_length"]   # palm centre to fingertips
         part = value.part
-        points = self.perceived_points(part) if part else self.perceived_points()
+        points = self.perceived_points(part) if part else self._squeezable_points()
         left = self._press_axis(points) if part else self._grasp_axis()
         low, high = points.min(axis=0), points.max(axis=0)
         centre = (low + high) / 2
@@ -596,7 +625,8 @@ class _Runner:
             # first, and their tips press it
             world.close_fingers([world.hands[side] for side in ("left", "right")])
         goals = self._with_bias(self._grasp_poses(value, clearance=-1.0))
-        reachable = world.move_hands(goals, speed=slow, guard=world.obj.all_bodies(), guard_force=0.02)
+        guard = world.obj.all_bodies() if value.part else self._squeezable_bodies()
+        reachable = world.move_hands(goals, speed=slow, guard=guard, guard_force=0.02)
         for side in ("left", "right"):
             world.hands[side].press()
         world.step(0.5)
@@ -700,7 +730,7 @@ class _Runner:
             goals = {side: (world.hands[side].target + [0, 0, direction * lift], None) for side in moving}
             within = world.move_hands(goals, speed=world.physics["hands"]["speed"] / 2)
             world.step(0.3)
-            clear = not world.touching(world.support_bodies + [world.floor]) and not world.hanging
+            clear = self._off_support()
             heights, before_lift = world.object_points()[:, 2], heights
             followed = float(np.max((heights - before_lift) * direction)) >= follows
             if clear or not within or not followed or not world.holding(self.hands_used):
@@ -721,7 +751,9 @@ class _Runner:
             return False, f"the {world.receiver.name} has nothing that takes an object {self.release_mode or 'so'}"
         if isinstance(delivery, Rods):
             return self._thread_ring(value)
-        points = world.object_points()
+        # what the hands hold is brought to the goal: the rigid parts, a rope hanging from them
+        parts = self._rigid_parts()
+        points = world.object_points() if parts is None else np.vstack([world.part_points(part) for part in parts])
         centre = (points.min(axis=0) + points.max(axis=0)) / 2
         half_height = (points[:, 2].max() - points[:, 2].min()) / 2
         delta = delivery.goal(centre, half_height) - centre
@@ -751,7 +783,9 @@ class _Runner:
         ring_points = world.part_points(ring)
         ring_centre = ring_points.mean(axis=0)
         rod = min(receiver.rods, key=lambda r: float(np.linalg.norm(r.tip[:2] - ring_centre[:2])))
-        _turn_held(world, self.hands_used, _ring_axis(ring_points), -front)
+        # a ring held flat between two palms is first tilted on edge (its axis level), then turned
+        axis = _tilt_level(world, self.hands_used, _ring_axis(ring_points))
+        _turn_held(world, self.hands_used, axis, -front)
         # Out in front of the tip at the height carried (over or under the rods, not through
         # them), far enough that nothing held reaches past the tip's ball, then level with it;
         # then onto the rod in 1 in moves. Every move is corrected by where the ring and the
@@ -1009,9 +1043,38 @@ def _turn_held(world: World, sides: list[str], axis: np.ndarray, wanted: np.ndar
     turn = (goal - current + math.pi / 2) % math.pi - math.pi / 2
     if abs(turn) < 1e-3:
         return
-    pivot = np.mean([world.hands[s].target for s in sides], axis=0)
     rotation = np.array([[math.cos(turn), -math.sin(turn), 0], [math.sin(turn), math.cos(turn), 0], [0, 0, 1]])
-    quaternion = pb.getQuaternionFromEuler([0, 0, turn])
+    _rotate_held(world, sides, rotation, pb.getQuaternionFromEuler([0, 0, turn]))
+
+
+def _tilt_level(world: World, sides: list[str], axis: np.ndarray) -> np.ndarray:
+    """Two hands pressing what they hold flat (``axis`` nearer the vertical than level) tilt
+    it on edge about the line between them (both wrists pitching alike) until ``axis`` is
+    level, and give the axis as it then is; otherwise (one hand, an axis along that line, or
+    one already on edge) ``axis`` as it is."""
+    from scipy.spatial.transform import Rotation
+
+    if len(sides) != 2 or abs(float(axis[2])) < math.sqrt(0.5):
+        return axis
+    between = world.hands[sides[0]].target - world.hands[sides[1]].target
+    between = between / max(float(np.linalg.norm(between)), 1e-9)
+    level = np.cross([0.0, 0.0, 1.0], between)          # horizontal, across the line between the hands
+    if float(np.linalg.norm(level)) < 0.5:
+        return axis
+    level /= np.linalg.norm(level)
+    # about ``between``, +90 degrees takes ``level`` to the vertical: the axis's angle above ``level``
+    elevation = math.atan2(float(np.cross(level, axis) @ between), float(level @ axis))
+    tilt = -((elevation + math.pi / 2) % math.pi - math.pi / 2)   # the least tilt that levels it, either way along it
+    if abs(tilt) < 1e-3:
+        return axis
+    turned = Rotation.from_rotvec(between * tilt)
+    _rotate_held(world, sides, turned.as_matrix(), list(turned.as_quat()))
+    return turned.as_matrix() @ axis
+
+
+def _rotate_held(world: World, sides: list[str], rotation: np.ndarray, quaternion) -> None:
+    """Turn the hands and what they hold by ``rotation`` (``quaternion``) about the hands' centre."""
+    pivot = np.mean([world.hands[s].target for s in sides], axis=0)
     for body in world.obj.all_bodies() + [world.hands[s].body for s in sides]:
         position, orientation = pb.getBasePositionAndOrientation(body, physicsClientId=world.client)
         new_position = rotation @ (np.array(inches(list(position))) - pivot) + pivot

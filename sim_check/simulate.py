@@ -52,20 +52,28 @@ def setting(physics: dict, kb, scene, support_place: Place, approach: str, part:
     model = turned(object_model(entries[scene.object], scene.orientation, geometry), support_place.facing + FRONT_TURN)
     points = model.points()
     object_centre = (points.min(axis=0) + points.max(axis=0)) / 2
+    # what two hands pressing the whole object take, where that is not all of it (its rigid
+    # parts, a rope trailing): the base stands to them
+    rigid = None if part else model.rigid_parts()
+    held = np.vstack([model.part_points(name) for name in rigid]) if rigid else points
+    held_offset = (held.min(axis=0) + held.max(axis=0)) / 2 - object_centre
     direction = front
     if approach == "side":
         side = np.array([-front[1], front[0], 0.0])
-        toward = model.part_points(part).mean(axis=0) - object_centre if part else side
+        toward = model.part_points(part).mean(axis=0) - object_centre if part else held_offset if rigid else side
         direction = side if float(toward @ side) >= 0 else -side
     object_reach = _extent(points, object_centre, direction)
     edge = _extent(support_points, np.append(centre, 0), direction)
     shift = max(0.0, edge - object_reach - physics["scene"]["edge_inset"])
     placed = centre + direction[:2] * shift
     robot = physics["robot"]
-    distance = max(robot["approach_distance"], object_reach + robot["base_radius"] + 1.0,
+    ahead = float(held_offset[:2] @ direction[:2])
+    distance = max(robot["approach_distance"] + ahead, object_reach + robot["base_radius"] + 1.0,
                    edge - shift + robot["base_radius"] + 1.0)
+    aside = held_offset[:2] - direction[:2] * ahead
     heading = math.degrees(math.atan2(-direction[1], -direction[0]))
-    base = Place(float(placed[0] + direction[0] * distance), float(placed[1] + direction[1] * distance), heading)
+    base = Place(float(placed[0] + aside[0] + direction[0] * distance), float(placed[1] + aside[1] + direction[1] * distance),
+                 heading)
     return Place(float(placed[0]), float(placed[1]), support_place.facing), base
 
 

@@ -277,15 +277,21 @@ def test_a_difference_one_trial_could_undo_is_no_difference(reasoner, catalogue)
     from engine.ranking import resolution
 
     store = TrialStore(catalogue)
-    ranked = rank_plan(reasoner, plan(reasoner, resolve_scene(reasoner, "cylinder", "upright", "floor", "bin")), store)
-    first, second = ranked[:2]                                        # Table 4.1: upwards, then outwards at step 6
+    # Scenario B: outwards, then upwards at step 6, a thousandth apart on the networks
+    ranked = rank_plan(reasoner, plan(reasoner, resolve_scene(reasoner, "box_with_handles", "upright", "hang_small", "xylo")),
+                       store)
+    first, second = ranked[:2]
     differing = [n for n in range(1, 9) if first.strategy.value(n).value != second.strategy.value(n).value]
     assert differing == [6]
     thinnest = min(first.step_trials[5], second.step_trials[5])
     assert resolution(first, second) == pytest.approx(1 / (thinnest + 1)) and thinnest > 0
-    assert abs(first.ranking_probability - second.ranking_probability) < resolution(first, second) * second.ranking_probability
+    assert 0 < abs(first.ranking_probability - second.ranking_probability) < resolution(first, second) * second.ranking_probability
     assert "within the trials' resolution" in first.reason and "by tie(delivery_extension)" in first.reason
-    third = ranked[2]                                                  # Push and Collect: resolved by the networks
+    # Table 4.1: upwards, then outwards at step 6, equal; Push and Collect after them, resolved by the networks
+    ranked = rank_plan(reasoner, plan(reasoner, resolve_scene(reasoner, "cylinder", "upright", "floor", "bin")), store)
+    first, second, third = ranked[:3]
+    assert [n for n in range(1, 9) if first.strategy.value(n).value != second.strategy.value(n).value] == [6]
+    assert "by tie(delivery_extension)" in first.reason
     assert third.ranking_probability < first.ranking_probability * (1 - resolution(first, third))
     assert third.reason.startswith("behind rank 2 by the networks")
 

@@ -39,6 +39,41 @@ def test_feasible_strategies_deliver_in_simulation(kb, reasoner, scene, grasp, d
     assert [s.ok for s in outcome.steps] == [True] * 8
     assert outcome.simulated_seconds > 5 and outcome.wall_seconds < outcome.simulated_seconds
 
+@pytest.mark.parametrize("approach", ["front", "side"])
+def test_two_hands_press_a_ring_on_rope_by_its_ring_and_lift_it_with_its_rope_trailing(kb, reasoner, approach):
+    """Appendix A scenes 12-13: the ring on rope lying on the table, pressed by two hands
+    approached from the front or the side and lifted, S = 2. The base stands to the ring and the
+    palms press it, which bears a squeeze, not the tip of the rope tied to it, which buckles; the
+    lift takes the ring off the table while the rope still trails on it (a rope bears no lift of
+    its own: sim_check.bodies.ObjectModel.rigid_parts)."""
+    result = plan(reasoner, resolve_scene(reasoner, "ring_on_rope", "flat", "table", "human"))
+    grasp = f"grasp(bimanual_power_grab,lateral({approach}),2)"
+    strategy = next(s for s in result.strategies if str(s.value(3).value) == grasp and str(s.value(1).value) == f"approach({approach})")
+    seen = {}
+
+    def after(world, step):
+        if step.step == 3:
+            seen["palms on the ring"] = [bool(world.hands[side].touching(world.part_body_ids("ring"))) for side in ("left", "right")]
+        if step.step == 4:
+            seen["on the table"] = sorted(world.touching_parts(world.support_bodies))
+
+    outcome = simulate(kb, result.scene, strategy.values(), on_step=after)
+    assert [s.ok for s in outcome.steps[:4]] == [True] * 4, outcome.steps
+    assert seen == {"palms on the ring": [True, True], "on the table": ["rope"]}
+
+
+def test_a_ring_held_flat_between_two_palms_is_tilted_on_edge_and_looped_over_xylos_rod(kb, reasoner):
+    """The ring on rope pressed flat off the table by two palms, handed to Xylo by its ring: the
+    wrists tilt it on edge about the line between the palms before it is turned to face the rod
+    and threaded (a ring held flat cannot go over a level rod)."""
+    result = plan(reasoner, resolve_scene(reasoner, "ring_on_rope", "flat", "table", "xylo"))
+    strategy = next(s for s in result.strategies
+                    if [str(s.value(n).value) for n in (1, 3, 6, 7)] == ["approach(front)", "grasp(bimanual_power_grab,lateral(front),2)",
+                                                                         "extend(outward,2)", "release(hang,onto_end_effector)"])
+    outcome = simulate(kb, result.scene, strategy.values())
+    assert outcome.final == "delivered" and outcome.detail == "looped over Xylo's end effector", (outcome.final, outcome.steps)
+
+
 def test_figure_4_18a_the_upright_cylinder_is_not_laid_across_xylos_arms(kb, reasoner):
     scene = resolve_scene(reasoner, "cylinder", "upright", "floor", "xylo")
     outcome = simulate(kb, scene, ONTO_ARMS)

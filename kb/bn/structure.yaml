@@ -12,7 +12,10 @@
 # approach and the reach to the object (1, 2) condition on the `posture` the geometry gives
 # (standing or lying), not on the orientation's name; and the release (7) not on `flexible`,
 # since the only training object with a ring to hang on Xylo is the flexible ring on rope
-# (docs/decisions.md).
+# (docs/decisions.md). The reach to the receiver (6) conditions on `flexible`, as the retraction
+# (4) does: a ring whose rope hangs from the hands is threaded onto a rod swinging and dragging,
+# a rigid object is not, so one's trials say little of the other's (docs/decisions.md, "The
+# reach to the receiver learns apart for flexible objects").
 kind: networks
 networks:
   - {step: 1, name: approach_object, edges: [[value, success], [round, success], [posture, success]]}
@@ -20,6 +23,6 @@ networks:
   - {step: 3, name: grasp, edges: [[value, success], [target, success], [round, success], [support, success]]}
   - {step: 4, name: retract_with_object, edges: [[value, success], [support, success], [flexible, success]]}
   - {step: 5, name: approach_receiver, edges: [[value, success], [receiver, success]]}
-  - {step: 6, name: extend_to_receiver, edges: [[value, success], [receiver, success]]}
+  - {step: 6, name: extend_to_receiver, edges: [[value, success], [receiver, success], [flexible, success]]}
   - {step: 7, name: release, edges: [[value, success], [receiver, success], [round, success]]}
   - {step: 8, name: retract_after_delivery, edges: [[value, success], [receiver, success]]}

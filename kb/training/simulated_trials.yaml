@@ -5,7 +5,7 @@ command: manip train --sim --ship --seed 0
 seed: 0
 physics: kb/sim/physics.yaml
 physics_sha256: 9a22a76d068ea9463f36e459c433a58577df8e97c1d5dd3e29d86481a30b04f2
-trials: 2519
+trials: 2664
 workers: 2
 pick_up_trials: 1296
-delivery_trials: 1223
+delivery_trials: 1368
