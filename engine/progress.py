@@ -35,6 +35,7 @@ class ProgressBar:
         self.stream = stream or sys.stderr
         self.width = width
         self.started = time.perf_counter()
+        self.first = None   # (time, done) of the first report: the rate is measured from it
         self.tenth = -1
         self.interactive = hasattr(self.stream, "isatty") and self.stream.isatty()
         self._bar = None
@@ -45,15 +46,28 @@ class ProgressBar:
         if self.interactive:
             self._terminal(done, total, what)
             return
+        now = time.perf_counter()
+        if self.first is None:
+            self.first = (now, done)
         share = done / total if total else 1.0
         if int(share * 10) > self.tenth or done >= total:
             self.tenth = int(share * 10)
-            elapsed = time.perf_counter() - self.started
-            left = elapsed / done * (total - done) if done else 0.0
+            elapsed = now - self.started
             filled = int(share * self.width)
             self.stream.write(f"{self.label} [{'#' * filled}{'.' * (self.width - filled)}] {done}/{total} "
-                              f"{elapsed:.0f} s, about {left:.0f} s left" + (f" - {what}" if what else "") + "\n")
+                              f"{elapsed:.0f} s, {self._left(now, done, total)}" + (f" - {what}" if what else "") + "\n")
             self.stream.flush()
+
+    def _left(self, now: float, done: int, total: int) -> str:
+        """The time left at the rate since the first report: what came before it (a cluster
+        starting, the knowledge base loading, the first job) says nothing of the rate, and an
+        estimate from the first job alone was 70 hours for a run of 20 minutes."""
+        since, done_then = self.first
+        if done >= total:
+            return "done"
+        if done <= done_then or now <= since:
+            return "time left not known yet"
+        return f"about {(now - since) / (done - done_then) * (total - done):.0f} s left"
 
     def _terminal(self, done: int, total: int, what: str) -> None:
         from tqdm import tqdm

@@ -76,6 +76,8 @@ def test_the_progress_bar_is_tqdms_on_a_terminal_and_lines_in_a_log():
     assert "checks" in terminal.getvalue() and "20/20" in terminal.getvalue() and "\r" in terminal.getvalue()
     lines = log.getvalue().splitlines()
     assert len(lines) == 11 and lines[-1].startswith("checks [") and "20/20" in lines[-1]  # the first, then each tenth
+    # the time left comes from the rate since the first report, not from the first job alone
+    assert "time left not known yet" in lines[0] and "s left" in lines[1] and lines[-1].endswith("s, done - scene 20")
     set_quiet(True)
     try:
         silent = io.StringIO()
