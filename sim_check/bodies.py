@@ -185,13 +185,16 @@ class BuiltObject:
         return [(body, link) for body, items in self.pieces.items() for link, piece in items if piece.part == part]
 
 
-def build_object(client: int, model: ObjectModel, origin_in: np.ndarray, materials: dict, rope_link_length: float) -> BuiltObject:
-    """Create the object with its object-frame origin at ``origin_in`` (inches, world)."""
+def build_object(client: int, model: ObjectModel, origin_in: np.ndarray, materials: dict, rope_link_length: float,
+                 least_mass: float = 0.0) -> BuiltObject:
+    """Create the object with its object-frame origin at ``origin_in`` (inches, world); a rigid
+    body lighter than ``least_mass`` (lb) is made that heavy (kb/sim/physics.yaml
+    ``least_body_mass``: below it the contact solver cannot squeeze it steadily)."""
     check_materials(model, materials)
     clusters = _rigid_clusters(model)
     bodies, pieces = [], {}
     for cluster in clusters:
-        body = _multibody(client, cluster, origin_in, materials)
+        body = _multibody(client, cluster, origin_in, materials, least_mass)
         bodies.append(body)
         pieces[body] = list(enumerate(cluster, start=-1))
     built = BuiltObject(model, bodies, pieces)
@@ -240,8 +243,9 @@ def check_materials(model: ObjectModel, materials: dict) -> None:
                           "add it there with its density and friction, or name one of those")
 
 
-def _multibody(client: int, pieces: list[Piece], origin_in: np.ndarray, materials: dict) -> int:
-    """One multibody whose base is the first piece and whose other pieces are fixed links."""
+def _multibody(client: int, pieces: list[Piece], origin_in: np.ndarray, materials: dict, least_mass: float = 0.0) -> int:
+    """One multibody whose base is the first piece and whose other pieces are fixed links; its
+    pieces' masses scaled up together where they weigh less than ``least_mass`` (lb) in all."""
     shapes, visuals, masses, centroids = [], [], [], []
     for piece in pieces:
         centroid = piece.centroid
@@ -253,6 +257,9 @@ def _multibody(client: int, pieces: list[Piece], origin_in: np.ndarray, material
                                             indices=[int(i) for i in hull.faces.flatten()], physicsClientId=client))
         masses.append(piece.volume * _material(materials, piece.material)["density"] * KG_PER_POUND)
         centroids.append(centroid)
+    total = sum(masses)
+    if 0 < total < least_mass * KG_PER_POUND:   # the same centre of mass, and the same shares of it
+        masses = [mass * least_mass * KG_PER_POUND / total for mass in masses]
     base = centroids[0]
     body = pb.createMultiBody(
         baseMass=masses[0], baseCollisionShapeIndex=shapes[0], baseVisualShapeIndex=visuals[0],

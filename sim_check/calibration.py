@@ -329,7 +329,8 @@ def hang_ring(rig: Rig, centre_height: float, root: Path = KB_ROOT, segments: in
         drop = min(length, centre_height + tie[2] - 0.5)
         end = tie + np.array([math.sqrt(max(length ** 2 - drop ** 2, 0.0)), 0.0, -drop])
         model = ObjectModel("rope", [], [Rope("rope", tie, end, float(rope["radius"]), rope.get("material", "rope"))])
-        built = build_object(rig.client, model, centre, rig.physics["materials"], rig.physics["rope"]["link_length"])
+        built = build_object(rig.client, model, centre, rig.physics["materials"], rig.physics["rope"]["link_length"],
+                             rig.physics["simulation"]["least_body_mass"])
         chain = built.rope_links["rope"]
         half_link = _capsule_half(float(rope["length"]), rig.physics["rope"]["link_length"])
         # tied to the ring's outer edge: the rope's first capsule's end at its tie

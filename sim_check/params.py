@@ -31,7 +31,8 @@ PHYSICS = {
         "residual_threshold": Field("positive", required=True),
         "settle_time": Field("positive", required=True), "unstable_speed": Field("positive", required=True),
         "rest_speed": Field("positive", required=True), "max_settle_time": Field("positive", required=True),
-        "steadied_damping": Field("positive", required=True), "steadied_speed": Field("positive", required=True)}),
+        "steadied_damping": Field("positive", required=True), "steadied_speed": Field("positive", required=True),
+        "least_body_mass": Field("nonnegative", required=True)}),
     "meshes": Field("mapping", required=True, schema={
         "cylinder_sections": Field("int", required=True, bounds=(3, 1024)),
         "sphere_subdivisions": Field("int", required=True, bounds=(0, 7)),

@@ -455,7 +455,7 @@ def build_world(kb, physics: dict, scene, object_place: Place, receiver_place: P
     else:
         bottom = top + 0.02
     origin = np.array([object_place.x - centre_xy[0], object_place.y - centre_xy[1], bottom - low])
-    obj = build_object(client, model, origin, materials, physics["rope"]["link_length"])
+    obj = build_object(client, model, origin, materials, physics["rope"]["link_length"], physics["simulation"]["least_body_mass"])
     strings = _hang(client, obj, origin) if hanging else []
 
     receiver = None

@@ -170,3 +170,23 @@ def test_the_retraction_share_is_validated(kb_copy):
     physics.write_text(physics.read_text().replace("retract_follow: 0.1", "retract_follow: 1.5"))
     with pytest.raises(KBError, match="robot.retract_follow"):
         load_physics(kb_copy)
+
+
+def test_a_body_lighter_than_a_gram_is_held_by_the_fingers_not_squirted_out(run, tmp_path):
+    """An 0.8 in foam cube weighs 0.26 g: the fingers' 1 lbf squeeze on it does not converge in
+    the solver's iterations, and they sank into it and shot it across the table ("the fingers
+    closed but do not grip the body"). Rigid bodies lighter than kb/sim/physics.yaml's
+    least_body_mass (0.82 g) are simulated that heavy, and the one-hand grab holds it."""
+    import json
+
+    from conftest import rigid_object
+
+    descriptor = tmp_path / "tiny_cube.yaml"
+    descriptor.write_text(rigid_object("tiny_cube", "{name: body, shape: box, size: [0.8, 0.8, 0.8], material: foam}"))
+    code, out, err = run("simcheck", "--descriptors", descriptor, "--object", "tiny_cube", "--orientation", "flat",
+                         "--support", "table", "--receiver", "human", "--json")
+    assert code == 0, err
+    physics = json.loads(out)["physics"]
+    grasp = physics["steps"][2]
+    assert grasp["value"] == "grasp(unimanual_power_grab,part(body),1)" and grasp["detail"] == "the fingers grip the body"
+    assert physics["verdict"] == "delivered", physics

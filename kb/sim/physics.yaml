@@ -14,6 +14,7 @@ simulation:
   steadied_damping: 5.0        # 1/s: before the strategy the experimenter steadies the object (a hung one swings on its clip) ...
   steadied_speed: 0.02         # in/s: ... until it is this slow (a swinging object is slow at each end of its swing: the damping makes those moments rare); PyBullet's own damping (0.04/s) applies again from the first step
   unstable_speed: 400          # in/s: anything faster has flown off (an unstable simulation)
+  least_body_mass: 0.0018      # lb (0.82 g): a rigid body of the object lighter than this is simulated this heavy. The fingers' 1 lbf squeeze on a much lighter one does not converge in the solver's 100 iterations: they sink into it and squirt it out (a 0.32 g hollow lego brick shot 6 in across the table, and at 0.4 g; held from 0.5 g). Just below the lightest calibration ball (0.83 g, held steadily), so nothing calibrated changes; every shipped object weighs 6.8 g or more
 
 meshes:                        # coarser facets than the geometry layer's: collision cost grows with hull vertices
   cylinder_sections: 20

@@ -4,7 +4,7 @@ kind: simulated_trials
 command: manip train --sim --ship --seed 0
 seed: 0
 physics: kb/sim/physics.yaml
-physics_sha256: 9a22a76d068ea9463f36e459c433a58577df8e97c1d5dd3e29d86481a30b04f2
+physics_sha256: aea865ba2b8b291beb1f7cdf44cfccc9bbe9bd61d2e1d4f2ae992dbf0fdc227a
 trials: 2664
 workers: 2
 pick_up_trials: 1296
