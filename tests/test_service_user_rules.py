@@ -175,8 +175,14 @@ def test_the_client_brings_a_mesh_and_a_rule_file_to_manip_serve_allow_user_rule
     from engine.client import request_files, start_service
 
     root = Path(__file__).resolve().parents[1]
+    import shutil
+    import tempfile
+
+    # the service's own temporary folder, where the fork server that grounds the rules makes its
+    # own (short: a Unix socket's path there must fit in 108 bytes, which tmp_path's may not)
+    temporary = Path(tempfile.mkdtemp(prefix="serve-"))
     process, client, _ = start_service("--allow-user-rules", "--db", str(catalogue_template), "--cache-dir", str(cache_dir),
-                                       cwd=root, env={**os.environ, "PYTHONPATH": str(root)})
+                                       cwd=root, env={**os.environ, "PYTHONPATH": str(root), "TMPDIR": str(temporary)})
     try:
         torus = client.intake(TORUS, units="m", name="torus")
         assert torus["object"] == "torus" and set(torus["meshes"]) == {"torus_ring.stl"}
@@ -191,4 +197,9 @@ def test_the_client_brings_a_mesh_and_a_rule_file_to_manip_serve_allow_user_rule
         assert code == 0 and planned == json.loads(out), err
     finally:
         process.terminate()
-        process.wait(timeout=30)
+        status = process.wait(timeout=30)
+    # terminated, it exits as a shell reports it (128 + SIGTERM) having run its exit handlers, which
+    # remove the fork server's folder: it used to die by the signal and leave it behind
+    left = sorted(p.name for p in temporary.iterdir())
+    shutil.rmtree(temporary)
+    assert status == 143 and left == []

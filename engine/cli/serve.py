@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import os
+import signal
 import sys
 
 from ..errors import KBError
@@ -31,6 +32,17 @@ def cmd_serve(args) -> int:
     else:
         print(f"manip serve: {where['url']} ({args.workers} worker{'s' if args.workers > 1 else ''}; "
               f"OpenAPI schema at {where['openapi']}; Ctrl-C stops)", file=sys.stderr, flush=True)
+    # uvicorn shuts down gracefully on SIGTERM, then raises it again under the handler it found:
+    # Python's default, death by the signal, skips the exit handlers, and the fork server's
+    # temporary folder (multiprocessing removes it at exit) was left behind by every service
+    # that grounded a user's rules. Under this handler that last SIGTERM is a normal exit.
+    signal.signal(signal.SIGTERM, _exit_terminated)
     uvicorn.run("engine.service:app_from_environment", factory=True, host=args.host, port=args.port,
                 workers=args.workers, log_level="warning")
     return 0
+
+
+def _exit_terminated(number, _frame) -> None:
+    """SIGTERM ends the process as a normal exit (its exit handlers run), with the status a shell
+    gives a command ended by it, 128 + 15."""
+    raise SystemExit(128 + number)
