@@ -85,7 +85,7 @@ def call_within_limits(function, arguments: tuple, seconds: float, megabytes: fl
     try:
         # a Ctrl-C while the fork server forks the child is held until the child is known, and
         # then stops it below: raised inside the start, it left an unknown child grounding for
-        # minutes, holding the command's standard error open (1 of 20 interrupted runs, measured)
+        # minutes, holding the command's standard error open (3 of 60 interrupted runs, measured)
         with interrupts_held():
             child.start()
         sending.close()

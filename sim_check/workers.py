@@ -225,18 +225,35 @@ class Pool:
 INTERRUPT_POLL_SECONDS = 0.1
 
 
-def _result(future):
-    """The future's result once it is done, waited for in spells of INTERRUPT_POLL_SECONDS with
-    Ctrl-C held in each and raised between them. The wait is on an event the future's done
-    callback sets, not Dask's ``result(timeout=...)``: a result that arrives as that timeout
-    expires is lost inside Dask's ``sync`` (its task ends cancelled, and ``sync`` then fails
-    with an UnboundLocalError; seen in a self-exploration run)."""
-    done = threading.Event()
-    future.add_done_callback(lambda _: done.set())
+def _wait_in_spells(over: Callable[[], bool]) -> None:
+    """Call ``over()`` — a wait of at most INTERRUPT_POLL_SECONDS that says whether what it
+    waits for has come — until it says so, Ctrl-C held in each call and raised between them."""
     while True:
         with interrupts_held():
-            if done.wait(INTERRUPT_POLL_SECONDS):
-                return future.result()
+            if over():
+                return
+
+
+def _result(future):
+    """The future's result once it is done (:func:`_wait_in_spells`). The wait is on an event the
+    future's done callback sets, not Dask's ``result(timeout=...)``: a result that arrives as
+    that timeout expires is lost inside Dask's ``sync`` (its task ends cancelled, and ``sync``
+    then fails with an UnboundLocalError; seen in a self-exploration run)."""
+    done = threading.Event()
+    future.add_done_callback(lambda _: done.set())
+    _wait_in_spells(lambda: done.wait(INTERRUPT_POLL_SECONDS))
+    with interrupts_held():
+        return future.result()
+
+
+def _workers_up(cluster, count: int) -> bool:
+    """Whether ``count`` workers are up, waiting at most INTERRUPT_POLL_SECONDS for them (the
+    timeout is the coroutine's own, not ``sync``'s, so nothing is lost when it expires)."""
+    try:
+        cluster.wait_for_workers(count, timeout=INTERRUPT_POLL_SECONDS)
+        return True
+    except TimeoutError:   # not all up yet (distributed's is the built-in one)
+        return False
 
 
 def _collect(results: Generator, on_result: Callable | None) -> list:
@@ -305,13 +322,7 @@ def _local_cluster(LocalCluster, count: int):
                 cluster = LocalCluster(n_workers=0, threads_per_worker=1, processes=True, scheduler_port=0,
                                        dashboard_address=":0", silence_logs=SILENCED, env=_manip_environment())
                 cluster.scale(count)
-            while True:   # in spells, Ctrl-C held in each (the timeout is the coroutine's own, not sync's)
-                with interrupts_held():
-                    try:
-                        cluster.wait_for_workers(count, timeout=INTERRUPT_POLL_SECONDS)
-                        break
-                    except TimeoutError:   # not all up yet (distributed's is the built-in one)
-                        continue
+            _wait_in_spells(lambda: _workers_up(cluster, count))
         except BaseException:
             if cluster is not None:
                 with interrupts_held():
