@@ -27,6 +27,10 @@ from .world import World
 #: How far (inches) what the hands hold keeps off what it must pass: the ball on a rod's tip it
 #: is threaded onto, the robot's own body it is drawn back toward.
 CLEARANCE = 1.0
+#: The rays that find where a hand coming in meets the object (:func:`_first_met`): this far
+#: apart (inches) over the hand's leading faces, cast from this far behind its pose.
+LANDING_RAYS = 0.1
+LANDING_RUN = 1000.0
 
 
 @dataclass
@@ -365,7 +369,69 @@ class _Runner:
                 across = np.cross(left, across)
         poses = {"left": (base + left * (spread + reach_out + clearance), orientation_from(-left, across)),
                  "right": (base - left * (spread_other + reach_out + clearance), orientation_from(left, across))}
-        return poses if value.target in (TOP, ENDS) else self._within_h(poses)
+        if value.target in (TOP, ENDS):
+            return poses
+        aimed = self._within_h(poses)
+        if across[2] != 1.0:   # the fingertips side by side on a hung member's edge
+            return aimed
+        return self._land_fingertips(aimed, poses, points, left, lowest if resting else None, clearance,
+                                     [part] if part else self._rigid_parts())
+
+    def _land_fingertips(self, aimed: dict, poses: dict, points: np.ndarray, left: np.ndarray, lowest: float | None,
+                         clearance: float, parts: list[str] | None) -> dict:
+        """Two hands' press poses, moved across the press where the press as ``aimed`` would not
+        hold so that the fingertips land where the object stands out most toward each hand.
+        Friction holds an object between two pushes only if the line between the two places
+        they meet it lies within the friction cone at both (the antipodal condition,
+        :meth:`_press_holds`): a box's faces or a ball's sides pressed at their middle meet it
+        so. A lump's outermost places can lie between the U's fingertips or beside them, and
+        each hand comes on until an edge or a corner of it meets the object at a slant, and the
+        two pushes squeeze it out or turn it. Then each hand moves along the face to the place
+        (its points within ``hands.landing_depth`` of the object's extent toward it) nearest the
+        other hand's, both hands up or down alike (the palm's lower edge kept at ``lowest`` or
+        above on a surface) until their lower or their upper fingertips are level with those
+        places; the first of those two presses that holds and lies within reach is taken, else
+        the aimed one."""
+        hands, materials = self.world.physics["hands"], self.world.physics["materials"]
+        spec = self.world.hands["left"].spec
+        hulls = [(normals, offsets + normals @ self.perception.object_offset, spec.friction * materials[material]["friction"])
+                 for normals, offsets, material in self.world.part_hulls(parts)]
+        if self._press_holds(aimed, hulls):
+            return aimed
+        along = np.cross([0.0, 0.0, 1.0], left)   # level, across the press: the fingertips' length
+        plane = np.column_stack([points @ along, points[:, 2]])
+        toward = {"left": points @ left, "right": -(points @ left)}
+        places = {side: plane[out >= out.max() - hands["landing_depth"]] for side, out in toward.items()}
+        aims = {side: places[side][int(np.argmin(np.linalg.norm(places[side] - places[other].mean(axis=0), axis=1)))]
+                for side, other in (("left", "right"), ("right", "left"))}
+        level = float(np.mean([place[1] for place in aims.values()]))
+        tip = spec.opening / 2 + spec.finger_thickness / 2      # a fingertip's middle, off the palm's centre
+        middle = float(np.mean([position[2] for position, _ in poses.values()]))
+        for height in sorted((level + tip, level - tip), key=lambda h: abs(h - middle)):
+            if lowest is not None and height < lowest:
+                continue
+            landed = self._within_h({side: (np.array([*(position + along * (aims[side][0] - float(position @ along)))[:2], height]),
+                                            orientation) for side, (position, orientation) in poses.items()})
+            # within reach at the face, whatever the clearance, so that every call decides alike
+            at_face = {side: (position + (left if side == "right" else -left) * clearance, orientation)
+                       for side, (position, orientation) in landed.items()}
+            if all(self.world.reachable(side, *pose) for side, pose in at_face.items()) and self._press_holds(landed, hulls):
+                return landed
+        return aimed
+
+    def _press_holds(self, poses: dict, hulls: list) -> bool:
+        """Whether two hands at ``poses``, coming in along their palms' normals, would first meet
+        the object (:func:`_first_met`) at two places the line between which lies within the
+        friction cone at both."""
+        inset = self.world.physics["hands"]["landing_inset"]
+        spec = self.world.hands["left"].spec
+        met = {side: _first_met(hulls, spec, position, orientation, inset) for side, (position, orientation) in poses.items()}
+        if met["left"] is None or met["right"] is None:
+            return False
+        line = met["left"][0] - met["right"][0]
+        line /= max(float(np.linalg.norm(line)), 1e-9)
+        return all(float(normal @ way) >= math.cos(math.atan(friction))
+                   for (_, normal, friction), way in ((met["left"], line), (met["right"], -line)))
 
     def _handles_by_hand(self, turn: Turn) -> dict[str, str]:
         """A regrasp's handles by the hand that takes each: the one further to the robot's left
@@ -1107,6 +1173,37 @@ def _orientation(normal: np.ndarray, up: np.ndarray) -> list[float]:
     z /= np.linalg.norm(z)
     y = np.cross(z, x)
     return list(Rotation.from_matrix(np.column_stack([x, y, z])).as_quat())
+
+
+def _first_met(hulls: list[tuple[np.ndarray, np.ndarray, float]], spec, position: np.ndarray, orientation,
+               inset: float) -> tuple[np.ndarray, np.ndarray, float] | None:
+    """Where a hand at a pose, moved on along its palm's normal, first meets one of the convex
+    ``hulls`` (normals, offsets and friction with the hand) squarely: the nearest hit of rays
+    along the normal from its leading faces ``inset`` inches inside their edges
+    (:meth:`HandSpec.leading_points`), as the point, the outward normal of the face it enters
+    by and that friction; None if it meets none so."""
+    rotation = np.array(pb.getMatrixFromQuaternion(orientation)).reshape(3, 3)
+    direction = rotation[:, 0]
+    # from far behind the pose: what the hand meets coming in, wherever along its way the pose is
+    origins = spec.leading_points(LANDING_RAYS, inset) @ rotation.T + position - direction * LANDING_RUN
+    best, found = np.inf, None
+    for normals, offsets, friction in hulls:
+        facing = normals @ direction                       # < 0: the ray enters through that face
+        gaps = offsets[None, :] - origins @ normals.T      # > 0: the origin is inside that face's plane
+        with np.errstate(divide="ignore", invalid="ignore"):
+            times = gaps / facing[None, :]
+        entering = np.where(facing < 0, times, -np.inf)
+        face = entering.argmax(axis=1)
+        enter = np.maximum(entering.max(axis=1), 0.0)
+        leave = np.where(facing > 0, times, np.inf).min(axis=1)
+        outside = ((facing == 0)[None, :] & (gaps < 0)).any(axis=1)
+        enters = (enter <= leave) & ~outside
+        if enters.any():
+            ray = int(np.argmin(np.where(enters, enter, np.inf)))
+            if enter[ray] < best:
+                best = float(enter[ray])
+                found = (origins[ray] + direction * best, normals[face[ray]], friction)
+    return found
 
 
 def _ring_grab(points: np.ndarray, others: np.ndarray, sides: list[np.ndarray], room: float):

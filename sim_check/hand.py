@@ -118,6 +118,25 @@ class HandSpec:
         right = (np.array([t / 2, -opening / 2 - f, -fh / 2]), np.array([t / 2 + length, -opening / 2, fh / 2]))
         return [palm, left, right]
 
+    def leading_points(self, spacing: float, inset: float = 0.0) -> np.ndarray:
+        """A grid of points (hand frame, at most ``spacing`` apart) over the faces that lead
+        when the open hand moves along its palm's normal: the fingertips' ends and the palm's
+        face beside them, each kept ``inset`` inches inside its edges. Each point's ray along +x
+        meets first what the hand meets there."""
+        t, w, h, length, f = self.palm_thickness, self.palm_width, self.palm_height, self.finger_length, self.finger_thickness
+        ys = np.linspace(-w / 2, w / 2, int(np.ceil(w / spacing)) + 1)
+        zs = np.linspace(-h / 2, h / 2, int(np.ceil(h / spacing)) + 1)
+        y, z = (grid.ravel() for grid in np.meshgrid(ys, zs))
+        if self.flat:
+            keep = (np.abs(y) <= w / 2 - inset) & (np.abs(z) <= h / 2 - inset)
+            return np.column_stack([np.full(int(keep.sum()), t / 2), y[keep], z[keep]])
+        finger = (np.abs(z) <= self.finger_height / 2) & (np.abs(y) >= self.opening / 2) & (np.abs(y) <= self.opening / 2 + f)
+        on_tip = (np.abs(z) <= self.finger_height / 2 - inset) & (np.abs(y) >= self.opening / 2 + inset) \
+            & (np.abs(y) <= self.opening / 2 + f - inset)
+        on_palm = ~finger & (np.abs(y) <= w / 2 - inset) & (np.abs(z) <= h / 2 - inset)
+        keep = on_tip | on_palm
+        return np.column_stack([np.where(on_tip, t / 2 + length, t / 2)[keep], y[keep], z[keep]])
+
     def end_offset(self, rotation: np.ndarray) -> np.ndarray:
         """From the palm's centre to the end of the hand (inches, world) at a rotation: the
         fingertips, along the palm's normal, or straight on from the palm when laid flat."""

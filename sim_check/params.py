@@ -45,7 +45,8 @@ PHYSICS = {
         "speed": Field("positive", required=True), "reach": Field("positive", required=True),
         "push_distance": Field("positive", required=True), "push_tilt": Field("positive", required=True),
         "support_clearance": Field("positive", required=True), "press_shift": Field("nonnegative", required=True),
-        "grip_depth": Field("positive", required=True),
+        "grip_depth": Field("positive", required=True), "landing_depth": Field("nonnegative", required=True),
+        "landing_inset": Field("nonnegative", required=True),
         "rise": Field("positive", required=True),
         # open, flat palms (sim_check/flat_palms.py)
         "scoop_tilt": Field("nonnegative", required=True), "scoop_gap": Field("nonnegative", required=True),

@@ -181,6 +181,22 @@ class World(HandWorld):
             points.append(np.array([inches(list(pb.getBasePositionAndOrientation(body, physicsClientId=self.client)[0]))]))
         return np.vstack(points) if points else np.zeros((0, 3))
 
+    def part_hulls(self, parts: list[str] | None = None) -> list[tuple[np.ndarray, np.ndarray, str]]:
+        """The convex pieces of ``parts`` (all rigid ones if None) where they are now, each as
+        its faces' outward normals and offsets (a point x is inside where normals @ x <= offsets;
+        inches) and its material."""
+        hulls = []
+        for body, pieces in self.obj.pieces.items():
+            for link, piece in pieces:
+                if parts is None or piece.part in parts:
+                    position, orientation = self.link_pose(body, link)
+                    rotation = np.array(pb.getMatrixFromQuaternion(orientation)).reshape(3, 3)
+                    hull = piece.hull()
+                    normals = np.asarray(hull.face_normals) @ rotation.T
+                    corners = (np.asarray(hull.vertices)[hull.faces[:, 0]] - piece.centroid) @ rotation.T + position
+                    hulls.append((normals, np.einsum("ij,ij->i", normals, corners), piece.material))
+        return hulls
+
     def ring_around(self, start, end) -> str | None:
         """The object's ring (a part with a hole: role ``ring`` or ``handle``) that the segment
         from ``start`` to ``end`` (inches) passes through the hole of, if any."""

@@ -144,3 +144,56 @@ def test_the_palms_press_the_ends_of_a_thin_hung_lump_that_passes_between_the_fi
     outcome = simulate(wedge_kb, result.scene, press.values())
     assert outcome.steps[2].detail == "both hands press the object", outcome.steps
     assert outcome.success and outcome.detail == "held at the human's hands", (outcome.final, outcome.detail, outcome.steps)
+
+
+def test_a_hand_coming_in_first_meets_the_nearest_face_squarely_inside_its_pads():
+    """The rays of `_first_met` from a hand's leading faces: a 2 in cube 5 in in front of a palm
+    at the origin, its near face square to the press and off the U's opening, is met on that
+    face with its outward normal facing the hand; moved off to the side beyond the palm it is
+    not met at all; and a pad's edge on the cube's edge does not count as square (inset)."""
+    from engine.kb import DEFAULT_KB
+    from sim_check.execute import _first_met
+    from sim_check.hand import HandSpec, orientation_from
+    from sim_check.params import load_physics
+
+    spec = HandSpec.from_physics(load_physics(DEFAULT_KB))
+    facing_x = orientation_from([1.0, 0.0, 0.0], [0.0, 0.0, 1.0])   # the press of two hands: the U's closing axis vertical
+
+    def cube(centre, half=1.0):
+        normals = np.vstack([np.eye(3), -np.eye(3)])
+        return [(normals, normals @ np.asarray(centre, float) + half, 0.5)]
+
+    # the lower fingertip's middle lies 1.575 in below the palm's centre: the cube's face spans it
+    point, normal, friction = _first_met(cube([6.0, 0.0, -1.575]), spec, np.zeros(3), facing_x, 0.25)
+    assert np.isclose(point[0], 5.0) and np.allclose(normal, [-1.0, 0.0, 0.0]) and friction == 0.5
+    assert _first_met(cube([6.0, 5.0, 0.0]), spec, np.zeros(3), facing_x, 0.25) is None
+    # a cube whose edge lies 0.1 in inside the palm's outline along its width is met only with the
+    # inset off (there the palm's border is all that meets it)
+    edge = cube([6.0, spec.palm_height / 2 + 0.9, 0.0])
+    assert _first_met(edge, spec, np.zeros(3), facing_x, 0.0) is not None
+    assert _first_met(edge, spec, np.zeros(3), facing_x, 0.25) is None
+
+
+def test_two_hands_land_their_fingertips_on_the_pin_ends_a_lump_stands_out_with(run, tmp_path, cache_dir):
+    """random_urdfs/046, a 4 in lump with a 3.7 in pin through its foot, lying on the table in
+    its eighth stable pose: the pin's ends, low and 0.9 in forward of the lump's middle, are
+    where it stands out most toward each hand, and face each other. Pressed at the middle, the
+    fingertips passed beside the pin's ends and the hands met the lump's rounded flank at a
+    slant: one hand squeezed it out from between them ("only the right hand touches the
+    object"). The hands now move so that their lower fingertips face the pin's ends, and the
+    press holds it into the bin."""
+    import pybullet_data
+
+    mesh = Path(pybullet_data.getDataPath()) / "random_urdfs" / "046" / "046.urdf"
+    descriptor = tmp_path / "pinned_lump.yaml"
+    code, _, err = run("intake", str(mesh), "--name", "pinned_lump", "--material", "cardboard", "--out", str(descriptor))
+    assert code == 0, err
+    lump_kb = load_kb(None, [descriptor], cache_dir=cache_dir)
+    reasoner = Reasoner(lump_kb)
+    result = plan(reasoner, resolve_scene(reasoner, "pinned_lump", "pose_7", "table", "bin"))
+    press = next(s for s in result.strategies
+                 if [str(v) for v in s.values()][2:4] == ["grasp(bimanual_power_grab,lateral(front),2)",
+                                                                "retract(bimanual_retract_upward)"])
+    outcome = simulate(lump_kb, result.scene, press.values())
+    assert outcome.steps[2].detail == "both hands press the object", outcome.steps
+    assert outcome.success and outcome.detail == "inside the bin", (outcome.final, outcome.detail, outcome.steps)

@@ -4,8 +4,8 @@ kind: simulated_trials
 command: manip train --sim --ship --seed 0
 seed: 0
 physics: kb/sim/physics.yaml
-physics_sha256: aea865ba2b8b291beb1f7cdf44cfccc9bbe9bd61d2e1d4f2ae992dbf0fdc227a
-trials: 2664
+physics_sha256: e59c4df4a87fd59e2a8b9e5330fff39c5194d47146a3ea762095da5a71c0f75c
+trials: 2725
 workers: 2
 pick_up_trials: 1296
-delivery_trials: 1368
+delivery_trials: 1429
