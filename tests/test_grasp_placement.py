@@ -126,18 +126,24 @@ def test_a_person_takes_a_ring_by_its_near_rim(bar_kb):
     assert outcome.success and outcome.detail == "held at the human's hands", (outcome.final, outcome.detail, outcome.steps)
 
 
+def _random_urdf_kb(run, tmp_path, cache_dir, number: str, name: str):
+    """The shipped knowledge base with one of pybullet_data's random_urdfs in cardboard, through
+    `manip intake`."""
+    import pybullet_data
+
+    mesh = Path(pybullet_data.getDataPath()) / "random_urdfs" / number / f"{number}.urdf"
+    descriptor = tmp_path / f"{name}.yaml"
+    code, _, err = run("intake", str(mesh), "--name", name, "--material", "cardboard", "--out", str(descriptor))
+    assert code == 0, err
+    return load_kb(None, [descriptor], cache_dir=cache_dir)
+
+
 def test_the_palms_press_the_ends_of_a_thin_hung_lump_that_passes_between_the_fingertips(run, tmp_path, cache_dir):
     """random_urdfs/006, a wedge 5.9 in long and 1.2 in high, hung from the small clip: thinner
     than the U's opening, it passes between each hand's fingertips; longer than the two hands'
     fingers, its ends meet the palms before the fingertips meet, so the palms press them flat.
     (Side by side, the fingertips met its ends on a line, and it turned out of them on its clip.)"""
-    import pybullet_data
-
-    mesh = Path(pybullet_data.getDataPath()) / "random_urdfs" / "006" / "006.urdf"
-    descriptor = tmp_path / "hung_wedge.yaml"
-    code, _, err = run("intake", str(mesh), "--name", "hung_wedge", "--material", "cardboard", "--out", str(descriptor))
-    assert code == 0, err
-    wedge_kb = load_kb(None, [descriptor], cache_dir=cache_dir)
+    wedge_kb = _random_urdf_kb(run, tmp_path, cache_dir, "006", "hung_wedge")
     reasoner = Reasoner(wedge_kb)
     result = plan(reasoner, resolve_scene(reasoner, "hung_wedge", "flat", "hang_small", "human"))
     press = next(s for s in result.strategies if str(s.value(3).value) == "grasp(bimanual_power_grab,lateral(front),2)")
@@ -176,19 +182,13 @@ def test_a_hand_coming_in_first_meets_the_nearest_face_squarely_inside_its_pads(
 
 def test_two_hands_land_their_fingertips_on_the_pin_ends_a_lump_stands_out_with(run, tmp_path, cache_dir):
     """random_urdfs/046, a 4 in lump with a 3.7 in pin through its foot, lying on the table in
-    its eighth stable pose: the pin's ends, low and 0.9 in forward of the lump's middle, are
+    its stable pose `pose_7`: the pin's ends, low and 0.9 in forward of the lump's middle, are
     where it stands out most toward each hand, and face each other. Pressed at the middle, the
     fingertips passed beside the pin's ends and the hands met the lump's rounded flank at a
     slant: one hand squeezed it out from between them ("only the right hand touches the
     object"). The hands now move so that their lower fingertips face the pin's ends, and the
     press holds it into the bin."""
-    import pybullet_data
-
-    mesh = Path(pybullet_data.getDataPath()) / "random_urdfs" / "046" / "046.urdf"
-    descriptor = tmp_path / "pinned_lump.yaml"
-    code, _, err = run("intake", str(mesh), "--name", "pinned_lump", "--material", "cardboard", "--out", str(descriptor))
-    assert code == 0, err
-    lump_kb = load_kb(None, [descriptor], cache_dir=cache_dir)
+    lump_kb = _random_urdf_kb(run, tmp_path, cache_dir, "046", "pinned_lump")
     reasoner = Reasoner(lump_kb)
     result = plan(reasoner, resolve_scene(reasoner, "pinned_lump", "pose_7", "table", "bin"))
     press = next(s for s in result.strategies
