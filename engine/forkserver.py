@@ -19,9 +19,17 @@ from __future__ import annotations
 import contextlib
 import multiprocessing
 import multiprocessing.forkserver
+import os
 import signal
+import tempfile
 import threading
 from typing import Iterable, Iterator
+
+#: The longest temporary folder the fork server's socket fits under: an AF_UNIX path holds 107
+#: bytes (Linux), and multiprocessing puts the socket at FOLDER/pymp-XXXXXXXX/listener-XXXXXXXX.
+LONGEST_SOCKET_FOLDER = 107 - len("/pymp-12345678/listener-12345678")
+#: Where the fork server's socket goes when $TMPDIR is longer than that.
+SHORT_FOLDER = "/tmp"
 
 
 def context(preload: Iterable[str]):
@@ -32,9 +40,26 @@ def context(preload: Iterable[str]):
         return multiprocessing.get_context("spawn")
     forkserver = multiprocessing.get_context("forkserver")
     forkserver.set_forkserver_preload(list(preload))   # taken only by the call that starts the server
-    with sigint_ignored():
+    with sigint_ignored(), socket_folder():
         multiprocessing.forkserver.ensure_running()    # spawns the server; its imports run in it
     return forkserver
+
+
+@contextlib.contextmanager
+def socket_folder() -> Iterator[None]:
+    """The temporary folder multiprocessing makes its own folder in (once per process: the
+    fork server's socket goes there) moved to SHORT_FOLDER while the server starts, where
+    $TMPDIR is too long for an AF_UNIX path (a long TMPDIR gave "AF_UNIX path too long")."""
+    folder = tempfile.gettempdir()
+    fits = len(os.fsencode(folder)) <= LONGEST_SOCKET_FOLDER or not os.access(SHORT_FOLDER, os.W_OK | os.X_OK)
+    if fits:
+        yield
+        return
+    previous, tempfile.tempdir = tempfile.tempdir, SHORT_FOLDER
+    try:
+        yield
+    finally:
+        tempfile.tempdir = previous
 
 
 @contextlib.contextmanager

@@ -218,3 +218,24 @@ def test_ctrl_c_while_a_result_is_waited_for_is_raised_outside_dask(tmp_path):
     innermost = traceback.extract_tb(raised.value.__traceback__)[-1].filename
     assert "/distributed/" not in innermost and "threading" not in innermost and "asyncio" not in innermost, innermost
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+
+
+def test_the_fork_server_starts_under_a_temporary_folder_too_long_for_its_socket(tmp_path):
+    """multiprocessing puts the fork server's socket under $TMPDIR, and an AF_UNIX path holds
+    107 bytes: under a longer folder the server failed to start ("AF_UNIX path too long", a
+    traceback from `manip simcheck --all --workers 2` and a 500 from the service). Its socket
+    goes under /tmp then, and a child forks from it."""
+    import subprocess
+
+    from engine.forkserver import LONGEST_SOCKET_FOLDER
+
+    long_folder = tmp_path / ("t" * (LONGEST_SOCKET_FOLDER + 10 - len(str(tmp_path))))
+    long_folder.mkdir()
+    assert len(str(long_folder)) > LONGEST_SOCKET_FOLDER
+    code = ("import engine, os\n"
+            "from engine.forkserver import context\n"
+            "child = context([]).Process(target=os.getpid)\n"
+            "child.start(); child.join(); print('child', child.exitcode)\n")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120,
+                          env={**os.environ, "TMPDIR": str(long_folder)})
+    assert done.returncode == 0 and done.stdout.strip() == "child 0", done.stderr[-2000:]
