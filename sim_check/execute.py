@@ -392,10 +392,9 @@ class _Runner:
         above on a surface) until their lower or their upper fingertips are level with those
         places; the first of those two presses that holds and lies within reach is taken, else
         the aimed one."""
-        hands, materials = self.world.physics["hands"], self.world.physics["materials"]
+        hands = self.world.physics["hands"]
         spec = self.world.hands["left"].spec
-        hulls = [(normals, offsets + normals @ self.perception.object_offset, spec.friction * materials[material]["friction"])
-                 for normals, offsets, material in self.world.part_hulls(parts)]
+        hulls = self._press_hulls(parts)
         if self._press_holds(aimed, hulls):
             return aimed
         along = np.cross([0.0, 0.0, 1.0], left)   # level, across the press: the fingertips' length
@@ -418,6 +417,14 @@ class _Runner:
             if all(self.world.reachable(side, *pose) for side, pose in at_face.items()) and self._press_holds(landed, hulls):
                 return landed
         return aimed
+
+    def _press_hulls(self, parts: list[str] | None) -> list[tuple[np.ndarray, np.ndarray, float]]:
+        """The convex pieces of ``parts`` (all if None) as perceived (:meth:`World.part_hulls`
+        moved by the perception's offset), each with the friction of the hand's rubber on its
+        material (Bullet multiplies the two): what :func:`_first_met` casts its rays against."""
+        materials, rubber = self.world.physics["materials"], self.world.hands["left"].spec.friction
+        return [(normals, offsets + normals @ self.perception.object_offset, rubber * materials[material]["friction"])
+                for normals, offsets, material in self.world.part_hulls(parts)]
 
     def _press_holds(self, poses: dict, hulls: list) -> bool:
         """Whether two hands at ``poses``, coming in along their palms' normals, would first meet

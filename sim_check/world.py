@@ -170,13 +170,8 @@ class World(HandWorld):
     def part_points(self, part: str, surface: bool = False) -> np.ndarray:
         """Where a part's vertices (a rope's capsule centres) are now (inches); with
         ``surface``, points all over its rigid pieces' surfaces."""
-        points = []
-        for body, pieces in self.obj.pieces.items():
-            for link, piece in pieces:
-                if piece.part == part:
-                    position, orientation = self.link_pose(body, link)
-                    rotation = np.array(pb.getMatrixFromQuaternion(orientation)).reshape(3, 3)
-                    points.append(((piece.surface() if surface else piece.vertices) - piece.centroid) @ rotation.T + position)
+        points = [((piece.surface() if surface else piece.vertices) - piece.centroid) @ rotation.T + position
+                  for piece, rotation, position in self._placed_pieces([part])]
         for body in self.obj.rope_links.get(part, []):
             points.append(np.array([inches(list(pb.getBasePositionAndOrientation(body, physicsClientId=self.client)[0]))]))
         return np.vstack(points) if points else np.zeros((0, 3))
@@ -186,16 +181,22 @@ class World(HandWorld):
         its faces' outward normals and offsets (a point x is inside where normals @ x <= offsets;
         inches) and its material."""
         hulls = []
+        for piece, rotation, position in self._placed_pieces(parts):
+            hull = piece.hull()
+            normals = np.asarray(hull.face_normals) @ rotation.T
+            corners = (np.asarray(hull.vertices)[hull.faces[:, 0]] - piece.centroid) @ rotation.T + position
+            hulls.append((normals, np.einsum("ij,ij->i", normals, corners), piece.material))
+        return hulls
+
+    def _placed_pieces(self, parts: list[str] | None):
+        """Each rigid piece of ``parts`` (all if None) with its link's rotation matrix and
+        position now (inches): a piece's point x (object frame) is then at
+        (x - centroid) @ rotation.T + position."""
         for body, pieces in self.obj.pieces.items():
             for link, piece in pieces:
                 if parts is None or piece.part in parts:
                     position, orientation = self.link_pose(body, link)
-                    rotation = np.array(pb.getMatrixFromQuaternion(orientation)).reshape(3, 3)
-                    hull = piece.hull()
-                    normals = np.asarray(hull.face_normals) @ rotation.T
-                    corners = (np.asarray(hull.vertices)[hull.faces[:, 0]] - piece.centroid) @ rotation.T + position
-                    hulls.append((normals, np.einsum("ij,ij->i", normals, corners), piece.material))
-        return hulls
+                    yield piece, np.array(pb.getMatrixFromQuaternion(orientation)).reshape(3, 3), position
 
     def ring_around(self, start, end) -> str | None:
         """The object's ring (a part with a hole: role ``ring`` or ``handle``) that the segment
