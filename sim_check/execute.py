@@ -390,32 +390,37 @@ class _Runner:
         (its points within ``hands.landing_depth`` of the object's extent toward it) nearest the
         other hand's, both hands up or down alike (the palm's lower edge kept at ``lowest`` or
         above on a surface) until their lower or their upper fingertips are level with those
-        places; the first of those two presses that holds and lies within reach is taken, else
-        the aimed one."""
+        places; the first of those two presses that holds and lies within reach is taken. Where
+        neither holds, the same is tried with each hand's place the one whose face turns most
+        squarely toward it (a lump's outermost places nearest each other can lie on a slanted
+        flank); else the aimed press."""
         hands = self.world.physics["hands"]
         spec = self.world.hands["left"].spec
         hulls = self._press_hulls(parts)
         if self._press_holds(aimed, hulls):
             return aimed
         along = np.cross([0.0, 0.0, 1.0], left)   # level, across the press: the fingertips' length
-        plane = np.column_stack([points @ along, points[:, 2]])
         toward = {"left": points @ left, "right": -(points @ left)}
-        places = {side: plane[out >= out.max() - hands["landing_depth"]] for side, out in toward.items()}
-        aims = {side: places[side][int(np.argmin(np.linalg.norm(places[side] - places[other].mean(axis=0), axis=1)))]
-                for side, other in (("left", "right"), ("right", "left"))}
-        level = float(np.mean([place[1] for place in aims.values()]))
+        outermost = {side: points[out >= out.max() - hands["landing_depth"]] for side, out in toward.items()}
+        plane = {side: np.column_stack([found @ along, found[:, 2]]) for side, found in outermost.items()}
+        nearest = {side: plane[side][int(np.argmin(np.linalg.norm(plane[side] - plane[other].mean(axis=0), axis=1)))]
+                   for side, other in (("left", "right"), ("right", "left"))}
+        squarest = {side: plane[side][int(np.argmax(_facing(hulls, found, left if side == "left" else -left)))]
+                    for side, found in outermost.items()}
         tip = spec.opening / 2 + spec.finger_thickness / 2      # a fingertip's middle, off the palm's centre
         middle = float(np.mean([position[2] for position, _ in poses.values()]))
-        for height in sorted((level + tip, level - tip), key=lambda h: abs(h - middle)):
-            if lowest is not None and height < lowest:
-                continue
-            landed = self._within_h({side: (np.array([*(position + along * (aims[side][0] - float(position @ along)))[:2], height]),
-                                            orientation) for side, (position, orientation) in poses.items()})
-            # within reach at the face, whatever the clearance, so that every call decides alike
-            at_face = {side: (position + (left if side == "right" else -left) * clearance, orientation)
-                       for side, (position, orientation) in landed.items()}
-            if all(self.world.reachable(side, *pose) for side, pose in at_face.items()) and self._press_holds(landed, hulls):
-                return landed
+        for aims in (nearest, squarest):
+            level = float(np.mean([place[1] for place in aims.values()]))
+            for height in sorted((level + tip, level - tip), key=lambda h: abs(h - middle)):
+                if lowest is not None and height < lowest:
+                    continue
+                landed = self._within_h({side: (np.array([*(position + along * (aims[side][0] - float(position @ along)))[:2], height]),
+                                                orientation) for side, (position, orientation) in poses.items()})
+                # within reach at the face, whatever the clearance, so that every call decides alike
+                at_face = {side: (position + (left if side == "right" else -left) * clearance, orientation)
+                           for side, (position, orientation) in landed.items()}
+                if all(self.world.reachable(side, *pose) for side, pose in at_face.items()) and self._press_holds(landed, hulls):
+                    return landed
         return aimed
 
     def _press_hulls(self, parts: list[str] | None) -> list[tuple[np.ndarray, np.ndarray, float]]:
@@ -1180,6 +1185,23 @@ def _orientation(normal: np.ndarray, up: np.ndarray) -> list[float]:
     z /= np.linalg.norm(z)
     y = np.cross(z, x)
     return list(Rotation.from_matrix(np.column_stack([x, y, z])).as_quat())
+
+
+def _facing(hulls: list[tuple[np.ndarray, np.ndarray, float]], points: np.ndarray, toward: np.ndarray) -> np.ndarray:
+    """How squarely the object's surface at each of ``points`` (on the convex ``hulls``' faces)
+    turns toward ``toward``: the cosine between that and the mean outward normal of the faces
+    each point lies on (of the hull whose surface it is nearest)."""
+    best = np.full(len(points), -np.inf)
+    nearest = np.full(len(points), np.inf)
+    for normals, offsets, _ in hulls:
+        gaps = np.abs(points @ normals.T - offsets[None, :])           # 0 on a face's plane
+        on = gaps <= gaps.min(axis=1, keepdims=True) + 1e-3
+        mean = (on[:, :, None] * normals[None, :, :]).sum(axis=1)
+        mean /= np.maximum(np.linalg.norm(mean, axis=1, keepdims=True), 1e-9)
+        closer = gaps.min(axis=1) < nearest
+        nearest = np.where(closer, gaps.min(axis=1), nearest)
+        best = np.where(closer, mean @ toward, best)
+    return best
 
 
 def _first_met(hulls: list[tuple[np.ndarray, np.ndarray, float]], spec, position: np.ndarray, orientation,

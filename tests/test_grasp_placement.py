@@ -129,11 +129,17 @@ def test_a_person_takes_a_ring_by_its_near_rim(bar_kb):
 def _random_urdf_kb(run, tmp_path, cache_dir, number: str, name: str):
     """The shipped knowledge base with one of pybullet_data's random_urdfs in cardboard, through
     `manip intake`."""
+    return _intake_kb(run, tmp_path, cache_dir, f"random_urdfs/{number}/{number}.urdf", name, "cardboard")
+
+
+def _intake_kb(run, tmp_path, cache_dir, mesh: str, name: str, material: str):
+    """The shipped knowledge base with one of pybullet_data's meshes (its path there) in
+    ``material``, through `manip intake`."""
     import pybullet_data
 
-    mesh = Path(pybullet_data.getDataPath()) / "random_urdfs" / number / f"{number}.urdf"
     descriptor = tmp_path / f"{name}.yaml"
-    code, _, err = run("intake", str(mesh), "--name", name, "--material", "cardboard", "--out", str(descriptor))
+    code, _, err = run("intake", str(Path(pybullet_data.getDataPath()) / mesh), "--name", name, "--material", material,
+                       "--out", str(descriptor))
     assert code == 0, err
     return load_kb(None, [descriptor], cache_dir=cache_dir)
 
@@ -188,12 +194,27 @@ def test_two_hands_land_their_fingertips_on_the_pin_ends_a_lump_stands_out_with(
     slant: one hand squeezed it out from between them ("only the right hand touches the
     object"). The hands now move so that their lower fingertips face the pin's ends, and the
     press holds it into the bin."""
-    lump_kb = _random_urdf_kb(run, tmp_path, cache_dir, "046", "pinned_lump")
-    reasoner = Reasoner(lump_kb)
-    result = plan(reasoner, resolve_scene(reasoner, "pinned_lump", "pose_7", "table", "bin"))
+    _assert_pressed_into_the_bin(_random_urdf_kb(run, tmp_path, cache_dir, "046", "pinned_lump"), "pinned_lump", "pose_7")
+
+
+def _assert_pressed_into_the_bin(kb, name: str, orientation: str) -> None:
+    """Two hands pressing the object from the front, lying on the table in ``orientation``,
+    lift it and carry it into the bin."""
+    reasoner = Reasoner(kb)
+    result = plan(reasoner, resolve_scene(reasoner, name, orientation, "table", "bin"))
     press = next(s for s in result.strategies
                  if [str(v) for v in s.values()][2:4] == ["grasp(bimanual_power_grab,lateral(front),2)",
                                                                 "retract(bimanual_retract_upward)"])
-    outcome = simulate(lump_kb, result.scene, press.values())
+    outcome = simulate(kb, result.scene, press.values())
     assert outcome.steps[2].detail == "both hands press the object", outcome.steps
     assert outcome.success and outcome.detail == "inside the bin", (outcome.final, outcome.detail, outcome.steps)
+
+
+def test_two_hands_land_their_fingertips_where_the_duck_turns_its_flanks_toward_them(run, tmp_path, cache_dir):
+    """pybullet_data's duck, lying flat on the table (2.3 in tall: only the lower fingertips reach
+    it), pressed from the front: where it stands out most toward each hand nearest the other
+    hand's place, its flank slants 33 deg off the line between the two places, outside the cone
+    of rubber on foam, and so it does at the middle; the fingertips passed beside it and neither
+    hand touched it. Each hand now lands on the outermost place whose face turns most squarely
+    toward it, and the press carries the duck into the bin."""
+    _assert_pressed_into_the_bin(_intake_kb(run, tmp_path, cache_dir, "duck_vhacd.urdf", "duck", "foam"), "duck", "flat")
