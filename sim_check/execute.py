@@ -400,16 +400,24 @@ class _Runner:
         if self._press_holds(aimed, hulls):
             return aimed
         along = np.cross([0.0, 0.0, 1.0], left)   # level, across the press: the fingertips' length
-        toward = {"left": points @ left, "right": -(points @ left)}
-        outermost = {side: points[out >= out.max() - hands["landing_depth"]] for side, out in toward.items()}
+        outward = {"left": left, "right": -left}  # from the object toward each hand
+        outermost = {}
+        for side, way in outward.items():
+            out = points @ way
+            outermost[side] = points[out >= out.max() - hands["landing_depth"]]
         plane = {side: np.column_stack([found @ along, found[:, 2]]) for side, found in outermost.items()}
-        nearest = {side: plane[side][int(np.argmin(np.linalg.norm(plane[side] - plane[other].mean(axis=0), axis=1)))]
-                   for side, other in (("left", "right"), ("right", "left"))}
-        squarest = {side: plane[side][int(np.argmax(_facing(hulls, found, left if side == "left" else -left)))]
-                    for side, found in outermost.items()}
+
+        def nearest() -> dict:
+            return {side: plane[side][int(np.argmin(np.linalg.norm(plane[side] - plane[other].mean(axis=0), axis=1)))]
+                    for side, other in (("left", "right"), ("right", "left"))}
+
+        def squarest() -> dict:
+            return {side: plane[side][int(np.argmax(_facing(hulls, found, outward[side])))] for side, found in outermost.items()}
+
         tip = spec.opening / 2 + spec.finger_thickness / 2      # a fingertip's middle, off the palm's centre
         middle = float(np.mean([position[2] for position, _ in poses.values()]))
-        for aims in (nearest, squarest):
+        for choose in (nearest, squarest):   # the second only where the first lands no press that holds
+            aims = choose()
             level = float(np.mean([place[1] for place in aims.values()]))
             for height in sorted((level + tip, level - tip), key=lambda h: abs(h - middle)):
                 if lowest is not None and height < lowest:
@@ -417,8 +425,7 @@ class _Runner:
                 landed = self._within_h({side: (np.array([*(position + along * (aims[side][0] - float(position @ along)))[:2], height]),
                                                 orientation) for side, (position, orientation) in poses.items()})
                 # within reach at the face, whatever the clearance, so that every call decides alike
-                at_face = {side: (position + (left if side == "right" else -left) * clearance, orientation)
-                           for side, (position, orientation) in landed.items()}
+                at_face = {side: (position - outward[side] * clearance, orientation) for side, (position, orientation) in landed.items()}
                 if all(self.world.reachable(side, *pose) for side, pose in at_face.items()) and self._press_holds(landed, hulls):
                     return landed
         return aimed
@@ -1195,11 +1202,12 @@ def _facing(hulls: list[tuple[np.ndarray, np.ndarray, float]], points: np.ndarra
     nearest = np.full(len(points), np.inf)
     for normals, offsets, _ in hulls:
         gaps = np.abs(points @ normals.T - offsets[None, :])           # 0 on a face's plane
-        on = gaps <= gaps.min(axis=1, keepdims=True) + 1e-3
+        least = gaps.min(axis=1)
+        on = gaps <= least[:, None] + 1e-3
         mean = (on[:, :, None] * normals[None, :, :]).sum(axis=1)
         mean /= np.maximum(np.linalg.norm(mean, axis=1, keepdims=True), 1e-9)
-        closer = gaps.min(axis=1) < nearest
-        nearest = np.where(closer, gaps.min(axis=1), nearest)
+        closer = least < nearest
+        nearest = np.where(closer, least, nearest)
         best = np.where(closer, mean @ toward, best)
     return best
 
