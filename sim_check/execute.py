@@ -1001,7 +1001,8 @@ class _Runner:
     def withdraw(self) -> tuple[bool, str]:
         """Away from the delivered object: further apart, then up, then back to rest — a hand
         whose straight way down to rest runs into the receiver (out of a cavity whose rim is
-        above the rest pose) first goes back over it, at the height it rose to."""
+        above the rest pose) or passes the delivered object within the hand's own reach (its
+        fingers would brush it) first goes back over it, at the height it rose to."""
         world = self.world
         world.step(0.5)  # the released object settles first
         world.move_hands({side: (world.hands[side].target + self._away(side) * 3.0, None) for side in self.hands_used})
@@ -1027,8 +1028,13 @@ class _Runner:
         return -self.world.hands[side].rotation()[:, 0]
 
     def _blocked(self, hand, goal: np.ndarray) -> bool:
-        """Whether the receiver stands in a hand's straight way to ``goal``: rays from the palm's
-        centre and from its lower edge (the palm's height below it) to the goal's."""
+        """Whether the receiver stands in a hand's straight way to ``goal`` (rays from the palm's
+        centre and from its lower edge, the palm's height below it, to the goal's), or the
+        object passes within the hand's reach of that way (the farthest point of palm and
+        fingers from the palm's centre)."""
+        reach = float(np.linalg.norm(hand.spec.outline(), axis=1).max())
+        if _distance_to_segment(self.world.object_points(surface=True), hand.target, goal) < reach:
+            return True
         receiver = self.world.receiver
         if receiver is None:
             return False

@@ -26,6 +26,18 @@ def test_figure_4_18b_the_flat_cylinder_rests_across_xylos_arms(kb, reasoner):
     assert outcome.success and outcome.detail == "resting across Xylo's arms", (outcome.final, outcome.detail, outcome.steps)
 
 
+def test_the_hands_go_back_over_the_ball_laid_across_xylos_arms_not_through_it(kb, reasoner):
+    """The 36 in ball hung from the large support, pressed by two hands, carried to Xylo and laid
+    across its arms (the scene's rank 1): the hands' straight way back to rest passes within a
+    hand's reach of the ball's flank, so they go back over it; brushed, the ball rolled off the
+    arms to the floor."""
+    scene = resolve_scene(reasoner, "inflatable_ball", "flat", "hang_large", "xylo")
+    steps = ("approach(any)|extend(forward,2)|grasp(bimanual_power_grab,lateral(any),2)|retract(bimanual_retract_downward)|"
+             "approach(front)|extend(upward,2)|release(open_fingers,onto_arms)|retract(bimanual_outward_retract)")
+    outcome = simulate(kb, scene, [parse_step(term) for term in steps.split("|")])
+    assert outcome.success and outcome.detail == "resting across Xylo's arms", (outcome.final, outcome.detail, outcome.steps)
+
+
 @pytest.mark.xfail(strict=False, reason="open (docs/sim-check.md, 'Not done yet'): once the clip lets go, the rope dangles from "
                    "the ring Nexi holds by its rim and the ring turns out of the 1 lbf grip before it is hooked; it held only "
                    "on the last bit of numpy's rounding on one CPU")
