@@ -74,8 +74,9 @@ class World(HandWorld):
         self._check_stable()
 
     def clip_pull(self) -> float:
-        """How much harder than gravity alone the object pulls down on its clips (N)."""
-        return -sum(pb.getConstraintState(c, physicsClientId=self.client)[2] for c in self.hanging) - self.hung_load
+        """How much harder than gravity alone the object pulls down on its clips (N): the clips'
+        upward force on it (a fixed constraint in world axes reports it as its third force)."""
+        return sum(pb.getConstraintState(c, physicsClientId=self.client)[2] for c in self.hanging) - self.hung_load
 
     def steady(self) -> None:
         """The experimenter steadies the object before a trial: its motion damped
@@ -515,8 +516,8 @@ def manipulator_reach(entry) -> tuple[float, float]:
 
 
 def _hang(client: int, obj: BuiltObject, origin: np.ndarray) -> list[int]:
-    """The hanging support's clip: a point fixed in space holding the object where it is — at
-    its highest point above its centre of mass, or a rope's upper end when it has one."""
+    """The hanging support's clip: jaws fixed in space holding the object as it is — at its
+    highest point above its centre of mass, or a rope's upper end when it has one."""
     if obj.rope_links:
         chain = next(iter(obj.rope_links.values()))
         body = max((chain[0], chain[-1]), key=lambda b: pb.getBasePositionAndOrientation(b, physicsClientId=client)[0][2])
@@ -539,9 +540,13 @@ def _centre_of_mass(client: int, body: int) -> np.ndarray:
 
 
 def _clip(client: int, body: int, point: np.ndarray) -> int:
-    """A point constraint holding ``body`` at ``point`` (inches, world), as it is now."""
+    """A clip's jaws at ``point`` (inches, world) holding ``body`` as it is now: a fixed
+    constraint, so the object neither moves nor turns in them. (A point constraint would be a
+    ball joint: a lump hung from it spins about the vertical at a fingertip's first touch, free
+    of any torque, where jaws that grip it hold it by their friction.) Its frame is the world's,
+    so its forces are reported in world axes."""
     position, orientation = pb.getBasePositionAndOrientation(body, physicsClientId=client)
     inverse = pb.invertTransform(position, orientation)
     local, _ = pb.multiplyTransforms(*inverse, metres(list(point)), [0, 0, 0, 1])
-    return pb.createConstraint(body, -1, -1, -1, pb.JOINT_POINT2POINT, [0, 0, 0], local, metres(list(point)),
-                               physicsClientId=client)
+    return pb.createConstraint(body, -1, -1, -1, pb.JOINT_FIXED, [0, 0, 0], local, metres(list(point)),
+                               parentFrameOrientation=inverse[1], physicsClientId=client)

@@ -158,6 +158,23 @@ def test_the_palms_press_the_ends_of_a_thin_hung_lump_that_passes_between_the_fi
     assert outcome.success and outcome.detail == "held at the human's hands", (outcome.final, outcome.detail, outcome.steps)
 
 
+def test_two_hands_press_a_lump_the_clip_holds_from_turning(run, tmp_path, cache_dir):
+    """random_urdfs/090 hung from the small clip in its stable pose `pose_4`, pressed from the
+    front by two hands and taken off downward into the bin. On a clip that was a ball joint the
+    first fingertip to touch a slanting flank spun the lump about the vertical, free of any torque,
+    and the other hand's fingertips passed beside it ("only the right hand touches the object");
+    the clip's jaws now hold it as it hangs."""
+    lump_kb = _random_urdf_kb(run, tmp_path, cache_dir, "090", "hung_lump")
+    reasoner = Reasoner(lump_kb)
+    result = plan(reasoner, resolve_scene(reasoner, "hung_lump", "pose_4", "hang_small", "bin"))
+    press = next(s for s in result.strategies
+                 if [str(v) for v in s.values()][2:4] == ["grasp(bimanual_power_grab,lateral(front),2)",
+                                                                "retract(bimanual_retract_downward)"])
+    outcome = simulate(lump_kb, result.scene, press.values())
+    assert outcome.steps[2].detail == "both hands press the object", outcome.steps
+    assert outcome.success and outcome.detail == "inside the bin", (outcome.final, outcome.detail, outcome.steps)
+
+
 def test_a_hand_coming_in_first_meets_the_nearest_face_squarely_inside_its_pads():
     """The rays of `_first_met` from a hand's leading faces: a 2 in cube 5 in in front of a palm
     at the origin, its near face square to the press and off the U's opening, is met on that

@@ -39,8 +39,8 @@ def test_the_hands_go_back_over_the_ball_laid_across_xylos_arms_not_through_it(k
 
 
 @pytest.mark.xfail(strict=False, reason="open (docs/sim-check.md, 'Not done yet'): once the clip lets go, the rope dangles from "
-                   "the ring Nexi holds by its rim and the ring turns out of the 1 lbf grip before it is hooked; it held only "
-                   "on the last bit of numpy's rounding on one CPU")
+                   "the ring Nexi holds by its rim and the ring can turn out of the 1 lbf grip before it is hooked; with the "
+                   "clip's jaws (stop 47) it is hooked with the noise off, but in 1 of 6 noisy runs: no margin")
 def test_figure_4_18c_the_ring_on_rope_hangs_on_an_end_effector(kb, reasoner):
     result = plan(reasoner, resolve_scene(reasoner, "ring_on_rope", "upright", "hang", "xylo"))
     strategy = next(s for s in result.strategies if str(s.value(3).value) == "grasp(unimanual_power_grab,part(ring),1)")
