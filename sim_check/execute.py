@@ -851,11 +851,22 @@ class _Runner:
             goals = {side: (world.hands[side].target + move, None) for side in self.hands_used}
             reachable &= world.move_hands(goals)
         world.step(0.3)
+        self._hold_still()
         delivery.receive(world)
         if not world.holding(self.hands_used):
             return False, "the object slipped out of the hands on the way"
         # whether the object is where it can be received is physics' to say at the release
         return True, "the object is over the receiver" if reachable else "as far toward the receiver as the arms reach"
+
+    def _hold_still(self) -> None:
+        """The hands hold the object still until it is at rest (``simulation.rest_speed``: a
+        part dangling from what they hold still swings from the carry), at most
+        ``robot.hold_still`` seconds — a giver waits for it before the receiver reaches."""
+        world = self.world
+        waited, limit = 0.0, world.physics["robot"]["hold_still"]
+        while waited < limit and world.object_speed() > world.physics["simulation"]["rest_speed"]:
+            world.step(0.1)
+            waited += 0.1
 
     def _thread_ring(self, value) -> tuple[bool, str]:
         """Loop a ring the hands leave free over the nearer of the receiver's rods: turn the

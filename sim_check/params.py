@@ -75,7 +75,7 @@ PHYSICS = {
         "shoulder_height": Field("positive", required=True), "shoulder_width": Field("positive", required=True),
         "approach_distance": Field("positive", required=True), "delivery_distance": Field("positive", required=True),
         "lift": Field("positive", required=True), "retract_follow": Field("positive", required=True),
-        "back_away": Field("nonnegative", required=True)}),
+        "back_away": Field("nonnegative", required=True), "hold_still": Field("nonnegative", required=True)}),
     "agreement": Field("mapping", required=True, schema={"unjudged": Field("list", required=True, item=Field("mapping", schema={
         "label": Field("text", required=True), "why": Field("text", required=True), "detail": Field("text"),
         "support_type": Field("enum", choices=("surface", "hanging"))}))}),

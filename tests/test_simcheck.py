@@ -38,6 +38,18 @@ def test_the_hands_go_back_over_the_ball_laid_across_xylos_arms_not_through_it(k
     assert outcome.success and outcome.detail == "resting across Xylo's arms", (outcome.final, outcome.detail, outcome.steps)
 
 
+def test_the_giver_holds_the_dangling_balls_still_before_the_person_takes_them(kb, reasoner):
+    """The balls on rope hung flat from the small clip, taken off by one hand at the rope and
+    handed to a person: the balls dangle from the hand and still swing from the carry, and palms
+    closing where they were a moment before closed on nothing; the hands now hold still until
+    the balls are at rest (`robot.hold_still`), and the person's palms take them."""
+    scene = resolve_scene(reasoner, "balls_on_rope", "flat", "hang_small", "human")
+    steps = ("approach(front)|extend(forward,1)|grasp(unimanual_power_grab,part(rope),1)|retract(unimanual_retract_downward)|"
+             "approach(front)|extend(upward,1)|release(open_fingers,into_hands)|retract(unimanual_retract_upward)")
+    outcome = simulate(kb, scene, [parse_step(term) for term in steps.split("|")])
+    assert outcome.success and outcome.detail == "held at the human's hands", (outcome.final, outcome.detail, outcome.steps)
+
+
 @pytest.mark.xfail(strict=False, reason="open (docs/sim-check.md, 'Not done yet'): once the clip lets go, the rope dangles from "
                    "the ring Nexi holds by its rim and the ring can turn out of the 1 lbf grip before it is hooked; with the "
                    "clip's jaws (stop 47) it is hooked with the noise off, but in 1 of 6 noisy runs: no margin")

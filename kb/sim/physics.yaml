@@ -11,7 +11,7 @@ simulation:
   settle_time: 1.0             # the scene settles this long before and after the strategy
   rest_speed: 0.5              # in/s: after the strategy the object is watched until it is this slow (at rest) ...
   max_settle_time: 6           # ... or this many seconds have passed
-  steadied_damping: 5.0        # 1/s: before the strategy the experimenter steadies the object (a hung one swings on its clip) ...
+  steadied_damping: 5.0        # 1/s: before the strategy the experimenter steadies the object (a rope hung from the clip swings below it) ...
   steadied_speed: 0.02         # in/s: ... until it is this slow (a swinging object is slow at each end of its swing: the damping makes those moments rare); PyBullet's own damping (0.04/s) applies again from the first step
   unstable_speed: 400          # in/s: anything faster has flown off (an unstable simulation)
   least_body_mass: 0.0018      # lb (0.82 g): a rigid body of the object lighter than this is simulated this heavy. The fingers' 1 lbf squeeze on a much lighter one does not converge in the solver's 100 iterations: they sink into it and squirt it out (a 0.32 g hollow lego brick shot 6 in across the table, and at 0.4 g; held from 0.5 g). Just below the lightest calibration ball (0.83 g, held steadily), so nothing calibrated changes; every shipped object weighs 6.8 g or more
@@ -92,7 +92,7 @@ receivers:                     # each receiver's body, stacked from the floor, d
   maddox:
     body: {base: {cylinder: [10, 36]}}
 
-hanging_support:               # a hanging support holds the object by a clip from above (Figure 2-8a, b: the thesis does not say how)
+hanging_support:               # a hanging support holds the object by a clip's jaws from above, as it hangs: it neither moves nor turns in them (Figure 2-8a, b: the thesis does not say how)
   release_force: 0.5           # lbf: the clip lets go when the object is pulled down this much harder than its weight (less than one hand's 1 lbf grip can pull); pulled up, it holds
   pull_time: 0.1               # s the pull must last: a press's jolts, and the clip's force swinging both ways as hands push the object up against it, do not open it
                                # (the thesis's hands retract downward to take an object off a hanging support, Tables 6.2 and 6.4)
@@ -108,8 +108,9 @@ robot:                         # a simplified Nexi: a mobile base and two hands
   approach_distance: 22        # from the object's centre to the base's centre when grasping
   delivery_distance: 18        # the least distance from the receiver's target to the base's centre
   lift: 5                      # how far a retraction lifts (or lowers) the object
-  retract_follow: 0.1          # a retraction goes on (lift after lift) only while some point of the object follows the hands by at least this share of a lift (our choice; the held part follows, a ring turning on its clip included)
+  retract_follow: 0.1          # a retraction goes on (lift after lift) only while some point of the object follows the hands by at least this share of a lift (our choice; the held part follows, a rope bending below the clip included)
   back_away: 12                # in: after the hands are back at rest, a robot whose hands still touch the delivered object (one larger than its reach) backs away from it, at most this far (our choice)
+  hold_still: 2                # s: over the receiver the hands hold still until the object is at rest (a part dangling from what they hold still swings from the carry), at most this long, before the receiver takes it (our choice)
 
 tap:                           # Figure 4-7's tap (sim_check/tap.py). The thesis describes the tap only by what it does
                                # (an upright cylinder knocked over, a flat one rolled): these are our estimates.

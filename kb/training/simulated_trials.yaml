@@ -4,8 +4,8 @@ kind: simulated_trials
 command: manip train --sim --ship --seed 0
 seed: 0
 physics: kb/sim/physics.yaml
-physics_sha256: e59c4df4a87fd59e2a8b9e5330fff39c5194d47146a3ea762095da5a71c0f75c
-trials: 2725
+physics_sha256: 7f3d2c33cd4eb5150b37f1e3c4324969877128e6169cf6ac933cffaa020460aa
+trials: 2728
 workers: 2
 pick_up_trials: 1296
-delivery_trials: 1429
+delivery_trials: 1432
