@@ -1041,10 +1041,12 @@ class _Runner:
     def _blocked(self, hand, goal: np.ndarray) -> bool:
         """Whether the receiver stands in a hand's straight way to ``goal`` (rays from the palm's
         centre and from its lower edge, the palm's height below it, to the goal's), or the
-        object passes within the hand's reach of that way (the farthest point of palm and
-        fingers from the palm's centre)."""
+        object, which the hand no longer touches, passes within the hand's reach of that way (the
+        farthest point of palm and fingers from the palm's centre). A hand the object still
+        lies in after the release goes its straight way: going over would carry it off."""
         reach = float(np.linalg.norm(hand.spec.outline(), axis=1).max())
-        if _distance_to_segment(self.world.object_points(surface=True), hand.target, goal) < reach:
+        if not hand.touching(self.world.obj.all_bodies()) and \
+                _distance_to_segment(self.world.object_points(surface=True), hand.target, goal) < reach:
             return True
         receiver = self.world.receiver
         if receiver is None:

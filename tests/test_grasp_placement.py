@@ -175,6 +175,21 @@ def test_two_hands_press_a_lump_the_clip_holds_from_turning(run, tmp_path, cache
     assert outcome.success and outcome.detail == "inside the bin", (outcome.final, outcome.detail, outcome.steps)
 
 
+def test_a_lump_wedged_in_the_open_hand_is_not_carried_out_over_the_bins_rim(run, tmp_path, cache_dir):
+    """random_urdfs/088 hung from the small clip in `pose_3`, taken off by one hand and let go over
+    the bin: the lump stays wedged in the opened U. A hand that still touches what it let go goes
+    its straight way back to rest, and the lump ends in the bin; going back over it, as a hand
+    clear of the object does where its way passes the object, carried the lump out over the rim
+    and dropped it beside the bin."""
+    lump_kb = _random_urdf_kb(run, tmp_path, cache_dir, "088", "wedged_lump")
+    reasoner = Reasoner(lump_kb)
+    scene = resolve_scene(reasoner, "wedged_lump", "pose_3", "hang_small", "bin")
+    steps = ("approach(front)|extend(forward,1)|grasp(unimanual_power_grab,part(body),1)|retract(unimanual_retract_downward)|"
+             "approach(any)|extend(outward,1)|release(open_fingers,into_receptacle)|retract(unimanual_retract_upward)")
+    outcome = simulate(lump_kb, scene, [parse_step(term) for term in steps.split("|")])
+    assert outcome.success and outcome.detail == "inside the bin", (outcome.final, outcome.detail, outcome.steps)
+
+
 def test_a_hand_coming_in_first_meets_the_nearest_face_squarely_inside_its_pads():
     """The rays of `_first_met` from a hand's leading faces: a 2 in cube 5 in in front of a palm
     at the origin, its near face square to the press and off the U's opening, is met on that
