@@ -164,15 +164,8 @@ def test_two_hands_press_a_lump_the_clip_holds_from_turning(run, tmp_path, cache
     first fingertip to touch a slanting flank spun the lump about the vertical, free of any torque,
     and the other hand's fingertips passed beside it ("only the right hand touches the object");
     the clip's jaws now hold it as it hangs."""
-    lump_kb = _random_urdf_kb(run, tmp_path, cache_dir, "090", "hung_lump")
-    reasoner = Reasoner(lump_kb)
-    result = plan(reasoner, resolve_scene(reasoner, "hung_lump", "pose_4", "hang_small", "bin"))
-    press = next(s for s in result.strategies
-                 if [str(v) for v in s.values()][2:4] == ["grasp(bimanual_power_grab,lateral(front),2)",
-                                                                "retract(bimanual_retract_downward)"])
-    outcome = simulate(lump_kb, result.scene, press.values())
-    assert outcome.steps[2].detail == "both hands press the object", outcome.steps
-    assert outcome.success and outcome.detail == "inside the bin", (outcome.final, outcome.detail, outcome.steps)
+    _assert_pressed_into_the_bin(_random_urdf_kb(run, tmp_path, cache_dir, "090", "hung_lump"), "hung_lump", "pose_4",
+                                 support="hang_small", retraction="retract(bimanual_retract_downward)")
 
 
 def test_a_lump_wedged_in_the_open_hand_is_not_carried_out_over_the_bins_rim(run, tmp_path, cache_dir):
@@ -229,14 +222,14 @@ def test_two_hands_land_their_fingertips_on_the_pin_ends_a_lump_stands_out_with(
     _assert_pressed_into_the_bin(_random_urdf_kb(run, tmp_path, cache_dir, "046", "pinned_lump"), "pinned_lump", "pose_7")
 
 
-def _assert_pressed_into_the_bin(kb, name: str, orientation: str) -> None:
-    """Two hands pressing the object from the front, lying on the table in ``orientation``,
-    lift it and carry it into the bin."""
+def _assert_pressed_into_the_bin(kb, name: str, orientation: str, support: str = "table",
+                                 retraction: str = "retract(bimanual_retract_upward)") -> None:
+    """Two hands pressing the object from the front, on ``support`` in ``orientation``, take it
+    off with ``retraction`` and carry it into the bin."""
     reasoner = Reasoner(kb)
-    result = plan(reasoner, resolve_scene(reasoner, name, orientation, "table", "bin"))
+    result = plan(reasoner, resolve_scene(reasoner, name, orientation, support, "bin"))
     press = next(s for s in result.strategies
-                 if [str(v) for v in s.values()][2:4] == ["grasp(bimanual_power_grab,lateral(front),2)",
-                                                                "retract(bimanual_retract_upward)"])
+                 if [str(v) for v in s.values()][2:4] == ["grasp(bimanual_power_grab,lateral(front),2)", retraction])
     outcome = simulate(kb, result.scene, press.values())
     assert outcome.steps[2].detail == "both hands press the object", outcome.steps
     assert outcome.success and outcome.detail == "inside the bin", (outcome.final, outcome.detail, outcome.steps)
