@@ -158,7 +158,12 @@ def test_rank_reasons_name_their_rules(reasoner, catalogue):
     assert reasoner.kb.label("ranking(xylo_hookable)").location().startswith("kb/ranking/keys.lp:")
     bin_ranked = rank_plan(reasoner, plan(reasoner, resolve_scene(reasoner, "ring_on_rope", "upright", "hang", "bin")), store)
     one_at_ring = next(r for r in bin_ranked if str(r.strategy.value(3).value) == TABLE_4_3["c"])
-    assert "by the networks" in one_at_ring.reason  # (c) after (a) for the bin: only the success rate differs
+    # (c) after (a) for the bin: only the success rate differs, or, where the simulated trials give
+    # the two the same within their resolution, a tie criterion, which the reason names
+    decided = re.search(r"by (the networks|tie\([a-z_]+\))", one_at_ring.reason)
+    assert decided, one_at_ring.reason
+    if decided.group(1) != "the networks":
+        assert reasoner.kb.label(decided.group(1)).location().startswith("kb/ranking/ties.lp:")
 
 
 def test_success_table_lookup_is_pgmpy_inference(reasoner, catalogue):
