@@ -19,7 +19,7 @@ CAPABILITIES = {
     "hands": Field("mapping", schema={
         "palm": Field("size"), "height": Field("positive"), "gap": Field("positive"), "reach": Field("positive"),
         "max_reach": Field("positive"), "support": Field("positive"), "squeeze": Field("positive"),
-        "palm_mass": Field("positive")}),
+        "pinch_inset": Field("nonnegative"), "palm_mass": Field("positive")}),
     "grasping": Field("mapping", schema={"reach": Field("positive"), "height": Field("positive"),
                                          "bears": Field("positive")}),
 }

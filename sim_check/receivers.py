@@ -323,10 +323,11 @@ class Hands(Capability):
                     self._place(world, "palm_over", self._off(hits[1], axis), spec["support"])
                     return
                 continue  # nothing over it: try a pinch from the sides
-            if all(hit[0] in low_bodies for hit in hits) and self._clear_pinch(world, hits, axis):
+            slide = self._clear_pinch(world, hits, axis) if all(hit[0] in low_bodies for hit in hits) else None
+            if slide is not None:
                 self.pinch = axis
-                self._place(world, "palm_under", self._off(hits[0], -axis), spec["support"])
-                self._place(world, "palm_over", self._off(hits[1], axis), spec["support"])
+                self._place(world, "palm_under", self._off(hits[0], -axis) + slide, spec["support"])
+                self._place(world, "palm_over", self._off(hits[1], axis) + slide, spec["support"])
                 return
         # no pinch: the lower palm alone, under it (the object rests on it), the other out of the way
         self._place(world, "palm_over", parked, spec["support"])
@@ -347,23 +348,44 @@ class Hands(Capability):
                                physicsClientId=world.client)
         return next((c for c, hit in zip(columns, hits) if hit[0] in world.obj.all_bodies()), centre)
 
-    def _clear_pinch(self, world, hits, axis: np.ndarray) -> bool:
-        """Whether the two palms, pressing the object along ``axis`` where the rays ``hits``
-        met it, would overlap nothing but the object (a robot hand that holds it from above can
-        stand in their way though its middle is clear): their boxes at that pose, checked
-        against every other body."""
+    def _clear_pinch(self, world, hits, axis: np.ndarray) -> np.ndarray | None:
+        """Where the two palms, pressing the object along ``axis`` where the rays ``hits`` met
+        it, overlap nothing but the object: the shift across ``axis`` (inches, world) that clears
+        them — none if it can, else the least one, both palms together, that keeps the places
+        they press ``pinch_inset`` inside their edges (a person takes what a robot hand holds by
+        the parts that stand out of it, the hand beside theirs) — or None where no shift does."""
         self.pinch = axis
         mine = set(self.bodies.values()) | set(world.obj.all_bodies())
         others = [b for b in range(pb.getNumBodies(physicsClientId=world.client))
                   if pb.getBodyUniqueId(b, physicsClientId=world.client) not in mine]
-        clear = True
-        for name, hit, outward in (("palm_under", hits[0], -axis), ("palm_over", hits[1], axis)):
-            touching = self._off(hit, outward) - outward * 0.3
-            self._place(world, name, touching, self.spec["support"])
-            clear = clear and not any(pb.getClosestPoints(self.bodies[name], other, 0.0, physicsClientId=world.client)
-                                      for other in others)
+        touching = {name: self._off(hit, outward) - outward * 0.3
+                    for name, hit, outward in (("palm_under", hits[0], -axis), ("palm_over", hits[1], axis))}
+
+        def clear(shift: np.ndarray) -> bool:
+            for name, centre in touching.items():
+                self._place(world, name, centre + shift, self.spec["support"])
+                if any(pb.getClosestPoints(self.bodies[name], other, 0.0, physicsClientId=world.client) for other in others):
+                    return False
+            return True
+
+        found = next((shift for shift in self._shifts(axis) if clear(shift)), None)
         self.pinch = None
-        return clear
+        return found
+
+    def _shifts(self, axis: np.ndarray, step: float = 0.25) -> list[np.ndarray]:
+        """The shifts across ``axis`` a pinching palm may make, least first: none, then along
+        each of its face's two edges both ways, a quarter inch at a time, until the place it
+        presses would lie ``pinch_inset`` from its edge."""
+        rotation = np.array(pb.getMatrixFromQuaternion(self._orientation())).reshape(3, 3)
+        half = np.array(self.spec["palm"]) / 2
+        shifts = [np.zeros(3)]
+        for column in range(3):
+            edge = rotation[:, column]
+            if abs(float(edge @ axis)) > 0.5:   # the palm's thickness, along the pinch
+                continue
+            reach = half[column] - self.spec["pinch_inset"]
+            shifts += [edge * sign * amount for amount in np.arange(1, int(reach / step) + 1) * step for sign in (1, -1)]
+        return sorted(shifts, key=lambda shift: float(np.linalg.norm(shift)))
 
     def _off(self, hit, outward: np.ndarray) -> np.ndarray:
         """A palm's centre just off a ray's hit point, on the side ``outward`` points to."""

@@ -126,6 +126,22 @@ def test_a_person_takes_a_ring_by_its_near_rim(bar_kb):
     assert outcome.success and outcome.detail == "held at the human's hands", (outcome.final, outcome.detail, outcome.steps)
 
 
+def test_a_person_pinches_what_a_hand_holds_beside_the_hand(run, tmp_path, cache_dir):
+    """random_urdfs/074, a 3.8 in lump hung flat from the small clip, taken off by one hand whose
+    U closes round it (its palm, wider than the lump, stands 0.25 in past either end) and handed
+    to a person: nothing is clear under it or over it, and palms pinching its ends where it
+    stands out of the U would overlap the robot's palm. They now shift along the lump, away from
+    the robot's palm, until they clear it, and the person holds it when the fingers open."""
+    lump_kb = _random_urdf_kb(run, tmp_path, cache_dir, "074", "held_lump")
+    reasoner = Reasoner(lump_kb)
+    result = plan(reasoner, resolve_scene(reasoner, "held_lump", "flat", "hang_small", "human"))
+    grab = next(s for s in result.strategies if [str(v) for v in s.values()][2:4] == [
+        "grasp(unimanual_power_grab,part(body),1)", "retract(unimanual_retract_downward)"])
+    outcome = simulate(lump_kb, result.scene, grab.values())
+    assert outcome.steps[6].detail.endswith("the human's hands are under it (2)"), outcome.steps
+    assert outcome.success and outcome.detail == "held at the human's hands", (outcome.final, outcome.detail, outcome.steps)
+
+
 def _random_urdf_kb(run, tmp_path, cache_dir, number: str, name: str):
     """The shipped knowledge base with one of pybullet_data's random_urdfs in cardboard, through
     `manip intake`."""

@@ -78,7 +78,7 @@ receiver_capabilities:         # how each capability is built (sim_check/receive
   cavity: {wall: 0.5}                                      # the walls and floor round a descriptor's cavity_opening
   arms:   {height: 26, length: 18, tip_diameter: 2}        # rods arm_gap apart, from the body's front face, a ball at each end
   rods:   {height: 26, length: 18, tip_diameter: 2}        # one rod of its own, for a receiver with rods but no arms
-  hands:  {palm: [4, 6, 1], height: 20, gap: 8, reach: 14, max_reach: 26, support: 20, squeeze: 3, palm_mass: 1}   # reach: where the palms wait; at the hand-over the lower palm holds up to support lbf, the upper presses with squeeze lbf (a human's light grip)
+  hands:  {palm: [4, 6, 1], height: 20, gap: 8, reach: 14, max_reach: 26, support: 20, squeeze: 3, pinch_inset: 0.5, palm_mass: 1}   # reach: where the palms wait; at the hand-over the lower palm holds up to support lbf, the upper presses with squeeze lbf (a human's light grip); palms pinching from two sides may shift across until the places they press lie pinch_inset inside their edges, to clear the giver's hand (our choice: a person takes what a hand holds by the parts that stand out of it)
   grasping: {reach: 20, height: 34, bears: 0.9}            # a robot receiver (section 7.3.2): the hand-over point, reach in front of its base at height; the giver lets go once the receiver's contacts bear this share of the object's weight
 
 receivers:                     # each receiver's body, stacked from the floor, depth along its front first (sizes the thesis does not give: our choice)

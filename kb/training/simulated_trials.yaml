@@ -4,7 +4,7 @@ kind: simulated_trials
 command: manip train --sim --ship --seed 0
 seed: 0
 physics: kb/sim/physics.yaml
-physics_sha256: 7f3d2c33cd4eb5150b37f1e3c4324969877128e6169cf6ac933cffaa020460aa
+physics_sha256: d35d61adb71e8a276af55b1879fe0d25f5f03147cec1fad5fbee0f6c7b5f6509
 trials: 2728
 workers: 2
 pick_up_trials: 1296
