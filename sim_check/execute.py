@@ -863,10 +863,7 @@ class _Runner:
         part dangling from what they hold still swings from the carry), at most
         ``robot.hold_still`` seconds — a giver waits for it before the receiver reaches."""
         world = self.world
-        waited, limit = 0.0, world.physics["robot"]["hold_still"]
-        while waited < limit and world.object_speed() > world.physics["simulation"]["rest_speed"]:
-            world.step(0.1)
-            waited += 0.1
+        world.wait_for_rest(world.physics["simulation"]["rest_speed"], world.physics["robot"]["hold_still"], 0.1)
 
     def _thread_ring(self, value) -> tuple[bool, str]:
         """Loop a ring the hands leave free over the nearer of the receiver's rods: turn the

@@ -98,12 +98,16 @@ class World(HandWorld):
         """Step until the object has come to rest (slower than ``speed``, the ``rest_speed``
         unless given), at least ``settle_time`` and at most ``max_settle_time`` simulated seconds."""
         sim = self.physics["simulation"]
-        speed = sim["rest_speed"] if speed is None else speed
         self.step(sim["settle_time"])
-        waited = sim["settle_time"]
-        while waited < sim["max_settle_time"] and self.unstable is None and self.object_speed() > speed:
-            self.step(0.25)
-            waited += 0.25
+        self.wait_for_rest(sim["rest_speed"] if speed is None else speed, sim["max_settle_time"] - sim["settle_time"], 0.25)
+
+    def wait_for_rest(self, speed: float, most: float, step: float) -> None:
+        """Step ``step`` seconds at a time while the object moves faster than ``speed`` (in/s)
+        and the simulation is stable, at most ``most`` simulated seconds."""
+        waited = 0.0
+        while waited < most and self.unstable is None and self.object_speed() > speed:
+            self.step(step)
+            waited += step
 
     def _check_stable(self) -> None:
         limit = metres(self.physics["simulation"]["unstable_speed"])
